@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.25)
+project(wavebuoy VERSION 0.1.0 DESCRIPTION "Wave power buoy with mechanical PTO: simulation and design"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(WAVEBUOY_BUILD_APPS "Build the wavebuoy command-line program" ON)
+option(WAVEBUOY_BUILD_TESTS "Build the unit and validation tests" ON)
+option(WAVEBUOY_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(WAVEBUOY_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(WAVEBUOY_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(WAVEBUOY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(WAVEBUOY_BUILD_FUZZ)
+  # Instrument everything (wavebuoy::core too) for libFuzzer coverage + ASan/UBSan; the fuzz
+  # targets themselves add -fsanitize=fuzzer (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for our own targets only.
+set(WAVEBUOY_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
+
+find_package(Boost 1.74 REQUIRED)           # header-only: numeric/odeint
+find_package(tomlplusplus 3.3 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(fmt 9 REQUIRED)
+
+add_subdirectory(src)
+if(WAVEBUOY_BUILD_APPS)
+  find_package(CLI11 2.1 REQUIRED)
+  add_subdirectory(apps/wavebuoy)
+endif()
+if(WAVEBUOY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest 1.12 REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(WAVEBUOY_BUILD_BENCH)
+  find_package(benchmark 1.7 REQUIRED)
+  add_subdirectory(bench)
+endif()
+if(WAVEBUOY_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
+# ---- install / export: find_package(wavebuoy) gives wavebuoy::core ----
+install(DIRECTORY include/wavebuoy DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT wavebuoyTargets NAMESPACE wavebuoy:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavebuoy)
+configure_package_config_file(cmake/wavebuoyConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/wavebuoyConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavebuoy)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/wavebuoyConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wavebuoyConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/wavebuoyConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavebuoy)

@@ -1,0 +1,19 @@
+# libFuzzer targets. Configure with clang:
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DWAVEBUOY_BUILD_FUZZ=ON \
+#         -DWAVEBUOY_BUILD_TESTS=OFF -DWAVEBUOY_BUILD_BENCH=OFF -DWAVEBUOY_BUILD_APPS=OFF
+#   cmake --build build-fuzz --target fuzz_config
+#   cp -r fuzz/corpus/config /tmp/corpus && build-fuzz/fuzz/fuzz_config -max_total_time=60 /tmp/corpus
+# The top-level CMakeLists.txt compiles everything (wavebuoy::core too) with
+# -fsanitize=fuzzer-no-link,address,undefined when WAVEBUOY_BUILD_FUZZ is ON.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "WAVEBUOY_BUILD_FUZZ needs clang with libFuzzer "
+                      "(-DCMAKE_CXX_COMPILER=clang++; Debian: clang libclang-rt-14-dev); "
+                      "the compiler is ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+set(WAVEBUOY_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+
+add_executable(fuzz_config fuzz_config.cpp)
+target_link_libraries(fuzz_config PRIVATE wavebuoy::core)
+target_compile_options(fuzz_config PRIVATE ${WAVEBUOY_FUZZ_FLAGS} ${WAVEBUOY_WARNINGS})
+target_link_options(fuzz_config PRIVATE ${WAVEBUOY_FUZZ_FLAGS})

@@ -1,0 +1,332 @@
+// The buoy + drivetrain as a hybrid system (MODEL.md §4–§6): continuous state, right-hand side in
+// the current discrete state, guard functions whose sign change is a switching instant, and the
+// switching rules. The integrators (integrate.hpp) see only this interface, not the physics.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "wavebuoy/drivetrain.hpp"
+#include "wavebuoy/hydro.hpp"
+#include "wavebuoy/waves.hpp"
+
+namespace wavebuoy {
+
+struct Config;
+
+// MODEL.md §4 modes.
+enum class Mode : std::uint8_t { stuck, free, coupled, sliding };
+const char* mode_name(Mode mode);
+
+// Switching instants (MODEL.md §5), counted per run.
+enum class EventKind : std::uint8_t {
+  engage,       // free -> coupled (clutch catches the shaft)
+  release,      // coupled -> free (clutch force falls to 0)
+  stick,        // -> stuck (at rest, held by static friction)
+  breakaway,    // stuck -> coupled
+  fall,         // stuck/rest -> free (net force turns downward)
+  shaft_stop,   // free shaft spins down to rest
+  load_on,
+  load_off,
+  slide_enter,  // relay trapped on RPM = L: equivalent load fraction c*
+  slide_exit,
+  count_
+};
+inline constexpr std::size_t event_kind_count = static_cast<std::size_t>(EventKind::count_);
+const char* event_name(EventKind kind);
+
+// Continuous state: buoy height and speed, shaft speed, and the integrals of MODEL.md §6 that are
+// integrated with the same accuracy as the motion (so that windowed means and the energy balance
+// are exact to the integration tolerance).
+namespace sx {
+enum : std::size_t {
+  z,          // buoy centre above still water [m]
+  v,          // dz/dt [m/s]
+  w,          // shaft speed omega [rad/s]
+  e_abs,      // int (T - T0) z' dt (+ impulsive work of merges) [J]
+  q_cw2,      // int c omega^2 dt
+  q_w2,       // int omega^2 dt
+  q_w,        // int omega dt
+  q_tension,  // int T dt
+  q_load,     // int c dt (time loaded, c* while sliding)
+  t_coupled,  // time coupled (sliding included)
+  t_stuck,    // time stuck
+  t_sliding,  // time sliding
+  e_loss,     // kinetic energy lost in merges and speed snaps [J]
+  count
+};
+}  // namespace sx
+using BuoyState = std::array<double, sx::count>;
+
+// Physical parameters of a run, derived once from a Config (MODEL.md §1).
+struct BuoyParams {
+  double rho = 997.0, g = 9.81, R = 0.5, m = 200.0, T0 = 100.0, Cd = 0.45;
+  bool froude_krylov = true;
+  bool drag_relative = false;
+  Drivetrain drive;
+  LoadRelay relay;
+  Sea sea;
+
+  static BuoyParams from_config(const Config& config);
+};
+
+// Forces on the buoy apart from the clutch (MODEL.md §3).
+struct Forces {
+  double eta = 0.0;      // free surface at the buoy [m]
+  double buoyancy = 0.0;
+  double excitation = 0.0;
+  double drag = 0.0;
+  double net = 0.0;      // F = F_b + F_excite + F_drag - m g - T0
+};
+
+// What an observer reads at a point of the solution.
+struct Sample {
+  double t = 0.0, eta = 0.0, z = 0.0, v = 0.0, omega = 0.0, rpm = 0.0;
+  double tension = 0.0;  // T [N]
+  double power = 0.0;    // P_e [W]
+  double load = 0.0;     // c (c* while sliding)
+  Mode mode = Mode::stuck;
+};
+
+class BuoySystem {
+ public:
+  using State = BuoyState;
+  static constexpr int max_guards = 3;
+  using Guards = std::array<double, max_guards>;
+
+  explicit BuoySystem(BuoyParams params);
+
+  [[nodiscard]] const BuoyParams& params() const { return p_; }
+  [[nodiscard]] Mode mode() const { return mode_; }
+  [[nodiscard]] bool load_on() const { return load_; }
+  [[nodiscard]] double equilibrium_z() const { return z_eq_; }
+  [[nodiscard]] const std::array<std::uint64_t, event_kind_count>& event_counts() const {
+    return events_;
+  }
+
+  // MODEL.md §5: at static equilibrium, at rest, stuck.
+  [[nodiscard]] State initial_state();
+
+  // MODEL.md §3: net force on the buoy apart from the clutch.
+  [[nodiscard]] Forces forces(double t, double z, double v) const;
+
+  // MODEL.md §4: right-hand side in the current discrete state (mode and load held fixed).
+  void operator()(const State& x, State& dxdt, double t) const;
+
+  // Guard functions of the current mode: the mode stays valid while every g_i >= 0.
+  // Returns how many are active.
+  int guards(const State& x, double t, Guards& g) const;
+
+  // MODEL.md §4 switching rules: guard i has just become negative at t (x is the state there).
+  // Updates the discrete state and snaps/merges x as the rules say.
+  void handle(int guard, double t, State& x);
+
+  // MODEL.md §5, the paper's scheme: re-decide mode and load after a fixed step.
+  void after_fixed_step(double t, State& x);
+
+  // Throws NumericalError naming t and the state if the state is non-finite or runaway.
+  void check(double t, const State& x) const;
+
+  [[nodiscard]] Sample sample(double t, const State& x) const;
+
+ private:
+  [[nodiscard]] double net_force_at_rest(double t, double z) const { return forces(t, z, 0.0).net; }
+  [[nodiscard]] double sliding_fraction(double t, const State& x) const;
+  void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }
+  void settle_at_rest(double t, State& x);  // static-friction rule at z' = 0, omega = 0
+  void set_load(bool on) {
+    if (on != load_) count(on ? EventKind::load_on : EventKind::load_off);
+    load_ = on;
+  }
+  [[nodiscard]] bool relay_active() const { return p_.relay.on_rpm > 0.0; }
+
+  BuoyParams p_;
+  double omega_L_ = 0.0;        // threshold speed [rad/s]
+  double rest_tolerance_ = 0.0; // force below which "at rest, F = 0" counts as held [N]
+  double z_eq_ = 0.0;
+  Mode mode_ = Mode::stuck;
+  bool load_ = false;
+  bool shaft_stopped_ = true;   // free mode: shaft at rest (omega held at 0)
+  std::array<std::uint64_t, event_kind_count> events_{};
+
+  // One-entry cache: the guards and samples are evaluated where the last RHS call was.
+  mutable double cache_t_ = std::numeric_limits<double>::quiet_NaN();
+  mutable double cache_z_ = 0.0, cache_v_ = 0.0;
+  mutable Forces cache_f_{};
+  // Wave elevation at the last time asked (the RK stages share times).
+  void wave_at(double t) const;
+  mutable double wave_t_ = std::numeric_limits<double>::quiet_NaN();
+  mutable double wave_eta_ = 0.0;
+  mutable std::vector<double> wave_eta_i_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Inline hot path.
+
+inline void BuoySystem::wave_at(double t) const {
+  if (t == wave_t_) return;
+  const Sea& sea = p_.sea;
+  const double ramp = sea.ramp.value(t);
+  double eta = 0.0;
+  for (std::size_t i = 0; i < sea.components.size(); ++i) {
+    const auto& c = sea.components[i];
+    const double e = ramp * c.amplitude * std::sin(c.omega * t + c.phase);
+    wave_eta_i_[i] = e;
+    eta += e;
+  }
+  wave_eta_ = eta;
+  wave_t_ = t;
+}
+
+inline Forces BuoySystem::forces(double t, double z, double v) const {
+  if (t == cache_t_ && z == cache_z_ && v == cache_v_) return cache_f_;
+  wave_at(t);
+  const Sea& sea = p_.sea;
+  const double eta = wave_eta_;
+  const double R = p_.R;
+  Forces f;
+  f.eta = eta;
+  const double s = std::clamp(eta - z, -R, R);
+  f.buoyancy = hydro::buoyancy(p_.rho, p_.g, R, s);
+  if (p_.froude_krylov) {
+    for (std::size_t i = 0; i < sea.components.size(); ++i) {
+      const auto& c = sea.components[i];
+      f.excitation += sea.depth > 0.0
+                          ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z, wave_eta_i_[i], eta,
+                                                        c.k, sea.depth)
+                          : hydro::froude_krylov_deep(p_.rho, p_.g, R, z, wave_eta_i_[i], eta, c.k);
+    }
+  }
+  double water_w = 0.0;
+  if (p_.drag_relative) {
+    // Vertical particle velocity at the centre (Wheeler-stretched, clamped to the surface).
+    const double zc = std::min(z, eta);
+    const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
+    for (const auto& c : sea.components) {
+      const double ph = c.omega * t + c.phase;
+      const double rate =
+          c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
+      water_w += rate * std::exp(c.k * (zc - eta));
+    }
+  }
+  f.drag = hydro::drag(p_.rho, p_.Cd, hydro::projected_area(R, s), v - water_w);
+  f.net = f.buoyancy + f.excitation + f.drag - p_.m * p_.g - p_.T0;
+  cache_t_ = t;
+  cache_z_ = z;
+  cache_v_ = v;
+  cache_f_ = f;
+  return f;
+}
+
+inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
+  const Drivetrain& d = p_.drive;
+  const double c = load_ ? 1.0 : 0.0;
+  dx.fill(0.0);
+  switch (mode_) {
+    case Mode::stuck: {
+      const double F = net_force_at_rest(t, x[sx::z]);
+      dx[sx::q_tension] = p_.T0 + F;
+      dx[sx::q_load] = c;
+      dx[sx::t_stuck] = 1.0;
+      return;
+    }
+    case Mode::free: {
+      const double v = x[sx::v];
+      dx[sx::z] = v;
+      dx[sx::v] = forces(t, x[sx::z], v).net / p_.m;
+      if (!shaft_stopped_) {
+        const double w = x[sx::w];
+        dx[sx::w] = -shaft_torque(d, w, c, true) / d.inertia;
+        dx[sx::q_cw2] = c * w * w;
+        dx[sx::q_w2] = w * w;
+        dx[sx::q_w] = w;
+      }
+      dx[sx::q_tension] = p_.T0;
+      dx[sx::q_load] = c;
+      return;
+    }
+    case Mode::coupled: {
+      const double v = x[sx::v];
+      const double w = d.G * v;
+      const double F = forces(t, x[sx::z], v).net;
+      const double tau = shaft_torque(d, w, c, true);
+      const double a = coupled_acceleration(d, p_.m, F, tau);
+      const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
+      dx[sx::z] = v;
+      dx[sx::v] = a;
+      dx[sx::w] = d.G * a;
+      dx[sx::e_abs] = pull * v;
+      dx[sx::q_cw2] = c * w * w;
+      dx[sx::q_w2] = w * w;
+      dx[sx::q_w] = w;
+      dx[sx::q_tension] = p_.T0 + pull;
+      dx[sx::q_load] = c;
+      dx[sx::t_coupled] = 1.0;
+      return;
+    }
+    case Mode::sliding: {
+      const double v = x[sx::v];
+      const double w = omega_L_;
+      const double cs = sliding_fraction(t, x);
+      const double pull = d.G * shaft_torque(d, w, cs, true);
+      dx[sx::z] = v;
+      dx[sx::e_abs] = pull * v;
+      dx[sx::q_cw2] = cs * w * w;
+      dx[sx::q_w2] = w * w;
+      dx[sx::q_w] = w;
+      dx[sx::q_tension] = p_.T0 + pull;
+      dx[sx::q_load] = cs;
+      dx[sx::t_coupled] = 1.0;
+      dx[sx::t_sliding] = 1.0;
+      return;
+    }
+  }
+}
+
+inline double BuoySystem::sliding_fraction(double t, const State& x) const {
+  return sliding_load_fraction(p_.drive, forces(t, x[sx::z], x[sx::v]).net, omega_L_);
+}
+
+inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
+  const Drivetrain& d = p_.drive;
+  const double rpm = to_rpm(x[sx::w]);
+  const double load_guard =
+      load_ ? rpm - p_.relay.off_rpm : p_.relay.on_rpm - rpm;  // >= 0 while the relay holds
+  switch (mode_) {
+    case Mode::stuck: {
+      const double F = net_force_at_rest(t, x[sx::z]);
+      g[0] = F + rest_tolerance_;           // falls free when F < 0
+      g[1] = d.G * d.start_torque - F;      // breaks away when F > G T_start
+      return 2;
+    }
+    case Mode::free: {
+      g[0] = x[sx::w] - d.G * x[sx::v];     // engages when G z' reaches omega
+      g[1] = shaft_stopped_ ? 1.0 : x[sx::w];  // shaft stops
+      if (!relay_active() || shaft_stopped_) return 2;
+      g[2] = load_guard;
+      return 3;
+    }
+    case Mode::coupled: {
+      const double v = x[sx::v];
+      const double F = forces(t, x[sx::z], v).net;
+      g[0] = clutch_force(d, p_.m, F, shaft_torque(d, d.G * v, load_ ? 1.0 : 0.0, true));
+      g[1] = v;
+      if (!relay_active()) return 2;
+      g[2] = load_guard;
+      return 3;
+    }
+    case Mode::sliding: {
+      const double cs = sliding_fraction(t, x);
+      g[0] = cs;
+      g[1] = 1.0 - cs;
+      return 2;
+    }
+  }
+  return 0;
+}
+
+}  // namespace wavebuoy

@@ -1,0 +1,154 @@
+// The complete run configuration (MODEL.md §1 parameters, §2–§5 options), its schema
+// (key, type, unit, meaning, range), TOML loading with source locations, overrides and validation.
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wavebuoy/errors.hpp"
+
+namespace wavebuoy {
+
+enum class Scheme { rk4, adaptive };
+enum class DragModel { absolute, relative };
+
+struct WaveConfig {
+  double amplitude = 1.0;  // A [m]
+  double frequency = 0.2;  // F [Hz]
+  double depth = 0.0;      // h [m]; 0 = deep water
+  double phase = 0.0;      // [rad]; eta = A sin(2 pi F t + phase)
+  double ramp = 0.0;       // t_ramp [s]; 0 = no ramp
+};
+
+struct BuoyConfig {
+  double radius = 0.5;  // R [m]
+  double mass = 200.0;  // m [kg]
+};
+
+struct WaterConfig {
+  double density = 997.0;   // rho [kg/m^3]
+  double viscosity = 0.001; // mu [kg/(m s)], Reynolds number only
+  double gravity = 9.81;    // g [m/s^2]
+};
+
+struct HydroConfig {
+  double drag_coefficient = 0.45;  // C_d [-]
+  DragModel drag_model = DragModel::absolute;
+  bool froude_krylov = true;  // include the Froude-Krylov residual force
+};
+
+struct PtoConfig {
+  double spool_tension = 100.0;   // T0 [N]
+  double sprocket_radius = 0.05;  // r [m]
+  double gear_ratio = 1.0;        // GR [-]
+  double chain_ratio = 1.0;       // n [-]
+  double inertia = 0.1;           // I [kg m^2]
+  double friction = 0.5;          // beta [N m s]
+};
+
+struct GeneratorConfig {
+  double back_torque = 6.36;    // C_gen [N m s]
+  double start_torque = 5.0;    // T_start [N m]
+  double power_constant = 16.6; // K_P [RPM^2/W]
+};
+
+struct ControlConfig {
+  double threshold_rpm = 0.0;   // L [RPM]; load on iff RPM >= L
+  double hysteresis_rpm = 0.0;  // load goes off below L - hysteresis
+};
+
+struct SimConfig {
+  double duration = 60.0;  // T_end [s]
+  double dt = 0.02;        // fixed step of rk4 [s]
+  Scheme scheme = Scheme::adaptive;
+  double rtol = 1e-9;
+  double atol = 1e-9;
+  double max_step = 0.0;       // adaptive: largest step [s]; 0 = a twentieth of the wave period
+  double output_dt = 0.0;      // time-series sampling interval [s]; 0 = dt
+  double average_start = 0.0;  // averaging window start [s]
+  double average_end = 0.0;    // averaging window end [s]; 0 = duration
+};
+
+struct Config {
+  WaveConfig wave;
+  BuoyConfig buoy;
+  WaterConfig water;
+  HydroConfig hydro;
+  PtoConfig pto;
+  GeneratorConfig generator;
+  ControlConfig control;
+  SimConfig sim;
+};
+
+// One configuration key of the schema.
+struct KeySpec {
+  enum class Kind { real, boolean, choice };
+  std::string key;   // dotted, e.g. "pto.gear_ratio"
+  Kind kind = Kind::real;
+  std::string unit;  // "m", "kg m^2", "-" ...
+  std::string doc;   // one-line meaning
+  std::vector<std::string> choices;  // for Kind::choice
+  // Range for Kind::real; NaN bound = unbounded.
+  double min = 0.0, max = 0.0;
+  bool min_inclusive = true, max_inclusive = true;
+  bool has_min = false, has_max = false;
+};
+
+// All keys, in the order `wavebuoy config` prints them.
+const std::vector<KeySpec>& config_schema();
+// The spec of a dotted key, or nullptr.
+const KeySpec* find_key(std::string_view dotted_key);
+// The nearest valid dotted key (edit distance), for "did you mean" messages.
+std::string suggest_key(std::string_view unknown_key);
+
+// Numeric access by dotted key (sweeps and optimizers vary keys by name).
+// Throws ConfigError for unknown or non-real keys.
+double get_number(const Config& config, std::string_view dotted_key);
+void set_number(Config& config, std::string_view dotted_key, double value);
+// Any key as its TOML text representation ("0.1", "true", "\"rk4\"").
+std::string get_text(const Config& config, std::string_view dotted_key);
+
+// Builds a Config from layers: defaults, then files/strings, then overrides. Remembers where each
+// key was last set so that validation errors point at the right file:line:column.
+class ConfigBuilder {
+ public:
+  ConfigBuilder();
+  // Loads a TOML file on top of the current values. Throws ConfigError (file:line:column) on a
+  // syntax error, unknown key (with a suggestion), wrong type, or a per-key range violation;
+  // IoError if it cannot be read.
+  void load_file(const std::string& path);
+  // Same, for TOML text; `origin` names it in messages.
+  void load_string(std::string_view toml, const std::string& origin);
+  // Loads a nested JSON object with the same structure as the TOML file (Python dict configs).
+  void load_json(const nlohmann::json& object, const std::string& origin);
+  // "section.key=value"; value is TOML (2.2, true, "rk4") or a bare word for choice keys (rk4).
+  void apply_override(std::string_view assignment);
+  // Sets one key from TOML-ish text, recording `where` as its location.
+  void set(std::string_view dotted_key, std::string_view value_text, const SourceLocation& where);
+  // Cross-key validation (floating buoy, dt vs wave period, window, hysteresis <= threshold ...),
+  // then returns the effective configuration. Throws ConfigError at the offending key's location.
+  [[nodiscard]] Config build() const;
+  // The configuration so far, without cross-key validation.
+  [[nodiscard]] const Config& current() const { return config_; }
+  [[nodiscard]] SourceLocation location_of(std::string_view dotted_key) const;
+
+ private:
+  Config config_;
+  std::map<std::string, SourceLocation, std::less<>> where_;
+};
+
+// Validates a complete Config (the checks of ConfigBuilder::build); `where` may give locations.
+void validate(const Config& config,
+              const std::map<std::string, SourceLocation, std::less<>>& where = {});
+
+// The complete configuration as TOML. With comments: every key with its unit and meaning, so the
+// output is a commented starting file that loads back to the same Config.
+std::string config_to_toml(const Config& config, bool with_comments = true);
+// Nested JSON object {section: {key: value}}, same structure as the TOML.
+nlohmann::json config_to_json(const Config& config);
+
+}  // namespace wavebuoy

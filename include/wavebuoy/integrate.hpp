@@ -1,0 +1,280 @@
+// Integrators for hybrid systems (MODEL.md §5), independent of the physics. A System provides
+//   void operator()(const State& x, State& dxdt, double t) const;   // RHS, discrete state held
+//   int guards(const State& x, double t, Guards& g) const;          // stay valid while g_i >= 0
+//   void handle(int i, double t, State& x);                         // switching rule for guard i
+//   void after_fixed_step(double t, State& x);                      // fixed-step re-decision
+//   void check(double t, const State& x) const;                     // throws on runaway
+// An Observer provides
+//   void point(double t, const State& x);   // every accepted point, both sides of every event
+//   void sample(double t, const State& x);  // the uniform output grid (if output_dt > 0)
+//   void mark(std::size_t i, double t, const State& x);  // at each requested mark time
+// Both schemes use Boost.Odeint steppers: runge_kutta4 (the paper's) and the dense-output
+// Dormand-Prince 5(4) with switching instants located on the dense output.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <span>
+
+#include <boost/numeric/odeint/stepper/generation.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+
+#include "wavebuoy/errors.hpp"
+
+namespace wavebuoy {
+
+struct IntegrationOptions {
+  double t0 = 0.0;
+  double t1 = 60.0;
+  double dt = 0.02;             // fixed step (rk4)
+  double rtol = 1e-9;           // adaptive
+  double atol = 1e-9;
+  double max_step = 0.25;       // adaptive
+  double output_dt = 0.0;       // 0 = no uniform samples
+  std::span<const double> marks;  // sorted times in [t0, t1] reported through Observer::mark
+  std::size_t max_events = 10'000'000;
+};
+
+struct IntegrationStats {
+  std::size_t steps = 0;
+  std::size_t rhs_evaluations = 0;
+  std::size_t events = 0;
+};
+
+namespace detail {
+
+// Illinois (modified regula falsi) on a bracket with g(a) >= 0 > g(b). Returns a time just past
+// the root (g < 0 there) within `tol` of it.
+template <class G>
+double locate_crossing(G&& g, double a, double ga, double b, double gb, double tol) {
+  int side = 0;
+  for (int it = 0; it < 200 && b - a > tol; ++it) {
+    double c = (ga * b - gb * a) / (ga - gb);
+    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    // keep the iterate away from the ends so that the bracket shrinks on both sides
+    const double guard = 0.01 * (b - a);
+    c = std::clamp(c, a + std::min(guard, tol * 0.5), b - std::min(guard, tol * 0.5));
+    const double gc = g(c);
+    if (gc < 0.0) {
+      b = c;
+      gb = gc;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    } else {
+      a = c;
+      ga = gc;
+      if (side == 1) gb *= 0.5;
+      side = 1;
+    }
+  }
+  return b;
+}
+
+// Handles every guard that is already negative at (t, x), as switching instants at t.
+template <class System, class State, class Observer>
+void settle(System& sys, double t, State& x, Observer& obs, IntegrationStats& stats,
+            const IntegrationOptions& opt) {
+  typename System::Guards g{};
+  for (int round = 0;; ++round) {
+    const int n = sys.guards(x, t, g);
+    int fired = -1;
+    for (int i = 0; i < n; ++i) {
+      if (g[static_cast<std::size_t>(i)] < 0.0) {
+        fired = i;
+        break;
+      }
+    }
+    if (fired < 0) return;
+    if (round >= 16 || stats.events >= opt.max_events) {
+      sys.check(t, x);
+      throw NumericalError(t, "the switching logic does not settle at t = " + std::to_string(t) +
+                                  " s (chattering between modes)");
+    }
+    sys.handle(fired, t, x);
+    ++stats.events;
+    obs.point(t, x);
+  }
+}
+
+}  // namespace detail
+
+// MODEL.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
+// stages and re-decided after each step. Marks are reported at the first step point at or after
+// each mark time.
+template <class System, class State, class Observer>
+IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOptions& opt,
+                                     Observer& obs) {
+  namespace odeint = boost::numeric::odeint;
+  odeint::runge_kutta4<State> stepper;
+  IntegrationStats stats;
+  const auto rhs = [&sys](const State& s, State& d, double t) { sys(s, d, t); };
+  const std::size_t n = static_cast<std::size_t>(std::llround((opt.t1 - opt.t0) / opt.dt));
+  const std::size_t every =
+      opt.output_dt > 0.0 ? std::max<std::size_t>(1, static_cast<std::size_t>(
+                                                         std::llround(opt.output_dt / opt.dt)))
+                          : 0;
+  std::size_t next_mark = 0;
+  const double mark_slack = 1e-9 * opt.dt;
+  auto report_marks = [&](double t) {
+    while (next_mark < opt.marks.size() && opt.marks[next_mark] <= t + mark_slack) {
+      obs.mark(next_mark, t, x);
+      ++next_mark;
+    }
+  };
+  obs.point(opt.t0, x);
+  if (every) obs.sample(opt.t0, x);
+  report_marks(opt.t0);
+  for (std::size_t i = 1; i <= n; ++i) {
+    const double t_prev = opt.t0 + static_cast<double>(i - 1) * opt.dt;
+    const double t = (i == n) ? opt.t1 : opt.t0 + static_cast<double>(i) * opt.dt;
+    stepper.do_step(rhs, x, t_prev, t - t_prev);
+    sys.after_fixed_step(t, x);
+    sys.check(t, x);
+    ++stats.steps;
+    obs.point(t, x);
+    if (every && i % every == 0) obs.sample(t, x);
+    report_marks(t);
+  }
+  stats.rhs_evaluations = 4 * stats.steps;
+  return stats;
+}
+
+// MODEL.md §5, the accurate scheme: adaptive Dormand-Prince 5(4) with dense output; every
+// switching instant is located as a root of the guard functions on the dense output, the
+// discrete state is switched there and the stepper restarted.
+template <class System, class State, class Observer>
+IntegrationStats integrate_adaptive_events(System& sys, State& x, const IntegrationOptions& opt,
+                                           Observer& obs) {
+  namespace odeint = boost::numeric::odeint;
+  using Dopri = odeint::runge_kutta_dopri5<State>;
+  auto stepper = odeint::make_dense_output(opt.atol, opt.rtol, opt.max_step, Dopri());
+  IntegrationStats stats;
+  std::size_t rhs_calls = 0;
+  const auto rhs = [&sys, &rhs_calls](const State& s, State& d, double t) {
+    ++rhs_calls;
+    sys(s, d, t);
+  };
+  const double t_end = opt.t1;
+  const double time_tol = 4.0 * std::numeric_limits<double>::epsilon() *
+                          std::max({1.0, std::abs(opt.t0), std::abs(t_end)});
+  double next_sample = opt.t0;
+  std::size_t sample_index = 0;
+  std::size_t next_mark = 0;
+  State tmp{};
+
+  // Uniform samples and marks in (from, to] from the dense output of the current step
+  // (or exactly at `to` from `x_to`).
+  auto emit_until = [&](double to, const State& x_to, bool inclusive) {
+    if (opt.output_dt > 0.0) {
+      while (next_sample < to || (inclusive && next_sample <= to)) {
+        if (next_sample >= to) {
+          obs.sample(next_sample, x_to);
+        } else {
+          stepper.calc_state(next_sample, tmp);
+          obs.sample(next_sample, tmp);
+        }
+        ++sample_index;
+        next_sample = opt.t0 + static_cast<double>(sample_index) * opt.output_dt;
+        if (next_sample > t_end + time_tol) break;
+      }
+    }
+    while (next_mark < opt.marks.size() &&
+           (opt.marks[next_mark] < to || (inclusive && opt.marks[next_mark] <= to))) {
+      const double tm = opt.marks[next_mark];
+      if (tm >= to) {
+        obs.mark(next_mark, tm, x_to);
+      } else {
+        stepper.calc_state(tm, tmp);
+        obs.mark(next_mark, tm, tmp);
+      }
+      ++next_mark;
+    }
+  };
+
+  double t = opt.t0;
+  detail::settle(sys, t, x, obs, stats, opt);
+  obs.point(t, x);
+  if (opt.output_dt > 0.0) {
+    obs.sample(t, x);
+    sample_index = 1;
+    next_sample = opt.t0 + opt.output_dt;
+  }
+  while (next_mark < opt.marks.size() && opt.marks[next_mark] <= t) {
+    obs.mark(next_mark, t, x);
+    ++next_mark;
+  }
+  double h = std::min(opt.max_step, 1e-3 * std::max(1.0, t_end - opt.t0));
+  stepper.initialize(x, t, h);
+  typename System::Guards g{};
+  typename System::Guards g0{};
+  int n0 = sys.guards(x, t, g0);
+
+  while (t < t_end) {
+    const auto [ta, tb] = stepper.do_step(rhs);
+    ++stats.steps;
+    const State& xb = stepper.current_state();
+    sys.check(tb, xb);
+    const int n = sys.guards(xb, tb, g);
+    // Earliest crossing among the guards that went negative in this step.
+    int fired = -1;
+    double t_event = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (!(g[iu] < 0.0)) continue;
+      const double ga = (i < n0) ? std::max(g0[iu], 0.0) : 0.0;
+      auto gi = [&](double tc) {
+        stepper.calc_state(tc, tmp);
+        typename System::Guards gg{};
+        sys.guards(tmp, tc, gg);
+        return gg[iu];
+      };
+      const double te =
+          detail::locate_crossing(gi, ta, ga, tb, g[iu], time_tol * 8.0 + 1e-13 * (tb - ta));
+      if (te < t_event) {
+        t_event = te;
+        fired = i;
+      }
+    }
+    if (fired >= 0 && t_event <= t_end) {
+      stepper.calc_state(t_event, x);
+      emit_until(t_event, x, false);
+      obs.point(t_event, x);
+      sys.handle(fired, t_event, x);
+      ++stats.events;
+      if (stats.events > opt.max_events) {
+        throw NumericalError(t_event, "too many switching events (" +
+                                          std::to_string(stats.events) + ")");
+      }
+      obs.point(t_event, x);
+      detail::settle(sys, t_event, x, obs, stats, opt);
+      sys.check(t_event, x);
+      t = t_event;
+      if (t >= t_end) {
+        emit_until(t_end, x, true);
+        break;
+      }
+      stepper.initialize(x, t, std::max(stepper.current_time_step(), 1e-9));
+      n0 = sys.guards(x, t, g0);
+      continue;
+    }
+    if (tb >= t_end) {
+      stepper.calc_state(t_end, x);
+      emit_until(t_end, x, true);
+      obs.point(t_end, x);
+      t = t_end;
+      break;
+    }
+    emit_until(tb, xb, false);
+    obs.point(tb, xb);
+    t = tb;
+    std::copy(g.begin(), g.end(), g0.begin());
+    n0 = n;
+  }
+  stats.rhs_evaluations = rhs_calls;
+  return stats;
+}
+
+}  // namespace wavebuoy

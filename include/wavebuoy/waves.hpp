@@ -1,0 +1,66 @@
+// Incident waves at the buoy (MODEL.md §2): regular wave, finite-depth dispersion, start-up ramp,
+// and sums of components (the same machinery serves irregular seas).
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace wavebuoy {
+
+// MODEL.md §2: deep water k = omega^2 / g.
+inline double deep_water_wavenumber(double omega, double g) { return omega * omega / g; }
+
+// MODEL.md §2: finite depth, omega^2 = g k tanh(k h); depth <= 0 means deep water.
+double wavenumber(double omega, double g, double depth);
+
+// One linear component eta_i(t) = a sin(omega t + phase), wavenumber k.
+struct WaveComponent {
+  double amplitude = 0.0;  // [m]
+  double omega = 0.0;      // [rad/s]
+  double k = 0.0;          // [1/m]
+  double phase = 0.0;      // [rad]
+};
+
+// MODEL.md §2: ramp R(t) = 1/2 (1 - cos(pi t / t_ramp)) for t < t_ramp, 1 after; t_ramp <= 0: off.
+struct Ramp {
+  double duration = 0.0;
+  [[nodiscard]] double value(double t) const {
+    if (duration <= 0.0 || t >= duration) return 1.0;
+    if (t <= 0.0) return 0.0;
+    return 0.5 * (1.0 - std::cos(std::numbers::pi * t / duration));
+  }
+  [[nodiscard]] double rate(double t) const {
+    if (duration <= 0.0 || t >= duration || t <= 0.0) return 0.0;
+    return 0.5 * std::numbers::pi / duration * std::sin(std::numbers::pi * t / duration);
+  }
+};
+
+// The sea at the buoy: a sum of components times a ramp. depth <= 0: deep water.
+struct Sea {
+  std::vector<WaveComponent> components;
+  Ramp ramp;
+  double depth = 0.0;
+
+  // The paper's regular wave eta = A sin(2 pi F t + phase).
+  static Sea regular(double amplitude, double frequency, double phase, double g, double depth,
+                     double ramp_duration);
+
+  // Elevation and its rate at time t (ramp included).
+  struct Kinematics {
+    double eta = 0.0;
+    double eta_dot = 0.0;
+  };
+  [[nodiscard]] Kinematics at(double t) const {
+    double eta = 0.0, rate = 0.0;
+    for (const auto& c : components) {
+      const double ph = c.omega * t + c.phase;
+      eta += c.amplitude * std::sin(ph);
+      rate += c.amplitude * c.omega * std::cos(ph);
+    }
+    const double r = ramp.value(t);
+    return {r * eta, r * rate + ramp.rate(t) * eta};
+  }
+};
+
+}  // namespace wavebuoy

@@ -1,0 +1,28 @@
+add_library(wavebuoy_core
+  config.cpp
+  hydro.cpp
+  waves.cpp
+  buoy_system.cpp
+  simulate.cpp
+  summary.cpp
+  io.cpp
+)
+add_library(wavebuoy::core ALIAS wavebuoy_core)
+set_target_properties(wavebuoy_core PROPERTIES EXPORT_NAME core OUTPUT_NAME wavebuoy
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(wavebuoy_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(wavebuoy_core PUBLIC cxx_std_20)
+target_link_libraries(wavebuoy_core
+  PUBLIC nlohmann_json::nlohmann_json Boost::headers
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_options(wavebuoy_core PRIVATE ${WAVEBUOY_WARNINGS})
+configure_file(${PROJECT_SOURCE_DIR}/include/wavebuoy/version.hpp.in
+               ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wavebuoy)
+install(TARGETS wavebuoy_core EXPORT wavebuoyTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

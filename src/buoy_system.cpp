@@ -1,0 +1,311 @@
+// MODEL.md §4–§5: switching rules of the buoy + drivetrain hybrid system.
+#include "wavebuoy/buoy_system.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "wavebuoy/config.hpp"
+#include "wavebuoy/errors.hpp"
+
+namespace wavebuoy {
+
+const char* mode_name(Mode mode) {
+  switch (mode) {
+    case Mode::stuck: return "stuck";
+    case Mode::free: return "free";
+    case Mode::coupled: return "coupled";
+    case Mode::sliding: return "sliding";
+  }
+  return "?";
+}
+
+const char* event_name(EventKind kind) {
+  switch (kind) {
+    case EventKind::engage: return "engage";
+    case EventKind::release: return "release";
+    case EventKind::stick: return "stick";
+    case EventKind::breakaway: return "breakaway";
+    case EventKind::fall: return "fall";
+    case EventKind::shaft_stop: return "shaft_stop";
+    case EventKind::load_on: return "load_on";
+    case EventKind::load_off: return "load_off";
+    case EventKind::slide_enter: return "slide_enter";
+    case EventKind::slide_exit: return "slide_exit";
+    case EventKind::count_: break;
+  }
+  return "?";
+}
+
+// MODEL.md §1: parameters from the configuration.
+BuoyParams BuoyParams::from_config(const Config& c) {
+  BuoyParams p;
+  p.rho = c.water.density;
+  p.g = c.water.gravity;
+  p.R = c.buoy.radius;
+  p.m = c.buoy.mass;
+  p.T0 = c.pto.spool_tension;
+  p.Cd = c.hydro.drag_coefficient;
+  p.froude_krylov = c.hydro.froude_krylov;
+  p.drag_relative = c.hydro.drag_model == DragModel::relative;
+  p.drive.G = transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius);
+  p.drive.inertia = c.pto.inertia;
+  p.drive.friction = c.pto.friction;
+  p.drive.back_torque = c.generator.back_torque;
+  p.drive.start_torque = c.generator.start_torque;
+  p.drive.power_constant = c.generator.power_constant;
+  p.relay.on_rpm = c.control.threshold_rpm;
+  p.relay.off_rpm = c.control.threshold_rpm - c.control.hysteresis_rpm;
+  p.sea = Sea::regular(c.wave.amplitude, c.wave.frequency, c.wave.phase, c.water.gravity,
+                       c.wave.depth, c.wave.ramp);
+  return p;
+}
+
+BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
+  omega_L_ = from_rpm(p_.relay.on_rpm);
+  wave_eta_i_.assign(p_.sea.components.size(), 0.0);
+  rest_tolerance_ = 1e-9 * (p_.m * p_.g + p_.T0);
+  z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
+}
+
+// MODEL.md §5: start at static equilibrium, at rest; the drivetrain holds the buoy (stuck).
+BuoyState BuoySystem::initial_state() {
+  State x{};
+  x[sx::z] = z_eq_;
+  mode_ = Mode::stuck;
+  shaft_stopped_ = true;
+  load_ = p_.relay.next(false, 0.0);
+  events_.fill(0);
+  cache_t_ = std::numeric_limits<double>::quiet_NaN();
+  wave_t_ = std::numeric_limits<double>::quiet_NaN();
+  const double F = net_force_at_rest(0.0, z_eq_);
+  if (F < -rest_tolerance_) {
+    mode_ = Mode::free;  // the wave starts by pulling the surface down: the buoy falls
+  } else if (F > p_.drive.G * p_.drive.start_torque) {
+    mode_ = Mode::coupled;
+    shaft_stopped_ = false;
+  }
+  return x;
+}
+
+// MODEL.md §4 static-friction rule at z' = 0, omega = 0.
+void BuoySystem::settle_at_rest(double t, State& x) {
+  x[sx::v] = 0.0;
+  x[sx::w] = 0.0;
+  switch (rest_rule(p_.drive, net_force_at_rest(t, x[sx::z]))) {
+    case RestOutcome::stuck:
+      mode_ = Mode::stuck;
+      shaft_stopped_ = true;
+      count(EventKind::stick);
+      break;
+    case RestOutcome::fall:
+      mode_ = Mode::free;
+      shaft_stopped_ = true;
+      count(EventKind::fall);
+      break;
+    case RestOutcome::breakaway:
+      mode_ = Mode::coupled;
+      shaft_stopped_ = false;
+      count(EventKind::breakaway);
+      break;
+  }
+  set_load(p_.relay.next(load_, 0.0));
+}
+
+// MODEL.md §4 switching rules, applied just past the located root of guard `guard`.
+void BuoySystem::handle(int guard, double t, State& x) {
+  const Drivetrain& d = p_.drive;
+  switch (mode_) {
+    case Mode::stuck:
+      if (guard == 0) {  // net force turned downward: falls free
+        mode_ = Mode::free;
+        shaft_stopped_ = true;
+        x[sx::v] = 0.0;
+        x[sx::w] = 0.0;
+        count(EventKind::fall);
+      } else {  // F > G T_start: breaks away into coupled motion
+        mode_ = Mode::coupled;
+        shaft_stopped_ = false;
+        x[sx::v] = 0.0;
+        x[sx::w] = 0.0;
+        count(EventKind::breakaway);
+      }
+      return;
+    case Mode::free:
+      if (guard == 0) {
+        if (shaft_stopped_) {  // the buoy turns upward against a shaft at rest
+          settle_at_rest(t, x);
+          return;
+        }
+        const Merge mg = plastic_merge(d, p_.m, x[sx::v], x[sx::w]);
+        x[sx::e_abs] += mg.work;
+        x[sx::e_loss] += mg.loss;
+        x[sx::v] = mg.v;
+        x[sx::w] = mg.omega;
+        const double F = forces(t, x[sx::z], mg.v).net;
+        const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
+        if (clutch_force(d, p_.m, F, tau) > 0.0) {
+          mode_ = Mode::coupled;
+          count(EventKind::engage);
+        }
+      } else if (guard == 1) {  // shaft spun down to rest
+        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        x[sx::w] = 0.0;
+        shaft_stopped_ = true;
+        count(EventKind::shaft_stop);
+      } else {
+        set_load(!load_);
+      }
+      return;
+    case Mode::coupled:
+      if (guard == 0) {  // clutch force fell to zero: the shaft runs ahead
+        mode_ = Mode::free;
+        shaft_stopped_ = false;
+        count(EventKind::release);
+      } else if (guard == 1) {  // buoy speed fell to zero
+        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        settle_at_rest(t, x);
+      } else {
+        if (!p_.relay.has_hysteresis()) {
+          // MODEL.md §4: a bare threshold traps the relay on RPM = L when the load decelerates
+          // and no load accelerates, i.e. the equivalent load fraction c* lies in (0, 1).
+          const double F = forces(t, x[sx::z], x[sx::v]).net;
+          const double cs = sliding_load_fraction(d, F, omega_L_);
+          if (cs > 0.0 && cs < 1.0) {
+            x[sx::e_loss] += 0.5 * d.inertia * (x[sx::w] * x[sx::w] - omega_L_ * omega_L_);
+            x[sx::w] = omega_L_;
+            x[sx::v] = omega_L_ / d.G;
+            mode_ = Mode::sliding;
+            count(EventKind::slide_enter);
+            return;
+          }
+        }
+        set_load(!load_);
+      }
+      return;
+    case Mode::sliding:
+      mode_ = Mode::coupled;
+      count(EventKind::slide_exit);
+      load_ = guard == 1;  // c* > 1: full load and the RPM rises; c* < 0: no load, it falls
+      return;
+  }
+}
+
+// MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step.
+void BuoySystem::after_fixed_step(double t, State& x) {
+  const Drivetrain& d = p_.drive;
+  switch (mode_) {
+    case Mode::stuck: {
+      const double F = net_force_at_rest(t, x[sx::z]);
+      if (F > d.G * d.start_torque) {
+        mode_ = Mode::coupled;
+        shaft_stopped_ = false;
+        count(EventKind::breakaway);
+      } else if (F < -rest_tolerance_) {
+        mode_ = Mode::free;
+        shaft_stopped_ = true;
+        count(EventKind::fall);
+      }
+      break;
+    }
+    case Mode::free: {
+      if (!shaft_stopped_ && x[sx::w] <= 0.0) {
+        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        x[sx::w] = 0.0;
+        shaft_stopped_ = true;
+        count(EventKind::shaft_stop);
+      }
+      const double v = x[sx::v];
+      if (v > 0.0 && d.G * v >= x[sx::w]) {
+        // Overshoot past the engagement: merge the momenta plastically (MODEL.md §4).
+        const Merge mg = plastic_merge(d, p_.m, v, x[sx::w]);
+        x[sx::e_abs] += mg.work;
+        x[sx::e_loss] += mg.loss;
+        x[sx::v] = mg.v;
+        x[sx::w] = mg.omega;
+        const double F = forces(t, x[sx::z], mg.v).net;
+        const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
+        if (clutch_force(d, p_.m, F, tau) > 0.0) {
+          mode_ = Mode::coupled;
+          shaft_stopped_ = false;
+          count(EventKind::engage);
+        } else {
+          shaft_stopped_ = false;
+        }
+      }
+      break;
+    }
+    case Mode::coupled: {
+      const double v = x[sx::v];
+      x[sx::w] = d.G * v;
+      if (v <= 0.0) {
+        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        settle_at_rest(t, x);
+      } else {
+        const double F = forces(t, x[sx::z], v).net;
+        const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
+        if (clutch_force(d, p_.m, F, tau) <= 0.0) {
+          mode_ = Mode::free;
+          shaft_stopped_ = false;
+          count(EventKind::release);
+        }
+      }
+      break;
+    }
+    case Mode::sliding:  // not used by the fixed-step scheme: its relay chatters instead
+      mode_ = Mode::coupled;
+      break;
+  }
+  set_load(p_.relay.next(load_, to_rpm(x[sx::w])));
+}
+
+void BuoySystem::check(double t, const State& x) const {
+  const double z = x[sx::z], v = x[sx::v], w = x[sx::w];
+  const bool finite = std::isfinite(z) && std::isfinite(v) && std::isfinite(w) &&
+                      std::isfinite(x[sx::e_abs]) && std::isfinite(x[sx::q_tension]);
+  const bool runaway = std::abs(z) > 1e3 || std::abs(v) > 1e3 || std::abs(w) > 1e6;
+  if (!finite || runaway) {
+    throw NumericalError(
+        t, fmt::format("{} state at t = {:.6g} s: z = {:.6g} m, z' = {:.6g} m/s, omega = {:.6g} "
+                       "rad/s, mode = {}, load = {}",
+                       finite ? "runaway" : "non-finite", t, z, v, w, mode_name(mode_),
+                       load_ ? "on" : "off"));
+  }
+}
+
+Sample BuoySystem::sample(double t, const State& x) const {
+  const Drivetrain& d = p_.drive;
+  Sample s;
+  s.t = t;
+  s.z = x[sx::z];
+  s.v = x[sx::v];
+  s.omega = x[sx::w];
+  s.mode = mode_;
+  s.load = load_ ? 1.0 : 0.0;
+  const Forces f = forces(t, s.z, mode_ == Mode::stuck ? 0.0 : s.v);
+  s.eta = f.eta;
+  switch (mode_) {
+    case Mode::stuck:
+      s.tension = p_.T0 + f.net;
+      break;
+    case Mode::free:
+      s.tension = p_.T0;
+      break;
+    case Mode::coupled: {
+      s.omega = d.G * s.v;
+      const double tau = shaft_torque(d, s.omega, s.load, true);
+      s.tension = p_.T0 + clutch_force(d, p_.m, f.net, tau);
+      break;
+    }
+    case Mode::sliding:
+      s.omega = omega_L_;
+      s.load = sliding_load_fraction(d, f.net, omega_L_);
+      s.tension = p_.T0 + d.G * shaft_torque(d, s.omega, s.load, true);
+      break;
+  }
+  s.rpm = to_rpm(s.omega);
+  s.power = electrical_power(d, s.load, s.omega);
+  return s;
+}
+
+}  // namespace wavebuoy

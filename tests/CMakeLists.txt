@@ -1,0 +1,39 @@
+include(GoogleTest)
+
+# wavebuoy_test(NAME LABEL source...) : one GoogleTest executable, registered with ctest under LABEL.
+function(wavebuoy_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE wavebuoy::core GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${WAVEBUOY_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    WAVEBUOY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    WAVEBUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+wavebuoy_test(test_config unit unit/test_config.cpp)
+wavebuoy_test(test_hydro unit unit/test_hydro.cpp)
+wavebuoy_test(test_drivetrain unit unit/test_drivetrain.cpp)
+wavebuoy_test(test_integrators unit unit/test_integrators.cpp)
+wavebuoy_test(test_simulate unit unit/test_simulate.cpp)
+wavebuoy_test(test_io unit unit/test_io.cpp)
+wavebuoy_test(test_validation validation validation/test_energy_convergence.cpp)
+
+if(WAVEBUOY_BUILD_APPS)
+  add_subdirectory(cli)
+endif()
+# (infra) install / find_package consumer test goes below this line.
+# Installs this build into a scratch prefix, then builds and runs tests/install/ (a consumer
+# doing find_package(wavebuoy 0.1) + wavebuoy::core) against it.
+add_test(NAME install_find_package
+  COMMAND ${CMAKE_COMMAND}
+    "-DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install"
+    "-DBIN=${CMAKE_CURRENT_BINARY_DIR}/install"
+    "-DBUILD_DIR=${PROJECT_BINARY_DIR}"
+    "-DCONFIG=$<CONFIG>"
+    "-DCXX=${CMAKE_CXX_COMPILER}"
+    "-DGENERATOR=${CMAKE_GENERATOR}"
+    "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+    "-DSANITIZE=${WAVEBUOY_SANITIZE}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake")
+set_tests_properties(install_find_package PROPERTIES LABELS install TIMEOUT 300)

@@ -1,0 +1,162 @@
+// The command-line program as a user runs it: exit codes, messages, JSON, files.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "wavebuoy/config.hpp"
+#include "wavebuoy/simulate.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("wavebuoy_test_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Run wavebuoy_cli(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + WAVEBUOY_CLI + "' " +
+                          args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+std::size_t file_count(const fs::path& d) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++n;
+  return n;
+}
+
+TEST(Cli, SimulateDefaultsPrintsTheSummary) {
+  const fs::path d = scratch("defaults");
+  const Run r = wavebuoy_cli("simulate", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* part : {"mean electrical power", "mean generator input", "absorbed by drivetrain",
+                           "cable tension", "shaft speed", "time coupled", "loaded / sliding",
+                           "energy-balance residual", "Budal"}) {
+    EXPECT_TRUE(contains(r.out, part)) << part << "\n" << r.out;
+  }
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(Cli, JsonMatchesTheLibrary) {
+  const fs::path d = scratch("json");
+  const Run r = wavebuoy_cli(
+      "simulate --json --set pto.gear_ratio=2.2 --set control.threshold_rpm=190 --scheme rk4", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  wavebuoy::ConfigBuilder b;
+  b.apply_override("pto.gear_ratio=2.2");
+  b.apply_override("control.threshold_rpm=190");
+  b.apply_override("sim.scheme=rk4");
+  const wavebuoy::Config c = b.build();
+  const auto expected = wavebuoy::summary_to_json(wavebuoy::simulate(c).summary, c);
+  EXPECT_EQ(j, expected);
+  EXPECT_EQ(j["config"]["pto"]["gear_ratio"], 2.2);
+}
+
+TEST(Cli, TimeSeriesFile) {
+  const fs::path d = scratch("timeseries");
+  const Run r = wavebuoy_cli("simulate --duration 10 --output-dt 0.1 --timeseries ts.csv", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(d / "ts.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,eta,z,zdot,omega,rpm,tension,p_e,mode,load");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 101);
+  EXPECT_EQ(file_count(d), 1u);  // no temporary left behind
+}
+
+TEST(Cli, UnknownKeyInFileSuggestsAndWritesNothing) {
+  const fs::path d = scratch("unknown");
+  std::ofstream(d / "case.toml") << "[pto]\ninertia = 0.2\ngear_ratoi = 2.0\n";
+  const Run r = wavebuoy_cli("simulate --config case.toml --timeseries ts.csv --json", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "case.toml:3:")) << r.err;
+  EXPECT_TRUE(contains(r.err, "pto.gear_ratio")) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(d / "ts.csv"));
+}
+
+TEST(Cli, OutOfRangeAndTypeErrorsExitTwo) {
+  const fs::path d = scratch("range");
+  std::ofstream(d / "heavy.toml") << "[buoy]\nmass = 900.0\n";
+  Run r = wavebuoy_cli("simulate --config heavy.toml", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "heavy.toml:2:")) << r.err;
+  EXPECT_TRUE(contains(r.err, "float")) << r.err;
+  r = wavebuoy_cli("simulate --dt 1", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "tenth of the wave period")) << r.err;
+  r = wavebuoy_cli("simulate --set buoy.radius=-1", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--set buoy.radius=-1")) << r.err;
+  r = wavebuoy_cli("simulate --set pto.gear_ratio=two", d);
+  EXPECT_EQ(r.code, 2);
+  r = wavebuoy_cli("simulate --no-such-flag", d);
+  EXPECT_EQ(r.code, 2);
+  r = wavebuoy_cli("simulate --timeseries /nonexistent_dir/x.csv --duration 1", d);
+  EXPECT_EQ(r.code, 4);
+  EXPECT_TRUE(contains(r.err, "/nonexistent_dir/x.csv")) << r.err;
+}
+
+TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
+  const fs::path d = scratch("config");
+  const Run r = wavebuoy_cli("config", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& spec : wavebuoy::config_schema()) {
+    const std::string field = spec.key.substr(spec.key.find('.') + 1);
+    EXPECT_TRUE(contains(r.out, "\n" + field + " = ")) << spec.key;
+  }
+  std::ofstream(d / "start.toml") << r.out;
+  const Run a = wavebuoy_cli("simulate --json --config start.toml", d);
+  const Run b = wavebuoy_cli("simulate --json", d);
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST(Cli, ExamplesRun) {
+  const fs::path d = scratch("examples");
+  const fs::path examples = fs::path(WAVEBUOY_SOURCE_DIR) / "examples";
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(examples)) {
+    if (e.path().extension() != ".toml") continue;
+    ++n;
+    const Run r = wavebuoy_cli("simulate --json --config '" + e.path().string() + "'", d);
+    EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
+  }
+  EXPECT_GT(n, 0u);
+}
+
+}  // namespace

@@ -1,0 +1,824 @@
+// Unit tests of the configuration: schema, defaults (the paper's Table 1), TOML/JSON loading with
+// source locations, overrides, cross-key validation and TOML/JSON output.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "wavebuoy/config.hpp"
+#include "wavebuoy/errors.hpp"
+
+namespace wavebuoy {
+namespace {
+
+const std::string kDataDir = std::string(WAVEBUOY_TEST_DATA_DIR) + "/config";
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// Every key of the schema has the same value in both configs.
+void expect_same(const Config& a, const Config& b) {
+  for (const KeySpec& spec : config_schema()) {
+    if (spec.kind == KeySpec::Kind::real) {
+      EXPECT_EQ(get_number(a, spec.key), get_number(b, spec.key)) << spec.key;
+    } else {
+      EXPECT_EQ(get_text(a, spec.key), get_text(b, spec.key)) << spec.key;
+    }
+  }
+}
+
+// Loads `text` as "case.toml" and returns the error it raises (fails the test if none).
+ConfigError load_error(const std::string& text) {
+  ConfigBuilder builder;
+  try {
+    builder.load_string(text, "case.toml");
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << text;
+  return ConfigError(SourceLocation{}, "", "none");
+}
+
+// Loads `text` (which must load) and returns the error of build() (fails the test if none).
+ConfigError build_error(const std::string& text) {
+  ConfigBuilder builder;
+  builder.load_string(text, "case.toml");
+  try {
+    (void)builder.build();
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError from build() for:\n" << text;
+  return ConfigError(SourceLocation{}, "", "none");
+}
+
+ConfigError override_error(const std::string& assignment) {
+  ConfigBuilder builder;
+  try {
+    builder.apply_override(assignment);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for override " << assignment;
+  return ConfigError(SourceLocation{}, "", "none");
+}
+
+ConfigError validate_error(const Config& config,
+                           const std::map<std::string, SourceLocation, std::less<>>& where = {}) {
+  try {
+    validate(config, where);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError from validate()";
+  return ConfigError(SourceLocation{}, "", "none");
+}
+
+// A valid configuration that differs from the defaults in every key, with awkward doubles.
+Config modified_config() {
+  Config c;
+  c.wave.amplitude = 0.1 + 0.2;  // 0.30000000000000004
+  c.wave.frequency = 1.0 / 3.0;
+  c.wave.depth = 12.5;
+  c.wave.phase = -1.25;
+  c.wave.ramp = 7.0;
+  c.buoy.radius = 0.6;
+  c.buoy.mass = 123.456789;
+  c.water.density = 1025.0;
+  c.water.viscosity = 1.08e-3;
+  c.water.gravity = 9.80665;
+  c.hydro.drag_coefficient = 0.6;
+  c.hydro.drag_model = DragModel::relative;
+  c.hydro.froude_krylov = false;
+  c.pto.spool_tension = 0.0;
+  c.pto.sprocket_radius = 0.04;
+  c.pto.gear_ratio = 2.2;
+  c.pto.chain_ratio = 4.0;
+  c.pto.inertia = 0.25;
+  c.pto.friction = 1e-3;
+  c.generator.back_torque = 3.3;
+  c.generator.start_torque = 2.5;
+  c.generator.power_constant = 17.25;
+  c.control.threshold_rpm = 190.5;
+  c.control.hysteresis_rpm = 12.0;
+  c.sim.duration = 123456.0;
+  c.sim.dt = 0.01;
+  c.sim.scheme = Scheme::rk4;
+  c.sim.rtol = 1e-7;
+  c.sim.atol = 1e-12;
+  c.sim.max_step = 0.05;
+  c.sim.output_dt = 0.1;
+  c.sim.average_start = 10.0;
+  c.sim.average_end = 50.0;
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Schema
+
+TEST(ConfigSchema, HasEveryKeyInOrder) {
+  const std::vector<std::string> expected = {
+      "wave.amplitude",          "wave.frequency",        "wave.depth",
+      "wave.phase",              "wave.ramp",             "buoy.radius",
+      "buoy.mass",               "water.density",         "water.viscosity",
+      "water.gravity",           "hydro.drag_coefficient", "hydro.drag_model",
+      "hydro.froude_krylov",     "pto.spool_tension",     "pto.sprocket_radius",
+      "pto.gear_ratio",          "pto.chain_ratio",       "pto.inertia",
+      "pto.friction",            "generator.back_torque", "generator.start_torque",
+      "generator.power_constant", "control.threshold_rpm", "control.hysteresis_rpm",
+      "sim.duration",            "sim.dt",                "sim.scheme",
+      "sim.rtol",                "sim.atol",              "sim.max_step",
+      "sim.output_dt",           "sim.average_start",     "sim.average_end"};
+  const auto& schema = config_schema();
+  ASSERT_EQ(schema.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(schema[i].key, expected[i]);
+    EXPECT_FALSE(schema[i].unit.empty()) << schema[i].key;
+    EXPECT_FALSE(schema[i].doc.empty()) << schema[i].key;
+    EXPECT_EQ(find_key(expected[i]), &schema[i]);
+  }
+  EXPECT_EQ(find_key("pto.gear_ratoi"), nullptr);
+  EXPECT_EQ(find_key("pto"), nullptr);
+}
+
+TEST(ConfigSchema, KindsUnitsAndRanges) {
+  const KeySpec* scheme = find_key("sim.scheme");
+  ASSERT_NE(scheme, nullptr);
+  EXPECT_EQ(scheme->kind, KeySpec::Kind::choice);
+  EXPECT_EQ(scheme->choices, (std::vector<std::string>{"rk4", "adaptive"}));
+  const KeySpec* drag = find_key("hydro.drag_model");
+  ASSERT_NE(drag, nullptr);
+  EXPECT_EQ(drag->choices, (std::vector<std::string>{"absolute", "relative"}));
+  EXPECT_EQ(find_key("hydro.froude_krylov")->kind, KeySpec::Kind::boolean);
+
+  const KeySpec* inertia = find_key("pto.inertia");
+  EXPECT_EQ(inertia->kind, KeySpec::Kind::real);
+  EXPECT_EQ(inertia->unit, "kg m^2");
+  EXPECT_TRUE(inertia->has_min);
+  EXPECT_FALSE(inertia->min_inclusive);
+  EXPECT_EQ(inertia->min, 0.0);
+  EXPECT_FALSE(inertia->has_max);
+
+  const KeySpec* amplitude = find_key("wave.amplitude");
+  EXPECT_EQ(amplitude->unit, "m");
+  EXPECT_TRUE(amplitude->has_min);
+  EXPECT_TRUE(amplitude->min_inclusive);
+
+  const KeySpec* rtol = find_key("sim.rtol");
+  EXPECT_TRUE(rtol->has_min);
+  EXPECT_FALSE(rtol->min_inclusive);
+  EXPECT_TRUE(rtol->has_max);
+  EXPECT_TRUE(rtol->max_inclusive);
+  EXPECT_EQ(rtol->max, 0.01);
+
+  const KeySpec* phase = find_key("wave.phase");
+  EXPECT_EQ(phase->unit, "rad");
+  EXPECT_FALSE(phase->has_min);
+  EXPECT_FALSE(phase->has_max);
+
+  EXPECT_EQ(find_key("water.density")->unit, "kg/m^3");
+  EXPECT_EQ(find_key("water.viscosity")->unit, "kg/(m s)");
+  EXPECT_EQ(find_key("generator.power_constant")->unit, "RPM^2/W");
+  EXPECT_EQ(find_key("control.threshold_rpm")->unit, "RPM");
+  EXPECT_TRUE(contains(find_key("control.threshold_rpm")->doc, "L"));
+}
+
+TEST(ConfigSchema, SuggestKey) {
+  EXPECT_EQ(suggest_key("pto.gear_ratoi"), "pto.gear_ratio");
+  EXPECT_EQ(suggest_key("gear_ratoi"), "pto.gear_ratio");
+  EXPECT_EQ(suggest_key("pto.gearratio"), "pto.gear_ratio");
+  EXPECT_EQ(suggest_key("generator.gear_ratio"), "pto.gear_ratio");
+  EXPECT_EQ(suggest_key("wave.amplitud"), "wave.amplitude");
+  EXPECT_EQ(suggest_key("sim.sheme"), "sim.scheme");
+  EXPECT_EQ(suggest_key("duration"), "sim.duration");
+  EXPECT_EQ(suggest_key("PTO.Inertia"), "pto.inertia");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Defaults
+
+TEST(ConfigDefaults, AreThePapersTable1) {
+  const Config c = ConfigBuilder().build();
+  EXPECT_EQ(c.wave.amplitude, 1.0);
+  EXPECT_EQ(c.wave.frequency, 0.2);
+  EXPECT_EQ(c.buoy.radius, 0.5);
+  EXPECT_EQ(c.buoy.mass, 200.0);
+  EXPECT_EQ(c.water.density, 997.0);
+  EXPECT_EQ(c.hydro.drag_coefficient, 0.45);
+  EXPECT_EQ(c.pto.spool_tension, 100.0);
+  EXPECT_EQ(c.sim.duration, 60.0);
+  EXPECT_EQ(c.sim.dt, 0.02);
+  EXPECT_EQ(c.generator.back_torque, 6.36);
+  EXPECT_EQ(c.pto.friction, 0.5);
+  EXPECT_EQ(c.generator.start_torque, 5.0);
+  EXPECT_EQ(c.pto.inertia, 0.1);
+  EXPECT_EQ(c.pto.gear_ratio, 1.0);
+  EXPECT_EQ(c.control.threshold_rpm, 0.0);
+  EXPECT_EQ(c.pto.sprocket_radius, 0.05);
+  EXPECT_EQ(c.pto.chain_ratio, 1.0);
+  EXPECT_EQ(c.generator.power_constant, 16.6);
+}
+
+TEST(ConfigDefaults, EqualTheStructDefaults) {
+  const Config built = ConfigBuilder().build();
+  expect_same(built, Config{});
+  EXPECT_NO_THROW(validate(Config{}));
+  EXPECT_EQ(ConfigBuilder().location_of("pto.inertia").str(), "default");
+}
+
+TEST(ConfigDefaults, ModifiedConfigIsValid) { EXPECT_NO_THROW(validate(modified_config())); }
+
+// ---------------------------------------------------------------------------------------------
+// TOML output and round trip
+
+TEST(ConfigToml, DefaultsRoundTrip) {
+  for (const bool comments : {true, false}) {
+    const std::string text = config_to_toml(Config{}, comments);
+    ConfigBuilder builder;
+    builder.load_string(text, "defaults.toml");
+    expect_same(builder.build(), Config{});
+  }
+}
+
+TEST(ConfigToml, ModifiedRoundTrip) {
+  const Config modified = modified_config();
+  for (const bool comments : {true, false}) {
+    const std::string text = config_to_toml(modified, comments);
+    ConfigBuilder builder;
+    builder.load_string(text, "modified.toml");
+    const Config loaded = builder.build();
+    expect_same(loaded, modified);
+    EXPECT_EQ(loaded.wave.amplitude, 0.1 + 0.2);
+    EXPECT_EQ(loaded.wave.frequency, 1.0 / 3.0);
+    EXPECT_EQ(loaded.sim.scheme, Scheme::rk4);
+    EXPECT_EQ(loaded.hydro.drag_model, DragModel::relative);
+    EXPECT_FALSE(loaded.hydro.froude_krylov);
+  }
+}
+
+TEST(ConfigToml, LayoutAndComments) {
+  const std::string text = config_to_toml(Config{}, true);
+  EXPECT_EQ(text.rfind("# wavebuoy configuration. Defaults are the paper's Table 1. SI units.\n", 0),
+            0U);
+  EXPECT_TRUE(contains(text, "\n[wave]\n"));
+  EXPECT_TRUE(contains(text, "\n\n[buoy]\n"));
+  EXPECT_TRUE(contains(text, "\n\n[sim]\n"));
+  EXPECT_TRUE(contains(text, "[kg m^2] (> 0)\ninertia = 0.1\n"));
+  EXPECT_TRUE(contains(text, "[m] (>= 0)\namplitude = 1.0\n"));
+  EXPECT_TRUE(contains(text, "(one of: rk4, adaptive)\nscheme = \"adaptive\"\n"));
+  EXPECT_TRUE(contains(text, "(true or false)\nfroude_krylov = true\n"));
+  EXPECT_TRUE(contains(text, "(in (0, 0.01])\nrtol = 1e-09\n"));
+  EXPECT_TRUE(contains(text, "duration = 60.0\n"));
+  EXPECT_TRUE(contains(text, "Load-control threshold L"));
+
+  const std::string plain = config_to_toml(Config{}, false);
+  EXPECT_FALSE(contains(plain, "[kg m^2]"));
+  EXPECT_TRUE(contains(plain, "[pto]\nspool_tension = 100.0\n"));
+}
+
+TEST(ConfigToml, GetText) {
+  const Config c;
+  EXPECT_EQ(get_text(c, "pto.inertia"), "0.1");
+  EXPECT_EQ(get_text(c, "sim.duration"), "60.0");
+  EXPECT_EQ(get_text(c, "sim.rtol"), "1e-09");
+  EXPECT_EQ(get_text(c, "hydro.froude_krylov"), "true");
+  EXPECT_EQ(get_text(c, "sim.scheme"), "\"adaptive\"");
+  EXPECT_EQ(get_text(c, "hydro.drag_model"), "\"absolute\"");
+  EXPECT_THROW((void)get_text(c, "sim.shceme"), ConfigError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// TOML loading
+
+TEST(ConfigLoad, FileSetsValuesAndLocations) {
+  ConfigBuilder builder;
+  const std::string path = kDataDir + "/case.toml";
+  builder.load_file(path);
+  const Config c = builder.build();
+  EXPECT_EQ(c.wave.amplitude, 0.75);
+  EXPECT_EQ(c.wave.frequency, 0.25);
+  EXPECT_EQ(c.pto.chain_ratio, 4.0);  // TOML integer accepted for a real key
+  EXPECT_EQ(c.pto.gear_ratio, 2.2);
+  EXPECT_EQ(c.control.threshold_rpm, 190.0);
+  EXPECT_EQ(c.sim.scheme, Scheme::rk4);
+  EXPECT_EQ(c.sim.duration, 30.0);
+  EXPECT_EQ(c.buoy.radius, 0.5);  // untouched keys keep the defaults
+  EXPECT_EQ(builder.location_of("pto.gear_ratio").str(), path + ":8:14");
+  EXPECT_EQ(builder.location_of("sim.scheme").str(), path + ":15:10");
+  EXPECT_EQ(builder.location_of("buoy.radius").str(), "default");
+}
+
+TEST(ConfigLoad, MissingFileIsIoError) {
+  ConfigBuilder builder;
+  const std::string path = kDataDir + "/does_not_exist.toml";
+  try {
+    builder.load_file(path);
+    FAIL() << "no IoError";
+  } catch (const IoError& e) {
+    EXPECT_TRUE(contains(e.what(), path)) << e.what();
+    EXPECT_TRUE(contains(e.what(), "No such file")) << e.what();
+  }
+  EXPECT_THROW(builder.load_file(kDataDir), IoError);  // a directory
+}
+
+TEST(ConfigLoad, UnknownKeyInFile) {
+  ConfigBuilder builder;
+  const std::string path = kDataDir + "/typo.toml";
+  try {
+    builder.load_file(path);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ":5:3: unknown key 'pto.gear_ratoi' (did you mean 'pto.gear_ratio'?)");
+    EXPECT_EQ(e.key(), "pto.gear_ratoi");
+  }
+}
+
+TEST(ConfigLoad, UnknownKeyLocationAndSuggestion) {
+  const ConfigError e =
+      load_error("[wave]\namplitude = 1.0\n\n[pto]\ninertia = 0.2\ngear_ratoi = 2.0\n");
+  EXPECT_TRUE(contains(e.what(), "case.toml:6:1")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "unknown key 'pto.gear_ratoi'")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "did you mean 'pto.gear_ratio'?")) << e.what();
+  EXPECT_EQ(e.where().line, 6);
+  EXPECT_EQ(e.where().column, 1);
+  EXPECT_EQ(e.where().origin, "case.toml");
+}
+
+TEST(ConfigLoad, FirstErrorInDocumentOrder) {
+  const ConfigError e = load_error("[sim]\nzzz = 1\n[wave]\nampl = 1\n");
+  EXPECT_EQ(e.key(), "sim.zzz");
+  EXPECT_EQ(e.where().line, 2);
+}
+
+TEST(ConfigLoad, DottedKeysAtTopLevel) {
+  ConfigBuilder builder;
+  builder.load_string("pto.inertia = 0.3\nsim.scheme = \"rk4\"\n", "case.toml");
+  EXPECT_EQ(builder.current().pto.inertia, 0.3);
+  EXPECT_EQ(builder.current().sim.scheme, Scheme::rk4);
+  const ConfigError e = load_error("pto.gear_ratoi = 2\n");
+  EXPECT_TRUE(contains(e.what(), "did you mean 'pto.gear_ratio'?")) << e.what();
+  EXPECT_EQ(e.where().line, 1);
+}
+
+TEST(ConfigLoad, UnknownSection) {
+  const ConfigError e = load_error("[wave]\namplitude = 1.0\n[pot]\ninertia = 0.2\n");
+  EXPECT_TRUE(contains(e.what(), "case.toml:3:")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "unknown section 'pot' (did you mean 'pto'?)")) << e.what();
+
+  EXPECT_TRUE(contains(load_error("[simulation]\ndt = 0.01\n").what(),
+                       "unknown section 'simulation' (did you mean 'sim'?)"));
+  EXPECT_TRUE(contains(load_error("[gear_ratio]\n").what(),
+                       "unknown section 'gear_ratio' (did you mean 'pto.gear_ratio'?)"));
+
+  const ConfigError top = load_error("# comment\nduration = 10.0\n");
+  EXPECT_TRUE(contains(top.what(),
+                       "case.toml:2:1: unknown key 'duration' (did you mean 'sim.duration'?)"))
+      << top.what();
+
+  const ConfigError not_table = load_error("pto = 3\n");
+  EXPECT_TRUE(contains(not_table.what(), "must be a table")) << not_table.what();
+  EXPECT_TRUE(contains(not_table.what(), "case.toml:1:")) << not_table.what();
+}
+
+TEST(ConfigLoad, WrongTypes) {
+  {
+    const ConfigError e = load_error("[pto]\ngear_ratio = \"two\"\n");
+    EXPECT_EQ(std::string(e.what()),
+              "case.toml:2:14: pto.gear_ratio must be a number (got string \"two\")");
+    EXPECT_EQ(e.key(), "pto.gear_ratio");
+    EXPECT_EQ(e.message(), "pto.gear_ratio must be a number (got string \"two\")");
+  }
+  {
+    const ConfigError e = load_error("[pto]\ngear_ratio = true\n");
+    EXPECT_TRUE(contains(e.what(), "must be a number (got boolean true)")) << e.what();
+  }
+  {
+    const ConfigError e = load_error("[pto]\ngear_ratio = [1, 2]\n");
+    EXPECT_TRUE(contains(e.what(), "must be a number (got array)")) << e.what();
+  }
+  {
+    const ConfigError e = load_error("[pto]\ngear_ratio.x = 1\n");
+    EXPECT_TRUE(contains(e.what(), "pto.gear_ratio must be a number (got table)")) << e.what();
+  }
+  {
+    const ConfigError e = load_error("[sim]\nduration = 2020-01-01\n");
+    EXPECT_TRUE(contains(e.what(), "case.toml:2:12: sim.duration must be a number (got date"))
+        << e.what();
+  }
+  {
+    const ConfigError e = load_error("[sim.extra]\na = 1\n");
+    EXPECT_TRUE(contains(e.what(), "unknown key 'sim.extra'")) << e.what();
+  }
+  {
+    const ConfigError e = load_error("[hydro]\nfroude_krylov = \"yes\"\n");
+    EXPECT_TRUE(contains(e.what(), "hydro.froude_krylov must be true or false (got string \"yes\")"))
+        << e.what();
+  }
+  {
+    const ConfigError e = load_error("[sim]\nscheme = \"rk45\"\n");
+    EXPECT_EQ(std::string(e.what()),
+              "case.toml:2:10: sim.scheme must be one of rk4, adaptive (got \"rk45\")");
+  }
+  {
+    const ConfigError e = load_error("[sim]\nscheme = 4\n");
+    EXPECT_TRUE(contains(e.what(), "sim.scheme must be one of rk4, adaptive (got integer 4)"))
+        << e.what();
+  }
+  {
+    const ConfigError e = load_error("[hydro]\ndrag_model = \"Relative\"\n");
+    EXPECT_TRUE(contains(e.what(), "must be one of absolute, relative")) << e.what();
+  }
+}
+
+TEST(ConfigLoad, PerKeyRangesWithLocation) {
+  {
+    const ConfigError e = load_error("[buoy]\nradius = 0.0\n");
+    EXPECT_EQ(std::string(e.what()), "case.toml:2:10: buoy.radius must be > 0 (got 0)");
+  }
+  {
+    const ConfigError e = load_error("[buoy]\nradius = -0.5\n");
+    EXPECT_EQ(std::string(e.what()), "case.toml:2:10: buoy.radius must be > 0 (got -0.5)");
+  }
+  {
+    const ConfigError e = load_error("[buoy]\nmass = -1\n");
+    EXPECT_EQ(std::string(e.what()), "case.toml:2:8: buoy.mass must be > 0 (got -1)");
+  }
+  {
+    const ConfigError e = load_error("[sim]\n\ndt = 0\n");
+    EXPECT_EQ(std::string(e.what()), "case.toml:3:6: sim.dt must be > 0 (got 0)");
+  }
+  {
+    const ConfigError e = load_error("[pto]\ninertia = -0.1\n");
+    EXPECT_EQ(e.message(), "pto.inertia must be > 0 (got -0.1)");
+  }
+  {
+    const ConfigError e = load_error("[pto]\nfriction = -0.5\n");
+    EXPECT_EQ(e.message(), "pto.friction must be >= 0 (got -0.5)");
+  }
+  {
+    const ConfigError e = load_error("[sim]\nrtol = 0.5\n");
+    EXPECT_EQ(e.message(), "sim.rtol must be in (0, 0.01] (got 0.5)");
+  }
+  {
+    const ConfigError e = load_error("[wave]\nphase = inf\n");
+    EXPECT_EQ(e.message(), "wave.phase must be finite (got inf)");
+  }
+  {
+    const ConfigError e = load_error("[wave]\namplitude = nan\n");
+    EXPECT_TRUE(contains(e.message(), "wave.amplitude must be finite")) << e.what();
+  }
+  ConfigBuilder ok;
+  EXPECT_NO_THROW(ok.load_string("[wave]\nphase = -3.5\namplitude = 0\n[sim]\nrtol = 0.01\n",
+                                 "case.toml"));
+}
+
+TEST(ConfigLoad, SyntaxErrorLocation) {
+  const ConfigError e = load_error("[wave]\namplitude = = 1\n");
+  EXPECT_EQ(e.where().origin, "case.toml");
+  EXPECT_EQ(e.where().line, 2);
+  EXPECT_GT(e.where().column, 0);
+  EXPECT_TRUE(contains(e.what(), "case.toml:2:")) << e.what();
+
+  const ConfigError dup = load_error("[pto]\ninertia = 1.0\ninertia = 2.0\n");
+  EXPECT_EQ(dup.where().line, 3);
+}
+
+TEST(ConfigLoad, FailedLoadLeavesConfigUnchanged) {
+  ConfigBuilder builder;
+  EXPECT_THROW(builder.load_string("[pto]\ninertia = 0.3\ngear_ratoi = 1\n", "case.toml"),
+               ConfigError);
+  EXPECT_EQ(builder.current().pto.inertia, 0.1);
+  EXPECT_EQ(builder.location_of("pto.inertia").str(), "default");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cross-key validation
+
+TEST(ConfigValidate, DtAboveATenthOfThePeriod) {
+  const ConfigError e = build_error("[sim]\ndt = 1.0\n");
+  EXPECT_EQ(std::string(e.what()),
+            "case.toml:2:6: sim.dt = 1 s is above a tenth of the wave period (0.5 s)");
+  EXPECT_EQ(e.key(), "sim.dt");
+  // Exactly a tenth is allowed.
+  ConfigBuilder ok;
+  ok.load_string("[sim]\ndt = 0.5\n", "case.toml");
+  EXPECT_NO_THROW((void)ok.build());
+  // Located at the frequency when only the frequency was set.
+  const ConfigError f = build_error("[wave]\nfrequency = 10.0\n");
+  EXPECT_TRUE(contains(f.what(), "case.toml:2:13: sim.dt = 0.02 s is above")) << f.what();
+}
+
+TEST(ConfigValidate, TooHeavyToFloat) {
+  const ConfigError e = build_error("[buoy]\nmass = 600.0\n");
+  EXPECT_TRUE(contains(e.what(), "case.toml:2:8: buoy too heavy to float: weight + spool tension "
+                                 "= 5986.0 N exceeds the buoyancy of the fully submerged sphere ("))
+      << e.what();
+  EXPECT_TRUE(contains(e.what(), " N)")) << e.what();
+  EXPECT_EQ(e.key(), "buoy.mass");
+
+  // Only the radius was set: the error points at it.
+  const ConfigError r = build_error("\n[buoy]\nradius = 0.3\n");
+  EXPECT_TRUE(contains(r.what(), "case.toml:3:10: buoy too heavy to float")) << r.what();
+
+  // Spool tension counts too.
+  const ConfigError t = build_error("[pto]\nspool_tension = 4000.0\n");
+  EXPECT_TRUE(contains(t.what(), "case.toml:2:17: buoy too heavy")) << t.what();
+}
+
+TEST(ConfigValidate, DefaultLocationAndWhereMap) {
+  Config c;
+  c.buoy.mass = 1000.0;
+  const ConfigError e = validate_error(c);
+  EXPECT_EQ(e.where().str(), "default");
+  EXPECT_EQ(std::string(e.what()).rfind("default: buoy too heavy to float", 0), 0U) << e.what();
+
+  SourceLocation radius_loc;
+  radius_loc.origin = "a.toml";
+  radius_loc.line = 4;
+  radius_loc.column = 10;
+  const ConfigError w = validate_error(c, {{"buoy.radius", radius_loc}});
+  EXPECT_EQ(w.where().str(), "a.toml:4:10");
+
+  Config bad;
+  bad.pto.inertia = -0.1;
+  EXPECT_EQ(std::string(validate_error(bad).what()),
+            "default: pto.inertia must be > 0 (got -0.1)");
+}
+
+TEST(ConfigValidate, OtherCrossKeyRules) {
+  {
+    Config c;
+    c.sim.duration = 0.01;
+    EXPECT_EQ(validate_error(c).message(), "sim.dt = 0.02 s exceeds sim.duration = 0.01 s");
+  }
+  {
+    Config c;
+    c.wave.depth = 3.0;  // must be > 2*(0.5 + 1) = 3
+    const ConfigError e = validate_error(c);
+    EXPECT_EQ(e.key(), "wave.depth");
+    EXPECT_TRUE(contains(e.message(), "wave.depth = 3 m")) << e.what();
+    c.wave.depth = 3.5;
+    EXPECT_NO_THROW(validate(c));
+  }
+  {
+    Config c;
+    c.control.threshold_rpm = 100.0;
+    c.control.hysteresis_rpm = 150.0;
+    EXPECT_EQ(validate_error(c).key(), "control.hysteresis_rpm");
+    c.control.hysteresis_rpm = 100.0;
+    EXPECT_NO_THROW(validate(c));
+  }
+  {
+    Config c;
+    c.sim.average_start = 60.0;  // window [60, 60) is empty
+    EXPECT_EQ(validate_error(c).key(), "sim.average_start");
+    c.sim.average_start = 10.0;
+    c.sim.average_end = 5.0;
+    EXPECT_EQ(validate_error(c).key(), "sim.average_start");
+    c.sim.average_end = 70.0;
+    EXPECT_EQ(validate_error(c).key(), "sim.average_end");
+    c.sim.average_end = 60.0;
+    EXPECT_NO_THROW(validate(c));
+  }
+  {
+    Config c;
+    c.sim.output_dt = 61.0;
+    EXPECT_EQ(validate_error(c).key(), "sim.output_dt");
+  }
+  {
+    Config c;
+    c.sim.max_step = 61.0;
+    EXPECT_EQ(validate_error(c).key(), "sim.max_step");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Overrides and layers
+
+TEST(ConfigOverride, ValidForms) {
+  ConfigBuilder b;
+  b.apply_override("pto.gear_ratio=2.2");
+  EXPECT_EQ(b.current().pto.gear_ratio, 2.2);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "--set pto.gear_ratio=2.2");
+
+  b.apply_override("control.threshold_rpm=190");
+  EXPECT_EQ(b.current().control.threshold_rpm, 190.0);
+
+  b.apply_override("sim.scheme=rk4");
+  EXPECT_EQ(b.current().sim.scheme, Scheme::rk4);
+  b.apply_override("sim.scheme=adaptive");
+  EXPECT_EQ(b.current().sim.scheme, Scheme::adaptive);
+  b.apply_override("sim.scheme=\"rk4\"");
+  EXPECT_EQ(b.current().sim.scheme, Scheme::rk4);
+
+  b.apply_override("hydro.froude_krylov=false");
+  EXPECT_FALSE(b.current().hydro.froude_krylov);
+  b.apply_override("hydro.drag_model=relative");
+  EXPECT_EQ(b.current().hydro.drag_model, DragModel::relative);
+
+  b.apply_override("  pto.inertia = 0.3  ");
+  EXPECT_EQ(b.current().pto.inertia, 0.3);
+  b.apply_override("sim.rtol=1e-6");
+  EXPECT_EQ(b.current().sim.rtol, 1e-6);
+
+  b.set("wave.phase", "-1.5", SourceLocation{"api"});
+  EXPECT_EQ(b.current().wave.phase, -1.5);
+  EXPECT_EQ(b.location_of("wave.phase").str(), "api");
+  EXPECT_NO_THROW((void)b.build());
+}
+
+TEST(ConfigOverride, BadForms) {
+  EXPECT_TRUE(contains(override_error("pto.gear_ratio").what(), "expected section.key=value"));
+  EXPECT_TRUE(contains(override_error("=2").what(), "missing key"));
+  EXPECT_TRUE(contains(override_error("pto.gear_ratio=").what(), "pto.gear_ratio has no value"));
+  EXPECT_EQ(std::string(override_error("pto.gear_ratio=two").what()),
+            "--set pto.gear_ratio=two: pto.gear_ratio must be a number (got \"two\")");
+  EXPECT_EQ(std::string(override_error("sim.scheme=rk45").what()),
+            "--set sim.scheme=rk45: sim.scheme must be one of rk4, adaptive (got \"rk45\")");
+  EXPECT_TRUE(contains(override_error("sim.scheme=\"rk45\"").what(),
+                       "must be one of rk4, adaptive (got \"rk45\")"));
+  EXPECT_EQ(std::string(override_error("pto.gear_ratoi=2").what()),
+            "--set pto.gear_ratoi=2: unknown key 'pto.gear_ratoi' (did you mean "
+            "'pto.gear_ratio'?)");
+  EXPECT_TRUE(contains(override_error("gear_ratio=2").what(), "did you mean 'pto.gear_ratio'?"));
+  EXPECT_TRUE(contains(override_error("hydro.froude_krylov=1").what(),
+                       "must be true or false (got integer 1)"));
+  EXPECT_TRUE(contains(override_error("hydro.froude_krylov=yes").what(),
+                       "must be true or false (got \"yes\")"));
+  EXPECT_EQ(std::string(override_error("pto.gear_ratio=-1").what()),
+            "--set pto.gear_ratio=-1: pto.gear_ratio must be > 0 (got -1)");
+  EXPECT_TRUE(contains(override_error("pto.gear_ratio=1 2").what(), "must be a number"));
+  EXPECT_TRUE(contains(override_error("pto.gear_ratio=1\nsim.dt = 2").what(), "must be a number"));
+  EXPECT_TRUE(contains(override_error("sim.scheme=true").what(), "(got boolean true)"));
+
+  ConfigBuilder b;
+  EXPECT_THROW(b.apply_override("pto.inertia=-3"), ConfigError);
+  EXPECT_EQ(b.current().pto.inertia, 0.1);
+  EXPECT_EQ(b.location_of("pto.inertia").str(), "default");
+}
+
+TEST(ConfigOverride, LaterLayersOverrideEarlier) {
+  ConfigBuilder b;
+  const std::string path = kDataDir + "/case.toml";
+  b.load_file(path);
+  EXPECT_EQ(b.current().pto.gear_ratio, 2.2);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), path + ":8:14");
+
+  b.load_string("[pto]\ngear_ratio = 3.0\n", "second.toml");
+  EXPECT_EQ(b.current().pto.gear_ratio, 3.0);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "second.toml:2:14");
+  EXPECT_EQ(b.current().pto.chain_ratio, 4.0);  // from the first file, still there
+  EXPECT_EQ(b.location_of("pto.chain_ratio").str(), path + ":7:15");
+
+  b.load_json(nlohmann::json{{"pto", {{"gear_ratio", 3.5}}}}, "dict");
+  EXPECT_EQ(b.current().pto.gear_ratio, 3.5);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "dict");
+
+  b.apply_override("pto.gear_ratio=4");
+  const Config c = b.build();
+  EXPECT_EQ(c.pto.gear_ratio, 4.0);
+  EXPECT_EQ(c.sim.scheme, Scheme::rk4);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "--set pto.gear_ratio=4");
+
+  // A validation error located at the override that caused it.
+  b.apply_override("sim.dt=1");
+  try {
+    (void)b.build();
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set sim.dt=1: sim.dt = 1 s is above", 0), 0U)
+        << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON
+
+TEST(ConfigJson, LoadNestedAndDotted) {
+  ConfigBuilder b;
+  b.load_json(nlohmann::json::parse(R"({
+      "pto": {"inertia": 0.2, "chain_ratio": 4},
+      "sim": {"scheme": "rk4", "duration": 30},
+      "hydro": {"froude_krylov": false, "drag_model": "relative"},
+      "wave.amplitude": 0.5,
+      "control.threshold_rpm": 120
+    })"),
+              "params.json");
+  const Config c = b.build();
+  EXPECT_EQ(c.pto.inertia, 0.2);
+  EXPECT_EQ(c.pto.chain_ratio, 4.0);
+  EXPECT_EQ(c.sim.scheme, Scheme::rk4);
+  EXPECT_EQ(c.sim.duration, 30.0);
+  EXPECT_FALSE(c.hydro.froude_krylov);
+  EXPECT_EQ(c.hydro.drag_model, DragModel::relative);
+  EXPECT_EQ(c.wave.amplitude, 0.5);
+  EXPECT_EQ(c.control.threshold_rpm, 120.0);
+  EXPECT_EQ(b.location_of("pto.inertia").str(), "params.json");
+  EXPECT_EQ(b.location_of("wave.amplitude").str(), "params.json");
+}
+
+TEST(ConfigJson, Errors) {
+  const auto json_error = [](const nlohmann::json& j) {
+    ConfigBuilder b;
+    try {
+      b.load_json(j, "dict");
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(b.current().pto.gear_ratio, 1.0);  // unchanged
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "no ConfigError for " << j.dump();
+    return std::string();
+  };
+  EXPECT_EQ(json_error({{"pto", {{"gear_ratio", 2.0}, {"inertia", "two"}}}}),
+            "dict: pto.inertia must be a number (got string \"two\")");
+  EXPECT_EQ(json_error({{"pto", {{"gear_ratoi", 2.0}}}}),
+            "dict: unknown key 'pto.gear_ratoi' (did you mean 'pto.gear_ratio'?)");
+  EXPECT_EQ(json_error({{"pto.gear_ratoi", 2.0}}),
+            "dict: unknown key 'pto.gear_ratoi' (did you mean 'pto.gear_ratio'?)");
+  EXPECT_TRUE(contains(json_error({{"pot", {{"inertia", 2.0}}}}),
+                       "unknown section 'pot' (did you mean 'pto'?)"));
+  EXPECT_TRUE(contains(json_error({{"pto", 3}}), "must be an object"));
+  EXPECT_TRUE(contains(json_error(nlohmann::json::array({1, 2})), "must be a JSON object"));
+  EXPECT_TRUE(contains(json_error({{"sim", {{"scheme", "rk45"}}}}),
+                       "sim.scheme must be one of rk4, adaptive (got \"rk45\")"));
+  EXPECT_TRUE(contains(json_error({{"hydro", {{"froude_krylov", 0}}}}), "must be true or false"));
+  EXPECT_TRUE(contains(json_error({{"buoy", {{"radius", 0}}}}), "buoy.radius must be > 0 (got 0)"));
+  EXPECT_TRUE(contains(json_error({{"buoy", {{"radius", nullptr}}}}), "(got null)"));
+}
+
+TEST(ConfigJson, OutputStructureAndRoundTrip) {
+  const nlohmann::json j = config_to_json(Config{});
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j.size(), 8U);
+  std::size_t keys = 0;
+  for (const auto& [section, values] : j.items()) {
+    ASSERT_TRUE(values.is_object()) << section;
+    keys += values.size();
+  }
+  EXPECT_EQ(keys, config_schema().size());
+  EXPECT_TRUE(j["pto"]["inertia"].is_number_float());
+  EXPECT_EQ(j["pto"]["inertia"].get<double>(), 0.1);
+  EXPECT_TRUE(j["sim"]["duration"].is_number_float());
+  EXPECT_EQ(j["sim"]["scheme"], "adaptive");
+  EXPECT_EQ(j["hydro"]["drag_model"], "absolute");
+  EXPECT_TRUE(j["hydro"]["froude_krylov"].is_boolean());
+  EXPECT_EQ(j["hydro"]["froude_krylov"].get<bool>(), true);
+
+  const Config modified = modified_config();
+  ConfigBuilder b;
+  b.load_json(config_to_json(modified), "dict");
+  expect_same(b.build(), modified);
+  // Through JSON text too.
+  ConfigBuilder t;
+  t.load_json(nlohmann::json::parse(config_to_json(modified).dump()), "text");
+  expect_same(t.build(), modified);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Numeric access
+
+TEST(ConfigAccess, GetAndSetNumber) {
+  Config c;
+  EXPECT_EQ(get_number(c, "pto.inertia"), 0.1);
+  EXPECT_EQ(get_number(c, "generator.power_constant"), 16.6);
+  set_number(c, "pto.inertia", 0.25);
+  EXPECT_EQ(c.pto.inertia, 0.25);
+  EXPECT_EQ(get_number(c, "pto.inertia"), 0.25);
+  set_number(c, "wave.phase", -2.0);
+  EXPECT_EQ(c.wave.phase, -2.0);
+
+  try {
+    set_number(c, "pto.inertia", -1.0);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "set_number: pto.inertia must be > 0 (got -1)");
+  }
+  EXPECT_EQ(c.pto.inertia, 0.25);
+  EXPECT_THROW(set_number(c, "sim.rtol", 0.1), ConfigError);
+  EXPECT_THROW(set_number(c, "wave.phase", std::nan("")), ConfigError);
+  EXPECT_THROW((void)get_number(c, "sim.scheme"), ConfigError);
+  EXPECT_THROW(set_number(c, "hydro.froude_krylov", 1.0), ConfigError);
+  try {
+    (void)get_number(c, "pto.inertai");
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "did you mean 'pto.inertia'?")) << e.what();
+  }
+  // Every real key is reachable by name.
+  const Config defaults;
+  for (const KeySpec& spec : config_schema()) {
+    if (spec.kind != KeySpec::Kind::real) continue;
+    Config x;
+    const double v = get_number(x, spec.key) + 0.001;
+    set_number(x, spec.key, v);
+    EXPECT_EQ(get_number(x, spec.key), v) << spec.key;
+    EXPECT_EQ(get_text(x, spec.key) == get_text(defaults, spec.key), false) << spec.key;
+  }
+}
+
+}  // namespace
+}  // namespace wavebuoy

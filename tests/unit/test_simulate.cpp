@@ -1,0 +1,219 @@
+// End-to-end properties of one run (MODEL.md §4–§6): start state, invariants of the switching
+// logic, determinism, the averaging window, physical bounds (§9) and error reporting.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "wavebuoy/buoy_system.hpp"
+#include "wavebuoy/config.hpp"
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/simulate.hpp"
+
+namespace wavebuoy {
+namespace {
+
+Config table1(Scheme scheme = Scheme::adaptive) {
+  Config c = ConfigBuilder{}.build();
+  c.sim.scheme = scheme;
+  return c;
+}
+
+Result run(const Config& c) {
+  RunOptions o;
+  o.record_timeseries = true;
+  return simulate(c, o);
+}
+
+TEST(Simulate, StartsStuckAtStaticEquilibrium) {
+  const Result r = run(table1());
+  ASSERT_GT(r.series.size(), 10u);
+  EXPECT_NEAR(r.summary.z_equilibrium_m, 0.0653, 1e-4);
+  EXPECT_DOUBLE_EQ(r.series.z[0], r.summary.z_equilibrium_m);
+  EXPECT_EQ(r.series.zdot[0], 0.0);
+  EXPECT_EQ(r.series.omega[0], 0.0);
+  EXPECT_EQ(r.series.mode[0], Mode::stuck);
+  // At rest in still water the cable carries the spool tension plus the (zero) net force.
+  EXPECT_NEAR(r.series.tension[0], 100.0, 1e-6);
+}
+
+// MODEL.md §4: the clutch only pulls (T >= T0), the shaft never turns backwards, and while
+// coupled omega = G z'.
+void expect_invariants(const Result& r, const Config& c) {
+  const double G = c.pto.chain_ratio * c.pto.gear_ratio / c.pto.sprocket_radius;
+  for (std::size_t i = 0; i < r.series.size(); ++i) {
+    const double T = r.series.tension[i];
+    ASSERT_GE(T - c.pto.spool_tension, -1e-6 * c.pto.spool_tension - 1e-9)
+        << "negative clutch force at t = " << r.series.t[i];
+    ASSERT_GE(r.series.omega[i], 0.0) << "t = " << r.series.t[i];
+    if (r.series.mode[i] == Mode::coupled || r.series.mode[i] == Mode::sliding) {
+      ASSERT_NEAR(r.series.omega[i], G * r.series.zdot[i], 1e-9 * (1.0 + r.series.omega[i]));
+      ASSERT_GE(r.series.zdot[i], 0.0);
+    }
+    if (r.series.mode[i] == Mode::stuck) {
+      ASSERT_EQ(r.series.zdot[i], 0.0);
+      ASSERT_EQ(r.series.omega[i], 0.0);
+    }
+    ASSERT_GE(r.series.load[i], 0.0);
+    ASSERT_LE(r.series.load[i], 1.0);
+  }
+}
+
+TEST(Simulate, ClutchNeverPushesAndShaftNeverReverses) {
+  for (Scheme scheme : {Scheme::adaptive, Scheme::rk4}) {
+    for (double L : {0.0, 120.0}) {
+      for (double start : {5.0, 40.0}) {
+        Config c = table1(scheme);
+        c.control.threshold_rpm = L;
+        c.generator.start_torque = start;
+        c.pto.inertia = 0.25;
+        c.pto.gear_ratio = 2.0;
+        c.sim.output_dt = 0.005;
+        SCOPED_TRACE(testing::Message() << "scheme " << static_cast<int>(scheme) << " L " << L
+                                        << " T_start " << start);
+        expect_invariants(run(c), c);
+      }
+    }
+  }
+}
+
+TEST(Simulate, IdenticalResultsOnRepeatedRuns) {
+  for (Scheme scheme : {Scheme::adaptive, Scheme::rk4}) {
+    Config c = table1(scheme);
+    c.control.threshold_rpm = 150.0;
+    const Result a = run(c), b = run(c);
+    EXPECT_EQ(summary_to_json(a.summary, c).dump(), summary_to_json(b.summary, c).dump());
+    EXPECT_EQ(a.series.rpm, b.series.rpm);
+    EXPECT_EQ(a.series.tension, b.series.tension);
+  }
+}
+
+TEST(Simulate, PhysicalBoundsOfTable1) {
+  const Config c = table1();
+  const PhysicalBounds b = regular_wave_bounds(c);
+  // MODEL.md §9: J = rho g^2 H^2 T / (32 pi), Budal pi rho g H V / (4 T) ~ 1.61 kW.
+  const double pi = 3.14159265358979323846;
+  EXPECT_NEAR(b.energy_flux_w_per_m, 997.0 * 9.81 * 9.81 * 4.0 * 5.0 / (32.0 * pi), 1e-9);
+  EXPECT_NEAR(b.budal_bound_w, 1608.8, 0.5);
+  EXPECT_NEAR(b.wavelength_m, 2.0 * pi * 9.81 / std::pow(2.0 * pi * 0.2, 2), 1e-9);
+  const Result r = simulate(c);
+  EXPECT_GT(r.summary.mean_absorbed_power_w, 0.0);
+  EXPECT_LT(r.summary.mean_absorbed_power_w, b.budal_bound_w);
+  EXPECT_NEAR(r.summary.absorbed_to_budal, r.summary.mean_absorbed_power_w / b.budal_bound_w,
+              1e-12);
+  // Generator output / input = (60/2pi)^2 / (K_P C_gen) whenever power flows (MODEL.md §4).
+  const double ratio = std::pow(60.0 / (2.0 * pi), 2) / (16.6 * 6.36);
+  EXPECT_NEAR(r.summary.mean_electrical_power_w / r.summary.mean_generator_input_w, ratio, 1e-12);
+}
+
+TEST(Simulate, SummaryFiguresAreConsistent) {
+  const Config c = table1();
+  const Result r = run(c);
+  const Summary& s = r.summary;
+  EXPECT_NEAR(s.mean_electrical_power_w * 60.0, s.electrical_energy_j, 1e-9 * s.electrical_energy_j);
+  EXPECT_NEAR(s.mean_absorbed_power_w * 60.0, s.absorbed_energy_j, 1e-9 * s.absorbed_energy_j);
+  EXPECT_GE(s.peak_tension_n, s.mean_tension_n);
+  EXPECT_GE(s.peak_rpm, s.mean_rpm);
+  double max_rpm = 0.0, max_t = 0.0;
+  for (std::size_t i = 0; i < r.series.size(); ++i) {
+    max_rpm = std::max(max_rpm, r.series.rpm[i]);
+    max_t = std::max(max_t, r.series.tension[i]);
+  }
+  // The peaks are located at least as high as any sample, and not far above.
+  EXPECT_GE(s.peak_rpm, max_rpm - 1e-9);
+  EXPECT_LT(s.peak_rpm, max_rpm * 1.01);
+  EXPECT_GE(s.peak_tension_n, max_t - 1e-6);
+  EXPECT_LT(s.peak_tension_n, max_t * 1.02);
+  EXPECT_GT(s.coupled_fraction, 0.0);
+  EXPECT_LE(s.coupled_fraction + s.stuck_fraction, 1.0 + 1e-12);
+  EXPECT_NEAR(s.loaded_fraction, 1.0, 1e-12);  // L = 0: load always on
+  EXPECT_EQ(s.sliding_fraction, 0.0);
+}
+
+TEST(Simulate, AveragingWindow) {
+  Config c = table1();
+  const Result full = simulate(c);
+  c.sim.average_start = 20.0;
+  c.sim.average_end = 50.0;
+  const Result part = simulate(c);
+  EXPECT_EQ(part.summary.window_start_s, 20.0);
+  EXPECT_EQ(part.summary.window_end_s, 50.0);
+  EXPECT_NE(part.summary.mean_electrical_power_w, full.summary.mean_electrical_power_w);
+  // Energies are additive over windows: [0,20] + [20,50] + [50,60] = [0,60].
+  double sum = part.summary.electrical_energy_j;
+  for (auto [a, b] : {std::pair{0.0, 20.0}, std::pair{50.0, 60.0}}) {
+    c.sim.average_start = a;
+    c.sim.average_end = b;
+    sum += simulate(c).summary.electrical_energy_j;
+  }
+  EXPECT_NEAR(sum, full.summary.electrical_energy_j, 1e-6 * full.summary.electrical_energy_j);
+  EXPECT_LT(std::abs(part.summary.energy.residual), 1e-6);
+}
+
+TEST(Simulate, ThresholdSlidesAndHysteresisChatters) {
+  Config c = table1();
+  c.control.threshold_rpm = 100.0;
+  const Result slide = simulate(c);
+  EXPECT_GT(slide.summary.sliding_fraction, 0.0);
+  EXPECT_GT(slide.summary.events[static_cast<std::size_t>(EventKind::slide_enter)], 0u);
+  EXPECT_LT(slide.summary.loaded_fraction, 1.0);
+  c.control.hysteresis_rpm = 10.0;
+  const Result hyst = simulate(c);
+  EXPECT_EQ(hyst.summary.sliding_fraction, 0.0);
+  EXPECT_GT(hyst.summary.events[static_cast<std::size_t>(EventKind::load_on)], 0u);
+  EXPECT_GT(hyst.summary.events[static_cast<std::size_t>(EventKind::load_off)], 0u);
+}
+
+TEST(Simulate, RuntimeOptionsChangeTheAnswerSensibly) {
+  const double base = simulate(table1()).summary.mean_electrical_power_w;
+  Config c = table1();
+  c.wave.ramp = 10.0;  // a ramp delays the build-up: less energy in 60 s
+  EXPECT_LT(simulate(c).summary.mean_electrical_power_w, base);
+  c = table1();
+  c.wave.depth = 1000.0;  // practically deep
+  EXPECT_NEAR(simulate(c).summary.mean_electrical_power_w, base, 1e-6 * base);
+  c.wave.depth = 6.0;  // finite depth changes the kinematics
+  EXPECT_NE(simulate(c).summary.mean_electrical_power_w, base);
+  c = table1();
+  c.hydro.drag_model = DragModel::relative;
+  EXPECT_NE(simulate(c).summary.mean_electrical_power_w, base);
+  c = table1();
+  c.hydro.froude_krylov = false;
+  EXPECT_NE(simulate(c).summary.mean_electrical_power_w, base);
+}
+
+TEST(Simulate, NonFiniteStateIsReportedWithTimeAndState) {
+  BuoySystem sys(BuoyParams::from_config(table1()));
+  BuoyState x = sys.initial_state();
+  x[sx::v] = std::nan("");
+  try {
+    sys.check(12.5, x);
+    FAIL() << "no NumericalError";
+  } catch (const NumericalError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.time(), 12.5);
+    EXPECT_NE(what.find("t = 12.5"), std::string::npos) << what;
+    EXPECT_NE(what.find("z' = nan"), std::string::npos) << what;
+    EXPECT_NE(what.find("mode = stuck"), std::string::npos) << what;
+  }
+  x[sx::v] = 0.0;
+  x[sx::w] = 1e9;
+  EXPECT_THROW(sys.check(1.0, x), NumericalError);
+}
+
+TEST(Simulate, JsonSummaryHasTheDocumentedKeys) {
+  const Config c = table1();
+  const nlohmann::json j = summary_to_json(simulate(c).summary, c);
+  for (const char* key :
+       {"mean_electrical_power_w", "mean_generator_input_w", "absorbed_energy_j", "peak_tension_n",
+        "mean_tension_n", "mean_rpm", "peak_rpm", "coupled_fraction", "loaded_fraction",
+        "sliding_fraction", "energy_balance_residual", "z_equilibrium_m", "budal_bound_w",
+        "config", "version"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["config"]["pto"]["gear_ratio"], 1.0);
+  EXPECT_EQ(j["config"]["sim"]["scheme"], "adaptive");
+}
+
+}  // namespace
+}  // namespace wavebuoy
