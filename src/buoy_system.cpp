@@ -76,6 +76,7 @@ BuoyState BuoySystem::initial_state() {
   shaft_stopped_ = true;
   load_ = p_.relay.next(false, 0.0);
   events_.fill(0);
+  loss_ = 0.0;
   cache_t_ = std::numeric_limits<double>::quiet_NaN();
   wave_t_ = std::numeric_limits<double>::quiet_NaN();
   const double F = net_force_at_rest(0.0, z_eq_);
@@ -139,7 +140,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
         }
         const Merge mg = plastic_merge(d, p_.m, x[sx::v], x[sx::w]);
         x[sx::e_abs] += mg.work;
-        x[sx::e_loss] += mg.loss;
+        loss_ += mg.loss;
         x[sx::v] = mg.v;
         x[sx::w] = mg.omega;
         const double F = forces(t, x[sx::z], mg.v).net;
@@ -149,7 +150,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
           count(EventKind::engage);
         }
       } else if (guard == 1) {  // shaft spun down to rest
-        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
         x[sx::w] = 0.0;
         shaft_stopped_ = true;
         count(EventKind::shaft_stop);
@@ -163,7 +164,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
         shaft_stopped_ = false;
         count(EventKind::release);
       } else if (guard == 1) {  // buoy speed fell to zero
-        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
         settle_at_rest(t, x);
       } else {
         if (!p_.relay.has_hysteresis()) {
@@ -172,7 +173,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
           const double F = forces(t, x[sx::z], x[sx::v]).net;
           const double cs = sliding_load_fraction(d, F, omega_L_);
           if (cs > 0.0 && cs < 1.0) {
-            x[sx::e_loss] += 0.5 * d.inertia * (x[sx::w] * x[sx::w] - omega_L_ * omega_L_);
+            loss_ += 0.5 * d.inertia * (x[sx::w] * x[sx::w] - omega_L_ * omega_L_);
             x[sx::w] = omega_L_;
             x[sx::v] = omega_L_ / d.G;
             mode_ = Mode::sliding;
@@ -210,7 +211,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
     }
     case Mode::free: {
       if (!shaft_stopped_ && x[sx::w] <= 0.0) {
-        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
         x[sx::w] = 0.0;
         shaft_stopped_ = true;
         count(EventKind::shaft_stop);
@@ -220,7 +221,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
         // Overshoot past the engagement: merge the momenta plastically (MODEL.md §4).
         const Merge mg = plastic_merge(d, p_.m, v, x[sx::w]);
         x[sx::e_abs] += mg.work;
-        x[sx::e_loss] += mg.loss;
+        loss_ += mg.loss;
         x[sx::v] = mg.v;
         x[sx::w] = mg.omega;
         const double F = forces(t, x[sx::z], mg.v).net;
@@ -239,7 +240,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
       const double v = x[sx::v];
       x[sx::w] = d.G * v;
       if (v <= 0.0) {
-        x[sx::e_loss] += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+        loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
         settle_at_rest(t, x);
       } else {
         const double F = forces(t, x[sx::z], v).net;

@@ -25,9 +25,13 @@ double froude_krylov_finite(double rho, double g, double R, double z, double eta
   if (zt <= zb) return 0.0;
   const double half = 0.5 * (zt - zb);
   const double mid = 0.5 * (zt + zb);
-  const double ch = std::cosh(k * depth);
+  // cosh(k(u + h)) / cosh(k h) = e^{ku} (1 + e^{-2k(u+h)}) / (1 + e^{-2kh}), u = z' - eta:
+  // no overflow in deep water.
+  const double den = 1.0 + std::exp(-2.0 * k * depth);
   auto integrand = [&](double zp) {
-    return (std::cosh(k * (zp - eta + depth)) / ch - 1.0) * (zp - z);
+    const double u = zp - eta;
+    const double ratio = std::exp(k * u) * (1.0 + std::exp(-2.0 * k * (u + depth))) / den;
+    return (ratio - 1.0) * (zp - z);
   };
   double sum = 0.0;
   for (std::size_t i = 0; i < kGlNodes.size(); ++i) {

@@ -77,6 +77,14 @@ class RunObserver {
       : sys_(sys), ws_(ws), we_(we), series_(series) {}
 
   void point(double t, const BuoyState& x) {
+    // Time per mode: the interval since the last point was spent in the mode set after it.
+    if (has_last_) {
+      const double a = std::max(last_t_, ws_), b = std::min(t, we_);
+      if (b > a) mode_time_[static_cast<std::size_t>(interval_mode_)] += b - a;
+    }
+    has_last_ = true;
+    last_t_ = t;
+    interval_mode_ = sys_.mode();
     if (t < ws_ || t > we_) {
       tension_.reset_history();
       rpm_.reset_history();
@@ -90,7 +98,12 @@ class RunObserver {
   void sample(double t, const BuoyState& x) {
     if (series_ != nullptr) series_->push(sys_.sample(t, x));
   }
-  void mark(std::size_t i, double /*t*/, const BuoyState& x) { (i == 0 ? start_ : end_) = x; }
+  void mark(std::size_t i, double /*t*/, const BuoyState& x) {
+    (i == 0 ? start_ : end_) = x;
+    (i == 0 ? loss_start_ : loss_end_) = sys_.merge_loss();
+  }
+  [[nodiscard]] double mode_time(Mode m) const { return mode_time_[static_cast<std::size_t>(m)]; }
+  [[nodiscard]] double merge_loss() const { return loss_end_ - loss_start_; }
 
   [[nodiscard]] const BuoyState& start() const { return start_; }
   [[nodiscard]] const BuoyState& end() const { return end_; }
@@ -105,6 +118,11 @@ class RunObserver {
   PeakTracker tension_, rpm_;
   double peak_speed_ = 0.0;
   BuoyState start_{}, end_{};
+  double loss_start_ = 0.0, loss_end_ = 0.0;
+  bool has_last_ = false;
+  double last_t_ = 0.0;
+  Mode interval_mode_ = Mode::stuck;
+  std::array<double, 4> mode_time_{};
 };
 
 }  // namespace
@@ -178,9 +196,9 @@ Result simulate(const Config& config, const RunOptions& options) {
   s.mean_tension_n = delta(sx::q_tension) / span;
   s.mean_rpm = to_rpm(delta(sx::q_w) / span);
   s.peak_rpm = obs.peak_rpm();
-  s.coupled_fraction = delta(sx::t_coupled) / span;
-  s.stuck_fraction = delta(sx::t_stuck) / span;
-  s.sliding_fraction = delta(sx::t_sliding) / span;
+  s.coupled_fraction = (obs.mode_time(Mode::coupled) + obs.mode_time(Mode::sliding)) / span;
+  s.stuck_fraction = obs.mode_time(Mode::stuck) / span;
+  s.sliding_fraction = obs.mode_time(Mode::sliding) / span;
   s.loaded_fraction = delta(sx::q_load) / span;
   s.peak_reynolds =
       config.water.density * obs.peak_speed() * 2.0 * config.buoy.radius / config.water.viscosity;
@@ -192,7 +210,7 @@ Result simulate(const Config& config, const RunOptions& options) {
   e.generator_j = d.back_torque * cw2;
   e.friction_j = d.friction * delta(sx::q_w2);
   e.start_torque_j = d.start_torque * delta(sx::q_w);
-  e.merge_loss_j = delta(sx::e_loss);
+  e.merge_loss_j = obs.merge_loss();
   const double out =
       e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j + e.merge_loss_j;
   const double scale = std::max(std::abs(e.absorbed_j), std::abs(out));

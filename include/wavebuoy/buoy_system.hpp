@@ -41,7 +41,8 @@ const char* event_name(EventKind kind);
 
 // Continuous state: buoy height and speed, shaft speed, and the integrals of MODEL.md §6 that are
 // integrated with the same accuracy as the motion (so that windowed means and the energy balance
-// are exact to the integration tolerance).
+// are exact to the integration tolerance). Time spent per mode is exact from the event times and
+// is kept by the observer; merge losses happen at events and are kept by the system.
 namespace sx {
 enum : std::size_t {
   z,          // buoy centre above still water [m]
@@ -53,10 +54,6 @@ enum : std::size_t {
   q_w,        // int omega dt
   q_tension,  // int T dt
   q_load,     // int c dt (time loaded, c* while sliding)
-  t_coupled,  // time coupled (sliding included)
-  t_stuck,    // time stuck
-  t_sliding,  // time sliding
-  e_loss,     // kinetic energy lost in merges and speed snaps [J]
   count
 };
 }  // namespace sx
@@ -104,6 +101,8 @@ class BuoySystem {
   [[nodiscard]] Mode mode() const { return mode_; }
   [[nodiscard]] bool load_on() const { return load_; }
   [[nodiscard]] double equilibrium_z() const { return z_eq_; }
+  // Kinetic energy lost so far in plastic merges and speed snaps at switching instants [J].
+  [[nodiscard]] double merge_loss() const { return loss_; }
   [[nodiscard]] const std::array<std::uint64_t, event_kind_count>& event_counts() const {
     return events_;
   }
@@ -151,6 +150,7 @@ class BuoySystem {
   Mode mode_ = Mode::stuck;
   bool load_ = false;
   bool shaft_stopped_ = true;   // free mode: shaft at rest (omega held at 0)
+  double loss_ = 0.0;
   std::array<std::uint64_t, event_kind_count> events_{};
 
   // One-entry cache: the guards and samples are evaluated where the last RHS call was.
@@ -231,7 +231,6 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
       const double F = net_force_at_rest(t, x[sx::z]);
       dx[sx::q_tension] = p_.T0 + F;
       dx[sx::q_load] = c;
-      dx[sx::t_stuck] = 1.0;
       return;
     }
     case Mode::free: {
@@ -265,7 +264,6 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
       dx[sx::q_w] = w;
       dx[sx::q_tension] = p_.T0 + pull;
       dx[sx::q_load] = c;
-      dx[sx::t_coupled] = 1.0;
       return;
     }
     case Mode::sliding: {
@@ -280,8 +278,6 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
       dx[sx::q_w] = w;
       dx[sx::q_tension] = p_.T0 + pull;
       dx[sx::q_load] = cs;
-      dx[sx::t_coupled] = 1.0;
-      dx[sx::t_sliding] = 1.0;
       return;
     }
   }

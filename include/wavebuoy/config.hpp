@@ -65,8 +65,8 @@ struct SimConfig {
   double duration = 60.0;  // T_end [s]
   double dt = 0.02;        // fixed step of rk4 [s]
   Scheme scheme = Scheme::adaptive;
-  double rtol = 1e-9;
-  double atol = 1e-9;
+  double rtol = 1e-6;
+  double atol = 1e-8;
   double max_step = 0.0;       // adaptive: largest step [s]; 0 = a twentieth of the wave period
   double output_dt = 0.0;      // time-series sampling interval [s]; 0 = dt
   double average_start = 0.0;  // averaging window start [s]

@@ -18,7 +18,8 @@ inline double sphere_volume(double R) { return 4.0 / 3.0 * pi * R * R * R; }
 inline double submerged_volume(double R, double s) {
   if (s <= -R) return 0.0;
   if (s >= R) return sphere_volume(R);
-  return pi * (2.0 * R * R * R / 3.0 + R * R * s - s * s * s / 3.0);
+  constexpr double third = 1.0 / 3.0;
+  return pi * (R * R * (2.0 * third * R + s) - third * s * s * s);
 }
 
 // MODEL.md §3: buoyancy with the instantaneous free surface as the water level.
@@ -38,24 +39,42 @@ inline double drag(double rho, double Cd, double area, double u) {
   return -0.5 * rho * Cd * area * std::abs(u) * u;
 }
 
-// phi(x) = (e^x - 1 - x) / x^2, accurate for all x (series near 0).
-inline double phi2(double x) {
-  if (std::abs(x) < 1e-2) {
-    return 0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0 + x * (1.0 / 120.0 + x * (1.0 / 720.0 +
-                                                                               x / 5040.0))));
+// psi(x) = (e^x - 1 - x) / x^2 and chi(x) = (e^x - 1 - x - x^2/2) / x^3, both without
+// cancellation (Taylor series for small |x|).
+struct PsiChi {
+  double psi, chi;
+};
+inline PsiChi psi_chi(double x) {
+  if (std::abs(x) < 0.1) {
+    // chi = sum x^n / (n+3)!, psi = 1/2 + x chi
+    const double chi =
+        1.0 / 6.0 +
+        x * (1.0 / 24.0 +
+             x * (1.0 / 120.0 +
+                  x * (1.0 / 720.0 +
+                       x * (1.0 / 5040.0 +
+                            x * (1.0 / 40320.0 +
+                                 x * (1.0 / 362880.0 +
+                                      x * (1.0 / 3628800.0 + x * (1.0 / 39916800.0))))))));
+    return {0.5 + x * chi, chi};
   }
-  return (std::expm1(x) - x) / (x * x);
+  const double e = std::expm1(x) - x;  // e^x - 1 - x
+  const double inv = 1.0 / x;
+  const double psi = e * inv * inv;
+  return {psi, (psi - 0.5) * inv};
 }
 
-// Antiderivative (up to a constant that cancels) of (e^{k(z'-eta)} - 1)(z' - z) in z',
-// written without the 1/k^2 cancellation of MODEL.md's G(z'): H = uw + k u^2 w phi - u^2 phi - w^2/2,
-// u = z' - eta, w = z' - z.
+// Antiderivative in z' of (e^{k(z'-eta)} - 1)(z' - z), up to a constant that cancels between the
+// limits. MODEL.md's G(z') = e^{ku}(w/k - 1/k^2) - w^2/2 (u = z' - eta, w = z' - z) equals
+// x (u w psi(x) - u^2 chi(x)) + (eta - z)/k - 1/k^2 - (eta - z)^2/2 with x = k u; the constant
+// is dropped, so that nothing cancels for small k and the surface limit (u = 0) gives exactly 0.
 inline double fk_antiderivative(double zp, double z, double eta, double k) {
   const double u = zp - eta;
+  if (u == 0.0) return 0.0;
   const double w = zp - z;
-  if (u == 0.0) return -0.5 * w * w;  // the limit at the free surface
-  const double p = phi2(k * u);
-  return u * w + k * u * u * w * p - u * u * p - 0.5 * w * w;
+  const double x = k * u;
+  const PsiChi pc = psi_chi(x);
+  return x * u * (w * pc.psi - u * pc.chi);
 }
 
 // MODEL.md §3, eq. (9): Froude-Krylov residual force of one deep-water component of elevation

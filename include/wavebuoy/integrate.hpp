@@ -30,8 +30,8 @@ struct IntegrationOptions {
   double t0 = 0.0;
   double t1 = 60.0;
   double dt = 0.02;             // fixed step (rk4)
-  double rtol = 1e-9;           // adaptive
-  double atol = 1e-9;
+  double rtol = 1e-6;           // adaptive
+  double atol = 1e-8;
   double max_step = 0.25;       // adaptive
   double output_dt = 0.0;       // 0 = no uniform samples
   std::span<const double> marks;  // sorted times in [t0, t1] reported through Observer::mark

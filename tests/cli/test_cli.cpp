@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out, err;
 };
@@ -36,12 +36,12 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
-Run wavebuoy_cli(const std::string& args, const fs::path& dir) {
+CliRun wavebuoy_cli(const std::string& args, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   const std::string cmd = std::string("cd '") + dir.string() + "' && '" + WAVEBUOY_CLI + "' " +
                           args + " > '" + out.string() + "' 2> '" + err.string() + "'";
   const int status = std::system(cmd.c_str());
-  Run r;
+  CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
@@ -62,7 +62,7 @@ std::size_t file_count(const fs::path& d) {
 
 TEST(Cli, SimulateDefaultsPrintsTheSummary) {
   const fs::path d = scratch("defaults");
-  const Run r = wavebuoy_cli("simulate", d);
+  const CliRun r = wavebuoy_cli("simulate", d);
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* part : {"mean electrical power", "mean generator input", "absorbed by drivetrain",
                            "cable tension", "shaft speed", "time coupled", "loaded / sliding",
@@ -74,7 +74,7 @@ TEST(Cli, SimulateDefaultsPrintsTheSummary) {
 
 TEST(Cli, JsonMatchesTheLibrary) {
   const fs::path d = scratch("json");
-  const Run r = wavebuoy_cli(
+  const CliRun r = wavebuoy_cli(
       "simulate --json --set pto.gear_ratio=2.2 --set control.threshold_rpm=190 --scheme rk4", d);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -90,7 +90,7 @@ TEST(Cli, JsonMatchesTheLibrary) {
 
 TEST(Cli, TimeSeriesFile) {
   const fs::path d = scratch("timeseries");
-  const Run r = wavebuoy_cli("simulate --duration 10 --output-dt 0.1 --timeseries ts.csv", d);
+  const CliRun r = wavebuoy_cli("simulate --duration 10 --output-dt 0.1 --timeseries ts.csv", d);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(d / "ts.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,eta,z,zdot,omega,rpm,tension,p_e,mode,load");
@@ -101,7 +101,7 @@ TEST(Cli, TimeSeriesFile) {
 TEST(Cli, UnknownKeyInFileSuggestsAndWritesNothing) {
   const fs::path d = scratch("unknown");
   std::ofstream(d / "case.toml") << "[pto]\ninertia = 0.2\ngear_ratoi = 2.0\n";
-  const Run r = wavebuoy_cli("simulate --config case.toml --timeseries ts.csv --json", d);
+  const CliRun r = wavebuoy_cli("simulate --config case.toml --timeseries ts.csv --json", d);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "case.toml:3:")) << r.err;
   EXPECT_TRUE(contains(r.err, "pto.gear_ratio")) << r.err;
@@ -112,7 +112,7 @@ TEST(Cli, UnknownKeyInFileSuggestsAndWritesNothing) {
 TEST(Cli, OutOfRangeAndTypeErrorsExitTwo) {
   const fs::path d = scratch("range");
   std::ofstream(d / "heavy.toml") << "[buoy]\nmass = 900.0\n";
-  Run r = wavebuoy_cli("simulate --config heavy.toml", d);
+  CliRun r = wavebuoy_cli("simulate --config heavy.toml", d);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "heavy.toml:2:")) << r.err;
   EXPECT_TRUE(contains(r.err, "float")) << r.err;
@@ -133,15 +133,15 @@ TEST(Cli, OutOfRangeAndTypeErrorsExitTwo) {
 
 TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
   const fs::path d = scratch("config");
-  const Run r = wavebuoy_cli("config", d);
+  const CliRun r = wavebuoy_cli("config", d);
   ASSERT_EQ(r.code, 0) << r.err;
   for (const auto& spec : wavebuoy::config_schema()) {
     const std::string field = spec.key.substr(spec.key.find('.') + 1);
     EXPECT_TRUE(contains(r.out, "\n" + field + " = ")) << spec.key;
   }
   std::ofstream(d / "start.toml") << r.out;
-  const Run a = wavebuoy_cli("simulate --json --config start.toml", d);
-  const Run b = wavebuoy_cli("simulate --json", d);
+  const CliRun a = wavebuoy_cli("simulate --json --config start.toml", d);
+  const CliRun b = wavebuoy_cli("simulate --json", d);
   ASSERT_EQ(a.code, 0) << a.err;
   EXPECT_EQ(a.out, b.out);
 }
@@ -153,7 +153,7 @@ TEST(Cli, ExamplesRun) {
   for (const auto& e : fs::directory_iterator(examples)) {
     if (e.path().extension() != ".toml") continue;
     ++n;
-    const Run r = wavebuoy_cli("simulate --json --config '" + e.path().string() + "'", d);
+    const CliRun r = wavebuoy_cli("simulate --json --config '" + e.path().string() + "'", d);
     EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
   }
   EXPECT_GT(n, 0u);

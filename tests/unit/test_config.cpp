@@ -270,7 +270,7 @@ TEST(ConfigToml, LayoutAndComments) {
   EXPECT_TRUE(contains(text, "[m] (>= 0)\namplitude = 1.0\n"));
   EXPECT_TRUE(contains(text, "(one of: rk4, adaptive)\nscheme = \"adaptive\"\n"));
   EXPECT_TRUE(contains(text, "(true or false)\nfroude_krylov = true\n"));
-  EXPECT_TRUE(contains(text, "(in (0, 0.01])\nrtol = 1e-09\n"));
+  EXPECT_TRUE(contains(text, "(in (0, 0.01])\nrtol = 1e-06\n"));
   EXPECT_TRUE(contains(text, "duration = 60.0\n"));
   EXPECT_TRUE(contains(text, "Load-control threshold L"));
 
@@ -283,7 +283,7 @@ TEST(ConfigToml, GetText) {
   const Config c;
   EXPECT_EQ(get_text(c, "pto.inertia"), "0.1");
   EXPECT_EQ(get_text(c, "sim.duration"), "60.0");
-  EXPECT_EQ(get_text(c, "sim.rtol"), "1e-09");
+  EXPECT_EQ(get_text(c, "sim.rtol"), "1e-06");
   EXPECT_EQ(get_text(c, "hydro.froude_krylov"), "true");
   EXPECT_EQ(get_text(c, "sim.scheme"), "\"adaptive\"");
   EXPECT_EQ(get_text(c, "hydro.drag_model"), "\"absolute\"");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ struct Case {
   std::vector<std::string> overrides;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 Config make(const Case& c) {
   ConfigBuilder b;
   for (const auto& o : c.overrides) b.apply_override(o);
@@ -30,7 +33,7 @@ const std::vector<Case>& cases() {
       // A bare threshold traps the relay on RPM = L: sliding with c* in (0, 1).
       {"threshold_sliding", {"control.threshold_rpm=100"}},
       // Strong start-up torque: long stuck phases, break-away events.
-      {"static_friction", {"generator.start_torque=40", "pto.inertia=0.25"}},
+      {"static_friction", {"generator.start_torque=80", "pto.inertia=0.25"}},
   };
   return all;
 }
@@ -97,7 +100,7 @@ TEST_P(Validation, AdaptiveToleranceConvergence) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, Validation, testing::ValuesIn(cases()),
-                         [](const testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const testing::TestParamInfo<Case>& p) { return p.param.name; });
 
 }  // namespace
 }  // namespace wavebuoy

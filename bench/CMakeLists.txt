@@ -1,0 +1,3 @@
+add_executable(bench_simulate bench_simulate.cpp)
+target_link_libraries(bench_simulate PRIVATE wavebuoy::core benchmark::benchmark)
+target_compile_options(bench_simulate PRIVATE ${WAVEBUOY_WARNINGS})
