@@ -64,6 +64,13 @@ BuoyParams BuoyParams::from_config(const Config& c) {
 BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
   omega_L_ = from_rpm(p_.relay.on_rpm);
   wave_eta_i_.assign(p_.sea.components.size(), 0.0);
+  rho_g_ = p_.rho * p_.g;
+  weight_ = p_.m * p_.g + p_.T0;
+  fk_scale_ = -2.0 * hydro::pi * p_.rho * p_.g;
+  drag_scale_ = 0.5 * p_.rho * p_.Cd;
+  inv_m_ = 1.0 / p_.m;
+  inv_inertia_ = 1.0 / p_.drive.inertia;
+  fast_path_ = p_.sea.components.size() == 1 && p_.sea.depth <= 0.0 && !p_.drag_relative;
   rest_tolerance_ = 1e-9 * (p_.m * p_.g + p_.T0);
   z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
 }
@@ -143,7 +150,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
         loss_ += mg.loss;
         x[sx::v] = mg.v;
         x[sx::w] = mg.omega;
-        const double F = forces(t, x[sx::z], mg.v).net;
+        const double F = net_force(t, x[sx::z], mg.v);
         const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
         if (clutch_force(d, p_.m, F, tau) > 0.0) {
           mode_ = Mode::coupled;
@@ -170,7 +177,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
         if (!p_.relay.has_hysteresis()) {
           // MODEL.md §4: a bare threshold traps the relay on RPM = L when the load decelerates
           // and no load accelerates, i.e. the equivalent load fraction c* lies in (0, 1).
-          const double F = forces(t, x[sx::z], x[sx::v]).net;
+          const double F = net_force(t, x[sx::z], x[sx::v]);
           const double cs = sliding_load_fraction(d, F, omega_L_);
           if (cs > 0.0 && cs < 1.0) {
             loss_ += 0.5 * d.inertia * (x[sx::w] * x[sx::w] - omega_L_ * omega_L_);
@@ -224,7 +231,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
         loss_ += mg.loss;
         x[sx::v] = mg.v;
         x[sx::w] = mg.omega;
-        const double F = forces(t, x[sx::z], mg.v).net;
+        const double F = net_force(t, x[sx::z], mg.v);
         const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
         if (clutch_force(d, p_.m, F, tau) > 0.0) {
           mode_ = Mode::coupled;
@@ -243,7 +250,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
         loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
         settle_at_rest(t, x);
       } else {
-        const double F = forces(t, x[sx::z], v).net;
+        const double F = net_force(t, x[sx::z], v);
         const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
         if (clutch_force(d, p_.m, F, tau) <= 0.0) {
           mode_ = Mode::free;
@@ -274,39 +281,47 @@ void BuoySystem::check(double t, const State& x) const {
   }
 }
 
-Sample BuoySystem::sample(double t, const State& x) const {
+BuoySystem::Probe BuoySystem::probe(double t, const State& x) const {
   const Drivetrain& d = p_.drive;
+  Probe p;
+  p.omega = x[sx::w];
+  p.load = load_ ? 1.0 : 0.0;
+  switch (mode_) {
+    case Mode::stuck:
+      p.tension = p_.T0 + net_force_at_rest(t, x[sx::z]);
+      break;
+    case Mode::free:
+      p.tension = p_.T0;
+      break;
+    case Mode::coupled: {
+      p.omega = d.G * x[sx::v];
+      const double F = net_force(t, x[sx::z], x[sx::v]);
+      p.tension = p_.T0 + clutch_force(d, p_.m, F, shaft_torque(d, p.omega, p.load, true));
+      break;
+    }
+    case Mode::sliding:
+      p.omega = omega_L_;
+      p.load = sliding_fraction(t, x);
+      p.tension = p_.T0 + d.G * shaft_torque(d, p.omega, p.load, true);
+      break;
+  }
+  return p;
+}
+
+Sample BuoySystem::sample(double t, const State& x) const {
+  const Probe p = probe(t, x);
   Sample s;
   s.t = t;
   s.z = x[sx::z];
   s.v = x[sx::v];
-  s.omega = x[sx::w];
+  s.omega = p.omega;
   s.mode = mode_;
-  s.load = load_ ? 1.0 : 0.0;
-  const Forces f = forces(t, s.z, mode_ == Mode::stuck ? 0.0 : s.v);
-  s.eta = f.eta;
-  switch (mode_) {
-    case Mode::stuck:
-      s.tension = p_.T0 + f.net;
-      break;
-    case Mode::free:
-      s.tension = p_.T0;
-      break;
-    case Mode::coupled: {
-      s.omega = d.G * s.v;
-      const double tau = shaft_torque(d, s.omega, s.load, true);
-      s.tension = p_.T0 + clutch_force(d, p_.m, f.net, tau);
-      break;
-    }
-    case Mode::sliding:
-      s.omega = omega_L_;
-      s.load = sliding_load_fraction(d, f.net, omega_L_);
-      s.tension = p_.T0 + d.G * shaft_torque(d, s.omega, s.load, true);
-      break;
-  }
+  s.load = p.load;
+  s.tension = p.tension;
+  wave_at(t);
+  s.eta = wave_eta_;
   s.rpm = to_rpm(s.omega);
-  s.power = electrical_power(d, s.load, s.omega);
+  s.power = electrical_power(p_.drive, s.load, s.omega);
   return s;
 }
-
 }  // namespace wavebuoy

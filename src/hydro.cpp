@@ -25,13 +25,13 @@ double froude_krylov_finite(double rho, double g, double R, double z, double eta
   if (zt <= zb) return 0.0;
   const double half = 0.5 * (zt - zb);
   const double mid = 0.5 * (zt + zb);
-  // cosh(k(u + h)) / cosh(k h) = e^{ku} (1 + e^{-2k(u+h)}) / (1 + e^{-2kh}), u = z' - eta:
-  // no overflow in deep water.
-  const double den = 1.0 + std::exp(-2.0 * k * depth);
+  // cosh(k(u + h)) / cosh(k h) - 1 = (expm1(ku) + q expm1(-ku)) / (1 + q), q = e^{-2kh},
+  // u = z' - eta: no overflow in deep water and no cancellation for small k.
+  const double q = std::exp(-2.0 * k * depth);
+  const double inv_den = 1.0 / (1.0 + q);
   auto integrand = [&](double zp) {
-    const double u = zp - eta;
-    const double ratio = std::exp(k * u) * (1.0 + std::exp(-2.0 * k * (u + depth))) / den;
-    return (ratio - 1.0) * (zp - z);
+    const double ku = k * (zp - eta);
+    return (std::expm1(ku) + q * std::expm1(-ku)) * inv_den * (zp - z);
   };
   double sum = 0.0;
   for (std::size_t i = 0; i < kGlNodes.size(); ++i) {

@@ -90,10 +90,11 @@ class RunObserver {
       rpm_.reset_history();
       return;
     }
-    const Sample s = sys_.sample(t, x);
-    tension_.add(t, s.tension, s.mode);
-    rpm_.add(t, s.rpm, s.mode);
-    peak_speed_ = std::max(peak_speed_, std::abs(s.v));
+    const BuoySystem::Probe p = sys_.probe(t, x);
+    const Mode mode = sys_.mode();
+    tension_.add(t, p.tension, mode);
+    rpm_.add(t, to_rpm(p.omega), mode);
+    peak_speed_ = std::max(peak_speed_, std::abs(x[sx::v]));
   }
   void sample(double t, const BuoyState& x) {
     if (series_ != nullptr) series_->push(sys_.sample(t, x));

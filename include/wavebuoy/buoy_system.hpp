@@ -110,8 +110,10 @@ class BuoySystem {
   // MODEL.md §5: at static equilibrium, at rest, stuck.
   [[nodiscard]] State initial_state();
 
-  // MODEL.md §3: net force on the buoy apart from the clutch.
+  // MODEL.md §3: the forces on the buoy apart from the clutch, term by term.
   [[nodiscard]] Forces forces(double t, double z, double v) const;
+  // Their sum F (the hot path: cached for the last (t, z, z') asked).
+  [[nodiscard]] double net_force(double t, double z, double v) const;
 
   // MODEL.md §4: right-hand side in the current discrete state (mode and load held fixed).
   void operator()(const State& x, State& dxdt, double t) const;
@@ -130,10 +132,15 @@ class BuoySystem {
   // Throws NumericalError naming t and the state if the state is non-finite or runaway.
   void check(double t, const State& x) const;
 
+  // Cable tension and shaft speed at a point (what the observers track for peaks).
+  struct Probe {
+    double tension = 0.0, omega = 0.0, load = 0.0;
+  };
+  [[nodiscard]] Probe probe(double t, const State& x) const;
   [[nodiscard]] Sample sample(double t, const State& x) const;
 
  private:
-  [[nodiscard]] double net_force_at_rest(double t, double z) const { return forces(t, z, 0.0).net; }
+  [[nodiscard]] double net_force_at_rest(double t, double z) const { return net_force(t, z, 0.0); }
   [[nodiscard]] double sliding_fraction(double t, const State& x) const;
   void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }
   void settle_at_rest(double t, State& x);  // static-friction rule at z' = 0, omega = 0
@@ -145,6 +152,12 @@ class BuoySystem {
 
   BuoyParams p_;
   double omega_L_ = 0.0;        // threshold speed [rad/s]
+  double rho_g_ = 0.0;          // rho g
+  double weight_ = 0.0;         // m g + T0
+  double fk_scale_ = 0.0;       // -2 pi rho g
+  double drag_scale_ = 0.0;     // rho C_d / 2
+  double inv_m_ = 0.0;          // 1 / m
+  double inv_inertia_ = 0.0;    // 1 / I
   double rest_tolerance_ = 0.0; // force below which "at rest, F = 0" counts as held [N]
   double z_eq_ = 0.0;
   Mode mode_ = Mode::stuck;
@@ -156,7 +169,8 @@ class BuoySystem {
   // One-entry cache: the guards and samples are evaluated where the last RHS call was.
   mutable double cache_t_ = std::numeric_limits<double>::quiet_NaN();
   mutable double cache_z_ = 0.0, cache_v_ = 0.0;
-  mutable Forces cache_f_{};
+  mutable double cache_net_ = 0.0;
+  bool fast_path_ = false;  // one deep-water component, drag on the buoy velocity
   // Wave elevation at the last time asked (the RK stages share times).
   void wave_at(double t) const;
   mutable double wave_t_ = std::numeric_limits<double>::quiet_NaN();
@@ -183,7 +197,6 @@ inline void BuoySystem::wave_at(double t) const {
 }
 
 inline Forces BuoySystem::forces(double t, double z, double v) const {
-  if (t == cache_t_ && z == cache_z_ && v == cache_v_) return cache_f_;
   wave_at(t);
   const Sea& sea = p_.sea;
   const double eta = wave_eta_;
@@ -191,14 +204,15 @@ inline Forces BuoySystem::forces(double t, double z, double v) const {
   Forces f;
   f.eta = eta;
   const double s = std::clamp(eta - z, -R, R);
-  f.buoyancy = hydro::buoyancy(p_.rho, p_.g, R, s);
+  f.buoyancy = rho_g_ * hydro::submerged_volume(R, s);
   if (p_.froude_krylov) {
     for (std::size_t i = 0; i < sea.components.size(); ++i) {
-      const auto& c = sea.components[i];
-      f.excitation += sea.depth > 0.0
-                          ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z, wave_eta_i_[i], eta,
-                                                        c.k, sea.depth)
-                          : hydro::froude_krylov_deep(p_.rho, p_.g, R, z, wave_eta_i_[i], eta, c.k);
+      const double k = sea.components[i].k;
+      f.excitation += sea.depth > 0.0 ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z,
+                                                                    wave_eta_i_[i], eta, k,
+                                                                    sea.depth)
+                                      : hydro::froude_krylov_deep(p_.rho, p_.g, R, z,
+                                                                  wave_eta_i_[i], eta, k);
     }
   }
   double water_w = 0.0;
@@ -214,12 +228,35 @@ inline Forces BuoySystem::forces(double t, double z, double v) const {
     }
   }
   f.drag = hydro::drag(p_.rho, p_.Cd, hydro::projected_area(R, s), v - water_w);
-  f.net = f.buoyancy + f.excitation + f.drag - p_.m * p_.g - p_.T0;
+  f.net = f.buoyancy + f.excitation + f.drag - weight_;
+  return f;
+}
+
+inline double BuoySystem::net_force(double t, double z, double v) const {
+  if (t == cache_t_ && z == cache_z_ && v == cache_v_) return cache_net_;
+  double net;
+  if (fast_path_) {
+    // The same terms as forces(), for the paper's case: one deep-water component.
+    wave_at(t);
+    const double eta = wave_eta_;
+    const double R = p_.R;
+    const double s = std::clamp(eta - z, -R, R);
+    net = rho_g_ * hydro::submerged_volume(R, s) - weight_;
+    if (p_.froude_krylov && eta > z - R) {
+      const double k = p_.sea.components[0].k;
+      net += fk_scale_ * eta *
+             (hydro::fk_antiderivative(std::min(eta, z + R), z, eta, k) -
+              hydro::fk_antiderivative(z - R, z, eta, k));
+    }
+    net -= drag_scale_ * hydro::projected_area(R, s) * std::abs(v) * v;
+  } else {
+    net = forces(t, z, v).net;
+  }
   cache_t_ = t;
   cache_z_ = z;
   cache_v_ = v;
-  cache_f_ = f;
-  return f;
+  cache_net_ = net;
+  return net;
 }
 
 inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
@@ -236,10 +273,10 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
     case Mode::free: {
       const double v = x[sx::v];
       dx[sx::z] = v;
-      dx[sx::v] = forces(t, x[sx::z], v).net / p_.m;
+      dx[sx::v] = net_force(t, x[sx::z], v) * inv_m_;
       if (!shaft_stopped_) {
         const double w = x[sx::w];
-        dx[sx::w] = -shaft_torque(d, w, c, true) / d.inertia;
+        dx[sx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
         dx[sx::q_cw2] = c * w * w;
         dx[sx::q_w2] = w * w;
         dx[sx::q_w] = w;
@@ -251,7 +288,7 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
     case Mode::coupled: {
       const double v = x[sx::v];
       const double w = d.G * v;
-      const double F = forces(t, x[sx::z], v).net;
+      const double F = net_force(t, x[sx::z], v);
       const double tau = shaft_torque(d, w, c, true);
       const double a = coupled_acceleration(d, p_.m, F, tau);
       const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
@@ -284,7 +321,7 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
 }
 
 inline double BuoySystem::sliding_fraction(double t, const State& x) const {
-  return sliding_load_fraction(p_.drive, forces(t, x[sx::z], x[sx::v]).net, omega_L_);
+  return sliding_load_fraction(p_.drive, net_force(t, x[sx::z], x[sx::v]), omega_L_);
 }
 
 inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
@@ -308,7 +345,7 @@ inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
     }
     case Mode::coupled: {
       const double v = x[sx::v];
-      const double F = forces(t, x[sx::z], v).net;
+      const double F = net_force(t, x[sx::z], v);
       g[0] = clutch_force(d, p_.m, F, shaft_torque(d, d.G * v, load_ ? 1.0 : 0.0, true));
       g[1] = v;
       if (!relay_active()) return 2;

@@ -255,7 +255,7 @@ std::vector<FkCase> fk_cases(const std::vector<double>& ks) {
   return cases;
 }
 
-TEST(FroudeKrylovDeep, MatchesQuadratureOfModelIntegral) {
+TEST(HydroFroudeKrylovDeep, MatchesQuadratureOfModelIntegral) {
   int partly = 0, fully = 0, airborne = 0;
   for (const FkCase& c : fk_cases({0.01, 0.1, 0.160972, 0.5, 1.0, 2.5, 5.0})) {
     const double F = hydro::froude_krylov_deep(kRho, kG, kR, c.z, c.eta_i, c.eta, c.k);
@@ -274,7 +274,7 @@ TEST(FroudeKrylovDeep, MatchesQuadratureOfModelIntegral) {
   EXPECT_GT(airborne, 10);
 }
 
-TEST(FroudeKrylovDeep, TinyWavenumberKeepsRelativeAccuracy) {
+TEST(HydroFroudeKrylovDeep, TinyWavenumberKeepsRelativeAccuracy) {
   // k = 1e-6: MODEL.md's closed form G(z') has 1/k^2 terms that cancel; the library's must not.
   for (const FkCase& c : fk_cases({1e-6})) {
     if (c.eta <= c.z - kR || c.eta_i == 0.0) continue;
@@ -286,7 +286,7 @@ TEST(FroudeKrylovDeep, TinyWavenumberKeepsRelativeAccuracy) {
   }
 }
 
-TEST(FroudeKrylovDeep, TinyWavenumberAsymptote) {
+TEST(HydroFroudeKrylovDeep, TinyWavenumberAsymptote) {
   // As k -> 0: F -> -2 pi rho g eta_i k int (z' - eta)(z' - z) dz' (+ O(k^2)). Fully submerged,
   // centre at depth d below eta: int_{-R}^{R} (w - d) w dw = 2R^3/3, so F ~ -2 pi rho g eta k 2R^3/3.
   const double k = 1e-7;
@@ -297,7 +297,7 @@ TEST(FroudeKrylovDeep, TinyWavenumberAsymptote) {
   EXPECT_LT(F, 0.0);  // a crest pushes down on a deep sphere relative to the stretched hydrostatics
 }
 
-TEST(FroudeKrylovDeep, ZeroComponentOrAirborneGivesZero) {
+TEST(HydroFroudeKrylovDeep, ZeroComponentOrAirborneGivesZero) {
   EXPECT_EQ(hydro::froude_krylov_deep(kRho, kG, kR, 0.0, 0.0, 0.3, 0.16), 0.0);
   EXPECT_EQ(hydro::froude_krylov_deep(kRho, kG, kR, 1.0, 0.4, 0.4, 0.16), 0.0);  // eta < z - R
   EXPECT_EQ(hydro::froude_krylov_deep(kRho, kG, kR, 1.0, 0.5, 0.5, 0.16), 0.0);  // touching
@@ -307,7 +307,7 @@ TEST(FroudeKrylovDeep, ZeroComponentOrAirborneGivesZero) {
   EXPECT_NEAR(f2, 3.0 * f1, 1e-12 * std::abs(f2));
 }
 
-TEST(FroudeKrylovDeep, ContinuousAtTheSphereTop) {
+TEST(HydroFroudeKrylovDeep, ContinuousAtTheSphereTop) {
   // Across eta = z + R the upper limit switches from eta to z + R: the force is continuous.
   const double z = 0.1, k = 0.5;
   const double below = hydro::froude_krylov_deep(kRho, kG, kR, z, 0.6, z + kR - 1e-9, k);
@@ -318,7 +318,7 @@ TEST(FroudeKrylovDeep, ContinuousAtTheSphereTop) {
 // ---------------------------------------------------------------------------------------------
 // Froude-Krylov, finite depth (MODEL.md §2/§3).
 
-TEST(FroudeKrylovFinite, MatchesQuadratureOfCoshProfile) {
+TEST(HydroFroudeKrylovFinite, MatchesQuadratureOfCoshProfile) {
   int checked = 0;
   for (double h : {2.5, 4.0, 10.0, 40.0}) {
     for (const FkCase& c : fk_cases({0.02, 0.160972, 0.7, 2.0, 5.0})) {
@@ -337,7 +337,7 @@ TEST(FroudeKrylovFinite, MatchesQuadratureOfCoshProfile) {
   EXPECT_GT(checked, 500);
 }
 
-TEST(FroudeKrylovFinite, TendsToDeepResultAsDepthGrows) {
+TEST(HydroFroudeKrylovFinite, TendsToDeepResultAsDepthGrows) {
   const double k = wavenumber(2.0 * kPi * 0.2, kG, 0.0);  // Table 1
   for (const FkCase& c : fk_cases({k})) {
     if (c.eta <= c.z - kR || c.eta_i == 0.0) continue;
@@ -356,7 +356,7 @@ TEST(FroudeKrylovFinite, TendsToDeepResultAsDepthGrows) {
   }
 }
 
-TEST(FroudeKrylovFinite, DeepOceanDepthDoesNotOverflow) {
+TEST(HydroFroudeKrylovFinite, DeepOceanDepthDoesNotOverflow) {
   // MODEL.md §2 finite depth h is any positive depth (the configuration accepts wave.depth =
   // 5000 m). With k h > ~710, cosh(k h) overflows; the profile cosh(k(z'-eta+h))/cosh(kh) is still
   // e^{k(z'-eta)} to double precision, so the force must equal the deep-water one.
@@ -417,7 +417,7 @@ TEST(HydroDrag, ProjectedArea) {
 // ---------------------------------------------------------------------------------------------
 // Waves (MODEL.md §2).
 
-TEST(Waves, DeepWaterWavenumber) {
+TEST(HydroWaves, DeepWaterWavenumber) {
   const double w = 2.0 * kPi * 0.2;
   EXPECT_DOUBLE_EQ(deep_water_wavenumber(w, kG), w * w / kG);
   EXPECT_NEAR(wavenumber(w, kG, 0.0), 0.160972, 1e-6);
@@ -427,7 +427,7 @@ TEST(Waves, DeepWaterWavenumber) {
   EXPECT_NEAR(wavenumber(w, kG, 500.0), w * w / kG, 1e-15);
 }
 
-TEST(Waves, FiniteDepthSatisfiesDispersionRelation) {
+TEST(HydroWaves, FiniteDepthSatisfiesDispersionRelation) {
   for (double w : {0.05, 0.3, 2.0 * kPi * 0.2, 1.0, 2.0, 4.0}) {
     for (double h : {0.2, 1.0, 3.0, 10.0, 30.0, 100.0}) {
       const double k = wavenumber(w, kG, h);
@@ -439,7 +439,7 @@ TEST(Waves, FiniteDepthSatisfiesDispersionRelation) {
   }
 }
 
-TEST(Waves, ShallowWaterLimit) {
+TEST(HydroWaves, ShallowWaterLimit) {
   // k h << 1: tanh x = x - x^3/3 gives k = k0 (1 + (k0 h)^2 / 6 + O((k0 h)^4)), k0 = w / sqrt(g h).
   for (double h : {0.05, 0.5, 2.0}) {
     const double w = 0.002;
@@ -450,7 +450,7 @@ TEST(Waves, ShallowWaterLimit) {
   }
 }
 
-TEST(Waves, RampValueAndRate) {
+TEST(HydroWaves, RampValueAndRate) {
   const Ramp ramp{10.0};
   EXPECT_EQ(ramp.value(0.0), 0.0);
   EXPECT_EQ(ramp.value(-3.0), 0.0);
@@ -481,7 +481,7 @@ TEST(Waves, RampValueAndRate) {
   }
 }
 
-TEST(Waves, RegularSeaIsASine) {
+TEST(HydroWaves, RegularSeaIsASine) {
   const double A = 1.3, F = 0.2, phase = 0.4;
   const Sea sea = Sea::regular(A, F, phase, kG, 0.0, 0.0);
   ASSERT_EQ(sea.components.size(), 1u);
@@ -506,7 +506,7 @@ TEST(Waves, RegularSeaIsASine) {
   EXPECT_EQ(shallow.depth, 8.0);
 }
 
-TEST(Waves, RampedSeaRateIsTheDerivative) {
+TEST(HydroWaves, RampedSeaRateIsTheDerivative) {
   const Sea sea = Sea::regular(0.8, 0.25, 0.3, kG, 0.0, 12.0);
   EXPECT_EQ(sea.at(0.0).eta, 0.0);
   for (int i = 1; i < 150; ++i) {
