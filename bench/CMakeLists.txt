@@ -1,3 +1,7 @@
 add_executable(bench_simulate bench_simulate.cpp)
 target_link_libraries(bench_simulate PRIVATE wavebuoy::core benchmark::benchmark)
 target_compile_options(bench_simulate PRIVATE ${WAVEBUOY_WARNINGS})
+
+add_executable(convergence convergence.cpp)
+target_link_libraries(convergence PRIVATE wavebuoy::core fmt::fmt)
+target_compile_options(convergence PRIVATE ${WAVEBUOY_WARNINGS})

@@ -17,6 +17,7 @@ wavebuoy_test(test_drivetrain unit unit/test_drivetrain.cpp)
 wavebuoy_test(test_integrators unit unit/test_integrators.cpp)
 wavebuoy_test(test_simulate unit unit/test_simulate.cpp)
 wavebuoy_test(test_io unit unit/test_io.cpp)
+wavebuoy_test(test_alloc unit unit/test_alloc.cpp)
 wavebuoy_test(test_validation validation validation/test_energy_convergence.cpp)
 
 if(WAVEBUOY_BUILD_APPS)

@@ -131,6 +131,20 @@ TEST(Cli, OutOfRangeAndTypeErrorsExitTwo) {
   EXPECT_TRUE(contains(r.err, "/nonexistent_dir/x.csv")) << r.err;
 }
 
+TEST(Cli, RunawayStopsWithTimeAndState) {
+  const fs::path d = scratch("runaway");
+  // A 10 g buoy with a tiny flywheel is far too stiff for RK4 at dt = 0.02 s: it blows up.
+  const CliRun r = wavebuoy_cli(
+      "simulate --scheme rk4 --set buoy.mass=0.01 --set pto.spool_tension=0 "
+      "--set pto.inertia=0.0001 --timeseries ts.csv",
+      d);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.err, "at t = ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "z = ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "mode = ")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "ts.csv"));
+}
+
 TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
   const fs::path d = scratch("config");
   const CliRun r = wavebuoy_cli("config", d);
