@@ -9,7 +9,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$root/build"
 jobs=$(nproc 2>/dev/null || echo 2)
 
-bash "$root/scripts/deps.sh"
+bash "$root/scripts/deps.sh" >&2
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release \
   -DWAVEBUOY_BUILD_APPS=ON -DWAVEBUOY_BUILD_TESTS=ON >&2

@@ -63,7 +63,10 @@ BuoyParams BuoyParams::from_config(const Config& c) {
 
 BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
   omega_L_ = from_rpm(p_.relay.on_rpm);
-  wave_eta_i_.assign(p_.sea.components.size(), 0.0);
+  wave_rows_.assign(4 * p_.sea.components.size(), 0.0);
+  rotor_cos_.assign(p_.sea.components.size(), 0.0);
+  rotor_sin_.assign(p_.sea.components.size(), 0.0);
+  stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
   rho_g_ = p_.rho * p_.g;
   weight_ = p_.m * p_.g + p_.T0;
   fk_scale_ = -2.0 * hydro::pi * p_.rho * p_.g;
@@ -86,6 +89,7 @@ BuoyState BuoySystem::initial_state() {
   loss_ = 0.0;
   cache_t_ = std::numeric_limits<double>::quiet_NaN();
   wave_t_ = std::numeric_limits<double>::quiet_NaN();
+  stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
   const double F = net_force_at_rest(0.0, z_eq_);
   if (F < -rest_tolerance_) {
     mode_ = Mode::free;  // the wave starts by pulling the surface down: the buoy falls
@@ -197,6 +201,50 @@ void BuoySystem::handle(int guard, double t, State& x) {
       load_ = guard == 1;  // c* > 1: full load and the RPM rises; c* < 0: no load, it falls
       return;
   }
+}
+
+// MODEL.md §2 at the RK4 stage times (the same expressions as Boost.Odeint's stage times,
+// t + c dt, so that the lookups in wave_at match exactly): sin/cos at t, then rotations by h/2.
+void BuoySystem::prepare_fixed_step(double t, double h) const {
+  const Sea& sea = p_.sea;
+  const std::size_t n = sea.components.size();
+  if (h != rotor_h_) {
+    for (std::size_t i = 0; i < n; ++i) {
+      rotor_cos_[i] = std::cos(sea.components[i].omega * (0.5 * h));
+      rotor_sin_[i] = std::sin(sea.components[i].omega * (0.5 * h));
+    }
+    rotor_h_ = h;
+  }
+  const std::array<double, 3> times{t, t + 0.5 * h, t + 1.0 * h};
+  double r0 = 1.0, r1 = 1.0, r2 = 1.0;
+  if (sea.ramp.duration > 0.0 && t < sea.ramp.duration) {
+    r0 = sea.ramp.value(times[0]);
+    r1 = sea.ramp.value(times[1]);
+    r2 = sea.ramp.value(times[2]);
+  }
+  double e0 = 0.0, e1 = 0.0, e2 = 0.0;
+  double* rows = wave_rows_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& c = sea.components[i];
+    const double ph = c.omega * t + c.phase;
+    const double s0 = std::sin(ph), c0 = std::cos(ph);
+    const double rc = rotor_cos_[i], rs = rotor_sin_[i];
+    const double s1 = s0 * rc + c0 * rs;
+    const double c1 = c0 * rc - s0 * rs;
+    const double s2 = s1 * rc + c1 * rs;
+    const double a0 = r0 * c.amplitude * s0, a1 = r1 * c.amplitude * s1,
+                 a2 = r2 * c.amplitude * s2;
+    rows[i] = a0;
+    rows[n + i] = a1;
+    rows[2 * n + i] = a2;
+    e0 += a0;
+    e1 += a1;
+    e2 += a2;
+  }
+  const std::array<double, 3> eta{e0, e1, e2};
+  stage_t_ = times;
+  stage_eta_ = eta;
+  wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the stage rows were rewritten
 }
 
 // MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step.

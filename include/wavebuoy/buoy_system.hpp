@@ -128,6 +128,9 @@ class BuoySystem {
 
   // MODEL.md §5, the paper's scheme: re-decide mode and load after a fixed step.
   void after_fixed_step(double t, State& x);
+  // Optional hook of the fixed-step integrator, called before each step from t of size h: the
+  // wave at the RK4 stage times t, t + h/2, t + h from one sine/cosine per component (§2).
+  void prepare_fixed_step(double t, double h) const;
 
   // Throws NumericalError naming t and the state if the state is non-finite or runaway.
   void check(double t, const State& x) const;
@@ -175,7 +178,13 @@ class BuoySystem {
   void wave_at(double t) const;
   mutable double wave_t_ = std::numeric_limits<double>::quiet_NaN();
   mutable double wave_eta_ = 0.0;
-  mutable std::vector<double> wave_eta_i_;
+  mutable const double* wave_eta_i_ = nullptr;  // per component, into wave_rows_
+  // Rows of per-component elevations: 0-2 the fixed-step stage times, 3 any other time.
+  mutable std::vector<double> wave_rows_;
+  mutable std::array<double, 3> stage_t_{};
+  mutable std::array<double, 3> stage_eta_{};
+  mutable double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
+  mutable std::vector<double> rotor_cos_, rotor_sin_;  // cos, sin of omega_i h / 2
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -183,16 +192,27 @@ class BuoySystem {
 
 inline void BuoySystem::wave_at(double t) const {
   if (t == wave_t_) return;
+  const std::size_t n = p_.sea.components.size();
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (t == stage_t_[k]) {
+      wave_eta_ = stage_eta_[k];
+      wave_eta_i_ = wave_rows_.data() + k * n;
+      wave_t_ = t;
+      return;
+    }
+  }
   const Sea& sea = p_.sea;
   const double ramp = sea.ramp.value(t);
+  double* row = wave_rows_.data() + 3 * n;
   double eta = 0.0;
-  for (std::size_t i = 0; i < sea.components.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const auto& c = sea.components[i];
     const double e = ramp * c.amplitude * std::sin(c.omega * t + c.phase);
-    wave_eta_i_[i] = e;
+    row[i] = e;
     eta += e;
   }
   wave_eta_ = eta;
+  wave_eta_i_ = row;
   wave_t_ = t;
 }
 

@@ -4,6 +4,7 @@
 //   void handle(int i, double t, State& x);                         // switching rule for guard i
 //   void after_fixed_step(double t, State& x);                      // fixed-step re-decision
 //   void check(double t, const State& x) const;                     // throws on runaway
+//   void prepare_fixed_step(double t, double h) const;              // optional, before a step
 // An Observer provides
 //   void point(double t, const State& x);   // every accepted point, both sides of every event
 //   void sample(double t, const State& x);  // the uniform output grid (if output_dt > 0)
@@ -130,7 +131,12 @@ IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOpt
   for (std::size_t i = 1; i <= n; ++i) {
     const double t_prev = opt.t0 + static_cast<double>(i - 1) * opt.dt;
     const double t = (i == n) ? opt.t1 : opt.t0 + static_cast<double>(i) * opt.dt;
-    stepper.do_step(rhs, x, t_prev, t - t_prev);
+    // The nominal step (the grid t0 + i dt only rounds differently), the last one lands on t1.
+    const double h = (i == n) ? t - t_prev : opt.dt;
+    if constexpr (requires { sys.prepare_fixed_step(t_prev, h); }) {
+      sys.prepare_fixed_step(t_prev, h);
+    }
+    stepper.do_step(rhs, x, t_prev, h);
     sys.after_fixed_step(t, x);
     sys.check(t, x);
     ++stats.steps;
