@@ -18,7 +18,7 @@ target_compile_features(wavebuoy_core PUBLIC cxx_std_20)
 target_link_libraries(wavebuoy_core
   PUBLIC nlohmann_json::nlohmann_json Boost::headers
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
-target_compile_options(wavebuoy_core PRIVATE ${WAVEBUOY_WARNINGS})
+target_compile_options(wavebuoy_core PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
 configure_file(${PROJECT_SOURCE_DIR}/include/wavebuoy/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wavebuoy)

@@ -37,6 +37,43 @@ const char* event_name(EventKind kind) {
   return "?";
 }
 
+// MODEL.md §3: every force term, for any sea.
+Forces BuoySystem::forces(double t, double z, double v) const {
+  wave_at(t);
+  const Sea& sea = p_.sea;
+  const double eta = wave_eta_;
+  const double R = p_.R;
+  Forces f;
+  f.eta = eta;
+  const double s = std::clamp(eta - z, -R, R);
+  f.buoyancy = rho_g_ * hydro::submerged_volume(R, s);
+  if (p_.froude_krylov) {
+    for (std::size_t i = 0; i < sea.components.size(); ++i) {
+      const double k = sea.components[i].k;
+      f.excitation += sea.depth > 0.0 ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z,
+                                                                    wave_eta_i_[i], eta, k,
+                                                                    sea.depth)
+                                      : hydro::froude_krylov_deep(p_.rho, p_.g, R, z,
+                                                                  wave_eta_i_[i], eta, k);
+    }
+  }
+  double water_w = 0.0;
+  if (p_.drag_relative) {
+    // Vertical particle velocity at the centre (Wheeler-stretched, clamped to the surface).
+    const double zc = std::min(z, eta);
+    const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
+    for (const auto& c : sea.components) {
+      const double ph = c.omega * t + c.phase;
+      const double rate =
+          c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
+      water_w += rate * std::exp(c.k * (zc - eta));
+    }
+  }
+  f.drag = hydro::drag(p_.rho, p_.Cd, hydro::projected_area(R, s), v - water_w);
+  f.net = f.buoyancy + f.excitation + f.drag - weight_;
+  return f;
+}
+
 // MODEL.md §1: parameters from the configuration.
 BuoyParams BuoyParams::from_config(const Config& c) {
   BuoyParams p;
@@ -66,6 +103,8 @@ BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
   wave_rows_.assign(4 * p_.sea.components.size(), 0.0);
   rotor_cos_.assign(p_.sea.components.size(), 0.0);
   rotor_sin_.assign(p_.sea.components.size(), 0.0);
+  rotor_s_end_.assign(p_.sea.components.size(), 0.0);
+  rotor_c_end_.assign(p_.sea.components.size(), 0.0);
   stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
   rho_g_ = p_.rho * p_.g;
   weight_ = p_.m * p_.g + p_.T0;
@@ -74,6 +113,7 @@ BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
   inv_m_ = 1.0 / p_.m;
   inv_inertia_ = 1.0 / p_.drive.inertia;
   fast_path_ = p_.sea.components.size() == 1 && p_.sea.depth <= 0.0 && !p_.drag_relative;
+  k0_ = p_.sea.components.empty() ? 0.0 : p_.sea.components[0].k;
   rest_tolerance_ = 1e-9 * (p_.m * p_.g + p_.T0);
   z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
 }
@@ -90,6 +130,7 @@ BuoyState BuoySystem::initial_state() {
   cache_t_ = std::numeric_limits<double>::quiet_NaN();
   wave_t_ = std::numeric_limits<double>::quiet_NaN();
   stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
+  rotor_steps_ = 32;  // the first step starts from an exact sine/cosine
   const double F = net_force_at_rest(0.0, z_eq_);
   if (F < -rest_tolerance_) {
     mode_ = Mode::free;  // the wave starts by pulling the surface down: the buoy falls
@@ -222,16 +263,30 @@ void BuoySystem::prepare_fixed_step(double t, double h) const {
     r1 = sea.ramp.value(times[1]);
     r2 = sea.ramp.value(times[2]);
   }
+  // Consecutive steps continue the rotation from the previous step's end (it lies within a few
+  // ulps of t); an exact sine/cosine every 32 steps keeps the rounding drift below ~1e-14.
+  const bool continue_rotation =
+      rotor_steps_ < 32 && h == rotor_h_ && std::abs(t - rotor_t_end_) <= 1e-15 * (1.0 + t);
+  rotor_steps_ = continue_rotation ? rotor_steps_ + 1 : 0;
   double e0 = 0.0, e1 = 0.0, e2 = 0.0;
   double* rows = wave_rows_.data();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = sea.components[i];
-    const double ph = c.omega * t + c.phase;
-    const double s0 = std::sin(ph), c0 = std::cos(ph);
+    double s0, c0;
+    if (continue_rotation) {
+      s0 = rotor_s_end_[i];
+      c0 = rotor_c_end_[i];
+    } else {
+      const double ph = c.omega * t + c.phase;
+      s0 = std::sin(ph);
+      c0 = std::cos(ph);
+    }
     const double rc = rotor_cos_[i], rs = rotor_sin_[i];
     const double s1 = s0 * rc + c0 * rs;
     const double c1 = c0 * rc - s0 * rs;
     const double s2 = s1 * rc + c1 * rs;
+    rotor_s_end_[i] = s2;
+    rotor_c_end_[i] = c1 * rc - s1 * rs;
     const double a0 = r0 * c.amplitude * s0, a1 = r1 * c.amplitude * s1,
                  a2 = r2 * c.amplitude * s2;
     rows[i] = a0;
@@ -242,6 +297,7 @@ void BuoySystem::prepare_fixed_step(double t, double h) const {
     e2 += a2;
   }
   const std::array<double, 3> eta{e0, e1, e2};
+  rotor_t_end_ = times[2];
   stage_t_ = times;
   stage_eta_ = eta;
   wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the stage rows were rewritten
@@ -315,18 +371,15 @@ void BuoySystem::after_fixed_step(double t, State& x) {
   set_load(p_.relay.next(load_, to_rpm(x[sx::w])));
 }
 
-void BuoySystem::check(double t, const State& x) const {
+void BuoySystem::fail_check(double t, const State& x) const {
   const double z = x[sx::z], v = x[sx::v], w = x[sx::w];
   const bool finite = std::isfinite(z) && std::isfinite(v) && std::isfinite(w) &&
                       std::isfinite(x[sx::e_abs]) && std::isfinite(x[sx::q_tension]);
-  const bool runaway = std::abs(z) > 1e3 || std::abs(v) > 1e3 || std::abs(w) > 1e6;
-  if (!finite || runaway) {
-    throw NumericalError(
-        t, fmt::format("{} state at t = {:.6g} s: z = {:.6g} m, z' = {:.6g} m/s, omega = {:.6g} "
-                       "rad/s, mode = {}, load = {}",
-                       finite ? "runaway" : "non-finite", t, z, v, w, mode_name(mode_),
-                       load_ ? "on" : "off"));
-  }
+  throw NumericalError(
+      t, fmt::format("{} state at t = {:.6g} s: z = {:.6g} m, z' = {:.6g} m/s, omega = {:.6g} "
+                     "rad/s, mode = {}, load = {}",
+                     finite ? "runaway" : "non-finite", t, z, v, w, mode_name(mode_),
+                     load_ ? "on" : "off"));
 }
 
 BuoySystem::Probe BuoySystem::probe(double t, const State& x) const {

@@ -34,38 +34,31 @@ namespace {
 class PeakTracker {
  public:
   void add(double t, double value, Mode mode) {
-    if (n_ > 0 && t == t_[2]) n_ = 0;  // an event: the solution may jump, restart the fit
-    shift(t, value, mode);
-    peak_ = std::max(peak_, value);
-    if (n_ >= 3 && m_[0] == m_[1] && m_[1] == m_[2] && v_[1] >= v_[0] && v_[1] >= v_[2]) {
-      const double h1 = t_[1] - t_[0], h2 = t_[2] - t_[1];
-      if (h1 > 0.0 && h2 > 0.0) {
-        // Divided differences of the interpolating parabola.
-        const double d1 = (v_[1] - v_[0]) / h1, d2 = (v_[2] - v_[1]) / h2;
-        const double a = (d2 - d1) / (h1 + h2);
-        if (a < 0.0) {
-          const double b = d1 - a * (t_[0] + t_[1]);
-          const double tv = -b / (2.0 * a);
-          if (tv > t_[0] && tv < t_[2]) {
-            const double val = v_[0] + (tv - t_[0]) * (d1 + a * (tv - t_[1]));
-            peak_ = std::max(peak_, val);
-          }
-        }
-      }
-    }
+    if (n_ > 0 && (t == t2_ || mode != m2_)) n_ = 0;  // an event: the solution may jump
+    t0_ = t1_; v0_ = v1_;
+    t1_ = t2_; v1_ = v2_;
+    t2_ = t; v2_ = value; m2_ = mode;
+    if (n_ < 3) ++n_;
+    if (value > peak_) peak_ = value;
+    if (n_ == 3 && v1_ >= v0_ && v1_ >= v2_) refine();
   }
   void reset_history() { n_ = 0; }
   [[nodiscard]] double peak() const { return peak_; }
 
  private:
-  void shift(double t, double v, Mode m) {
-    t_[0] = t_[1]; v_[0] = v_[1]; m_[0] = m_[1];
-    t_[1] = t_[2]; v_[1] = v_[2]; m_[1] = m_[2];
-    t_[2] = t; v_[2] = v; m_[2] = m;
-    n_ = std::min(n_ + 1, 3);
+  // The three points of one mode have an interior maximum: the interpolating parabola's vertex.
+  void refine() {
+    const double h1 = t1_ - t0_, h2 = t2_ - t1_;
+    if (!(h1 > 0.0 && h2 > 0.0)) return;
+    const double d1 = (v1_ - v0_) / h1, d2 = (v2_ - v1_) / h2;
+    const double a = (d2 - d1) / (h1 + h2);
+    if (!(a < 0.0)) return;
+    const double b = d1 - a * (t0_ + t1_);
+    const double tv = -b / (2.0 * a);
+    if (tv > t0_ && tv < t2_) peak_ = std::max(peak_, v0_ + (tv - t0_) * (d1 + a * (tv - t1_)));
   }
-  std::array<double, 3> t_{}, v_{};
-  std::array<Mode, 3> m_{};
+  double t0_ = 0.0, t1_ = 0.0, t2_ = 0.0, v0_ = 0.0, v1_ = 0.0, v2_ = 0.0;
+  Mode m2_ = Mode::stuck;
   int n_ = 0;
   double peak_ = -std::numeric_limits<double>::infinity();
 };

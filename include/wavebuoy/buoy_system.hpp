@@ -133,7 +133,13 @@ class BuoySystem {
   void prepare_fixed_step(double t, double h) const;
 
   // Throws NumericalError naming t and the state if the state is non-finite or runaway.
-  void check(double t, const State& x) const;
+  void check(double t, const State& x) const {
+    // Written so that NaN fails every comparison.
+    const bool ok = std::abs(x[sx::z]) <= 1e3 && std::abs(x[sx::v]) <= 1e3 &&
+                    std::abs(x[sx::w]) <= 1e6 && std::abs(x[sx::e_abs]) <= 1e300 &&
+                    std::abs(x[sx::q_tension]) <= 1e300;
+    if (!ok) fail_check(t, x);
+  }
 
   // Cable tension and shaft speed at a point (what the observers track for peaks).
   struct Probe {
@@ -146,6 +152,7 @@ class BuoySystem {
   [[nodiscard]] double net_force_at_rest(double t, double z) const { return net_force(t, z, 0.0); }
   [[nodiscard]] double sliding_fraction(double t, const State& x) const;
   void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }
+  [[noreturn]] void fail_check(double t, const State& x) const;
   void settle_at_rest(double t, State& x);  // static-friction rule at z' = 0, omega = 0
   void set_load(bool on) {
     if (on != load_) count(on ? EventKind::load_on : EventKind::load_off);
@@ -174,6 +181,7 @@ class BuoySystem {
   mutable double cache_z_ = 0.0, cache_v_ = 0.0;
   mutable double cache_net_ = 0.0;
   bool fast_path_ = false;  // one deep-water component, drag on the buoy velocity
+  double k0_ = 0.0;         // its wavenumber
   // Wave elevation at the last time asked (the RK stages share times).
   void wave_at(double t) const;
   mutable double wave_t_ = std::numeric_limits<double>::quiet_NaN();
@@ -185,6 +193,9 @@ class BuoySystem {
   mutable std::array<double, 3> stage_eta_{};
   mutable double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
   mutable std::vector<double> rotor_cos_, rotor_sin_;  // cos, sin of omega_i h / 2
+  mutable std::vector<double> rotor_s_end_, rotor_c_end_;  // sin, cos at the last step's end
+  mutable double rotor_t_end_ = std::numeric_limits<double>::quiet_NaN();
+  mutable int rotor_steps_ = 32;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -216,42 +227,6 @@ inline void BuoySystem::wave_at(double t) const {
   wave_t_ = t;
 }
 
-inline Forces BuoySystem::forces(double t, double z, double v) const {
-  wave_at(t);
-  const Sea& sea = p_.sea;
-  const double eta = wave_eta_;
-  const double R = p_.R;
-  Forces f;
-  f.eta = eta;
-  const double s = std::clamp(eta - z, -R, R);
-  f.buoyancy = rho_g_ * hydro::submerged_volume(R, s);
-  if (p_.froude_krylov) {
-    for (std::size_t i = 0; i < sea.components.size(); ++i) {
-      const double k = sea.components[i].k;
-      f.excitation += sea.depth > 0.0 ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z,
-                                                                    wave_eta_i_[i], eta, k,
-                                                                    sea.depth)
-                                      : hydro::froude_krylov_deep(p_.rho, p_.g, R, z,
-                                                                  wave_eta_i_[i], eta, k);
-    }
-  }
-  double water_w = 0.0;
-  if (p_.drag_relative) {
-    // Vertical particle velocity at the centre (Wheeler-stretched, clamped to the surface).
-    const double zc = std::min(z, eta);
-    const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
-    for (const auto& c : sea.components) {
-      const double ph = c.omega * t + c.phase;
-      const double rate =
-          c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
-      water_w += rate * std::exp(c.k * (zc - eta));
-    }
-  }
-  f.drag = hydro::drag(p_.rho, p_.Cd, hydro::projected_area(R, s), v - water_w);
-  f.net = f.buoyancy + f.excitation + f.drag - weight_;
-  return f;
-}
-
 inline double BuoySystem::net_force(double t, double z, double v) const {
   if (t == cache_t_ && z == cache_z_ && v == cache_v_) return cache_net_;
   double net;
@@ -263,14 +238,14 @@ inline double BuoySystem::net_force(double t, double z, double v) const {
     const double s = std::clamp(eta - z, -R, R);
     net = rho_g_ * hydro::submerged_volume(R, s) - weight_;
     if (p_.froude_krylov && eta > z - R) {
-      const double k = p_.sea.components[0].k;
+      const double k = k0_;
       net += fk_scale_ * eta *
              (hydro::fk_antiderivative(std::min(eta, z + R), z, eta, k) -
               hydro::fk_antiderivative(z - R, z, eta, k));
     }
     net -= drag_scale_ * hydro::projected_area(R, s) * std::abs(v) * v;
   } else {
-    net = forces(t, z, v).net;
+    net = forces(t, z, v).net;  // out of line: the general sea, finite depth, relative drag
   }
   cache_t_ = t;
   cache_z_ = z;

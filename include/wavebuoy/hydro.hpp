@@ -46,16 +46,15 @@ struct PsiChi {
 };
 inline PsiChi psi_chi(double x) {
   if (std::abs(x) < 0.1) {
-    // chi = sum x^n / (n+3)!, psi = 1/2 + x chi
-    const double chi =
-        1.0 / 6.0 +
-        x * (1.0 / 24.0 +
-             x * (1.0 / 120.0 +
-                  x * (1.0 / 720.0 +
-                       x * (1.0 / 5040.0 +
-                            x * (1.0 / 40320.0 +
-                                 x * (1.0 / 362880.0 +
-                                      x * (1.0 / 3628800.0 + x * (1.0 / 39916800.0))))))));
+    // chi = sum_{n=0..8} x^n / (n+3)! (truncation below 1e-17 relative), by Estrin's scheme
+    // (short dependency chains); psi = 1/2 + x chi.
+    constexpr double c0 = 1.0 / 6.0, c1 = 1.0 / 24.0, c2 = 1.0 / 120.0, c3 = 1.0 / 720.0,
+                     c4 = 1.0 / 5040.0, c5 = 1.0 / 40320.0, c6 = 1.0 / 362880.0,
+                     c7 = 1.0 / 3628800.0, c8 = 1.0 / 39916800.0;
+    const double x2 = x * x;
+    const double x4 = x2 * x2;
+    const double chi = (c0 + c1 * x) + x2 * (c2 + c3 * x) +
+                       x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x) + x4 * c8);
     return {0.5 + x * chi, chi};
   }
   const double e = std::expm1(x) - x;  // e^x - 1 - x
