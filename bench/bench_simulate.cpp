@@ -18,23 +18,22 @@ wavebuoy::Config table1(wavebuoy::Scheme scheme, double threshold = 0.0) {
 
 void run(benchmark::State& state, const wavebuoy::Config& c) {
   std::size_t rhs = 0;
-  double power = 0.0;
   for (auto _ : state) {
     const wavebuoy::Result r = wavebuoy::simulate(c);
     rhs = r.summary.rhs_evaluations;
-    power = r.summary.mean_electrical_power_w;
-    benchmark::DoNotOptimize(power);
+    benchmark::DoNotOptimize(r.summary.mean_electrical_power_w);
   }
   state.counters["rhs_per_run"] = static_cast<double>(rhs);
-  state.counters["ns_per_rhs"] = benchmark::Counter(
-      static_cast<double>(rhs) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_rhs"] =
+      benchmark::Counter(static_cast<double>(rhs) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["x_realtime"] = benchmark::Counter(
       c.sim.duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["mean_power_w"] = power;
 }
 
-void BM_Table1_RK4(benchmark::State& state) { run(state, table1(wavebuoy::Scheme::rk4)); }
+void BM_Table1_RK4(benchmark::State& state) {
+  run(state, table1(wavebuoy::Scheme::rk4));
+}
 void BM_Table1_Adaptive(benchmark::State& state) {
   run(state, table1(wavebuoy::Scheme::adaptive));
 }

@@ -21,8 +21,9 @@ int main() {
       {"L = 100 RPM (sliding)", {"control.threshold_rpm=100"}},
       {"T_start = 80 N m, I = 0.25", {"generator.start_torque=80", "pto.inertia=0.25"}},
   };
-  fmt::print("| case | scheme | step / tolerance | mean P_e [W] | rel. diff. to adaptive 1e-10 | "
-             "energy residual | RHS evaluations |\n|---|---|---|---|---|---|---|\n");
+  fmt::print(
+      "| case | scheme | step / tolerance | mean P_e [W] | rel. diff. to adaptive 1e-10 | "
+      "energy residual | RHS evaluations |\n|---|---|---|---|---|---|---|\n");
   for (const auto& c : cases) {
     wavebuoy::ConfigBuilder b;
     for (const auto& o : c.overrides) b.apply_override(o);

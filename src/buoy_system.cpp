@@ -12,27 +12,42 @@ namespace wavebuoy {
 
 const char* mode_name(Mode mode) {
   switch (mode) {
-    case Mode::stuck: return "stuck";
-    case Mode::free: return "free";
-    case Mode::coupled: return "coupled";
-    case Mode::sliding: return "sliding";
+    case Mode::stuck:
+      return "stuck";
+    case Mode::free:
+      return "free";
+    case Mode::coupled:
+      return "coupled";
+    case Mode::sliding:
+      return "sliding";
   }
   return "?";
 }
 
 const char* event_name(EventKind kind) {
   switch (kind) {
-    case EventKind::engage: return "engage";
-    case EventKind::release: return "release";
-    case EventKind::stick: return "stick";
-    case EventKind::breakaway: return "breakaway";
-    case EventKind::fall: return "fall";
-    case EventKind::shaft_stop: return "shaft_stop";
-    case EventKind::load_on: return "load_on";
-    case EventKind::load_off: return "load_off";
-    case EventKind::slide_enter: return "slide_enter";
-    case EventKind::slide_exit: return "slide_exit";
-    case EventKind::count_: break;
+    case EventKind::engage:
+      return "engage";
+    case EventKind::release:
+      return "release";
+    case EventKind::stick:
+      return "stick";
+    case EventKind::breakaway:
+      return "breakaway";
+    case EventKind::fall:
+      return "fall";
+    case EventKind::shaft_stop:
+      return "shaft_stop";
+    case EventKind::load_on:
+      return "load_on";
+    case EventKind::load_off:
+      return "load_off";
+    case EventKind::slide_enter:
+      return "slide_enter";
+    case EventKind::slide_exit:
+      return "slide_exit";
+    case EventKind::count_:
+      break;
   }
   return "?";
 }
@@ -50,11 +65,10 @@ Forces BuoySystem::forces(double t, double z, double v) const {
   if (p_.froude_krylov) {
     for (std::size_t i = 0; i < sea.components.size(); ++i) {
       const double k = sea.components[i].k;
-      f.excitation += sea.depth > 0.0 ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z,
-                                                                    wave_eta_i_[i], eta, k,
-                                                                    sea.depth)
-                                      : hydro::froude_krylov_deep(p_.rho, p_.g, R, z,
-                                                                  wave_eta_i_[i], eta, k);
+      f.excitation +=
+          sea.depth > 0.0
+              ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z, wave_eta_i_[i], eta, k, sea.depth)
+              : hydro::froude_krylov_deep(p_.rho, p_.g, R, z, wave_eta_i_[i], eta, k);
     }
   }
   double water_w = 0.0;
@@ -64,8 +78,7 @@ Forces BuoySystem::forces(double t, double z, double v) const {
     const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
     for (const auto& c : sea.components) {
       const double ph = c.omega * t + c.phase;
-      const double rate =
-          c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
+      const double rate = c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
       water_w += rate * std::exp(c.k * (zc - eta));
     }
   }
@@ -287,8 +300,7 @@ void BuoySystem::prepare_fixed_step(double t, double h) const {
     const double s2 = s1 * rc + c1 * rs;
     rotor_s_end_[i] = s2;
     rotor_c_end_[i] = c1 * rc - s1 * rs;
-    const double a0 = r0 * c.amplitude * s0, a1 = r1 * c.amplitude * s1,
-                 a2 = r2 * c.amplitude * s2;
+    const double a0 = r0 * c.amplitude * s0, a1 = r1 * c.amplitude * s1, a2 = r2 * c.amplitude * s2;
     rows[i] = a0;
     rows[n + i] = a1;
     rows[2 * n + i] = a2;

@@ -87,10 +87,10 @@ Field choice_field(const char* section, const char* name, const char* doc,
   return f;
 }
 
-#define WB_REAL(sec, nm, unit, range, doc)                                     \
-  real_field(#sec, #nm, unit, range, doc,                                      \
-             [](Config& c) -> double& { return c.sec.nm; },                    \
-             [](const Config& c) -> double { return c.sec.nm; })
+#define WB_REAL(sec, nm, unit, range, doc)                                        \
+  real_field(                                                                     \
+      #sec, #nm, unit, range, doc, [](Config& c) -> double& { return c.sec.nm; }, \
+      [](const Config& c) -> double { return c.sec.nm; })
 
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
@@ -125,11 +125,13 @@ const std::vector<Field>& fields() {
                         "Spool (return spring) tension T0 on the chain"));
     v.push_back(WB_REAL(pto, sprocket_radius, "m", R::positive,
                         "Driving sprocket radius r. Transmission is G = n*GR/r"));
-    v.push_back(WB_REAL(pto, gear_ratio, "-", R::positive,
-                        "Gear ratio GR from sprocket shaft to generator. Transmission is G = n*GR/r"));
-    v.push_back(WB_REAL(pto, chain_ratio, "-", R::positive,
-                        "Chain velocity ratio n at the driving sprocket (the prototype's double loop "
-                        "gives 4)"));
+    v.push_back(
+        WB_REAL(pto, gear_ratio, "-", R::positive,
+                "Gear ratio GR from sprocket shaft to generator. Transmission is G = n*GR/r"));
+    v.push_back(
+        WB_REAL(pto, chain_ratio, "-", R::positive,
+                "Chain velocity ratio n at the driving sprocket (the prototype's double loop "
+                "gives 4)"));
     v.push_back(WB_REAL(pto, inertia, "kg m^2", R::positive,
                         "Rotational inertia I of the drivetrain on the generator shaft"));
     v.push_back(WB_REAL(pto, friction, "N m s", R::non_negative,
@@ -142,25 +144,25 @@ const std::vector<Field>& fields() {
                         "Generator power constant K_P: electrical power P = RPM^2 / K_P"));
     v.push_back(WB_REAL(control, threshold_rpm, "RPM", R::non_negative,
                         "Load-control threshold L: load on iff shaft RPM >= L (0 = always on)"));
-    v.push_back(WB_REAL(control, hysteresis_rpm, "RPM", R::non_negative,
-                        "Load-control hysteresis: once on, the load goes off below L - hysteresis"));
+    v.push_back(
+        WB_REAL(control, hysteresis_rpm, "RPM", R::non_negative,
+                "Load-control hysteresis: once on, the load goes off below L - hysteresis"));
     v.push_back(WB_REAL(sim, duration, "s", R::positive, "Simulated duration T_end"));
     v.push_back(WB_REAL(sim, dt, "s", R::positive,
                         "Fixed step of the rk4 scheme (at most a tenth of the wave period)"));
     v.push_back(choice_field(
         "sim", "scheme",
-        "Integration scheme: rk4 = the paper's fixed-step RK4; adaptive = Dormand-Prince with every "
+        "Integration scheme: rk4 = the paper's fixed-step RK4; adaptive = Dormand-Prince with "
+        "every "
         "clutch/load switching instant located as an event",
-        {"rk4", "adaptive"},
-        [](const Config& c) { return static_cast<std::size_t>(c.sim.scheme); },
+        {"rk4", "adaptive"}, [](const Config& c) { return static_cast<std::size_t>(c.sim.scheme); },
         [](Config& c, std::size_t i) { c.sim.scheme = static_cast<Scheme>(i); }));
     v.push_back(WB_REAL(sim, rtol, "-", R::rtol, "Relative tolerance of the adaptive scheme"));
-    v.push_back(WB_REAL(sim, atol, "-", R::positive,
-                        "Absolute tolerance of the adaptive scheme"));
+    v.push_back(WB_REAL(sim, atol, "-", R::positive, "Absolute tolerance of the adaptive scheme"));
     v.push_back(WB_REAL(sim, max_step, "s", R::non_negative,
                         "Largest adaptive step; 0 = a twentieth of the wave period"));
-    v.push_back(WB_REAL(sim, output_dt, "s", R::non_negative,
-                        "Time-series sampling interval; 0 = sim.dt"));
+    v.push_back(
+        WB_REAL(sim, output_dt, "s", R::non_negative, "Time-series sampling interval; 0 = sim.dt"));
     v.push_back(WB_REAL(sim, average_start, "s", R::non_negative,
                         "Start of the time-averaging window of the mean power"));
     v.push_back(WB_REAL(sim, average_end, "s", R::non_negative,
@@ -233,11 +235,21 @@ std::string quote(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           out += fmt::format("\\u{:04X}", static_cast<unsigned>(static_cast<unsigned char>(c)));
@@ -338,10 +350,14 @@ struct Value {
 
 std::string range_rule(Range r) {
   switch (r) {
-    case Range::positive: return "> 0";
-    case Range::non_negative: return ">= 0";
-    case Range::rtol: return "in (0, 0.01]";
-    case Range::any: break;
+    case Range::positive:
+      return "> 0";
+    case Range::non_negative:
+      return ">= 0";
+    case Range::rtol:
+      return "in (0, 0.01]";
+    case Range::any:
+      break;
   }
   return "";
 }
@@ -351,10 +367,17 @@ std::string range_error(const Field& f, double v) {
   if (!std::isfinite(v)) return fmt::format("{} must be finite (got {})", f.key, format_real(v));
   bool ok = true;
   switch (f.range) {
-    case Range::positive: ok = v > 0.0; break;
-    case Range::non_negative: ok = v >= 0.0; break;
-    case Range::rtol: ok = v > 0.0 && v <= 0.01; break;
-    case Range::any: break;
+    case Range::positive:
+      ok = v > 0.0;
+      break;
+    case Range::non_negative:
+      ok = v >= 0.0;
+      break;
+    case Range::rtol:
+      ok = v > 0.0 && v <= 0.01;
+      break;
+    case Range::any:
+      break;
   }
   if (ok) return {};
   return fmt::format("{} must be {} (got {})", f.key, range_rule(f.range), format_real(v));
@@ -375,8 +398,9 @@ void apply_value(Config& config, const Field& f, const Value& value, const Sourc
     }
     case Kind::boolean: {
       if (value.type != Value::Type::boolean) {
-        throw ConfigError(where, f.key, fmt::format("{} must be true or false (got {})", f.key,
-                                                    value.description));
+        throw ConfigError(
+            where, f.key,
+            fmt::format("{} must be true or false (got {})", f.key, value.description));
       }
       f.bool_ref(config) = value.flag;
       return;
@@ -392,8 +416,9 @@ void apply_value(Config& config, const Field& f, const Value& value, const Sourc
                           fmt::format("{} must be one of {} (got {})", f.key, join(f.choices, ", "),
                                       quote(value.text)));
       }
-      throw ConfigError(where, f.key, fmt::format("{} must be one of {} (got {})", f.key,
-                                                  join(f.choices, ", "), value.description));
+      throw ConfigError(where, f.key,
+                        fmt::format("{} must be one of {} (got {})", f.key, join(f.choices, ", "),
+                                    value.description));
     }
   }
 }
@@ -446,8 +471,12 @@ Value from_toml(const toml::node& node) {
       v.text = node.as_string()->get();
       v.description = "string " + quote(v.text);
       break;
-    case toml::node_type::table: v.description = "table"; break;
-    case toml::node_type::array: v.description = "array"; break;
+    case toml::node_type::table:
+      v.description = "table";
+      break;
+    case toml::node_type::array:
+      v.description = "array";
+      break;
     case toml::node_type::date:
       v.description = "date " + stream_text(node.as_date()->get());
       break;
@@ -457,7 +486,9 @@ Value from_toml(const toml::node& node) {
     case toml::node_type::date_time:
       v.description = "date-time " + stream_text(node.as_date_time()->get());
       break;
-    case toml::node_type::none: v.description = "nothing"; break;
+    case toml::node_type::none:
+      v.description = "nothing";
+      break;
   }
   return v;
 }
@@ -578,18 +609,24 @@ SourceLocation locate(const WhereMap& where, std::initializer_list<std::string_v
 
 std::string value_text(const Config& config, const Field& f) {
   switch (f.kind) {
-    case Kind::real: return toml_real(f.real_get(config));
-    case Kind::boolean: return f.bool_get(config) ? "true" : "false";
-    case Kind::choice: return quote(f.choices.at(f.choice_get(config)));
+    case Kind::real:
+      return toml_real(f.real_get(config));
+    case Kind::boolean:
+      return f.bool_get(config) ? "true" : "false";
+    case Kind::choice:
+      return quote(f.choices.at(f.choice_get(config)));
   }
   return {};
 }
 
 nlohmann::json value_json(const Config& config, const Field& f) {
   switch (f.kind) {
-    case Kind::real: return f.real_get(config);
-    case Kind::boolean: return f.bool_get(config);
-    case Kind::choice: return f.choices.at(f.choice_get(config));
+    case Kind::real:
+      return f.real_get(config);
+    case Kind::boolean:
+      return f.bool_get(config);
+    case Kind::choice:
+      return f.choices.at(f.choice_get(config));
   }
   return {};
 }
@@ -600,8 +637,10 @@ std::string constraint_text(const Field& f) {
       const std::string rule = range_rule(f.range);
       return rule.empty() ? std::string() : " (" + rule + ")";
     }
-    case Kind::boolean: return " (true or false)";
-    case Kind::choice: return " (one of: " + join(f.choices, ", ") + ")";
+    case Kind::boolean:
+      return " (true or false)";
+    case Kind::choice:
+      return " (one of: " + join(f.choices, ", ") + ")";
   }
   return {};
 }
@@ -644,7 +683,8 @@ const std::vector<KeySpec>& config_schema() {
             s.max = 0.01;
             s.max_inclusive = true;
             break;
-          case Range::any: break;
+          case Range::any:
+            break;
         }
       }
       out.push_back(std::move(s));
@@ -662,7 +702,9 @@ const KeySpec* find_key(std::string_view dotted_key) {
   return nullptr;
 }
 
-std::string suggest_key(std::string_view unknown_key) { return nearest_key(unknown_key).first; }
+std::string suggest_key(std::string_view unknown_key) {
+  return nearest_key(unknown_key).first;
+}
 
 // =============================================================================================
 // Access by key
@@ -711,8 +753,7 @@ void ConfigBuilder::load_file(const std::string& path) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) {
     const int err = errno;
-    throw IoError(fmt::format("cannot read configuration file '{}': {}", path,
-                              std::strerror(err)));
+    throw IoError(fmt::format("cannot read configuration file '{}': {}", path, std::strerror(err)));
   }
   std::string text;
   std::array<char, 8192> buf{};
@@ -725,8 +766,7 @@ void ConfigBuilder::load_file(const std::string& path) {
   const int err = errno;
   std::fclose(file);
   if (failed) {
-    throw IoError(fmt::format("cannot read configuration file '{}': {}", path,
-                              std::strerror(err)));
+    throw IoError(fmt::format("cannot read configuration file '{}': {}", path, std::strerror(err)));
   }
   load_string(text, path);
 }
@@ -748,8 +788,9 @@ void ConfigBuilder::load_string(std::string_view toml_text, const std::string& o
 void ConfigBuilder::load_json(const nlohmann::json& object, const std::string& origin) {
   const SourceLocation loc = plain_location(origin);
   if (!object.is_object()) {
-    throw ConfigError(loc, "", fmt::format("configuration must be a JSON object (got {})",
-                                           from_json(object).description));
+    throw ConfigError(
+        loc, "",
+        fmt::format("configuration must be a JSON object (got {})", from_json(object).description));
   }
   Config next = config_;
   WhereMap next_where = where_;
@@ -763,8 +804,9 @@ void ConfigBuilder::load_json(const nlohmann::json& object, const std::string& o
       throw ConfigError(loc, name, unknown_key_message(name));
     }
     if (!value.is_object()) {
-      throw ConfigError(loc, name, fmt::format("'{}' must be an object of keys (got {})", name,
-                                               from_json(value).description));
+      throw ConfigError(loc, name,
+                        fmt::format("'{}' must be an object of keys (got {})", name,
+                                    from_json(value).description));
     }
     for (const auto& [field, field_value] : value.items()) {
       set_json_key(next, next_where, name + "." + field, field_value, loc);
@@ -781,7 +823,8 @@ void ConfigBuilder::apply_override(std::string_view assignment) {
     throw ConfigError(loc, "", "expected section.key=value");
   }
   const std::string key = trim(assignment.substr(0, eq));
-  if (key.empty()) throw ConfigError(loc, "", "missing key before '=' (expected section.key=value)");
+  if (key.empty())
+    throw ConfigError(loc, "", "missing key before '=' (expected section.key=value)");
   set(key, assignment.substr(eq + 1), loc);
 }
 
@@ -882,8 +925,8 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   }
   if (c.sim.max_step > c.sim.duration) {
     fail(where, {"sim.max_step", "sim.duration"},
-         fmt::format("sim.max_step = {} s exceeds sim.duration = {} s",
-                     format_real(c.sim.max_step), format_real(c.sim.duration)));
+         fmt::format("sim.max_step = {} s exceeds sim.duration = {} s", format_real(c.sim.max_step),
+                     format_real(c.sim.duration)));
   }
 }
 

@@ -45,8 +45,9 @@ double froude_krylov_finite(double rho, double g, double R, double z, double eta
 double equilibrium_height(double rho, double g, double R, double m, double T0) {
   const double target = (m * g + T0) / (rho * g);
   if (!(target > 0.0) || target >= sphere_volume(R)) {
-    throw std::domain_error("the buoy cannot float: weight + spool tension exceed the buoyancy "
-                            "of the fully submerged sphere");
+    throw std::domain_error(
+        "the buoy cannot float: weight + spool tension exceed the buoyancy "
+        "of the fully submerged sphere");
   }
   double lo = -R, hi = R;  // V(s) increases monotonically in s
   for (int i = 0; i < 200 && hi - lo > 1e-15 * R; ++i) {

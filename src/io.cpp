@@ -17,15 +17,17 @@
 namespace wavebuoy {
 
 namespace {
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+  return std::strerror(errno);
+}
 }  // namespace
 
 void write_file_atomic(const std::string& path, std::string_view content) {
   static std::atomic<unsigned> counter{0};
   if (path.empty()) throw IoError("cannot write: empty output path");
   const std::filesystem::path target(path);
-  const std::string tmp = fmt::format("{}.tmp.{}.{}", path, static_cast<long>(::getpid()),
-                                      counter.fetch_add(1));
+  const std::string tmp =
+      fmt::format("{}.tmp.{}.{}", path, static_cast<long>(::getpid()), counter.fetch_add(1));
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
   bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
@@ -35,7 +37,8 @@ void write_file_atomic(const std::string& path, std::string_view content) {
   ok = (std::fclose(f) == 0) && ok;
   if (!ok) {
     std::remove(tmp.c_str());
-    throw IoError(fmt::format("cannot write '{}': {}", path, reason.empty() ? errno_text() : reason));
+    throw IoError(
+        fmt::format("cannot write '{}': {}", path, reason.empty() ? errno_text() : reason));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = errno_text();
@@ -57,9 +60,10 @@ std::string timeseries_to_csv(const TimeSeries& s) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "t,eta,z,zdot,omega,rpm,tension,p_e,mode,load\n");
   for (std::size_t i = 0; i < s.size(); ++i) {
-    fmt::format_to(std::back_inserter(out), "{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g}\n",
-                   s.t[i], s.eta[i], s.z[i], s.zdot[i], s.omega[i], s.rpm[i], s.tension[i],
-                   s.power[i], mode_name(s.mode[i]), s.load[i]);
+    fmt::format_to(std::back_inserter(out),
+                   "{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g}\n", s.t[i],
+                   s.eta[i], s.z[i], s.zdot[i], s.omega[i], s.rpm[i], s.tension[i], s.power[i],
+                   mode_name(s.mode[i]), s.load[i]);
   }
   return fmt::to_string(out);
 }

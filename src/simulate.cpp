@@ -35,9 +35,13 @@ class PeakTracker {
  public:
   void add(double t, double value, Mode mode) {
     if (n_ > 0 && (t == t2_ || mode != m2_)) n_ = 0;  // an event: the solution may jump
-    t0_ = t1_; v0_ = v1_;
-    t1_ = t2_; v1_ = v2_;
-    t2_ = t; v2_ = value; m2_ = mode;
+    t0_ = t1_;
+    v0_ = v1_;
+    t1_ = t2_;
+    v1_ = v2_;
+    t2_ = t;
+    v2_ = value;
+    m2_ = mode;
     if (n_ < 3) ++n_;
     if (value > peak_) peak_ = value;
     if (n_ == 3 && v1_ >= v0_ && v1_ >= v2_) refine();

@@ -58,8 +58,9 @@ std::string summary_to_text(const Summary& s, const Config& c) {
   fmt::format_to(out, "wavebuoy {} | {} | window {:g}-{:g} s", version_string, scheme,
                  s.window_start_s, s.window_end_s);
   if (c.sim.scheme == Scheme::rk4) fmt::format_to(out, " | dt {:g} s", c.sim.dt);
-  fmt::format_to(out, "\nwave A = {:g} m, F = {:g} Hz | buoy R = {:g} m, m = {:g} kg | "
-                      "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM\n\n",
+  fmt::format_to(out,
+                 "\nwave A = {:g} m, F = {:g} Hz | buoy R = {:g} m, m = {:g} kg | "
+                 "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM\n\n",
                  c.wave.amplitude, c.wave.frequency, c.buoy.radius, c.buoy.mass, c.pto.inertia,
                  c.pto.gear_ratio, c.control.threshold_rpm);
   fmt::format_to(out, "  mean electrical power      {:10.2f} W     (eq. 10; {:.0f} J)\n",
@@ -78,8 +79,9 @@ std::string summary_to_text(const Summary& s, const Config& c) {
   fmt::format_to(out, "  energy-balance residual    {:10.2e}   (MODEL.md §6)\n", s.energy.residual);
   fmt::format_to(out, "  static equilibrium         {:10.4f} m above still water\n",
                  s.z_equilibrium_m);
-  fmt::format_to(out, "\n  bounds (MODEL.md §9): energy flux {:.2f} kW/m, capture-width limit "
-                      "{:.2f} kW, Budal {:.2f} kW\n",
+  fmt::format_to(out,
+                 "\n  bounds (MODEL.md §9): energy flux {:.2f} kW/m, capture-width limit "
+                 "{:.2f} kW, Budal {:.2f} kW\n",
                  s.bounds.energy_flux_w_per_m / 1e3, s.bounds.capture_width_bound_w / 1e3,
                  s.bounds.budal_bound_w / 1e3);
   fmt::format_to(out, "  absorbed power / Budal     {:10.1f} %\n", 100.0 * s.absorbed_to_budal);

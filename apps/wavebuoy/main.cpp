@@ -1,8 +1,8 @@
 // wavebuoy command-line program: parses, calls the library, writes results. Every error is caught
 // here once and turned into one message and an exit code (2 bad input, 3 numerical failure,
 // 4 file error, 1 anything else).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
@@ -57,8 +57,9 @@ struct ConfigCommand {
 
   void add(CLI::App& app) {
     auto* sub = app.add_subcommand(
-        "config", "Print the complete effective configuration as commented TOML (every key, "
-                  "unit and meaning)");
+        "config",
+        "Print the complete effective configuration as commented TOML (every key, "
+        "unit and meaning)");
     config.add_to(*sub, false);
     sub->add_flag("--plain", plain, "Without comments");
     sub->add_option("-o,--out", out, "Write to this file instead of stdout");
@@ -84,8 +85,9 @@ int fail(int code, const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"wavebuoy: wave power buoy with a mechanical power take-off (clutch, flywheel, "
-               "generator): simulation and design"};
+  CLI::App app{
+      "wavebuoy: wave power buoy with a mechanical power take-off (clutch, flywheel, "
+      "generator): simulation and design"};
   app.set_version_flag("--version", std::string("wavebuoy ") + wavebuoy::version_string);
   app.require_subcommand(1);
   SimulateCommand simulate;

@@ -24,12 +24,12 @@ const char* mode_name(Mode mode);
 
 // Switching instants (MODEL.md §5), counted per run.
 enum class EventKind : std::uint8_t {
-  engage,       // free -> coupled (clutch catches the shaft)
-  release,      // coupled -> free (clutch force falls to 0)
-  stick,        // -> stuck (at rest, held by static friction)
-  breakaway,    // stuck -> coupled
-  fall,         // stuck/rest -> free (net force turns downward)
-  shaft_stop,   // free shaft spins down to rest
+  engage,      // free -> coupled (clutch catches the shaft)
+  release,     // coupled -> free (clutch force falls to 0)
+  stick,       // -> stuck (at rest, held by static friction)
+  breakaway,   // stuck -> coupled
+  fall,        // stuck/rest -> free (net force turns downward)
+  shaft_stop,  // free shaft spins down to rest
   load_on,
   load_off,
   slide_enter,  // relay trapped on RPM = L: equivalent load fraction c*
@@ -73,11 +73,11 @@ struct BuoyParams {
 
 // Forces on the buoy apart from the clutch (MODEL.md §3).
 struct Forces {
-  double eta = 0.0;      // free surface at the buoy [m]
+  double eta = 0.0;  // free surface at the buoy [m]
   double buoyancy = 0.0;
   double excitation = 0.0;
   double drag = 0.0;
-  double net = 0.0;      // F = F_b + F_excite + F_drag - m g - T0
+  double net = 0.0;  // F = F_b + F_excite + F_drag - m g - T0
 };
 
 // What an observer reads at a point of the solution.
@@ -161,18 +161,18 @@ class BuoySystem {
   [[nodiscard]] bool relay_active() const { return p_.relay.on_rpm > 0.0; }
 
   BuoyParams p_;
-  double omega_L_ = 0.0;        // threshold speed [rad/s]
-  double rho_g_ = 0.0;          // rho g
-  double weight_ = 0.0;         // m g + T0
-  double fk_scale_ = 0.0;       // -2 pi rho g
-  double drag_scale_ = 0.0;     // rho C_d / 2
-  double inv_m_ = 0.0;          // 1 / m
-  double inv_inertia_ = 0.0;    // 1 / I
-  double rest_tolerance_ = 0.0; // force below which "at rest, F = 0" counts as held [N]
+  double omega_L_ = 0.0;         // threshold speed [rad/s]
+  double rho_g_ = 0.0;           // rho g
+  double weight_ = 0.0;          // m g + T0
+  double fk_scale_ = 0.0;        // -2 pi rho g
+  double drag_scale_ = 0.0;      // rho C_d / 2
+  double inv_m_ = 0.0;           // 1 / m
+  double inv_inertia_ = 0.0;     // 1 / I
+  double rest_tolerance_ = 0.0;  // force below which "at rest, F = 0" counts as held [N]
   double z_eq_ = 0.0;
   Mode mode_ = Mode::stuck;
   bool load_ = false;
-  bool shaft_stopped_ = true;   // free mode: shaft at rest (omega held at 0)
+  bool shaft_stopped_ = true;  // free mode: shaft at rest (omega held at 0)
   double loss_ = 0.0;
   std::array<std::uint64_t, event_kind_count> events_{};
 
@@ -192,7 +192,7 @@ class BuoySystem {
   mutable std::array<double, 3> stage_t_{};
   mutable std::array<double, 3> stage_eta_{};
   mutable double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
-  mutable std::vector<double> rotor_cos_, rotor_sin_;  // cos, sin of omega_i h / 2
+  mutable std::vector<double> rotor_cos_, rotor_sin_;      // cos, sin of omega_i h / 2
   mutable std::vector<double> rotor_s_end_, rotor_c_end_;  // sin, cos at the last step's end
   mutable double rotor_t_end_ = std::numeric_limits<double>::quiet_NaN();
   mutable int rotor_steps_ = 32;
@@ -327,12 +327,12 @@ inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
   switch (mode_) {
     case Mode::stuck: {
       const double F = net_force_at_rest(t, x[sx::z]);
-      g[0] = F + rest_tolerance_;           // falls free when F < 0
-      g[1] = d.G * d.start_torque - F;      // breaks away when F > G T_start
+      g[0] = F + rest_tolerance_;       // falls free when F < 0
+      g[1] = d.G * d.start_torque - F;  // breaks away when F > G T_start
       return 2;
     }
     case Mode::free: {
-      g[0] = x[sx::w] - d.G * x[sx::v];     // engages when G z' reaches omega
+      g[0] = x[sx::w] - d.G * x[sx::v];        // engages when G z' reaches omega
       g[1] = shaft_stopped_ ? 1.0 : x[sx::w];  // shaft stops
       if (!relay_active() || shaft_stopped_) return 2;
       g[2] = load_guard;

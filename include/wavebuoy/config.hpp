@@ -30,9 +30,9 @@ struct BuoyConfig {
 };
 
 struct WaterConfig {
-  double density = 997.0;   // rho [kg/m^3]
-  double viscosity = 0.001; // mu [kg/(m s)], Reynolds number only
-  double gravity = 9.81;    // g [m/s^2]
+  double density = 997.0;    // rho [kg/m^3]
+  double viscosity = 0.001;  // mu [kg/(m s)], Reynolds number only
+  double gravity = 9.81;     // g [m/s^2]
 };
 
 struct HydroConfig {
@@ -51,9 +51,9 @@ struct PtoConfig {
 };
 
 struct GeneratorConfig {
-  double back_torque = 6.36;    // C_gen [N m s]
-  double start_torque = 5.0;    // T_start [N m]
-  double power_constant = 16.6; // K_P [RPM^2/W]
+  double back_torque = 6.36;     // C_gen [N m s]
+  double start_torque = 5.0;     // T_start [N m]
+  double power_constant = 16.6;  // K_P [RPM^2/W]
 };
 
 struct ControlConfig {
@@ -87,10 +87,10 @@ struct Config {
 // One configuration key of the schema.
 struct KeySpec {
   enum class Kind { real, boolean, choice };
-  std::string key;   // dotted, e.g. "pto.gear_ratio"
+  std::string key;  // dotted, e.g. "pto.gear_ratio"
   Kind kind = Kind::real;
-  std::string unit;  // "m", "kg m^2", "-" ...
-  std::string doc;   // one-line meaning
+  std::string unit;                  // "m", "kg m^2", "-" ...
+  std::string doc;                   // one-line meaning
   std::vector<std::string> choices;  // for Kind::choice
   // Range for Kind::real; NaN bound = unbounded.
   double min = 0.0, max = 0.0;

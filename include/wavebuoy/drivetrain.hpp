@@ -9,11 +9,11 @@ namespace wavebuoy {
 
 // Shaft-side constants of the power take-off.
 struct Drivetrain {
-  double G = 20.0;        // transmission n GR / r [rad/m]: shaft speed per buoy speed
-  double inertia = 0.1;   // I [kg m^2]
-  double friction = 0.5;  // beta [N m s]
-  double back_torque = 6.36;  // C_gen [N m s]
-  double start_torque = 5.0;  // T_start [N m]
+  double G = 20.0;               // transmission n GR / r [rad/m]: shaft speed per buoy speed
+  double inertia = 0.1;          // I [kg m^2]
+  double friction = 0.5;         // beta [N m s]
+  double back_torque = 6.36;     // C_gen [N m s]
+  double start_torque = 5.0;     // T_start [N m]
   double power_constant = 16.6;  // K_P [RPM^2 / W]
 };
 
@@ -23,8 +23,12 @@ inline double transmission(double chain_ratio, double gear_ratio, double sprocke
 }
 
 inline constexpr double rpm_per_rad_s = 60.0 / (2.0 * std::numbers::pi);
-inline double to_rpm(double omega) { return omega * rpm_per_rad_s; }
-inline double from_rpm(double rpm) { return rpm / rpm_per_rad_s; }
+inline double to_rpm(double omega) {
+  return omega * rpm_per_rad_s;
+}
+inline double from_rpm(double rpm) {
+  return rpm / rpm_per_rad_s;
+}
 
 // MODEL.md §4: tau(omega) = (c C_gen + beta) omega + T_start [coupled or omega > 0].
 // `turning` is the bracket [coupled or omega > 0]; c in [0, 1] is the load fraction.
@@ -58,10 +62,10 @@ inline RestOutcome rest_rule(const Drivetrain& d, double F) {
 
 // MODEL.md §4: plastic merge when the clutch engages with mismatched speeds.
 struct Merge {
-  double v = 0.0;       // common buoy speed after the merge
-  double omega = 0.0;   // G v
-  double work = 0.0;    // work of the chain impulse on the drivetrain (buoy kinetic energy lost)
-  double loss = 0.0;    // kinetic energy dissipated by the merge
+  double v = 0.0;      // common buoy speed after the merge
+  double omega = 0.0;  // G v
+  double work = 0.0;   // work of the chain impulse on the drivetrain (buoy kinetic energy lost)
+  double loss = 0.0;   // kinetic energy dissipated by the merge
 };
 inline Merge plastic_merge(const Drivetrain& d, double m, double v, double omega) {
   const double I = d.inertia, G = d.G;

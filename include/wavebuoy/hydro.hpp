@@ -12,7 +12,9 @@ namespace wavebuoy::hydro {
 inline constexpr double pi = std::numbers::pi;
 
 // Whole-sphere volume 4/3 pi R^3.
-inline double sphere_volume(double R) { return 4.0 / 3.0 * pi * R * R * R; }
+inline double sphere_volume(double R) {
+  return 4.0 / 3.0 * pi * R * R * R;
+}
 
 // MODEL.md §3, eq. (4): submerged volume with the water a height s above the centre.
 inline double submerged_volume(double R, double s) {
@@ -53,8 +55,8 @@ inline PsiChi psi_chi(double x) {
                      c7 = 1.0 / 3628800.0, c8 = 1.0 / 39916800.0;
     const double x2 = x * x;
     const double x4 = x2 * x2;
-    const double chi = (c0 + c1 * x) + x2 * (c2 + c3 * x) +
-                       x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x) + x4 * c8);
+    const double chi =
+        (c0 + c1 * x) + x2 * (c2 + c3 * x) + x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x) + x4 * c8);
     return {0.5 + x * chi, chi};
   }
   const double e = std::expm1(x) - x;  // e^x - 1 - x
@@ -79,8 +81,8 @@ inline double fk_antiderivative(double zp, double z, double eta, double k) {
 // MODEL.md §3, eq. (9): Froude-Krylov residual force of one deep-water component of elevation
 // eta_i (Wheeler-stretched about the total elevation eta, wavenumber k), on a sphere of radius R
 // centred at z:  F = -2 pi rho g eta_i  int_{z-R}^{min(eta, z+R)} (e^{k(z'-eta)} - 1)(z'-z) dz'.
-inline double froude_krylov_deep(double rho, double g, double R, double z, double eta_i,
-                                 double eta, double k) {
+inline double froude_krylov_deep(double rho, double g, double R, double z, double eta_i, double eta,
+                                 double k) {
   const double zb = z - R;
   const double zt = std::min(eta, z + R);
   if (zt <= zb) return 0.0;  // airborne

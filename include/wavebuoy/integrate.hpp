@@ -30,11 +30,11 @@ namespace wavebuoy {
 struct IntegrationOptions {
   double t0 = 0.0;
   double t1 = 60.0;
-  double dt = 0.02;             // fixed step (rk4)
-  double rtol = 1e-6;           // adaptive
+  double dt = 0.02;    // fixed step (rk4)
+  double rtol = 1e-6;  // adaptive
   double atol = 1e-8;
-  double max_step = 0.25;       // adaptive
-  double output_dt = 0.0;       // 0 = no uniform samples
+  double max_step = 0.25;         // adaptive
+  double output_dt = 0.0;         // 0 = no uniform samples
   std::span<const double> marks;  // sorted times in [t0, t1] reported through Observer::mark
   std::size_t max_events = 10'000'000;
 };
@@ -114,9 +114,9 @@ IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOpt
   const auto rhs = [&sys](const State& s, State& d, double t) { sys(s, d, t); };
   const std::size_t n = static_cast<std::size_t>(std::llround((opt.t1 - opt.t0) / opt.dt));
   const std::size_t every =
-      opt.output_dt > 0.0 ? std::max<std::size_t>(1, static_cast<std::size_t>(
-                                                         std::llround(opt.output_dt / opt.dt)))
-                          : 0;
+      opt.output_dt > 0.0
+          ? std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(opt.output_dt / opt.dt)))
+          : 0;
   std::size_t next_mark = 0;
   const double mark_slack = 1e-9 * opt.dt;
   auto report_marks = [&](double t) {
@@ -251,8 +251,8 @@ IntegrationStats integrate_adaptive_events(System& sys, State& x, const Integrat
       sys.handle(fired, t_event, x);
       ++stats.events;
       if (stats.events > opt.max_events) {
-        throw NumericalError(t_event, "too many switching events (" +
-                                          std::to_string(stats.events) + ")");
+        throw NumericalError(t_event,
+                             "too many switching events (" + std::to_string(stats.events) + ")");
       }
       obs.point(t_event, x);
       detail::settle(sys, t_event, x, obs, stats, opt);

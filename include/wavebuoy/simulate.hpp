@@ -16,10 +16,10 @@ namespace wavebuoy {
 // MODEL.md §9: physical bounds for a regular wave (deep-water formulas unless depth > 0, where
 // the group velocity of finite depth is used).
 struct PhysicalBounds {
-  double energy_flux_w_per_m = 0.0;   // J
-  double wavelength_m = 0.0;          // lambda
-  double capture_width_bound_w = 0.0; // J lambda / (2 pi)
-  double budal_bound_w = 0.0;         // pi rho g H V / (4 T)
+  double energy_flux_w_per_m = 0.0;    // J
+  double wavelength_m = 0.0;           // lambda
+  double capture_width_bound_w = 0.0;  // J lambda / (2 pi)
+  double budal_bound_w = 0.0;          // pi rho g H V / (4 T)
 };
 PhysicalBounds regular_wave_bounds(const Config& config);
 
@@ -48,13 +48,13 @@ struct Summary {
   double peak_rpm = 0.0;
   double coupled_fraction = 0.0;
   double stuck_fraction = 0.0;
-  double loaded_fraction = 0.0;   // time-average of c (c* while sliding)
+  double loaded_fraction = 0.0;  // time-average of c (c* while sliding)
   double sliding_fraction = 0.0;
-  double peak_reynolds = 0.0;     // rho |z'| 2R / mu
+  double peak_reynolds = 0.0;  // rho |z'| 2R / mu
   double z_equilibrium_m = 0.0;
   EnergyBalance energy;
   PhysicalBounds bounds;
-  double absorbed_to_budal = 0.0;   // mean absorbed power / Budal bound
+  double absorbed_to_budal = 0.0;  // mean absorbed power / Budal bound
   std::size_t steps = 0, rhs_evaluations = 0;
   std::array<std::uint64_t, event_kind_count> events{};
 };

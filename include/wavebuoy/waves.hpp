@@ -9,7 +9,9 @@
 namespace wavebuoy {
 
 // MODEL.md §2: deep water k = omega^2 / g.
-inline double deep_water_wavenumber(double omega, double g) { return omega * omega / g; }
+inline double deep_water_wavenumber(double omega, double g) {
+  return omega * omega / g;
+}
 
 // MODEL.md §2: finite depth, omega^2 = g k tanh(k h); depth <= 0 means deep water.
 double wavenumber(double omega, double g, double depth);

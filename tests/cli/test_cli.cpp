@@ -64,9 +64,9 @@ TEST(Cli, SimulateDefaultsPrintsTheSummary) {
   const fs::path d = scratch("defaults");
   const CliRun r = wavebuoy_cli("simulate", d);
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* part : {"mean electrical power", "mean generator input", "absorbed by drivetrain",
-                           "cable tension", "shaft speed", "time coupled", "loaded / sliding",
-                           "energy-balance residual", "Budal"}) {
+  for (const char* part :
+       {"mean electrical power", "mean generator input", "absorbed by drivetrain", "cable tension",
+        "shaft speed", "time coupled", "loaded / sliding", "energy-balance residual", "Budal"}) {
     EXPECT_TRUE(contains(r.out, part)) << part << "\n" << r.out;
   }
   EXPECT_TRUE(r.err.empty()) << r.err;

@@ -18,8 +18,12 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace wavebuoy {
 namespace {
@@ -43,8 +47,8 @@ TEST(Allocation, IndependentOfDuration) {
       c.control.threshold_rpm = 120.0;  // switching events too
       const long short_run = allocations_of_run(c, 10.0, series);
       const long long_run = allocations_of_run(c, 300.0, series);
-      EXPECT_EQ(short_run, long_run) << "scheme " << static_cast<int>(scheme) << " series "
-                                     << series;
+      EXPECT_EQ(short_run, long_run)
+          << "scheme " << static_cast<int>(scheme) << " series " << series;
       EXPECT_LT(long_run, 40);
     }
   }

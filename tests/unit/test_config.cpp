@@ -120,18 +120,39 @@ Config modified_config() {
 // Schema
 
 TEST(ConfigSchema, HasEveryKeyInOrder) {
-  const std::vector<std::string> expected = {
-      "wave.amplitude",          "wave.frequency",        "wave.depth",
-      "wave.phase",              "wave.ramp",             "buoy.radius",
-      "buoy.mass",               "water.density",         "water.viscosity",
-      "water.gravity",           "hydro.drag_coefficient", "hydro.drag_model",
-      "hydro.froude_krylov",     "pto.spool_tension",     "pto.sprocket_radius",
-      "pto.gear_ratio",          "pto.chain_ratio",       "pto.inertia",
-      "pto.friction",            "generator.back_torque", "generator.start_torque",
-      "generator.power_constant", "control.threshold_rpm", "control.hysteresis_rpm",
-      "sim.duration",            "sim.dt",                "sim.scheme",
-      "sim.rtol",                "sim.atol",              "sim.max_step",
-      "sim.output_dt",           "sim.average_start",     "sim.average_end"};
+  const std::vector<std::string> expected = {"wave.amplitude",
+                                             "wave.frequency",
+                                             "wave.depth",
+                                             "wave.phase",
+                                             "wave.ramp",
+                                             "buoy.radius",
+                                             "buoy.mass",
+                                             "water.density",
+                                             "water.viscosity",
+                                             "water.gravity",
+                                             "hydro.drag_coefficient",
+                                             "hydro.drag_model",
+                                             "hydro.froude_krylov",
+                                             "pto.spool_tension",
+                                             "pto.sprocket_radius",
+                                             "pto.gear_ratio",
+                                             "pto.chain_ratio",
+                                             "pto.inertia",
+                                             "pto.friction",
+                                             "generator.back_torque",
+                                             "generator.start_torque",
+                                             "generator.power_constant",
+                                             "control.threshold_rpm",
+                                             "control.hysteresis_rpm",
+                                             "sim.duration",
+                                             "sim.dt",
+                                             "sim.scheme",
+                                             "sim.rtol",
+                                             "sim.atol",
+                                             "sim.max_step",
+                                             "sim.output_dt",
+                                             "sim.average_start",
+                                             "sim.average_end"};
   const auto& schema = config_schema();
   ASSERT_EQ(schema.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -229,7 +250,9 @@ TEST(ConfigDefaults, EqualTheStructDefaults) {
   EXPECT_EQ(ConfigBuilder().location_of("pto.inertia").str(), "default");
 }
 
-TEST(ConfigDefaults, ModifiedConfigIsValid) { EXPECT_NO_THROW(validate(modified_config())); }
+TEST(ConfigDefaults, ModifiedConfigIsValid) {
+  EXPECT_NO_THROW(validate(modified_config()));
+}
 
 // ---------------------------------------------------------------------------------------------
 // TOML output and round trip
@@ -261,8 +284,8 @@ TEST(ConfigToml, ModifiedRoundTrip) {
 
 TEST(ConfigToml, LayoutAndComments) {
   const std::string text = config_to_toml(Config{}, true);
-  EXPECT_EQ(text.rfind("# wavebuoy configuration. Defaults are the paper's Table 1. SI units.\n", 0),
-            0U);
+  EXPECT_EQ(
+      text.rfind("# wavebuoy configuration. Defaults are the paper's Table 1. SI units.\n", 0), 0U);
   EXPECT_TRUE(contains(text, "\n[wave]\n"));
   EXPECT_TRUE(contains(text, "\n\n[buoy]\n"));
   EXPECT_TRUE(contains(text, "\n\n[sim]\n"));
@@ -375,8 +398,8 @@ TEST(ConfigLoad, UnknownSection) {
                        "unknown section 'gear_ratio' (did you mean 'pto.gear_ratio'?)"));
 
   const ConfigError top = load_error("# comment\nduration = 10.0\n");
-  EXPECT_TRUE(contains(top.what(),
-                       "case.toml:2:1: unknown key 'duration' (did you mean 'sim.duration'?)"))
+  EXPECT_TRUE(
+      contains(top.what(), "case.toml:2:1: unknown key 'duration' (did you mean 'sim.duration'?)"))
       << top.what();
 
   const ConfigError not_table = load_error("pto = 3\n");
@@ -415,7 +438,8 @@ TEST(ConfigLoad, WrongTypes) {
   }
   {
     const ConfigError e = load_error("[hydro]\nfroude_krylov = \"yes\"\n");
-    EXPECT_TRUE(contains(e.what(), "hydro.froude_krylov must be true or false (got string \"yes\")"))
+    EXPECT_TRUE(
+        contains(e.what(), "hydro.froude_krylov must be true or false (got string \"yes\")"))
         << e.what();
   }
   {
@@ -472,8 +496,8 @@ TEST(ConfigLoad, PerKeyRangesWithLocation) {
     EXPECT_TRUE(contains(e.message(), "wave.amplitude must be finite")) << e.what();
   }
   ConfigBuilder ok;
-  EXPECT_NO_THROW(ok.load_string("[wave]\nphase = -3.5\namplitude = 0\n[sim]\nrtol = 0.01\n",
-                                 "case.toml"));
+  EXPECT_NO_THROW(
+      ok.load_string("[wave]\nphase = -3.5\namplitude = 0\n[sim]\nrtol = 0.01\n", "case.toml"));
 }
 
 TEST(ConfigLoad, SyntaxErrorLocation) {
@@ -514,8 +538,9 @@ TEST(ConfigValidate, DtAboveATenthOfThePeriod) {
 
 TEST(ConfigValidate, TooHeavyToFloat) {
   const ConfigError e = build_error("[buoy]\nmass = 600.0\n");
-  EXPECT_TRUE(contains(e.what(), "case.toml:2:8: buoy too heavy to float: weight + spool tension "
-                                 "= 5986.0 N exceeds the buoyancy of the fully submerged sphere ("))
+  EXPECT_TRUE(contains(e.what(),
+                       "case.toml:2:8: buoy too heavy to float: weight + spool tension "
+                       "= 5986.0 N exceeds the buoyancy of the fully submerged sphere ("))
       << e.what();
   EXPECT_TRUE(contains(e.what(), " N)")) << e.what();
   EXPECT_EQ(e.key(), "buoy.mass");
@@ -545,8 +570,7 @@ TEST(ConfigValidate, DefaultLocationAndWhereMap) {
 
   Config bad;
   bad.pto.inertia = -0.1;
-  EXPECT_EQ(std::string(validate_error(bad).what()),
-            "default: pto.inertia must be > 0 (got -0.1)");
+  EXPECT_EQ(std::string(validate_error(bad).what()), "default: pto.inertia must be > 0 (got -0.1)");
 }
 
 TEST(ConfigValidate, OtherCrossKeyRules) {

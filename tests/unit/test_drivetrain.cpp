@@ -160,8 +160,7 @@ TEST(DrivetrainMerge, PlasticMergeConservesMomentum) {
     EXPECT_GE(mg.loss, -1e-12 * energy);
     // The chain's work on the drivetrain = buoy KE lost = merge loss + shaft KE gained.
     EXPECT_NEAR(mg.work, 0.5 * kMass * (v * v - mg.v * mg.v), 1e-10 * energy + 1e-12);
-    EXPECT_NEAR(mg.work, mg.loss + 0.5 * I * (mg.omega * mg.omega - w * w),
-                1e-10 * energy + 1e-12);
+    EXPECT_NEAR(mg.work, mg.loss + 0.5 * I * (mg.omega * mg.omega - w * w), 1e-10 * energy + 1e-12);
   }
   // Matched speeds: nothing is lost.
   const Drivetrain d = table1();
@@ -252,8 +251,8 @@ struct SpinDown {
   }
   [[nodiscard]] double int_w2(double t) const {
     const double A = w0 + Ts / b, B = Ts / b, l = lambda();
-    return A * A * (-std::expm1(-2.0 * l * t)) / (2.0 * l) - 2.0 * A * B * (-std::expm1(-l * t)) / l +
-           B * B * t;
+    return A * A * (-std::expm1(-2.0 * l * t)) / (2.0 * l) -
+           2.0 * A * B * (-std::expm1(-l * t)) / l + B * B * t;
   }
 };
 
@@ -263,8 +262,7 @@ TEST(DrivetrainSpinDown, AnalyticSolutionIsSelfConsistent) {
   const SpinDown s;
   EXPECT_NEAR(s.stop_time(), 0.1 / 6.86 * std::log(1.0 + 6.86 * 30.0 / 5.0), 1e-15);
   EXPECT_NEAR(s.stop_time(), 0.05454, 1e-4);
-  EXPECT_NEAR((s.w0 + s.Ts / s.b) * std::exp(-s.lambda() * s.stop_time()) - s.Ts / s.b, 0.0,
-              1e-12);
+  EXPECT_NEAR((s.w0 + s.Ts / s.b) * std::exp(-s.lambda() * s.stop_time()) - s.Ts / s.b, 0.0, 1e-12);
   const double ts = s.stop_time();
   EXPECT_NEAR(s.b * s.int_w2(ts) + s.Ts * s.int_w(ts), 0.5 * s.I * s.w0 * s.w0, 1e-10);
 }
@@ -354,12 +352,12 @@ TEST(DrivetrainSpinDown, AdaptiveSimulatorMatchesAnalytic) {
   EXPECT_NEAR(end[sx::q_w], s.int_w(ts), 1e-8);
   EXPECT_NEAR(end[sx::q_w2], s.int_w2(ts), 1e-7);
   EXPECT_NEAR(end[sx::q_cw2], s.int_w2(ts), 1e-7);
-  EXPECT_NEAR(end[sx::e_abs], 0.0, 1e-12);   // free: the chain does no work
+  EXPECT_NEAR(end[sx::e_abs], 0.0, 1e-12);  // free: the chain does no work
   // Energy: the flywheel's kinetic energy went into generator, friction and Coulomb torque.
   const Drivetrain& d = setup.sys.params().drive;
-  EXPECT_NEAR(d.back_torque * end[sx::q_cw2] + d.friction * end[sx::q_w2] +
-                  d.start_torque * end[sx::q_w],
-              0.5 * d.inertia * s.w0 * s.w0, 1e-6);
+  EXPECT_NEAR(
+      d.back_torque * end[sx::q_cw2] + d.friction * end[sx::q_w2] + d.start_torque * end[sx::q_w],
+      0.5 * d.inertia * s.w0 * s.w0, 1e-6);
 }
 
 TEST(DrivetrainSpinDown, FixedStepSimulatorMatchesAnalytic) {

@@ -216,9 +216,9 @@ TEST(HydroStatics, EquilibriumHeightOtherBuoys) {
   struct Case {
     double rho, g, R, m, T0;
   };
-  for (const Case& c : {Case{1025.0, 9.81, 0.5, 50.0, 0.0}, Case{997.0, 9.81, 0.5, 400.0, 500.0},
-                        Case{1000.0, 9.80665, 1.2, 3000.0, 2000.0},
-                        Case{997.0, 9.81, 0.5, 520.0, 0.0}}) {
+  for (const Case& c :
+       {Case{1025.0, 9.81, 0.5, 50.0, 0.0}, Case{997.0, 9.81, 0.5, 400.0, 500.0},
+        Case{1000.0, 9.80665, 1.2, 3000.0, 2000.0}, Case{997.0, 9.81, 0.5, 520.0, 0.0}}) {
     const double z = hydro::equilibrium_height(c.rho, c.g, c.R, c.m, c.T0);
     EXPECT_NEAR(z, reference_equilibrium(c.rho, c.g, c.R, c.m, c.T0), 1e-12 * c.R) << c.m;
     EXPECT_NEAR(c.rho * c.g * cap_volume(c.R, c.R - z) / (c.m * c.g + c.T0), 1.0, 1e-9) << c.m;
@@ -247,7 +247,7 @@ std::vector<FkCase> fk_cases(const std::vector<double>& ks) {
   for (double k : ks) {
     for (double z : {-0.8, -0.3, 0.0, 0.0653, 0.25, 0.6, 1.2}) {
       for (double eta : {-1.0, -0.45, -0.1, 0.0, 0.2, 0.7, 1.0}) {
-        cases.push_back({z, eta, eta, k});              // one component
+        cases.push_back({z, eta, eta, k});               // one component
         cases.push_back({z, 0.6 * eta - 0.15, eta, k});  // one of several components
       }
     }
@@ -288,7 +288,8 @@ TEST(HydroFroudeKrylovDeep, TinyWavenumberKeepsRelativeAccuracy) {
 
 TEST(HydroFroudeKrylovDeep, TinyWavenumberAsymptote) {
   // As k -> 0: F -> -2 pi rho g eta_i k int (z' - eta)(z' - z) dz' (+ O(k^2)). Fully submerged,
-  // centre at depth d below eta: int_{-R}^{R} (w - d) w dw = 2R^3/3, so F ~ -2 pi rho g eta k 2R^3/3.
+  // centre at depth d below eta: int_{-R}^{R} (w - d) w dw = 2R^3/3, so F ~ -2 pi rho g eta k
+  // 2R^3/3.
   const double k = 1e-7;
   const double z = -0.7, eta = 0.3;  // eta - z = 1 > R
   const double F = hydro::froude_krylov_deep(kRho, kG, kR, z, eta, eta, k);
@@ -329,8 +330,7 @@ TEST(HydroFroudeKrylovFinite, MatchesQuadratureOfCoshProfile) {
       }
       const Reference ref = fk_finite_reference(c.z, c.eta_i, c.eta, c.k, h);
       EXPECT_NEAR(F, ref.force, 1e-10 * ref.scale)
-          << "h=" << h << " z=" << c.z << " eta_i=" << c.eta_i << " eta=" << c.eta
-          << " k=" << c.k;
+          << "h=" << h << " z=" << c.z << " eta_i=" << c.eta_i << " eta=" << c.eta << " k=" << c.k;
       ++checked;
     }
   }

@@ -344,8 +344,7 @@ TEST(IntegratorAdaptive, BouncingBallEventTimes) {
     EXPECT_NEAR(after.second[1], sys.e * impact, 1e-9 * v1) << n;
     // Energy after n bounces: e^{2n} g h (per unit mass).
     const double energy = 0.5 * after.second[1] * after.second[1] + sys.g * after.second[0];
-    EXPECT_NEAR(energy / (sys.g * h), std::pow(sys.e, 2.0 * static_cast<double>(n + 1)), 1e-9)
-        << n;
+    EXPECT_NEAR(energy / (sys.g * h), std::pow(sys.e, 2.0 * static_cast<double>(n + 1)), 1e-9) << n;
   }
   // Time runs forward through every point, and the run ends at t1.
   for (std::size_t i = 1; i < obs.points.size(); ++i) {

@@ -110,7 +110,8 @@ TEST(Simulate, SummaryFiguresAreConsistent) {
   const Config c = table1();
   const Result r = run(c);
   const Summary& s = r.summary;
-  EXPECT_NEAR(s.mean_electrical_power_w * 60.0, s.electrical_energy_j, 1e-9 * s.electrical_energy_j);
+  EXPECT_NEAR(s.mean_electrical_power_w * 60.0, s.electrical_energy_j,
+              1e-9 * s.electrical_energy_j);
   EXPECT_NEAR(s.mean_absorbed_power_w * 60.0, s.absorbed_energy_j, 1e-9 * s.absorbed_energy_j);
   EXPECT_GE(s.peak_tension_n, s.mean_tension_n);
   EXPECT_GE(s.peak_rpm, s.mean_rpm);
@@ -207,8 +208,8 @@ TEST(Simulate, JsonSummaryHasTheDocumentedKeys) {
   for (const char* key :
        {"mean_electrical_power_w", "mean_generator_input_w", "absorbed_energy_j", "peak_tension_n",
         "mean_tension_n", "mean_rpm", "peak_rpm", "coupled_fraction", "loaded_fraction",
-        "sliding_fraction", "energy_balance_residual", "z_equilibrium_m", "budal_bound_w",
-        "config", "version"}) {
+        "sliding_fraction", "energy_balance_residual", "z_equilibrium_m", "budal_bound_w", "config",
+        "version"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["config"]["pto"]["gear_ratio"], 1.0);

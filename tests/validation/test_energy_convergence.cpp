@@ -19,7 +19,9 @@ struct Case {
   std::vector<std::string> overrides;
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name;
+}
 
 Config make(const Case& c) {
   ConfigBuilder b;
