@@ -1,0 +1,75 @@
+// `wavebuoy simulate` and `wavebuoy config`.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "wavebuoy/io.hpp"
+#include "wavebuoy/simulate.hpp"
+
+namespace wavebuoy::cli {
+
+namespace {
+
+struct SimulateOptions {
+  ConfigOptions config;
+  bool json = false;
+  std::string timeseries;
+};
+
+void run_simulate(const SimulateOptions& o) {
+  const Config cfg = o.config.build();
+  RunOptions options;
+  options.record_timeseries = !o.timeseries.empty();
+  const Result result = simulate(cfg, options);
+  if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
+  if (o.json) {
+    std::cout << summary_to_json(result.summary, cfg).dump(2) << '\n';
+  } else {
+    std::cout << summary_to_text(result.summary, cfg);
+  }
+}
+
+struct ConfigCommandOptions {
+  ConfigOptions config;
+  bool plain = false;
+  std::string out;
+};
+
+void run_config(const ConfigCommandOptions& o) {
+  const std::string text = config_to_toml(o.config.build(), !o.plain);
+  if (o.out.empty()) {
+    std::cout << text;
+  } else {
+    write_file_atomic(o.out, text);
+  }
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  auto* sub = app.add_subcommand(
+      "simulate", "Run one case (default: the paper's Table 1, 60 s) and print its summary");
+  o->config.add_to(*sub);
+  sub->add_flag("--json", o->json, "Print the summary as one JSON object on stdout");
+  sub->add_option("--timeseries", o->timeseries,
+                  "Write the time series CSV (t, eta, z, zdot, omega, rpm, tension, p_e, mode, "
+                  "load) to this file");
+  sub->callback([o] { run_simulate(*o); });
+}
+
+void add_config_command(CLI::App& app) {
+  auto o = std::make_shared<ConfigCommandOptions>();
+  auto* sub = app.add_subcommand(
+      "config",
+      "Print the complete effective configuration as commented TOML (every key, unit and "
+      "meaning)");
+  o->config.add_to(*sub, false);
+  sub->add_flag("--plain", o->plain, "Without comments");
+  sub->add_option("-o,--out", o->out, "Write to this file instead of stdout");
+  sub->callback([o] { run_config(*o); });
+}
+
+}  // namespace wavebuoy::cli

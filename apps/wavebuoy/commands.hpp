@@ -1,0 +1,13 @@
+// The subcommands of the wavebuoy program, one registration function each (cmd_*.cpp).
+// A command's callback runs the library and writes results; errors propagate as exceptions to
+// main(), which turns them into one message and an exit code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace wavebuoy::cli {
+
+void add_simulate_command(CLI::App& app);  // cmd_simulate.cpp
+void add_config_command(CLI::App& app);    // cmd_simulate.cpp
+
+}  // namespace wavebuoy::cli
