@@ -34,6 +34,8 @@ WAVEBUOY_APT_PACKAGES=(
   python3-numpy
   python3-matplotlib
   python3-pytest
+  # --- figures (wavebuoy --plot) ---
+  gnuplot-nox
 )
 
 # Prints the packages of WAVEBUOY_APT_PACKAGES that are not installed, one a line.

@@ -5,7 +5,10 @@ add_library(wavebuoy_core
   buoy_system.cpp
   simulate.cpp
   summary.cpp
+  bench_system.cpp
+  bench.cpp
   io.cpp
+  calibrate.cpp
 )
 add_library(wavebuoy::core ALIAS wavebuoy_core)
 set_target_properties(wavebuoy_core PROPERTIES EXPORT_NAME core OUTPUT_NAME wavebuoy
@@ -18,6 +21,13 @@ target_compile_features(wavebuoy_core PUBLIC cxx_std_20)
 target_link_libraries(wavebuoy_core
   PUBLIC nlohmann_json::nlohmann_json Boost::headers
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+# The paper's prototype measurements, compiled in (data/prototype_measurements.csv).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/data/prototype_measurements.csv)
+file(READ ${PROJECT_SOURCE_DIR}/data/prototype_measurements.csv WAVEBUOY_PROTOTYPE_CSV)
+configure_file(prototype_data.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/prototype_data.inc @ONLY)
+target_include_directories(wavebuoy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(wavebuoy_core PRIVATE NLopt::nlopt Eigen3::Eigen)
 target_compile_options(wavebuoy_core PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
 configure_file(${PROJECT_SOURCE_DIR}/include/wavebuoy/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp @ONLY)

@@ -147,6 +147,14 @@ const std::vector<Field>& fields() {
     v.push_back(
         WB_REAL(control, hysteresis_rpm, "RPM", R::non_negative,
                 "Load-control hysteresis: once on, the load goes off below L - hysteresis"));
+    v.push_back(choice_field(
+        "control", "policy",
+        "Load relay policy: threshold = load on iff RPM >= L; threshold_upstroke = RPM >= L and "
+        "the platform moving up (the prototype's relay; bench only); always = load always on "
+        "(bench only)",
+        {"threshold", "threshold_upstroke", "always"},
+        [](const Config& c) { return static_cast<std::size_t>(c.control.policy); },
+        [](Config& c, std::size_t i) { c.control.policy = static_cast<LoadPolicy>(i); }));
     v.push_back(WB_REAL(sim, duration, "s", R::positive, "Simulated duration T_end"));
     v.push_back(WB_REAL(sim, dt, "s", R::positive,
                         "Fixed step of the rk4 scheme (at most a tenth of the wave period)"));
@@ -167,6 +175,17 @@ const std::vector<Field>& fields() {
                         "Start of the time-averaging window of the mean power"));
     v.push_back(WB_REAL(sim, average_end, "s", R::non_negative,
                         "End of the time-averaging window; 0 = sim.duration"));
+    v.push_back(WB_REAL(bench, amplitude, "m", R::positive,
+                        "Bench platform amplitude a: z(t) = a sin(2 pi f t) (wavebuoy bench)"));
+    v.push_back(WB_REAL(bench, frequency, "Hz", R::positive,
+                        "Bench platform frequency f (wavebuoy bench; sim.dt <= a tenth of 1/f)"));
+    v.push_back(choice_field(
+        "bench", "rectifier",
+        "Bench motion rectifier: both = two reversed one-way clutches drive the shaft on both "
+        "strokes (the prototype); single = up-stroke only",
+        {"both", "single"},
+        [](const Config& c) { return static_cast<std::size_t>(c.bench.rectifier); },
+        [](Config& c, std::size_t i) { c.bench.rectifier = static_cast<Rectifier>(i); }));
     return v;
   }();
   return table;

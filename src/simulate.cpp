@@ -145,6 +145,14 @@ PhysicalBounds regular_wave_bounds(const Config& c) {
 }
 
 Result simulate(const Config& config, const RunOptions& options) {
+  // The relay policies of the prototype (MODEL.md §7) are only modelled on the bench.
+  if (config.control.policy != LoadPolicy::threshold) {
+    throw ConfigError(
+        SourceLocation{"control.policy"}, "control.policy",
+        std::string("control.policy = \"") +
+            (config.control.policy == LoadPolicy::always ? "always" : "threshold_upstroke") +
+            "\" is only available in bench mode (wavebuoy bench)");
+  }
   BuoySystem sys(BuoyParams::from_config(config));
   BuoyState x = sys.initial_state();
 

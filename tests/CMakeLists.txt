@@ -18,6 +18,8 @@ wavebuoy_test(test_integrators unit unit/test_integrators.cpp)
 wavebuoy_test(test_simulate unit unit/test_simulate.cpp)
 wavebuoy_test(test_io unit unit/test_io.cpp)
 wavebuoy_test(test_alloc unit unit/test_alloc.cpp)
+wavebuoy_test(test_bench unit unit/test_bench.cpp)
+wavebuoy_test(test_calibrate unit unit/test_calibrate.cpp)
 wavebuoy_test(test_validation validation validation/test_energy_convergence.cpp)
 
 if(WAVEBUOY_BUILD_APPS)

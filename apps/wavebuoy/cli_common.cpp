@@ -20,7 +20,17 @@ void ConfigOptions::add_to(CLI::App& app, bool with_sim_shortcuts) {
 }
 
 Config ConfigOptions::build() const {
+  return build({});
+}
+
+Config ConfigOptions::build(const std::function<void(ConfigBuilder&)>& extra_shortcuts) const {
+  return builder(extra_shortcuts).build();
+}
+
+ConfigBuilder ConfigOptions::builder(
+    const std::function<void(ConfigBuilder&)>& extra_shortcuts) const {
   ConfigBuilder builder;
+  for (const auto& assignment : base_overrides) builder.apply_override(assignment);
   if (!config_file.empty()) builder.load_file(config_file);
   auto shortcut = [&](const std::optional<std::string>& value, const char* key, const char* flag) {
     if (value) builder.set(key, *value, SourceLocation{std::string(flag) + " " + *value});
@@ -40,8 +50,9 @@ Config ConfigOptions::build() const {
     builder.set("sim.average_start", window->substr(0, colon), where);
     builder.set("sim.average_end", window->substr(colon + 1), where);
   }
+  if (extra_shortcuts) extra_shortcuts(builder);
   for (const auto& assignment : overrides) builder.apply_override(assignment);
-  return builder.build();
+  return builder;
 }
 
 }  // namespace wavebuoy::cli

@@ -1,10 +1,13 @@
 // `wavebuoy simulate` and `wavebuoy config`.
+#include <fmt/format.h>
+
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "plot.hpp"
 #include "wavebuoy/io.hpp"
 #include "wavebuoy/simulate.hpp"
 
@@ -16,14 +19,23 @@ struct SimulateOptions {
   ConfigOptions config;
   bool json = false;
   std::string timeseries;
+  std::string plot;
 };
 
 void run_simulate(const SimulateOptions& o) {
   const Config cfg = o.config.build();
   RunOptions options;
-  options.record_timeseries = !o.timeseries.empty();
+  options.record_timeseries = !o.timeseries.empty() || !o.plot.empty();
   const Result result = simulate(cfg, options);
   if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
+  if (!o.plot.empty()) {
+    plot_simulation(result.series, o.plot,
+                    fmt::format("wavebuoy simulate: A = {:g} m, F = {:g} Hz, R = {:g} m, "
+                                "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM ({})",
+                                cfg.wave.amplitude, cfg.wave.frequency, cfg.buoy.radius,
+                                cfg.pto.inertia, cfg.pto.gear_ratio, cfg.control.threshold_rpm,
+                                result.summary.scheme));
+  }
   if (o.json) {
     std::cout << summary_to_json(result.summary, cfg).dump(2) << '\n';
   } else {
@@ -57,6 +69,9 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--timeseries", o->timeseries,
                   "Write the time series CSV (t, eta, z, zdot, omega, rpm, tension, p_e, mode, "
                   "load) to this file");
+  sub->add_option("--plot", o->plot,
+                  "Draw the time series (eta and z, RPM, tension, power) to FILE.png or .svg "
+                  "(gnuplot)");
   sub->callback([o] { run_simulate(*o); });
 }
 

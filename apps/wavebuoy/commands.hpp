@@ -7,7 +7,9 @@
 
 namespace wavebuoy::cli {
 
-void add_simulate_command(CLI::App& app);  // cmd_simulate.cpp
-void add_config_command(CLI::App& app);    // cmd_simulate.cpp
+void add_simulate_command(CLI::App& app);    // cmd_simulate.cpp
+void add_config_command(CLI::App& app);      // cmd_simulate.cpp
+void add_bench_command(CLI::App& app);       // cmd_bench.cpp
+void add_calibrate_commands(CLI::App& app);  // cmd_calibrate.cpp: calibrate, validate
 
 }  // namespace wavebuoy::cli

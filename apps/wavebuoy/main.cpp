@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   wavebuoy::cli::add_simulate_command(app);
   wavebuoy::cli::add_config_command(app);
+  wavebuoy::cli::add_bench_command(app);
+  wavebuoy::cli::add_calibrate_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -15,6 +15,12 @@ namespace wavebuoy {
 
 enum class Scheme { rk4, adaptive };
 enum class DragModel { absolute, relative };
+// Load relay policy (MODEL.md §4, §7): threshold = RPM >= L; threshold_upstroke = RPM >= L while
+// the platform moves up (the prototype's relay, bench mode only); always = load always on.
+enum class LoadPolicy { threshold, threshold_upstroke, always };
+// Bench motion rectifier (MODEL.md §7): both = two reversed one-way clutches (the prototype),
+// single = up-stroke only.
+enum class Rectifier { both, single };
 
 struct WaveConfig {
   double amplitude = 1.0;  // A [m]
@@ -59,6 +65,7 @@ struct GeneratorConfig {
 struct ControlConfig {
   double threshold_rpm = 0.0;   // L [RPM]; load on iff RPM >= L
   double hysteresis_rpm = 0.0;  // load goes off below L - hysteresis
+  LoadPolicy policy = LoadPolicy::threshold;
 };
 
 struct SimConfig {
@@ -73,6 +80,13 @@ struct SimConfig {
   double average_end = 0.0;    // averaging window end [s]; 0 = duration
 };
 
+// MODEL.md §7: the prototype bench, platform z(t) = amplitude sin(2 pi frequency t).
+struct BenchConfig {
+  double amplitude = 0.10;  // a [m]
+  double frequency = 0.3;   // f [Hz]
+  Rectifier rectifier = Rectifier::both;
+};
+
 struct Config {
   WaveConfig wave;
   BuoyConfig buoy;
@@ -82,6 +96,7 @@ struct Config {
   GeneratorConfig generator;
   ControlConfig control;
   SimConfig sim;
+  BenchConfig bench;
 };
 
 // One configuration key of the schema.

@@ -173,4 +173,83 @@ TEST(Cli, ExamplesRun) {
   EXPECT_GT(n, 0u);
 }
 
+// ---------------------------------------------------------------------------------------------
+// wavebuoy bench (MODEL.md §7)
+
+TEST(Cli, BenchPrintsTheSummary) {
+  const fs::path d = scratch("bench");
+  const CliRun r = wavebuoy_cli("bench --amplitude 0.10 --frequency 0.3 --duration 20", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* part : {"bench", "platform a = 0.1 m, f = 0.3 Hz", "rectifier both",
+                           "mean electrical power", "shaft speed", "energy-balance residual"}) {
+    EXPECT_TRUE(contains(r.out, part)) << part << "\n" << r.out;
+  }
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(Cli, BenchJsonKeysAndShortcuts) {
+  const fs::path d = scratch("bench_json");
+  const CliRun r = wavebuoy_cli(
+      "bench --json --amplitude 0.12 --rectifier single --policy threshold_upstroke "
+      "--set control.threshold_rpm=20 --duration 20 --scheme rk4 --dt 0.005",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"mean_electrical_power_w", "mean_generator_input_w", "absorbed_energy_j",
+                          "peak_tension_n", "mean_tension_n", "mean_rpm", "peak_rpm",
+                          "coupled_fraction", "loaded_fraction", "energy_balance_residual",
+                          "events", "steps", "rhs_evaluations", "bench", "config", "version"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["bench"]["amplitude_m"], 0.12);
+  EXPECT_EQ(j["bench"]["frequency_hz"], 0.3);
+  EXPECT_EQ(j["bench"]["rectifier"], "single");
+  EXPECT_EQ(j["bench"]["policy"], "threshold_upstroke");
+  EXPECT_EQ(j["scheme"], "rk4");
+  EXPECT_EQ(j["config"]["control"]["threshold_rpm"], 20.0);
+  EXPECT_GT(j["mean_electrical_power_w"].get<double>(), 0.0);
+}
+
+TEST(Cli, BenchBadInputExitsTwo) {
+  const fs::path d = scratch("bench_bad");
+  CliRun r = wavebuoy_cli("bench --rectifier triple", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--rectifier triple")) << r.err;
+  EXPECT_TRUE(contains(r.err, "bench.rectifier")) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = wavebuoy_cli("bench --policy sometimes", d);
+  EXPECT_EQ(r.code, 2);
+  r = wavebuoy_cli("bench --frequency 0.3 --dt 0.5", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--dt 0.5")) << r.err;
+  EXPECT_TRUE(contains(r.err, "bench period")) << r.err;
+  r = wavebuoy_cli("simulate --set control.policy=always", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "only available in bench mode")) << r.err;
+}
+
+TEST(Cli, BenchTensionInput) {
+  const fs::path d = scratch("bench_tension");
+  CliRun r = wavebuoy_cli("bench --duration 10 --output-dt 0.001 --timeseries ts.csv", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = wavebuoy_cli("bench --json --tension-input ts.csv", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["bench"]["tension_input"], "ts.csv");
+  EXPECT_EQ(j["window_s"][1], 10.0);  // clipped to the record's end
+  EXPECT_GT(j["mean_rpm"].get<double>(), 0.0);
+
+  std::ofstream(d / "bad.csv") << "t,tension\n0,100\n1,200\n0.5,300\n";
+  r = wavebuoy_cli("bench --tension-input bad.csv --timeseries out.csv", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "bad.csv:4:")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "out.csv"));
+  std::ofstream(d / "nocol.csv") << "time,tension\n0,100\n1,200\n";
+  r = wavebuoy_cli("bench --tension-input nocol.csv", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "nocol.csv:1:")) << r.err;
+  r = wavebuoy_cli("bench --tension-input missing.csv", d);
+  EXPECT_EQ(r.code, 4);
+}
+
 }  // namespace

@@ -104,6 +104,7 @@ Config modified_config() {
   c.generator.power_constant = 17.25;
   c.control.threshold_rpm = 190.5;
   c.control.hysteresis_rpm = 12.0;
+  c.control.policy = LoadPolicy::threshold_upstroke;
   c.sim.duration = 123456.0;
   c.sim.dt = 0.01;
   c.sim.scheme = Scheme::rk4;
@@ -113,6 +114,9 @@ Config modified_config() {
   c.sim.output_dt = 0.1;
   c.sim.average_start = 10.0;
   c.sim.average_end = 50.0;
+  c.bench.amplitude = 0.12;
+  c.bench.frequency = 0.25;
+  c.bench.rectifier = Rectifier::single;
   return c;
 }
 
@@ -144,6 +148,7 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "generator.power_constant",
                                              "control.threshold_rpm",
                                              "control.hysteresis_rpm",
+                                             "control.policy",
                                              "sim.duration",
                                              "sim.dt",
                                              "sim.scheme",
@@ -152,7 +157,10 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "sim.max_step",
                                              "sim.output_dt",
                                              "sim.average_start",
-                                             "sim.average_end"};
+                                             "sim.average_end",
+                                             "bench.amplitude",
+                                             "bench.frequency",
+                                             "bench.rectifier"};
   const auto& schema = config_schema();
   ASSERT_EQ(schema.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -777,7 +785,7 @@ TEST(ConfigJson, Errors) {
 TEST(ConfigJson, OutputStructureAndRoundTrip) {
   const nlohmann::json j = config_to_json(Config{});
   ASSERT_TRUE(j.is_object());
-  EXPECT_EQ(j.size(), 8U);
+  EXPECT_EQ(j.size(), 9U);
   std::size_t keys = 0;
   for (const auto& [section, values] : j.items()) {
     ASSERT_TRUE(values.is_object()) << section;

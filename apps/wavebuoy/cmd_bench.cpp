@@ -1,0 +1,91 @@
+// `wavebuoy bench`: the prototype bench of MODEL.md §7 (the mechanism on a motion platform).
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "wavebuoy/bench.hpp"
+#include "wavebuoy/io.hpp"
+
+namespace wavebuoy::cli {
+
+namespace {
+
+struct BenchCommandOptions {
+  ConfigOptions config;
+  // Shortcuts for bench.* and control.policy, applied after the sim shortcuts, before --set.
+  std::optional<std::string> amplitude, frequency, rectifier, policy;
+  bool json = false;
+  std::string timeseries;
+  std::string tension_input;
+};
+
+void run_bench_command(const BenchCommandOptions& o) {
+  const ConfigBuilder builder = o.config.builder([&o](ConfigBuilder& b) {
+    auto shortcut = [&](const std::optional<std::string>& value, const char* key,
+                        const char* flag) {
+      if (value) b.set(key, *value, SourceLocation{std::string(flag) + " " + *value});
+    };
+    shortcut(o.amplitude, "bench.amplitude", "--amplitude");
+    shortcut(o.frequency, "bench.frequency", "--frequency");
+    shortcut(o.rectifier, "bench.rectifier", "--rectifier");
+    shortcut(o.policy, "control.policy", "--policy");
+  });
+  const Config cfg = builder.build();
+  // sim.dt against the bench period: report it where sim.dt (or else bench.frequency) was set.
+  const SourceLocation dt_where = builder.location_of("sim.dt").origin != "default"
+                                      ? builder.location_of("sim.dt")
+                                      : builder.location_of("bench.frequency");
+  validate_bench(cfg, dt_where);
+  TensionRecord record;
+  BenchOptions options;
+  options.record_timeseries = !o.timeseries.empty();
+  if (!o.tension_input.empty()) {
+    record = read_tension_csv(o.tension_input);
+    options.tension_input = &record;
+  }
+  const Result result = run_bench(cfg, options);
+  if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
+  if (o.json) {
+    nlohmann::json j = bench_summary_to_json(result.summary, cfg);
+    j["bench"]["tension_input"] =
+        o.tension_input.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.tension_input);
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::cout << bench_summary_to_text(result.summary, cfg);
+    if (!o.tension_input.empty()) {
+      std::cout << "  driven by the tension record " << o.tension_input << '\n';
+    }
+  }
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto o = std::make_shared<BenchCommandOptions>();
+  auto* sub = app.add_subcommand(
+      "bench",
+      "Prototype bench (MODEL.md §7): the drivetrain on a platform z(t) = a sin(2 pi f t), chain "
+      "fixed to the floor; prints the summary");
+  o->config.add_to(*sub);
+  sub->add_option("--amplitude", o->amplitude, "Platform amplitude a [m] (bench.amplitude)");
+  sub->add_option("--frequency", o->frequency, "Platform frequency f [Hz] (bench.frequency)");
+  sub->add_option("--rectifier", o->rectifier,
+                  "both (two reversed one-way clutches, the prototype) or single (up-stroke "
+                  "only) (bench.rectifier)");
+  sub->add_option("--policy", o->policy,
+                  "Load relay: threshold, threshold_upstroke (the prototype's) or always "
+                  "(control.policy)");
+  sub->add_flag("--json", o->json, "Print the summary as one JSON object on stdout");
+  sub->add_option("--timeseries", o->timeseries,
+                  "Write the time series CSV (t, eta, z, zdot, omega, rpm, tension, p_e, mode, "
+                  "load) to this file");
+  sub->add_option("--tension-input", o->tension_input,
+                  "Drive the shaft by a measured cable tension record (CSV with columns t, "
+                  "tension) instead of the platform motion");
+  sub->callback([o] { run_bench_command(*o); });
+}
+
+}  // namespace wavebuoy::cli

@@ -1,0 +1,210 @@
+// `wavebuoy calibrate` and `wavebuoy validate` (MODEL.md §7).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "wavebuoy/calibrate.hpp"
+
+namespace wavebuoy::cli {
+
+namespace {
+
+// The prototype's known set-up (double chain loop, motion rectifier, load on the up-stroke).
+const std::vector<std::string> kPrototype = {"pto.chain_ratio=4", "bench.rectifier=both",
+                                             "control.policy=threshold_upstroke"};
+
+std::string percent(double predicted, double measured) {
+  return fmt::format("{:+.2f} %", 100.0 * (predicted - measured) / measured);
+}
+
+void print_fit(const CalibrationResult& r, const std::vector<Experiment>& used) {
+  fmt::print("fitted parameters ({} model evaluations, cost {:.3g}):\n", r.evaluations, r.cost);
+  for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+    const auto& p = r.parameters[i];
+    fmt::print("  {:<28} {:12.6g}   (bounds {:g} .. {:g}){}\n", p.key, r.values[i], p.lower,
+               p.upper,
+               (r.values[i] <= p.lower * (1 + 1e-6) || r.values[i] >= p.upper * (1 - 1e-6))
+                   ? "  at a bound"
+                   : "");
+  }
+  fmt::print("fit on {} experiment(s):\n", used.size());
+  fmt::print("  {:<16} {:>12} {:>12} {:>10}   {:>10} {:>10} {:>10}\n", "experiment", "P meas [W]",
+             "P model [W]", "error", "RPM meas", "RPM model", "error");
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    const Experiment& e = used[i];
+    const Prediction& p = r.predictions[i];
+    fmt::print("  {:<16} {:>12} {:>12.2f} {:>10}   {:>10} {:>10.2f} {:>10}\n", e.name,
+               e.mean_power_w ? fmt::format("{:.2f}", *e.mean_power_w) : "-", p.mean_power_w,
+               e.mean_power_w ? percent(p.mean_power_w, *e.mean_power_w) : "",
+               e.mean_rpm ? fmt::format("{:.2f}", *e.mean_rpm) : "-", p.mean_rpm,
+               e.mean_rpm ? percent(p.mean_rpm, *e.mean_rpm) : "");
+  }
+  if (!r.identifiable) {
+    fmt::print("warning: {}\n", r.identifiability_note);
+    std::cerr << "wavebuoy: warning: " << r.identifiability_note << '\n';
+  }
+}
+
+std::vector<Experiment> select(const std::vector<Experiment>& all, const std::string& names) {
+  if (names.empty()) return all;
+  std::vector<Experiment> out;
+  std::size_t start = 0;
+  while (start <= names.size()) {
+    const std::size_t comma = names.find(',', start);
+    const std::string name = names.substr(start, comma == std::string::npos ? std::string::npos
+                                                                            : comma - start);
+    start = comma == std::string::npos ? names.size() + 1 : comma + 1;
+    bool found = false;
+    for (const auto& e : all) {
+      if (e.name == name) {
+        out.push_back(e);
+        found = true;
+      }
+    }
+    if (!found) {
+      throw ConfigError(SourceLocation{"--use " + names}, "", "no experiment named '" + name + "'");
+    }
+  }
+  return out;
+}
+
+struct CalibrateOptions {
+  ConfigOptions config;
+  std::string experiments, fit = "transmission,generator.power_constant", use;
+  bool json = false;
+};
+
+void run_calibrate(const CalibrateOptions& o) {
+  const std::vector<FitParameter> params = parse_fit_list(o.fit);
+  const Config base = o.config.build();
+  const std::vector<Experiment> all =
+      o.experiments.empty() ? paper_experiments() : read_experiments(o.experiments);
+  const std::vector<Experiment> used = select(all, o.use);
+  const CalibrationResult r = calibrate(base, used, params);
+  if (o.json) {
+    std::cout << calibration_to_json(r, used).dump(2) << '\n';
+    if (!r.identifiable) std::cerr << "wavebuoy: warning: " << r.identifiability_note << '\n';
+  } else {
+    print_fit(r, used);
+  }
+}
+
+struct ValidateOptions {
+  ConfigOptions config;
+  std::string experiments;
+  bool json = false;
+};
+
+// Calibrate on the first experiment (10 cm, I = 0.10), predict the others, report honestly.
+void run_validate(const ValidateOptions& o) {
+  const std::vector<Experiment> all =
+      o.experiments.empty() ? paper_experiments() : read_experiments(o.experiments);
+  if (all.size() < 2) {
+    throw ConfigError(SourceLocation{o.experiments}, "", "validate needs at least 2 experiments");
+  }
+  const Config base = o.config.build();
+  const std::vector<FitParameter> params = parse_fit_list("transmission,generator.power_constant");
+  const std::vector<Experiment> train{all.front()};
+  const CalibrationResult fit = calibrate(base, train, params);
+  std::vector<Prediction> pred;
+  for (const auto& e : all) pred.push_back(predict(fit.config, e));
+
+  nlohmann::json j;
+  j["calibrated_on"] = all.front().name;
+  j["calibration"] = calibration_to_json(fit, train);
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Experiment& e = all[i];
+    nlohmann::json row = {{"name", e.name},
+                          {"held_out", i != 0},
+                          {"predicted_power_w", pred[i].mean_power_w},
+                          {"predicted_rpm", pred[i].mean_rpm}};
+    if (e.mean_power_w) {
+      row["measured_power_w"] = *e.mean_power_w;
+      row["power_error_pct"] = 100.0 * (pred[i].mean_power_w - *e.mean_power_w) / *e.mean_power_w;
+    }
+    if (e.mean_rpm) {
+      row["measured_rpm"] = *e.mean_rpm;
+      row["rpm_error_pct"] = 100.0 * (pred[i].mean_rpm - *e.mean_rpm) / *e.mean_rpm;
+    }
+    rows.push_back(row);
+  }
+  j["experiments"] = rows;
+  // The paper's highlighted ratios: from the first to the second experiment (10 -> 12 cm).
+  const Experiment &a = all[0], &b = all[1];
+  if (a.mean_rpm && b.mean_rpm && a.mean_power_w && b.mean_power_w) {
+    j["ratios"] = {
+        {"rpm_increase_measured_pct", 100.0 * (*b.mean_rpm / *a.mean_rpm - 1.0)},
+        {"rpm_increase_predicted_pct", 100.0 * (pred[1].mean_rpm / pred[0].mean_rpm - 1.0)},
+        {"power_increase_measured_pct", 100.0 * (*b.mean_power_w / *a.mean_power_w - 1.0)},
+        {"power_increase_predicted_pct",
+         100.0 * (pred[1].mean_power_w / pred[0].mean_power_w - 1.0)}};
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  fmt::print("calibrated on {} (fit G = n GR / r and K_P; everything else as configured):\n",
+             a.name);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    fmt::print("  {:<28} {:12.6g}\n", params[i].key, fit.values[i]);
+  }
+  if (!fit.identifiable) fmt::print("  warning: {}\n", fit.identifiability_note);
+  fmt::print("\n  {:<16} {:>9} {:>12} {:>12} {:>10}   {:>10} {:>10} {:>10}\n", "experiment", "",
+             "P meas [W]", "P model [W]", "error", "RPM meas", "RPM model", "error");
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Experiment& e = all[i];
+    fmt::print("  {:<16} {:>9} {:>12} {:>12.2f} {:>10}   {:>10} {:>10.2f} {:>10}\n", e.name,
+               i == 0 ? "(fit)" : "held out",
+               e.mean_power_w ? fmt::format("{:.2f}", *e.mean_power_w) : "-", pred[i].mean_power_w,
+               e.mean_power_w ? percent(pred[i].mean_power_w, *e.mean_power_w) : "",
+               e.mean_rpm ? fmt::format("{:.2f}", *e.mean_rpm) : "-", pred[i].mean_rpm,
+               e.mean_rpm ? percent(pred[i].mean_rpm, *e.mean_rpm) : "");
+  }
+  if (j.contains("ratios")) {
+    const auto& r = j["ratios"];
+    fmt::print("\n  {} -> {}: RPM {:+.2f} % measured, {:+.2f} % predicted; power {:+.2f} % "
+               "measured, {:+.2f} % predicted\n",
+               a.name, b.name, r["rpm_increase_measured_pct"].get<double>(),
+               r["rpm_increase_predicted_pct"].get<double>(),
+               r["power_increase_measured_pct"].get<double>(),
+               r["power_increase_predicted_pct"].get<double>());
+  }
+}
+
+}  // namespace
+
+void add_calibrate_commands(CLI::App& app) {
+  auto c = std::make_shared<CalibrateOptions>();
+  c->config.base_overrides = kPrototype;
+  auto* cal = app.add_subcommand(
+      "calibrate",
+      "Fit unknown prototype parameters to bench measurements by least squares (NLopt BOBYQA)");
+  c->config.add_to(*cal);
+  cal->add_option("--experiments", c->experiments,
+                  "Experiments CSV (name, amplitude_m, frequency_hz, inertia_kgm2, mean_power_w, "
+                  "mean_rpm); default: the paper's measurements");
+  cal->add_option("--fit", c->fit,
+                  "Parameters to fit: KEY or KEY=LO:HI, comma-separated; 'transmission' is "
+                  "G = n GR / r")
+      ->capture_default_str();
+  cal->add_option("--use", c->use, "Fit only these experiments (names, comma-separated)");
+  cal->add_flag("--json", c->json, "Print the result as JSON");
+  cal->callback([c] { run_calibrate(*c); });
+
+  auto v = std::make_shared<ValidateOptions>();
+  v->config.base_overrides = kPrototype;
+  auto* val = app.add_subcommand(
+      "validate",
+      "Calibrate on the 10 cm / I = 0.10 experiment, predict the others, report the errors");
+  v->config.add_to(*val);
+  val->add_option("--experiments", v->experiments, "Experiments CSV (default: the paper's)");
+  val->add_flag("--json", v->json, "Print the result as JSON");
+  val->callback([v] { run_validate(*v); });
+}
+
+}  // namespace wavebuoy::cli
