@@ -76,7 +76,9 @@ constexpr int kAverageCycles = 10;
 
 }  // namespace
 
-const char* paper_experiments_csv() { return kPaperCsv; }
+const char* paper_experiments_csv() {
+  return kPaperCsv;
+}
 
 std::vector<Experiment> parse_experiments(std::string_view csv, const std::string& origin) {
   static const std::vector<std::string> required = {"name", "amplitude_m", "frequency_hz",
@@ -164,9 +166,8 @@ std::vector<FitParameter> parse_fit_list(std::string_view list) {
   std::size_t start = 0;
   while (start <= list.size()) {
     const std::size_t comma = list.find(',', start);
-    const std::string item = trim(list.substr(start, comma == std::string_view::npos
-                                                         ? std::string_view::npos
-                                                         : comma - start));
+    const std::string item = trim(list.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     start = comma == std::string_view::npos ? list.size() + 1 : comma + 1;
     if (item.empty()) continue;
     FitParameter p;
@@ -201,9 +202,9 @@ std::vector<FitParameter> parse_fit_list(std::string_view list) {
       p.upper = d->upper;
     }
     if (!(p.lower < p.upper)) {
-      throw ConfigError(where, p.key,
-                        fmt::format("bounds of {} must satisfy LO < HI (got {}:{})", p.key,
-                                    p.lower, p.upper));
+      throw ConfigError(
+          where, p.key,
+          fmt::format("bounds of {} must satisfy LO < HI (got {}:{})", p.key, p.lower, p.upper));
     }
     for (const auto& q : out) {
       if (q.key == p.key) throw ConfigError(where, p.key, p.key + " is listed twice");
@@ -229,11 +230,16 @@ double read_parameter(const Config& config, const std::string& key) {
   return get_number(config, key);
 }
 
+const std::vector<std::string>& prototype_overrides() {
+  static const std::vector<std::string> list = {"pto.chain_ratio=4", "bench.rectifier=both",
+                                                "control.policy=threshold_upstroke",
+                                                "generator.start_torque=0.05", "pto.friction=0.01"};
+  return list;
+}
+
 Config prototype_config() {
   ConfigBuilder b;
-  b.apply_override("pto.chain_ratio=4");
-  b.apply_override("bench.rectifier=both");
-  b.apply_override("control.policy=threshold_upstroke");
+  for (const auto& o : prototype_overrides()) b.apply_override(o);
   return b.build();
 }
 
@@ -356,11 +362,9 @@ CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& e
     nlopt::opt opt(d == 1 ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(d));
     opt.set_lower_bounds(lo);
     opt.set_upper_bounds(hi);
-    opt.set_min_objective(
-        [](const std::vector<double>& x, std::vector<double>&, void* data) {
-          return (*static_cast<Context*>(data)->f)(x);
-        },
-        &ctx);
+    opt.set_min_objective([](const std::vector<double>& x, std::vector<double>&,
+                             void* data) { return (*static_cast<Context*>(data)->f)(x); },
+                          &ctx);
     opt.set_xtol_abs(1e-9);
     opt.set_ftol_abs(1e-16);
     opt.set_maxeval(300);
@@ -429,9 +433,8 @@ nlohmann::json calibration_to_json(const CalibrationResult& r,
   nlohmann::json j;
   nlohmann::json fitted = nlohmann::json::object();
   for (std::size_t i = 0; i < r.parameters.size(); ++i) {
-    fitted[r.parameters[i].key] = {{"value", r.values[i]},
-                                   {"lower", r.parameters[i].lower},
-                                   {"upper", r.parameters[i].upper}};
+    fitted[r.parameters[i].key] = {
+        {"value", r.values[i]}, {"lower", r.parameters[i].lower}, {"upper", r.parameters[i].upper}};
   }
   j["fitted"] = fitted;
   nlohmann::json ex = nlohmann::json::array();

@@ -1,4 +1,7 @@
 // `wavebuoy bench`: the prototype bench of MODEL.md §7 (the mechanism on a motion platform).
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -6,12 +9,18 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "plot.hpp"
 #include "wavebuoy/bench.hpp"
 #include "wavebuoy/io.hpp"
 
 namespace wavebuoy::cli {
 
 namespace {
+
+std::string unquote(std::string s) {
+  s.erase(std::remove(s.begin(), s.end(), '"'), s.end());
+  return s;
+}
 
 struct BenchCommandOptions {
   ConfigOptions config;
@@ -20,6 +29,8 @@ struct BenchCommandOptions {
   bool json = false;
   std::string timeseries;
   std::string tension_input;
+  std::string plot;
+  int plot_cycles = 3;
 };
 
 void run_bench_command(const BenchCommandOptions& o) {
@@ -41,13 +52,22 @@ void run_bench_command(const BenchCommandOptions& o) {
   validate_bench(cfg, dt_where);
   TensionRecord record;
   BenchOptions options;
-  options.record_timeseries = !o.timeseries.empty();
+  options.record_timeseries = !o.timeseries.empty() || !o.plot.empty();
   if (!o.tension_input.empty()) {
     record = read_tension_csv(o.tension_input);
     options.tension_input = &record;
   }
   const Result result = run_bench(cfg, options);
   if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
+  if (!o.plot.empty()) {
+    plot_bench(result.series, cfg.bench.frequency, o.plot_cycles, o.plot,
+               fmt::format("wavebuoy bench: a = {:g} cm, f = {:g} Hz, I = {:g} kg m^2, "
+                           "G = {:.4g} rad/m, rectifier {}, relay {} (L = {:g} RPM)",
+                           100.0 * cfg.bench.amplitude, cfg.bench.frequency, cfg.pto.inertia,
+                           cfg.pto.chain_ratio * cfg.pto.gear_ratio / cfg.pto.sprocket_radius,
+                           unquote(get_text(cfg, "bench.rectifier")),
+                           unquote(get_text(cfg, "control.policy")), cfg.control.threshold_rpm));
+  }
   if (o.json) {
     nlohmann::json j = bench_summary_to_json(result.summary, cfg);
     j["bench"]["tension_input"] =
@@ -85,6 +105,12 @@ void add_bench_command(CLI::App& app) {
   sub->add_option("--tension-input", o->tension_input,
                   "Drive the shaft by a measured cable tension record (CSV with columns t, "
                   "tension) instead of the platform motion");
+  sub->add_option("--plot", o->plot,
+                  "Draw the shaft RPM and platform position of the last cycles (the paper's "
+                  "Figure 5) to FILE.png or .svg (gnuplot)");
+  sub->add_option("--plot-cycles", o->plot_cycles, "Platform cycles shown by --plot")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   sub->callback([o] { run_bench_command(*o); });
 }
 

@@ -13,10 +13,6 @@ namespace wavebuoy::cli {
 
 namespace {
 
-// The prototype's known set-up (double chain loop, motion rectifier, load on the up-stroke).
-const std::vector<std::string> kPrototype = {"pto.chain_ratio=4", "bench.rectifier=both",
-                                             "control.policy=threshold_upstroke"};
-
 std::string percent(double predicted, double measured) {
   return fmt::format("{:+.2f} %", 100.0 * (predicted - measured) / measured);
 }
@@ -55,8 +51,8 @@ std::vector<Experiment> select(const std::vector<Experiment>& all, const std::st
   std::size_t start = 0;
   while (start <= names.size()) {
     const std::size_t comma = names.find(',', start);
-    const std::string name = names.substr(start, comma == std::string::npos ? std::string::npos
-                                                                            : comma - start);
+    const std::string name =
+        names.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     start = comma == std::string::npos ? names.size() + 1 : comma + 1;
     bool found = false;
     for (const auto& e : all) {
@@ -167,12 +163,13 @@ void run_validate(const ValidateOptions& o) {
   }
   if (j.contains("ratios")) {
     const auto& r = j["ratios"];
-    fmt::print("\n  {} -> {}: RPM {:+.2f} % measured, {:+.2f} % predicted; power {:+.2f} % "
-               "measured, {:+.2f} % predicted\n",
-               a.name, b.name, r["rpm_increase_measured_pct"].get<double>(),
-               r["rpm_increase_predicted_pct"].get<double>(),
-               r["power_increase_measured_pct"].get<double>(),
-               r["power_increase_predicted_pct"].get<double>());
+    fmt::print(
+        "\n  {} -> {}: RPM {:+.2f} % measured, {:+.2f} % predicted; power {:+.2f} % "
+        "measured, {:+.2f} % predicted\n",
+        a.name, b.name, r["rpm_increase_measured_pct"].get<double>(),
+        r["rpm_increase_predicted_pct"].get<double>(),
+        r["power_increase_measured_pct"].get<double>(),
+        r["power_increase_predicted_pct"].get<double>());
   }
 }
 
@@ -180,7 +177,7 @@ void run_validate(const ValidateOptions& o) {
 
 void add_calibrate_commands(CLI::App& app) {
   auto c = std::make_shared<CalibrateOptions>();
-  c->config.base_overrides = kPrototype;
+  c->config.base_overrides = prototype_overrides();
   auto* cal = app.add_subcommand(
       "calibrate",
       "Fit unknown prototype parameters to bench measurements by least squares (NLopt BOBYQA)");
@@ -197,7 +194,7 @@ void add_calibrate_commands(CLI::App& app) {
   cal->callback([c] { run_calibrate(*c); });
 
   auto v = std::make_shared<ValidateOptions>();
-  v->config.base_overrides = kPrototype;
+  v->config.base_overrides = prototype_overrides();
   auto* val = app.add_subcommand(
       "validate",
       "Calibrate on the 10 cm / I = 0.10 experiment, predict the others, report the errors");

@@ -29,12 +29,12 @@ void run_simulate(const SimulateOptions& o) {
   const Result result = simulate(cfg, options);
   if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
   if (!o.plot.empty()) {
-    plot_simulation(result.series, o.plot,
-                    fmt::format("wavebuoy simulate: A = {:g} m, F = {:g} Hz, R = {:g} m, "
-                                "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM ({})",
-                                cfg.wave.amplitude, cfg.wave.frequency, cfg.buoy.radius,
-                                cfg.pto.inertia, cfg.pto.gear_ratio, cfg.control.threshold_rpm,
-                                result.summary.scheme));
+    plot_simulation(
+        result.series, o.plot,
+        fmt::format("wavebuoy simulate: A = {:g} m, F = {:g} Hz, R = {:g} m, "
+                    "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM ({})",
+                    cfg.wave.amplitude, cfg.wave.frequency, cfg.buoy.radius, cfg.pto.inertia,
+                    cfg.pto.gear_ratio, cfg.control.threshold_rpm, result.summary.scheme));
   }
   if (o.json) {
     std::cout << summary_to_json(result.summary, cfg).dump(2) << '\n';

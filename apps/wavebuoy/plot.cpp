@@ -22,8 +22,7 @@ std::string terminal_for(const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
   if (ext == ".png") return "pngcairo size 1200,900 font 'sans,11'";
   if (ext == ".svg") return "svg size 1200,900 dynamic font 'sans,11'";
-  throw ConfigError(SourceLocation{"--plot " + path}, "",
-                    "the plot file must end in .png or .svg");
+  throw ConfigError(SourceLocation{"--plot " + path}, "", "the plot file must end in .png or .svg");
 }
 
 std::string quote(const std::string& s) {
@@ -45,8 +44,9 @@ void run_gnuplot(const std::string& data, const std::string& script_body, const 
     }
   } cleanup{{data_file, script_file, image}};
   write_file_atomic(data_file, data);
-  const std::string script = fmt::format("set terminal {}\nset output {}\nDATA = {}\n{}\nunset output\n",
-                                         terminal, quote(image), quote(data_file), script_body);
+  const std::string script =
+      fmt::format("set terminal {}\nset output {}\nDATA = {}\n{}\nunset output\n", terminal,
+                  quote(image), quote(data_file), script_body);
   write_file_atomic(script_file, script);
   const std::string cmd = "gnuplot " + quote(script_file) + " 2>&1";
   std::FILE* pipe = ::popen(cmd.c_str(), "r");
@@ -56,8 +56,8 @@ void run_gnuplot(const std::string& data, const std::string& script_body, const 
   while (std::fgets(buf, sizeof buf, pipe) != nullptr) output += buf;
   const int status = ::pclose(pipe);
   if (status != 0 || !fs::exists(image) || fs::file_size(image) == 0) {
-    throw IoError(fmt::format("gnuplot failed to draw '{}'{}{}", path,
-                              output.empty() ? "" : ": ", output.empty() ? "" : output));
+    throw IoError(fmt::format("gnuplot failed to draw '{}'{}{}", path, output.empty() ? "" : ": ",
+                              output.empty() ? "" : output));
   }
   std::error_code ec;
   fs::rename(image, path, ec);
@@ -73,7 +73,7 @@ void plot_simulation(const TimeSeries& s, const std::string& path, const std::st
                    s.rpm[i], s.tension[i], s.power[i], s.load[i]);
   }
   const std::string body = fmt::format(
-      "set multiplot layout 4,1 title {}\n"
+      "set multiplot layout 4,1 title {} noenhanced\n"
       "set grid\nset lmargin 12\nset key top right\n"
       "set ylabel 'height [m]'\nplot DATA using 1:2 with lines lw 1.5 title 'wave elevation eta',"
       " DATA using 1:3 with lines lw 1.5 title 'buoy centre z'\n"
@@ -97,7 +97,7 @@ void plot_bench(const TimeSeries& s, double frequency_hz, int cycles, const std:
                    s.load[i]);
   }
   const std::string body = fmt::format(
-      "set title {}\nset grid\nset key top left\n"
+      "set title {} noenhanced\nset grid\nset key top left\n"
       "set xlabel 'time t [s]'\nset ylabel 'shaft speed [RPM]'\n"
       "set y2label 'platform position [cm]'\nset y2tics\nset ytics nomirror\n"
       "plot DATA using 1:2 with lines lw 2 title 'shaft RPM' axes x1y1,"

@@ -47,8 +47,12 @@ std::vector<FitParameter> parse_fit_list(std::string_view list);
 void apply_parameter(Config& config, const std::string& key, double value);
 double read_parameter(const Config& config, const std::string& key);
 
-// The prototype's known set-up on top of the defaults: double chain loop n = 4, motion rectifier,
-// load on the up-stroke only (the relay used RPM and platform position).
+// The prototype's set-up on top of the defaults, as --set assignments: double chain loop n = 4,
+// motion rectifier, load on the up-stroke only (the relay used RPM and platform position), and a
+// light drivetrain (start torque 0.05 N m, friction 0.01 N m s: the paper reports that the
+// electrical load torque is much greater than the mechanical friction; its Table 1 values are the
+// simulation's, not the prototype's).
+const std::vector<std::string>& prototype_overrides();
 Config prototype_config();
 
 // What the model predicts for one experiment: mean power and RPM over the steady state (cycles
@@ -87,15 +91,15 @@ class CalibrationProblem {
 
 struct CalibrationResult {
   std::vector<FitParameter> parameters;
-  std::vector<double> values;            // fitted, in the keys' units
-  std::vector<Prediction> predictions;   // per experiment, at the fit
-  std::vector<double> residuals;         // relative, in the order of CalibrationProblem
-  double cost = 0.0;                     // sum of squared relative residuals
+  std::vector<double> values;           // fitted, in the keys' units
+  std::vector<Prediction> predictions;  // per experiment, at the fit
+  std::vector<double> residuals;        // relative, in the order of CalibrationProblem
+  double cost = 0.0;                    // sum of squared relative residuals
   std::size_t evaluations = 0;
-  std::vector<double> singular_values;   // of the residual Jacobian in unit coordinates
+  std::vector<double> singular_values;  // of the residual Jacobian in unit coordinates
   bool identifiable = true;
-  std::string identifiability_note;      // why not, when not
-  Config config;                         // the calibrated configuration
+  std::string identifiability_note;  // why not, when not
+  Config config;                     // the calibrated configuration
 };
 
 // NLopt BOBYQA from several deterministic starts within the bounds, then the Jacobian's singular

@@ -253,3 +253,82 @@ TEST(Cli, BenchTensionInput) {
 }
 
 }  // namespace
+
+namespace {
+
+// PNG signature and the IHDR width/height.
+bool png_of_size(const fs::path& p, unsigned width, unsigned height) {
+  const std::string s = slurp(p);
+  if (s.size() < 24 || s.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) return false;
+  auto be32 = [&](std::size_t i) {
+    return (static_cast<unsigned>(static_cast<unsigned char>(s[i])) << 24) |
+           (static_cast<unsigned>(static_cast<unsigned char>(s[i + 1])) << 16) |
+           (static_cast<unsigned>(static_cast<unsigned char>(s[i + 2])) << 8) |
+           static_cast<unsigned>(static_cast<unsigned char>(s[i + 3]));
+  };
+  return be32(16) == width && be32(20) == height;
+}
+
+TEST(CliPlots, SimulateAndBenchDrawValidImages) {
+  const fs::path d = scratch("plots");
+  CliRun r = wavebuoy_cli("simulate --duration 20 --plot run.png", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(png_of_size(d / "run.png", 1200, 900));
+  r = wavebuoy_cli("bench --duration 20 --plot fig5.png", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(png_of_size(d / "fig5.png", 1200, 900));
+  r = wavebuoy_cli("bench --duration 20 --plot fig5.svg", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(slurp(d / "fig5.svg"), "<svg"));
+  EXPECT_TRUE(contains(slurp(d / "fig5.svg"), "shaft speed [RPM]"));
+  r = wavebuoy_cli("simulate --duration 5 --plot run.jpg", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, ".png or .svg")) << r.err;
+  EXPECT_EQ(file_count(d), 3u);  // no temporaries left behind
+}
+
+TEST(CliCalibrate, ValidateReportsHeldOutErrors) {
+  const fs::path d = scratch("validate");
+  CliRun r = wavebuoy_cli("validate", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "held out")) << r.out;
+  EXPECT_TRUE(contains(r.out, "+17.40 % measured")) << r.out;
+  EXPECT_TRUE(contains(r.out, "+20.08 % measured")) << r.out;
+  r = wavebuoy_cli("validate --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["experiments"].size(), 3u);
+  EXPECT_FALSE(j["experiments"][0]["held_out"].get<bool>());
+  EXPECT_NEAR(j["experiments"][0]["power_error_pct"].get<double>(), 0.0, 0.01);
+  EXPECT_NEAR(j["experiments"][0]["rpm_error_pct"].get<double>(), 0.0, 0.01);
+  EXPECT_TRUE(j["experiments"][1].contains("power_error_pct"));
+  EXPECT_NEAR(j["ratios"]["rpm_increase_measured_pct"].get<double>(), 17.40, 0.005);
+}
+
+TEST(CliCalibrate, CalibrateFitsWarnsAndRejectsBadFiles) {
+  const fs::path d = scratch("calibrate");
+  CliRun r = wavebuoy_cli("calibrate --use a10cm_I0.10 --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["fitted"].contains("transmission"));
+  EXPECT_TRUE(j["fitted"].contains("generator.power_constant"));
+  EXPECT_TRUE(j["identifiable"].get<bool>());
+  // Three parameters from two measured values: the fit is not unique, and says so.
+  r = wavebuoy_cli(
+      "calibrate --use a10cm_I0.10 --fit transmission,generator.power_constant,"
+      "pto.friction",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "warning:")) << r.out;
+  EXPECT_TRUE(contains(r.err, "warning:")) << r.err;
+  std::ofstream(d / "bad.csv") << "name,amplitude_m,frequency_hz,inertia_kgm2,mean_power_w\n"
+                               << "x,0.1,0.3,oops,100\n";
+  r = wavebuoy_cli("calibrate --experiments bad.csv", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "bad.csv:2:")) << r.err;
+  r = wavebuoy_cli("calibrate --fit pto.gear_ratoi", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "pto.gear_ratio")) << r.err;
+}
+
+}  // namespace

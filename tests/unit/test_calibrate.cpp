@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "wavebuoy/bench.hpp"
 #include "wavebuoy/calibrate.hpp"
 #include "wavebuoy/errors.hpp"
 
@@ -97,9 +98,9 @@ TEST(Calibrate, RecoversKnownParameters) {
     e.mean_power_w = p.mean_power_w;
     e.mean_rpm = p.mean_rpm;
   }
-  const CalibrationResult r = calibrate(
-      prototype_config(), data,
-      parse_fit_list("transmission=20:1000,generator.power_constant=2:200"));
+  const CalibrationResult r =
+      calibrate(prototype_config(), data,
+                parse_fit_list("transmission=20:1000,generator.power_constant=2:200"));
   ASSERT_EQ(r.values.size(), 2u);
   EXPECT_NEAR(r.values[0], 150.0, 1.5) << "G";
   EXPECT_NEAR(r.values[1], 25.0, 0.25) << "K_P";
@@ -122,6 +123,51 @@ TEST(Calibrate, WarnsWhenNotIdentifiable) {
   const CalibrationResult r1 =
       calibrate(prototype_config(), one, parse_fit_list("transmission,generator.power_constant"));
   EXPECT_FALSE(r1.identifiable);
+}
+
+}  // namespace
+}  // namespace wavebuoy
+
+namespace wavebuoy {
+namespace {
+
+// The paper's Figure 5 on the calibrated prototype: the RPM rises fast while the platform drives
+// the shaft up, and decays slowly while the shaft runs free with the load off.
+TEST(Calibrate, CalibratedCaseHasTheShapeOfFigure5) {
+  const std::vector<Experiment> all = paper_experiments();
+  const CalibrationResult fit = calibrate(prototype_config(), {all.front()},
+                                          parse_fit_list("transmission,generator.power_constant"));
+  ASSERT_LT(fit.cost, 1e-8);
+  Config c = experiment_config(fit.config, all.front());
+  c.sim.output_dt = 0.005;
+  BenchOptions o;
+  o.record_timeseries = true;
+  const Result r = run_bench(c, o);
+  const TimeSeries& s = r.series;
+  double rise = 0.0, decay = 0.0;
+  int n_rise = 0, n_decay = 0;
+  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
+    if (s.t[i] < c.sim.average_start) continue;
+    const double slope = (s.rpm[i + 1] - s.rpm[i]) / (s.t[i + 1] - s.t[i]);
+    const bool same_mode = s.mode[i] == s.mode[i + 1];
+    // Up-stroke, platform accelerating (below its mid position), shaft coupled.
+    if (same_mode && s.mode[i] == Mode::coupled && s.zdot[i] > 0.0 && s.z[i] < 0.0) {
+      rise += slope;
+      ++n_rise;
+    }
+    if (same_mode && s.mode[i] == Mode::free && s.load[i] == 0.0 && s.load[i + 1] == 0.0) {
+      decay += slope;
+      ++n_decay;
+    }
+  }
+  ASSERT_GT(n_rise, 20);
+  ASSERT_GT(n_decay, 20);
+  rise /= n_rise;
+  decay /= n_decay;
+  EXPECT_GT(rise, 0.0);
+  EXPECT_LT(decay, 0.0);
+  EXPECT_GT(rise, 3.0 * std::abs(decay))
+      << "rise " << rise << " RPM/s, decay " << decay << " RPM/s";
 }
 
 }  // namespace
