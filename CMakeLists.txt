@@ -60,7 +60,7 @@ if(WAVEBUOY_BUILD_FUZZ)
 endif()
 
 # ---- install / export: find_package(wavebuoy) gives wavebuoy::core ----
-install(DIRECTORY include/wavebuoy DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/wavebuoy DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "*.in" EXCLUDE)
 install(EXPORT wavebuoyTargets NAMESPACE wavebuoy:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wavebuoy)
 configure_package_config_file(cmake/wavebuoyConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/wavebuoyConfig.cmake

@@ -313,7 +313,9 @@ std::size_t edit_distance(std::string_view a_in, std::string_view b_in) {
 
 // The nearest dotted key and its distance score.
 std::pair<std::string, std::size_t> nearest_key(std::string_view unknown) {
-  const std::string in = trim(unknown);
+  // No key is longer than 64 characters: a longer input (garbage) is compared by its start only,
+  // which keeps the quadratic edit distance cheap.
+  const std::string in = trim(unknown.substr(0, 64));
   const auto dot = in.find('.');
   const std::string in_section = dot == std::string::npos ? std::string() : in.substr(0, dot);
   const std::string in_field = dot == std::string::npos ? in : in.substr(dot + 1);
