@@ -38,6 +38,7 @@ find_package(Boost 1.74 REQUIRED)           # header-only: numeric/odeint
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(fmt 9 REQUIRED)
+find_package(Threads REQUIRED)             # parallel sweeps (std::thread)
 find_package(NLopt 2.7 REQUIRED)           # calibration and design optimization
 find_package(Eigen3 3.4 REQUIRED NO_MODULE) # small dense linear algebra (identifiability)
 

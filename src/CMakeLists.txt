@@ -9,6 +9,7 @@ add_library(wavebuoy_core
   bench.cpp
   io.cpp
   calibrate.cpp
+  sweep.cpp
 )
 add_library(wavebuoy::core ALIAS wavebuoy_core)
 set_target_properties(wavebuoy_core PROPERTIES EXPORT_NAME core OUTPUT_NAME wavebuoy
@@ -19,7 +20,7 @@ target_include_directories(wavebuoy_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(wavebuoy_core PUBLIC cxx_std_20)
 target_link_libraries(wavebuoy_core
-  PUBLIC nlohmann_json::nlohmann_json Boost::headers
+  PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
 # The paper's prototype measurements, compiled in (data/prototype_measurements.csv).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS

@@ -20,6 +20,7 @@ wavebuoy_test(test_io unit unit/test_io.cpp)
 wavebuoy_test(test_alloc unit unit/test_alloc.cpp)
 wavebuoy_test(test_bench unit unit/test_bench.cpp)
 wavebuoy_test(test_calibrate unit unit/test_calibrate.cpp)
+wavebuoy_test(test_sweep unit unit/test_sweep.cpp)
 wavebuoy_test(test_validation validation validation/test_energy_convergence.cpp)
 
 if(WAVEBUOY_BUILD_APPS)

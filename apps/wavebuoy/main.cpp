@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_config_command(app);
   wavebuoy::cli::add_bench_command(app);
   wavebuoy::cli::add_calibrate_commands(app);
+  wavebuoy::cli::add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

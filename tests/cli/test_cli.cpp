@@ -3,6 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 
 #include <cstdlib>
 #include <filesystem>
@@ -329,6 +332,56 @@ TEST(CliCalibrate, CalibrateFitsWarnsAndRejectsBadFiles) {
   r = wavebuoy_cli("calibrate --fit pto.gear_ratoi", d);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "pto.gear_ratio")) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+std::size_t line_count(const fs::path& p) {
+  const std::string s = slurp(p);
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+// A real sweep killed with SIGKILL mid-run, then resumed: the same bytes as an uninterrupted run,
+// and a finished sweep resumed does nothing.
+TEST(CliSweep, KilledSweepResumesToTheSameFile) {
+  const fs::path d = scratch("sweep_kill");
+  const std::string grid =
+      "--vary pto.inertia=0.05:0.5:0.01 --vary pto.gear_ratio=0.5:5:0.5 --duration 600";
+  const std::string cmd = std::string("cd '") + d.string() + "' && ('" + WAVEBUOY_CLI + "' sweep " +
+                          grid + " --threads 1 --out killed.csv > /dev/null 2>&1 & echo $! > pid)";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const fs::path journal = d / "killed.csv.partial";
+  for (int i = 0; i < 2000 && !(fs::exists(journal) && line_count(journal) >= 40); ++i) {
+    ::usleep(5000);
+  }
+  const std::string kill = "kill -9 $(cat '" + (d / "pid").string() + "')";
+  ASSERT_EQ(std::system(kill.c_str()), 0);
+  ::usleep(100000);
+  ASSERT_TRUE(fs::exists(journal)) << "the sweep finished before it could be killed";
+  EXPECT_FALSE(fs::exists(d / "killed.csv"));
+  const std::size_t done = line_count(journal) - 2;  // magic and header lines
+  EXPECT_GE(done, 38u);
+  EXPECT_LT(done, 460u);
+
+  CliRun r = wavebuoy_cli("sweep " + grid + " --threads 2 --out killed.csv --resume", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "460 cases")) << r.out;
+  EXPECT_FALSE(fs::exists(journal));
+  r = wavebuoy_cli("sweep " + grid + " --threads 2 --out straight.csv", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(d / "killed.csv"), slurp(d / "straight.csv"));
+  EXPECT_EQ(line_count(d / "straight.csv"), 461u);
+  r = wavebuoy_cli("sweep " + grid + " --out straight.csv --resume", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "nothing to do")) << r.out;
+  const nlohmann::json m = nlohmann::json::parse(slurp(d / "straight.csv.json"));
+  EXPECT_EQ(m["cases"], 460);
+  EXPECT_EQ(m["grid"].size(), 2u);
+  r = wavebuoy_cli("sweep --vary pto.inertai=0.1,0.2", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "pto.inertia")) << r.err;
 }
 
 }  // namespace

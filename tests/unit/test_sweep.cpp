@@ -1,0 +1,184 @@
+// Grid sweeps: axis parsing, grid order, identical bytes for any thread count, resuming from a
+// journal without recomputing or losing rows, and the problem type the optimizers share.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/io.hpp"
+#include "wavebuoy/sweep.hpp"
+
+namespace wavebuoy {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("wavebuoy_test_sweep_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Config short_base() {
+  Config c = ConfigBuilder{}.build();
+  c.sim.duration = 20.0;
+  return c;
+}
+
+Grid small_grid() {
+  Grid g;
+  g.axes.push_back(parse_axis("pto.inertia=0.05:0.25:0.05"));
+  g.axes.push_back(parse_axis("pto.gear_ratio=1,1.5,2.2"));
+  return g;
+}
+
+TEST(Sweep, AxisParsing) {
+  const Axis a = parse_axis("pto.inertia=0.05:0.5:0.01");
+  ASSERT_EQ(a.values.size(), 46u);
+  EXPECT_EQ(a.values.front(), 0.05);
+  EXPECT_EQ(a.values[7], 0.12);  // decimal-friendly, not 0.12000000000000001
+  EXPECT_EQ(a.values.back(), 0.5);
+  const Axis l = parse_axis("control.threshold_rpm=0,170,190");
+  EXPECT_EQ(l.values, (std::vector<double>{0.0, 170.0, 190.0}));
+  EXPECT_EQ(parse_axis("control.threshold_rpm=0:200:5").values.size(), 41u);
+  EXPECT_EQ(parse_axis("pto.gear_ratio=0.5:5:0.1").values.size(), 46u);
+  EXPECT_THROW((void)parse_axis("pto.inertia"), ConfigError);
+  EXPECT_THROW((void)parse_axis("pto.inertia=0.05:0.5:0.07"), ConfigError);  // not whole steps
+  EXPECT_THROW((void)parse_axis("pto.inertia=0.5:0.05:0.01"), ConfigError);
+  EXPECT_THROW((void)parse_axis("pto.inertia=a,b"), ConfigError);
+  EXPECT_THROW((void)parse_axis("sim.scheme=1,2"), ConfigError);
+  try {
+    (void)parse_axis("pto.inertai=0.1,0.2");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("pto.inertia"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Sweep, GridIsRowMajor) {
+  const Grid g = small_grid();
+  ASSERT_EQ(g.size(), 15u);
+  EXPECT_EQ(g.point(0), (std::vector<double>{0.05, 1.0}));
+  EXPECT_EQ(g.point(1), (std::vector<double>{0.05, 1.5}));
+  EXPECT_EQ(g.point(3), (std::vector<double>{0.1, 1.0}));
+  EXPECT_EQ(g.point(14), (std::vector<double>{0.25, 2.2}));
+}
+
+TEST(Sweep, SameBytesForAnyThreadCountAndMatchesSimulate) {
+  const fs::path d = scratch("threads");
+  const Grid g = small_grid();
+  std::string first;
+  for (unsigned threads : {1u, 2u, 3u}) {
+    SweepOptions o;
+    o.out = (d / ("t" + std::to_string(threads) + ".csv")).string();
+    o.threads = threads;
+    const SweepReport r = run_sweep(short_base(), g, o);
+    EXPECT_EQ(r.cases, 15u);
+    EXPECT_EQ(r.computed, 15u);
+    const std::string csv = read_file(o.out);
+    if (first.empty()) first = csv;
+    EXPECT_EQ(csv, first) << threads << " threads";
+    EXPECT_FALSE(fs::exists(o.out + ".partial"));
+    EXPECT_TRUE(fs::exists(o.out + ".json"));
+  }
+  EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 16);
+  // Row 5 is (0.1, 2.2): the same numbers as one simulate() of that case.
+  Config c = short_base();
+  c.pto.inertia = 0.1;
+  c.pto.gear_ratio = 2.2;
+  const std::string row = sweep_row({0.1, 2.2}, simulate(c).summary, c);
+  EXPECT_NE(first.find("\n" + row), std::string::npos) << row;
+  EXPECT_EQ(first.substr(0, first.find('\n') + 1), sweep_header(g));
+}
+
+TEST(Sweep, ResumesFromAnInterruptedJournal) {
+  const fs::path d = scratch("resume");
+  const Grid g = small_grid();
+  SweepOptions full;
+  full.out = (d / "full.csv").string();
+  full.threads = 1;
+  (void)run_sweep(short_base(), g, full);
+  const std::string expected = read_file(full.out);
+
+  // Stop after 6 cases (2 threads: the journal is in completion order), then cut the last row
+  // in the middle as a kill -9 during a write would.
+  SweepOptions o;
+  o.out = (d / "cut.csv").string();
+  o.threads = 2;
+  o.progress = [](std::size_t done, std::size_t, std::size_t) { return done < 6; };
+  const SweepReport stopped = run_sweep(short_base(), g, o);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_FALSE(fs::exists(o.out));
+  ASSERT_TRUE(fs::exists(o.out + ".partial"));
+  {
+    std::ofstream j(o.out + ".partial", std::ios::app);
+    j << "14,0.25,2.2,123.4";  // no newline: an incomplete row
+  }
+  o.progress = nullptr;
+  o.resume = true;
+  const SweepReport resumed = run_sweep(short_base(), g, o);
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(resumed.computed, 15u - 6u);
+  EXPECT_EQ(read_file(o.out), expected);
+  EXPECT_FALSE(fs::exists(o.out + ".partial"));
+
+  // A journal of another sweep is refused, not mixed in.
+  o.progress = [](std::size_t done, std::size_t, std::size_t) { return done < 3; };
+  o.resume = false;
+  (void)run_sweep(short_base(), g, o);
+  Grid other = g;
+  other.axes[0] = parse_axis("pto.inertia=0.1,0.2");
+  o.resume = true;
+  o.progress = nullptr;
+  EXPECT_THROW((void)run_sweep(short_base(), other, o), ConfigError);
+}
+
+TEST(Sweep, FinishedSweepResumedDoesNothing) {
+  const fs::path d = scratch("finished");
+  SweepOptions o;
+  o.out = (d / "s.csv").string();
+  (void)run_sweep(short_base(), small_grid(), o);
+  const std::string csv = read_file(o.out);
+  o.resume = true;
+  const SweepReport again = run_sweep(short_base(), small_grid(), o);
+  EXPECT_TRUE(again.already_complete);
+  EXPECT_EQ(read_file(o.out), csv);
+  // A different grid is a different sweep: resuming it computes it.
+  Grid other = small_grid();
+  other.axes[1] = parse_axis("pto.gear_ratio=1,2");
+  const SweepReport other_run = run_sweep(short_base(), other, o);
+  EXPECT_FALSE(other_run.already_complete);
+  EXPECT_EQ(other_run.computed, 10u);
+}
+
+TEST(Sweep, InvalidCaseIsRejectedBeforeAnythingRuns) {
+  const fs::path d = scratch("invalid");
+  Grid g;
+  g.axes.push_back(parse_axis("buoy.mass=200,900"));  // 900 kg does not float
+  SweepOptions o;
+  o.out = (d / "s.csv").string();
+  try {
+    (void)run_sweep(short_base(), g, o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("buoy.mass=900"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out));
+  EXPECT_FALSE(fs::exists(o.out + ".partial"));
+}
+
+TEST(Sweep, ProblemHasFitnessAndBounds) {
+  const SimulationProblem p(short_base(), {"pto.inertia", "pto.gear_ratio"}, {0.05, 0.5},
+                            {0.5, 5.0});
+  EXPECT_EQ(p.bounds().first, (std::vector<double>{0.05, 0.5}));
+  const std::vector<double> f = p.fitness({0.1, 1.0});
+  ASSERT_EQ(f.size(), 1u);
+  Config c = short_base();
+  EXPECT_EQ(f[0], -simulate(c).summary.mean_electrical_power_w);
+}
+
+}  // namespace
+}  // namespace wavebuoy
