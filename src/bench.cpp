@@ -10,6 +10,7 @@
 #include <limits>
 #include <string_view>
 
+#include "run_window.hpp"
 #include "wavebuoy/bench_system.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/integrate.hpp"
@@ -39,94 +40,10 @@ std::vector<std::string_view> split_csv(std::string_view line) {
   return cells;
 }
 
-// Running maximum over the solution points, refined by a parabola through three consecutive
-// points of one mode around a local maximum (as in simulate.cpp).
-class PeakTracker {
- public:
-  void add(double t, double value, Mode mode) {
-    if (n_ > 0 && (t == t2_ || mode != m2_)) n_ = 0;
-    t0_ = t1_;
-    v0_ = v1_;
-    t1_ = t2_;
-    v1_ = v2_;
-    t2_ = t;
-    v2_ = value;
-    m2_ = mode;
-    if (n_ < 3) ++n_;
-    peak_ = std::max(peak_, value);
-    if (n_ == 3 && v1_ >= v0_ && v1_ >= v2_) refine();
-  }
-  void reset_history() { n_ = 0; }
-  [[nodiscard]] double peak() const { return peak_; }
-
- private:
-  void refine() {
-    const double h1 = t1_ - t0_, h2 = t2_ - t1_;
-    if (!(h1 > 0.0 && h2 > 0.0)) return;
-    const double d1 = (v1_ - v0_) / h1, d2 = (v2_ - v1_) / h2;
-    const double a = (d2 - d1) / (h1 + h2);
-    if (!(a < 0.0)) return;
-    const double b = d1 - a * (t0_ + t1_);
-    const double tv = -b / (2.0 * a);
-    if (tv > t0_ && tv < t2_) peak_ = std::max(peak_, v0_ + (tv - t0_) * (d1 + a * (tv - t1_)));
-  }
-  double t0_ = 0.0, t1_ = 0.0, t2_ = 0.0, v0_ = 0.0, v1_ = 0.0, v2_ = 0.0;
-  Mode m2_ = Mode::free;
-  int n_ = 0;
-  double peak_ = 0.0;
-};
-
-class BenchObserver {
- public:
-  BenchObserver(const BenchSystem& sys, double ws, double we, TimeSeries* series)
-      : sys_(sys), ws_(ws), we_(we), series_(series) {}
-
-  void point(double t, const BenchState& x) {
-    if (has_last_) {
-      const double a = std::max(last_t_, ws_), b = std::min(t, we_);
-      if (b > a) mode_time_[static_cast<std::size_t>(interval_mode_)] += b - a;
-    }
-    has_last_ = true;
-    last_t_ = t;
-    interval_mode_ = sys_.mode();
-    if (t < ws_ || t > we_) {
-      tension_.reset_history();
-      rpm_.reset_history();
-      return;
-    }
-    const BenchSystem::Probe p = sys_.probe(t, x);
-    tension_.add(t, p.tension, sys_.mode());
-    rpm_.add(t, to_rpm(p.omega), sys_.mode());
-  }
-  void sample(double t, const BenchState& x) {
-    if (series_ != nullptr) series_->push(sys_.sample(t, x));
-  }
-  void mark(std::size_t i, double t, const BenchState& x) {
-    (i == 0 ? start_ : end_) = x;
-    (i == 0 ? omega_start_ : omega_end_) = sys_.probe(t, x).omega;
-    (i == 0 ? loss_start_ : loss_end_) = sys_.merge_loss();
-  }
-  [[nodiscard]] double mode_time(Mode m) const { return mode_time_[static_cast<std::size_t>(m)]; }
-  [[nodiscard]] double merge_loss() const { return loss_end_ - loss_start_; }
-  [[nodiscard]] double omega_start() const { return omega_start_; }
-  [[nodiscard]] double omega_end() const { return omega_end_; }
-  [[nodiscard]] const BenchState& start() const { return start_; }
-  [[nodiscard]] const BenchState& end() const { return end_; }
-  [[nodiscard]] double peak_tension() const { return tension_.peak(); }
-  [[nodiscard]] double peak_rpm() const { return rpm_.peak(); }
-
- private:
-  const BenchSystem& sys_;
-  double ws_, we_;
-  TimeSeries* series_;
-  PeakTracker tension_, rpm_;
-  BenchState start_{}, end_{};
-  double loss_start_ = 0.0, loss_end_ = 0.0;
-  double omega_start_ = 0.0, omega_end_ = 0.0;
-  bool has_last_ = false;
-  double last_t_ = 0.0;
-  Mode interval_mode_ = Mode::free;
-  std::array<double, 4> mode_time_{};
+// The state layout for the shared window summary.
+struct BenchIdx {
+  static constexpr std::size_t e_abs = bx::e_abs, q_cw2 = bx::q_cw2, q_w2 = bx::q_w2, q_w = bx::q_w,
+                               q_tension = bx::q_tension, q_load = bx::q_load;
 };
 
 const char* rectifier_name(Rectifier r) {
@@ -272,88 +189,23 @@ Result run_bench(const Config& config, const BenchOptions& options) {
     result.series.reserve(static_cast<std::size_t>(duration / opt.output_dt) + 2);
     series = &result.series;
   }
-  BenchObserver obs(sys, ws, we, series);
+  detail::WindowObserver<BenchSystem, BenchState> obs(sys, ws, we, series);
   const IntegrationStats stats = config.sim.scheme == Scheme::rk4
                                      ? integrate_fixed_rk4(sys, x, opt, obs)
                                      : integrate_adaptive_events(sys, x, opt, obs);
 
-  const BenchState& a = obs.start();
-  const BenchState& b = obs.end();
-  auto delta = [&](std::size_t i) { return b[i] - a[i]; };
-  const double span = we - ws;
-  const Drivetrain& d = sys.params().drive;
   Summary& s = result.summary;
-  s.scheme = config.sim.scheme == Scheme::rk4 ? "rk4" : "adaptive";
-  s.window_start_s = ws;
-  s.window_end_s = we;
-  const double cw2 = delta(bx::q_cw2);
-  s.electrical_energy_j = cw2 * rpm_per_rad_s * rpm_per_rad_s / d.power_constant;
-  s.mean_electrical_power_w = s.electrical_energy_j / span;
-  s.mean_generator_input_w = d.back_torque * cw2 / span;
-  s.absorbed_energy_j = delta(bx::e_abs);
-  s.mean_absorbed_power_w = s.absorbed_energy_j / span;
-  s.peak_tension_n = obs.peak_tension();
-  s.mean_tension_n = delta(bx::q_tension) / span;
-  s.mean_rpm = to_rpm(delta(bx::q_w) / span);
-  s.peak_rpm = obs.peak_rpm();
-  s.coupled_fraction = obs.mode_time(Mode::coupled) / span;
-  s.loaded_fraction = delta(bx::q_load) / span;
-
-  EnergyBalance& e = s.energy;
-  e.absorbed_j = s.absorbed_energy_j;
-  e.flywheel_delta_j =
-      0.5 * d.inertia * (obs.omega_end() * obs.omega_end() - obs.omega_start() * obs.omega_start());
-  e.generator_j = d.back_torque * cw2;
-  e.friction_j = d.friction * delta(bx::q_w2);
-  e.start_torque_j = d.start_torque * delta(bx::q_w);
-  e.merge_loss_j = obs.merge_loss();
-  const double out =
-      e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j + e.merge_loss_j;
-  const double scale = std::max(std::abs(e.absorbed_j), std::abs(out));
-  e.residual = scale > 0.0 ? (e.absorbed_j - out) / scale : 0.0;
-
-  s.steps = stats.steps;
-  s.rhs_evaluations = stats.rhs_evaluations;
+  detail::fill_window_summary<BenchIdx>(s, obs, sys.params().drive, config, ws, we, stats);
   s.events = sys.event_counts();
   return result;
 }
 
 nlohmann::json bench_summary_to_json(const Summary& s, const Config& config) {
-  nlohmann::json j;
-  j["version"] = version_string;
-  j["scheme"] = s.scheme;
-  j["window_s"] = {s.window_start_s, s.window_end_s};
-  j["mean_electrical_power_w"] = s.mean_electrical_power_w;
-  j["electrical_energy_j"] = s.electrical_energy_j;
-  j["mean_generator_input_w"] = s.mean_generator_input_w;
-  j["absorbed_energy_j"] = s.absorbed_energy_j;
-  j["mean_absorbed_power_w"] = s.mean_absorbed_power_w;
-  j["peak_tension_n"] = s.peak_tension_n;
-  j["mean_tension_n"] = s.mean_tension_n;
-  j["mean_rpm"] = s.mean_rpm;
-  j["peak_rpm"] = s.peak_rpm;
-  j["coupled_fraction"] = s.coupled_fraction;
-  j["loaded_fraction"] = s.loaded_fraction;
-  j["energy_balance_residual"] = s.energy.residual;
-  j["energy_balance"] = {{"absorbed_j", s.energy.absorbed_j},
-                         {"flywheel_delta_j", s.energy.flywheel_delta_j},
-                         {"generator_j", s.energy.generator_j},
-                         {"friction_j", s.energy.friction_j},
-                         {"start_torque_j", s.energy.start_torque_j},
-                         {"merge_loss_j", s.energy.merge_loss_j},
-                         {"residual", s.energy.residual}};
-  j["steps"] = s.steps;
-  j["rhs_evaluations"] = s.rhs_evaluations;
-  nlohmann::json ev = nlohmann::json::object();
-  for (std::size_t i = 0; i < event_kind_count; ++i) {
-    ev[event_name(static_cast<EventKind>(i))] = s.events[i];
-  }
-  j["events"] = ev;
+  nlohmann::json j = run_summary_json(s, config);
   j["bench"] = {{"amplitude_m", config.bench.amplitude},
                 {"frequency_hz", config.bench.frequency},
                 {"rectifier", rectifier_name(config.bench.rectifier)},
                 {"policy", policy_name(config.control.policy)}};
-  j["config"] = config_to_json(config);
   return j;
 }
 

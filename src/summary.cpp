@@ -6,7 +6,7 @@
 
 namespace wavebuoy {
 
-nlohmann::json summary_to_json(const Summary& s, const Config& config) {
+nlohmann::json run_summary_json(const Summary& s, const Config& config) {
   nlohmann::json j;
   j["version"] = version_string;
   j["scheme"] = s.scheme;
@@ -21,10 +21,7 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   j["mean_rpm"] = s.mean_rpm;
   j["peak_rpm"] = s.peak_rpm;
   j["coupled_fraction"] = s.coupled_fraction;
-  j["stuck_fraction"] = s.stuck_fraction;
   j["loaded_fraction"] = s.loaded_fraction;
-  j["sliding_fraction"] = s.sliding_fraction;
-  j["peak_reynolds"] = s.peak_reynolds;
   j["energy_balance_residual"] = s.energy.residual;
   j["energy_balance"] = {{"absorbed_j", s.energy.absorbed_j},
                          {"flywheel_delta_j", s.energy.flywheel_delta_j},
@@ -33,12 +30,6 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
                          {"start_torque_j", s.energy.start_torque_j},
                          {"merge_loss_j", s.energy.merge_loss_j},
                          {"residual", s.energy.residual}};
-  j["z_equilibrium_m"] = s.z_equilibrium_m;
-  j["energy_flux_w_per_m"] = s.bounds.energy_flux_w_per_m;
-  j["wavelength_m"] = s.bounds.wavelength_m;
-  j["capture_width_bound_w"] = s.bounds.capture_width_bound_w;
-  j["budal_bound_w"] = s.bounds.budal_bound_w;
-  j["absorbed_to_budal"] = s.absorbed_to_budal;
   j["steps"] = s.steps;
   j["rhs_evaluations"] = s.rhs_evaluations;
   nlohmann::json ev = nlohmann::json::object();
@@ -47,6 +38,20 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   }
   j["events"] = ev;
   j["config"] = config_to_json(config);
+  return j;
+}
+
+nlohmann::json summary_to_json(const Summary& s, const Config& config) {
+  nlohmann::json j = run_summary_json(s, config);
+  j["stuck_fraction"] = s.stuck_fraction;
+  j["sliding_fraction"] = s.sliding_fraction;
+  j["peak_reynolds"] = s.peak_reynolds;
+  j["z_equilibrium_m"] = s.z_equilibrium_m;
+  j["energy_flux_w_per_m"] = s.bounds.energy_flux_w_per_m;
+  j["wavelength_m"] = s.bounds.wavelength_m;
+  j["capture_width_bound_w"] = s.bounds.capture_width_bound_w;
+  j["budal_bound_w"] = s.bounds.budal_bound_w;
+  j["absorbed_to_budal"] = s.absorbed_to_budal;
   return j;
 }
 

@@ -80,6 +80,9 @@ struct Result {
 // Runs the configuration (which must be valid: use ConfigBuilder). Throws NumericalError.
 Result simulate(const Config& config, const RunOptions& options = {});
 
+// The keys every run's JSON summary has (means, peaks, fractions, energy balance, events, steps,
+// `config`, `version`); summary_to_json and bench_summary_to_json add their own.
+nlohmann::json run_summary_json(const Summary& summary, const Config& config);
 // The `--json` summary: one object with the MODEL.md §6 outputs, bounds, `config`, `version`.
 nlohmann::json summary_to_json(const Summary& summary, const Config& config);
 // A short readable report.
