@@ -165,38 +165,15 @@ Result run_bench(const Config& config, const BenchOptions& options) {
                                   "{:g} s)",
                                   ws, we, duration));
   }
-  const std::array<double, 2> marks{ws, we};
-
   BenchSystem sys(BenchParams::from_config(config), rec);
   BenchState x = sys.initial_state();
-
-  IntegrationOptions opt;
-  opt.t0 = 0.0;
-  opt.t1 = duration;
-  opt.dt = std::min(config.sim.dt, duration);
-  opt.rtol = config.sim.rtol;
-  opt.atol = config.sim.atol;
   // The prescribed motion leaves the error estimate little to act on (the integrals of §6 carry
   // the tolerance), so the default largest step is a hundredth of the platform period: the energy
   // balance then closes to ~1e-10 at rtol = 1e-6 (a twentieth gives ~3e-7).
-  opt.max_step = config.sim.max_step > 0.0 ? config.sim.max_step : 0.01 / config.bench.frequency;
-  opt.marks = marks;
-
   Result result;
-  TimeSeries* series = nullptr;
-  if (options.record_timeseries) {
-    opt.output_dt = config.sim.output_dt > 0.0 ? config.sim.output_dt : config.sim.dt;
-    result.series.reserve(static_cast<std::size_t>(duration / opt.output_dt) + 2);
-    series = &result.series;
-  }
-  detail::WindowObserver<BenchSystem, BenchState> obs(sys, ws, we, series);
-  const IntegrationStats stats = config.sim.scheme == Scheme::rk4
-                                     ? integrate_fixed_rk4(sys, x, opt, obs)
-                                     : integrate_adaptive_events(sys, x, opt, obs);
-
-  Summary& s = result.summary;
-  detail::fill_window_summary<BenchIdx>(s, obs, sys.params().drive, config, ws, we, stats);
-  s.events = sys.event_counts();
+  (void)detail::run_observed<BenchIdx>(sys, x, config, duration, ws, we,
+                                       0.01 / config.bench.frequency, options.record_timeseries,
+                                       result);
   return result;
 }
 
@@ -223,25 +200,11 @@ std::string bench_summary_to_text(const Summary& s, const Config& c) {
                  c.pto.inertia,
                  transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius),
                  policy_name(c.control.policy), c.control.threshold_rpm);
-  fmt::format_to(out, "  mean electrical power      {:10.2f} W     (eq. 10; {:.0f} J)\n",
-                 s.mean_electrical_power_w, s.electrical_energy_j);
-  fmt::format_to(out, "  mean generator input       {:10.2f} W\n", s.mean_generator_input_w);
-  fmt::format_to(out, "  absorbed by drivetrain     {:10.1f} J     (mean {:.2f} W)\n",
-                 s.absorbed_energy_j, s.mean_absorbed_power_w);
-  fmt::format_to(out, "  cable tension              {:10.1f} N peak, {:.1f} N mean\n",
-                 s.peak_tension_n, s.mean_tension_n);
-  fmt::format_to(out, "  shaft speed                {:10.1f} RPM mean, {:.1f} RPM peak\n",
-                 s.mean_rpm, s.peak_rpm);
+  detail::append_run_figures(o, s);
   fmt::format_to(out, "  time coupled / loaded      {:9.1f} % / {:.1f} %\n",
                  100.0 * s.coupled_fraction, 100.0 * s.loaded_fraction);
   fmt::format_to(out, "  energy-balance residual    {:10.2e}   (MODEL.md §6)\n", s.energy.residual);
-  fmt::format_to(out, "\n  events:");
-  for (std::size_t i = 0; i < event_kind_count; ++i) {
-    if (s.events[i] > 0) {
-      fmt::format_to(out, " {} {}", event_name(static_cast<EventKind>(i)), s.events[i]);
-    }
-  }
-  fmt::format_to(out, "\n  steps {}, right-hand-side evaluations {}\n", s.steps, s.rhs_evaluations);
+  detail::append_run_events(o, s);
   return fmt::to_string(o);
 }
 

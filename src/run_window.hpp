@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "wavebuoy/buoy_system.hpp"
 #include "wavebuoy/integrate.hpp"
 #include "wavebuoy/simulate.hpp"
@@ -159,5 +161,42 @@ void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, c
   s.steps = stats.steps;
   s.rhs_evaluations = stats.rhs_evaluations;
 }
+
+// MODEL.md §5: runs `sys` from x over [0, duration] with the configured scheme, observed over the
+// averaging window [ws, we] (the time series in result.series if `record`), and fills the window
+// summary of result. Returns the observer for what a caller adds to the summary.
+template <class Idx, class System, class State>
+WindowObserver<System, State> run_observed(
+    System& sys, State& x, const Config& config, double duration, double ws, double we,
+    double default_max_step, bool record, Result& result,
+    std::size_t speed_index = WindowObserver<System, State>::npos) {
+  const std::array<double, 2> marks{ws, we};
+  IntegrationOptions opt;
+  opt.t0 = 0.0;
+  opt.t1 = duration;
+  opt.dt = std::min(config.sim.dt, duration);
+  opt.rtol = config.sim.rtol;
+  opt.atol = config.sim.atol;
+  opt.max_step = config.sim.max_step > 0.0 ? config.sim.max_step : default_max_step;
+  opt.marks = marks;
+  TimeSeries* series = nullptr;
+  if (record) {
+    opt.output_dt = config.sim.output_dt > 0.0 ? config.sim.output_dt : config.sim.dt;
+    result.series.reserve(static_cast<std::size_t>(duration / opt.output_dt) + 2);
+    series = &result.series;
+  }
+  WindowObserver<System, State> obs(sys, ws, we, series, speed_index);
+  const IntegrationStats stats = config.sim.scheme == Scheme::rk4
+                                     ? integrate_fixed_rk4(sys, x, opt, obs)
+                                     : integrate_adaptive_events(sys, x, opt, obs);
+  fill_window_summary<Idx>(result.summary, obs, sys.params().drive, config, ws, we, stats);
+  result.summary.events = sys.event_counts();
+  return obs;
+}
+
+// The lines every run's text report shares (summary.cpp): the power, energy, tension and speed
+// figures, and the events with the step counts.
+void append_run_figures(fmt::memory_buffer& out, const Summary& s);
+void append_run_events(fmt::memory_buffer& out, const Summary& s);
 
 }  // namespace wavebuoy::detail

@@ -72,32 +72,12 @@ Result simulate(const Config& config, const RunOptions& options) {
   const double duration = config.sim.duration;
   const double ws = config.sim.average_start;
   const double we = config.sim.average_end > 0.0 ? config.sim.average_end : duration;
-  const std::array<double, 2> marks{ws, we};
-
-  IntegrationOptions opt;
-  opt.t0 = 0.0;
-  opt.t1 = duration;
-  opt.dt = config.sim.dt;
-  opt.rtol = config.sim.rtol;
-  opt.atol = config.sim.atol;
-  opt.max_step = config.sim.max_step > 0.0 ? config.sim.max_step : 0.05 / config.wave.frequency;
-  opt.marks = marks;
-
+  // MODEL.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
   Result result;
-  TimeSeries* series = nullptr;
-  if (options.record_timeseries) {
-    opt.output_dt = config.sim.output_dt > 0.0 ? config.sim.output_dt : config.sim.dt;
-    result.series.reserve(static_cast<std::size_t>(duration / opt.output_dt) + 2);
-    series = &result.series;
-  }
-  detail::WindowObserver<BuoySystem, BuoyState> obs(sys, ws, we, series, sx::v);
-  const IntegrationStats stats = config.sim.scheme == Scheme::rk4
-                                     ? integrate_fixed_rk4(sys, x, opt, obs)
-                                     : integrate_adaptive_events(sys, x, opt, obs);
-
-  // MODEL.md §6 over the window [ws, we].
+  const auto obs =
+      detail::run_observed<BuoyIdx>(sys, x, config, duration, ws, we, 0.05 / config.wave.frequency,
+                                    options.record_timeseries, result, sx::v);
   Summary& s = result.summary;
-  detail::fill_window_summary<BuoyIdx>(s, obs, sys.params().drive, config, ws, we, stats);
   s.peak_reynolds =
       config.water.density * obs.peak_speed() * 2.0 * config.buoy.radius / config.water.viscosity;
   s.z_equilibrium_m = sys.equilibrium_z();
@@ -105,7 +85,6 @@ Result simulate(const Config& config, const RunOptions& options) {
   s.bounds = regular_wave_bounds(config);
   s.absorbed_to_budal =
       s.bounds.budal_bound_w > 0.0 ? s.mean_absorbed_power_w / s.bounds.budal_bound_w : 0.0;
-  s.events = sys.event_counts();
   return result;
 }
 

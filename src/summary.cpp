@@ -1,10 +1,39 @@
 // MODEL.md §6/§9 outputs as JSON and as a readable report.
 #include <fmt/format.h>
 
+#include "run_window.hpp"
 #include "wavebuoy/simulate.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace wavebuoy {
+
+namespace detail {
+
+void append_run_figures(fmt::memory_buffer& o, const Summary& s) {
+  auto out = std::back_inserter(o);
+  fmt::format_to(out, "  mean electrical power      {:10.2f} W     (eq. 10; {:.0f} J)\n",
+                 s.mean_electrical_power_w, s.electrical_energy_j);
+  fmt::format_to(out, "  mean generator input       {:10.2f} W\n", s.mean_generator_input_w);
+  fmt::format_to(out, "  absorbed by drivetrain     {:10.1f} J     (mean {:.2f} W)\n",
+                 s.absorbed_energy_j, s.mean_absorbed_power_w);
+  fmt::format_to(out, "  cable tension              {:10.1f} N peak, {:.1f} N mean\n",
+                 s.peak_tension_n, s.mean_tension_n);
+  fmt::format_to(out, "  shaft speed                {:10.1f} RPM mean, {:.1f} RPM peak\n",
+                 s.mean_rpm, s.peak_rpm);
+}
+
+void append_run_events(fmt::memory_buffer& o, const Summary& s) {
+  auto out = std::back_inserter(o);
+  fmt::format_to(out, "\n  events:");
+  for (std::size_t i = 0; i < event_kind_count; ++i) {
+    if (s.events[i] > 0) {
+      fmt::format_to(out, " {} {}", event_name(static_cast<EventKind>(i)), s.events[i]);
+    }
+  }
+  fmt::format_to(out, "\n  steps {}, right-hand-side evaluations {}\n", s.steps, s.rhs_evaluations);
+}
+
+}  // namespace detail
 
 nlohmann::json run_summary_json(const Summary& s, const Config& config) {
   nlohmann::json j;
@@ -68,15 +97,7 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                  "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM\n\n",
                  c.wave.amplitude, c.wave.frequency, c.buoy.radius, c.buoy.mass, c.pto.inertia,
                  c.pto.gear_ratio, c.control.threshold_rpm);
-  fmt::format_to(out, "  mean electrical power      {:10.2f} W     (eq. 10; {:.0f} J)\n",
-                 s.mean_electrical_power_w, s.electrical_energy_j);
-  fmt::format_to(out, "  mean generator input       {:10.2f} W\n", s.mean_generator_input_w);
-  fmt::format_to(out, "  absorbed by drivetrain     {:10.1f} J     (mean {:.2f} W)\n",
-                 s.absorbed_energy_j, s.mean_absorbed_power_w);
-  fmt::format_to(out, "  cable tension              {:10.1f} N peak, {:.1f} N mean\n",
-                 s.peak_tension_n, s.mean_tension_n);
-  fmt::format_to(out, "  shaft speed                {:10.1f} RPM mean, {:.1f} RPM peak\n",
-                 s.mean_rpm, s.peak_rpm);
+  detail::append_run_figures(o, s);
   fmt::format_to(out, "  time coupled / stuck       {:9.1f} % / {:.1f} %\n",
                  100.0 * s.coupled_fraction, 100.0 * s.stuck_fraction);
   fmt::format_to(out, "  time loaded / sliding      {:9.1f} % / {:.1f} %\n",
@@ -90,13 +111,7 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                  s.bounds.energy_flux_w_per_m / 1e3, s.bounds.capture_width_bound_w / 1e3,
                  s.bounds.budal_bound_w / 1e3);
   fmt::format_to(out, "  absorbed power / Budal     {:10.1f} %\n", 100.0 * s.absorbed_to_budal);
-  fmt::format_to(out, "\n  events:");
-  for (std::size_t i = 0; i < event_kind_count; ++i) {
-    if (s.events[i] > 0) {
-      fmt::format_to(out, " {} {}", event_name(static_cast<EventKind>(i)), s.events[i]);
-    }
-  }
-  fmt::format_to(out, "\n  steps {}, right-hand-side evaluations {}\n", s.steps, s.rhs_evaluations);
+  detail::append_run_events(o, s);
   return fmt::to_string(o);
 }
 
