@@ -19,14 +19,8 @@ BenchParams BenchParams::from_config(const Config& c) {
   p.T0 = c.pto.spool_tension;
   p.both = c.bench.rectifier == Rectifier::both;
   p.policy = c.control.policy;
-  p.drive.G = transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius);
-  p.drive.inertia = c.pto.inertia;
-  p.drive.friction = c.pto.friction;
-  p.drive.back_torque = c.generator.back_torque;
-  p.drive.start_torque = c.generator.start_torque;
-  p.drive.power_constant = c.generator.power_constant;
-  p.relay.on_rpm = c.control.threshold_rpm;
-  p.relay.off_rpm = c.control.threshold_rpm - c.control.hysteresis_rpm;
+  p.drive = drivetrain_from_config(c);
+  p.relay = relay_from_config(c);
   return p;
 }
 

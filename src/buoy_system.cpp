@@ -87,6 +87,22 @@ Forces BuoySystem::forces(double t, double z, double v) const {
   return f;
 }
 
+// MODEL.md §1, §4: the drivetrain and load relay of a configuration (buoy and bench alike).
+Drivetrain drivetrain_from_config(const Config& c) {
+  Drivetrain d;
+  d.G = transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius);
+  d.inertia = c.pto.inertia;
+  d.friction = c.pto.friction;
+  d.back_torque = c.generator.back_torque;
+  d.start_torque = c.generator.start_torque;
+  d.power_constant = c.generator.power_constant;
+  return d;
+}
+
+LoadRelay relay_from_config(const Config& c) {
+  return {c.control.threshold_rpm, c.control.threshold_rpm - c.control.hysteresis_rpm};
+}
+
 // MODEL.md §1: parameters from the configuration.
 BuoyParams BuoyParams::from_config(const Config& c) {
   BuoyParams p;
@@ -98,14 +114,8 @@ BuoyParams BuoyParams::from_config(const Config& c) {
   p.Cd = c.hydro.drag_coefficient;
   p.froude_krylov = c.hydro.froude_krylov;
   p.drag_relative = c.hydro.drag_model == DragModel::relative;
-  p.drive.G = transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius);
-  p.drive.inertia = c.pto.inertia;
-  p.drive.friction = c.pto.friction;
-  p.drive.back_torque = c.generator.back_torque;
-  p.drive.start_torque = c.generator.start_torque;
-  p.drive.power_constant = c.generator.power_constant;
-  p.relay.on_rpm = c.control.threshold_rpm;
-  p.relay.off_rpm = c.control.threshold_rpm - c.control.hysteresis_rpm;
+  p.drive = drivetrain_from_config(c);
+  p.relay = relay_from_config(c);
   p.sea = Sea::regular(c.wave.amplitude, c.wave.frequency, c.wave.phase, c.water.gravity,
                        c.wave.depth, c.wave.ramp);
   return p;

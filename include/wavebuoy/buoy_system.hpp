@@ -18,6 +18,10 @@ namespace wavebuoy {
 
 struct Config;
 
+// MODEL.md §1, §4: the drivetrain constants and the load relay of a configuration.
+Drivetrain drivetrain_from_config(const Config& config);
+LoadRelay relay_from_config(const Config& config);
+
 // MODEL.md §4 modes.
 enum class Mode : std::uint8_t { stuck, free, coupled, sliding };
 const char* mode_name(Mode mode);
