@@ -15,6 +15,19 @@ option(WAVEBUOY_BUILD_TESTS "Build the unit and validation tests" ON)
 option(WAVEBUOY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(WAVEBUOY_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(WAVEBUOY_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# The Python package (python/): on by default when Python 3 + pybind11 are found (python/deps.cmake
+# also makes /usr/bin/python3 the interpreter unless -DPython3_EXECUTABLE=... is given).
+include(python/deps.cmake)
+option(WAVEBUOY_WITH_PYTHON "Build the Python package wavebuoy (pybind11, python/)"
+       ${WAVEBUOY_PYTHON_DEFAULT})
+
+# Multi-process sweeps under mpirun (Open MPI): on by default when MPI is found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(WAVEBUOY_WITH_MPI "Share sweeps between MPI ranks (mpirun -np N wavebuoy sweep ...)"
+       ${MPI_CXX_FOUND})
+if(WAVEBUOY_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "WAVEBUOY_WITH_MPI needs MPI (Debian: libopenmpi-dev openmpi-bin)")
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -41,6 +54,7 @@ find_package(fmt 9 REQUIRED)
 find_package(Threads REQUIRED)             # parallel sweeps (std::thread)
 find_package(NLopt 2.7 REQUIRED)           # calibration and design optimization
 find_package(Eigen3 3.4 REQUIRED NO_MODULE) # small dense linear algebra (identifiability)
+find_package(Pagmo 2.18 REQUIRED)          # NSGA-II Pareto fronts
 
 add_subdirectory(src)
 if(WAVEBUOY_BUILD_APPS)
@@ -58,6 +72,13 @@ if(WAVEBUOY_BUILD_BENCH)
 endif()
 if(WAVEBUOY_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(WAVEBUOY_WITH_PYTHON)
+  if(NOT WAVEBUOY_PYTHON_FOUND)
+    message(FATAL_ERROR "WAVEBUOY_WITH_PYTHON needs Python 3 development files and pybind11 "
+                        "(apt-get install python3-dev pybind11-dev)")
+  endif()
+  add_subdirectory(python)
 endif()
 
 # ---- install / export: find_package(wavebuoy) gives wavebuoy::core ----

@@ -5,3 +5,7 @@ target_compile_options(bench_simulate PRIVATE ${WAVEBUOY_WARNINGS})
 add_executable(convergence convergence.cpp)
 target_link_libraries(convergence PRIVATE wavebuoy::core fmt::fmt)
 target_compile_options(convergence PRIVATE ${WAVEBUOY_WARNINGS})
+
+add_executable(design_study design_study.cpp)
+target_link_libraries(design_study PRIVATE wavebuoy::core fmt::fmt)
+target_compile_options(design_study PRIVATE ${WAVEBUOY_WARNINGS})

@@ -3,6 +3,9 @@
 //   build/bench/bench_simulate --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
+#include "wavebuoy/batch.hpp"
 #include "wavebuoy/buoy_system.hpp"
 #include "wavebuoy/config.hpp"
 #include "wavebuoy/simulate.hpp"
@@ -63,6 +66,52 @@ BENCHMARK(BM_Table1_Adaptive)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Threshold150_RK4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Threshold150_Adaptive)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RightHandSide);
+
+// Four Table 1 designs (I 0.1, 0.2, 0.3, 0.4) per iteration through the SIMD batch of fixed-step
+// runs (batch.hpp), which sweeps and grids use; per run = time / 4.
+void BM_Table1_RK4_Batch4(benchmark::State& state) {
+  std::vector<wavebuoy::Config> cs;
+  for (double inertia : {0.1, 0.2, 0.3, 0.4}) {
+    cs.push_back(table1(wavebuoy::Scheme::rk4));
+    cs.back().pto.inertia = inertia;
+  }
+  for (auto _ : state) {
+    const std::vector<wavebuoy::Summary> s = wavebuoy::simulate_summaries(cs);
+    benchmark::DoNotOptimize(s[0].mean_electrical_power_w);
+  }
+  state.counters["runs_per_s"] = benchmark::Counter(4.0 * static_cast<double>(state.iterations()),
+                                                    benchmark::Counter::kIsRate);
+}
+// The same four designs one at a time (simulate), for the comparison.
+void BM_Table1_RK4_OneByOne4(benchmark::State& state) {
+  std::vector<wavebuoy::Config> cs;
+  for (double inertia : {0.1, 0.2, 0.3, 0.4}) {
+    cs.push_back(table1(wavebuoy::Scheme::rk4));
+    cs.back().pto.inertia = inertia;
+  }
+  for (auto _ : state) {
+    for (const auto& c : cs) {
+      const wavebuoy::Result r = wavebuoy::simulate(c);
+      benchmark::DoNotOptimize(r.summary.mean_electrical_power_w);
+    }
+  }
+  state.counters["runs_per_s"] = benchmark::Counter(4.0 * static_cast<double>(state.iterations()),
+                                                    benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Table1_RK4_Batch4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Table1_RK4_OneByOne4)->Unit(benchmark::kMicrosecond);
+
+// Issue 5: a 20-minute irregular sea state (JONSWAP Hm0 = 2 m, Te = 7 s, 200 equal-energy
+// components), the paper's RK4 at dt = 0.02 s on one core; target <= 1 s per run.
+void BM_Irregular200_RK4(benchmark::State& state) {
+  wavebuoy::ConfigBuilder b;
+  for (const char* s : {"wave.type=jonswap", "wave.hs=2.0", "wave.te=7.0", "wave.components=200",
+                        "sim.scheme=rk4", "sim.dt=0.02", "sim.duration=1200.0"}) {
+    b.apply_override(s);
+  }
+  run(state, b.build());
+}
+BENCHMARK(BM_Irregular200_RK4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

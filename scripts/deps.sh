@@ -29,11 +29,17 @@ WAVEBUOY_APT_PACKAGES=(
   # --- optimizer and Python bindings / plotting ---
   libnlopt-cxx-dev
   libeigen3-dev
+  libpagmo-dev          # multi-objective optimization (NSGA-II Pareto fronts)
+  # --- multi-node sweeps (WAVEBUOY_WITH_MPI) ---
+  libopenmpi-dev
+  openmpi-bin
   pybind11-dev
   python3-dev
   python3-numpy
   python3-matplotlib
   python3-pytest
+  python3-scipy         # bench/peers.py: the solve_ivp peer
+  python3-pandas        # Result.to_pandas() and its test
   # --- figures (wavebuoy --plot) ---
   gnuplot-nox
 )

@@ -10,6 +10,15 @@ add_library(wavebuoy_core
   io.cpp
   calibrate.cpp
   sweep.cpp
+  problem.cpp
+  optimize.cpp
+  study.cpp
+  batch.cpp
+  batch_kernel_baseline.cpp
+  batch_kernel_avx2.cpp
+  spectra.cpp
+  ndbc.cpp
+  matrix.cpp
 )
 add_library(wavebuoy::core ALIAS wavebuoy_core)
 set_target_properties(wavebuoy_core PROPERTIES EXPORT_NAME core OUTPUT_NAME wavebuoy
@@ -28,7 +37,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 file(READ ${PROJECT_SOURCE_DIR}/data/prototype_measurements.csv WAVEBUOY_PROTOTYPE_CSV)
 configure_file(prototype_data.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/prototype_data.inc @ONLY)
 target_include_directories(wavebuoy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(wavebuoy_core PRIVATE NLopt::nlopt Eigen3::Eigen)
+target_link_libraries(wavebuoy_core PRIVATE NLopt::nlopt Eigen3::Eigen Pagmo::pagmo)
 target_compile_options(wavebuoy_core PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
 configure_file(${PROJECT_SOURCE_DIR}/include/wavebuoy/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp @ONLY)
@@ -37,3 +46,8 @@ install(TARGETS wavebuoy_core EXPORT wavebuoyTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The batch kernel is compiled twice and chosen at run time (batch_kernel.hpp): AVX2 where the
+# CPU has it. -mavx2 without -mfma: no contraction, the same results as the baseline build.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+endif()

@@ -7,6 +7,7 @@
 
 #include "wavebuoy/config.hpp"
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/spectra.hpp"
 
 namespace wavebuoy {
 
@@ -116,8 +117,7 @@ BuoyParams BuoyParams::from_config(const Config& c) {
   p.drag_relative = c.hydro.drag_model == DragModel::relative;
   p.drive = drivetrain_from_config(c);
   p.relay = relay_from_config(c);
-  p.sea = Sea::regular(c.wave.amplitude, c.wave.frequency, c.wave.phase, c.water.gravity,
-                       c.wave.depth, c.wave.ramp);
+  p.sea = sea_from_config(c);  // MODEL.md §2: regular, synthesised or measured sea
   return p;
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <numbers>
@@ -17,6 +18,8 @@
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
+
+#include "wavebuoy/spectra.hpp"
 
 namespace wavebuoy {
 namespace {
@@ -46,6 +49,8 @@ struct Field {
   bool (*bool_get)(const Config&) = nullptr;
   std::size_t (*choice_get)(const Config&) = nullptr;
   void (*choice_set)(Config&, std::size_t) = nullptr;
+  std::string& (*text_ref)(Config&) = nullptr;
+  const std::string& (*text_get)(const Config&) = nullptr;
 };
 
 Field make_field(const char* section, const char* name, Kind kind, const char* unit,
@@ -87,6 +92,14 @@ Field choice_field(const char* section, const char* name, const char* doc,
   return f;
 }
 
+Field text_field(const char* section, const char* name, const char* doc,
+                 std::string& (*ref)(Config&), const std::string& (*get)(const Config&)) {
+  Field f = make_field(section, name, Kind::text, "path", doc);
+  f.text_ref = ref;
+  f.text_get = get;
+  return f;
+}
+
 #define WB_REAL(sec, nm, unit, range, doc)                                        \
   real_field(                                                                     \
       #sec, #nm, unit, range, doc, [](Config& c) -> double& { return c.sec.nm; }, \
@@ -103,6 +116,53 @@ const std::vector<Field>& fields() {
                         "Wave phase: surface elevation eta = A sin(2 pi F t + phase)"));
     v.push_back(WB_REAL(wave, ramp, "s", R::non_negative,
                         "Start-up ramp time t_ramp of the wave amplitude; 0 = no ramp"));
+    v.push_back(choice_field(
+        "wave", "type",
+        "Sea: regular = the paper's wave (amplitude, frequency); pm = Pierson-Moskowitz / "
+        "Bretschneider and jonswap = JONSWAP spectra (IEC TS 62600-2; hs with tp or te), "
+        "random-phase synthesis; spectrum = a measured NDBC swden spectrum; record = a measured "
+        "elevation record (CSV t, eta)",
+        {"regular", "pm", "jonswap", "spectrum", "record"},
+        [](const Config& c) { return static_cast<std::size_t>(c.wave.type); },
+        [](Config& c, std::size_t i) { c.wave.type = static_cast<WaveType>(i); }));
+    v.push_back(WB_REAL(wave, hs, "m", R::positive,
+                        "Significant wave height Hm0 = 4 sqrt(m0) of the spectrum (pm, jonswap)"));
+    v.push_back(WB_REAL(wave, tp, "s", R::non_negative,
+                        "Peak period Tp of the spectrum; 0 = derived from wave.te (give one)"));
+    v.push_back(WB_REAL(wave, te, "s", R::non_negative,
+                        "Energy period Te = m-1/m0 of the spectrum; 0 = derived from wave.tp"));
+    v.push_back(
+        WB_REAL(wave, gamma, "-", R::positive,
+                "JONSWAP peak enhancement factor gamma, in [1, 20] (1 = Pierson-Moskowitz)"));
+    v.push_back(WB_REAL(wave, seed, "-", R::non_negative,
+                        "Random-phase seed (a whole number): same seed, same sea"));
+    v.push_back(WB_REAL(wave, components, "-", R::positive,
+                        "Number of synthesised wave components (a whole number)"));
+    v.push_back(choice_field(
+        "wave", "frequency_grid",
+        "Synthesis frequency grid: fixed = equal spacing over [f_min, f_max] (the sea repeats "
+        "after 1/df); equal_energy = the same m0 share per component (no repetition)",
+        {"fixed", "equal_energy"},
+        [](const Config& c) { return static_cast<std::size_t>(c.wave.frequency_grid); },
+        [](Config& c, std::size_t i) { c.wave.frequency_grid = static_cast<FrequencyGrid>(i); }));
+    v.push_back(WB_REAL(wave, f_min, "Hz", R::non_negative,
+                        "Lowest synthesised frequency; 0 = automatic (0.5 fp, or the file's)"));
+    v.push_back(WB_REAL(wave, f_max, "Hz", R::non_negative,
+                        "Highest synthesised frequency; 0 = automatic (4 fp, or the file's)"));
+    v.push_back(text_field(
+        "wave", "spectrum_file",
+        "NDBC spectral density (swden) file for wave.type = spectrum; relative to the "
+        "configuration file",
+        [](Config& c) -> std::string& { return c.wave.spectrum_file; },
+        [](const Config& c) -> const std::string& { return c.wave.spectrum_file; }));
+    v.push_back(WB_REAL(wave, spectrum_row, "-", R::non_negative,
+                        "Which spectrum of wave.spectrum_file (0-based data row, a whole number)"));
+    v.push_back(text_field(
+        "wave", "record_file",
+        "Measured surface elevation record, CSV columns t [s], eta [m], for wave.type = record; "
+        "relative to the configuration file",
+        [](Config& c) -> std::string& { return c.wave.record_file; },
+        [](const Config& c) -> const std::string& { return c.wave.record_file; }));
     v.push_back(WB_REAL(buoy, radius, "m", R::positive, "Radius R of the spherical buoy"));
     v.push_back(WB_REAL(buoy, mass, "kg", R::positive, "Buoy mass m"));
     v.push_back(WB_REAL(water, density, "kg/m^3", R::positive, "Water density rho"));
@@ -441,6 +501,14 @@ void apply_value(Config& config, const Field& f, const Value& value, const Sourc
                         fmt::format("{} must be one of {} (got {})", f.key, join(f.choices, ", "),
                                     value.description));
     }
+    case Kind::text: {
+      if (value.type != Value::Type::string) {
+        throw ConfigError(where, f.key,
+                          fmt::format("{} must be a string (got {})", f.key, value.description));
+      }
+      f.text_ref(config) = value.text;
+      return;
+    }
   }
 }
 
@@ -550,7 +618,14 @@ void walk_toml(const toml::table& root, const std::string& origin, Config& confi
                           unknown_key_message(dotted));
       }
       const SourceLocation loc = toml_location(origin, fnode->source());
-      apply_value(config, *f, from_toml(*fnode), loc);
+      Value value = from_toml(*fnode);
+      if (f->kind == Kind::text && value.type == Value::Type::string && !value.text.empty()) {
+        // A file named in a configuration file is relative to that file's folder.
+        const std::filesystem::path path(value.text);
+        const std::filesystem::path folder = std::filesystem::path(origin).parent_path();
+        if (path.is_relative() && !folder.empty()) value.text = (folder / path).string();
+      }
+      apply_value(config, *f, value, loc);
       where[dotted] = loc;
     }
   }
@@ -636,6 +711,8 @@ std::string value_text(const Config& config, const Field& f) {
       return f.bool_get(config) ? "true" : "false";
     case Kind::choice:
       return quote(f.choices.at(f.choice_get(config)));
+    case Kind::text:
+      return quote(f.text_get(config));
   }
   return {};
 }
@@ -648,6 +725,8 @@ nlohmann::json value_json(const Config& config, const Field& f) {
       return f.bool_get(config);
     case Kind::choice:
       return f.choices.at(f.choice_get(config));
+    case Kind::text:
+      return f.text_get(config);
   }
   return {};
 }
@@ -662,6 +741,8 @@ std::string constraint_text(const Field& f) {
       return " (true or false)";
     case Kind::choice:
       return " (one of: " + join(f.choices, ", ") + ")";
+    case Kind::text:
+      return " (a file path; empty = none)";
   }
   return {};
 }
@@ -676,7 +757,7 @@ const std::vector<KeySpec>& config_schema() {
     std::vector<KeySpec> out;
     out.reserve(fields().size());
     for (const Field& f : fields()) {
-      KeySpec s;
+      KeySpec s{};
       s.key = f.key;
       s.kind = f.kind;
       s.unit = f.unit;
@@ -909,12 +990,17 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   }
 
   // 3. Finite depth must leave room for the buoy's excursion.
-  const double min_depth = 2.0 * (c.buoy.radius + c.wave.amplitude);
+  const bool spectral = c.wave.type == WaveType::pm || c.wave.type == WaveType::jonswap;
+  const double excursion = c.wave.type == WaveType::regular ? c.wave.amplitude
+                           : spectral                       ? c.wave.hs
+                                                            : 0.0;
+  const double min_depth = 2.0 * (c.buoy.radius + excursion);
   if (c.wave.depth != 0.0 && !(c.wave.depth > min_depth)) {
-    fail(where, {"wave.depth", "buoy.radius", "wave.amplitude"},
+    fail(where, {"wave.depth", "buoy.radius", spectral ? "wave.hs" : "wave.amplitude"},
          fmt::format("wave.depth = {} m must be 0 (deep water) or greater than "
-                     "2*(buoy.radius + wave.amplitude) = {} m",
-                     format_real(c.wave.depth), format_real(min_depth)));
+                     "2*(buoy.radius + {}) = {} m",
+                     format_real(c.wave.depth), spectral ? "wave.hs" : "wave.amplitude",
+                     format_real(min_depth)));
   }
 
   // 4. Hysteresis band inside [0, L].
@@ -948,6 +1034,63 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
     fail(where, {"sim.max_step", "sim.duration"},
          fmt::format("sim.max_step = {} s exceeds sim.duration = {} s", format_real(c.sim.max_step),
                      format_real(c.sim.duration)));
+  }
+
+  // 7. Irregular seas (MODEL.md §2, IEC TS 62600-2).
+  const auto whole = [&](std::string_view key, double v, double hi) {
+    if (v != std::floor(v) || v > hi) {
+      fail(where, {key},
+           fmt::format("{} = {} must be a whole number no larger than {}", key, format_real(v),
+                       format_real(hi)));
+    }
+  };
+  whole("wave.seed", c.wave.seed, 9007199254740992.0);  // 2^53: exact in a double
+  whole("wave.components", c.wave.components, 100000.0);
+  whole("wave.spectrum_row", c.wave.spectrum_row, 1e9);
+  if (c.wave.gamma < 1.0 || c.wave.gamma > 20.0) {
+    fail(where, {"wave.gamma"},
+         fmt::format("wave.gamma = {} must be in [1, 20]", format_real(c.wave.gamma)));
+  }
+  if (c.wave.f_max > 0.0 && !(c.wave.f_min < c.wave.f_max)) {
+    fail(where, {"wave.f_min", "wave.f_max"},
+         fmt::format("wave.f_min = {} Hz must be below wave.f_max = {} Hz",
+                     format_real(c.wave.f_min), format_real(c.wave.f_max)));
+  }
+  const std::string type_name =
+      lower(find_field("wave.type")->choices.at(static_cast<std::size_t>(c.wave.type)));
+  if (spectral) {
+    if (c.wave.tp > 0.0 && c.wave.te > 0.0) {
+      fail(where, {"wave.te", "wave.tp"},
+           fmt::format("give wave.tp or wave.te, not both (got wave.tp = {} s, wave.te = {} s): "
+                       "the other follows from the spectral shape",
+                       format_real(c.wave.tp), format_real(c.wave.te)));
+    }
+    if (!(c.wave.tp > 0.0) && !(c.wave.te > 0.0)) {
+      fail(where, {"wave.type", "wave.tp", "wave.te"},
+           fmt::format("wave.type = \"{}\" needs wave.tp or wave.te (> 0)", type_name));
+    }
+    const double gamma = c.wave.type == WaveType::pm ? 1.0 : c.wave.gamma;
+    const double tp = c.wave.tp > 0.0 ? c.wave.tp : c.wave.te / te_over_tp(gamma);
+    const double f_hi = c.wave.f_max > 0.0 ? c.wave.f_max : auto_f_max(1.0 / tp);
+    if (c.wave.f_min >= f_hi) {
+      fail(where, {"wave.f_min"},
+           fmt::format("wave.f_min = {} Hz must be below the highest frequency {} Hz",
+                       format_real(c.wave.f_min), format_real(f_hi)));
+    }
+    if (c.sim.dt > 0.1 / f_hi * (1.0 + kRel)) {
+      fail(where, {"sim.dt", "wave.f_max", "wave.tp", "wave.te"},
+           fmt::format("sim.dt = {} s is above a tenth of the shortest synthesised wave period "
+                       "({} s at {} Hz)",
+                       format_real(c.sim.dt), format_real(1.0 / f_hi), format_real(f_hi)));
+    }
+  }
+  if (c.wave.type == WaveType::spectrum && c.wave.spectrum_file.empty()) {
+    fail(where, {"wave.spectrum_file", "wave.type"},
+         "wave.type = \"spectrum\" needs wave.spectrum_file (an NDBC swden file)");
+  }
+  if (c.wave.type == WaveType::record && c.wave.record_file.empty()) {
+    fail(where, {"wave.record_file", "wave.type"},
+         "wave.type = \"record\" needs wave.record_file (a CSV of t, eta)");
   }
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "run_window.hpp"
+#include "simulate_detail.hpp"
 #include "wavebuoy/integrate.hpp"
 
 namespace wavebuoy {
@@ -28,16 +29,6 @@ void TimeSeries::push(const Sample& s) {
   mode.push_back(s.mode);
 }
 
-namespace {
-
-// The state layout for the shared window summary.
-struct BuoyIdx {
-  static constexpr std::size_t e_abs = sx::e_abs, q_cw2 = sx::q_cw2, q_w2 = sx::q_w2, q_w = sx::q_w,
-                               q_tension = sx::q_tension, q_load = sx::q_load;
-};
-
-}  // namespace
-
 // MODEL.md §9.
 PhysicalBounds regular_wave_bounds(const Config& c) {
   PhysicalBounds b;
@@ -57,7 +48,9 @@ PhysicalBounds regular_wave_bounds(const Config& c) {
   return b;
 }
 
-Result simulate(const Config& config, const RunOptions& options) {
+namespace detail {
+
+void check_buoy_policy(const Config& config) {
   // The relay policies of the prototype (MODEL.md §7) are only modelled on the bench.
   if (config.control.policy != LoadPolicy::threshold) {
     throw ConfigError(
@@ -66,25 +59,38 @@ Result simulate(const Config& config, const RunOptions& options) {
             (config.control.policy == LoadPolicy::always ? "always" : "threshold_upstroke") +
             "\" is only available in bench mode (wavebuoy bench)");
   }
-  BuoySystem sys(BuoyParams::from_config(config));
-  BuoyState x = sys.initial_state();
+}
 
-  const double duration = config.sim.duration;
-  const double ws = config.sim.average_start;
-  const double we = config.sim.average_end > 0.0 ? config.sim.average_end : duration;
-  // MODEL.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
-  Result result;
-  const auto obs =
-      detail::run_observed<BuoyIdx>(sys, x, config, duration, ws, we, 0.05 / config.wave.frequency,
-                                    options.record_timeseries, result, sx::v);
-  Summary& s = result.summary;
+RunWindow run_window(const Config& config) {
+  RunWindow w;
+  w.duration = config.sim.duration;
+  w.start = config.sim.average_start;
+  w.end = config.sim.average_end > 0.0 ? config.sim.average_end : w.duration;
+  return w;
+}
+
+void finish_summary(const Config& config, const BuoySystem& sys, double peak_speed, Summary& s) {
   s.peak_reynolds =
-      config.water.density * obs.peak_speed() * 2.0 * config.buoy.radius / config.water.viscosity;
+      config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
   s.z_equilibrium_m = sys.equilibrium_z();
-
   s.bounds = regular_wave_bounds(config);
   s.absorbed_to_budal =
       s.bounds.budal_bound_w > 0.0 ? s.mean_absorbed_power_w / s.bounds.budal_bound_w : 0.0;
+}
+
+}  // namespace detail
+
+Result simulate(const Config& config, const RunOptions& options) {
+  detail::check_buoy_policy(config);
+  BuoySystem sys(BuoyParams::from_config(config));
+  BuoyState x = sys.initial_state();
+  // MODEL.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
+  const detail::RunWindow w = detail::run_window(config);
+  Result result;
+  const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
+                                                         0.05 / config.wave.frequency,
+                                                         options.record_timeseries, result, sx::v);
+  detail::finish_summary(config, sys, obs.peak_speed(), result.summary);
   return result;
 }
 

@@ -18,6 +18,7 @@
 #include <mutex>
 #include <thread>
 
+#include "wavebuoy/batch.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io.hpp"
 #include "wavebuoy/version.hpp"
@@ -138,53 +139,12 @@ std::vector<double> Grid::point(std::size_t index) const {
   return x;
 }
 
-SimulationProblem::SimulationProblem(Config base, std::vector<std::string> keys,
-                                     std::vector<double> lower, std::vector<double> upper)
-    : base_(std::move(base)),
-      keys_(std::move(keys)),
-      lower_(std::move(lower)),
-      upper_(std::move(upper)) {}
-
-std::pair<std::vector<double>, std::vector<double>> SimulationProblem::bounds() const {
-  return {lower_, upper_};
-}
-
-Config SimulationProblem::configure(const std::vector<double>& x) const {
-  Config c = base_;
-  for (std::size_t i = 0; i < keys_.size(); ++i) set_number(c, keys_[i], x[i]);
-  return c;
-}
-
-Summary SimulationProblem::evaluate(const std::vector<double>& x) const {
-  return simulate(configure(x)).summary;
-}
-
-std::vector<double> SimulationProblem::fitness(const std::vector<double>& x) const {
-  return {-evaluate(x).mean_electrical_power_w};
-}
-
 const std::vector<std::string>& sweep_summary_columns() {
-  static const std::vector<std::string> columns = {"mean_electrical_power_w",
-                                                   "electrical_energy_j",
-                                                   "mean_generator_input_w",
-                                                   "absorbed_energy_j",
-                                                   "mean_absorbed_power_w",
-                                                   "peak_tension_n",
-                                                   "mean_tension_n",
-                                                   "mean_rpm",
-                                                   "peak_rpm",
-                                                   "coupled_fraction",
-                                                   "stuck_fraction",
-                                                   "loaded_fraction",
-                                                   "sliding_fraction",
-                                                   "energy_balance_residual",
-                                                   "absorbed_to_budal",
-                                                   "z_equilibrium_m",
-                                                   "budal_bound_w",
-                                                   "capture_width_bound_w",
-                                                   "peak_reynolds",
-                                                   "steps",
-                                                   "rhs_evaluations"};
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    for (const auto& o : summary_outputs()) c.emplace_back(o.name);
+    return c;
+  }();
   return columns;
 }
 
@@ -196,30 +156,115 @@ std::string sweep_header(const Grid& grid) {
   return h;
 }
 
-std::string sweep_row(const std::vector<double>& x, const Summary& summary, const Config& config) {
-  const nlohmann::json j = summary_to_json(summary, config);
+std::string sweep_row(const std::vector<double>& x, const Summary& summary, const Config&) {
   std::string row;
   for (double v : x) row += number(v) + ",";
-  for (const auto& c : sweep_summary_columns()) {
-    const auto& v = j.at(c);
-    row += v.is_number_float() ? number(v.get<double>()) : v.dump();
+  for (const auto& o : summary_outputs()) {
+    row += number(o.get(summary));
     row += ",";
   }
   row.back() = '\n';
   return row;
 }
 
+namespace {
+
+// The root's side of a sweep's files: the journal of finished rows (resume), and the fingerprint
+// that ties a journal and a manifest to one grid, base configuration and column set.
+struct SweepFiles {
+  std::string header, print, journal, manifest_path, magic;
+};
+
+// Resume: the rows already in the journal (or `complete` if a finished sweep's CSV and manifest
+// are there); then rewrites the journal with its complete rows only.
+std::map<std::size_t, std::string> load_journal(const SweepFiles& f, const SweepOptions& opt,
+                                                std::size_t total, SweepReport& report) {
+  namespace fs = std::filesystem;
+  std::map<std::size_t, std::string> rows;
+  if (opt.resume) {
+    if (!fs::exists(f.journal) && fs::exists(opt.out) && fs::exists(f.manifest_path)) {
+      const nlohmann::json m = nlohmann::json::parse(read_file(f.manifest_path), nullptr, false);
+      if (!m.is_discarded() && m.value("fingerprint", "") == f.print) {
+        report.already_complete = true;
+        report.manifest = m;
+        return rows;
+      }
+    }
+    if (fs::exists(f.journal)) {
+      const std::string text = read_file(f.journal);
+      if (text.compare(0, f.magic.size(), f.magic) != 0) {
+        throw ConfigError(SourceLocation{f.journal}, "",
+                          "this journal belongs to another sweep (other grid, keys or base "
+                          "configuration): delete it or run without --resume");
+      }
+      std::size_t pos = f.magic.size() + f.header.size();
+      while (pos < text.size()) {
+        const std::size_t nl = text.find('\n', pos);
+        if (nl == std::string::npos) break;  // a row cut by the interruption: computed again
+        const std::string line = text.substr(pos, nl + 1 - pos);
+        pos = nl + 1;
+        const std::size_t comma = line.find(',');
+        std::size_t index = 0;
+        const auto [p, ec] = std::from_chars(line.data(), line.data() + comma, index);
+        if (ec != std::errc() || p != line.data() + comma || index >= total) {
+          throw ConfigError(SourceLocation{f.journal}, "", "corrupt journal line: " + line);
+        }
+        rows[index] = line.substr(comma + 1);
+      }
+    }
+  }
+  std::string text = f.magic + f.header;
+  for (const auto& [i, r] : rows) text += std::to_string(i) + "," + r;
+  write_file_atomic(f.journal, text);
+  return rows;
+}
+
+[[noreturn]] void rethrow_remote(int kind, const std::string& message) {
+  switch (static_cast<SweepFailure>(kind)) {
+    case SweepFailure::config:
+      throw ConfigError(SourceLocation{}, "", message);
+    case SweepFailure::numerical:
+      throw NumericalError(0.0, message);
+    case SweepFailure::io:
+      throw IoError(message);
+    default:
+      throw std::runtime_error(message);
+  }
+}
+
+std::pair<int, std::string> classify(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const ConfigError& x) {
+    return {static_cast<int>(SweepFailure::config), x.what()};
+  } catch (const NumericalError& x) {
+    return {static_cast<int>(SweepFailure::numerical), x.what()};
+  } catch (const IoError& x) {
+    return {static_cast<int>(SweepFailure::io), x.what()};
+  } catch (const std::exception& x) {
+    return {static_cast<int>(SweepFailure::other), x.what()};
+  } catch (...) {
+    return {static_cast<int>(SweepFailure::other), "unknown error"};
+  }
+}
+
+}  // namespace
+
 SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& opt) {
   namespace fs = std::filesystem;
   const auto t0 = std::chrono::steady_clock::now();
   if (grid.axes.empty()) throw ConfigError(SourceLocation{"--vary"}, "", "nothing to vary");
   if (opt.out.empty()) throw ConfigError(SourceLocation{"--out"}, "", "no output file");
+  SweepTransport* net = opt.transport;
+  const int rank = net ? net->rank() : 0;
+  const int ranks = net ? net->size() : 1;
+  const bool root = rank == 0;
   std::vector<std::string> keys;
   for (const auto& a : grid.axes) keys.push_back(a.key);
   const SimulationProblem problem(base, keys);
   const std::size_t total = grid.size();
 
-  // Every case must be a valid configuration before anything runs.
+  // Every case must be a valid configuration before anything runs (on every rank alike).
   for (std::size_t i = 0; i < total; ++i) {
     const std::vector<double> x = grid.point(i);
     try {
@@ -231,73 +276,69 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
     }
   }
 
-  const std::string header = sweep_header(grid);
-  std::string what = header + config_to_json(base).dump();
-  for (const auto& a : grid.axes) {
-    what += '\n';
-    what += a.key;
-    for (double v : a.values) {
-      what += ',';
-      what += number(v);
+  SweepFiles files;
+  files.header = sweep_header(grid);
+  {
+    std::string what = files.header + config_to_json(base).dump();
+    for (const auto& a : grid.axes) {
+      what += '\n';
+      what += a.key;
+      for (double v : a.values) {
+        what += ',';
+        what += number(v);
+      }
     }
+    files.print = fingerprint(what);
   }
-  const std::string print = fingerprint(what);
-  const std::string journal = opt.out + ".partial";
-  const std::string manifest_path = opt.out + ".json";
-  const std::string magic = "# wavebuoy sweep journal " + print + "\n";
+  files.journal = opt.out + ".partial";
+  files.manifest_path = opt.out + ".json";
+  files.magic = "# wavebuoy sweep journal " + files.print + "\n";
 
   SweepReport report;
   report.cases = total;
+  report.root = root;
   std::map<std::size_t, std::string> rows;
-  if (opt.resume) {
-    if (!fs::exists(journal) && fs::exists(opt.out) && fs::exists(manifest_path)) {
-      const nlohmann::json m = nlohmann::json::parse(read_file(manifest_path), nullptr, false);
-      if (!m.is_discarded() && m.value("fingerprint", "") == print) {
-        report.already_complete = true;
-        report.manifest = m;
-        return report;
-      }
-    }
-    if (fs::exists(journal)) {
-      const std::string text = read_file(journal);
-      if (text.compare(0, magic.size(), magic) != 0) {
-        throw ConfigError(SourceLocation{journal}, "",
-                          "this journal belongs to another sweep (other grid, keys or base "
-                          "configuration): delete it or run without --resume");
-      }
-      std::size_t pos = magic.size() + header.size();
-      while (pos < text.size()) {
-        const std::size_t nl = text.find('\n', pos);
-        if (nl == std::string::npos) break;  // a row cut by the interruption: computed again
-        const std::string line = text.substr(pos, nl + 1 - pos);
-        pos = nl + 1;
-        const std::size_t comma = line.find(',');
-        std::size_t index = 0;
-        const auto [p, ec] = std::from_chars(line.data(), line.data() + comma, index);
-        if (ec != std::errc() || p != line.data() + comma || index >= total) {
-          throw ConfigError(SourceLocation{journal}, "", "corrupt journal line: " + line);
-        }
-        rows[index] = line.substr(comma + 1);
-      }
-    }
-  }
-  // Rewrite the journal with its complete rows only, then append to it.
-  {
-    std::string text = magic + header;
-    for (const auto& [i, r] : rows) text += std::to_string(i) + "," + r;
-    write_file_atomic(journal, text);
-  }
-  std::FILE* jf = std::fopen(journal.c_str(), "ab");
-  if (jf == nullptr) throw IoError("cannot append to '" + journal + "'");
-
   std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < total; ++i) {
-    if (!rows.count(i)) todo.push_back(i);
+  if (root) {
+    try {
+      rows = load_journal(files, opt, total, report);
+    } catch (...) {
+      if (net) {
+        bool ok = false;
+        net->broadcast(todo, ok);
+      }
+      throw;
+    }
+    if (!report.already_complete) {
+      for (std::size_t i = 0; i < total; ++i) {
+        if (!rows.count(i)) todo.push_back(i);
+      }
+    }
   }
-  unsigned threads =
-      opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (net) {
+    bool ok = true;
+    net->broadcast(todo, ok);
+    if (!ok) throw std::runtime_error("the root rank failed before the sweep started");
+  }
+  // This rank's share: every ranks-th case still to do.
+  std::vector<std::size_t> mine;
+  for (std::size_t k = static_cast<std::size_t>(rank); k < todo.size();
+       k += static_cast<std::size_t>(ranks)) {
+    mine.push_back(todo[k]);
+  }
+  const int local = net ? std::max(1, net->local_size()) : 1;
+  unsigned threads = opt.threads;
+  if (threads == 0) {
+    threads = std::max(1u, std::thread::hardware_concurrency() / static_cast<unsigned>(local));
+  }
   threads =
-      static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, todo.size())));
+      static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
+
+  std::FILE* jf = nullptr;
+  if (root && !report.already_complete) {
+    jf = std::fopen(files.journal.c_str(), "ab");
+    if (jf == nullptr) throw IoError("cannot append to '" + files.journal + "'");
+  }
 
   std::mutex mu;
   std::condition_variable cv;
@@ -305,17 +346,29 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
+  // Cases are taken four at a time: the fixed-step ones run as one SIMD batch (batch.hpp), with
+  // the same results as one at a time.
+  constexpr std::size_t chunk = 4;
   auto worker = [&] {
+    std::vector<Config> configs;
+    std::vector<std::vector<double>> points;
     for (;;) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= todo.size() || stop.load()) return;
-      const std::size_t index = todo[k];
+      const std::size_t k = next.fetch_add(chunk);
+      if (k >= mine.size() || stop.load()) return;
       try {
-        const std::vector<double> x = grid.point(index);
-        const Config c = problem.configure(x);
-        std::string row = sweep_row(x, simulate(c).summary, c);
+        configs.clear();
+        points.clear();
+        for (std::size_t j = k; j < std::min(k + chunk, mine.size()); ++j) {
+          points.push_back(grid.point(mine[j]));
+          configs.push_back(problem.configure(points.back()));
+        }
+        const std::vector<Summary> summaries = simulate_summaries(configs);
+        std::vector<std::pair<std::size_t, std::string>> rows_done;
+        for (std::size_t j = 0; j < configs.size(); ++j) {
+          rows_done.emplace_back(mine[k + j], sweep_row(points[j], summaries[j], configs[j]));
+        }
         const std::lock_guard<std::mutex> lock(mu);
-        finished.emplace_back(index, std::move(row));
+        for (auto& r : rows_done) finished.push_back(std::move(r));
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mu);
         if (!failure) failure = std::current_exception();
@@ -325,40 +378,118 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  std::size_t computed = 0;
+  for (unsigned t = 0; t < threads && !mine.empty(); ++t) pool.emplace_back(worker);
+
+  std::size_t computed = 0;    // rows finished this run (all ranks, on the root)
+  std::size_t local_done = 0;  // this rank's rows
+  int ranks_done = 1;          // the root counts itself; others report `done`
   bool io_failed = false;
-  while (computed < todo.size()) {
-    std::unique_lock<std::mutex> lock(mu);
-    cv.wait(lock, [&] { return !finished.empty() || stop.load(); });
-    if (finished.empty() && stop.load()) break;
-    auto [index, row] = std::move(finished.front());
-    finished.pop_front();
-    lock.unlock();
+  std::exception_ptr remote;
+  const auto tick = std::chrono::milliseconds(net ? 2 : 200);
+  // Rows go to the journal as they arrive; it is flushed once per batch (below), so a row is
+  // "finished" once it is in the journal: an interruption recomputes at most the last batch.
+  auto take_row = [&](std::size_t index, std::string row) {
     const std::string line = std::to_string(index) + "," + row;
-    if (std::fwrite(line.data(), 1, line.size(), jf) != line.size() || std::fflush(jf) != 0) {
+    if (std::fwrite(line.data(), 1, line.size(), jf) != line.size()) {
       io_failed = true;
       stop = true;
-      break;
+      return false;
     }
     rows[index] = std::move(row);
     ++computed;
     if (opt.progress && !opt.progress(rows.size(), total, computed)) {
       report.interrupted = true;
       stop = true;
+      return false;
+    }
+    return true;
+  };
+  for (;;) {
+    // This rank's finished rows.
+    std::deque<std::pair<std::size_t, std::string>> batch;
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      cv.wait_for(lock, tick, [&] { return !finished.empty() || stop.load(); });
+      batch.swap(finished);
+    }
+    bool go = true;
+    for (auto& [index, row] : batch) {
+      ++local_done;
+      if (root) {
+        if (!take_row(index, std::move(row))) {
+          go = false;
+          break;
+        }
+      } else {
+        net->send_row(index, row);
+      }
+    }
+    if (!go) break;
+    // The other ranks' rows.
+    if (root && net) {
+      for (;;) {
+        SweepTransport::Message m = net->poll();
+        if (m.type == SweepTransport::Message::Type::none) break;
+        if (m.type == SweepTransport::Message::Type::row) {
+          if (!take_row(m.index, std::move(m.text))) {
+            go = false;
+            break;
+          }
+        } else if (m.type == SweepTransport::Message::Type::done) {
+          ++ranks_done;
+        } else {
+          try {
+            rethrow_remote(m.kind, m.text);
+          } catch (...) {
+            remote = std::current_exception();
+          }
+          stop = true;
+          go = false;
+          break;
+        }
+      }
+    }
+    if (root && jf != nullptr && std::fflush(jf) != 0) {
+      io_failed = true;
+      stop = true;
+      go = false;
+    }
+    if (!go) break;
+    bool local_failed = false;
+    {
+      const std::lock_guard<std::mutex> lock(mu);
+      local_failed = failure != nullptr;
+    }
+    if (local_failed) break;
+    const bool local_finished = local_done == mine.size();
+    if (root ? (local_finished && ranks_done == ranks && computed == todo.size())
+             : local_finished) {
       break;
     }
   }
   for (auto& t : pool) t.join();
-  std::fclose(jf);
-  if (io_failed) throw IoError("cannot append to '" + journal + "'");
+  if (jf != nullptr) std::fclose(jf);
+  if (!root) {
+    if (failure) {
+      const auto [kind, message] = classify(failure);
+      net->send_failure(kind, message);
+      std::rethrow_exception(failure);
+    }
+    net->send_done();
+    report.computed = local_done;
+    report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return report;
+  }
+  if (io_failed) throw IoError("cannot append to '" + files.journal + "'");
   if (failure) std::rethrow_exception(failure);
+  if (remote) std::rethrow_exception(remote);
+  if (report.already_complete) return report;
   if (report.interrupted) {
     report.computed = computed;
     return report;
   }
 
-  std::string csv = header;
+  std::string csv = files.header;
   for (const auto& [i, r] : rows) csv += r;
   write_file_atomic(opt.out, csv);
   report.computed = computed;
@@ -372,18 +503,19 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
                          {"last", a.values.back()}});
   }
   report.manifest = {{"version", version_string},
-                     {"fingerprint", print},
+                     {"fingerprint", files.print},
                      {"csv", fs::path(opt.out).filename().string()},
                      {"cases", total},
                      {"computed_this_run", computed},
                      {"threads", threads},
+                     {"ranks", ranks},
                      {"wall_s", report.wall_s},
                      {"grid", grid_json},
                      {"base_config", config_to_json(base)}};
   {
     nlohmann::json cols = nlohmann::json::array();
     std::size_t s = 0;
-    const std::string h = header.substr(0, header.size() - 1);
+    const std::string h = files.header.substr(0, files.header.size() - 1);
     for (;;) {
       const std::size_t c = h.find(',', s);
       cols.push_back(h.substr(s, c == std::string::npos ? std::string::npos : c - s));
@@ -392,8 +524,8 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
     }
     report.manifest["columns"] = cols;
   }
-  write_file_atomic(manifest_path, report.manifest.dump(2) + "\n");
-  fs::remove(journal);
+  write_file_atomic(files.manifest_path, report.manifest.dump(2) + "\n");
+  fs::remove(files.journal);
   return report;
 }
 

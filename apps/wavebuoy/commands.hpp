@@ -7,10 +7,14 @@
 
 namespace wavebuoy::cli {
 
-void add_simulate_command(CLI::App& app);  // cmd_simulate.cpp
-void add_config_command(CLI::App& app);    // cmd_simulate.cpp
-void add_bench_command(CLI::App& app);     // cmd_bench.cpp
-void add_calibrate_commands(CLI::App& app);
-void add_sweep_command(CLI::App& app);  // cmd_sweep.cpp  // cmd_calibrate.cpp: calibrate, validate
+void add_simulate_command(CLI::App& app);    // cmd_simulate.cpp
+void add_config_command(CLI::App& app);      // cmd_simulate.cpp
+void add_bench_command(CLI::App& app);       // cmd_bench.cpp
+void add_calibrate_commands(CLI::App& app);  // cmd_calibrate.cpp: calibrate, validate
+void add_sweep_command(CLI::App& app);       // cmd_sweep.cpp
+void add_optimize_command(CLI::App& app);    // cmd_optimize.cpp
+void add_pareto_command(CLI::App& app);      // cmd_optimize.cpp
+void add_study_command(CLI::App& app);       // cmd_study.cpp
+void add_matrix_commands(CLI::App& app);     // cmd_matrix.cpp: matrix, aep
 
 }  // namespace wavebuoy::cli

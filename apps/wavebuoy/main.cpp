@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "mpi_transport.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/version.hpp"
 
@@ -16,7 +17,16 @@ enum ExitCode : int { ok = 0, failure = 1, bad_input = 2, numerical = 3, file_er
 
 int fail(int code, const std::string& message) {
   std::cout.flush();
+  // Under mpirun, rank 0 speaks for every rank and then stops them all.
+  if (wavebuoy::cli::mpi_rank() != 0) {
+    wavebuoy::cli::mpi_finalize();
+    return code;
+  }
   std::cerr << "wavebuoy: error: " << message << '\n';
+  // Bad input is found by every rank alike, before any case runs: all stop cleanly. Anything
+  // else may leave other ranks computing: stop them.
+  if (wavebuoy::cli::mpi_active() && code != bad_input) wavebuoy::cli::mpi_abort(code);
+  wavebuoy::cli::mpi_finalize();
   return code;
 }
 
@@ -33,6 +43,10 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_bench_command(app);
   wavebuoy::cli::add_calibrate_commands(app);
   wavebuoy::cli::add_sweep_command(app);
+  wavebuoy::cli::add_optimize_command(app);
+  wavebuoy::cli::add_pareto_command(app);
+  wavebuoy::cli::add_study_command(app);
+  wavebuoy::cli::add_matrix_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -53,5 +67,6 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     return fail(failure, e.what());
   }
+  wavebuoy::cli::mpi_finalize();
   return ok;
 }

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -25,10 +26,25 @@ std::string terminal_for(const std::string& path) {
   throw ConfigError(SourceLocation{"--plot " + path}, "", "the plot file must end in .png or .svg");
 }
 
-std::string quote(const std::string& s) {
+}  // namespace
+
+std::string gnuplot_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
   return out + "'";
+}
+
+std::string gnuplot_text(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '\n') {
+      out += "\\n";
+    } else {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+  }
+  return out + "\"";
 }
 
 // Runs `script` (which reads DATA and writes OUT) through gnuplot.
@@ -46,9 +62,9 @@ void run_gnuplot(const std::string& data, const std::string& script_body, const 
   write_file_atomic(data_file, data);
   const std::string script =
       fmt::format("set terminal {}\nset output {}\nDATA = {}\n{}\nunset output\n", terminal,
-                  quote(image), quote(data_file), script_body);
+                  gnuplot_quote(image), gnuplot_quote(data_file), script_body);
   write_file_atomic(script_file, script);
-  const std::string cmd = "gnuplot " + quote(script_file) + " 2>&1";
+  const std::string cmd = "gnuplot " + gnuplot_quote(script_file) + " 2>&1";
   std::FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) throw IoError("cannot run gnuplot (install the gnuplot-nox package)");
   std::string output;
@@ -63,8 +79,6 @@ void run_gnuplot(const std::string& data, const std::string& script_body, const 
   fs::rename(image, path, ec);
   if (ec) throw IoError(fmt::format("cannot write '{}': {}", path, ec.message()));
 }
-
-}  // namespace
 
 void plot_simulation(const TimeSeries& s, const std::string& path, const std::string& title) {
   fmt::memory_buffer data;
@@ -82,7 +96,7 @@ void plot_simulation(const TimeSeries& s, const std::string& path, const std::st
       "set ylabel 'power [W]'\nset xlabel 'time t [s]'\n"
       "plot DATA using 1:6 with lines lw 1.5 title 'electrical power P_e'\n"
       "unset multiplot\n",
-      quote(title));
+      gnuplot_quote(title));
   run_gnuplot(fmt::to_string(data), body, path);
 }
 
@@ -103,7 +117,115 @@ void plot_bench(const TimeSeries& s, double frequency_hz, int cycles, const std:
       "plot DATA using 1:2 with lines lw 2 title 'shaft RPM' axes x1y1,"
       " DATA using 1:3 with lines lw 1.5 dt 2 title 'platform position' axes x1y2,"
       " DATA using 1:($4 > 0.5 ? $2 : 1/0) with points pt 7 ps 0.3 title 'load on' axes x1y1\n",
-      quote(title));
+      gnuplot_quote(title));
+  run_gnuplot(fmt::to_string(data), body, path);
+}
+
+namespace {
+
+// The CSV of a sweep as rows of cells (shortest round-trip numbers, passed through as text).
+std::vector<std::vector<std::string>> split_csv(const std::string& csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::size_t pos = 0;
+  while (pos < csv.size()) {
+    std::size_t nl = csv.find('\n', pos);
+    if (nl == std::string::npos) nl = csv.size();
+    const std::string line = csv.substr(pos, nl - pos);
+    pos = nl + 1;
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::size_t s = 0;
+    for (;;) {
+      const std::size_t c = line.find(',', s);
+      cells.push_back(line.substr(s, c == std::string::npos ? std::string::npos : c - s));
+      if (c == std::string::npos) break;
+      s = c + 1;
+    }
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
+}  // namespace
+
+void plot_sweep(const std::string& csv, const SweepPlot& p, const std::string& path) {
+  const auto rows = split_csv(csv);
+  if (rows.empty() || p.axes.empty() || p.axes.size() > 2) {
+    throw ConfigError(SourceLocation{"--plot " + path}, "",
+                      "a sweep plot draws 1-D and 2-D sweeps");
+  }
+  const auto& header = rows.front();
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      throw ConfigError(SourceLocation{"--plot-y " + name}, name,
+                        "the sweep has no column '" + name + "'");
+    }
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  std::vector<std::size_t> cols;  // data file columns: the axes, then the y's
+  for (const auto& a : p.axes) cols.push_back(column(a));
+  for (const auto& y : p.y) cols.push_back(column(y));
+  const bool two_d = p.axes.size() == 2;
+
+  // Data: for curves, one gnuplot data block (index) per value of the second key, in order of
+  // first appearance; otherwise the rows in grid order.
+  std::vector<std::string> second_values;
+  std::vector<std::vector<std::size_t>> blocks;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::string v = two_d && !p.heatmap ? rows[r][cols[1]] : std::string();
+    auto b = static_cast<std::size_t>(std::find(second_values.begin(), second_values.end(), v) -
+                                      second_values.begin());
+    if (b == second_values.size()) {
+      second_values.push_back(v);
+      blocks.emplace_back();
+    }
+    blocks[b].push_back(r);
+  }
+  fmt::memory_buffer data;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (b > 0) fmt::format_to(std::back_inserter(data), "\n\n");
+    for (std::size_t r : blocks[b]) {
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        fmt::format_to(std::back_inserter(data), "{}{}", k ? " " : "", rows[r][cols[k]]);
+      }
+      fmt::format_to(std::back_inserter(data), "\n");
+    }
+  }
+
+  std::string body = fmt::format("set multiplot layout {},1 title {} noenhanced\n", p.y.size(),
+                                 gnuplot_text(p.title));
+  body += two_d && !p.heatmap ? "set grid\nset lmargin 14\nset key outside right top\n"
+                              : "set grid\nset lmargin 14\nunset key\n";
+  body += fmt::format("set xlabel {} noenhanced\n", gnuplot_quote(p.axis_labels.at(0)));
+  const std::size_t first_y = p.axes.size() + 1;  // 1-based column of the first y
+  for (std::size_t i = 0; i < p.y.size(); ++i) {
+    const std::size_t c = first_y + i;
+    if (!two_d) {
+      body += fmt::format("set ylabel {} noenhanced\n", gnuplot_quote(p.y_labels.at(i)));
+      body += fmt::format(
+          "plot DATA using 1:{} with linespoints lw 2 pt 7 ps 0.6 title {} noenhanced\n", c,
+          gnuplot_quote(p.y[i]));
+    } else if (!p.heatmap) {
+      body += fmt::format("set ylabel {} noenhanced\n", gnuplot_quote(p.y_labels.at(i)));
+      std::string clauses;
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        clauses += fmt::format(
+            "{}DATA index {} using 1:{} with linespoints lw 2 pt 7 ps 0.6 "
+            "title {} noenhanced",
+            b ? ", " : "", b, c, gnuplot_quote(p.axes[1] + " = " + second_values[b]));
+      }
+      body += "plot " + clauses + "\n";
+    } else {
+      body += fmt::format("set ylabel {} noenhanced\nset cblabel {} noenhanced\n",
+                          gnuplot_quote(p.axis_labels.at(1)), gnuplot_quote(p.y_labels.at(i)));
+      body +=
+          "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', "
+          "1 '#fde725')\nunset key\nset autoscale xfix\nset autoscale yfix\nset autoscale cbfix\n";
+      body += fmt::format("plot DATA using 1:2:{} with image title {}\n", c, gnuplot_quote(p.y[i]));
+    }
+  }
+  body += "unset multiplot\n";
   run_gnuplot(fmt::to_string(data), body, path);
 }
 

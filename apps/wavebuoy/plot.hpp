@@ -2,10 +2,20 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "wavebuoy/simulate.hpp"
 
 namespace wavebuoy::cli {
+
+// Draws `data` (whitespace-separated columns) with the gnuplot commands `script_body`, which read
+// the data file as DATA, into `path` (.png or .svg, 1200x900). Atomic: the image is renamed into
+// place only when gnuplot succeeded. Throws ConfigError for a bad extension, IoError otherwise.
+void run_gnuplot(const std::string& data, const std::string& script_body, const std::string& path);
+// A string as a gnuplot single-quoted literal.
+std::string gnuplot_quote(const std::string& s);
+// A string as a gnuplot double-quoted literal, newlines kept (multi-line titles).
+std::string gnuplot_text(const std::string& s);
 
 // A buoy run: wave elevation and buoy height, shaft RPM, cable tension, electrical power.
 void plot_simulation(const TimeSeries& series, const std::string& path, const std::string& title);
@@ -13,5 +23,19 @@ void plot_simulation(const TimeSeries& series, const std::string& path, const st
 // last `cycles` platform cycles, with the load state.
 void plot_bench(const TimeSeries& series, double frequency_hz, int cycles, const std::string& path,
                 const std::string& title);
+
+// A sweep (`wavebuoy sweep --plot`), drawn from the text of its CSV (header + rows).
+struct SweepPlot {
+  std::vector<std::string> axes;         // the varied keys, 1 or 2, in grid order
+  std::vector<std::string> axis_labels;  // with units, one per axis
+  std::vector<std::string> y;            // summary columns, one panel each
+  std::vector<std::string> y_labels;     // with units, one per y
+  bool heatmap = false;                  // 2-D: colour map instead of one curve per 2nd value
+  std::string title;                     // may have several lines
+};
+// 1-D: each y against the varied key. 2-D: one curve per value of the second key over the first
+// (or a heat map: first key across, second key up, y as colour). Throws ConfigError for a column
+// the CSV does not have, IoError if gnuplot fails.
+void plot_sweep(const std::string& csv, const SweepPlot& plot, const std::string& path);
 
 }  // namespace wavebuoy::cli

@@ -153,6 +153,7 @@ class BuoySystem {
   [[nodiscard]] Sample sample(double t, const State& x) const;
 
  private:
+  friend class BuoyLanes;  // the SIMD batch of fixed-step runs (src/batch.cpp) reads the constants
   [[nodiscard]] double net_force_at_rest(double t, double z) const { return net_force(t, z, 0.0); }
   [[nodiscard]] double sliding_fraction(double t, const State& x) const;
   void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }

@@ -22,12 +22,33 @@ enum class LoadPolicy { threshold, threshold_upstroke, always };
 // single = up-stroke only.
 enum class Rectifier { both, single };
 
+// MODEL.md §2 sea: the paper's regular wave, an IEC TS 62600-2 spectrum (Pierson-Moskowitz /
+// Bretschneider, JONSWAP) by random-phase synthesis, a measured NDBC spectrum, or a measured
+// elevation record.
+enum class WaveType { regular, pm, jonswap, spectrum, record };
+// Frequency grid of the synthesis: fixed = equal spacing; equal_energy = equal m0 per component.
+enum class FrequencyGrid { fixed, equal_energy };
+
 struct WaveConfig {
   double amplitude = 1.0;  // A [m]
   double frequency = 0.2;  // F [Hz]
   double depth = 0.0;      // h [m]; 0 = deep water
   double phase = 0.0;      // [rad]; eta = A sin(2 pi F t + phase)
   double ramp = 0.0;       // t_ramp [s]; 0 = no ramp
+  // Irregular seas (wave.type != regular).
+  WaveType type = WaveType::regular;
+  double hs = 1.0;          // Hm0 [m] (pm, jonswap)
+  double tp = 0.0;          // peak period [s]; 0 = from te
+  double te = 0.0;          // energy period m-1/m0 [s]; 0 = from tp
+  double gamma = 3.3;       // JONSWAP peak enhancement [-]
+  double seed = 0.0;        // random-phase seed (a whole number)
+  double components = 200;  // number of synthesised components
+  FrequencyGrid frequency_grid = FrequencyGrid::equal_energy;
+  double f_min = 0.0;         // [Hz]; 0 = automatic
+  double f_max = 0.0;         // [Hz]; 0 = automatic
+  std::string spectrum_file;  // NDBC swden file (type = spectrum)
+  double spectrum_row = 0.0;  // which spectrum of the file (0-based)
+  std::string record_file;    // CSV t, eta (type = record)
 };
 
 struct BuoyConfig {
@@ -101,8 +122,8 @@ struct Config {
 
 // One configuration key of the schema.
 struct KeySpec {
-  enum class Kind { real, boolean, choice };
-  std::string key;  // dotted, e.g. "pto.gear_ratio"
+  enum class Kind { real, boolean, choice, text };  // text: a file path
+  std::string key;                                  // dotted, e.g. "pto.gear_ratio"
   Kind kind = Kind::real;
   std::string unit;                  // "m", "kg m^2", "-" ...
   std::string doc;                   // one-line meaning

@@ -47,16 +47,20 @@ struct PsiChi {
   double psi, chi;
 };
 inline PsiChi psi_chi(double x) {
-  if (std::abs(x) < 0.1) {
-    // chi = sum_{n=0..8} x^n / (n+3)! (truncation below 1e-17 relative), by Estrin's scheme
-    // (short dependency chains); psi = 1/2 + x chi.
+  if (std::abs(x) < 0.25) {
+    // chi = sum_{n=0..11} x^n / (n+3)! (truncation below 2e-17 relative for |x| < 1/4: the
+    // whole range of the paper's wave, k R = 0.08), by Estrin's scheme (short dependency
+    // chains); psi = 1/2 + x chi.
     constexpr double c0 = 1.0 / 6.0, c1 = 1.0 / 24.0, c2 = 1.0 / 120.0, c3 = 1.0 / 720.0,
                      c4 = 1.0 / 5040.0, c5 = 1.0 / 40320.0, c6 = 1.0 / 362880.0,
-                     c7 = 1.0 / 3628800.0, c8 = 1.0 / 39916800.0;
+                     c7 = 1.0 / 3628800.0, c8 = 1.0 / 39916800.0, c9 = 1.0 / 479001600.0,
+                     c10 = 1.0 / 6227020800.0, c11 = 1.0 / 87178291200.0;
     const double x2 = x * x;
     const double x4 = x2 * x2;
-    const double chi =
-        (c0 + c1 * x) + x2 * (c2 + c3 * x) + x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x) + x4 * c8);
+    const double x8 = x4 * x4;
+    const double chi = ((c0 + c1 * x) + x2 * (c2 + c3 * x)) +
+                       x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x)) +
+                       x8 * ((c8 + c9 * x) + x2 * (c10 + c11 * x));
     return {0.5 + x * chi, chi};
   }
   const double e = std::expm1(x) - x;  // e^x - 1 - x

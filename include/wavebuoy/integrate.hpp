@@ -105,6 +105,65 @@ void settle(System& sys, double t, State& x, Observer& obs, IntegrationStats& st
 // MODEL.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
 // stages and re-decided after each step. Marks are reported at the first step point at or after
 // each mark time.
+namespace detail {
+
+// The fixed-step grid of MODEL.md §5: n steps of dt from t0, the last one landing on t1 (the
+// nominal step; the grid t0 + i dt only rounds differently).
+struct FixedGrid {
+  explicit FixedGrid(const IntegrationOptions& o)
+      : n(static_cast<std::size_t>(std::llround((o.t1 - o.t0) / o.dt))),
+        t0(o.t0),
+        t1(o.t1),
+        dt(o.dt),
+        every(o.output_dt > 0.0 ? std::max<std::size_t>(
+                                      1, static_cast<std::size_t>(std::llround(o.output_dt / o.dt)))
+                                : 0) {}
+  [[nodiscard]] double t_prev(std::size_t i) const { return t0 + static_cast<double>(i - 1) * dt; }
+  [[nodiscard]] double t(std::size_t i) const {
+    return (i == n) ? t1 : t0 + static_cast<double>(i) * dt;
+  }
+  [[nodiscard]] double h(std::size_t i) const { return (i == n) ? t(i) - t_prev(i) : dt; }
+  std::size_t n;
+  double t0, t1, dt;
+  std::size_t every;  // a uniform sample every `every` steps (0: none)
+};
+
+// Marks are reported at the first step point at or after each mark time.
+class MarkCursor {
+ public:
+  explicit MarkCursor(const IntegrationOptions& o) : marks_(o.marks), slack_(1e-9 * o.dt) {}
+  template <class State, class Observer>
+  void report(double t, const State& x, Observer& obs) {
+    while (next_ < marks_.size() && marks_[next_] <= t + slack_) {
+      obs.mark(next_, t, x);
+      ++next_;
+    }
+  }
+
+ private:
+  std::span<const double> marks_;
+  double slack_;
+  std::size_t next_ = 0;
+};
+
+// What follows each fixed step: the re-decision of the discrete state, the runaway check, the
+// observer's point, sample and marks.
+template <class System, class State, class Observer>
+void after_fixed_step(System& sys, State& x, const FixedGrid& grid, std::size_t i, double t,
+                      Observer& obs, MarkCursor& marks, IntegrationStats& stats) {
+  sys.after_fixed_step(t, x);
+  sys.check(t, x);
+  ++stats.steps;
+  obs.point(t, x);
+  if (grid.every && i % grid.every == 0) obs.sample(t, x);
+  marks.report(t, x, obs);
+}
+
+}  // namespace detail
+
+// MODEL.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
+// stages and re-decided after each step. Marks are reported at the first step point at or after
+// each mark time.
 template <class System, class State, class Observer>
 IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOptions& opt,
                                      Observer& obs) {
@@ -112,37 +171,18 @@ IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOpt
   odeint::runge_kutta4<State> stepper;
   IntegrationStats stats;
   const auto rhs = [&sys](const State& s, State& d, double t) { sys(s, d, t); };
-  const std::size_t n = static_cast<std::size_t>(std::llround((opt.t1 - opt.t0) / opt.dt));
-  const std::size_t every =
-      opt.output_dt > 0.0
-          ? std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(opt.output_dt / opt.dt)))
-          : 0;
-  std::size_t next_mark = 0;
-  const double mark_slack = 1e-9 * opt.dt;
-  auto report_marks = [&](double t) {
-    while (next_mark < opt.marks.size() && opt.marks[next_mark] <= t + mark_slack) {
-      obs.mark(next_mark, t, x);
-      ++next_mark;
-    }
-  };
+  const detail::FixedGrid grid(opt);
+  detail::MarkCursor marks(opt);
   obs.point(opt.t0, x);
-  if (every) obs.sample(opt.t0, x);
-  report_marks(opt.t0);
-  for (std::size_t i = 1; i <= n; ++i) {
-    const double t_prev = opt.t0 + static_cast<double>(i - 1) * opt.dt;
-    const double t = (i == n) ? opt.t1 : opt.t0 + static_cast<double>(i) * opt.dt;
-    // The nominal step (the grid t0 + i dt only rounds differently), the last one lands on t1.
-    const double h = (i == n) ? t - t_prev : opt.dt;
+  if (grid.every) obs.sample(opt.t0, x);
+  marks.report(opt.t0, x, obs);
+  for (std::size_t i = 1; i <= grid.n; ++i) {
+    const double t_prev = grid.t_prev(i), t = grid.t(i), h = grid.h(i);
     if constexpr (requires { sys.prepare_fixed_step(t_prev, h); }) {
       sys.prepare_fixed_step(t_prev, h);
     }
     stepper.do_step(rhs, x, t_prev, h);
-    sys.after_fixed_step(t, x);
-    sys.check(t, x);
-    ++stats.steps;
-    obs.point(t, x);
-    if (every && i % every == 0) obs.sample(t, x);
-    report_marks(t);
+    detail::after_fixed_step(sys, x, grid, i, t, obs, marks, stats);
   }
   stats.rhs_evaluations = 4 * stats.steps;
   return stats;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/config.hpp"
+#include "wavebuoy/problem.hpp"
 #include "wavebuoy/simulate.hpp"
 
 namespace wavebuoy {
@@ -32,31 +33,42 @@ struct Grid {
   [[nodiscard]] std::vector<double> point(std::size_t index) const;
 };
 
-// A problem in the sense of pagmo's user-defined problems: the design variables are config keys,
-// fitness(x) is the simulated summary's mean electrical power (negated: minimisation), bounds()
-// come from the grid or are given. Sweeps, grids and optimizers all evaluate this type.
-class SimulationProblem {
- public:
-  SimulationProblem(Config base, std::vector<std::string> keys, std::vector<double> lower = {},
-                    std::vector<double> upper = {});
-  [[nodiscard]] std::pair<std::vector<double>, std::vector<double>> bounds() const;
-  [[nodiscard]] std::vector<double> fitness(const std::vector<double>& x) const;
-  [[nodiscard]] Config configure(const std::vector<double>& x) const;
-  [[nodiscard]] Summary evaluate(const std::vector<double>& x) const;
-  [[nodiscard]] const std::vector<std::string>& keys() const { return keys_; }
-  [[nodiscard]] const Config& base() const { return base_; }
-
- private:
-  Config base_;
-  std::vector<std::string> keys_;
-  std::vector<double> lower_, upper_;
-};
-
 // The summary columns of a sweep row, in order (the scalar keys of `simulate --json`).
 const std::vector<std::string>& sweep_summary_columns();
 // One CSV row: the varied values, then the summary columns (shortest round-trip numbers).
 std::string sweep_row(const std::vector<double>& x, const Summary& summary, const Config& config);
 std::string sweep_header(const Grid& grid);
+
+// How the cases of one sweep are shared between processes (MPI ranks, say): rank r computes every
+// size-th case still to do, the root (rank 0) keeps the journal and writes the CSV and manifest,
+// which are the same bytes as a single process writes. The library knows no MPI: the program
+// implements this (apps/wavebuoy/mpi_transport.cpp). Only the calling thread calls it.
+class SweepTransport {
+ public:
+  virtual ~SweepTransport() = default;
+  [[nodiscard]] virtual int rank() const = 0;
+  [[nodiscard]] virtual int size() const = 0;
+  // Ranks on this machine (for the default thread count).
+  [[nodiscard]] virtual int local_size() const = 0;
+  // Root -> all: the case indices still to compute; `ok` false means the root failed before
+  // the cases could be shared (the others then stop too).
+  virtual void broadcast(std::vector<std::size_t>& todo, bool& ok) = 0;
+  // A non-root rank's finished row, or its failure, or its end, to the root.
+  virtual void send_row(std::size_t index, const std::string& row) = 0;
+  virtual void send_failure(int kind, const std::string& message) = 0;  // kind: see SweepFailure
+  virtual void send_done() = 0;
+  // Root: one message from another rank if one is waiting (non-blocking).
+  struct Message {
+    enum class Type { none, row, failure, done } type = Type::none;
+    std::size_t index = 0;
+    std::string text;  // the row, or the failure's message
+    int kind = 0;
+  };
+  virtual Message poll() = 0;
+};
+
+// What a failure on another rank was (to rethrow it as the same type on the root).
+enum class SweepFailure : int { config = 1, numerical = 2, io = 3, other = 4 };
 
 struct SweepOptions {
   unsigned threads = 0;  // 0 = all cores
@@ -65,6 +77,8 @@ struct SweepOptions {
   // Called from the writing thread after each finished case (done, total, newly computed);
   // returning false stops the sweep cleanly (the journal keeps every finished case).
   std::function<bool(std::size_t, std::size_t, std::size_t)> progress;
+  // Several processes share the sweep (nullptr: this process does all of it).
+  SweepTransport* transport = nullptr;
 };
 
 struct SweepReport {
@@ -73,6 +87,7 @@ struct SweepReport {
   double wall_s = 0.0;
   bool already_complete = false;
   bool interrupted = false;  // stopped by the progress callback: no CSV yet, resume later
+  bool root = true;          // false on the other ranks of a shared sweep (they write nothing)
   nlohmann::json manifest;
 };
 

@@ -13,55 +13,14 @@
 #include <sstream>
 #include <string>
 
+#include "cli_harness.hpp"
 #include "wavebuoy/config.hpp"
 #include "wavebuoy/simulate.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("wavebuoy_test_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-CliRun wavebuoy_cli(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + WAVEBUOY_CLI + "' " +
-                          args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
-
-std::size_t file_count(const fs::path& d) {
-  std::size_t n = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++n;
-  return n;
-}
+using namespace wavebuoy_test;  // NOLINT(google-build-using-namespace): the test harness
 
 TEST(Cli, SimulateDefaultsPrintsTheSummary) {
   const fs::path d = scratch("defaults");
@@ -259,19 +218,6 @@ TEST(Cli, BenchTensionInput) {
 
 namespace {
 
-// PNG signature and the IHDR width/height.
-bool png_of_size(const fs::path& p, unsigned width, unsigned height) {
-  const std::string s = slurp(p);
-  if (s.size() < 24 || s.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) return false;
-  auto be32 = [&](std::size_t i) {
-    return (static_cast<unsigned>(static_cast<unsigned char>(s[i])) << 24) |
-           (static_cast<unsigned>(static_cast<unsigned char>(s[i + 1])) << 16) |
-           (static_cast<unsigned>(static_cast<unsigned char>(s[i + 2])) << 8) |
-           static_cast<unsigned>(static_cast<unsigned char>(s[i + 3]));
-  };
-  return be32(16) == width && be32(20) == height;
-}
-
 TEST(CliPlots, SimulateAndBenchDrawValidImages) {
   const fs::path d = scratch("plots");
   CliRun r = wavebuoy_cli("simulate --duration 20 --plot run.png", d);
@@ -382,6 +328,122 @@ TEST(CliSweep, KilledSweepResumesToTheSameFile) {
   r = wavebuoy_cli("sweep --vary pto.inertai=0.1,0.2", d);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "pto.inertia")) << r.err;
+}
+
+}  // namespace
+
+TEST(CliPlots, SweepDrawsCurvesAndHeatMaps) {
+  const fs::path d = scratch("sweep_plot");
+  CliRun r = wavebuoy_cli(
+      "sweep --vary pto.inertia=0.1:0.3:0.1 --duration 10 -o s1.csv --plot s1.png "
+      "--plot-y mean_electrical_power_w --plot-y peak_tension_n",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(png_of_size(d / "s1.png", 1200, 900));
+  r = wavebuoy_cli(
+      "sweep --vary pto.inertia=0.1,0.2 --vary pto.gear_ratio=1,2 --duration 10 -o s2.csv "
+      "--plot s2.svg",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string svg = slurp(d / "s2.svg");
+  EXPECT_TRUE(contains(svg, "<svg")) << svg.substr(0, 200);
+  EXPECT_TRUE(contains(svg, "pto.inertia [kg m^2]"));
+  EXPECT_TRUE(contains(svg, "mean electrical power [W]"));
+  EXPECT_TRUE(contains(svg, "pto.gear_ratio = 2"));
+  r = wavebuoy_cli(
+      "sweep --vary pto.inertia=0.1,0.2 --vary control.threshold_rpm=0,100 --duration 10 "
+      "-o s3.csv --plot s3.png --plot-style heatmap",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(png_of_size(d / "s3.png", 1200, 900));
+  // Bad plot options are refused before anything runs.
+  r = wavebuoy_cli("sweep --vary pto.inertia=0.1,0.2 -o bad.csv --plot bad.png --plot-y nope", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "unknown summary column 'nope'")) << r.err;
+  r = wavebuoy_cli(
+      "sweep --vary pto.inertia=0.1,0.2 --vary pto.gear_ratio=1,2 --vary buoy.mass=150,200 "
+      "-o bad.csv --plot bad.png",
+      d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "1-D and 2-D sweeps")) << r.err;
+  r = wavebuoy_cli("sweep --vary pto.inertia=0.1,0.2 -o bad.csv --plot bad.jpg", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, ".png or .svg")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "bad.csv"));
+  EXPECT_EQ(file_count(d), 9u);  // three sweeps: CSV, manifest, figure; nothing else
+}
+
+// ---- issue 5: irregular seas, power matrix, annual energy ----
+namespace {
+
+TEST(CliIrregular, MatrixWritesCsvJsonPlotAndResumes) {
+  const fs::path d = scratch("matrix");
+  CliRun r = wavebuoy_cli(
+      "matrix --hs 0.75,1.25 --te 5.5,6.5 --seeds 2 --duration 60 --set wave.components=40 "
+      "-o m.csv --plot m.png --json",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("bins").size(), 4u);
+  EXPECT_EQ(j.at("seeds"), 2);
+  EXPECT_EQ(j.at("config").at("wave").at("type"), "jonswap");
+  EXPECT_EQ(j.at("config").at("sim").at("scheme"), "rk4");
+  EXPECT_GT(j.at("bins")[0].at("mean_power_w").get<double>(), 0.0);
+  const std::string csv = slurp(d / "m.csv");
+  EXPECT_TRUE(csv.starts_with("hs_m,te_s,mean_power_w,std_power_w,energy_flux_w_per_m,"));
+  EXPECT_TRUE(png_of_size(d / "m.png", 1200, 900));
+  EXPECT_TRUE(fs::exists(d / "m.json"));
+  EXPECT_TRUE(fs::exists(d / "m.runs.csv"));
+  r = wavebuoy_cli(
+      "matrix --hs 0.75,1.25 --te 5.5,6.5 --seeds 2 --duration 60 --set wave.components=40 "
+      "-o m.csv --resume",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "(0 computed now)")) << r.out;
+  EXPECT_EQ(slurp(d / "m.csv"), csv);
+  // AEP from the matrix on a small stdmet file.
+  std::ofstream(d / "site.txt") << "#YY MM DD hh mm WVHT DPD APD\n"
+                                   "2021 1 1 0 40 1.1 7.0 5.0\n"
+                                   "2021 1 1 1 40 0.9 7.0 4.8\n"
+                                   "2021 1 1 2 40 MM MM MM\n"
+                                   "2021 1 1 3 40 3.0 9.0 8.0\n";
+  r = wavebuoy_cli("aep --ndbc site.txt --matrix m.csv --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(r.out);
+  EXPECT_EQ(a.at("sea_states"), 3.0);
+  EXPECT_NEAR(a.at("outside_share").get<double>(), 1.0 / 3.0, 1e-12);
+  EXPECT_GT(a.at("aep_kwh").get<double>(), 0.0);
+  EXPECT_NEAR(a.at("aep_kwh").get<double>(), 8.766 * a.at("mean_power_w").get<double>(), 1e-9);
+}
+
+TEST(CliIrregular, BadInputsAreClearErrors) {
+  const fs::path d = scratch("irregular_errors");
+  CliRun r = wavebuoy_cli("simulate --set wave.type=jonswap", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "needs wave.tp or wave.te")) << r.err;
+  r = wavebuoy_cli("matrix --hs 0.5:0.2:0.1 -o x.csv", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--hs 0.5:0.2:0.1")) << r.err;
+  r = wavebuoy_cli("aep --ndbc missing.txt", d);
+  EXPECT_EQ(r.code, 4);
+  std::ofstream(d / "bad.toml") << "[wave]\ntype = \"spectrum\"\nspectrum_file = \"none.txt\"\n";
+  r = wavebuoy_cli("simulate --config bad.toml", d);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_FALSE(fs::exists(d / "x.csv"));
+}
+
+TEST(CliIrregular, IrregularSimulateIsDeterministic) {
+  const fs::path d = scratch("irregular_sim");
+  const std::string cmd =
+      "simulate --json --scheme rk4 --duration 60 --set wave.type=pm --set wave.hs=1.5 "
+      "--set wave.tp=8 --set wave.seed=7";
+  const CliRun a = wavebuoy_cli(cmd, d);
+  const CliRun b = wavebuoy_cli(cmd, d);
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  const CliRun c = wavebuoy_cli(cmd + " --set wave.seed=8", d);
+  EXPECT_NE(nlohmann::json::parse(a.out).at("mean_electrical_power_w"),
+            nlohmann::json::parse(c.out).at("mean_electrical_power_w"));
 }
 
 }  // namespace

@@ -1,0 +1,200 @@
+// `wavebuoy optimize` (grid or NLopt global + local, with constraints) and `wavebuoy pareto`
+// (NSGA-II front of two outputs).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+#include "wavebuoy/io.hpp"
+#include "wavebuoy/optimize.hpp"
+
+namespace wavebuoy::cli {
+
+namespace {
+
+struct OptimizeCommandOptions {
+  ConfigOptions config;
+  std::vector<std::string> params;
+  std::string objective = "mean_power";
+  std::vector<std::string> constraints;
+  OptimizeOptions run;
+  bool json = false;
+  std::string history;
+};
+
+struct ParetoCommandOptions {
+  ConfigOptions config;
+  std::vector<std::string> params;
+  std::vector<std::string> objectives;
+  std::vector<std::string> constraints;
+  ParetoOptions run;
+  std::string out;
+  std::string plot;
+  bool json = false;
+};
+
+SimulationProblem make_problem(const ConfigOptions& config, const std::vector<std::string>& params,
+                               const Objective& objective,
+                               const std::vector<std::string>& constraints) {
+  std::vector<DesignParameter> ps;
+  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  std::vector<Constraint> cs;
+  for (const auto& c : constraints) cs.push_back(parse_constraint(c));
+  return SimulationProblem(config.build(), ps, objective, cs);
+}
+
+void run_optimize_command(const OptimizeCommandOptions& o) {
+  const SimulationProblem problem =
+      make_problem(o.config, o.params, parse_objective(o.objective), o.constraints);
+  const OptimizeResult r = optimize(problem, o.run);
+  if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
+  if (o.json) {
+    std::cout << optimize_to_json(r, problem).dump(2) << '\n';
+  } else {
+    std::cout << optimize_to_text(r, problem);
+  }
+}
+
+// "peak_tension_n" -> "peak tension [N]".
+std::string axis_label(const std::string& output) {
+  const SummaryOutput* o = find_summary_output(output);
+  std::string name = output;
+  if (o != nullptr) {
+    const std::size_t u = name.rfind('_');
+    if (u != std::string::npos && name.size() - u <= 2) name.resize(u);
+  }
+  for (char& c : name) c = c == '_' ? ' ' : c;
+  return fmt::format("{} [{}]", name, o != nullptr ? o->unit : "-");
+}
+
+void plot_pareto(const ParetoResult& r, const SimulationProblem& problem, const ParetoOptions& run,
+                 const std::string& path) {
+  std::string data;
+  for (std::size_t i = 0; i < r.front.size(); ++i) {
+    data += fmt::format("{} {}\n", r.second[i], r.front[i].figures.value(r.objectives[0].output));
+  }
+  std::string keys;
+  for (const auto& p : problem.parameters()) {
+    keys += fmt::format("{}{} in [{:g}, {:g}]", keys.empty() ? "" : ", ", p.key, p.lower, p.upper);
+  }
+  const Config& b = problem.base();
+  const std::string title = fmt::format(
+      "Pareto front, {} {} vs {} {} (NSGA-II, population {}, {} generations, {} runs)\n"
+      "varying {}\nwave A = {:g} m, F = {:g} Hz, buoy R = {:g} m, {} scheme, {:g} s",
+      r.objectives[0].maximize ? "max" : "min", r.objectives[0].output,
+      r.objectives[1].maximize ? "max" : "min", r.objectives[1].output, run.population,
+      run.generations, r.evaluations, keys, b.wave.amplitude, b.wave.frequency, b.buoy.radius,
+      b.sim.scheme == Scheme::rk4 ? "rk4" : "adaptive", b.sim.duration);
+  const std::string body = fmt::format(
+      "set title {} noenhanced\nset grid\nset key bottom right\n"
+      "set xlabel {} noenhanced\nset ylabel {} noenhanced\n"
+      "plot DATA using 1:2 with linespoints pt 7 ps 1.2 lw 1.5 title 'non-dominated designs'\n",
+      gnuplot_text(title), gnuplot_quote(axis_label(r.objectives[1].output)),
+      gnuplot_quote(axis_label(r.objectives[0].output)));
+  run_gnuplot(data, body, path);
+}
+
+void run_pareto_command(const ParetoCommandOptions& o) {
+  ParetoOptions run = o.run;
+  for (const auto& spec : o.objectives) run.objectives.push_back(parse_objective(spec));
+  // The problem's own objective is the front's first one (the front uses both).
+  const SimulationProblem problem = make_problem(
+      o.config, o.params, run.objectives.empty() ? Objective{} : run.objectives[0], o.constraints);
+  const ParetoResult r = pareto_front(problem, run);
+  if (!o.out.empty()) write_file_atomic(o.out, pareto_to_csv(r, problem));
+  if (!o.plot.empty()) plot_pareto(r, problem, run, o.plot);
+  if (o.json) {
+    std::cout << pareto_to_json(r, problem).dump(2) << '\n';
+    return;
+  }
+  fmt::print("wavebuoy pareto | NSGA-II | {} evaluations in {:.2f} s on {} threads\n",
+             r.evaluations, r.wall_s, r.threads);
+  fmt::print("{} non-dominated designs ({} {}, {} {}):\n", r.front.size(),
+             r.objectives[0].maximize ? "max" : "min", r.objectives[0].output,
+             r.objectives[1].maximize ? "max" : "min", r.objectives[1].output);
+  std::string head;
+  for (const auto& k : problem.keys()) head += fmt::format(" {:>20}", k);
+  fmt::print("{} {:>24} {:>24}\n", head, r.objectives[0].output, r.objectives[1].output);
+  for (std::size_t i = 0; i < r.front.size(); ++i) {
+    std::string row;
+    for (double v : r.front[i].x) row += fmt::format(" {:>20.4g}", v);
+    fmt::print("{} {:>24.6g} {:>24.6g}\n", row, r.front[i].figures.value(r.objectives[0].output),
+               r.second[i]);
+  }
+}
+
+void add_param_option(CLI::App& sub, std::vector<std::string>& params) {
+  sub.add_option("--param", params,
+                 "KEY=LO:HI or KEY=LO:HI:STEP (a design variable; the grid method needs STEP)")
+      ->required();
+}
+
+}  // namespace
+
+void add_optimize_command(CLI::App& app) {
+  auto o = std::make_shared<OptimizeCommandOptions>();
+  auto* sub = app.add_subcommand(
+      "optimize", "Find the best design: the paper's grid, or NLopt global + local polish");
+  o->config.add_to(*sub);
+  add_param_option(*sub, o->params);
+  sub->add_option("--objective", o->objective,
+                  "Output to maximise (mean_power, or max:KEY / min:KEY for any summary key)")
+      ->capture_default_str();
+  sub->add_option("--constraint", o->constraints,
+                  "OUTPUT<=VALUE or OUTPUT>=VALUE, e.g. peak_tension<=3000 (repeatable)");
+  sub->add_option("--method", o->run.method, "grid or nlopt")
+      ->check(CLI::IsMember({"grid", "nlopt"}))
+      ->capture_default_str();
+  sub->add_option("--global", o->run.global, "NLopt global stage: direct-l, crs2 or none")
+      ->check(CLI::IsMember({"direct-l", "crs2", "none"}))
+      ->capture_default_str();
+  sub->add_option("--local", o->run.local,
+                  "Local polish: bobyqa, neldermead, cobyla, none; auto = bobyqa, or cobyla with "
+                  "constraints")
+      ->check(CLI::IsMember({"auto", "bobyqa", "neldermead", "cobyla", "none"}))
+      ->capture_default_str();
+  sub->add_option("--max-evals", o->run.max_evaluations, "Simulation budget of the NLopt route")
+      ->capture_default_str();
+  sub->add_option("--global-share", o->run.global_share,
+                  "Share of the budget spent in the global stage")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--seed", o->run.seed, "Random seed (crs2)")->capture_default_str();
+  sub->add_option("-j,--threads", o->run.threads, "Worker threads of the grid (0 = all cores)")
+      ->capture_default_str();
+  sub->add_option("--history", o->history, "Write every evaluated design to this CSV");
+  sub->add_flag("--json", o->json,
+                "Print one JSON object: best, objective, summary, evaluations, wall_s, stages");
+  sub->callback([o] { run_optimize_command(*o); });
+}
+
+void add_pareto_command(CLI::App& app) {
+  auto o = std::make_shared<ParetoCommandOptions>();
+  auto* sub = app.add_subcommand(
+      "pareto", "Pareto front of two outputs (default: mean power vs peak chain tension), NSGA-II");
+  o->config.add_to(*sub);
+  add_param_option(*sub, o->params);
+  sub->add_option("--objective", o->objectives,
+                  "Two objectives, max:KEY or min:KEY (default max:mean_power min:peak_tension)")
+      ->expected(2);
+  sub->add_option("--constraint", o->constraints,
+                  "OUTPUT<=VALUE or OUTPUT>=VALUE: infeasible designs are left off the front");
+  sub->add_option("--population", o->run.population, "NSGA-II population (multiple of 4, >= 8)")
+      ->capture_default_str();
+  sub->add_option("--generations", o->run.generations, "NSGA-II generations")
+      ->capture_default_str();
+  sub->add_option("--seed", o->run.seed, "Random seed")->capture_default_str();
+  sub->add_option("-j,--threads", o->run.threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  sub->add_option("-o,--out", o->out, "Write the front (designs and summaries) to this CSV");
+  sub->add_option("--plot", o->plot, "Draw the front into FILE.png or FILE.svg");
+  sub->add_flag("--json", o->json, "Print one JSON object");
+  sub->callback([o] { run_pareto_command(*o); });
+}
+
+}  // namespace wavebuoy::cli

@@ -1,0 +1,142 @@
+// `wavebuoy study paper`: the paper's §System Optimization in one command (MODEL.md §8): the
+// three 1-D sweeps, the joint grid, the NLopt route, a table beside the paper's optima, CSVs and
+// the curves as PNG/SVG.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+#include "wavebuoy/io.hpp"
+#include "wavebuoy/study.hpp"
+
+namespace wavebuoy::cli {
+
+namespace {
+
+struct StudyCommandOptions {
+  ConfigOptions config;
+  std::string out_dir;
+  std::string format = "both";
+  unsigned threads = 0;
+  std::size_t evaluations = 500;
+  bool no_joint = false;
+  bool json = false;
+};
+
+// One 1-D curve: mean power (left axis) and peak tension (right axis) vs the varied key, with the
+// paper's optimum and this model's optimum marked.
+void plot_curve(const StudyCurve& c, const Config& base, const std::string& path) {
+  std::string data;
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    data += fmt::format("{} {} {}\n", c.x[i], c.power_w[i], c.peak_tension_n[i]);
+  }
+  const std::string title = fmt::format(
+      "Mean electrical power vs {} ({}), the paper's 1-D sweep {}\nTable 1 otherwise: wave A = "
+      "{:g} m, F = {:g} Hz, rk4 dt = {:g} s, {:g} s\nwavebuoy optimum {} = {:g} ({:.1f} W); the "
+      "paper's {:g} gives {:.1f} W here",
+      c.symbol, c.key, c.spec, base.wave.amplitude, base.wave.frequency, base.sim.dt,
+      base.sim.duration, c.symbol, c.best_x, c.best_power_w, c.paper_optimum,
+      c.power_at_paper_optimum);
+  const std::string body = fmt::format(
+      "set title {} noenhanced\nset grid\nset key bottom right\n"
+      "set xlabel {} noenhanced\nset ylabel 'mean electrical power [W]'\n"
+      "set y2label 'peak chain tension [N]'\nset y2tics\nset ytics nomirror\n"
+      "set arrow from {},graph 0 to {},graph 1 nohead dt 2 lw 1.5 lc rgb '#cc0000'\n"
+      "set label 'paper optimum' at {},graph 0.05 offset 0.5,0 tc rgb '#cc0000'\n"
+      "plot DATA using 1:2 with linespoints pt 7 ps 0.8 lw 2 title 'mean electrical power' axes "
+      "x1y1, DATA using 1:3 with lines dt 3 lw 1.5 title 'peak tension' axes x1y2, '+' using "
+      "({}):({}) with points pt 6 ps 3 lw 2 title 'wavebuoy optimum' axes x1y1\n",
+      gnuplot_text(title), gnuplot_quote(fmt::format("{} {} [{}]", c.key, c.symbol, c.unit)),
+      c.paper_optimum, c.paper_optimum, c.paper_optimum, c.best_x, c.best_power_w);
+  run_gnuplot(data, body, path);
+}
+
+class StageProgress {
+ public:
+  StageProgress() : tty_(::isatty(2) != 0) {}
+  bool operator()(const std::string& stage, std::size_t done, std::size_t total) {
+    if (!tty_) return true;
+    std::fprintf(stderr, "\r%-12s %zu/%zu cases ", stage.c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+    return true;
+  }
+
+ private:
+  bool tty_;
+};
+
+void run_study_command(const StudyCommandOptions& o) {
+  const Config base = o.config.build();
+  PaperStudyOptions so;
+  so.out_dir = o.out_dir;
+  so.threads = o.threads;
+  so.nlopt_evaluations = o.evaluations;
+  so.joint = !o.no_joint;
+  auto bar = std::make_shared<StageProgress>();
+  so.progress = [bar](const std::string& s, std::size_t d, std::size_t t) {
+    return (*bar)(s, d, t);
+  };
+  const PaperStudy st = run_paper_study(base, so);
+  namespace fs = std::filesystem;
+  static const char* names[] = {"power_vs_inertia", "power_vs_gear_ratio", "power_vs_threshold"};
+  std::vector<std::string> plots;
+  for (std::size_t i = 0; i < st.curves.size(); ++i) {
+    for (const char* ext : {".png", ".svg"}) {
+      if (o.format != "both" && o.format != std::string(ext + 1)) continue;
+      const std::string path = (fs::path(o.out_dir) / (std::string(names[i]) + ext)).string();
+      plot_curve(st.curves[i], base, path);
+      plots.push_back(path);
+    }
+  }
+  const std::string table = paper_study_table(st);
+  write_file_atomic((fs::path(o.out_dir) / "table.md").string(), table);
+  nlohmann::json j = paper_study_to_json(st, base);
+  j["plots"] = plots;
+  write_file_atomic((fs::path(o.out_dir) / "study.json").string(), j.dump(2) + "\n");
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::cout << "wavebuoy study paper: the paper's System Optimization (MODEL.md §8)\n\n"
+            << table << "\nfiles in " << o.out_dir
+            << ": sweep_*.csv, joint_grid.csv, table.md, study.json";
+  for (const auto& p : plots) std::cout << ", " << fs::path(p).filename().string();
+  std::cout << '\n';
+}
+
+}  // namespace
+
+void add_study_command(CLI::App& app) {
+  auto* study = app.add_subcommand("study", "Reproduce a published study in one command");
+  study->require_subcommand(1);
+  auto o = std::make_shared<StudyCommandOptions>();
+  auto* sub = study->add_subcommand(
+      "paper",
+      "The paper's System Optimization: 1-D sweeps of I, GR and L, the joint grid, NLopt, "
+      "the table beside the paper's optima, CSVs and plots");
+  // The paper's scheme: RK4, dt = 0.02 s (Table 1); --scheme / --set override it.
+  o->config.base_overrides = {"sim.scheme=rk4"};
+  o->config.add_to(*sub);
+  sub->add_option("--out-dir", o->out_dir, "Folder for the CSVs, table, JSON and plots")
+      ->required();
+  sub->add_option("--format", o->format, "Plot format: png, svg or both")
+      ->check(CLI::IsMember({"png", "svg", "both"}))
+      ->capture_default_str();
+  sub->add_option("-j,--threads", o->threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  sub->add_option("--max-evals", o->evaluations, "Simulation budget of the NLopt route")
+      ->capture_default_str();
+  sub->add_flag("--no-joint", o->no_joint, "Skip the 86,756-case joint grid");
+  sub->add_flag("--json", o->json, "Print the study as JSON (also written to study.json)");
+  sub->callback([o] { run_study_command(*o); });
+}
+
+}  // namespace wavebuoy::cli

@@ -1,0 +1,693 @@
+// wavebuoy._core: the pybind11 bindings of the wavebuoy library. A thin layer: every run goes
+// through the same C++ functions as the command-line program (ConfigBuilder, simulate, run_bench,
+// run_sweep, calibrate, summary_to_json ...); results are handed to Python as plain dicts (from
+// the library's JSON converters) and NumPy arrays. The GIL is released while the model runs.
+// The user-facing API (keyword overrides, result classes, plots) is python/wavebuoy/__init__.py.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wavebuoy/bench.hpp"
+#include "wavebuoy/calibrate.hpp"
+#include "wavebuoy/config.hpp"
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/io.hpp"
+#include "wavebuoy/matrix.hpp"
+#include "wavebuoy/optimize.hpp"
+#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/sweep.hpp"
+#include "wavebuoy/version.hpp"
+
+namespace py = pybind11;
+
+namespace wavebuoy::python {
+
+namespace {
+
+// ---- nlohmann::json <-> Python ----
+
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list out;
+      for (const auto& v : j) out.append(to_python(v));
+      return out;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict out;
+      for (const auto& [k, v] : j.items()) out[py::str(k)] = to_python(v);
+      return out;
+    }
+    default:
+      return py::none();
+  }
+}
+
+// A Python value (dict, list, tuple, bool, int, float, str, None, NumPy scalar) as JSON, for
+// ConfigBuilder::load_json. Anything else is a TypeError.
+nlohmann::json to_json(py::handle h) {
+  if (h.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(h)) return h.cast<bool>();
+  if (py::isinstance<py::int_>(h)) return h.cast<std::int64_t>();
+  if (py::isinstance<py::float_>(h)) return h.cast<double>();
+  if (py::isinstance<py::str>(h)) return h.cast<std::string>();
+  if (py::isinstance<py::dict>(h)) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [k, v] : h.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(k)) {
+        throw py::type_error("configuration keys must be str, not " +
+                             py::str(py::type::handle_of(k).attr("__name__")).cast<std::string>());
+      }
+      out[k.cast<std::string>()] = to_json(v);
+    }
+    return out;
+  }
+  if (py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h)) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : h) out.push_back(to_json(v));
+    return out;
+  }
+  if (py::hasattr(h, "item") && py::hasattr(h, "dtype")) return to_json(h.attr("item")());
+  throw py::type_error("cannot use a value of type " +
+                       py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>() +
+                       " in a configuration");
+}
+
+// ---- results ----
+
+template <typename T>
+py::array_t<T> to_array(std::vector<T>&& v) {
+  auto* owned = new std::vector<T>(std::move(v));
+  py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(static_cast<py::ssize_t>(owned->size()), owned->data(), owner);
+}
+
+// A time series with the mode also as fixed-width UCS-4 text (NumPy dtype <U7), prepared while
+// the GIL is released so that handing it to Python is a copy-free wrap.
+struct Series {
+  TimeSeries s;
+  std::vector<char32_t> mode_text;
+};
+constexpr std::size_t mode_width = 7;  // "coupled", "sliding"
+
+Series with_mode_text(TimeSeries&& s) {
+  Series out{std::move(s), {}};
+  out.mode_text.assign(out.s.mode.size() * mode_width, U'\0');
+  for (std::size_t i = 0; i < out.s.mode.size(); ++i) {
+    const char* name = mode_name(out.s.mode[i]);
+    for (std::size_t k = 0; k < mode_width && name[k] != '\0'; ++k) {
+      out.mode_text[i * mode_width + k] = static_cast<char32_t>(name[k]);
+    }
+  }
+  return out;
+}
+
+py::dict series_to_python(Series&& series) {
+  TimeSeries& s = series.s;
+  const auto n = static_cast<py::ssize_t>(s.mode.size());
+  auto* text = new std::vector<char32_t>(std::move(series.mode_text));
+  py::capsule text_owner(text, [](void* p) { delete static_cast<std::vector<char32_t>*>(p); });
+  py::array mode_names(py::dtype("<U7"), {n},
+                       {static_cast<py::ssize_t>(mode_width * sizeof(char32_t))}, text->data(),
+                       text_owner);
+  std::vector<std::uint8_t> mode(s.mode.size());
+  for (std::size_t i = 0; i < s.mode.size(); ++i) mode[i] = static_cast<std::uint8_t>(s.mode[i]);
+  py::dict d;
+  d["mode"] = mode_names;
+  d["t"] = to_array(std::move(s.t));
+  d["eta"] = to_array(std::move(s.eta));
+  d["z"] = to_array(std::move(s.z));
+  d["zdot"] = to_array(std::move(s.zdot));
+  d["omega"] = to_array(std::move(s.omega));
+  d["rpm"] = to_array(std::move(s.rpm));
+  d["tension"] = to_array(std::move(s.tension));
+  d["power"] = to_array(std::move(s.power));
+  d["load"] = to_array(std::move(s.load));
+  d["mode_code"] = to_array(std::move(mode));
+  return d;
+}
+
+// (summary dict, time-series dict or None)
+py::tuple run_result(const nlohmann::json& summary, Series&& series, bool timeseries) {
+  py::object out = py::none();
+  if (timeseries) out = series_to_python(std::move(series));
+  return py::make_tuple(to_python(summary), out);
+}
+
+py::tuple simulate_py(const Config& config, bool timeseries) {
+  RunOptions options;
+  options.record_timeseries = timeseries;
+  Series series;
+  nlohmann::json summary;
+  {
+    py::gil_scoped_release release;
+    Result result = simulate(config, options);
+    summary = summary_to_json(result.summary, config);
+    if (timeseries) series = with_mode_text(std::move(result.series));
+  }
+  return run_result(summary, std::move(series), timeseries);
+}
+
+// As `wavebuoy bench`: build, check sim.dt against the platform period where sim.dt (or else
+// bench.frequency) was set, run, and the JSON summary with bench.tension_input.
+py::tuple bench_py(const ConfigBuilder& builder, bool timeseries,
+                   const std::optional<std::string>& tension_input) {
+  const Config config = builder.build();
+  const SourceLocation dt_where = builder.location_of("sim.dt").origin != "default"
+                                      ? builder.location_of("sim.dt")
+                                      : builder.location_of("bench.frequency");
+  validate_bench(config, dt_where);
+  Series series;
+  nlohmann::json summary;
+  {
+    py::gil_scoped_release release;
+    TensionRecord record;
+    BenchOptions options;
+    options.record_timeseries = timeseries;
+    if (tension_input) {
+      record = read_tension_csv(*tension_input);
+      options.tension_input = &record;
+    }
+    Result result = run_bench(config, options);
+    summary = bench_summary_to_json(result.summary, config);
+    summary["bench"]["tension_input"] =
+        tension_input ? nlohmann::json(*tension_input) : nlohmann::json(nullptr);
+    if (timeseries) series = with_mode_text(std::move(result.series));
+  }
+  return run_result(summary, std::move(series), timeseries);
+}
+
+// ---- sweeps ----
+
+// A scratch folder removed with everything in it when the sweep is done.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    static std::atomic<unsigned> counter{0};
+    path = std::filesystem::temp_directory_path() /
+           fmt::format("wavebuoy-py-sweep-{}-{}", static_cast<long>(::getpid()), counter++);
+    std::filesystem::create_directories(path);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+// The sweep CSV as columns: {name: float64 array}, steps and rhs_evaluations as int64.
+py::dict read_sweep_csv(const std::string& path, std::vector<std::string>& names) {
+  const std::string text = read_file(path);
+  std::vector<std::vector<std::string>> cells;
+  std::size_t pos = 0;
+  bool header = true;
+  while (pos < text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) nl = text.size();
+    const std::string_view line(text.data() + pos, nl - pos);
+    pos = nl + 1;
+    if (line.empty()) continue;
+    std::vector<std::string> fields;
+    std::size_t s = 0;
+    for (;;) {
+      const std::size_t c = line.find(',', s);
+      fields.emplace_back(
+          line.substr(s, c == std::string_view::npos ? std::string_view::npos : c - s));
+      if (c == std::string_view::npos) break;
+      s = c + 1;
+    }
+    if (header) {
+      names = std::move(fields);
+      cells.resize(names.size());
+      header = false;
+      continue;
+    }
+    if (fields.size() != names.size()) throw IoError("malformed sweep file '" + path + "'");
+    for (std::size_t k = 0; k < fields.size(); ++k) cells[k].push_back(std::move(fields[k]));
+  }
+  py::dict out;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const bool integer = names[k] == "steps" || names[k] == "rhs_evaluations";
+    const auto& column = cells[k];
+    if (integer) {
+      std::vector<std::int64_t> v(column.size());
+      for (std::size_t i = 0; i < column.size(); ++i) {
+        const auto [p, ec] =
+            std::from_chars(column[i].data(), column[i].data() + column[i].size(), v[i]);
+        if (ec != std::errc()) throw IoError("malformed number in '" + path + "': " + column[i]);
+      }
+      out[py::str(names[k])] = to_array(std::move(v));
+    } else {
+      std::vector<double> v(column.size());
+      for (std::size_t i = 0; i < column.size(); ++i) {
+        const auto [p, ec] =
+            std::from_chars(column[i].data(), column[i].data() + column[i].size(), v[i]);
+        if (ec != std::errc()) throw IoError("malformed number in '" + path + "': " + column[i]);
+      }
+      out[py::str(names[k])] = to_array(std::move(v));
+    }
+  }
+  return out;
+}
+
+// run_sweep into `out` (or a scratch folder), then the rows as columns. Ctrl-C stops the sweep
+// between cases (KeyboardInterrupt; with `out` the journal is kept for resume=True).
+py::dict sweep_py(const Config& base, const std::vector<std::string>& vary, unsigned threads,
+                  const std::optional<std::string>& out, bool resume) {
+  Grid grid;
+  for (const auto& spec : vary) grid.axes.push_back(parse_axis(spec));
+  std::optional<ScratchDir> scratch;
+  SweepOptions options;
+  options.threads = threads;
+  options.resume = resume;
+  if (out) {
+    options.out = *out;
+  } else {
+    scratch.emplace();
+    options.out = (scratch->path / "sweep.csv").string();
+  }
+  // Signals are checked at most every 50 ms, so that other Python threads holding the GIL do not
+  // slow the sweep down.
+  bool signalled = false;
+  auto last_check = std::chrono::steady_clock::now();
+  options.progress = [&signalled, &last_check](std::size_t, std::size_t, std::size_t) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check < std::chrono::milliseconds(50)) return true;
+    last_check = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      signalled = true;
+      return false;
+    }
+    return true;
+  };
+  SweepReport report;
+  {
+    py::gil_scoped_release release;
+    report = run_sweep(base, grid, options);
+  }
+  if (signalled) throw py::error_already_set();
+  std::vector<std::string> names;
+  py::dict columns = read_sweep_csv(options.out, names);
+  py::list keys;
+  for (const auto& a : grid.axes) keys.append(a.key);
+  py::dict d;
+  d["keys"] = keys;
+  d["names"] = names;
+  d["columns"] = columns;
+  d["cases"] = report.cases;
+  d["computed"] = report.computed;
+  d["wall_s"] = report.wall_s;
+  d["already_complete"] = report.already_complete;
+  d["manifest"] = to_python(report.manifest);
+  d["out"] = out ? py::object(py::str(*out)) : py::object(py::none());
+  return d;
+}
+
+// ---- calibration ----
+
+py::object calibrate_py(const Config& base, const std::optional<std::string>& experiments,
+                        const std::string& fit,
+                        const std::optional<std::vector<std::string>>& use) {
+  const std::vector<FitParameter> params = parse_fit_list(fit);
+  const std::vector<Experiment> all =
+      experiments ? read_experiments(*experiments) : paper_experiments();
+  std::vector<Experiment> used;
+  if (!use) {
+    used = all;
+  } else {
+    for (const auto& name : *use) {
+      bool found = false;
+      for (const auto& e : all) {
+        if (e.name == name) {
+          used.push_back(e);
+          found = true;
+        }
+      }
+      if (!found) {
+        throw ConfigError(SourceLocation{"use"}, "", "no experiment named '" + name + "'");
+      }
+    }
+  }
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    j = calibration_to_json(calibrate(base, used, params), used);
+  }
+  return to_python(j);
+}
+
+// As `wavebuoy validate --json` (apps/wavebuoy/cmd_calibrate.cpp): calibrate G and K_P on the
+// first experiment, predict every experiment with the fit, and the paper's highlighted ratios.
+py::object validate_py(const Config& base, const std::optional<std::string>& experiments) {
+  const std::vector<Experiment> all =
+      experiments ? read_experiments(*experiments) : paper_experiments();
+  if (all.size() < 2) {
+    throw ConfigError(SourceLocation{experiments.value_or("")}, "",
+                      "validate needs at least 2 experiments");
+  }
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    const std::vector<FitParameter> params =
+        parse_fit_list("transmission,generator.power_constant");
+    const std::vector<Experiment> train{all.front()};
+    const CalibrationResult fit = calibrate(base, train, params);
+    std::vector<Prediction> pred;
+    for (const auto& e : all) pred.push_back(predict(fit.config, e));
+    j["calibrated_on"] = all.front().name;
+    j["calibration"] = calibration_to_json(fit, train);
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const Experiment& e = all[i];
+      nlohmann::json row = {{"name", e.name},
+                            {"held_out", i != 0},
+                            {"predicted_power_w", pred[i].mean_power_w},
+                            {"predicted_rpm", pred[i].mean_rpm}};
+      if (e.mean_power_w) {
+        row["measured_power_w"] = *e.mean_power_w;
+        row["power_error_pct"] = 100.0 * (pred[i].mean_power_w - *e.mean_power_w) / *e.mean_power_w;
+      }
+      if (e.mean_rpm) {
+        row["measured_rpm"] = *e.mean_rpm;
+        row["rpm_error_pct"] = 100.0 * (pred[i].mean_rpm - *e.mean_rpm) / *e.mean_rpm;
+      }
+      rows.push_back(row);
+    }
+    j["experiments"] = rows;
+    const Experiment &a = all[0], &b = all[1];
+    if (a.mean_rpm && b.mean_rpm && a.mean_power_w && b.mean_power_w) {
+      j["ratios"] = {
+          {"rpm_increase_measured_pct", 100.0 * (*b.mean_rpm / *a.mean_rpm - 1.0)},
+          {"rpm_increase_predicted_pct", 100.0 * (pred[1].mean_rpm / pred[0].mean_rpm - 1.0)},
+          {"power_increase_measured_pct", 100.0 * (*b.mean_power_w / *a.mean_power_w - 1.0)},
+          {"power_increase_predicted_pct",
+           100.0 * (pred[1].mean_power_w / pred[0].mean_power_w - 1.0)}};
+    }
+  }
+  return to_python(j);
+}
+
+// ---- design optimization and power matrices ----
+
+SimulationProblem make_problem(const Config& base, const std::vector<std::string>& params,
+                               const Objective& objective,
+                               const std::vector<std::string>& constraints) {
+  std::vector<DesignParameter> ps;
+  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  std::vector<Constraint> cs;
+  for (const auto& c : constraints) cs.push_back(parse_constraint(c));
+  return SimulationProblem(base, ps, objective, cs);
+}
+
+// As `wavebuoy optimize --json` (and --history FILE).
+py::object optimize_py(const Config& base, const std::vector<std::string>& params,
+                       const std::string& objective, const std::vector<std::string>& constraints,
+                       const OptimizeOptions& options, const std::optional<std::string>& history) {
+  const SimulationProblem problem =
+      make_problem(base, params, parse_objective(objective), constraints);
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    const OptimizeResult r = optimize(problem, options);
+    if (history) write_file_atomic(*history, history_to_csv(r, problem));
+    j = optimize_to_json(r, problem);
+  }
+  return to_python(j);
+}
+
+// As `wavebuoy pareto --json` (and --out FILE).
+py::object pareto_py(const Config& base, const std::vector<std::string>& params,
+                     const std::vector<std::string>& objectives,
+                     const std::vector<std::string>& constraints, ParetoOptions options,
+                     const std::optional<std::string>& out) {
+  for (const auto& spec : objectives) options.objectives.push_back(parse_objective(spec));
+  const SimulationProblem problem = make_problem(
+      base, params, options.objectives.empty() ? Objective{} : options.objectives[0], constraints);
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    const ParetoResult r = pareto_front(problem, options);
+    if (out) write_file_atomic(*out, pareto_to_csv(r, problem));
+    j = pareto_to_json(r, problem);
+  }
+  return to_python(j);
+}
+
+py::array_t<double> grid_array(const std::vector<double>& v, std::size_t rows, std::size_t cols) {
+  py::array_t<double> a({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// run_power_matrix (through run_sweep; the per-run CSV in `runs_out` or a scratch folder).
+py::dict matrix_py(const Config& design, const std::string& hs, const std::string& te, int seeds,
+                   double duration, unsigned threads, const std::optional<std::string>& runs_out,
+                   bool resume) {
+  MatrixOptions mo;
+  mo.hs = parse_axis("wave.hs=" + hs).values;
+  mo.te = parse_axis("wave.te=" + te).values;
+  if (seeds < 1) throw ConfigError(SourceLocation{"seeds"}, "", "seeds must be >= 1");
+  mo.seeds = seeds;
+  mo.duration = duration;
+  mo.threads = threads;
+  mo.resume = resume;
+  std::optional<ScratchDir> scratch;
+  if (runs_out) {
+    mo.runs_out = *runs_out;
+  } else {
+    scratch.emplace();
+    mo.runs_out = (scratch->path / "matrix.runs.csv").string();
+  }
+  MatrixReport r;
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    r = run_power_matrix(design, mo);
+    j = power_matrix_json(r.matrix);
+  }
+  const PowerMatrix& m = r.matrix;
+  py::dict d;
+  d["json"] = to_python(j);
+  d["hs"] = m.hs;
+  d["te"] = m.te;
+  d["seeds"] = m.seeds;
+  d["width"] = m.width;
+  d["power"] = grid_array(m.power, m.hs.size(), m.te.size());
+  d["spread"] = grid_array(m.spread, m.hs.size(), m.te.size());
+  d["flux"] = grid_array(m.flux, m.hs.size(), m.te.size());
+  d["capture"] = grid_array(m.capture, m.hs.size(), m.te.size());
+  d["csv"] = power_matrix_csv(m);
+  d["runs"] = r.runs;
+  d["computed"] = r.computed;
+  d["wall_s"] = r.wall_s;
+  d["threads"] = r.threads;
+  return d;
+}
+
+// ---- schema ----
+
+py::list schema_py() {
+  py::list out;
+  for (const KeySpec& k : config_schema()) {
+    py::dict d;
+    d["key"] = k.key;
+    d["kind"] = k.kind == KeySpec::Kind::real      ? "real"
+                : k.kind == KeySpec::Kind::boolean ? "boolean"
+                                                   : "choice";
+    d["unit"] = k.unit;
+    d["doc"] = k.doc;
+    d["choices"] = k.choices;
+    d["min"] = k.has_min ? py::object(py::float_(k.min)) : py::object(py::none());
+    d["max"] = k.has_max ? py::object(py::float_(k.max)) : py::object(py::none());
+    d["min_inclusive"] = k.min_inclusive;
+    d["max_inclusive"] = k.max_inclusive;
+    out.append(d);
+  }
+  return out;
+}
+
+// ---- exceptions ----
+
+PyObject* config_error_type = nullptr;
+PyObject* numerical_error_type = nullptr;
+
+void raise_with(PyObject* type, const char* what,
+                const std::vector<std::pair<const char*, py::object>>& attrs) {
+  py::object exc = py::reinterpret_borrow<py::object>(type)(py::str(what));
+  for (const auto& [name, value] : attrs) exc.attr(name) = value;
+  PyErr_SetObject(type, exc.ptr());
+}
+
+}  // namespace
+
+void define_module(py::module_& m) {
+  m.doc() =
+      "wavebuoy's C++ core (the library the wavebuoy command-line program is built on). Use the "
+      "`wavebuoy` package, not this module, directly.";
+  m.attr("__version__") = version_string;
+
+  // ConfigError -> wavebuoy.ConfigError (a ValueError), NumericalError -> wavebuoy.NumericalError
+  // (a RuntimeError), IoError -> OSError. The message is the library's, as the CLI prints it.
+  config_error_type = PyErr_NewExceptionWithDoc(
+      "wavebuoy._core.ConfigError",
+      "Bad configuration (unknown key, wrong type, value out of range, inconsistent parameters). "
+      "str() is the CLI's message with its location; attributes: key, location, message.",
+      PyExc_ValueError, nullptr);
+  numerical_error_type = PyErr_NewExceptionWithDoc(
+      "wavebuoy._core.NumericalError",
+      "The integration failed (NaN/Inf, runaway state, switching that does not settle); str() "
+      "names the time and the state; attribute: time.",
+      PyExc_RuntimeError, nullptr);
+  m.attr("ConfigError") = py::reinterpret_borrow<py::object>(config_error_type);
+  m.attr("NumericalError") = py::reinterpret_borrow<py::object>(numerical_error_type);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ConfigError& e) {
+      raise_with(config_error_type, e.what(),
+                 {{"key", py::str(e.key())},
+                  {"location", py::str(e.where().str())},
+                  {"message", py::str(e.message())}});
+    } catch (const NumericalError& e) {
+      raise_with(numerical_error_type, e.what(), {{"time", py::float_(e.time())}});
+    } catch (const IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    }
+  });
+
+  py::class_<Config>(m, "Config", "A complete, validated run configuration (opaque).")
+      .def(
+          "to_dict", [](const Config& c) { return to_python(config_to_json(c)); },
+          "The configuration as a nested dict {section: {key: value}} (as the TOML file).")
+      .def("to_toml", &config_to_toml, py::arg("with_comments") = true,
+           "The configuration as TOML text (`wavebuoy config`).")
+      .def("get_text", &get_text, py::arg("key"), "One key's value as TOML text.");
+
+  py::class_<ConfigBuilder>(m, "ConfigBuilder",
+                            "Layers of a configuration: defaults, files, strings, dicts, "
+                            "overrides; remembers where each key was set.")
+      .def(py::init<>())
+      .def("load_file", &ConfigBuilder::load_file, py::arg("path"), "Load a TOML file.")
+      .def("load_string", &ConfigBuilder::load_string, py::arg("toml"), py::arg("origin"),
+           "Load TOML text; `origin` names it in messages.")
+      .def(
+          "load_dict",
+          [](ConfigBuilder& b, py::handle object, const std::string& origin) {
+            b.load_json(to_json(object), origin);
+          },
+          py::arg("object"), py::arg("origin"),
+          "Load a nested dict {section: {key: value}} (dotted keys allowed at the top level).")
+      .def(
+          "set_value",
+          [](ConfigBuilder& b, const std::string& key, py::handle value,
+             const std::string& origin) {
+            nlohmann::json j = nlohmann::json::object();
+            j[key] = to_json(value);
+            b.load_json(j, origin);
+          },
+          py::arg("key"), py::arg("value"), py::arg("origin"),
+          "Set one dotted key to a Python value; `origin` names it in messages.")
+      .def("apply_override", &ConfigBuilder::apply_override, py::arg("assignment"),
+           "A `--set` assignment 'section.key=value' (value as TOML or a bare word).")
+      .def("build", &ConfigBuilder::build,
+           "Cross-key validation, then the effective configuration.")
+      .def(
+          "location_of",
+          [](const ConfigBuilder& b, const std::string& key) { return b.location_of(key).str(); },
+          py::arg("key"), "Where a key was last set ('default' if never).");
+
+  m.def("simulate", &simulate_py, py::arg("config"), py::arg("timeseries") = true,
+        "Run one case (GIL released). Returns (summary dict as `simulate --json`, time-series "
+        "dict of arrays or None).");
+  m.def("bench", &bench_py, py::arg("builder"), py::arg("timeseries") = true,
+        py::arg("tension_input") = py::none(),
+        "Run the prototype bench as `wavebuoy bench` (GIL released). Returns (summary dict as "
+        "`bench --json`, time-series dict or None).");
+  m.def("sweep", &sweep_py, py::arg("config"), py::arg("vary"), py::arg("threads") = 0,
+        py::arg("out") = py::none(), py::arg("resume") = false,
+        "Run an N-D grid with the library's run_sweep (GIL released). Returns a dict: keys, "
+        "names, columns (arrays), cases, computed, wall_s, already_complete, manifest, out.");
+  m.def("calibrate", &calibrate_py, py::arg("config"), py::arg("experiments") = py::none(),
+        py::arg("fit") = "transmission,generator.power_constant", py::arg("use") = py::none(),
+        "Fit parameters to bench measurements (GIL released); the dict of `calibrate --json`.");
+  py::class_<OptimizeOptions>(m, "OptimizeOptions", "Options of optimize (optimize.hpp).")
+      .def(py::init<>())
+      .def_readwrite("method", &OptimizeOptions::method)
+      .def_readwrite("global_method", &OptimizeOptions::global)
+      .def_readwrite("local_method", &OptimizeOptions::local)
+      .def_readwrite("max_evaluations", &OptimizeOptions::max_evaluations)
+      .def_readwrite("global_share", &OptimizeOptions::global_share)
+      .def_readwrite("seed", &OptimizeOptions::seed)
+      .def_readwrite("threads", &OptimizeOptions::threads);
+  py::class_<ParetoOptions>(m, "ParetoOptions", "Options of pareto (optimize.hpp).")
+      .def(py::init<>())
+      .def_readwrite("population", &ParetoOptions::population)
+      .def_readwrite("generations", &ParetoOptions::generations)
+      .def_readwrite("seed", &ParetoOptions::seed)
+      .def_readwrite("threads", &ParetoOptions::threads);
+  m.def("optimize", &optimize_py, py::arg("config"), py::arg("params"), py::arg("objective"),
+        py::arg("constraints"), py::arg("options"), py::arg("history") = py::none(),
+        "Design optimization (grid or NLopt) as `wavebuoy optimize --json` (GIL released).");
+  m.def("pareto", &pareto_py, py::arg("config"), py::arg("params"), py::arg("objectives"),
+        py::arg("constraints"), py::arg("options"), py::arg("out") = py::none(),
+        "Pareto front of two outputs (NSGA-II) as `wavebuoy pareto --json` (GIL released).");
+  m.def("matrix", &matrix_py, py::arg("config"), py::arg("hs"), py::arg("te"), py::arg("seeds"),
+        py::arg("duration"), py::arg("threads") = 0, py::arg("runs_out") = py::none(),
+        py::arg("resume") = false,
+        "Power matrix over Hm0 x Te (run_power_matrix, GIL released): json (power_matrix_json), "
+        "hs, te, power/spread/flux/capture as (hs, te) arrays, csv, runs, computed, wall_s.");
+  m.def("validate", &validate_py, py::arg("config"), py::arg("experiments") = py::none(),
+        "Calibrate on the first experiment, predict the others (GIL released); the dict of "
+        "`validate --json`.");
+  m.def("prototype_overrides", &prototype_overrides,
+        "The prototype set-up as --set assignments (the base of calibrate).");
+  m.def("schema", &schema_py, "Every configuration key: key, kind, unit, doc, choices, range.");
+  m.def("summary_columns", &sweep_summary_columns, "The summary columns of a sweep row.");
+  m.def(
+      "mode_names",
+      [] {
+        std::vector<std::string> names;
+        for (Mode mode : {Mode::stuck, Mode::free, Mode::coupled, Mode::sliding}) {
+          names.emplace_back(mode_name(mode));
+        }
+        return names;
+      },
+      "Names of the drivetrain modes by code (the time series' mode_code).");
+}
+
+}  // namespace wavebuoy::python
+
+PYBIND11_MODULE(_core, m) {
+  wavebuoy::python::define_module(m);
+}

@@ -1,0 +1,419 @@
+"""wavebuoy: a wave-power buoy with a mechanical power take-off, from Python.
+
+The package is a thin layer over wavebuoy's C++ library (the compiled module ``wavebuoy._core``):
+every run goes through the same code as the ``wavebuoy`` command-line program, so the numbers are
+identical to ``wavebuoy simulate --json`` for the same configuration.
+
+Quick start::
+
+    import wavebuoy
+    r = wavebuoy.simulate()                       # the paper's Table 1, 60 s
+    r.summary["mean_electrical_power_w"]          # 582.11...
+    r.timeseries["rpm"]                           # NumPy array on the output grid
+    r = wavebuoy.simulate("case.toml", pto__gear_ratio=2.2, control__threshold_rpm=190)
+    s = wavebuoy.sweep(["pto.inertia=0.05:0.5:0.05"])
+    s.to_pandas()
+
+Configurations (the ``config`` argument of every function):
+
+* ``None``: the defaults (the paper's Table 1);
+* a path (``str`` or ``os.PathLike``) to a TOML file, as ``wavebuoy simulate --config``;
+* TOML text: a ``str`` that contains a newline, ``=`` or ``[`` is read as TOML, not as a path;
+* a nested ``dict`` ``{"pto": {"inertia": 0.2}}`` (dotted top-level keys ``{"pto.inertia": 0.2}``
+  are accepted too).
+
+Overrides, applied after ``config`` in the order given (as ``--set``): keyword arguments with the
+section and key joined by a double underscore (``pto__inertia=0.2``), and/or a dict with dotted
+keys as the ``overrides`` argument (``overrides={"pto.inertia": 0.2}``); the dict is applied
+first, then the keywords.
+
+Errors: a bad configuration raises :class:`ConfigError`, a subclass of ``ValueError``, whose
+message is the command-line program's (with file:line:column for files) and whose ``key``
+attribute names the key; a failed integration raises :class:`NumericalError` (a
+``RuntimeError``, attribute ``time``); a file that cannot be read or written raises ``OSError``.
+
+The GIL is released while the model runs, so runs in a ``ThreadPoolExecutor`` use all cores.
+"""
+
+import os
+
+import numpy as np
+
+from . import _core
+from ._core import ConfigError, NumericalError
+
+__version__ = _core.__version__
+
+__all__ = [
+    "ConfigError",
+    "NumericalError",
+    "PowerMatrix",
+    "Result",
+    "SweepResult",
+    "bench",
+    "calibrate",
+    "configure",
+    "matrix",
+    "optimize",
+    "pareto",
+    "plot",
+    "schema",
+    "simulate",
+    "sweep",
+    "unit_of",
+    "validate",
+    "__version__",
+]
+
+# Time-series columns in the order of the CLI's CSV (power is the CSV's p_e).
+TIMESERIES_COLUMNS = ("t", "eta", "z", "zdot", "omega", "rpm", "tension", "power", "mode", "load")
+_MODE_NAMES = np.array(_core.mode_names())
+
+
+def _is_toml_text(text):
+    """Whether a config string is TOML text rather than a file path."""
+    return "\n" in text or "=" in text or "[" in text
+
+
+def _builder(config, overrides, kwargs, base_overrides=()):
+    """The layered ConfigBuilder of a call: base, config, overrides dict, then keywords."""
+    builder = _core.ConfigBuilder()
+    for assignment in base_overrides:
+        builder.apply_override(assignment)
+    if config is None:
+        pass
+    elif isinstance(config, dict):
+        builder.load_dict(config, "config dict")
+    elif isinstance(config, os.PathLike):
+        builder.load_file(os.fspath(config))
+    elif isinstance(config, str):
+        if _is_toml_text(config):
+            builder.load_string(config, "<toml string>")
+        else:
+            builder.load_file(config)
+    else:
+        raise TypeError(
+            "config must be None, a TOML path, a TOML string or a dict, not "
+            + type(config).__name__
+        )
+    if overrides is not None:
+        if not isinstance(overrides, dict):
+            raise TypeError("overrides must be a dict {'section.key': value}")
+        for key, value in overrides.items():
+            builder.set_value(key, value, "overrides[{!r}]={!r}".format(key, value))
+    for name, value in kwargs.items():
+        key = name.replace("__", ".", 1)
+        builder.set_value(key, value, "{}={!r}".format(name, value))
+    return builder
+
+
+def _build(config, overrides, kwargs, base_overrides=()):
+    """The validated _core.Config of a call."""
+    return _builder(config, overrides, kwargs, base_overrides).build()
+
+
+def _timeseries(raw):
+    """The time-series dict of _core in CSV column order (without mode_code)."""
+    if raw is None:
+        return None
+    return {name: raw[name] for name in TIMESERIES_COLUMNS}
+
+
+class Result:
+    """One run: ``summary`` (dict) and ``timeseries`` (dict of NumPy arrays, or None).
+
+    ``summary`` is exactly the object ``wavebuoy simulate --json`` prints (``bench --json`` for
+    :func:`bench`), including ``config``, the complete effective configuration. ``timeseries``
+    holds the arrays t, eta, z, zdot, omega, rpm, tension, power (electrical, W), mode (names:
+    stuck, free, coupled, sliding) and load (load fraction c) on the uniform grid of
+    ``sim.output_dt`` (default ``sim.dt``); they are also attributes (``result.rpm``).
+    """
+
+    def __init__(self, summary, timeseries, kind="simulate"):
+        self.summary = summary
+        self.timeseries = timeseries
+        self.kind = kind
+
+    @property
+    def config(self):
+        """The effective configuration as a nested dict (``summary['config']``)."""
+        return self.summary["config"]
+
+    def __getattr__(self, name):
+        series = self.__dict__.get("timeseries")
+        if series is not None and name in series:
+            return series[name]
+        raise AttributeError(name)
+
+    def to_pandas(self):
+        """The time series as a pandas DataFrame (one column per array; needs pandas)."""
+        import pandas as pd
+
+        if self.timeseries is None:
+            raise ValueError("this run recorded no time series (timeseries=False)")
+        return pd.DataFrame(self.timeseries)
+
+    def __repr__(self):
+        return "<wavebuoy.Result {}: mean electrical power {:.6g} W, {} samples>".format(
+            self.kind,
+            self.summary["mean_electrical_power_w"],
+            0 if self.timeseries is None else len(self.timeseries["t"]),
+        )
+
+
+class SweepResult:
+    """A sweep: ``columns`` (dict of NumPy arrays: the varied keys, then the summary columns).
+
+    Rows are in grid order (the last varied key fastest), exactly the rows of the CSV of
+    ``wavebuoy sweep``. ``keys`` are the varied keys, ``names`` all column names, ``report`` the
+    run's record (cases, computed, wall_s, already_complete, manifest, out).
+    """
+
+    def __init__(self, raw):
+        self.keys = list(raw["keys"])
+        self.names = list(raw["names"])
+        self.columns = dict(raw["columns"])
+        self.report = {
+            k: raw[k]
+            for k in ("cases", "computed", "wall_s", "already_complete", "manifest", "out")
+        }
+
+    def __len__(self):
+        return len(self.columns[self.names[0]]) if self.names else 0
+
+    def __getitem__(self, name):
+        return self.columns[name]
+
+    def to_pandas(self):
+        """The rows as a pandas DataFrame, columns in CSV order (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame({name: self.columns[name] for name in self.names})
+
+    def __repr__(self):
+        return "<wavebuoy.SweepResult {} rows over {}>".format(len(self), ", ".join(self.keys))
+
+
+def configure(config=None, overrides=None, **kwargs):
+    """The effective, validated configuration as a nested dict (``wavebuoy config``).
+
+    Takes ``config`` and overrides as :func:`simulate`; raises :class:`ConfigError` as the CLI.
+    """
+    return _build(config, overrides, kwargs).to_dict()
+
+
+def simulate(config=None, overrides=None, *, timeseries=True, **kwargs):
+    """Run one case, as ``wavebuoy simulate``; returns a :class:`Result`.
+
+    ``config``: None (Table 1), a TOML path, TOML text or a nested dict; ``overrides``: a dict
+    with dotted keys; keyword arguments ``section__key=value`` override single keys (see the
+    package docstring). ``timeseries=False`` skips recording the time series.
+
+    The GIL is released during the run. Raises :class:`ConfigError` (a ValueError) for bad
+    input, :class:`NumericalError` if the integration fails, OSError for unreadable files.
+
+    >>> wavebuoy.simulate(pto__inertia=0.2, sim__scheme="rk4").summary["mean_rpm"]
+    """
+    cfg = _build(config, overrides, kwargs)
+    summary, series = _core.simulate(cfg, timeseries)
+    return Result(summary, _timeseries(series), "simulate")
+
+
+def bench(config=None, overrides=None, *, timeseries=True, tension_input=None, **kwargs):
+    """Run the prototype bench (MODEL.md §7), as ``wavebuoy bench``; returns a :class:`Result`.
+
+    The platform is set by ``bench__amplitude``, ``bench__frequency``, ``bench__rectifier`` and
+    ``control__policy`` (the CLI's shortcuts); ``tension_input`` is a CSV path with columns t,
+    tension that drives the shaft instead (``--tension-input``). ``summary`` equals
+    ``wavebuoy bench --json``. GIL released during the run; errors as :func:`simulate`.
+    """
+    builder = _builder(config, overrides, kwargs)
+    summary, series = _core.bench(
+        builder, timeseries, None if tension_input is None else os.fspath(tension_input)
+    )
+    return Result(summary, _timeseries(series), "bench")
+
+
+def _axis_spec(key, values):
+    """A --vary spec from a dict item: 'key=lo:hi:step' text or a sequence of values."""
+    if isinstance(values, str):
+        return "{}={}".format(key, values)
+    return "{}={}".format(key, ",".join(repr(float(v)) for v in values))
+
+
+def sweep(vary, config=None, overrides=None, *, threads=0, out=None, resume=False, **kwargs):
+    """Evaluate a full N-D grid, as ``wavebuoy sweep``; returns a :class:`SweepResult`.
+
+    ``vary``: a list of ``"key=LO:HI:STEP"`` or ``"key=v1,v2,..."`` specs (one per axis), or a
+    dict ``{"pto.inertia": [0.1, 0.2], "pto.gear_ratio": "1:3:0.5"}``. ``threads``: worker
+    threads (0 = all cores). ``out``: also keep the CSV (+ ``.json`` manifest) there, resumable
+    with ``resume=True`` after an interruption; by default the sweep runs in a temporary folder.
+    Ctrl-C stops between cases (KeyboardInterrupt). Rows are identical for any thread count.
+    """
+    if isinstance(vary, str):
+        vary = [vary]
+    elif isinstance(vary, dict):
+        vary = [_axis_spec(k, v) for k, v in vary.items()]
+    cfg = _build(config, overrides, kwargs)
+    raw = _core.sweep(cfg, list(vary), int(threads), None if out is None else os.fspath(out),
+                      bool(resume))
+    return SweepResult(raw)
+
+
+def calibrate(config=None, overrides=None, *, experiments=None,
+              fit="transmission,generator.power_constant", use=None, **kwargs):
+    """Fit prototype parameters to bench measurements, as ``wavebuoy calibrate --json``.
+
+    The configuration starts from the prototype set-up (as the CLI), then ``config`` and the
+    overrides. ``experiments``: CSV path (default: the paper's measurements); ``fit``: the
+    parameters (``KEY`` or ``KEY=LO:HI``, comma-separated; ``transmission`` is G = n GR / r);
+    ``use``: names of the experiments to fit (list or comma-separated str). Returns the dict of
+    ``calibrate --json``. GIL released during the fit.
+    """
+    if isinstance(use, str):
+        use = use.split(",")
+    cfg = _build(config, overrides, kwargs, _core.prototype_overrides())
+    return _core.calibrate(
+        cfg, None if experiments is None else os.fspath(experiments), fit,
+        None if use is None else list(use),
+    )
+
+
+def validate(config=None, overrides=None, *, experiments=None, **kwargs):
+    """Calibrate on the first experiment and predict the others, as ``wavebuoy validate --json``.
+
+    The configuration starts from the prototype set-up, as :func:`calibrate`; ``experiments``: CSV
+    path (default: the paper's measurements, calibrated on the 10 cm / I = 0.10 one). Returns the
+    dict: calibrated_on, calibration, experiments (predicted, measured, errors in %), ratios.
+    """
+    cfg = _build(config, overrides, kwargs, _core.prototype_overrides())
+    return _core.validate(cfg, None if experiments is None else os.fspath(experiments))
+
+
+def _list(value):
+    """A str as a one-item list, any other iterable as a list."""
+    if value is None:
+        return []
+    return [value] if isinstance(value, str) else list(value)
+
+
+def optimize(params, config=None, overrides=None, *, objective="mean_power", constraints=(),
+             method="nlopt", global_method="direct-l", local_method="auto", max_evaluations=500,
+             global_share=0.8, seed=1, threads=0, history=None, **kwargs):
+    """Find the best design, as ``wavebuoy optimize --json``; returns that dict.
+
+    ``params``: design variables ``"KEY=LO:HI"`` or ``"KEY=LO:HI:STEP"`` (the grid method needs
+    STEP), a str or a list. ``objective``: ``"mean_power"`` or ``"max:KEY"`` / ``"min:KEY"``;
+    ``constraints``: e.g. ``["peak_tension<=3000"]``. ``method``: ``"grid"`` or ``"nlopt"``
+    (``global_method`` direct-l/crs2/none, then ``local_method`` auto/bobyqa/neldermead/cobyla/
+    none, within ``max_evaluations`` runs). ``history``: also write every evaluated design to this
+    CSV. The result has best (key -> value), objective, feasible, summary, evaluations, stages.
+    GIL released during the search.
+    """
+    cfg = _build(config, overrides, kwargs)
+    options = _core.OptimizeOptions()
+    options.method = method
+    options.global_method = global_method
+    options.local_method = local_method
+    options.max_evaluations = int(max_evaluations)
+    options.global_share = float(global_share)
+    options.seed = int(seed)
+    options.threads = int(threads)
+    return _core.optimize(cfg, _list(params), objective, _list(constraints), options,
+                          None if history is None else os.fspath(history))
+
+
+def pareto(params, config=None, overrides=None, *, objectives=None, constraints=(), population=48,
+           generations=40, seed=1, threads=0, out=None, **kwargs):
+    """Pareto front of two outputs (NSGA-II), as ``wavebuoy pareto --json``; returns that dict.
+
+    ``params`` as :func:`optimize`; ``objectives``: two specs, default
+    ``["max:mean_power", "min:peak_tension"]``; ``constraints`` keep infeasible designs off the
+    front; ``out``: also write the front to this CSV. The front is the same for any ``threads``.
+    """
+    cfg = _build(config, overrides, kwargs)
+    options = _core.ParetoOptions()
+    options.population = int(population)
+    options.generations = int(generations)
+    options.seed = int(seed)
+    options.threads = int(threads)
+    return _core.pareto(cfg, _list(params), _list(objectives), _list(constraints), options,
+                        None if out is None else os.fspath(out))
+
+
+# The defaults of a matrix run, as the CLI's `wavebuoy matrix` (apps/wavebuoy/cmd_matrix.cpp).
+_MATRIX_BASE = ("sim.scheme=rk4", "sim.duration=1200.0")
+
+
+class PowerMatrix:
+    """A power matrix: mean electrical power per Hm0 x Te sea state over random-phase seeds.
+
+    ``hs``, ``te``: the bin centres (NumPy); ``power``, ``spread`` (standard deviation over the
+    seeds), ``flux`` (energy flux J, W/m) and ``capture`` (capture width P / J, m): arrays of
+    shape (len(hs), len(te)); ``json``: the library's ``power_matrix_json``; ``csv``: the long CSV
+    of ``wavebuoy matrix``; ``report``: runs, computed, wall_s, threads.
+    """
+
+    def __init__(self, raw):
+        self.hs = np.asarray(raw["hs"])
+        self.te = np.asarray(raw["te"])
+        self.seeds = raw["seeds"]
+        self.width = raw["width"]
+        self.power = raw["power"]
+        self.spread = raw["spread"]
+        self.flux = raw["flux"]
+        self.capture = raw["capture"]
+        self.json = raw["json"]
+        self.csv = raw["csv"]
+        self.report = {k: raw[k] for k in ("runs", "computed", "wall_s", "threads")}
+
+    def to_pandas(self):
+        """The mean power as a DataFrame: index Hm0 [m], columns Te [s] (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.power, index=pd.Index(self.hs, name="hs_m"),
+                            columns=pd.Index(self.te, name="te_s"))
+
+    def __repr__(self):
+        return "<wavebuoy.PowerMatrix {} x {} sea states, {} seed(s)>".format(
+            len(self.hs), len(self.te), self.seeds)
+
+
+def matrix(config=None, overrides=None, *, hs="0.25:3.75:0.5", te="3.5:12.5:1", seeds=3,
+           duration=None, threads=0, runs_out=None, resume=False, **kwargs):
+    """Power matrix over significant wave height x energy period; returns a :class:`PowerMatrix`.
+
+    ``hs``, ``te``: bin centres as ``"LO:HI:STEP"`` or ``"v1,v2,..."`` text, or a sequence;
+    ``seeds``: random-phase realisations per bin; ``duration``: seconds per run (default: the
+    configuration's ``sim.duration``). As ``wavebuoy matrix``, the configuration starts from the
+    paper's RK4 over 20 minutes (``sim.scheme = "rk4"``, ``sim.duration = 1200``) before
+    ``config`` and the overrides. The runs go through the library's sweep (all cores;
+    ``runs_out`` keeps the per-run CSV, resumable with ``resume=True``). GIL released.
+    """
+    cfg = _build(config, overrides, kwargs, _MATRIX_BASE)
+    if duration is None:
+        duration = cfg.to_dict()["sim"]["duration"]
+
+    def spec(values):
+        """A bin list as --hs/--te text."""
+        return values if isinstance(values, str) else ",".join(repr(float(v)) for v in values)
+
+    raw = _core.matrix(cfg, spec(hs), spec(te), int(seeds), float(duration), int(threads),
+                       None if runs_out is None else os.fspath(runs_out), bool(resume))
+    return PowerMatrix(raw)
+
+
+def schema():
+    """Every configuration key as a dict: key, kind, unit, doc, choices, min, max."""
+    return _core.schema()
+
+
+def unit_of(key):
+    """The unit of a configuration key ("kg m^2", "-" ...), or None for an unknown key."""
+    for spec in _core.schema():
+        if spec["key"] == key:
+            return spec["unit"]
+    return None
+
+
+from . import plot  # noqa: E402,F401  (wavebuoy.plot; it uses the names above)

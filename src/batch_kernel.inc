@@ -1,0 +1,176 @@
+// The body of the batch kernel (batch_kernel.hpp), included by batch_kernel_avx2.cpp and
+// batch_kernel_baseline.cpp with WAVEBUOY_KERNEL_NAME set to the function's name. Everything
+// here has internal linkage, so the two compilations never mix.
+//
+// It does, lane by lane, exactly the floating-point operations of BuoySystem's fast path
+// (buoy_system.hpp: net_force with hydro::submerged_volume, fk_antiderivative, psi_chi,
+// projected_area; operator() for every mode) and of Boost.Odeint's runge_kutta4
+// (explicit_generic_rk with a = {1/2}, {0, 1/2}, {0, 0, 1}, b = {1/6, 1/3, 1/3, 1/6}), in the same
+// order; tests/unit/test_batch.cpp checks the results bit for bit against simulate().
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "batch_kernel.hpp"
+
+#pragma GCC diagnostic ignored "-Wpsabi"  // vector arguments of internal functions only
+
+namespace wavebuoy::batch_kernel {
+
+namespace {
+
+using V = double __attribute__((vector_size(lanes * sizeof(double))));
+using M = std::int64_t __attribute__((vector_size(lanes * sizeof(double))));
+using Vec9 = V[state_size];
+
+enum : std::size_t { iz, iv, iw, ie_abs, iq_cw2, iq_w2, iq_w, iq_tension, iq_load };
+
+constexpr double pi = std::numbers::pi;
+
+inline V load(const double (&a)[lanes]) {
+  V v;
+  for (std::size_t l = 0; l < lanes; ++l) v[l] = a[l];
+  return v;
+}
+inline M load(const std::int64_t (&a)[lanes]) {
+  M v;
+  for (std::size_t l = 0; l < lanes; ++l) v[l] = a[l];
+  return v;
+}
+inline V splat(double a) {
+  return V{} + a;
+}
+inline V fabs_v(V a) {
+  return reinterpret_cast<V>(reinterpret_cast<M>(a) & INT64_MAX);
+}
+inline V select(M m, V a, V b) {
+  return m ? a : b;
+}
+inline bool any(M m) {
+  std::int64_t r = 0;
+  for (std::size_t l = 0; l < lanes; ++l) r |= m[l];
+  return r != 0;
+}
+
+struct Lanes {
+  V R, sphere, pi_rr, rho_g, weight, fk_scale, drag_scale, inv_m, inv_inertia, k, T0, m, G, inertia,
+      friction, back, start, wl;
+  M fk_on;
+  M stuck, free, coupled, sliding, spinning;
+  V c;
+};
+
+// hydro::fk_antiderivative: the series of hydro::psi_chi for |x| < 1/4, its exact form otherwise.
+inline V fk_antiderivative(V zp, V z, V eta, V k) {
+  const V u = zp - eta;
+  const V w = zp - z;
+  const V x = k * u;
+  constexpr double c0 = 1.0 / 6.0, c1 = 1.0 / 24.0, c2 = 1.0 / 120.0, c3 = 1.0 / 720.0,
+                   c4 = 1.0 / 5040.0, c5 = 1.0 / 40320.0, c6 = 1.0 / 362880.0, c7 = 1.0 / 3628800.0,
+                   c8 = 1.0 / 39916800.0, c9 = 1.0 / 479001600.0, c10 = 1.0 / 6227020800.0,
+                   c11 = 1.0 / 87178291200.0;
+  const V x2 = x * x;
+  const V x4 = x2 * x2;
+  const V x8 = x4 * x4;
+  V chi = ((c0 + c1 * x) + x2 * (c2 + c3 * x)) + x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x)) +
+          x8 * ((c8 + c9 * x) + x2 * (c10 + c11 * x));
+  V psi = 0.5 + x * chi;
+  const M exact = ~(fabs_v(x) < 0.25);
+  if (any(exact)) {
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (!exact[l]) continue;
+      const double xl = x[l];
+      const double e = std::expm1(xl) - xl;
+      const double inv = 1.0 / xl;
+      const double p = e * inv * inv;
+      psi[l] = p;
+      chi[l] = (p - 0.5) * inv;
+    }
+  }
+  return select(u == 0.0, splat(0.0), x * u * (w * psi - u * chi));
+}
+
+// BuoySystem::net_force, fast path (MODEL.md §3).
+inline V net_force(const Lanes& p, V eta, V z, V v) {
+  const V R = p.R;
+  const V lo = -R;
+  const V t = eta - z;
+  const V s = select(t < lo, lo, select(R < t, R, t));  // std::clamp(eta - z, -R, R)
+  constexpr double third = 1.0 / 3.0;
+  const V cap = pi * (R * R * (2.0 * third * R + s) - third * s * s * s);
+  const V volume = select(s <= lo, splat(0.0), select(s >= R, p.sphere, cap));
+  V net = p.rho_g * volume - p.weight;
+  const M fk = p.fk_on & (eta > z - R);
+  if (any(fk)) {
+    const V zr = z + R;
+    const V zt = select(zr < eta, zr, eta);  // std::min(eta, z + R)
+    const V top = fk_antiderivative(zt, z, eta, p.k);
+    const V bottom = fk_antiderivative(z - R, z, eta, p.k);
+    net = select(fk, net + p.fk_scale * eta * (top - bottom), net);
+  }
+  const V area = select(s <= lo, splat(0.0), select(s >= 0.0, p.pi_rr, pi * (R * R - s * s)));
+  net -= p.drag_scale * area * fabs_v(v) * v;
+  return net;
+}
+
+// BuoySystem::operator() for every mode; each lane takes its own.
+inline void rhs(const Lanes& p, const Vec9& x, V F, Vec9& dx) {
+  const V zero = splat(0.0);
+  const V v = x[iv], w = x[iw], c = p.c;
+  const V G = p.G, wl = p.wl;
+  const V dw_free = -((c * p.back + p.friction) * w + p.start) * p.inv_inertia;
+  const V wc = G * v;
+  const V tau = (c * p.back + p.friction) * wc + p.start;
+  const V a = (F - G * tau) / (p.m + p.inertia * G * G);
+  const V pull_c = G * (p.inertia * G * a + tau);
+  const V cs = (F / G - p.friction * wl - p.start) / (p.back * wl);
+  const V pull_s = G * ((cs * p.back + p.friction) * wl + p.start);
+  dx[iz] = select(p.stuck, zero, v);
+  dx[iv] = select(p.free, F * p.inv_m, select(p.coupled, a, zero));
+  dx[iw] = select(p.spinning, dw_free, select(p.coupled, G * a, zero));
+  dx[ie_abs] = select(p.coupled, pull_c * v, select(p.sliding, pull_s * v, zero));
+  dx[iq_cw2] = select(p.spinning, c * w * w,
+                      select(p.coupled, c * wc * wc, select(p.sliding, cs * wl * wl, zero)));
+  dx[iq_w2] =
+      select(p.spinning, w * w, select(p.coupled, wc * wc, select(p.sliding, wl * wl, zero)));
+  dx[iq_w] = select(p.spinning, w, select(p.coupled, wc, select(p.sliding, wl, zero)));
+  dx[iq_tension] = select(p.stuck, p.T0 + F,
+                          select(p.free, p.T0, select(p.coupled, p.T0 + pull_c, p.T0 + pull_s)));
+  dx[iq_load] = select(p.sliding, cs, c);
+}
+
+inline V stage_force(const Lanes& p, const Vec9& x, V eta) {
+  return net_force(p, eta, x[iz], select(p.stuck, splat(0.0), x[iv]));
+}
+
+}  // namespace
+
+void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[state_size][lanes],
+                          double dt) {
+  const Lanes p{
+      load(k.R),        load(k.sphere),     load(k.pi_rr),   load(k.rho_g),       load(k.weight),
+      load(k.fk_scale), load(k.drag_scale), load(k.inv_m),   load(k.inv_inertia), load(k.k),
+      load(k.T0),       load(k.m),          load(k.G),       load(k.inertia),     load(k.friction),
+      load(k.back),     load(k.start),      load(k.omega_L), load(k.fk_on),       load(s.stuck),
+      load(s.free),     load(s.coupled),    load(s.sliding), load(s.spinning),    load(s.c)};
+  Vec9 x, xt, k1, k2, k3, k4;
+  for (std::size_t j = 0; j < state_size; ++j) x[j] = load(xa[j]);
+  const double half = 0.5 * dt, zero_dt = 0.0 * dt, one_dt = 1.0 * dt;
+  const double b0 = (1.0 / 6.0) * dt, b1 = (1.0 / 3.0) * dt, b2 = (1.0 / 3.0) * dt,
+               b3 = (1.0 / 6.0) * dt;
+  rhs(p, x, load(s.start_force), k1);
+  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + half * k1[j];
+  rhs(p, xt, stage_force(p, xt, load(s.stage_eta[1])), k2);
+  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + zero_dt * k1[j] + half * k2[j];
+  rhs(p, xt, stage_force(p, xt, load(s.stage_eta[1])), k3);
+  for (std::size_t j = 0; j < state_size; ++j) {
+    xt[j] = 1.0 * x[j] + zero_dt * k1[j] + zero_dt * k2[j] + one_dt * k3[j];
+  }
+  rhs(p, xt, stage_force(p, xt, load(s.stage_eta[2])), k4);
+  for (std::size_t j = 0; j < state_size; ++j) {
+    const V r = 1.0 * x[j] + b0 * k1[j] + b1 * k2[j] + b2 * k3[j] + b3 * k4[j];
+    for (std::size_t l = 0; l < lanes; ++l) xa[j][l] = r[l];
+  }
+}
+
+}  // namespace wavebuoy::batch_kernel

@@ -1,0 +1,186 @@
+// The design-study commands as a user runs them: optimize, pareto, study paper, and sweeps shared
+// between MPI ranks.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+
+#include "cli_harness.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace wavebuoy_test;  // NOLINT(google-build-using-namespace): the test harness
+
+const std::string params =
+    "--param pto.inertia=0.05:0.5 --param pto.gear_ratio=0.5:5 "
+    "--param control.threshold_rpm=0:200 --scheme rk4 --duration 20";
+
+TEST(CliOptimize, JsonHasTheBestDesignItsSummaryAndTheCost) {
+  const fs::path d = scratch("optimize_json");
+  const CliRun r = wavebuoy_cli("optimize " + params + " --max-evals 120 --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"best", "summary", "evaluations", "wall_s", "stages", "objective"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_LE(j["evaluations"].get<int>(), 120);
+  EXPECT_GT(j["evaluations"].get<int>(), 10);
+  const auto& best = j["best"];
+  EXPECT_GE(best["pto.inertia"].get<double>(), 0.05);
+  EXPECT_LE(best["pto.gear_ratio"].get<double>(), 5.0);
+  // The summary is the simulate --json summary of the best design: same numbers when rerun.
+  const CliRun s = wavebuoy_cli(
+      "simulate --json --scheme rk4 --duration 20 --set pto.inertia=" + best["pto.inertia"].dump() +
+          " --set pto.gear_ratio=" + best["pto.gear_ratio"].dump() +
+          " --set control.threshold_rpm=" + best["control.threshold_rpm"].dump(),
+      d);
+  ASSERT_EQ(s.code, 0) << s.err;
+  const auto sj = nlohmann::json::parse(s.out);
+  EXPECT_EQ(sj["mean_electrical_power_w"], j["summary"]["mean_electrical_power_w"]);
+  EXPECT_EQ(sj["peak_tension_n"], j["summary"]["peak_tension_n"]);
+  EXPECT_EQ(j["objective"]["value"], j["summary"]["mean_electrical_power_w"]);
+}
+
+TEST(CliOptimize, ConstraintIsHonoured) {
+  const fs::path d = scratch("optimize_constraint");
+  const CliRun free_run = wavebuoy_cli("optimize " + params + " --max-evals 150 --json", d);
+  ASSERT_EQ(free_run.code, 0) << free_run.err;
+  const double free_tension =
+      nlohmann::json::parse(free_run.out)["summary"]["peak_tension_n"].get<double>();
+  // Binding: the unconstrained optimum breaks it. (The bound as the command line gives it.)
+  const std::string cap_text = std::to_string(0.8 * free_tension);
+  const double cap = std::stod(cap_text);
+  const CliRun r =
+      wavebuoy_cli("optimize " + params +
+                       " --max-evals 150 --json --constraint 'peak_tension<=" + cap_text + "'",
+                   d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_LE(j["summary"]["peak_tension_n"].get<double>(), cap);
+  EXPECT_TRUE(j["constraints"][0]["satisfied"].get<bool>());
+}
+
+TEST(CliOptimize, GridFindsTheBestRowOfTheSameSweep) {
+  const fs::path d = scratch("optimize_grid");
+  const std::string base = "--scheme rk4 --duration 20";
+  const CliRun r = wavebuoy_cli(
+      "optimize --method grid --param pto.inertia=0.1:0.5:0.1 --param pto.gear_ratio=0.5:2.5:0.5 "
+      "--json --history hist.csv " +
+          base,
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["evaluations"].get<int>(), 25);
+  const CliRun s = wavebuoy_cli(
+      "sweep --vary pto.inertia=0.1:0.5:0.1 --vary pto.gear_ratio=0.5:2.5:0.5 -o s.csv " + base, d);
+  ASSERT_EQ(s.code, 0) << s.err;
+  // The sweep's best mean power (third column) equals the grid optimum's.
+  std::istringstream csv(slurp(d / "s.csv"));
+  std::string line;
+  std::getline(csv, line);
+  double best = -1.0;
+  while (std::getline(csv, line)) {
+    std::istringstream f(line);
+    std::string a, b, p;
+    std::getline(f, a, ',');
+    std::getline(f, b, ',');
+    std::getline(f, p, ',');
+    best = std::max(best, std::stod(p));
+  }
+  EXPECT_DOUBLE_EQ(j["summary"]["mean_electrical_power_w"].get<double>(), best);
+  const std::string hist = slurp(d / "hist.csv");
+  EXPECT_EQ(std::count(hist.begin(), hist.end(), '\n'), 26);  // header + 25 designs
+}
+
+TEST(CliOptimize, BadInputIsAClearError) {
+  const fs::path d = scratch("optimize_bad");
+  CliRun r = wavebuoy_cli("optimize --param pto.inertai=0.1:0.5", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "pto.inertia")) << r.err;  // the suggestion
+  r = wavebuoy_cli("optimize --method grid --param pto.inertia=0.1:0.5", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "needs a step")) << r.err;
+  r = wavebuoy_cli("optimize --param pto.inertia=0.1:0.5 --constraint 'peak_tenson<=3'", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "unknown output")) << r.err;
+  r = wavebuoy_cli("optimize --param pto.inertia=0.5:0.1", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "LO < HI")) << r.err;
+}
+
+TEST(CliPareto, FrontIsNonDominatedAndThreadCountFree) {
+  const fs::path d = scratch("pareto");
+  const std::string args =
+      "pareto " + params + " --population 16 --generations 6 --json -o front.csv --plot front.png";
+  const CliRun one = wavebuoy_cli(args + " --threads 1", d);
+  ASSERT_EQ(one.code, 0) << one.err;
+  const std::string csv1 = slurp(d / "front.csv");
+  const CliRun two = wavebuoy_cli(args + " --threads 2", d);
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_EQ(csv1, slurp(d / "front.csv"));
+  EXPECT_TRUE(png_of_size(d / "front.png", 1200, 900));
+  const auto front = nlohmann::json::parse(two.out)["front"];
+  ASSERT_GE(front.size(), 2u);
+  for (std::size_t a = 0; a < front.size(); ++a) {
+    for (std::size_t b = 0; b < front.size(); ++b) {
+      if (a == b) continue;
+      const double pa = front[a]["mean_electrical_power_w"],
+                   pb = front[b]["mean_electrical_power_w"];
+      const double ta = front[a]["peak_tension_n"], tb = front[b]["peak_tension_n"];
+      EXPECT_FALSE(pb >= pa && tb <= ta && (pb > pa || tb < ta)) << a << " dominated by " << b;
+    }
+  }
+}
+
+TEST(CliStudy, PaperStudyWritesTablesCurvesAndPlots) {
+  const fs::path d = scratch("study");
+  const CliRun r =
+      wavebuoy_cli("study paper --out-dir out --no-joint --duration 10 --max-evals 60", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "paper's optimum")) << r.out;
+  for (const char* f : {"sweep_inertia.csv", "sweep_gear_ratio.csv", "sweep_threshold.csv",
+                        "table.md", "study.json"}) {
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  }
+  for (const char* f : {"power_vs_inertia", "power_vs_gear_ratio", "power_vs_threshold"}) {
+    EXPECT_TRUE(png_of_size(d / "out" / (std::string(f) + ".png"), 1200, 900)) << f;
+    EXPECT_TRUE(contains(slurp(d / "out" / (std::string(f) + ".svg")), "<svg")) << f;
+  }
+  const auto j = nlohmann::json::parse(slurp(d / "out" / "study.json"));
+  ASSERT_EQ(j["curves"].size(), 3u);
+  // The paper's ranges and steps: 46, 46 and 41 cases.
+  std::size_t lines = 0;
+  for (char c : slurp(d / "out" / "sweep_gear_ratio.csv")) lines += c == '\n';
+  EXPECT_EQ(lines, 47u);
+  EXPECT_EQ(j["curves"][1]["paper_optimum"].get<double>(), 2.0);
+  EXPECT_EQ(j["paper_joint"][2].get<double>(), 190.0);
+  // A second run resumes every sweep from its finished files.
+  const CliRun again =
+      wavebuoy_cli("study paper --out-dir out --no-joint --duration 10 --max-evals 60", d);
+  ASSERT_EQ(again.code, 0) << again.err;
+}
+
+#ifdef WAVEBUOY_TEST_MPIRUN
+TEST(CliMpi, TwoRanksWriteTheSameCsvAsOneProcess) {
+  const fs::path d = scratch("mpi");
+  const std::string grid =
+      "--scheme rk4 --duration 20 --vary pto.inertia=0.05:0.5:0.05 --vary pto.gear_ratio=0.5:5:0.5";
+  CliRun r = wavebuoy_cli("sweep " + grid + " -o one.csv", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string cmd = std::string("cd '") + d.string() + "' && " + WAVEBUOY_TEST_MPIRUN +
+                          " --allow-run-as-root --oversubscribe -np 2 '" + WAVEBUOY_CLI +
+                          "' sweep " + grid + " -o two.csv > mpi.out 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(d / "mpi.out");
+  EXPECT_EQ(slurp(d / "one.csv"), slurp(d / "two.csv"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "two.csv.json"))["ranks"].get<int>(), 2);
+  // One line of report (rank 0 only).
+  const std::string report = slurp(d / "mpi.out");
+  EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), 1) << report;
+}
+#endif
+
+}  // namespace
