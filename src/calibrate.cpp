@@ -458,4 +458,50 @@ nlohmann::json calibration_to_json(const CalibrationResult& r,
   return j;
 }
 
+Validation validate_prototype(const Config& base, std::vector<Experiment> all) {
+  if (all.size() < 2) {
+    throw ConfigError(SourceLocation{"validate"}, "", "validate needs at least 2 experiments");
+  }
+  Validation v;
+  v.experiments = std::move(all);
+  v.parameters = parse_fit_list("transmission,generator.power_constant");
+  const std::vector<Experiment> train{v.experiments.front()};
+  v.fit = calibrate(base, train, v.parameters);
+  for (const auto& e : v.experiments) v.predictions.push_back(predict(v.fit.config, e));
+  const auto& exps = v.experiments;
+  const auto& pred = v.predictions;
+  nlohmann::json& j = v.json;
+  j["calibrated_on"] = exps.front().name;
+  j["calibration"] = calibration_to_json(v.fit, train);
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t i = 0; i < exps.size(); ++i) {
+    const Experiment& e = exps[i];
+    nlohmann::json row = {{"name", e.name},
+                          {"held_out", i != 0},
+                          {"predicted_power_w", pred[i].mean_power_w},
+                          {"predicted_rpm", pred[i].mean_rpm}};
+    if (e.mean_power_w) {
+      row["measured_power_w"] = *e.mean_power_w;
+      row["power_error_pct"] = 100.0 * (pred[i].mean_power_w - *e.mean_power_w) / *e.mean_power_w;
+    }
+    if (e.mean_rpm) {
+      row["measured_rpm"] = *e.mean_rpm;
+      row["rpm_error_pct"] = 100.0 * (pred[i].mean_rpm - *e.mean_rpm) / *e.mean_rpm;
+    }
+    rows.push_back(row);
+  }
+  j["experiments"] = rows;
+  // The paper's highlighted ratios: from the first to the second experiment (10 -> 12 cm).
+  const Experiment &a = exps[0], &b = exps[1];
+  if (a.mean_rpm && b.mean_rpm && a.mean_power_w && b.mean_power_w) {
+    j["ratios"] = {
+        {"rpm_increase_measured_pct", 100.0 * (*b.mean_rpm / *a.mean_rpm - 1.0)},
+        {"rpm_increase_predicted_pct", 100.0 * (pred[1].mean_rpm / pred[0].mean_rpm - 1.0)},
+        {"power_increase_measured_pct", 100.0 * (*b.mean_power_w / *a.mean_power_w - 1.0)},
+        {"power_increase_predicted_pct",
+         100.0 * (pred[1].mean_power_w / pred[0].mean_power_w - 1.0)}};
+  }
+  return v;
+}
+
 }  // namespace wavebuoy

@@ -68,4 +68,27 @@ std::string timeseries_to_csv(const TimeSeries& s) {
   return fmt::to_string(out);
 }
 
+std::vector<std::vector<std::string>> csv_rows(std::string_view csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::size_t pos = 0;
+  while (pos < csv.size()) {
+    std::size_t nl = csv.find('\n', pos);
+    if (nl == std::string_view::npos) nl = csv.size();
+    const std::string_view line = csv.substr(pos, nl - pos);
+    pos = nl + 1;
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::size_t s = 0;
+    for (;;) {
+      const std::size_t c = line.find(',', s);
+      cells.emplace_back(
+          line.substr(s, c == std::string_view::npos ? std::string_view::npos : c - s));
+      if (c == std::string_view::npos) break;
+      s = c + 1;
+    }
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
 }  // namespace wavebuoy

@@ -31,18 +31,6 @@ std::string_view trim(std::string_view t) {
   return t;
 }
 
-double parse_number(std::string_view text, const SourceLocation& where, const std::string& key,
-                    const char* expected) {
-  const std::string_view t = trim(text);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v)) {
-    throw ConfigError(where, key,
-                      fmt::format("'{}' is not a number (expected {})", std::string(t), expected));
-  }
-  return v;
-}
-
 // The canonical name of an output: a summary output or one of the evaluator's extras.
 std::string resolve_output(std::string_view name, const std::vector<std::string>& extra,
                            const SourceLocation& where) {
@@ -61,6 +49,18 @@ std::string resolve_output(std::string_view name, const std::vector<std::string>
 }
 
 }  // namespace
+
+double parse_spec_number(std::string_view text, const SourceLocation& where, const std::string& key,
+                         const char* expected) {
+  const std::string_view t = trim(text);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v)) {
+    throw ConfigError(where, key,
+                      fmt::format("'{}' is not a number (expected {})", std::string(t), expected));
+  }
+  return v;
+}
 
 const std::vector<SummaryOutput>& summary_outputs() {
   static const std::vector<SummaryOutput> outputs = {
@@ -151,11 +151,11 @@ DesignParameter parse_parameter(std::string_view spec) {
   if (parts.size() != 2 && parts.size() != 3) {
     throw ConfigError(where, p.key, "expected KEY=LO:HI or KEY=LO:HI:STEP");
   }
-  p.lower = parse_number(parts[0], where, p.key, "KEY=LO:HI[:STEP]");
-  p.upper = parse_number(parts[1], where, p.key, "KEY=LO:HI[:STEP]");
+  p.lower = parse_spec_number(parts[0], where, p.key, "KEY=LO:HI[:STEP]");
+  p.upper = parse_spec_number(parts[1], where, p.key, "KEY=LO:HI[:STEP]");
   if (!(p.upper > p.lower)) throw ConfigError(where, p.key, "expected LO < HI");
   if (parts.size() == 3) {
-    p.step = parse_number(parts[2], where, p.key, "KEY=LO:HI[:STEP]");
+    p.step = parse_spec_number(parts[2], where, p.key, "KEY=LO:HI[:STEP]");
     if (!(p.step > 0.0)) throw ConfigError(where, p.key, "expected STEP > 0");
   }
   return p;
@@ -189,7 +189,7 @@ Constraint parse_constraint(std::string_view spec, const std::vector<std::string
     throw ConfigError(where, "", "expected OUTPUT<=VALUE or OUTPUT>=VALUE");
   }
   c.output = resolve_output(spec.substr(0, op), extra, where);
-  c.bound = parse_number(spec.substr(op + 2), where, c.output, "OUTPUT<=VALUE");
+  c.bound = parse_spec_number(spec.substr(op + 2), where, c.output, "OUTPUT<=VALUE");
   return c;
 }
 
@@ -286,6 +286,16 @@ std::vector<double> SimulationProblem::fitness(const std::vector<double>& x) con
   std::vector<double> f{objective_.maximize ? -e.objective : e.objective};
   f.insert(f.end(), e.g.begin(), e.g.end());
   return f;
+}
+
+SimulationProblem make_design_problem(const Config& base, const std::vector<std::string>& params,
+                                      const Objective& objective,
+                                      const std::vector<std::string>& constraints) {
+  std::vector<DesignParameter> ps;
+  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  std::vector<Constraint> cs;
+  for (const auto& c : constraints) cs.push_back(parse_constraint(c));
+  return SimulationProblem(base, ps, objective, cs);
 }
 
 unsigned effective_threads(unsigned threads, std::size_t n) {

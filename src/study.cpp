@@ -17,30 +17,9 @@ namespace {
 // The columns of a sweep CSV that the study reads back, by name.
 std::map<std::string, std::vector<double>> read_columns(const std::string& path,
                                                         const std::vector<std::string>& names) {
-  const std::string text = read_file(path);
-  std::vector<std::string> header;
-  std::size_t pos = 0;
-  auto next_line = [&](std::string& line) {
-    if (pos >= text.size()) return false;
-    const std::size_t nl = text.find('\n', pos);
-    line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
-    pos = nl == std::string::npos ? text.size() : nl + 1;
-    return true;
-  };
-  auto split = [](const std::string& line) {
-    std::vector<std::string> out;
-    std::size_t s = 0;
-    for (;;) {
-      const std::size_t c = line.find(',', s);
-      out.push_back(line.substr(s, c == std::string::npos ? std::string::npos : c - s));
-      if (c == std::string::npos) break;
-      s = c + 1;
-    }
-    return out;
-  };
-  std::string line;
-  if (!next_line(line)) throw IoError("'" + path + "' is empty");
-  header = split(line);
+  const std::vector<std::vector<std::string>> rows = csv_rows(read_file(path));
+  if (rows.empty()) throw IoError("'" + path + "' is empty");
+  const std::vector<std::string>& header = rows.front();
   std::vector<std::size_t> idx;
   for (const auto& n : names) {
     std::size_t k = 0;
@@ -49,10 +28,10 @@ std::map<std::string, std::vector<double>> read_columns(const std::string& path,
     idx.push_back(k);
   }
   std::map<std::string, std::vector<double>> cols;
-  while (next_line(line)) {
-    if (line.empty()) continue;
-    const auto f = split(line);
-    for (std::size_t i = 0; i < names.size(); ++i) cols[names[i]].push_back(std::stod(f[idx[i]]));
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      cols[names[i]].push_back(std::stod(rows[r].at(idx[i])));
+    }
   }
   return cols;
 }

@@ -28,19 +28,8 @@ namespace wavebuoy {
 namespace {
 
 double parse_value(std::string_view text, const SourceLocation& where, const std::string& key) {
-  std::size_t a = 0, b = text.size();
-  while (a < b && text[a] == ' ') ++a;
-  while (b > a && text[b - 1] == ' ') --b;
-  const std::string_view t = text.substr(a, b - a);
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || ptr != t.data() + t.size() || t.empty() || !std::isfinite(v)) {
-    throw ConfigError(where, key,
-                      fmt::format("'{}' is not a number (expected {}=LO:HI:STEP or "
-                                  "{}=v1,v2,...)",
-                                  std::string(t), key, key));
-  }
-  return v;
+  const std::string expected = key + "=LO:HI:STEP or " + key + "=v1,v2,...";
+  return parse_spec_number(text, where, key, expected.c_str());
 }
 
 // Decimal-friendly grid values: lo + i step rounded to 15 significant digits (0.05 + 7 * 0.01

@@ -102,44 +102,12 @@ void run_validate(const ValidateOptions& o) {
   if (all.size() < 2) {
     throw ConfigError(SourceLocation{o.experiments}, "", "validate needs at least 2 experiments");
   }
-  const Config base = o.config.build();
-  const std::vector<FitParameter> params = parse_fit_list("transmission,generator.power_constant");
-  const std::vector<Experiment> train{all.front()};
-  const CalibrationResult fit = calibrate(base, train, params);
-  std::vector<Prediction> pred;
-  for (const auto& e : all) pred.push_back(predict(fit.config, e));
-
-  nlohmann::json j;
-  j["calibrated_on"] = all.front().name;
-  j["calibration"] = calibration_to_json(fit, train);
-  nlohmann::json rows = nlohmann::json::array();
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const Experiment& e = all[i];
-    nlohmann::json row = {{"name", e.name},
-                          {"held_out", i != 0},
-                          {"predicted_power_w", pred[i].mean_power_w},
-                          {"predicted_rpm", pred[i].mean_rpm}};
-    if (e.mean_power_w) {
-      row["measured_power_w"] = *e.mean_power_w;
-      row["power_error_pct"] = 100.0 * (pred[i].mean_power_w - *e.mean_power_w) / *e.mean_power_w;
-    }
-    if (e.mean_rpm) {
-      row["measured_rpm"] = *e.mean_rpm;
-      row["rpm_error_pct"] = 100.0 * (pred[i].mean_rpm - *e.mean_rpm) / *e.mean_rpm;
-    }
-    rows.push_back(row);
-  }
-  j["experiments"] = rows;
-  // The paper's highlighted ratios: from the first to the second experiment (10 -> 12 cm).
+  const Validation v = validate_prototype(o.config.build(), all);
+  const auto& params = v.parameters;
+  const auto& fit = v.fit;
+  const auto& pred = v.predictions;
+  const nlohmann::json& j = v.json;
   const Experiment &a = all[0], &b = all[1];
-  if (a.mean_rpm && b.mean_rpm && a.mean_power_w && b.mean_power_w) {
-    j["ratios"] = {
-        {"rpm_increase_measured_pct", 100.0 * (*b.mean_rpm / *a.mean_rpm - 1.0)},
-        {"rpm_increase_predicted_pct", 100.0 * (pred[1].mean_rpm / pred[0].mean_rpm - 1.0)},
-        {"power_increase_measured_pct", 100.0 * (*b.mean_power_w / *a.mean_power_w - 1.0)},
-        {"power_increase_predicted_pct",
-         100.0 * (pred[1].mean_power_w / pred[0].mean_power_w - 1.0)}};
-  }
   if (o.json) {
     std::cout << j.dump(2) << '\n';
     return;

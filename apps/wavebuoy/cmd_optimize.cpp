@@ -38,19 +38,9 @@ struct ParetoCommandOptions {
   bool json = false;
 };
 
-SimulationProblem make_problem(const ConfigOptions& config, const std::vector<std::string>& params,
-                               const Objective& objective,
-                               const std::vector<std::string>& constraints) {
-  std::vector<DesignParameter> ps;
-  for (const auto& p : params) ps.push_back(parse_parameter(p));
-  std::vector<Constraint> cs;
-  for (const auto& c : constraints) cs.push_back(parse_constraint(c));
-  return SimulationProblem(config.build(), ps, objective, cs);
-}
-
 void run_optimize_command(const OptimizeCommandOptions& o) {
   const SimulationProblem problem =
-      make_problem(o.config, o.params, parse_objective(o.objective), o.constraints);
+      make_design_problem(o.config.build(), o.params, parse_objective(o.objective), o.constraints);
   const OptimizeResult r = optimize(problem, o.run);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
   if (o.json) {
@@ -103,8 +93,9 @@ void run_pareto_command(const ParetoCommandOptions& o) {
   ParetoOptions run = o.run;
   for (const auto& spec : o.objectives) run.objectives.push_back(parse_objective(spec));
   // The problem's own objective is the front's first one (the front uses both).
-  const SimulationProblem problem = make_problem(
-      o.config, o.params, run.objectives.empty() ? Objective{} : run.objectives[0], o.constraints);
+  const SimulationProblem problem =
+      make_design_problem(o.config.build(), o.params,
+                          run.objectives.empty() ? Objective{} : run.objectives[0], o.constraints);
   const ParetoResult r = pareto_front(problem, run);
   if (!o.out.empty()) write_file_atomic(o.out, pareto_to_csv(r, problem));
   if (!o.plot.empty()) plot_pareto(r, problem, run, o.plot);

@@ -121,35 +121,10 @@ void plot_bench(const TimeSeries& s, double frequency_hz, int cycles, const std:
   run_gnuplot(fmt::to_string(data), body, path);
 }
 
-namespace {
-
-// The CSV of a sweep as rows of cells (shortest round-trip numbers, passed through as text).
-std::vector<std::vector<std::string>> split_csv(const std::string& csv) {
-  std::vector<std::vector<std::string>> rows;
-  std::size_t pos = 0;
-  while (pos < csv.size()) {
-    std::size_t nl = csv.find('\n', pos);
-    if (nl == std::string::npos) nl = csv.size();
-    const std::string line = csv.substr(pos, nl - pos);
-    pos = nl + 1;
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::size_t s = 0;
-    for (;;) {
-      const std::size_t c = line.find(',', s);
-      cells.push_back(line.substr(s, c == std::string::npos ? std::string::npos : c - s));
-      if (c == std::string::npos) break;
-      s = c + 1;
-    }
-    rows.push_back(std::move(cells));
-  }
-  return rows;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 void plot_sweep(const std::string& csv, const SweepPlot& p, const std::string& path) {
-  const auto rows = split_csv(csv);
+  const auto rows = csv_rows(csv);
   if (rows.empty() || p.axes.empty() || p.axes.size() > 2) {
     throw ConfigError(SourceLocation{"--plot " + path}, "",
                       "a sweep plot draws 1-D and 2-D sweeps");

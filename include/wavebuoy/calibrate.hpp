@@ -107,6 +107,17 @@ struct CalibrationResult {
 CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& experiments,
                             const std::vector<FitParameter>& parameters);
 
+// `validate`: calibrate G (= n GR / r) and K_P on the first experiment, predict every experiment
+// with the fit. Throws ConfigError for fewer than 2 experiments.
+struct Validation {
+  std::vector<Experiment> experiments;
+  std::vector<FitParameter> parameters;
+  CalibrationResult fit;
+  std::vector<Prediction> predictions;  // one per experiment
+  nlohmann::json json;  // `validate --json`: calibrated_on, calibration, experiments, ratios
+};
+Validation validate_prototype(const Config& base, std::vector<Experiment> experiments);
+
 nlohmann::json calibration_to_json(const CalibrationResult& result,
                                    const std::vector<Experiment>& experiments);
 

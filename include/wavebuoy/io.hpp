@@ -4,6 +4,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "wavebuoy/simulate.hpp"
 
@@ -14,6 +15,9 @@ void write_file_atomic(const std::string& path, std::string_view content);
 
 // MODEL.md §6 time series as CSV: t,eta,z,zdot,omega,rpm,tension,p_e,mode,load.
 std::string timeseries_to_csv(const TimeSeries& series);
+
+// A simple CSV text (no quoting, as wavebuoy writes it) as rows of cells; empty lines skipped.
+std::vector<std::vector<std::string>> csv_rows(std::string_view csv);
 
 // Reads a whole text file. Throws IoError.
 std::string read_file(const std::string& path);

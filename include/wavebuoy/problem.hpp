@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "wavebuoy/config.hpp"
+#include "wavebuoy/errors.hpp"
 #include "wavebuoy/simulate.hpp"
 
 namespace wavebuoy {
@@ -39,6 +40,11 @@ struct Figures {
 // Config -> figures. The default runs simulate().
 using DesignEvaluator = std::function<Figures(const Config&)>;
 DesignEvaluator simulate_evaluator();
+
+// A finite number in a command-line spec; ConfigError at `where` (naming `key` and the form
+// `expected`) otherwise.
+double parse_spec_number(std::string_view text, const SourceLocation& where, const std::string& key,
+                         const char* expected);
 
 // A design variable: "pto.inertia=0.05:0.5" (bounds) or "pto.inertia=0.05:0.5:0.01" (bounds and
 // the step of a grid search).
@@ -121,6 +127,12 @@ class SimulationProblem {
   DesignEvaluator evaluator_;
   bool simulates_ = true;  // the evaluator is simulate()
 };
+
+// The problem of the command line and the Python package: --param specs, an objective, and
+// --constraint specs (parsed with the functions above).
+SimulationProblem make_design_problem(const Config& base, const std::vector<std::string>& params,
+                                      const Objective& objective,
+                                      const std::vector<std::string>& constraints);
 
 // Calls f(i) for every i in [0, n) on `threads` threads (0 = all cores), each index once; callers
 // store results by index, so the outcome is the same for any thread count. The first exception

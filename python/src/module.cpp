@@ -367,7 +367,7 @@ py::object calibrate_py(const Config& base, const std::optional<std::string>& ex
   return to_python(j);
 }
 
-// As `wavebuoy validate --json` (apps/wavebuoy/cmd_calibrate.cpp): calibrate G and K_P on the
+// As `wavebuoy validate --json` (the library's validate_prototype): calibrate G and K_P on the
 // first experiment, predict every experiment with the fit, and the paper's highlighted ratios.
 py::object validate_py(const Config& base, const std::optional<std::string>& experiments) {
   const std::vector<Experiment> all =
@@ -379,63 +379,19 @@ py::object validate_py(const Config& base, const std::optional<std::string>& exp
   nlohmann::json j;
   {
     py::gil_scoped_release release;
-    const std::vector<FitParameter> params =
-        parse_fit_list("transmission,generator.power_constant");
-    const std::vector<Experiment> train{all.front()};
-    const CalibrationResult fit = calibrate(base, train, params);
-    std::vector<Prediction> pred;
-    for (const auto& e : all) pred.push_back(predict(fit.config, e));
-    j["calibrated_on"] = all.front().name;
-    j["calibration"] = calibration_to_json(fit, train);
-    nlohmann::json rows = nlohmann::json::array();
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      const Experiment& e = all[i];
-      nlohmann::json row = {{"name", e.name},
-                            {"held_out", i != 0},
-                            {"predicted_power_w", pred[i].mean_power_w},
-                            {"predicted_rpm", pred[i].mean_rpm}};
-      if (e.mean_power_w) {
-        row["measured_power_w"] = *e.mean_power_w;
-        row["power_error_pct"] = 100.0 * (pred[i].mean_power_w - *e.mean_power_w) / *e.mean_power_w;
-      }
-      if (e.mean_rpm) {
-        row["measured_rpm"] = *e.mean_rpm;
-        row["rpm_error_pct"] = 100.0 * (pred[i].mean_rpm - *e.mean_rpm) / *e.mean_rpm;
-      }
-      rows.push_back(row);
-    }
-    j["experiments"] = rows;
-    const Experiment &a = all[0], &b = all[1];
-    if (a.mean_rpm && b.mean_rpm && a.mean_power_w && b.mean_power_w) {
-      j["ratios"] = {
-          {"rpm_increase_measured_pct", 100.0 * (*b.mean_rpm / *a.mean_rpm - 1.0)},
-          {"rpm_increase_predicted_pct", 100.0 * (pred[1].mean_rpm / pred[0].mean_rpm - 1.0)},
-          {"power_increase_measured_pct", 100.0 * (*b.mean_power_w / *a.mean_power_w - 1.0)},
-          {"power_increase_predicted_pct",
-           100.0 * (pred[1].mean_power_w / pred[0].mean_power_w - 1.0)}};
-    }
+    j = validate_prototype(base, all).json;
   }
   return to_python(j);
 }
 
 // ---- design optimization and power matrices ----
 
-SimulationProblem make_problem(const Config& base, const std::vector<std::string>& params,
-                               const Objective& objective,
-                               const std::vector<std::string>& constraints) {
-  std::vector<DesignParameter> ps;
-  for (const auto& p : params) ps.push_back(parse_parameter(p));
-  std::vector<Constraint> cs;
-  for (const auto& c : constraints) cs.push_back(parse_constraint(c));
-  return SimulationProblem(base, ps, objective, cs);
-}
-
 // As `wavebuoy optimize --json` (and --history FILE).
 py::object optimize_py(const Config& base, const std::vector<std::string>& params,
                        const std::string& objective, const std::vector<std::string>& constraints,
                        const OptimizeOptions& options, const std::optional<std::string>& history) {
   const SimulationProblem problem =
-      make_problem(base, params, parse_objective(objective), constraints);
+      make_design_problem(base, params, parse_objective(objective), constraints);
   nlohmann::json j;
   {
     py::gil_scoped_release release;
@@ -452,7 +408,7 @@ py::object pareto_py(const Config& base, const std::vector<std::string>& params,
                      const std::vector<std::string>& constraints, ParetoOptions options,
                      const std::optional<std::string>& out) {
   for (const auto& spec : objectives) options.objectives.push_back(parse_objective(spec));
-  const SimulationProblem problem = make_problem(
+  const SimulationProblem problem = make_design_problem(
       base, params, options.objectives.empty() ? Objective{} : options.objectives[0], constraints);
   nlohmann::json j;
   {
