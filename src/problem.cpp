@@ -50,6 +50,18 @@ std::string resolve_output(std::string_view name, const std::vector<std::string>
 
 }  // namespace
 
+std::vector<std::string_view> split_spec(std::string_view text, char sep) {
+  std::vector<std::string_view> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = text.find(sep, start);
+    parts.push_back(text.substr(start, c == std::string_view::npos ? text.npos : c - start));
+    if (c == std::string_view::npos) break;
+    start = c + 1;
+  }
+  return parts;
+}
+
 double parse_spec_number(std::string_view text, const SourceLocation& where, const std::string& key,
                          const char* expected) {
   const std::string_view t = trim(text);
@@ -139,15 +151,7 @@ DesignParameter parse_parameter(std::string_view spec) {
                       fmt::format("cannot optimize '{}': not a numeric key (did you mean '{}'?)",
                                   p.key, suggest_key(p.key)));
   }
-  std::vector<std::string_view> parts;
-  const std::string_view rest = spec.substr(eq + 1);
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = rest.find(':', start);
-    parts.push_back(rest.substr(start, c == std::string_view::npos ? rest.npos : c - start));
-    if (c == std::string_view::npos) break;
-    start = c + 1;
-  }
+  const std::vector<std::string_view> parts = split_spec(spec.substr(eq + 1), ':');
   if (parts.size() != 2 && parts.size() != 3) {
     throw ConfigError(where, p.key, "expected KEY=LO:HI or KEY=LO:HI:STEP");
   }

@@ -72,14 +72,7 @@ Axis parse_axis(std::string_view spec) {
   }
   const std::string_view rest = spec.substr(eq + 1);
   if (rest.find(':') != std::string_view::npos) {
-    std::vector<std::string_view> parts;
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t c = rest.find(':', start);
-      parts.push_back(rest.substr(start, c == std::string_view::npos ? rest.npos : c - start));
-      if (c == std::string_view::npos) break;
-      start = c + 1;
-    }
+    const std::vector<std::string_view> parts = split_spec(rest, ':');
     if (parts.size() != 3) throw ConfigError(where, axis.key, "expected LO:HI:STEP");
     const double lo = parse_value(parts[0], where, axis.key);
     const double hi = parse_value(parts[1], where, axis.key);
@@ -99,14 +92,8 @@ Axis parse_axis(std::string_view spec) {
                                                       : tidy(lo + static_cast<double>(i) * step));
     }
   } else {
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t c = rest.find(',', start);
-      axis.values.push_back(
-          parse_value(rest.substr(start, c == std::string_view::npos ? rest.npos : c - start),
-                      where, axis.key));
-      if (c == std::string_view::npos) break;
-      start = c + 1;
+    for (const std::string_view v : split_spec(rest, ',')) {
+      axis.values.push_back(parse_value(v, where, axis.key));
     }
   }
   return axis;

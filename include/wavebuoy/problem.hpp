@@ -41,6 +41,8 @@ struct Figures {
 using DesignEvaluator = std::function<Figures(const Config&)>;
 DesignEvaluator simulate_evaluator();
 
+// "a:b:c" -> {"a", "b", "c"} (views into text).
+std::vector<std::string_view> split_spec(std::string_view text, char sep);
 // A finite number in a command-line spec; ConfigError at `where` (naming `key` and the form
 // `expected`) otherwise.
 double parse_spec_number(std::string_view text, const SourceLocation& where, const std::string& key,
