@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -350,6 +351,58 @@ AepResult annual_energy(const Config& design, const ScatterTable& site, const Ae
   std::vector<double> power(site.hs.size() * site.te.size(), 0.0);
   for (std::size_t k = 0; k < jobs.size(); ++k) power[jobs[k].bin] += result[k] / o.seeds;
   return finish_aep(site, design, std::move(power));
+}
+
+ScheduledAep scheduled_threshold_aep(const Config& design, const ScatterTable& site,
+                                     const std::vector<double>& candidates,
+                                     const AepOptions& options) {
+  if (candidates.empty()) {
+    throw ConfigError(SourceLocation{"--schedule-threshold"}, "control.threshold_rpm",
+                      "no candidate thresholds");
+  }
+  auto with_threshold = [&](double L, double seed_offset) {
+    Config c = design;
+    c.control.threshold_rpm = L;
+    c.control.hysteresis_rpm = std::min(design.control.hysteresis_rpm, L);
+    c.wave.seed = design.wave.seed + seed_offset;
+    validate(c);
+    return c;
+  };
+  const std::size_t bins = site.hs.size() * site.te.size();
+  ScheduledAep r;
+  r.candidates = candidates;
+  // Selection, on seeds the evaluation does not use.
+  std::vector<double> best(bins, -1.0);
+  r.threshold.assign(bins, std::numeric_limits<double>::quiet_NaN());
+  for (double L : candidates) {
+    const AepResult a = annual_energy(with_threshold(L, 1000.0), site, options);
+    for (std::size_t b = 0; b < bins; ++b) {
+      if (site.count[b] <= 0.0) continue;
+      if (a.bin_power[b] > best[b]) {  // ties keep the lower threshold
+        best[b] = a.bin_power[b];
+        r.threshold[b] = L;
+      }
+    }
+  }
+  // Evaluation: the fixed threshold, and each candidate on the bins that chose it.
+  r.fixed = annual_energy(design, site, options);
+  std::vector<double> power(bins, 0.0);
+  for (double L : candidates) {
+    ScatterTable part = site;
+    bool any = false;
+    for (std::size_t b = 0; b < bins; ++b) {
+      const bool mine = site.count[b] > 0.0 && r.threshold[b] == L;
+      if (!mine) part.count[b] = 0.0;
+      any = any || mine;
+    }
+    if (!any) continue;
+    const AepResult a = annual_energy(with_threshold(L, 0.0), part, options);
+    for (std::size_t b = 0; b < bins; ++b) {
+      if (part.count[b] > 0.0) power[b] = a.bin_power[b];
+    }
+  }
+  r.scheduled = finish_aep(site, design, std::move(power));
+  return r;
 }
 
 }  // namespace wavebuoy

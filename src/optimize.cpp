@@ -241,6 +241,13 @@ OptimizeResult run_nlopt(const SimulationProblem& problem, const OptimizeOptions
       : opt.global == "none" ? 0
                              : static_cast<std::size_t>(std::lround(
                                    opt.global_share * static_cast<double>(opt.max_evaluations)));
+  for (const auto& x0 : opt.initial) {
+    if (x0.size() != lo.size()) {
+      throw ConfigError(SourceLocation{"optimize"}, "", "a start design has the wrong size");
+    }
+    (void)run.at(x0);
+  }
+  if (!opt.initial.empty()) r.stages.push_back({"start", run.used(), run.best().objective});
   if (opt.global != "none") {
     // DIRECT and CRS take no constraints: they see the penalised objective.
     run_stage(run, global, global_name, global_limit, x, false, r.stages, opt.seed);

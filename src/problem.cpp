@@ -294,12 +294,14 @@ std::vector<double> SimulationProblem::fitness(const std::vector<double>& x) con
 
 SimulationProblem make_design_problem(const Config& base, const std::vector<std::string>& params,
                                       const Objective& objective,
-                                      const std::vector<std::string>& constraints) {
+                                      const std::vector<std::string>& constraints,
+                                      DesignEvaluator evaluator,
+                                      const std::vector<std::string>& extra) {
   std::vector<DesignParameter> ps;
   for (const auto& p : params) ps.push_back(parse_parameter(p));
   std::vector<Constraint> cs;
-  for (const auto& c : constraints) cs.push_back(parse_constraint(c));
-  return SimulationProblem(base, ps, objective, cs);
+  for (const auto& c : constraints) cs.push_back(parse_constraint(c, extra));
+  return SimulationProblem(base, ps, objective, cs, std::move(evaluator));
 }
 
 unsigned effective_threads(unsigned threads, std::size_t n) {

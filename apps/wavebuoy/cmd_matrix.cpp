@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,9 @@ std::string table(const std::vector<double>& hs, const std::vector<double>& te,
   for (std::size_t i = 0; i < hs.size(); ++i) {
     s += fmt::format("{:>9}", fmt::format("{:g}", hs[i]));
     for (std::size_t j = 0; j < te.size(); ++j) {
-      s += fmt::format(" {:>7}", fmt::format(fmt::runtime(cell), v[i * te.size() + j]));
+      const double x = v[i * te.size() + j];
+      s += fmt::format(" {:>7}",
+                       std::isnan(x) ? std::string("-") : fmt::format(fmt::runtime(cell), x));
     }
     s += '\n';
   }
@@ -163,6 +166,7 @@ struct AepCommandOptions {
   int seeds = 1;
   unsigned threads = 0;
   bool json = false;
+  std::string schedule;  // candidate thresholds of the sea-state schedule
 };
 
 void run_aep_command(const AepCommandOptions& o) {
@@ -174,7 +178,21 @@ void run_aep_command(const AepCommandOptions& o) {
   so.gamma = design.wave.type == WaveType::pm ? 1.0 : design.wave.gamma;
   AepResult r;
   ScatterTable site;
-  if (!o.matrix.empty()) {
+  std::optional<ScheduledAep> sched;
+  if (!o.schedule.empty()) {
+    if (!o.matrix.empty()) {
+      throw ConfigError(SourceLocation{"--schedule-threshold"}, "",
+                        "the schedule is chosen by simulation: drop --matrix");
+    }
+    const std::vector<double> candidates = parse_axis("control.threshold_rpm=" + o.schedule).values;
+    site = scatter_table(data, {}, {}, so);
+    AepOptions ao;
+    ao.seeds = o.seeds;
+    ao.duration = duration;
+    ao.threads = o.threads;
+    sched = scheduled_threshold_aep(design, site, candidates, ao);
+    r = sched->fixed;
+  } else if (!o.matrix.empty()) {
     const PowerMatrix m = read_power_matrix(o.matrix);
     site = scatter_table(data, m.hs, m.te, so);
     r = annual_energy(m, site, design);
@@ -201,6 +219,17 @@ void run_aep_command(const AepCommandOptions& o) {
                       {"ndbc", o.ndbc},
                       {"matrix", o.matrix},
                       {"version", version_string}};
+  if (sched) {
+    nlohmann::json th = nlohmann::json::array();
+    for (double t : sched->threshold)
+      th.push_back(std::isnan(t) ? nlohmann::json() : nlohmann::json(t));
+    j["schedule"] = {{"candidates_rpm", sched->candidates},
+                     {"threshold_rpm", th},
+                     {"fixed_aep_kwh", sched->fixed.aep_kwh},
+                     {"scheduled_aep_kwh", sched->scheduled.aep_kwh},
+                     {"scheduled_mean_power_w", sched->scheduled.mean_power_w},
+                     {"gain_pct", 100.0 * (sched->scheduled.aep_kwh / sched->fixed.aep_kwh - 1.0)}};
+  }
   if (o.json) {
     std::cout << j.dump(2) << '\n';
     return;
@@ -222,6 +251,18 @@ void run_aep_command(const AepCommandOptions& o) {
              r.capture_width_ratio, 2.0 * design.buoy.radius);
   fmt::print("  outside the matrix       {:10.2f} %   of the sea states (counted as 0 W)\n",
              100.0 * r.outside_share);
+  if (sched) {
+    fmt::print(
+        "\nload threshold scheduled on the sea state (chosen on seeds {}+, evaluated on seeds "
+        "{}+)\n"
+        "chosen L [RPM] per bin:\n{}\n",
+        design.wave.seed + 1000, design.wave.seed,
+        table(site.hs, site.te, sched->threshold, "Hm0\\Te", "{:.0f}"));
+    fmt::print("  fixed L = {:g} RPM         {:10.1f} kWh\n", design.control.threshold_rpm,
+               sched->fixed.aep_kwh);
+    fmt::print("  scheduled L              {:10.1f} kWh   ({:+.2f} %)\n", sched->scheduled.aep_kwh,
+               100.0 * (sched->scheduled.aep_kwh / sched->fixed.aep_kwh - 1.0));
+  }
 }
 
 }  // namespace
@@ -269,6 +310,10 @@ void add_matrix_commands(CLI::App& app) {
       ->capture_default_str();
   aep->add_option("-j,--threads", a->threads, "Worker threads (0 = all cores)")
       ->capture_default_str();
+  aep->add_option("--schedule-threshold", a->schedule,
+                  "Also schedule the load threshold on the sea state: candidate L values [RPM], "
+                  "LO:HI:STEP or v1,v2,... (chosen per bin on other seeds, then compared with the "
+                  "fixed control.threshold_rpm)");
   aep->add_flag("--json", a->json, "Print the result as JSON on stdout");
   aep->callback([a] { run_aep_command(*a); });
 }

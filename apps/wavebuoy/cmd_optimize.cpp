@@ -11,6 +11,8 @@
 #include "commands.hpp"
 #include "plot.hpp"
 #include "wavebuoy/io.hpp"
+#include "wavebuoy/matrix.hpp"
+#include "wavebuoy/ndbc.hpp"
 #include "wavebuoy/optimize.hpp"
 
 namespace wavebuoy::cli {
@@ -25,7 +27,86 @@ struct OptimizeCommandOptions {
   OptimizeOptions run;
   bool json = false;
   std::string history;
+  // --objective aep: the annual energy at an NDBC site (matrix.hpp's annual_energy).
+  std::string ndbc;
+  std::string period = "apd";
+  int aep_seeds = 1;
+  double aep_duration = 1200.0;
 };
+
+// The outputs the site evaluator adds.
+const std::vector<std::string> aep_outputs = {"annual_energy_kwh", "aep_mean_power_w",
+                                              "aep_capture_width_ratio"};
+
+DesignEvaluator site_evaluator(const OptimizeCommandOptions& o, const Config& base) {
+  ScatterOptions so;
+  so.period = o.period == "dpd" ? PeriodSource::dpd : PeriodSource::apd;
+  so.gamma = base.wave.type == WaveType::pm ? 1.0 : base.wave.gamma;
+  auto site = std::make_shared<const ScatterTable>(scatter_table(read_stdmet(o.ndbc), {}, {}, so));
+  AepOptions ao;
+  ao.seeds = o.aep_seeds;
+  ao.duration = o.aep_duration;
+  return [site, ao](const Config& design) {
+    const AepResult r = annual_energy(design, *site, ao);
+    Figures f;
+    f.has_summary = false;
+    f.extra = {{"annual_energy_kwh", r.aep_kwh},
+               {"aep_mean_power_w", r.mean_power_w},
+               {"aep_capture_width_ratio", r.capture_width_ratio}};
+    return f;
+  };
+}
+
+// Tunes the design to the site's climate, and reports the gain over the regular-wave optimum
+// (the same parameters optimized for the configured regular wave, then taken to the site).
+void run_site_optimize(const OptimizeCommandOptions& o) {
+  if (o.ndbc.empty()) {
+    throw ConfigError(SourceLocation{"--objective aep"}, "", "the annual energy needs --ndbc FILE");
+  }
+  const Config base = o.config.build();
+  const DesignEvaluator site = site_evaluator(o, base);
+  const SimulationProblem problem =
+      make_design_problem(base, o.params, parse_objective("max:annual_energy_kwh", aep_outputs),
+                          o.constraints, site, aep_outputs);
+  // First the regular-wave optimum (cheap), then the site optimum, started from it.
+  const SimulationProblem regular =
+      make_design_problem(base, o.params, parse_objective("mean_power"), {});
+  OptimizeOptions ro = o.run;
+  ro.max_evaluations = 500;
+  ro.initial.clear();
+  const OptimizeResult reg = optimize(regular, ro);
+  OptimizeOptions so = o.run;
+  so.initial = {reg.best.x};
+  const OptimizeResult r = optimize(problem, so);
+  const double reg_aep = r.history.front().objective;  // the start design: the regular optimum
+  const double gain = 100.0 * (r.best.objective / reg_aep - 1.0);
+  if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
+  nlohmann::json j = optimize_to_json(r, problem);
+  nlohmann::json reg_design = nlohmann::json::object();
+  for (std::size_t i = 0; i < regular.keys().size(); ++i)
+    reg_design[regular.keys()[i]] = reg.best.x[i];
+  j["site"] = {{"ndbc", o.ndbc},
+               {"period_source", o.period},
+               {"seeds", o.aep_seeds},
+               {"duration_s", o.aep_duration}};
+  j["regular_wave_optimum"] = {{"best", reg_design},
+                               {"mean_electrical_power_w", reg.best.objective},
+                               {"annual_energy_kwh", reg_aep}};
+  j["gain_over_regular_wave_optimum_pct"] = gain;
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::cout << optimize_to_text(r, problem);
+  std::string d;
+  for (std::size_t i = 0; i < regular.keys().size(); ++i) {
+    d += fmt::format("{}{} = {:.4g}", i ? ", " : "", regular.keys()[i], reg.best.x[i]);
+  }
+  fmt::print(
+      "regular-wave optimum ({}; {:.2f} W in the configured wave): {:.1f} kWh/yr at the site\n"
+      "site optimum: {:.1f} kWh/yr, {:+.2f} % over the regular-wave optimum\n",
+      d, reg.best.objective, reg_aep, r.best.objective, gain);
+}
 
 struct ParetoCommandOptions {
   ConfigOptions config;
@@ -39,6 +120,10 @@ struct ParetoCommandOptions {
 };
 
 void run_optimize_command(const OptimizeCommandOptions& o) {
+  if (o.objective == "aep") {
+    run_site_optimize(o);
+    return;
+  }
   const SimulationProblem problem =
       make_design_problem(o.config.build(), o.params, parse_objective(o.objective), o.constraints);
   const OptimizeResult r = optimize(problem, o.run);
@@ -133,8 +218,10 @@ void add_optimize_command(CLI::App& app) {
       "optimize", "Find the best design: the paper's grid, or NLopt global + local polish");
   o->config.add_to(*sub);
   add_param_option(*sub, o->params);
-  sub->add_option("--objective", o->objective,
-                  "Output to maximise (mean_power, or max:KEY / min:KEY for any summary key)")
+  sub->add_option(
+         "--objective", o->objective,
+         "Output to maximise (mean_power, or max:KEY / min:KEY for any summary key; aep: the "
+         "annual energy at the --ndbc site)")
       ->capture_default_str();
   sub->add_option("--constraint", o->constraints,
                   "OUTPUT<=VALUE or OUTPUT>=VALUE, e.g. peak_tension<=3000 (repeatable)");
@@ -159,6 +246,17 @@ void add_optimize_command(CLI::App& app) {
   sub->add_option("-j,--threads", o->run.threads, "Worker threads of the grid (0 = all cores)")
       ->capture_default_str();
   sub->add_option("--history", o->history, "Write every evaluated design to this CSV");
+  sub->add_option("--ndbc", o->ndbc,
+                  "--objective aep: the site's NDBC standard meteorological file (its sea states "
+                  "as JONSWAP/PM seas, wave.gamma)");
+  sub->add_option("--period", o->period, "--objective aep: Te from APD or DPD")
+      ->check(CLI::IsMember({"apd", "dpd"}))
+      ->capture_default_str();
+  sub->add_option("--aep-seeds", o->aep_seeds, "--objective aep: seeds per sea state")
+      ->capture_default_str();
+  sub->add_option("--aep-duration", o->aep_duration,
+                  "--objective aep: seconds simulated per sea state")
+      ->capture_default_str();
   sub->add_flag("--json", o->json,
                 "Print one JSON object: best, objective, summary, evaluations, wall_s, stages");
   sub->callback([o] { run_optimize_command(*o); });

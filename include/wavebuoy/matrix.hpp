@@ -90,6 +90,21 @@ struct AepOptions {
 // the occupied bins of the scatter table only (in parallel, deterministic for any thread count).
 AepResult annual_energy(const Config& design, const ScatterTable& site, const AepOptions& options);
 
+// Load control scheduled on the sea state (MODEL.md §4's relay, its threshold L chosen per sea
+// state, as a controller that knows the hourly Hm0 and Te would): per occupied bin, the candidate
+// L with the highest mean power on *selection* seeds (wave.seed + 1000 + s), then the annual
+// energy of that schedule and of the design's fixed L on the *evaluation* seeds (wave.seed + s),
+// so that the comparison is out of sample.
+struct ScheduledAep {
+  std::vector<double> candidates;
+  std::vector<double> threshold;  // per scatter bin (hs-major); NaN where the site has no record
+  AepResult fixed;                // the design's own control.threshold_rpm
+  AepResult scheduled;
+};
+ScheduledAep scheduled_threshold_aep(const Config& design, const ScatterTable& site,
+                                     const std::vector<double>& candidates,
+                                     const AepOptions& options);
+
 // Mean J of the sea states of a scatter table (each bin at its centre), for a design's water.
 double mean_site_flux(const ScatterTable& site, const Config& design);
 

@@ -24,6 +24,9 @@ struct OptimizeOptions {
   double global_share = 0.8;          // of max_evaluations spent in the global stage
   std::uint64_t seed = 1;             // crs2's random start (deterministic)
   unsigned threads = 0;               // grid: 0 = all cores
+  // nlopt: designs evaluated first (part of the budget); the local stage starts from the best
+  // design found, so the result is never worse than these (a warm start from a known optimum).
+  std::vector<std::vector<double>> initial;
   // Called with (done, total) from the calling thread; returning false stops a grid early.
   std::function<bool(std::size_t, std::size_t)> progress;
 };

@@ -132,9 +132,12 @@ class SimulationProblem {
 
 // The problem of the command line and the Python package: --param specs, an objective, and
 // --constraint specs (parsed with the functions above).
+// `evaluator` (default: simulate) may add outputs, named in `extra`.
 SimulationProblem make_design_problem(const Config& base, const std::vector<std::string>& params,
                                       const Objective& objective,
-                                      const std::vector<std::string>& constraints);
+                                      const std::vector<std::string>& constraints,
+                                      DesignEvaluator evaluator = {},
+                                      const std::vector<std::string>& extra = {});
 
 // Calls f(i) for every i in [0, n) on `threads` threads (0 = all cores), each index once; callers
 // store results by index, so the outcome is the same for any thread count. The first exception

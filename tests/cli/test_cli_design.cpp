@@ -184,3 +184,50 @@ TEST(CliMpi, TwoRanksWriteTheSameCsvAsOneProcess) {
 #endif
 
 }  // namespace
+
+namespace {
+
+using namespace wavebuoy_test;  // NOLINT(google-build-using-namespace): the test harness
+
+const std::string site = std::string(WAVEBUOY_SOURCE_DIR) + "/tests/data/ndbc/41009h2021.txt";
+
+TEST(CliSite, OptimizeForTheSiteReportsTheGainOverTheRegularWaveOptimum) {
+  const fs::path d = scratch("site_optimize");
+  const CliRun r = wavebuoy_cli("optimize --objective aep --ndbc '" + site +
+                                    "' --param control.threshold_rpm=0:200 --scheme rk4 "
+                                    "--max-evals 6 --aep-duration 20 --json",
+                                d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["evaluations"].get<int>(), 6);
+  EXPECT_EQ(j["objective"]["output"], "annual_energy_kwh");
+  const double best = j["objective"]["value"].get<double>();
+  const double regular = j["regular_wave_optimum"]["annual_energy_kwh"].get<double>();
+  EXPECT_GT(best, 0.0);
+  EXPECT_NEAR(j["gain_over_regular_wave_optimum_pct"].get<double>(),
+              100.0 * (best / regular - 1.0), 1e-9);
+  // Started from the regular-wave optimum, the site optimum cannot be worse at the site.
+  EXPECT_GE(best, regular);
+  EXPECT_EQ(j["stages"][0]["name"], "start");
+  const CliRun bad = wavebuoy_cli("optimize --objective aep --param pto.inertia=0.1:0.5", d);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "--ndbc")) << bad.err;
+}
+
+TEST(CliSite, ScheduledThresholdIsComparedWithTheFixedOne) {
+  const fs::path d = scratch("site_schedule");
+  const CliRun r = wavebuoy_cli("aep --ndbc '" + site +
+                                    "' --duration 20 --set control.threshold_rpm=150 "
+                                    "--schedule-threshold 0,150 --json",
+                                d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out)["schedule"];
+  // The schedule may keep L = 150 everywhere, so it is never worse than the fixed threshold by
+  // more than the seed-to-seed noise; here L = 0 wins in most sea states.
+  EXPECT_GT(s["scheduled_aep_kwh"].get<double>(), s["fixed_aep_kwh"].get<double>());
+  bool chose_zero = false;
+  for (const auto& t : s["threshold_rpm"]) chose_zero = chose_zero || (t.is_number() && t == 0.0);
+  EXPECT_TRUE(chose_zero);
+}
+
+}  // namespace

@@ -153,6 +153,20 @@ TEST(Optimize, NloptFindsTheTopOfAKnownBowlWithinBudget) {
   EXPECT_EQ(again.evaluations, r.evaluations);
 }
 
+TEST(Optimize, AStartDesignIsEvaluatedFirstAndNeverLost) {
+  const SimulationProblem p(short_rk4(), two_params(), parse_objective("score", {"score"}), {},
+                            bowl());
+  OptimizeOptions o;
+  o.max_evaluations = 8;  // far too few to find the top alone
+  o.initial = {{0.3, 2.0}};
+  const OptimizeResult r = optimize(p, o);
+  EXPECT_EQ(r.history.front().x, (std::vector<double>{0.3, 2.0}));
+  EXPECT_EQ(r.best.objective, 10.0);
+  EXPECT_EQ(r.stages.front().name, "start");
+  o.initial = {{0.3}};
+  EXPECT_THROW((void)optimize(p, o), ConfigError);
+}
+
 TEST(Optimize, ConstraintsAreHonouredByEveryRoute) {
   // The bowl's top (I = 0.3) is cut off by cost = I <= 0.2: the best is on the boundary.
   for (const char* global : {"direct-l", "crs2"}) {
