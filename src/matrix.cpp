@@ -124,7 +124,13 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
   so.out = o.runs_out;
   so.resume = o.resume;
   so.progress = o.progress;
+  so.transport = o.transport;
   const SweepReport sr = run_sweep(base, grid, so);
+  if (!sr.root) {
+    MatrixReport other;
+    other.root = false;
+    return other;
+  }
   if (sr.interrupted) throw IoError("the matrix was interrupted: run again with --resume");
 
   // Aggregate the per-run CSV (grid order: hs, te, seed).

@@ -14,6 +14,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "mpi_transport.hpp"
 #include "plot.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io.hpp"
@@ -127,7 +128,9 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
   mo.threads = o.threads;
   mo.resume = o.resume;
   mo.runs_out = runs_path(o.out);
+  mo.transport = mpi_transport();  // under mpirun: the ranks share the runs
   const MatrixReport r = run_power_matrix(design, mo);
+  if (!r.root) return;  // rank 0 writes and reports
   const PowerMatrix& m = r.matrix;
   write_file_atomic(o.out, power_matrix_csv(m));
   const std::string title =

@@ -12,6 +12,7 @@
 
 #include "wavebuoy/config.hpp"
 #include "wavebuoy/ndbc.hpp"
+#include "wavebuoy/sweep.hpp"
 
 namespace wavebuoy {
 
@@ -34,6 +35,8 @@ struct MatrixOptions {
   std::string runs_out;
   bool resume = false;
   std::function<bool(std::size_t, std::size_t, std::size_t)> progress;
+  // Several processes (MPI ranks) share the runs, as in run_sweep; only the root aggregates.
+  SweepTransport* transport = nullptr;
 };
 
 struct PowerMatrix {
@@ -49,6 +52,7 @@ struct PowerMatrix {
 };
 
 struct MatrixReport {
+  bool root = true;  // false on the other ranks of a shared matrix: no matrix, nothing written
   PowerMatrix matrix;
   std::size_t runs = 0, computed = 0;
   double wall_s = 0.0;

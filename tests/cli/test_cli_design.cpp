@@ -181,6 +181,21 @@ TEST(CliMpi, TwoRanksWriteTheSameCsvAsOneProcess) {
   const std::string report = slurp(d / "mpi.out");
   EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), 1) << report;
 }
+
+TEST(CliMpi, TwoRanksShareAPowerMatrix) {
+  const fs::path d = scratch("mpi_matrix");
+  const std::string args = "matrix --hs 0.5,1.5 --te 4,6 --seeds 2 --duration 30 --json";
+  CliRun r = wavebuoy_cli(args + " -o one.csv", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string cmd = std::string("cd '") + d.string() + "' && " + WAVEBUOY_TEST_MPIRUN +
+                          " --allow-run-as-root --oversubscribe -np 2 '" + WAVEBUOY_CLI + "' " +
+                          args + " -o two.csv > mpi.out 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(d / "mpi.out");
+  ASSERT_TRUE(fs::exists(d / "two.csv"));
+  ASSERT_TRUE(fs::exists(d / "two.runs.csv"));
+  EXPECT_EQ(slurp(d / "one.csv"), slurp(d / "two.csv"));
+  EXPECT_EQ(slurp(d / "one.runs.csv"), slurp(d / "two.runs.csv"));
+}
 #endif
 
 }  // namespace
@@ -204,8 +219,8 @@ TEST(CliSite, OptimizeForTheSiteReportsTheGainOverTheRegularWaveOptimum) {
   const double best = j["objective"]["value"].get<double>();
   const double regular = j["regular_wave_optimum"]["annual_energy_kwh"].get<double>();
   EXPECT_GT(best, 0.0);
-  EXPECT_NEAR(j["gain_over_regular_wave_optimum_pct"].get<double>(),
-              100.0 * (best / regular - 1.0), 1e-9);
+  EXPECT_NEAR(j["gain_over_regular_wave_optimum_pct"].get<double>(), 100.0 * (best / regular - 1.0),
+              1e-9);
   // Started from the regular-wave optimum, the site optimum cannot be worse at the site.
   EXPECT_GE(best, regular);
   EXPECT_EQ(j["stages"][0]["name"], "start");
