@@ -49,10 +49,6 @@ class BuoyLanes {
     }
   }
 
-  // Can this system be a lane? The kernel computes net_force's fast path (one deep-water
-  // component, drag on the buoy's velocity).
-  static bool fits(const BuoySystem& s) { return s.fast_path_; }
-
   // One step of every lane from t: the wave at the stage times, the discrete state, the start
   // force (BuoySystem::net_force, usually its cached value from the switching rules), the kernel.
   void step(double t, double h, double (&x)[batch_kernel::state_size][lanes]) {
@@ -93,9 +89,9 @@ struct Lane {
   Observer obs;
   IntegrationStats stats;
 
-  explicit Lane(const Config& c)
+  Lane(const Config& c, BuoyParams params)
       : config(&c),
-        sys(BuoyParams::from_config(c)),
+        sys(std::move(params)),
         x(sys.initial_state()),
         window(detail::run_window(c)),
         marks{window.start, window.end},
@@ -148,20 +144,35 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls) {
 
 }  // namespace
 
+namespace {
+
+// The configuration parts of batchable(); the rest is BuoyParams::has_fast_path().
+bool fixed_step_threshold(const Config& c) {
+  return c.sim.scheme == Scheme::rk4 && c.control.policy == LoadPolicy::threshold;
+}
+
+}  // namespace
+
 bool batchable(const Config& c) {
-  return c.sim.scheme == Scheme::rk4 && c.control.policy == LoadPolicy::threshold &&
-         BuoyLanes::fits(BuoySystem(BuoyParams::from_config(c)));
+  return fixed_step_threshold(c) && BuoyParams::from_config(c).has_fast_path();
 }
 
 std::vector<Summary> simulate_summaries(std::span<const Config> configs) {
   std::vector<Summary> out(configs.size());
-  std::vector<std::size_t> order;  // the batchable cases
+  std::vector<std::size_t> order;                                 // the batchable cases
+  std::vector<std::optional<BuoyParams>> params(configs.size());  // derived once per case
   for (std::size_t i = 0; i < configs.size(); ++i) {
     detail::check_buoy_policy(configs[i]);
-    if (batchable(configs[i])) {
+    if (!fixed_step_threshold(configs[i])) {
+      out[i] = simulate(configs[i]).summary;
+      continue;
+    }
+    BuoyParams p = BuoyParams::from_config(configs[i]);
+    if (p.has_fast_path()) {
+      params[i] = std::move(p);
       order.push_back(i);
     } else {
-      out[i] = simulate(configs[i]).summary;
+      out[i] = detail::simulate_params(configs[i], std::move(p), {}).summary;
     }
   }
   // Lanes share the step grid: group by (duration, dt), stably, so the grouping is fixed.
@@ -180,7 +191,8 @@ std::vector<Summary> simulate_summaries(std::span<const Config> configs) {
     std::array<std::unique_ptr<Lane>, lanes> owned;
     std::array<Lane*, lanes> ls{};
     for (std::size_t l = 0; l < lanes; ++l) {
-      owned[l] = std::make_unique<Lane>(configs[order[k + l < end ? k + l : k]]);
+      const std::size_t i = order[k + l < end ? k + l : k];
+      owned[l] = std::make_unique<Lane>(configs[i], *params[i]);
       ls[l] = owned[l].get();
     }
     integrate_lanes(ls);

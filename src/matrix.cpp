@@ -4,15 +4,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <numbers>
-#include <thread>
 
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io.hpp"
@@ -23,17 +19,6 @@
 namespace wavebuoy {
 
 namespace {
-
-std::vector<std::string_view> split(std::string_view line, char sep) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = line.find(sep, start);
-    out.push_back(line.substr(start, c == std::string_view::npos ? line.npos : c - start));
-    if (c == std::string_view::npos) return out;
-    start = c + 1;
-  }
-}
 
 bool to_double(std::string_view s, double& v) {
   while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.remove_suffix(1);
@@ -136,7 +121,7 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
   // Aggregate the per-run CSV (grid order: hs, te, seed).
   const std::vector<std::string> lines = lines_of(read_file(o.runs_out));
   if (lines.empty()) throw IoError("empty matrix run file '" + o.runs_out + "'");
-  const auto header = split(lines.front(), ',');
+  const auto header = split_spec(lines.front(), ',');
   const auto col = std::find(header.begin(), header.end(), "mean_electrical_power_w");
   if (col == header.end()) throw IoError("no mean_electrical_power_w in '" + o.runs_out + "'");
   const auto pcol = static_cast<std::size_t>(col - header.begin());
@@ -155,7 +140,7 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
   for (std::size_t k = 0; k < cells; ++k) {
     std::vector<double> p;
     for (std::size_t s = 0; s < seeds.size(); ++s) {
-      const auto f = split(lines[1 + k * seeds.size() + s], ',');
+      const auto f = split_spec(lines[1 + k * seeds.size() + s], ',');
       double v = 0.0;
       if (f.size() <= pcol || !to_double(f[pcol], v)) {
         throw IoError(fmt::format("bad row {} in '{}'", 2 + k * seeds.size() + s, o.runs_out));
@@ -213,7 +198,7 @@ PowerMatrix parse_power_matrix_csv(const std::string& text, const std::string& o
   PowerMatrix m;
   for (std::size_t n = 1; n < lines.size(); ++n) {
     if (lines[n].empty()) continue;
-    const auto f = split(lines[n], ',');
+    const auto f = split_spec(lines[n], ',');
     std::array<double, 8> v{};
     bool ok = f.size() == 8;
     for (std::size_t i = 0; ok && i < 8; ++i) ok = to_double(f[i], v[i]);
@@ -325,38 +310,21 @@ AepResult annual_energy(const Config& design, const ScatterTable& site, const Ae
   }
   for (const Job& j : jobs) validate(sea_state_config(design, j.hs, j.te, j.seed, o.duration));
   std::vector<double> result(jobs.size(), 0.0);
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex mu;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= jobs.size()) return;
-      try {
-        const Job& j = jobs[k];
-        result[k] = simulate(sea_state_config(design, j.hs, j.te, j.seed, o.duration))
-                        .summary.mean_electrical_power_w;
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!failure) failure = std::current_exception();
-        next = jobs.size();
-      }
-    }
-  };
-  unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads =
-      static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, jobs.size())));
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(jobs.size(), o.threads, [&](std::size_t k) {
+    const Job& j = jobs[k];
+    result[k] = simulate(sea_state_config(design, j.hs, j.te, j.seed, o.duration))
+                    .summary.mean_electrical_power_w;
+  });
   std::vector<double> power(site.hs.size() * site.te.size(), 0.0);
   for (std::size_t k = 0; k < jobs.size(); ++k) power[jobs[k].bin] += result[k] / o.seeds;
   return finish_aep(site, design, std::move(power));
+}
+
+ScatterOptions site_scatter_options(const Config& design, PeriodSource period) {
+  ScatterOptions so;
+  so.period = period;
+  so.gamma = design.wave.type == WaveType::pm ? 1.0 : design.wave.gamma;
+  return so;
 }
 
 ScheduledAep scheduled_threshold_aep(const Config& design, const ScatterTable& site,

@@ -312,6 +312,10 @@ unsigned effective_threads(unsigned threads, std::size_t n) {
 bool parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& f,
                   const std::function<bool(std::size_t, std::size_t)>& progress) {
   const unsigned nt = effective_threads(threads, n);
+  if (nt <= 1 && !progress) {  // in the calling thread (nested parallelism, one core)
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return true;
+  }
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};

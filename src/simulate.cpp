@@ -80,9 +80,9 @@ void finish_summary(const Config& config, const BuoySystem& sys, double peak_spe
 
 }  // namespace detail
 
-Result simulate(const Config& config, const RunOptions& options) {
-  detail::check_buoy_policy(config);
-  BuoySystem sys(BuoyParams::from_config(config));
+Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {
+  check_buoy_policy(config);
+  BuoySystem sys(std::move(params));
   BuoyState x = sys.initial_state();
   // MODEL.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
   const detail::RunWindow w = detail::run_window(config);
@@ -92,6 +92,11 @@ Result simulate(const Config& config, const RunOptions& options) {
                                                          options.record_timeseries, result, sx::v);
   detail::finish_summary(config, sys, obs.peak_speed(), result.summary);
   return result;
+}
+
+Result simulate(const Config& config, const RunOptions& options) {
+  detail::check_buoy_policy(config);
+  return detail::simulate_params(config, BuoyParams::from_config(config), options);
 }
 
 }  // namespace wavebuoy

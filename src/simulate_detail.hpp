@@ -25,6 +25,9 @@ struct RunWindow {
 };
 RunWindow run_window(const Config& config);
 
+// simulate() with the physical parameters already derived from the configuration.
+Result simulate_params(const Config& config, BuoyParams params, const RunOptions& options);
+
 // The outputs simulate() adds to the window summary: Reynolds number, equilibrium, bounds.
 void finish_summary(const Config& config, const BuoySystem& sys, double peak_speed, Summary& s);
 

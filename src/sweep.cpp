@@ -132,7 +132,7 @@ std::string sweep_header(const Grid& grid) {
   return h;
 }
 
-std::string sweep_row(const std::vector<double>& x, const Summary& summary, const Config&) {
+std::string sweep_row(const std::vector<double>& x, const Summary& summary) {
   std::string row;
   for (double v : x) row += number(v) + ",";
   for (const auto& o : summary_outputs()) {
@@ -341,7 +341,7 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
         const std::vector<Summary> summaries = simulate_summaries(configs);
         std::vector<std::pair<std::size_t, std::string>> rows_done;
         for (std::size_t j = 0; j < configs.size(); ++j) {
-          rows_done.emplace_back(mine[k + j], sweep_row(points[j], summaries[j], configs[j]));
+          rows_done.emplace_back(mine[k + j], sweep_row(points[j], summaries[j]));
         }
         const std::lock_guard<std::mutex> lock(mu);
         for (auto& r : rows_done) finished.push_back(std::move(r));

@@ -176,9 +176,8 @@ void run_aep_command(const AepCommandOptions& o) {
   const Config design = o.config.build();
   const double duration = design.sim.duration;
   const StdmetData data = read_stdmet(o.ndbc);
-  ScatterOptions so;
-  so.period = o.period == "dpd" ? PeriodSource::dpd : PeriodSource::apd;
-  so.gamma = design.wave.type == WaveType::pm ? 1.0 : design.wave.gamma;
+  const ScatterOptions so =
+      site_scatter_options(design, o.period == "dpd" ? PeriodSource::dpd : PeriodSource::apd);
   AepResult r;
   ScatterTable site;
   std::optional<ScheduledAep> sched;

@@ -39,9 +39,8 @@ const std::vector<std::string> aep_outputs = {"annual_energy_kwh", "aep_mean_pow
                                               "aep_capture_width_ratio"};
 
 DesignEvaluator site_evaluator(const OptimizeCommandOptions& o, const Config& base) {
-  ScatterOptions so;
-  so.period = o.period == "dpd" ? PeriodSource::dpd : PeriodSource::apd;
-  so.gamma = base.wave.type == WaveType::pm ? 1.0 : base.wave.gamma;
+  const ScatterOptions so =
+      site_scatter_options(base, o.period == "dpd" ? PeriodSource::dpd : PeriodSource::apd);
   auto site = std::make_shared<const ScatterTable>(scatter_table(read_stdmet(o.ndbc), {}, {}, so));
   AepOptions ao;
   ao.seeds = o.aep_seeds;

@@ -73,6 +73,11 @@ struct BuoyParams {
   Sea sea;
 
   static BuoyParams from_config(const Config& config);
+  // The case of the lean net-force path (and of the SIMD batch): one deep-water component, drag
+  // on the buoy's velocity.
+  [[nodiscard]] bool has_fast_path() const {
+    return sea.components.size() == 1 && sea.depth <= 0.0 && !drag_relative;
+  }
 };
 
 // Forces on the buoy apart from the clutch (MODEL.md §3).

@@ -94,6 +94,10 @@ struct AepOptions {
 // the occupied bins of the scatter table only (in parallel, deterministic for any thread count).
 AepResult annual_energy(const Config& design, const ScatterTable& site, const AepOptions& options);
 
+// How a site's records become the design's sea states: the period conversion of the spectral
+// shape the runs use (Pierson-Moskowitz for wave.type = pm, else JONSWAP wave.gamma).
+ScatterOptions site_scatter_options(const Config& design, PeriodSource period);
+
 // Load control scheduled on the sea state (MODEL.md §4's relay, its threshold L chosen per sea
 // state, as a controller that knows the hourly Hm0 and Te would): per occupied bin, the candidate
 // L with the highest mean power on *selection* seeds (wave.seed + 1000 + s), then the annual

@@ -36,7 +36,7 @@ struct Grid {
 // The summary columns of a sweep row, in order (the scalar keys of `simulate --json`).
 const std::vector<std::string>& sweep_summary_columns();
 // One CSV row: the varied values, then the summary columns (shortest round-trip numbers).
-std::string sweep_row(const std::vector<double>& x, const Summary& summary, const Config& config);
+std::string sweep_row(const std::vector<double>& x, const Summary& summary);
 std::string sweep_header(const Grid& grid);
 
 // How the cases of one sweep are shared between processes (MPI ranks, say): rank r computes every

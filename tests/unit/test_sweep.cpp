@@ -89,7 +89,7 @@ TEST(Sweep, SameBytesForAnyThreadCountAndMatchesSimulate) {
   Config c = short_base();
   c.pto.inertia = 0.1;
   c.pto.gear_ratio = 2.2;
-  const std::string row = sweep_row({0.1, 2.2}, simulate(c).summary, c);
+  const std::string row = sweep_row({0.1, 2.2}, simulate(c).summary);
   EXPECT_NE(first.find("\n" + row), std::string::npos) << row;
   EXPECT_EQ(first.substr(0, first.find('\n') + 1), sweep_header(g));
 }
