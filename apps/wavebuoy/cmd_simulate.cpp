@@ -70,7 +70,7 @@ void add_simulate_command(CLI::App& app) {
                   "Write the time series CSV (t, eta, z, zdot, omega, rpm, tension, p_e, mode, "
                   "load) to this file");
   sub->add_option("--plot", o->plot,
-                  "Draw the time series (eta and z, RPM, tension, power) to FILE.png or .svg "
+                  "Draw the time series (eta and z, RPM, tension, power, mode) to FILE.png or .svg "
                   "(gnuplot)");
   sub->callback([o] { run_simulate(*o); });
 }

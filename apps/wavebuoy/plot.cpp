@@ -83,20 +83,28 @@ void run_gnuplot(const std::string& data, const std::string& script_body, const 
 void plot_simulation(const TimeSeries& s, const std::string& path, const std::string& title) {
   fmt::memory_buffer data;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    fmt::format_to(std::back_inserter(data), "{} {} {} {} {} {} {}\n", s.t[i], s.eta[i], s.z[i],
-                   s.rpm[i], s.tension[i], s.power[i], s.load[i]);
+    fmt::format_to(std::back_inserter(data), "{} {} {} {} {} {} {} {}\n", s.t[i], s.eta[i], s.z[i],
+                   s.rpm[i], s.tension[i], s.power[i], s.load[i], static_cast<int>(s.mode[i]));
+  }
+  // The mode panel's labels follow the Mode enum (stuck, free, coupled, sliding).
+  std::string mode_tics;
+  for (int m = 0; m < 4; ++m) {
+    mode_tics += fmt::format("{}'{}' {}", m ? ", " : "", mode_name(static_cast<Mode>(m)), m);
   }
   const std::string body = fmt::format(
-      "set multiplot layout 4,1 title {} noenhanced\n"
+      "set multiplot layout 5,1 title {} noenhanced\n"
       "set grid\nset lmargin 12\nset key top right\n"
       "set ylabel 'height [m]'\nplot DATA using 1:2 with lines lw 1.5 title 'wave elevation eta',"
       " DATA using 1:3 with lines lw 1.5 title 'buoy centre z'\n"
       "set ylabel 'shaft speed [RPM]'\nplot DATA using 1:4 with lines lw 1.5 title 'RPM'\n"
       "set ylabel 'cable tension [N]'\nplot DATA using 1:5 with lines lw 1.5 title 'tension T'\n"
-      "set ylabel 'power [W]'\nset xlabel 'time t [s]'\n"
+      "set ylabel 'power [W]'\n"
       "plot DATA using 1:6 with lines lw 1.5 title 'electrical power P_e'\n"
+      "set ylabel 'drivetrain mode'\nset xlabel 'time t [s]'\nset yrange [-0.5:3.5]\n"
+      "set ytics ({})\n"
+      "plot DATA using 1:8 with steps lw 1.5 title 'mode'\n"
       "unset multiplot\n",
-      gnuplot_quote(title));
+      gnuplot_quote(title), mode_tics);
   run_gnuplot(fmt::to_string(data), body, path);
 }
 
