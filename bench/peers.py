@@ -273,7 +273,8 @@ def rk4_wave_table(t_end=T_END):
 
     Replicates integrate_fixed_rk4 (the step grid, the last step landing on T_END) and
     BuoySystem::prepare_fixed_step (sine/cosine at t, then rotations by h/2, an exact sine every
-    33rd step) and wave_at (the re-decision time t reuses the stage value iff t == t_prev + h).
+    33rd step) and wave_at (the re-decision time t reuses the stage value of a stage time within
+    1e-15 (1 + t) of it).
     """
     n = int(round(t_end / DT))
     table = []
@@ -305,8 +306,9 @@ def rk4_wave_table(t_end=T_END):
         s_end, c_end = s2, c1 * rc - s1 * rs
         eta = [1.0 * AMP * s for s in (s0, s1, s2)]
         rotor_t_end = times[2]
-        if t in times:
-            eta_after = eta[times.index(t)]
+        near = [k for k in range(3) if abs(t - times[k]) <= 1e-15 * (1.0 + abs(t))]
+        if near:
+            eta_after = eta[near[0]]
         else:
             eta_after = 1.0 * AMP * math.sin(OMEGA_W * t + PHASE)
         table.append((t_prev, h, eta[0], eta[1], eta[2], eta_after))
@@ -357,13 +359,12 @@ def numpy_rk4(inertia, gear, threshold, table, z_eq, t_end=T_END):
         cgb = np.where(load, C_LOADED, C_UNLOADED)
         moving = ~stuck
         e1 = np.where(cached, eta_cache, eta0)
-        h2 = 0.5 * h
+        h2 = h / 2.0
         k1 = deriv(z, v, w, e1, cgb, moving)
         k2 = deriv(z + h2 * k1[0], v + h2 * k1[1], w + h2 * k1[2], eta1, cgb, moving)
         k3 = deriv(z + h2 * k2[0], v + h2 * k2[1], w + h2 * k2[2], eta1, cgb, moving)
-        h1 = 1.0 * h
-        k4 = deriv(z + h1 * k3[0], v + h1 * k3[1], w + h1 * k3[2], eta2, cgb, moving)
-        b1, b2 = (1.0 / 6.0) * h, (1.0 / 3.0) * h
+        k4 = deriv(z + h * k3[0], v + h * k3[1], w + h * k3[2], eta2, cgb, moving)
+        b1, b2 = h / 6.0, h / 3.0  # Odeint's runge_kutta4_classic
         z = z + b1 * k1[0] + b2 * k2[0] + b2 * k3[0] + b1 * k4[0]
         v = v + b1 * k1[1] + b2 * k2[1] + b2 * k3[1] + b1 * k4[1]
         w = w + b1 * k1[2] + b2 * k2[2] + b2 * k3[2] + b1 * k4[2]

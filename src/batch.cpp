@@ -1,7 +1,7 @@
 // MODEL.md §5 (the paper's RK4) for four runs at once, across SIMD lanes. The lanes do exactly the
 // floating-point operations of BuoySystem's fast path (buoy_system.hpp: net_force, operator()) and
-// of Boost.Odeint's runge_kutta4, in the same order, so every lane's result is bit-for-bit the one
-// simulate() gives; each run keeps its own discrete state, switching rules and observer.
+// of Boost.Odeint's runge_kutta4_classic, in the same order, so every lane's result is bit-for-bit
+// the one simulate() gives; each run keeps its own discrete state, switching rules and observer.
 #include "wavebuoy/batch.hpp"
 
 #include <algorithm>
@@ -105,9 +105,6 @@ struct Lane {
   Lane& operator=(const Lane&) = delete;
 };
 
-// Four runs of the same step count through integrate_fixed_rk4's loop, the RK4 stages on lanes.
-// Boost.Odeint's runge_kutta4 (explicit_generic_rk) computes, with a = {1/2}, {0, 1/2}, {0, 0, 1},
-// b = {1/6, 1/3, 1/3, 1/6}: x_tmp = 1 x + (a_i dt) k_i ... and x = 1 x + sum (b_i dt) k_i.
 constexpr std::size_t lanes = BuoyLanes::lanes;
 
 // Four runs of the same step grid through integrate_fixed_rk4's loop, the RK4 steps on lanes.

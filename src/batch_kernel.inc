@@ -4,9 +4,9 @@
 //
 // It does, lane by lane, exactly the floating-point operations of BuoySystem's fast path
 // (buoy_system.hpp: net_force with hydro::submerged_volume, fk_antiderivative, psi_chi,
-// projected_area; operator() for every mode) and of Boost.Odeint's runge_kutta4
-// (explicit_generic_rk with a = {1/2}, {0, 1/2}, {0, 0, 1}, b = {1/6, 1/3, 1/3, 1/6}), in the same
-// order; tests/unit/test_batch.cpp checks the results bit for bit against simulate().
+// projected_area; operator() for every mode) and of Boost.Odeint's runge_kutta4_classic
+// (x + (dt/2) k1, x + (dt/2) k2, x + dt k3; x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4), in the
+// same order; tests/unit/test_batch.cpp checks the results bit for bit against simulate().
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -155,20 +155,16 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
       load(s.free),     load(s.coupled),    load(s.sliding), load(s.spinning),    load(s.c)};
   Vec9 x, xt, k1, k2, k3, k4;
   for (std::size_t j = 0; j < state_size; ++j) x[j] = load(xa[j]);
-  const double half = 0.5 * dt, zero_dt = 0.0 * dt, one_dt = 1.0 * dt;
-  const double b0 = (1.0 / 6.0) * dt, b1 = (1.0 / 3.0) * dt, b2 = (1.0 / 3.0) * dt,
-               b3 = (1.0 / 6.0) * dt;
+  const double half = dt / 2.0, dt6 = dt / 6.0, dt3 = dt / 3.0;
   rhs(p, x, load(s.start_force), k1);
   for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + half * k1[j];
   rhs(p, xt, stage_force(p, xt, load(s.stage_eta[1])), k2);
-  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + zero_dt * k1[j] + half * k2[j];
+  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + half * k2[j];
   rhs(p, xt, stage_force(p, xt, load(s.stage_eta[1])), k3);
-  for (std::size_t j = 0; j < state_size; ++j) {
-    xt[j] = 1.0 * x[j] + zero_dt * k1[j] + zero_dt * k2[j] + one_dt * k3[j];
-  }
+  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + dt * k3[j];
   rhs(p, xt, stage_force(p, xt, load(s.stage_eta[2])), k4);
   for (std::size_t j = 0; j < state_size; ++j) {
-    const V r = 1.0 * x[j] + b0 * k1[j] + b1 * k2[j] + b2 * k3[j] + b3 * k4[j];
+    const V r = 1.0 * x[j] + dt6 * k1[j] + dt3 * k2[j] + dt3 * k3[j] + dt6 * k4[j];
     for (std::size_t l = 0; l < lanes; ++l) xa[j][l] = r[l];
   }
 }

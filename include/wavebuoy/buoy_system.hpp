@@ -214,8 +214,10 @@ class BuoySystem {
 inline void BuoySystem::wave_at(double t) const {
   if (t == wave_t_) return;
   const std::size_t n = p_.sea.components.size();
+  // The fixed-step stage times; the step grid's t0 + i dt differs from the last stage time
+  // t0 + (i - 1) dt + dt by rounding only, and gets its wave.
   for (std::size_t k = 0; k < 3; ++k) {
-    if (t == stage_t_[k]) {
+    if (std::abs(t - stage_t_[k]) <= 1e-15 * (1.0 + std::abs(t))) {
       wave_eta_ = stage_eta_[k];
       wave_eta_i_ = wave_rows_.data() + k * n;
       wave_t_ = t;

@@ -9,7 +9,7 @@
 //   void point(double t, const State& x);   // every accepted point, both sides of every event
 //   void sample(double t, const State& x);  // the uniform output grid (if output_dt > 0)
 //   void mark(std::size_t i, double t, const State& x);  // at each requested mark time
-// Both schemes use Boost.Odeint steppers: runge_kutta4 (the paper's) and the dense-output
+// Both schemes use Boost.Odeint steppers: runge_kutta4_classic (the paper's) and the dense-output
 // Dormand-Prince 5(4) with switching instants located on the dense output.
 #pragma once
 
@@ -21,7 +21,7 @@
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
-#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta4_classic.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 
 #include "wavebuoy/errors.hpp"
@@ -207,7 +207,9 @@ template <class System, class State, class Observer>
 IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOptions& opt,
                                      Observer& obs) {
   namespace odeint = boost::numeric::odeint;
-  odeint::runge_kutta4<State> stepper;
+  // The classic form: x + (dt/2) k1, x + (dt/2) k2, x + dt k3 and x + dt/6 k1 + dt/3 k2 + dt/3 k3
+  // + dt/6 k4, stage times t, t + dt/2, t + dt (no zero-weighted terms, unlike runge_kutta4).
+  odeint::runge_kutta4_classic<State> stepper;
   IntegrationStats stats;
   const auto rhs = [&sys](const State& s, State& d, double t) { sys(s, d, t); };
   const detail::FixedGrid grid(opt);
