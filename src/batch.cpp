@@ -10,6 +10,7 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include "batch_kernel.hpp"
@@ -36,15 +37,14 @@ class BuoyLanes {
       k_.drag_scale[l] = s.drag_scale_;
       k_.inv_m[l] = s.inv_m_;
       k_.inv_inertia[l] = s.inv_inertia_;
+      k_.inv_coupled_mass[l] = s.inv_coupled_mass_;
       k_.k[l] = s.k0_;
       k_.T0[l] = s.p_.T0;
-      k_.m[l] = s.p_.m;
       k_.G[l] = d.G;
       k_.inertia[l] = d.inertia;
       k_.friction[l] = d.friction;
       k_.back[l] = d.back_torque;
       k_.start[l] = d.start_torque;
-      k_.omega_L[l] = s.omega_L_;
       k_.fk_on[l] = s.p_.froude_krylov ? -1 : 0;
     }
   }
@@ -57,10 +57,10 @@ class BuoyLanes {
       BuoySystem& s = *sys_[l];
       s.prepare_fixed_step(t, h);
       const Mode mode = s.mode_;
+      if (mode == Mode::sliding) throw std::logic_error("batch: sliding in the fixed-step scheme");
       st.stuck[l] = mode == Mode::stuck ? -1 : 0;
       st.free[l] = mode == Mode::free ? -1 : 0;
       st.coupled[l] = mode == Mode::coupled ? -1 : 0;
-      st.sliding[l] = mode == Mode::sliding ? -1 : 0;
       st.spinning[l] = mode == Mode::free && !s.shaft_stopped_ ? -1 : 0;
       st.c[l] = s.load_ ? 1.0 : 0.0;
       for (std::size_t k = 0; k < 3; ++k) st.stage_eta[k][l] = s.stage_eta_[k];

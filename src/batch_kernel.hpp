@@ -15,14 +15,15 @@ inline constexpr std::size_t state_size = 9;  // sx::count
 // Per-lane constants of BuoySystem (MODEL.md §1, §3, §4).
 struct Constants {
   double R[lanes], sphere[lanes], pi_rr[lanes], rho_g[lanes], weight[lanes], fk_scale[lanes],
-      drag_scale[lanes], inv_m[lanes], inv_inertia[lanes], k[lanes], T0[lanes], m[lanes], G[lanes],
-      inertia[lanes], friction[lanes], back[lanes], start[lanes], omega_L[lanes];
+      drag_scale[lanes], inv_m[lanes], inv_inertia[lanes], inv_coupled_mass[lanes], k[lanes],
+      T0[lanes], G[lanes], inertia[lanes], friction[lanes], back[lanes], start[lanes];
   std::int64_t fk_on[lanes];  // -1: Froude-Krylov term on
 };
 
-// The lanes' discrete state during the step (MODEL.md §4) and the wave at the stage times.
+// The lanes' discrete state during the step (MODEL.md §4) and the wave at the stage times. The
+// fixed-step scheme has no sliding mode (its relay chatters instead; BuoySystem::after_fixed_step).
 struct StepState {
-  std::int64_t stuck[lanes], free[lanes], coupled[lanes], sliding[lanes], spinning[lanes];
+  std::int64_t stuck[lanes], free[lanes], coupled[lanes], spinning[lanes];
   double c[lanes];             // load fraction
   double stage_eta[3][lanes];  // eta at t, t + h/2, t + h
   double start_force[lanes];   // F at the step's start (BuoySystem::net_force, maybe cached)

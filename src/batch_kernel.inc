@@ -4,9 +4,10 @@
 //
 // It does, lane by lane, exactly the floating-point operations of BuoySystem's fast path
 // (buoy_system.hpp: net_force with hydro::submerged_volume, fk_antiderivative, psi_chi,
-// projected_area; operator() for every mode) and of Boost.Odeint's runge_kutta4_classic
-// (x + (dt/2) k1, x + (dt/2) k2, x + dt k3; x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4), in the
-// same order; tests/unit/test_batch.cpp checks the results bit for bit against simulate().
+// projected_area; operator() for the modes of the fixed-step scheme) and of Boost.Odeint's
+// runge_kutta4_classic (x + (dt/2) k1, x + (dt/2) k2, x + dt k3; x + dt/6 k1 + dt/3 k2 + dt/3 k3 +
+// dt/6 k4), in the same order; tests/unit/test_batch.cpp checks the results bit for bit against
+// simulate().
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -53,10 +54,10 @@ inline bool any(M m) {
 }
 
 struct Lanes {
-  V R, sphere, pi_rr, rho_g, weight, fk_scale, drag_scale, inv_m, inv_inertia, k, T0, m, G, inertia,
-      friction, back, start, wl;
+  V R, sphere, pi_rr, rho_g, weight, fk_scale, drag_scale, inv_m, inv_inertia, inv_coupled_mass, k,
+      T0, G, inertia, friction, back, start;
   M fk_on;
-  M stuck, free, coupled, sliding, spinning;
+  M stuck, free, coupled, spinning;
   V c;
 };
 
@@ -113,30 +114,25 @@ inline V net_force(const Lanes& p, V eta, V z, V v) {
   return net;
 }
 
-// BuoySystem::operator() for every mode; each lane takes its own.
+// BuoySystem::operator() for the modes of the fixed-step scheme; each lane takes its own.
 inline void rhs(const Lanes& p, const Vec9& x, V F, Vec9& dx) {
   const V zero = splat(0.0);
   const V v = x[iv], w = x[iw], c = p.c;
-  const V G = p.G, wl = p.wl;
+  const V G = p.G;
   const V dw_free = -((c * p.back + p.friction) * w + p.start) * p.inv_inertia;
   const V wc = G * v;
   const V tau = (c * p.back + p.friction) * wc + p.start;
-  const V a = (F - G * tau) / (p.m + p.inertia * G * G);
+  const V a = (F - G * tau) * p.inv_coupled_mass;
   const V pull_c = G * (p.inertia * G * a + tau);
-  const V cs = (F / G - p.friction * wl - p.start) / (p.back * wl);
-  const V pull_s = G * ((cs * p.back + p.friction) * wl + p.start);
   dx[iz] = select(p.stuck, zero, v);
   dx[iv] = select(p.free, F * p.inv_m, select(p.coupled, a, zero));
   dx[iw] = select(p.spinning, dw_free, select(p.coupled, G * a, zero));
-  dx[ie_abs] = select(p.coupled, pull_c * v, select(p.sliding, pull_s * v, zero));
-  dx[iq_cw2] = select(p.spinning, c * w * w,
-                      select(p.coupled, c * wc * wc, select(p.sliding, cs * wl * wl, zero)));
-  dx[iq_w2] =
-      select(p.spinning, w * w, select(p.coupled, wc * wc, select(p.sliding, wl * wl, zero)));
-  dx[iq_w] = select(p.spinning, w, select(p.coupled, wc, select(p.sliding, wl, zero)));
-  dx[iq_tension] = select(p.stuck, p.T0 + F,
-                          select(p.free, p.T0, select(p.coupled, p.T0 + pull_c, p.T0 + pull_s)));
-  dx[iq_load] = select(p.sliding, cs, c);
+  dx[ie_abs] = select(p.coupled, pull_c * v, zero);
+  dx[iq_cw2] = select(p.spinning, c * w * w, select(p.coupled, c * wc * wc, zero));
+  dx[iq_w2] = select(p.spinning, w * w, select(p.coupled, wc * wc, zero));
+  dx[iq_w] = select(p.spinning, w, select(p.coupled, wc, zero));
+  dx[iq_tension] = select(p.stuck, p.T0 + F, select(p.free, p.T0, p.T0 + pull_c));
+  dx[iq_load] = c;
 }
 
 inline V stage_force(const Lanes& p, const Vec9& x, V eta) {
@@ -147,12 +143,29 @@ inline V stage_force(const Lanes& p, const Vec9& x, V eta) {
 
 void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[state_size][lanes],
                           double dt) {
-  const Lanes p{
-      load(k.R),        load(k.sphere),     load(k.pi_rr),   load(k.rho_g),       load(k.weight),
-      load(k.fk_scale), load(k.drag_scale), load(k.inv_m),   load(k.inv_inertia), load(k.k),
-      load(k.T0),       load(k.m),          load(k.G),       load(k.inertia),     load(k.friction),
-      load(k.back),     load(k.start),      load(k.omega_L), load(k.fk_on),       load(s.stuck),
-      load(s.free),     load(s.coupled),    load(s.sliding), load(s.spinning),    load(s.c)};
+  const Lanes p{load(k.R),
+                load(k.sphere),
+                load(k.pi_rr),
+                load(k.rho_g),
+                load(k.weight),
+                load(k.fk_scale),
+                load(k.drag_scale),
+                load(k.inv_m),
+                load(k.inv_inertia),
+                load(k.inv_coupled_mass),
+                load(k.k),
+                load(k.T0),
+                load(k.G),
+                load(k.inertia),
+                load(k.friction),
+                load(k.back),
+                load(k.start),
+                load(k.fk_on),
+                load(s.stuck),
+                load(s.free),
+                load(s.coupled),
+                load(s.spinning),
+                load(s.c)};
   Vec9 x, xt, k1, k2, k3, k4;
   for (std::size_t j = 0; j < state_size; ++j) x[j] = load(xa[j]);
   const double half = dt / 2.0, dt6 = dt / 6.0, dt3 = dt / 3.0;

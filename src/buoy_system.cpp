@@ -135,6 +135,7 @@ BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
   drag_scale_ = 0.5 * p_.rho * p_.Cd;
   inv_m_ = 1.0 / p_.m;
   inv_inertia_ = 1.0 / p_.drive.inertia;
+  inv_coupled_mass_ = 1.0 / coupled_mass(p_.drive, p_.m);
   fast_path_ = p_.has_fast_path();
   k0_ = p_.sea.components.empty() ? 0.0 : p_.sea.components[0].k;
   rest_tolerance_ = 1e-9 * (p_.m * p_.g + p_.T0);

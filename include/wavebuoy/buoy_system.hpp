@@ -171,14 +171,15 @@ class BuoySystem {
   [[nodiscard]] bool relay_active() const { return p_.relay.on_rpm > 0.0; }
 
   BuoyParams p_;
-  double omega_L_ = 0.0;         // threshold speed [rad/s]
-  double rho_g_ = 0.0;           // rho g
-  double weight_ = 0.0;          // m g + T0
-  double fk_scale_ = 0.0;        // -2 pi rho g
-  double drag_scale_ = 0.0;      // rho C_d / 2
-  double inv_m_ = 0.0;           // 1 / m
-  double inv_inertia_ = 0.0;     // 1 / I
-  double rest_tolerance_ = 0.0;  // force below which "at rest, F = 0" counts as held [N]
+  double omega_L_ = 0.0;           // threshold speed [rad/s]
+  double rho_g_ = 0.0;             // rho g
+  double weight_ = 0.0;            // m g + T0
+  double fk_scale_ = 0.0;          // -2 pi rho g
+  double drag_scale_ = 0.0;        // rho C_d / 2
+  double inv_m_ = 0.0;             // 1 / m
+  double inv_inertia_ = 0.0;       // 1 / I
+  double inv_coupled_mass_ = 0.0;  // 1 / (m + I G^2)
+  double rest_tolerance_ = 0.0;    // force below which "at rest, F = 0" counts as held [N]
   double z_eq_ = 0.0;
   Mode mode_ = Mode::stuck;
   bool load_ = false;
@@ -297,7 +298,7 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
       const double w = d.G * v;
       const double F = net_force(t, x[sx::z], v);
       const double tau = shaft_torque(d, w, c, true);
-      const double a = coupled_acceleration(d, p_.m, F, tau);
+      const double a = coupled_acceleration(d, inv_coupled_mass_, F, tau);
       const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
       dx[sx::z] = v;
       dx[sx::v] = a;

@@ -36,14 +36,21 @@ inline double shaft_torque(const Drivetrain& d, double omega, double c, bool tur
   return (c * d.back_torque + d.friction) * omega + (turning ? d.start_torque : 0.0);
 }
 
-// MODEL.md §4, coupled: (m + I G^2) z'' = F - G tau.
-inline double coupled_acceleration(const Drivetrain& d, double m, double F, double tau) {
-  return (F - d.G * tau) / (m + d.inertia * d.G * d.G);
+// MODEL.md §4, coupled: the buoy and the shaft move as one mass m + I G^2 (in buoy units).
+inline double coupled_mass(const Drivetrain& d, double m) {
+  return m + d.inertia * d.G * d.G;
+}
+
+// MODEL.md §4, coupled: (m + I G^2) z'' = F - G tau, given 1 / (m + I G^2) (the hot path
+// multiplies by the reciprocal: a division would sit on the step's critical path).
+inline double coupled_acceleration(const Drivetrain& d, double inv_coupled_mass, double F,
+                                   double tau) {
+  return (F - d.G * tau) * inv_coupled_mass;
 }
 
 // MODEL.md §4, coupled: clutch force T - T0 = G (I omega' + tau) = G (I G F + m tau) / (m + I G^2).
 inline double clutch_force(const Drivetrain& d, double m, double F, double tau) {
-  return d.G * (d.inertia * d.G * F + m * tau) / (m + d.inertia * d.G * d.G);
+  return d.G * (d.inertia * d.G * F + m * tau) / coupled_mass(d, m);
 }
 
 // MODEL.md §4, sliding on RPM = L: the load fraction that makes z'' = 0,

@@ -92,7 +92,8 @@ namespace wavebuoy {
 namespace {
 
 // Both compilations of the kernel (AVX2 and baseline) give the same bits, for random lanes in
-// every mode (the machine picks one at run time; the other must not differ).
+// every mode of the fixed-step scheme (the machine picks one at run time; the other must not
+// differ).
 TEST(BatchKernel, Avx2AndBaselineBuildsAgreeBitForBit) {
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU";
   namespace bk = batch_kernel;
@@ -117,19 +118,17 @@ TEST(BatchKernel, Avx2AndBaselineBuildsAgreeBitForBit) {
       k.inv_inertia[l] = 1.0 / u(0.05, 0.5);
       k.k[l] = u(0.01, 1.5);  // beyond |k u| = 1/4: the exact psi/chi
       k.T0[l] = u(0, 200);
-      k.m[l] = u(50, 400);
+      k.inv_coupled_mass[l] = 1.0 / u(50, 4000);
       k.G[l] = u(5, 100);
       k.inertia[l] = u(0.05, 0.5);
       k.friction[l] = u(0, 1);
       k.back[l] = u(1, 10);
       k.start[l] = u(0, 10);
-      k.omega_L[l] = u(1, 20);
       k.fk_on[l] = rng() % 4 ? -1 : 0;
-      const int mode = static_cast<int>(rng() % 4);
+      const int mode = static_cast<int>(rng() % 3);  // the fixed-step scheme has no sliding
       s.stuck[l] = mode == 0 ? -1 : 0;
       s.free[l] = mode == 1 ? -1 : 0;
       s.coupled[l] = mode == 2 ? -1 : 0;
-      s.sliding[l] = mode == 3 ? -1 : 0;
       s.spinning[l] = mode == 1 && rng() % 2 ? -1 : 0;
       s.c[l] = rng() % 2 ? 1.0 : 0.0;
       for (auto& e : s.stage_eta) e[l] = u(-1.2, 1.2);

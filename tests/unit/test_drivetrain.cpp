@@ -73,7 +73,7 @@ TEST(DrivetrainCoupled, AccelerationAndClutchForceAreConsistent) {
     d.G = gain(rng);
     d.inertia = inertia(rng);
     const double m = mass(rng), F = force(rng), tau = torque(rng);
-    const double a = coupled_acceleration(d, m, F, tau);
+    const double a = coupled_acceleration(d, 1.0 / coupled_mass(d, m), F, tau);
     // (m + I G^2) a = F - G tau.
     EXPECT_NEAR((m + d.inertia * d.G * d.G) * a, F - d.G * tau,
                 1e-11 * (std::abs(F) + d.G * std::abs(tau)));
@@ -98,7 +98,8 @@ TEST(DrivetrainCoupled, Table1Numbers) {
   // F = 1000 N, omega = 20 rad/s with the load on: tau = 6.86 * 20 + 5 = 142.2 N m;
   // (200 + 0.1 * 400) a = 1000 - 20 * 142.2 = -1844 -> a = -7.6833 m/s^2.
   const double tau = shaft_torque(d, 20.0, 1.0, true);
-  EXPECT_NEAR(coupled_acceleration(d, kMass, 1000.0, tau), -1844.0 / 240.0, 1e-12);
+  EXPECT_DOUBLE_EQ(coupled_mass(d, kMass), 240.0);
+  EXPECT_NEAR(coupled_acceleration(d, 1.0 / 240.0, 1000.0, tau), -1844.0 / 240.0, 1e-12);
   // Clutch force 20 * (0.1 * 20 * 1000 + 200 * 142.2) / 240 = 2536.67 N.
   EXPECT_NEAR(clutch_force(d, kMass, 1000.0, tau), 20.0 * (2000.0 + 28440.0) / 240.0, 1e-9);
 }
@@ -110,7 +111,7 @@ TEST(DrivetrainSliding, LoadFractionHoldsTheSpeed) {
   for (double F : {200.0, 500.0, 1000.0, 2000.0, 3000.0, 5000.0}) {
     const double cs = sliding_load_fraction(d, F, omega);
     const double tau = shaft_torque(d, omega, cs, true);
-    EXPECT_NEAR(coupled_acceleration(d, kMass, F, tau), 0.0, 1e-12 * F) << F;
+    EXPECT_NEAR(coupled_acceleration(d, 1.0 / coupled_mass(d, kMass), F, tau), 0.0, 1e-12 * F) << F;
     EXPECT_NEAR(tau, F / d.G, 1e-12 * F) << F;
     // Larger force, more load needed.
     EXPECT_GT(sliding_load_fraction(d, F * 1.1, omega), cs);
