@@ -64,12 +64,13 @@ Forces BuoySystem::forces(double t, double z, double v) const {
   const double s = std::clamp(eta - z, -R, R);
   f.buoyancy = rho_g_ * hydro::submerged_volume(R, s);
   if (p_.froude_krylov) {
+    const double* eta_i = scratch(wave_eta_row_);
     for (std::size_t i = 0; i < sea.components.size(); ++i) {
       const double k = sea.components[i].k;
       f.excitation +=
           sea.depth > 0.0
-              ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z, wave_eta_i_[i], eta, k, sea.depth)
-              : hydro::froude_krylov_deep(p_.rho, p_.g, R, z, wave_eta_i_[i], eta, k);
+              ? hydro::froude_krylov_finite(p_.rho, p_.g, R, z, eta_i[i], eta, k, sea.depth)
+              : hydro::froude_krylov_deep(p_.rho, p_.g, R, z, eta_i[i], eta, k);
     }
   }
   double water_w = 0.0;
@@ -123,11 +124,8 @@ BuoyParams BuoyParams::from_config(const Config& c) {
 
 BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
   omega_L_ = from_rpm(p_.relay.on_rpm);
-  wave_rows_.assign(4 * p_.sea.components.size(), 0.0);
-  rotor_cos_.assign(p_.sea.components.size(), 0.0);
-  rotor_sin_.assign(p_.sea.components.size(), 0.0);
-  rotor_s_end_.assign(p_.sea.components.size(), 0.0);
-  rotor_c_end_.assign(p_.sea.components.size(), 0.0);
+  if (p_.sea.components.size() > 1)
+    scratch_heap_.assign(scratch_rows * p_.sea.components.size(), 0.0);
   stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
   rho_g_ = p_.rho * p_.g;
   weight_ = p_.m * p_.g + p_.T0;
@@ -154,6 +152,7 @@ BuoyState BuoySystem::initial_state() {
   cache_t_ = std::numeric_limits<double>::quiet_NaN();
   wave_t_ = std::numeric_limits<double>::quiet_NaN();
   stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
+  base_t_ = std::numeric_limits<double>::quiet_NaN();
   rotor_steps_ = 32;  // the first step starts from an exact sine/cosine
   const double F = net_force_at_rest(0.0, z_eq_);
   if (F < -rest_tolerance_) {
@@ -273,10 +272,15 @@ void BuoySystem::handle(int guard, double t, State& x) {
 void BuoySystem::prepare_fixed_step(double t, double h) const {
   const Sea& sea = p_.sea;
   const std::size_t n = sea.components.size();
+  double* rows = scratch(row0);
+  double* rotor_cos_i = scratch(rotor_cos);
+  double* rotor_sin_i = scratch(rotor_sin);
+  double* s_end = scratch(rotor_s_end);
+  double* c_end = scratch(rotor_c_end);
   if (h != rotor_h_) {
     for (std::size_t i = 0; i < n; ++i) {
-      rotor_cos_[i] = std::cos(sea.components[i].omega * (0.5 * h));
-      rotor_sin_[i] = std::sin(sea.components[i].omega * (0.5 * h));
+      rotor_cos_i[i] = std::cos(sea.components[i].omega * (0.5 * h));
+      rotor_sin_i[i] = std::sin(sea.components[i].omega * (0.5 * h));
     }
     rotor_h_ = h;
   }
@@ -293,24 +297,23 @@ void BuoySystem::prepare_fixed_step(double t, double h) const {
       rotor_steps_ < 32 && h == rotor_h_ && std::abs(t - rotor_t_end_) <= 1e-15 * (1.0 + t);
   rotor_steps_ = continue_rotation ? rotor_steps_ + 1 : 0;
   double e0 = 0.0, e1 = 0.0, e2 = 0.0;
-  double* rows = wave_rows_.data();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = sea.components[i];
     double s0, c0;
     if (continue_rotation) {
-      s0 = rotor_s_end_[i];
-      c0 = rotor_c_end_[i];
+      s0 = s_end[i];
+      c0 = c_end[i];
     } else {
       const double ph = c.omega * t + c.phase;
       s0 = std::sin(ph);
       c0 = std::cos(ph);
     }
-    const double rc = rotor_cos_[i], rs = rotor_sin_[i];
+    const double rc = rotor_cos_i[i], rs = rotor_sin_i[i];
     const double s1 = s0 * rc + c0 * rs;
     const double c1 = c0 * rc - s0 * rs;
     const double s2 = s1 * rc + c1 * rs;
-    rotor_s_end_[i] = s2;
-    rotor_c_end_[i] = c1 * rc - s1 * rs;
+    s_end[i] = s2;
+    c_end[i] = c1 * rc - s1 * rs;
     const double a0 = r0 * c.amplitude * s0, a1 = r1 * c.amplitude * s1, a2 = r2 * c.amplitude * s2;
     rows[i] = a0;
     rows[n + i] = a1;
@@ -324,6 +327,52 @@ void BuoySystem::prepare_fixed_step(double t, double h) const {
   stage_t_ = times;
   stage_eta_ = eta;
   wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the stage rows were rewritten
+}
+
+// MODEL.md §2: every component's elevation at t, by a rotation from the adaptive step's start
+// when t lies within half a radian of phase of it, by its sine otherwise.
+void BuoySystem::wave_row(double t) const {
+  const std::size_t n = p_.sea.components.size();
+  const Sea& sea = p_.sea;
+  const double ramp = sea.ramp.value(t);
+  double* row = scratch(row3);
+  const double* bs = scratch(base_s);
+  const double* bc = scratch(base_c);
+  double eta = 0.0;
+  const double since_base = t - base_t_;  // NaN without a base: the exact sine
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& c = sea.components[i];
+    const double d = c.omega * since_base;
+    double s;
+    if (std::abs(d) <= 0.5) {  // within the adaptive step: rotate the phase at its start by d
+      const detail::SinCos r = detail::small_angle_sincos(d);
+      s = bs[i] * r.c + bc[i] * r.s;
+    } else {
+      s = std::sin(c.omega * t + c.phase);
+    }
+    const double e = ramp * c.amplitude * s;
+    row[i] = e;
+    eta += e;
+  }
+  wave_eta_ = eta;
+  wave_eta_row_ = row3;
+  wave_t_ = t;
+}
+
+// MODEL.md §2 for the adaptive step from t: each component's sine and cosine of its phase there.
+void BuoySystem::prepare_step(double t) const {
+  if (t == base_t_) return;
+  const Sea& sea = p_.sea;
+  double* bs = scratch(base_s);
+  double* bc = scratch(base_c);
+  for (std::size_t i = 0; i < sea.components.size(); ++i) {
+    const auto& c = sea.components[i];
+    const double ph = c.omega * t + c.phase;
+    bs[i] = std::sin(ph);
+    bc[i] = std::cos(ph);
+  }
+  base_t_ = t;
+  wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the wave at t may now round differently
 }
 
 // MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step.

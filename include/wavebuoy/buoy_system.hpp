@@ -140,6 +140,10 @@ class BuoySystem {
   // Optional hook of the fixed-step integrator, called before each step from t of size h: the
   // wave at the RK4 stage times t, t + h/2, t + h from one sine/cosine per component (§2).
   void prepare_fixed_step(double t, double h) const;
+  // Optional hook of the adaptive integrator, called before each step from t: the sine and cosine
+  // of every component's phase at t, from which the wave at the stage (and event) times of the
+  // step follows by a rotation (§2; see wave_at).
+  void prepare_step(double t) const;
 
   // Throws NumericalError naming t and the state if the state is non-finite or runaway.
   void check(double t, const State& x) const {
@@ -195,49 +199,79 @@ class BuoySystem {
   double k0_ = 0.0;         // its wavenumber
   // Wave elevation at the last time asked (the RK stages share times).
   void wave_at(double t) const;
+  void wave_row(double t) const;  // wave_at's computation, at a time that is no stage time
   mutable double wave_t_ = std::numeric_limits<double>::quiet_NaN();
   mutable double wave_eta_ = 0.0;
-  mutable const double* wave_eta_i_ = nullptr;  // per component, into wave_rows_
-  // Rows of per-component elevations: 0-2 the fixed-step stage times, 3 any other time.
-  mutable std::vector<double> wave_rows_;
+  mutable std::size_t wave_eta_row_ = 3;  // the per-component elevations at wave_t_: row(k)
   mutable std::array<double, 3> stage_t_{};
   mutable std::array<double, 3> stage_eta_{};
   mutable double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
-  mutable std::vector<double> rotor_cos_, rotor_sin_;      // cos, sin of omega_i h / 2
-  mutable std::vector<double> rotor_s_end_, rotor_c_end_;  // sin, cos at the last step's end
   mutable double rotor_t_end_ = std::numeric_limits<double>::quiet_NaN();
   mutable int rotor_steps_ = 32;
+  // The adaptive step's start (prepare_step).
+  mutable double base_t_ = std::numeric_limits<double>::quiet_NaN();
+
+  // Per-component scratch of the wave, `scratch_rows` rows of n: 0-2 the elevations at the
+  // fixed-step stage times, 3 at any other time; then cos and sin of omega_i h / 2, sin and cos at
+  // the last fixed step's end, sin and cos at the adaptive step's start. One component (the fast
+  // path) keeps it inside the object: heap blocks the stepping loop writes to can 4K-alias the
+  // integrator's stack (a false store-to-load dependency that cost up to 40 % of a run).
+  enum Scratch : std::size_t {
+    row0,
+    row3 = 3,
+    rotor_cos,
+    rotor_sin,
+    rotor_s_end,
+    rotor_c_end,
+    base_s,
+    base_c,
+    scratch_rows
+  };
+  [[nodiscard]] double* scratch(std::size_t row) const {
+    const std::size_t n = p_.sea.components.size();
+    return (n <= 1 ? scratch_inline_.data() : scratch_heap_.data()) + row * n;
+  }
+  mutable std::array<double, scratch_rows> scratch_inline_{};
+  mutable std::vector<double> scratch_heap_;
 };
+
+namespace detail {
+// sin(d) and cos(d) for |d| <= 1/2 by their Taylor series to d^15 and d^16 (truncation below
+// 5e-20 relative), in Estrin's scheme: a rotation by a fraction of a step's phase.
+struct SinCos {
+  double s, c;
+};
+inline SinCos small_angle_sincos(double d) {
+  const double y = d * d, y2 = y * y, y4 = y2 * y2;
+  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
+                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
+  constexpr double c1 = -1.0 / 2.0, c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0,
+                   c5 = -1.0 / 3628800.0, c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0,
+                   c8 = 1.0 / 20922789888000.0;
+  const double ps =
+      ((1.0 + s1 * y) + y2 * (s2 + s3 * y)) + y4 * ((s4 + s5 * y) + y2 * (s6 + s7 * y));
+  const double pc =
+      ((1.0 + c1 * y) + y2 * (c2 + c3 * y)) + y4 * (((c4 + c5 * y) + y2 * (c6 + c7 * y)) + y4 * c8);
+  return {d * ps, pc};
+}
+}  // namespace detail
 
 // ---------------------------------------------------------------------------------------------
 // Inline hot path.
 
 inline void BuoySystem::wave_at(double t) const {
   if (t == wave_t_) return;
-  const std::size_t n = p_.sea.components.size();
   // The fixed-step stage times; the step grid's t0 + i dt differs from the last stage time
   // t0 + (i - 1) dt + dt by rounding only, and gets its wave.
   for (std::size_t k = 0; k < 3; ++k) {
     if (std::abs(t - stage_t_[k]) <= 1e-15 * (1.0 + std::abs(t))) {
       wave_eta_ = stage_eta_[k];
-      wave_eta_i_ = wave_rows_.data() + k * n;
+      wave_eta_row_ = k;
       wave_t_ = t;
       return;
     }
   }
-  const Sea& sea = p_.sea;
-  const double ramp = sea.ramp.value(t);
-  double* row = wave_rows_.data() + 3 * n;
-  double eta = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& c = sea.components[i];
-    const double e = ramp * c.amplitude * std::sin(c.omega * t + c.phase);
-    row[i] = e;
-    eta += e;
-  }
-  wave_eta_ = eta;
-  wave_eta_i_ = row;
-  wave_t_ = t;
+  wave_row(t);
 }
 
 inline double BuoySystem::net_force(double t, double z, double v) const {

@@ -5,6 +5,7 @@
 //   void after_fixed_step(double t, State& x);                      // fixed-step re-decision
 //   void check(double t, const State& x) const;                     // throws on runaway
 //   void prepare_fixed_step(double t, double h) const;              // optional, before a step
+//   void prepare_step(double t) const;                    // optional, before an adaptive step
 // An Observer provides
 //   void point(double t, const State& x);   // every accepted point, both sides of every event
 //   void sample(double t, const State& x);  // the uniform output grid (if output_dt > 0)
@@ -116,14 +117,17 @@ class PiStepAdjuster {
   // The step of error `err` > 1 is rejected: shrink (by at most 5), no growth on the next success.
   double decrease_step(double dt, double err, int /*error_order*/) {
     rejected_ = true;
-    return limit(dt * std::max(0.2, safety / std::pow(err, alpha)));
+    return limit(dt * std::max(0.2, safety * std::exp(-alpha * std::log(err))));
   }
-  // Accepted with err <= 1: h_new = h * safety * err^-alpha * err_prev^beta, within [1/5, 10].
+  // Accepted with err <= 1: h_new = h * safety * err^-alpha * err_prev^beta, within [1/5, 10]
+  // (one log and one exp per step: the log of the error is kept for the next).
   double increase_step(double dt, double err, int /*stepper_order*/) {
-    double factor = std::clamp(safety * err_prev_beta_ / std::pow(err, alpha), 0.2, 10.0);
+    const double log_err = std::log(err);
+    double factor =
+        std::clamp(safety * std::exp(beta * log_err_prev_ - alpha * log_err), 0.2, 10.0);
     if (rejected_) factor = std::min(factor, 1.0);
     rejected_ = false;
-    err_prev_beta_ = std::pow(std::max(err, 1e-4), beta);
+    log_err_prev_ = std::max(log_err, log_err_floor);
     return limit(dt * factor);
   }
   [[nodiscard]] bool check_step_size_limit(double dt) const {
@@ -135,7 +139,8 @@ class PiStepAdjuster {
   static constexpr double safety = 0.9, beta = 0.04, alpha = 0.2;
   [[nodiscard]] double limit(double dt) const { return max_dt_ > 0.0 ? std::min(dt, max_dt_) : dt; }
   double max_dt_;
-  double err_prev_beta_ = std::pow(1e-4, beta);  // the first step: Hairer's initial err_prev
+  static constexpr double log_err_floor = -9.210340371976182;  // log(1e-4), Hairer's floor
+  double log_err_prev_ = log_err_floor;                        // and his err_prev of the start
   bool rejected_ = false;
 };
 
@@ -304,6 +309,7 @@ IntegrationStats integrate_adaptive_events(System& sys, State& x, const Integrat
   int n0 = sys.guards(x, t, g0);
 
   while (t < t_end) {
+    if constexpr (requires { sys.prepare_step(t); }) sys.prepare_step(t);
     const auto [ta, tb] = stepper.do_step(rhs);
     ++stats.steps;
     const State& xb = stepper.current_state();
