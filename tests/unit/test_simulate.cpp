@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "wavebuoy/buoy_system.hpp"
@@ -23,6 +24,48 @@ Result run(const Config& c) {
   RunOptions o;
   o.record_timeseries = true;
   return simulate(c, o);
+}
+
+// The adaptive step's rotation (BuoySystem::wave_at after prepare_step): the series to d^15 / d^16
+// is within two ulps of the library's sine and cosine over its whole range.
+TEST(WaveRotation, SmallAngleSinCosMatchesLibm) {
+  auto ulp = [](double x) {
+    return std::nextafter(std::abs(x), std::numeric_limits<double>::infinity()) - std::abs(x);
+  };
+  for (int i = -5000; i <= 5000; ++i) {
+    const double d = 0.5 * i / 5000.0;
+    const detail::SinCos r = detail::small_angle_sincos(d);
+    EXPECT_LE(std::abs(r.s - std::sin(d)), 2.0 * ulp(std::sin(d))) << d;
+    EXPECT_LE(std::abs(r.c - std::cos(d)), 2.0 * ulp(std::cos(d))) << d;
+  }
+}
+
+// With a step base (prepare_step), the wave at times within the step comes from the rotation; it
+// agrees with the exact sine to rounding, for the regular wave and an irregular sea, and falls back
+// to the sine beyond half a radian of phase.
+TEST(WaveRotation, ElevationWithinAStepMatchesTheSine) {
+  Config irregular = table1();
+  irregular.wave.type = WaveType::jonswap;
+  irregular.wave.hs = 1.5;
+  irregular.wave.tp = 6.0;
+  irregular.wave.components = 50;
+  for (const Config& c : {table1(), irregular}) {
+    const BuoyParams p = BuoyParams::from_config(c);
+    BuoySystem exact(p), rotated(p);
+    for (const double t0 : {0.0, 3.7, 59.2}) {
+      rotated.prepare_step(t0);
+      for (const double dt : {0.0, 1e-3, 0.01, 0.05, 0.1, 0.25, 2.0}) {
+        const double t = t0 + dt;
+        double expect = 0.0;
+        for (const auto& w : p.sea.components)
+          expect += w.amplitude * std::sin(w.omega * t + w.phase);
+        // z far below the surface: eta is all that is compared
+        const double a = exact.forces(t, -5.0, 0.0).eta, b = rotated.forces(t, -5.0, 0.0).eta;
+        EXPECT_NEAR(a, expect, 1e-14) << t;
+        EXPECT_NEAR(b, expect, 1e-14) << t;
+      }
+    }
+  }
 }
 
 TEST(Simulate, StartsStuckAtStaticEquilibrium) {
