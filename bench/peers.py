@@ -384,7 +384,7 @@ def numpy_rk4(inertia, gear, threshold, table, z_eq, t_end=T_END):
         f = np_net_force(eta_a, z, v_f)
         w_f = np.where(merge, wm, big_g * v_f)
         tau = cgb * w_f + T_START
-        clutch = big_g * (ig * f + MASS * tau) / denom  # T - T0
+        clutch = big_g * (ig * f + MASS * tau) * inv_denom  # T - T0
         engage = merge & (clutch > 0.0)
         release = up & (clutch <= 0.0)
         rest_fall = rest & (f <= 0.0)

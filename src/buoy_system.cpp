@@ -220,7 +220,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
         x[sx::w] = mg.omega;
         const double F = net_force(t, x[sx::z], mg.v);
         const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
-        if (clutch_force(d, p_.m, F, tau) > 0.0) {
+        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
           mode_ = Mode::coupled;
           count(EventKind::engage);
         }
@@ -409,7 +409,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
         x[sx::w] = mg.omega;
         const double F = net_force(t, x[sx::z], mg.v);
         const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
-        if (clutch_force(d, p_.m, F, tau) > 0.0) {
+        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
           mode_ = Mode::coupled;
           shaft_stopped_ = false;
           count(EventKind::engage);
@@ -428,7 +428,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
       } else {
         const double F = net_force(t, x[sx::z], v);
         const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
-        if (clutch_force(d, p_.m, F, tau) <= 0.0) {
+        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) <= 0.0) {
           mode_ = Mode::free;
           shaft_stopped_ = false;
           count(EventKind::release);
@@ -469,7 +469,8 @@ BuoySystem::Probe BuoySystem::probe(double t, const State& x) const {
     case Mode::coupled: {
       p.omega = d.G * x[sx::v];
       const double F = net_force(t, x[sx::z], x[sx::v]);
-      p.tension = p_.T0 + clutch_force(d, p_.m, F, shaft_torque(d, p.omega, p.load, true));
+      p.tension = p_.T0 + clutch_force(d, p_.m, inv_coupled_mass_, F,
+                                       shaft_torque(d, p.omega, p.load, true));
       break;
     }
     case Mode::sliding:

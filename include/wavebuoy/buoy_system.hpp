@@ -388,7 +388,8 @@ inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
     case Mode::coupled: {
       const double v = x[sx::v];
       const double F = net_force(t, x[sx::z], v);
-      g[0] = clutch_force(d, p_.m, F, shaft_torque(d, d.G * v, load_ ? 1.0 : 0.0, true));
+      g[0] = clutch_force(d, p_.m, inv_coupled_mass_, F,
+                          shaft_torque(d, d.G * v, load_ ? 1.0 : 0.0, true));
       g[1] = v;
       if (!relay_active()) return 2;
       g[2] = load_guard;

@@ -48,9 +48,11 @@ inline double coupled_acceleration(const Drivetrain& d, double inv_coupled_mass,
   return (F - d.G * tau) * inv_coupled_mass;
 }
 
-// MODEL.md §4, coupled: clutch force T - T0 = G (I omega' + tau) = G (I G F + m tau) / (m + I G^2).
-inline double clutch_force(const Drivetrain& d, double m, double F, double tau) {
-  return d.G * (d.inertia * d.G * F + m * tau) / coupled_mass(d, m);
+// MODEL.md §4, coupled: clutch force T - T0 = G (I omega' + tau) = G (I G F + m tau) / (m + I G^2),
+// given 1 / (m + I G^2) as coupled_acceleration is.
+inline double clutch_force(const Drivetrain& d, double m, double inv_coupled_mass, double F,
+                           double tau) {
+  return d.G * (d.inertia * d.G * F + m * tau) * inv_coupled_mass;
 }
 
 // MODEL.md §4, sliding on RPM = L: the load fraction that makes z'' = 0,

@@ -78,7 +78,7 @@ TEST(DrivetrainCoupled, AccelerationAndClutchForceAreConsistent) {
     EXPECT_NEAR((m + d.inertia * d.G * d.G) * a, F - d.G * tau,
                 1e-11 * (std::abs(F) + d.G * std::abs(tau)));
     // Clutch force T - T0 = G (I omega' + tau) with omega' = G a.
-    const double pull = clutch_force(d, m, F, tau);
+    const double pull = clutch_force(d, m, 1.0 / coupled_mass(d, m), F, tau);
     const double expected = d.G * (d.inertia * d.G * a + tau);
     EXPECT_NEAR(pull, expected, 1e-11 * (std::abs(F) + d.G * std::abs(tau)));
     // The buoy's own equation: m a = F - (T - T0).
@@ -101,7 +101,8 @@ TEST(DrivetrainCoupled, Table1Numbers) {
   EXPECT_DOUBLE_EQ(coupled_mass(d, kMass), 240.0);
   EXPECT_NEAR(coupled_acceleration(d, 1.0 / 240.0, 1000.0, tau), -1844.0 / 240.0, 1e-12);
   // Clutch force 20 * (0.1 * 20 * 1000 + 200 * 142.2) / 240 = 2536.67 N.
-  EXPECT_NEAR(clutch_force(d, kMass, 1000.0, tau), 20.0 * (2000.0 + 28440.0) / 240.0, 1e-9);
+  EXPECT_NEAR(clutch_force(d, kMass, 1.0 / 240.0, 1000.0, tau), 20.0 * (2000.0 + 28440.0) / 240.0,
+              1e-9);
 }
 
 TEST(DrivetrainSliding, LoadFractionHoldsTheSpeed) {
