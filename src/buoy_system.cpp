@@ -454,34 +454,6 @@ void BuoySystem::fail_check(double t, const State& x) const {
                      load_ ? "on" : "off"));
 }
 
-BuoySystem::Probe BuoySystem::probe(double t, const State& x) const {
-  const Drivetrain& d = p_.drive;
-  Probe p;
-  p.omega = x[sx::w];
-  p.load = load_ ? 1.0 : 0.0;
-  switch (mode_) {
-    case Mode::stuck:
-      p.tension = p_.T0 + net_force_at_rest(t, x[sx::z]);
-      break;
-    case Mode::free:
-      p.tension = p_.T0;
-      break;
-    case Mode::coupled: {
-      p.omega = d.G * x[sx::v];
-      const double F = net_force(t, x[sx::z], x[sx::v]);
-      p.tension = p_.T0 + clutch_force(d, p_.m, inv_coupled_mass_, F,
-                                       shaft_torque(d, p.omega, p.load, true));
-      break;
-    }
-    case Mode::sliding:
-      p.omega = omega_L_;
-      p.load = sliding_fraction(t, x);
-      p.tension = p_.T0 + d.G * shaft_torque(d, p.omega, p.load, true);
-      break;
-  }
-  return p;
-}
-
 Sample BuoySystem::sample(double t, const State& x) const {
   const Probe p = probe(t, x);
   Sample s;
