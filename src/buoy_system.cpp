@@ -375,8 +375,9 @@ void BuoySystem::prepare_step(double t) const {
   wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the wave at t may now round differently
 }
 
-// MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step.
-void BuoySystem::after_fixed_step(double t, State& x) {
+// MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step (the
+// whole rule; after_fixed_step has already taken the steps where only the relay may switch).
+void BuoySystem::switch_after_fixed_step(double t, State& x) {
   const Drivetrain& d = p_.drive;
   switch (mode_) {
     case Mode::stuck: {
@@ -440,7 +441,7 @@ void BuoySystem::after_fixed_step(double t, State& x) {
       mode_ = Mode::coupled;
       break;
   }
-  set_load(p_.relay.next(load_, to_rpm(x[sx::w])));
+  relay_after_fixed_step(x);
 }
 
 void BuoySystem::fail_check(double t, const State& x) const {

@@ -135,7 +135,8 @@ class BuoySystem {
   // Updates the discrete state and snaps/merges x as the rules say.
   void handle(int guard, double t, State& x);
 
-  // MODEL.md §5, the paper's scheme: re-decide mode and load after a fixed step.
+  // MODEL.md §5, the paper's scheme: re-decide mode and load after a fixed step (inline: the
+  // steps that change nothing but the relay; the rest, out of line, in switch_after_fixed_step).
   void after_fixed_step(double t, State& x);
   // Optional hook of the fixed-step integrator, called before each step from t of size h: the
   // wave at the RK4 stage times t, t + h/2, t + h from one sine/cosine per component (§2).
@@ -167,6 +168,8 @@ class BuoySystem {
   [[nodiscard]] double sliding_fraction(double t, const State& x) const;
   void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }
   [[noreturn]] void fail_check(double t, const State& x) const;
+  void switch_after_fixed_step(double t, State& x);
+  void relay_after_fixed_step(const State& x) { set_load(p_.relay.next(load_, to_rpm(x[sx::w]))); }
   void settle_at_rest(double t, State& x);  // static-friction rule at z' = 0, omega = 0
   void set_load(bool on) {
     if (on != load_) count(on ? EventKind::load_on : EventKind::load_off);
@@ -392,6 +395,34 @@ inline BuoySystem::Probe BuoySystem::probe(double t, const State& x) const {
       break;
   }
   return p;
+}
+
+inline void BuoySystem::after_fixed_step(double t, State& x) {
+  const Drivetrain& d = p_.drive;
+  switch (mode_) {
+    case Mode::free:  // the shaft keeps turning (or stays at rest) and the clutch stays open
+      if ((shaft_stopped_ || x[sx::w] > 0.0) && !(x[sx::v] > 0.0 && d.G * x[sx::v] >= x[sx::w])) {
+        relay_after_fixed_step(x);
+        return;
+      }
+      break;
+    case Mode::coupled: {  // the buoy still rises and the clutch still pulls
+      const double v = x[sx::v];
+      if (v > 0.0) {
+        x[sx::w] = d.G * v;
+        const double F = net_force(t, x[sx::z], v);
+        const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
+        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
+          relay_after_fixed_step(x);
+          return;
+        }
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  switch_after_fixed_step(t, x);
 }
 
 inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
