@@ -375,8 +375,9 @@ void BuoySystem::prepare_step(double t) const {
   wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the wave at t may now round differently
 }
 
-// MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step (the
-// whole rule; after_fixed_step has already taken the steps where only the relay may switch).
+// MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step: the
+// rule for stuck, free and a coupled buoy at rest (after_fixed_step has already taken the moving
+// coupled buoy and the free steps where only the relay may switch).
 void BuoySystem::switch_after_fixed_step(double t, State& x) {
   const Drivetrain& d = p_.drive;
   switch (mode_) {
@@ -420,23 +421,10 @@ void BuoySystem::switch_after_fixed_step(double t, State& x) {
       }
       break;
     }
-    case Mode::coupled: {
-      const double v = x[sx::v];
-      x[sx::w] = d.G * v;
-      if (v <= 0.0) {
-        loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
-        settle_at_rest(t, x);
-      } else {
-        const double F = net_force(t, x[sx::z], v);
-        const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
-        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) <= 0.0) {
-          mode_ = Mode::free;
-          shaft_stopped_ = false;
-          count(EventKind::release);
-        }
-      }
+    case Mode::coupled:  // at rest (after_fixed_step has taken z' > 0)
+      loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
+      settle_at_rest(t, x);
       break;
-    }
     case Mode::sliding:  // not used by the fixed-step scheme: its relay chatters instead
       mode_ = Mode::coupled;
       break;

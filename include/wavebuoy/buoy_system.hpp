@@ -136,7 +136,8 @@ class BuoySystem {
   void handle(int guard, double t, State& x);
 
   // MODEL.md §5, the paper's scheme: re-decide mode and load after a fixed step (inline: the
-  // steps that change nothing but the relay; the rest, out of line, in switch_after_fixed_step).
+  // coupled mode and the free steps that change nothing but the relay; the rest, out of line, in
+  // switch_after_fixed_step).
   void after_fixed_step(double t, State& x);
   // Optional hook of the fixed-step integrator, called before each step from t of size h: the
   // wave at the RK4 stage times t, t + h/2, t + h from one sine/cosine per component (§2).
@@ -237,27 +238,6 @@ class BuoySystem {
   mutable std::array<double, scratch_rows> scratch_inline_{};
   mutable std::vector<double> scratch_heap_;
 };
-
-namespace detail {
-// sin(d) and cos(d) for |d| <= 1/2 by their Taylor series to d^15 and d^16 (truncation below
-// 5e-20 relative), in Estrin's scheme: a rotation by a fraction of a step's phase.
-struct SinCos {
-  double s, c;
-};
-inline SinCos small_angle_sincos(double d) {
-  const double y = d * d, y2 = y * y, y4 = y2 * y2;
-  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
-                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
-  constexpr double c1 = -1.0 / 2.0, c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0,
-                   c5 = -1.0 / 3628800.0, c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0,
-                   c8 = 1.0 / 20922789888000.0;
-  const double ps =
-      ((1.0 + s1 * y) + y2 * (s2 + s3 * y)) + y4 * ((s4 + s5 * y) + y2 * (s6 + s7 * y));
-  const double pc =
-      ((1.0 + c1 * y) + y2 * (c2 + c3 * y)) + y4 * (((c4 + c5 * y) + y2 * (c6 + c7 * y)) + y4 * c8);
-  return {d * ps, pc};
-}
-}  // namespace detail
 
 // ---------------------------------------------------------------------------------------------
 // Inline hot path.
@@ -406,18 +386,23 @@ inline void BuoySystem::after_fixed_step(double t, State& x) {
         return;
       }
       break;
-    case Mode::coupled: {  // the buoy still rises and the clutch still pulls
+    case Mode::coupled: {
       const double v = x[sx::v];
-      if (v > 0.0) {
-        x[sx::w] = d.G * v;
-        const double F = net_force(t, x[sx::z], v);
-        const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
-        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
-          relay_after_fixed_step(x);
-          return;
-        }
+      x[sx::w] = d.G * v;
+      if (v <= 0.0) {  // the buoy came to rest: the static-friction rule, out of line
+        switch_after_fixed_step(t, x);
+        return;
       }
-      break;
+      // The shaft runs ahead once the clutch force falls to zero.
+      const double F = net_force(t, x[sx::z], v);
+      const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
+      if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) <= 0.0) {
+        mode_ = Mode::free;
+        shaft_stopped_ = false;
+        count(EventKind::release);
+      }
+      relay_after_fixed_step(x);
+      return;
     }
     default:
       break;

@@ -65,4 +65,26 @@ struct Sea {
   }
 };
 
+namespace detail {
+// sin(d) and cos(d) for |d| <= 1/2 by their Taylor series to d^15 and d^16 (truncation below
+// 5e-20 relative), in Estrin's scheme (MODEL.md §2: the wave within an adaptive step is a rotation
+// of its phase at the step's start by d).
+struct SinCos {
+  double s, c;
+};
+inline SinCos small_angle_sincos(double d) {
+  const double y = d * d, y2 = y * y, y4 = y2 * y2;
+  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
+                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
+  constexpr double c1 = -1.0 / 2.0, c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0,
+                   c5 = -1.0 / 3628800.0, c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0,
+                   c8 = 1.0 / 20922789888000.0;
+  const double ps =
+      ((1.0 + s1 * y) + y2 * (s2 + s3 * y)) + y4 * ((s4 + s5 * y) + y2 * (s6 + s7 * y));
+  const double pc =
+      ((1.0 + c1 * y) + y2 * (c2 + c3 * y)) + y4 * (((c4 + c5 * y) + y2 * (c6 + c7 * y)) + y4 * c8);
+  return {d * ps, pc};
+}
+}  // namespace detail
+
 }  // namespace wavebuoy
