@@ -5,10 +5,10 @@
 
 #include <vector>
 
-#include "wavebuoy/batch.hpp"
-#include "wavebuoy/buoy_system.hpp"
-#include "wavebuoy/config.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/run/batch.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-#include "wavebuoy/optimize.hpp"
+#include "wavebuoy/study/optimize.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@ electrical power of each run:
    RK4, dt = 0.02 s), timed around the subprocess;
 2. a vectorised NumPy RK4 (one lane per case, single-threaded NumPy): the same hybrid scheme as
    wavebuoy's rk4 path (mode and load held through the four stages of a step and re-decided
-   after it, src/buoy_system.cpp ``after_fixed_step``), with the same floating-point expressions,
+   after it, src/model/buoy_system.cpp ``after_fixed_step``), with the same floating-point expressions,
    the same wave rotation at the stage times and the same force cache effect, so that it should
    reproduce wavebuoy's CSV to rounding (it does, see the report);
 3. a plain ``scipy.integrate.solve_ivp`` loop, one case at a time: Dormand-Prince RK45 with the
@@ -87,7 +87,7 @@ SPROCKET, CHAIN = 0.05, 1.0
 K_P = 16.6
 HYSTERESIS = 0.0
 
-# Derived constants, spelled as in src/buoy_system.cpp / include/wavebuoy/*.hpp so that the
+# Derived constants, spelled as in src/model/buoy_system.cpp / include/wavebuoy/*.hpp so that the
 # rounding is the same.
 PI = math.pi
 THIRD = 1.0 / 3.0
@@ -118,7 +118,7 @@ PSI_C = [1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5040.0, 1.0 / 40
 
 
 def tidy(value):
-    """Grid value rounded to 15 significant digits, as wavebuoy sweep does (src/sweep.cpp)."""
+    """Grid value rounded to 15 significant digits, as wavebuoy sweep does (src/study/sweep.cpp)."""
     return float(f"{value:.15g}")
 
 
@@ -150,7 +150,7 @@ def case_key(inertia, gear, threshold):
 
 
 # ---------------------------------------------------------------------------------------------
-# Hydrodynamics (MODEL.md §3; include/wavebuoy/hydro.hpp), scalar versions for SciPy
+# Hydrodynamics (MODEL.md §3; include/wavebuoy/model/hydro.hpp), scalar versions for SciPy
 
 
 def equilibrium_height():

@@ -1,4 +1,4 @@
-// libFuzzer target for the configuration loader (include/wavebuoy/config.hpp).
+// libFuzzer target for the configuration loader (include/wavebuoy/config/config.hpp).
 //
 // Any input must either load and build, or be rejected with wavebuoy::ConfigError. Everything
 // else is a finding: another exception type (it escapes and aborts), a crash, a sanitizer report,
@@ -14,7 +14,7 @@
 #include <string>
 #include <string_view>
 
-#include "wavebuoy/config.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
 
 namespace {

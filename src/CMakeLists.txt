@@ -1,53 +1,75 @@
-add_library(wavebuoy_core
-  config.cpp
-  hydro.cpp
-  waves.cpp
-  buoy_system.cpp
-  simulate.cpp
-  summary.cpp
-  bench_system.cpp
-  bench.cpp
-  io.cpp
-  calibrate.cpp
-  sweep.cpp
-  problem.cpp
-  optimize.cpp
-  study.cpp
-  batch.cpp
-  batch_kernel_baseline.cpp
-  batch_kernel_avx2.cpp
-  spectra.cpp
-  ndbc.cpp
-  matrix.cpp
+# Two libraries, by layer (README "Layout"):
+#   wavebuoy::model   the physics and one run: model/ (pieces, hybrid systems, integrators), sea/
+#                     (spectra, records, NDBC), config/ (schema, TOML/JSON, validation), run/
+#                     (simulate, summary, bench, SIMD batch) and io/. Links no optimizer.
+#   wavebuoy::design  studies above it: study/ (evaluation engine, problem, sweep, optimize,
+#                     pareto, matrix and AEP, calibrate, study paper); links NLopt, pagmo, Eigen.
+#   wavebuoy::core    both (what the program, the Python package and most users link).
+add_library(wavebuoy_model
+  model/waves.cpp
+  model/hydro.cpp
+  model/buoy_system.cpp
+  model/bench_system.cpp
+  sea/spectra.cpp
+  sea/ndbc.cpp
+  config/config.cpp
+  run/simulate.cpp
+  run/summary.cpp
+  run/bench.cpp
+  run/batch.cpp
+  run/batch_kernel_baseline.cpp
+  run/batch_kernel_avx2.cpp
+  io/io.cpp
 )
-add_library(wavebuoy::core ALIAS wavebuoy_core)
-set_target_properties(wavebuoy_core PROPERTIES EXPORT_NAME core OUTPUT_NAME wavebuoy
+add_library(wavebuoy::model ALIAS wavebuoy_model)
+set_target_properties(wavebuoy_model PROPERTIES EXPORT_NAME model OUTPUT_NAME wavebuoy_model
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_include_directories(wavebuoy_core PUBLIC
+target_include_directories(wavebuoy_model PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(wavebuoy_core PUBLIC cxx_std_20)
-target_link_libraries(wavebuoy_core
+target_compile_features(wavebuoy_model PUBLIC cxx_std_20)
+target_link_libraries(wavebuoy_model
   PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_options(wavebuoy_model PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
+
+add_library(wavebuoy_design
+  study/engine.cpp
+  study/problem.cpp
+  study/sweep.cpp
+  study/optimize.cpp
+  study/study.cpp
+  study/matrix.cpp
+  study/calibrate.cpp
+)
+add_library(wavebuoy::design ALIAS wavebuoy_design)
+set_target_properties(wavebuoy_design PROPERTIES EXPORT_NAME design OUTPUT_NAME wavebuoy_design
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(wavebuoy_design PUBLIC wavebuoy_model
+  PRIVATE fmt::fmt NLopt::nlopt Eigen3::Eigen Pagmo::pagmo)
+target_compile_options(wavebuoy_design PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
+
+add_library(wavebuoy_core INTERFACE)
+add_library(wavebuoy::core ALIAS wavebuoy_core)
+set_target_properties(wavebuoy_core PROPERTIES EXPORT_NAME core)
+target_link_libraries(wavebuoy_core INTERFACE wavebuoy_model wavebuoy_design)
+
 # The paper's prototype measurements, compiled in (data/prototype_measurements.csv).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/data/prototype_measurements.csv)
 file(READ ${PROJECT_SOURCE_DIR}/data/prototype_measurements.csv WAVEBUOY_PROTOTYPE_CSV)
-configure_file(prototype_data.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/prototype_data.inc @ONLY)
-target_include_directories(wavebuoy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(wavebuoy_core PRIVATE NLopt::nlopt Eigen3::Eigen Pagmo::pagmo)
-target_compile_options(wavebuoy_core PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
+configure_file(study/prototype_data.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/prototype_data.inc @ONLY)
+target_include_directories(wavebuoy_design PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 configure_file(${PROJECT_SOURCE_DIR}/include/wavebuoy/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wavebuoy)
-install(TARGETS wavebuoy_core EXPORT wavebuoyTargets
+install(TARGETS wavebuoy_model wavebuoy_design wavebuoy_core EXPORT wavebuoyTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The batch kernel is compiled twice and chosen at run time (batch_kernel.hpp): AVX2 where the
 # CPU has it. -mavx2 without -mfma: no contraction, the same results as the baseline build.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  set_source_files_properties(run/batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
 endif()

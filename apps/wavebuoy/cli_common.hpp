@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "wavebuoy/config.hpp"
+#include "wavebuoy/config/config.hpp"
 
 namespace wavebuoy::cli {
 

@@ -10,8 +10,8 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
-#include "wavebuoy/bench.hpp"
-#include "wavebuoy/io.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/run/bench.hpp"
 
 namespace wavebuoy::cli {
 

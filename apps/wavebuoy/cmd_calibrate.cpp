@@ -7,7 +7,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "wavebuoy/calibrate.hpp"
+#include "wavebuoy/study/calibrate.hpp"
 
 namespace wavebuoy::cli {
 

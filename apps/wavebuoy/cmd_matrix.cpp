@@ -17,10 +17,10 @@
 #include "mpi_transport.hpp"
 #include "plot.hpp"
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/matrix.hpp"
-#include "wavebuoy/ndbc.hpp"
-#include "wavebuoy/sweep.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/sea/ndbc.hpp"
+#include "wavebuoy/study/matrix.hpp"
+#include "wavebuoy/study/sweep.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace wavebuoy::cli {

@@ -10,10 +10,10 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/matrix.hpp"
-#include "wavebuoy/ndbc.hpp"
-#include "wavebuoy/optimize.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/sea/ndbc.hpp"
+#include "wavebuoy/study/matrix.hpp"
+#include "wavebuoy/study/optimize.hpp"
 
 namespace wavebuoy::cli {
 

@@ -8,8 +8,8 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy::cli {
 

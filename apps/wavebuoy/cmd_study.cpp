@@ -13,8 +13,8 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/study.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/study/study.hpp"
 
 namespace wavebuoy::cli {
 

@@ -16,8 +16,8 @@
 #include "commands.hpp"
 #include "mpi_transport.hpp"
 #include "plot.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/sweep.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy::cli {
 

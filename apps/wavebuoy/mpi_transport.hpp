@@ -3,7 +3,7 @@
 // the process was started by an MPI launcher, so a plain `wavebuoy` run never touches MPI.
 #pragma once
 
-#include "wavebuoy/sweep.hpp"
+#include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy::cli {
 

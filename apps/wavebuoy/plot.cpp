@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io.hpp"
+#include "wavebuoy/io/io.hpp"
 
 namespace wavebuoy::cli {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy::cli {
 

@@ -24,15 +24,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wavebuoy/bench.hpp"
-#include "wavebuoy/calibrate.hpp"
-#include "wavebuoy/config.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/matrix.hpp"
-#include "wavebuoy/optimize.hpp"
-#include "wavebuoy/simulate.hpp"
-#include "wavebuoy/sweep.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/run/bench.hpp"
+#include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/study/calibrate.hpp"
+#include "wavebuoy/study/matrix.hpp"
+#include "wavebuoy/study/optimize.hpp"
+#include "wavebuoy/study/sweep.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace py = pybind11;

@@ -14,8 +14,8 @@
 #include <string>
 
 #include "cli_harness.hpp"
-#include "wavebuoy/config.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include <wavebuoy/config.hpp>
+#include <wavebuoy/config/config.hpp>
 #include <wavebuoy/version.hpp>
 
 int main() {

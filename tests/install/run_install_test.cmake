@@ -32,7 +32,7 @@ endif()
 # 1. Install.
 run("cmake --install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}" ${config_args})
 file(GLOB_RECURSE package_config "${prefix}/*/wavebuoyConfig.cmake")
-if(NOT package_config OR NOT EXISTS "${prefix}/include/wavebuoy/config.hpp"
+if(NOT package_config OR NOT EXISTS "${prefix}/include/wavebuoy/config/config.hpp"
    OR NOT EXISTS "${prefix}/include/wavebuoy/version.hpp")
   message(FATAL_ERROR "[install test] the install under ${prefix} lacks wavebuoyConfig.cmake "
                       "or the headers")

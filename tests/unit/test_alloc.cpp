@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "wavebuoy/config.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace {
 std::atomic<long> allocations{0};

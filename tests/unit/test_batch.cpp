@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "batch_kernel.hpp"  // src/: the kernel itself
-#include "wavebuoy/batch.hpp"
+#include "wavebuoy/run/batch.hpp"
 
 namespace wavebuoy {
 namespace {

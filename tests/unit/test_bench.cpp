@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "wavebuoy/bench.hpp"
-#include "wavebuoy/config.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/run/bench.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
 namespace {

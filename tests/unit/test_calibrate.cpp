@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
-#include "wavebuoy/bench.hpp"
-#include "wavebuoy/calibrate.hpp"
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/bench.hpp"
+#include "wavebuoy/study/calibrate.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "wavebuoy/config.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
 
 namespace wavebuoy {

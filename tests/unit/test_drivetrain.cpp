@@ -13,11 +13,11 @@
 
 #include <gtest/gtest.h>
 
-#include "wavebuoy/buoy_system.hpp"
-#include "wavebuoy/config.hpp"
-#include "wavebuoy/drivetrain.hpp"
-#include "wavebuoy/integrate.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/model/drivetrain.hpp"
+#include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "wavebuoy/hydro.hpp"
-#include "wavebuoy/waves.hpp"
+#include "wavebuoy/model/hydro.hpp"
+#include "wavebuoy/model/waves.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/integrate.hpp"
+#include "wavebuoy/model/integrate.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io.hpp"
+#include "wavebuoy/io/io.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/matrix.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/study/matrix.hpp"
 
 namespace {
 

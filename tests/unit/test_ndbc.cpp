@@ -5,8 +5,8 @@
 #include <string>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/ndbc.hpp"
-#include "wavebuoy/spectra.hpp"
+#include "wavebuoy/sea/ndbc.hpp"
+#include "wavebuoy/sea/spectra.hpp"
 
 namespace {
 

@@ -9,8 +9,9 @@
 #include <thread>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/optimize.hpp"
-#include "wavebuoy/sweep.hpp"
+#include "wavebuoy/study/engine.hpp"
+#include "wavebuoy/study/optimize.hpp"
+#include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -6,10 +6,10 @@
 #include <limits>
 #include <string>
 
-#include "wavebuoy/buoy_system.hpp"
-#include "wavebuoy/config.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -8,11 +8,11 @@
 #include <numbers>
 #include <string>
 
-#include "wavebuoy/buoy_system.hpp"
-#include "wavebuoy/config.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/simulate.hpp"
-#include "wavebuoy/spectra.hpp"
+#include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/sea/spectra.hpp"
 
 namespace {
 

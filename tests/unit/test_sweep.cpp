@@ -7,8 +7,8 @@
 #include <string>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io.hpp"
-#include "wavebuoy/sweep.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "wavebuoy/config.hpp"
-#include "wavebuoy/simulate.hpp"
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
 namespace {

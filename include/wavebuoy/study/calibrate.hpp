@@ -1,0 +1,124 @@
+// Calibration of the prototype's unknown parameters against motion-platform measurements
+// (MODEL.md §7), and prediction of held-out experiments. The optimizer sees a problem with
+// bounds() and fitness(x), as pagmo's user-defined problems do.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wavebuoy/config/config.hpp"
+
+namespace wavebuoy {
+
+// One bench experiment: platform amplitude and frequency, flywheel inertia, and what was measured.
+struct Experiment {
+  std::string name;
+  double amplitude_m = 0.0;
+  double frequency_hz = 0.0;
+  double inertia_kgm2 = 0.0;
+  std::optional<double> mean_power_w;
+  std::optional<double> mean_rpm;
+  int line = 0;  // in the file it was read from
+};
+
+// CSV with a header line naming name, amplitude_m, frequency_hz, inertia_kgm2, mean_power_w,
+// mean_rpm (any order; '#' lines are comments; an empty cell = not measured). Throws ConfigError
+// with file:line:column for bad content and IoError if unreadable.
+std::vector<Experiment> read_experiments(const std::string& path);
+std::vector<Experiment> parse_experiments(std::string_view csv, const std::string& origin);
+// The paper's measurements (data/prototype_measurements.csv, compiled in).
+std::vector<Experiment> paper_experiments();
+const char* paper_experiments_csv();
+
+// A fitted parameter: a real config key, or "transmission" = G = n GR / r (fitted through
+// pto.gear_ratio with n and r kept). Bounds are in the key's units.
+struct FitParameter {
+  std::string key;
+  double lower = 0.0;
+  double upper = 0.0;
+};
+// "transmission,generator.power_constant=5:50,pto.friction": defaults bounds where not given.
+std::vector<FitParameter> parse_fit_list(std::string_view list);
+void apply_parameter(Config& config, const std::string& key, double value);
+double read_parameter(const Config& config, const std::string& key);
+
+// The prototype's set-up on top of the defaults, as --set assignments: double chain loop n = 4,
+// motion rectifier, load on the up-stroke only (the relay used RPM and platform position), and a
+// light drivetrain (start torque 0.05 N m, friction 0.01 N m s: the paper reports that the
+// electrical load torque is much greater than the mechanical friction; its Table 1 values are the
+// simulation's, not the prototype's).
+const std::vector<std::string>& prototype_overrides();
+Config prototype_config();
+
+// What the model predicts for one experiment: mean power and RPM over the steady state (cycles
+// 10 to 20 of the platform motion).
+struct Prediction {
+  double mean_power_w = 0.0;
+  double mean_rpm = 0.0;
+  double peak_tension_n = 0.0;
+};
+Prediction predict(const Config& base, const Experiment& experiment);
+// The configuration of an experiment's run (platform, inertia, duration and window set).
+Config experiment_config(const Config& base, const Experiment& experiment);
+
+// Least-squares problem: relative residuals (predicted - measured) / measured of every measured
+// quantity of every experiment, over the parameters mapped to [0, 1] (log scale for positive
+// bounds).
+class CalibrationProblem {
+ public:
+  CalibrationProblem(Config base, std::vector<Experiment> experiments,
+                     std::vector<FitParameter> parameters);
+  [[nodiscard]] std::pair<std::vector<double>, std::vector<double>> bounds() const;
+  [[nodiscard]] std::vector<double> fitness(const std::vector<double>& x) const;  // {cost}
+  [[nodiscard]] std::vector<double> residuals(const std::vector<double>& x) const;
+  [[nodiscard]] Config configure(const std::vector<double>& x) const;
+  [[nodiscard]] std::vector<double> to_unit(const std::vector<double>& values) const;
+  [[nodiscard]] std::vector<double> from_unit(const std::vector<double>& x) const;
+  [[nodiscard]] std::size_t residual_count() const;
+  [[nodiscard]] const std::vector<FitParameter>& parameters() const { return parameters_; }
+  [[nodiscard]] const std::vector<Experiment>& experiments() const { return experiments_; }
+
+ private:
+  Config base_;
+  std::vector<Experiment> experiments_;
+  std::vector<FitParameter> parameters_;
+};
+
+struct CalibrationResult {
+  std::vector<FitParameter> parameters;
+  std::vector<double> values;           // fitted, in the keys' units
+  std::vector<Prediction> predictions;  // per experiment, at the fit
+  std::vector<double> residuals;        // relative, in the order of CalibrationProblem
+  double cost = 0.0;                    // sum of squared relative residuals
+  std::size_t evaluations = 0;
+  std::vector<double> singular_values;  // of the residual Jacobian in unit coordinates
+  bool identifiable = true;
+  std::string identifiability_note;  // why not, when not
+  Config config;                     // the calibrated configuration
+};
+
+// NLopt BOBYQA from several deterministic starts within the bounds, then the Jacobian's singular
+// values for identifiability (fewer residuals than parameters, or a condition number above 1e6).
+CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& experiments,
+                            const std::vector<FitParameter>& parameters);
+
+// `validate`: calibrate G (= n GR / r) and K_P on the first experiment, predict every experiment
+// with the fit. Throws ConfigError for fewer than 2 experiments.
+struct Validation {
+  std::vector<Experiment> experiments;
+  std::vector<FitParameter> parameters;
+  CalibrationResult fit;
+  std::vector<Prediction> predictions;  // one per experiment
+  nlohmann::json json;  // `validate --json`: calibrated_on, calibration, experiments, ratios
+};
+Validation validate_prototype(const Config& base, std::vector<Experiment> experiments);
+
+nlohmann::json calibration_to_json(const CalibrationResult& result,
+                                   const std::vector<Experiment>& experiments);
+
+}  // namespace wavebuoy

@@ -1,0 +1,210 @@
+// MODEL.md §5 (the paper's RK4) for four runs at once, across SIMD lanes. The lanes do exactly the
+// floating-point operations of BuoySystem's fast path (buoy_system.hpp: net_force, operator()) and
+// of Boost.Odeint's runge_kutta4_classic, in the same order, so every lane's result is bit-for-bit
+// the one simulate() gives; each run keeps its own discrete state, switching rules and observer.
+#include "wavebuoy/run/batch.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include "batch_kernel.hpp"
+#include "run_window.hpp"
+#include "simulate_detail.hpp"
+#include "wavebuoy/model/integrate.hpp"
+
+namespace wavebuoy {
+
+// BuoySystem's constants and discrete state for the kernel (batch_kernel.hpp), read as its friend.
+class BuoyLanes {
+ public:
+  static constexpr std::size_t lanes = batch_kernel::lanes;
+  explicit BuoyLanes(const std::array<BuoySystem*, lanes>& sys) : sys_(sys) {
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const BuoySystem& s = *sys[l];
+      const Drivetrain& d = s.p_.drive;
+      k_.R[l] = s.p_.R;
+      k_.sphere[l] = hydro::sphere_volume(s.p_.R);
+      k_.pi_rr[l] = hydro::pi * s.p_.R * s.p_.R;
+      k_.rho_g[l] = s.rho_g_;
+      k_.weight[l] = s.weight_;
+      k_.fk_scale[l] = s.fk_scale_;
+      k_.drag_scale[l] = s.drag_scale_;
+      k_.inv_m[l] = s.inv_m_;
+      k_.inv_inertia[l] = s.inv_inertia_;
+      k_.inv_coupled_mass[l] = s.inv_coupled_mass_;
+      k_.k[l] = s.k0_;
+      k_.T0[l] = s.p_.T0;
+      k_.G[l] = d.G;
+      k_.inertia[l] = d.inertia;
+      k_.friction[l] = d.friction;
+      k_.back[l] = d.back_torque;
+      k_.start[l] = d.start_torque;
+      k_.fk_on[l] = s.p_.froude_krylov ? -1 : 0;
+    }
+  }
+
+  // One step of every lane from t: the wave at the stage times, the discrete state, the start
+  // force (BuoySystem::net_force, usually its cached value from the switching rules), the kernel.
+  void step(double t, double h, double (&x)[batch_kernel::state_size][lanes]) {
+    batch_kernel::StepState st;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      BuoySystem& s = *sys_[l];
+      s.prepare_fixed_step(t, h);
+      const Mode mode = s.mode_;
+      if (mode == Mode::sliding) throw std::logic_error("batch: sliding in the fixed-step scheme");
+      st.stuck[l] = mode == Mode::stuck ? -1 : 0;
+      st.free[l] = mode == Mode::free ? -1 : 0;
+      st.coupled[l] = mode == Mode::coupled ? -1 : 0;
+      st.spinning[l] = mode == Mode::free && !s.shaft_stopped_ ? -1 : 0;
+      st.c[l] = s.load_ ? 1.0 : 0.0;
+      for (std::size_t k = 0; k < 3; ++k) st.stage_eta[k][l] = s.stage_eta_[k];
+      st.start_force[l] = s.net_force(t, x[sx::z][l], mode == Mode::stuck ? 0.0 : x[sx::v][l]);
+    }
+    step_(k_, st, x, h);
+  }
+
+ private:
+  std::array<BuoySystem*, lanes> sys_;
+  batch_kernel::Constants k_{};
+  batch_kernel::StepFn step_ = batch_kernel::best_step();
+};
+
+namespace {
+
+using Observer = detail::WindowObserver<BuoySystem, BuoyState>;
+
+struct Lane {
+  const Config* config;
+  BuoySystem sys;
+  BuoyState x;
+  detail::RunWindow window;
+  std::array<double, 2> marks;
+  IntegrationOptions opt;
+  Observer obs;
+  IntegrationStats stats;
+
+  Lane(const Config& c, BuoyParams params)
+      : config(&c),
+        sys(std::move(params)),
+        x(sys.initial_state()),
+        window(detail::run_window(c)),
+        marks{window.start, window.end},
+        obs(sys, window.start, window.end, nullptr, sx::v) {
+    opt.t0 = 0.0;
+    opt.t1 = window.duration;
+    opt.dt = std::min(c.sim.dt, window.duration);
+    opt.marks = marks;
+  }
+  Lane(const Lane&) = delete;
+  Lane& operator=(const Lane&) = delete;
+};
+
+constexpr std::size_t lanes = BuoyLanes::lanes;
+
+// Four runs of the same step grid through integrate_fixed_rk4's loop, the RK4 steps on lanes.
+void integrate_lanes(const std::array<Lane*, lanes>& ls) {
+  std::array<BuoySystem*, lanes> sys{};
+  for (std::size_t l = 0; l < lanes; ++l) sys[l] = &ls[l]->sys;
+  BuoyLanes lanes_of(sys);
+  const detail::FixedGrid grid(ls[0]->opt);  // the lanes share t0, t1 and dt
+  std::array<std::optional<detail::MarkCursor>, lanes> marks;
+  std::array<IntegrationStats, lanes> stats{};
+  for (std::size_t l = 0; l < lanes; ++l) {
+    marks[l].emplace(ls[l]->opt);
+    ls[l]->obs.point(grid.t0, ls[l]->x);
+    marks[l]->report(grid.t0, ls[l]->x, ls[l]->obs);
+  }
+  double x[batch_kernel::state_size][lanes];
+  for (std::size_t i = 1; i <= grid.n; ++i) {
+    const double t_prev = grid.t_prev(i), t = grid.t(i), h = grid.h(i);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = ls[l]->x[j];
+    }
+    lanes_of.step(t_prev, h, x);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      Lane& lane = *ls[l];
+      for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
+      detail::after_fixed_step(lane.sys, lane.x, grid, i, t, lane.obs, *marks[l], stats[l]);
+    }
+  }
+  for (std::size_t l = 0; l < lanes; ++l) {
+    stats[l].rhs_evaluations = 4 * stats[l].steps;
+    ls[l]->stats = stats[l];
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// The configuration parts of batchable(); the rest is BuoyParams::has_fast_path().
+bool fixed_step_threshold(const Config& c) {
+  return c.sim.scheme == Scheme::rk4 && c.control.policy == LoadPolicy::threshold;
+}
+
+}  // namespace
+
+bool batchable(const Config& c) {
+  return fixed_step_threshold(c) && BuoyParams::from_config(c).has_fast_path();
+}
+
+std::vector<Summary> simulate_summaries(std::span<const Config> configs) {
+  std::vector<Summary> out(configs.size());
+  std::vector<std::size_t> order;                                 // the batchable cases
+  std::vector<std::optional<BuoyParams>> params(configs.size());  // derived once per case
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    detail::check_buoy_policy(configs[i]);
+    if (!fixed_step_threshold(configs[i])) {
+      out[i] = simulate(configs[i]).summary;
+      continue;
+    }
+    BuoyParams p = BuoyParams::from_config(configs[i]);
+    if (p.has_fast_path()) {
+      params[i] = std::move(p);
+      order.push_back(i);
+    } else {
+      out[i] = detail::simulate_params(configs[i], std::move(p), {}).summary;
+    }
+  }
+  // Lanes share the step grid: group by (duration, dt), stably, so the grouping is fixed.
+  auto grid_key = [&](std::size_t i) {
+    return std::pair{configs[i].sim.duration, configs[i].sim.dt};
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return grid_key(a) < grid_key(b); });
+  std::size_t k = 0;
+  while (k < order.size()) {
+    std::size_t end = k + 1;
+    while (end < order.size() && end - k < lanes && grid_key(order[end]) == grid_key(order[k])) {
+      ++end;
+    }
+    // Empty lanes repeat the group's first case; their results are dropped.
+    std::array<std::unique_ptr<Lane>, lanes> owned;
+    std::array<Lane*, lanes> ls{};
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const std::size_t i = order[k + l < end ? k + l : k];
+      owned[l] = std::make_unique<Lane>(configs[i], *params[i]);
+      ls[l] = owned[l].get();
+    }
+    integrate_lanes(ls);
+    for (std::size_t l = 0; k + l < end; ++l) {
+      const Lane& lane = *ls[l];
+      Summary& s = out[order[k + l]];
+      detail::fill_window_summary<detail::BuoyIdx>(s, lane.obs, lane.sys.params().drive,
+                                                   *lane.config, lane.window.start, lane.window.end,
+                                                   lane.stats);
+      s.events = lane.sys.event_counts();
+      detail::finish_summary(*lane.config, lane.sys, lane.obs.peak_speed(), s);
+    }
+    k = end;
+  }
+  return out;
+}
+
+}  // namespace wavebuoy

@@ -1,0 +1,211 @@
+// MODEL.md §7: one run of the prototype bench, its summary (the outputs of §6 that apply), the
+// tension-record reader and the bench reports.
+#include "wavebuoy/run/bench.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <string_view>
+
+#include "run_window.hpp"
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/model/bench_system.hpp"
+#include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/version.hpp"
+
+namespace wavebuoy {
+
+namespace {
+
+std::string_view trim_view(std::string_view s) {
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (!s.empty() && space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && space(s.back())) s.remove_suffix(1);
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
+  return s;
+}
+
+std::vector<std::string_view> split_csv(std::string_view line) {
+  std::vector<std::string_view> cells;
+  for (;;) {
+    const auto comma = line.find(',');
+    cells.push_back(trim_view(line.substr(0, comma)));
+    if (comma == std::string_view::npos) break;
+    line.remove_prefix(comma + 1);
+  }
+  return cells;
+}
+
+// The state layout for the shared window summary.
+struct BenchIdx {
+  static constexpr std::size_t e_abs = bx::e_abs, q_cw2 = bx::q_cw2, q_w2 = bx::q_w2, q_w = bx::q_w,
+                               q_tension = bx::q_tension, q_load = bx::q_load;
+};
+
+const char* rectifier_name(Rectifier r) {
+  return r == Rectifier::both ? "both" : "single";
+}
+
+const char* policy_name(LoadPolicy p) {
+  switch (p) {
+    case LoadPolicy::threshold:
+      return "threshold";
+    case LoadPolicy::threshold_upstroke:
+      return "threshold_upstroke";
+    case LoadPolicy::always:
+      break;
+  }
+  return "always";
+}
+
+}  // namespace
+
+TensionRecord read_tension_csv(const std::string& path) {
+  const std::string text = read_file(path);
+  TensionRecord rec;
+  const auto fail = [&](int line, const std::string& msg) -> ConfigError {
+    return ConfigError(SourceLocation{path, line, 0}, "", msg);
+  };
+  std::size_t col_t = 0, col_T = 0, needed = 0;
+  bool have_header = false;
+  int line_no = 0;
+  int last_line = 0;
+  std::string_view rest(text);
+  while (!rest.empty()) {
+    const auto nl = rest.find('\n');
+    const std::string_view raw = rest.substr(0, nl);
+    rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
+    ++line_no;
+    if (trim_view(raw).empty()) continue;
+    const std::vector<std::string_view> cells = split_csv(raw);
+    if (!have_header) {
+      const auto find = [&](std::string_view name) {
+        return static_cast<std::size_t>(std::find(cells.begin(), cells.end(), name) -
+                                        cells.begin());
+      };
+      col_t = find("t");
+      col_T = find("tension");
+      if (col_t == cells.size() || col_T == cells.size()) {
+        throw fail(line_no, fmt::format("the header must name the columns 't' and 'tension' "
+                                        "(missing '{}')",
+                                        col_t == cells.size() ? "t" : "tension"));
+      }
+      needed = std::max(col_t, col_T) + 1;
+      have_header = true;
+      continue;
+    }
+    if (cells.size() < needed) {
+      throw fail(line_no,
+                 fmt::format("expected at least {} columns, got {}", needed, cells.size()));
+    }
+    const auto number = [&](std::size_t col, const char* name) {
+      const std::string_view cell = cells[col];
+      double v = 0.0;
+      const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+      if (res.ec != std::errc() || res.ptr != cell.data() + cell.size()) {
+        throw fail(line_no, fmt::format("column '{}': '{}' is not a number", name, cell));
+      }
+      if (!std::isfinite(v)) {
+        throw fail(line_no, fmt::format("column '{}': value '{}' is not finite", name, cell));
+      }
+      return v;
+    };
+    const double t = number(col_t, "t");
+    const double T = number(col_T, "tension");
+    if (!rec.t.empty() && !(t > rec.t.back())) {
+      throw fail(line_no, fmt::format("t = {} is not after the previous sample (t = {}): t must be "
+                                      "strictly increasing",
+                                      t, rec.t.back()));
+    }
+    rec.t.push_back(t);
+    rec.tension.push_back(T);
+    last_line = line_no;
+  }
+  if (!have_header) throw fail(std::max(line_no, 1), "empty file: expected a header 't,tension'");
+  if (rec.t.size() < 2) {
+    throw fail(std::max(last_line, line_no),
+               fmt::format("a tension record needs at least 2 samples (got {})", rec.t.size()));
+  }
+  return rec;
+}
+
+void validate_bench(const Config& config, const SourceLocation& dt_where) {
+  const double tenth = 0.1 / config.bench.frequency;
+  if (config.sim.dt > tenth * (1.0 + 1e-12)) {
+    throw ConfigError(dt_where, "sim.dt",
+                      fmt::format("sim.dt = {:g} s is above a tenth of the bench period ({:g} s)",
+                                  config.sim.dt, tenth));
+  }
+}
+
+Result run_bench(const Config& config, const BenchOptions& options) {
+  const TensionRecord* rec = options.tension_input;
+  validate_bench(config);
+  if (rec != nullptr && (rec->t.size() < 2 || rec->t.size() != rec->tension.size())) {
+    throw ConfigError(SourceLocation{"tension input"}, "",
+                      "a tension record needs at least 2 samples of t and tension");
+  }
+  double duration = config.sim.duration;
+  if (rec != nullptr) duration = std::min(duration, rec->t.back());
+  if (!(duration > 0.0)) {
+    throw ConfigError(SourceLocation{"tension input"}, "",
+                      fmt::format("the tension record ends at t = {:g} s, before the run starts",
+                                  rec != nullptr ? rec->t.back() : 0.0));
+  }
+  const double ws = config.sim.average_start;
+  const double we =
+      std::min(config.sim.average_end > 0.0 ? config.sim.average_end : duration, duration);
+  if (!(ws < we)) {
+    throw ConfigError(SourceLocation{"sim.average_start"}, "sim.average_start",
+                      fmt::format("the averaging window [{:g}, {:g}] s is empty (the run ends at "
+                                  "{:g} s)",
+                                  ws, we, duration));
+  }
+  BenchSystem sys(BenchParams::from_config(config), rec);
+  BenchState x = sys.initial_state();
+  // The prescribed motion leaves the error estimate little to act on (the integrals of §6 carry
+  // the tolerance), so the default largest step is a hundredth of the platform period: the energy
+  // balance then closes to ~1e-10 at rtol = 1e-6 (a twentieth gives ~3e-7).
+  Result result;
+  (void)detail::run_observed<BenchIdx>(sys, x, config, duration, ws, we,
+                                       0.01 / config.bench.frequency, options.record_timeseries,
+                                       result);
+  return result;
+}
+
+nlohmann::json bench_summary_to_json(const Summary& s, const Config& config) {
+  nlohmann::json j = run_summary_json(s, config);
+  j["bench"] = {{"amplitude_m", config.bench.amplitude},
+                {"frequency_hz", config.bench.frequency},
+                {"rectifier", rectifier_name(config.bench.rectifier)},
+                {"policy", policy_name(config.control.policy)}};
+  return j;
+}
+
+std::string bench_summary_to_text(const Summary& s, const Config& c) {
+  fmt::memory_buffer o;
+  auto out = std::back_inserter(o);
+  const char* scheme = s.scheme == "rk4" ? "fixed-step RK4" : "adaptive Dormand-Prince 5(4)";
+  fmt::format_to(out, "wavebuoy {} bench (MODEL.md §7) | {} | window {:g}-{:g} s", version_string,
+                 scheme, s.window_start_s, s.window_end_s);
+  if (c.sim.scheme == Scheme::rk4) fmt::format_to(out, " | dt {:g} s", c.sim.dt);
+  fmt::format_to(out,
+                 "\nplatform a = {:g} m, f = {:g} Hz, rectifier {} | I = {:g} kg m^2, "
+                 "G = {:g} rad/m | relay {}, L = {:g} RPM\n\n",
+                 c.bench.amplitude, c.bench.frequency, rectifier_name(c.bench.rectifier),
+                 c.pto.inertia,
+                 transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius),
+                 policy_name(c.control.policy), c.control.threshold_rpm);
+  detail::append_run_figures(o, s);
+  fmt::format_to(out, "  time coupled / loaded      {:9.1f} % / {:.1f} %\n",
+                 100.0 * s.coupled_fraction, 100.0 * s.loaded_fraction);
+  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (MODEL.md §6)\n", s.energy.residual);
+  detail::append_run_events(o, s);
+  return fmt::to_string(o);
+}
+
+}  // namespace wavebuoy

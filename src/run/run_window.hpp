@@ -1,0 +1,202 @@
+// Shared by simulate() and run_bench() (private header): the observer of a run over its averaging
+// window and the MODEL.md §6 summary computed from it. A System provides mode(), merge_loss(),
+// probe(t, x) -> {tension, omega, load} and sample(t, x); its state layout names the indices
+// e_abs, q_cw2, q_w2, q_w, q_tension, q_load (Idx).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/simulate.hpp"
+
+namespace wavebuoy::detail {
+
+// Running maximum over the solution points, refined by a parabola through three consecutive
+// points of one mode when the middle one is a local maximum (the solution is smooth there).
+class PeakTracker {
+ public:
+  void add(double t, double value, Mode mode) {
+    if (n_ > 0 && (t == t2_ || mode != m2_)) n_ = 0;  // an event: the solution may jump
+    t0_ = t1_;
+    v0_ = v1_;
+    t1_ = t2_;
+    v1_ = v2_;
+    t2_ = t;
+    v2_ = value;
+    m2_ = mode;
+    if (n_ < 3) ++n_;
+    if (value > peak_) peak_ = value;
+    if (n_ == 3 && v1_ >= v0_ && v1_ >= v2_) refine();
+  }
+  void reset_history() { n_ = 0; }
+  [[nodiscard]] double peak() const { return peak_; }
+
+ private:
+  void refine() {
+    const double h1 = t1_ - t0_, h2 = t2_ - t1_;
+    if (!(h1 > 0.0 && h2 > 0.0)) return;
+    const double d1 = (v1_ - v0_) / h1, d2 = (v2_ - v1_) / h2;
+    const double a = (d2 - d1) / (h1 + h2);
+    if (!(a < 0.0)) return;
+    const double b = d1 - a * (t0_ + t1_);
+    const double tv = -b / (2.0 * a);
+    if (tv > t0_ && tv < t2_) peak_ = std::max(peak_, v0_ + (tv - t0_) * (d1 + a * (tv - t1_)));
+  }
+  double t0_ = 0.0, t1_ = 0.0, t2_ = 0.0, v0_ = 0.0, v1_ = 0.0, v2_ = 0.0;
+  Mode m2_ = Mode::stuck;
+  int n_ = 0;
+  double peak_ = -std::numeric_limits<double>::infinity();
+};
+
+// Peaks over the averaging window, the time per mode, the state at the window's ends, the time
+// series. `speed_index` names the state component whose peak |value| is tracked (or npos).
+template <class System, class State>
+class WindowObserver {
+ public:
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  WindowObserver(const System& sys, double ws, double we, TimeSeries* series,
+                 std::size_t speed_index = npos)
+      : sys_(sys), ws_(ws), we_(we), series_(series), speed_index_(speed_index) {}
+
+  void point(double t, const State& x) {
+    // The interval since the last point was spent in the mode set after it.
+    if (has_last_) {
+      const double a = std::max(last_t_, ws_), b = std::min(t, we_);
+      if (b > a) mode_time_[static_cast<std::size_t>(interval_mode_)] += b - a;
+    }
+    has_last_ = true;
+    last_t_ = t;
+    interval_mode_ = sys_.mode();
+    if (t < ws_ || t > we_) {
+      tension_.reset_history();
+      rpm_.reset_history();
+      return;
+    }
+    const auto p = sys_.probe(t, x);
+    tension_.add(t, p.tension, interval_mode_);
+    rpm_.add(t, to_rpm(p.omega), interval_mode_);
+    if (speed_index_ != npos) peak_speed_ = std::max(peak_speed_, std::abs(x[speed_index_]));
+  }
+  void sample(double t, const State& x) {
+    if (series_ != nullptr) series_->push(sys_.sample(t, x));
+  }
+  void mark(std::size_t i, double t, const State& x) {
+    (i == 0 ? start_ : end_) = x;
+    (i == 0 ? omega_start_ : omega_end_) = sys_.probe(t, x).omega;
+    (i == 0 ? loss_start_ : loss_end_) = sys_.merge_loss();
+  }
+
+  [[nodiscard]] double mode_time(Mode m) const { return mode_time_[static_cast<std::size_t>(m)]; }
+  [[nodiscard]] double merge_loss() const { return loss_end_ - loss_start_; }
+  [[nodiscard]] double omega_start() const { return omega_start_; }
+  [[nodiscard]] double omega_end() const { return omega_end_; }
+  [[nodiscard]] const State& start() const { return start_; }
+  [[nodiscard]] const State& end() const { return end_; }
+  [[nodiscard]] double peak_tension() const { return tension_.peak(); }
+  [[nodiscard]] double peak_rpm() const { return rpm_.peak(); }
+  [[nodiscard]] double peak_speed() const { return peak_speed_; }
+
+ private:
+  const System& sys_;
+  double ws_, we_;
+  TimeSeries* series_;
+  std::size_t speed_index_;
+  PeakTracker tension_, rpm_;
+  double peak_speed_ = 0.0;
+  State start_{}, end_{};
+  double loss_start_ = 0.0, loss_end_ = 0.0;
+  double omega_start_ = 0.0, omega_end_ = 0.0;
+  bool has_last_ = false;
+  double last_t_ = 0.0;
+  Mode interval_mode_ = Mode::stuck;
+  std::array<double, 4> mode_time_{};
+};
+
+// MODEL.md §6 over the window [ws, we]: means, peaks, fractions and the energy balance.
+template <class Idx, class System, class State>
+void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, const Drivetrain& d,
+                         const Config& config, double ws, double we,
+                         const IntegrationStats& stats) {
+  const State& a = obs.start();
+  const State& b = obs.end();
+  auto delta = [&](std::size_t i) { return b[i] - a[i]; };
+  const double span = we - ws;
+  s.scheme = config.sim.scheme == Scheme::rk4 ? "rk4" : "adaptive";
+  s.window_start_s = ws;
+  s.window_end_s = we;
+  const double cw2 = delta(Idx::q_cw2);
+  s.electrical_energy_j = cw2 * rpm_per_rad_s * rpm_per_rad_s / d.power_constant;
+  s.mean_electrical_power_w = s.electrical_energy_j / span;
+  s.mean_generator_input_w = d.back_torque * cw2 / span;
+  s.absorbed_energy_j = delta(Idx::e_abs);
+  s.mean_absorbed_power_w = s.absorbed_energy_j / span;
+  s.peak_tension_n = obs.peak_tension();
+  s.mean_tension_n = delta(Idx::q_tension) / span;
+  s.mean_rpm = to_rpm(delta(Idx::q_w) / span);
+  s.peak_rpm = obs.peak_rpm();
+  s.coupled_fraction = (obs.mode_time(Mode::coupled) + obs.mode_time(Mode::sliding)) / span;
+  s.stuck_fraction = obs.mode_time(Mode::stuck) / span;
+  s.sliding_fraction = obs.mode_time(Mode::sliding) / span;
+  s.loaded_fraction = delta(Idx::q_load) / span;
+
+  EnergyBalance& e = s.energy;
+  e.absorbed_j = s.absorbed_energy_j;
+  e.flywheel_delta_j =
+      0.5 * d.inertia * (obs.omega_end() * obs.omega_end() - obs.omega_start() * obs.omega_start());
+  e.generator_j = d.back_torque * cw2;
+  e.friction_j = d.friction * delta(Idx::q_w2);
+  e.start_torque_j = d.start_torque * delta(Idx::q_w);
+  e.merge_loss_j = obs.merge_loss();
+  const double out =
+      e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j + e.merge_loss_j;
+  const double scale = std::max(std::abs(e.absorbed_j), std::abs(out));
+  e.residual = scale > 0.0 ? (e.absorbed_j - out) / scale : 0.0;
+  s.steps = stats.steps;
+  s.rhs_evaluations = stats.rhs_evaluations;
+}
+
+// MODEL.md §5: runs `sys` from x over [0, duration] with the configured scheme, observed over the
+// averaging window [ws, we] (the time series in result.series if `record`), and fills the window
+// summary of result. Returns the observer for what a caller adds to the summary.
+template <class Idx, class System, class State>
+WindowObserver<System, State> run_observed(
+    System& sys, State& x, const Config& config, double duration, double ws, double we,
+    double default_max_step, bool record, Result& result,
+    std::size_t speed_index = WindowObserver<System, State>::npos) {
+  const std::array<double, 2> marks{ws, we};
+  IntegrationOptions opt;
+  opt.t0 = 0.0;
+  opt.t1 = duration;
+  opt.dt = std::min(config.sim.dt, duration);
+  opt.rtol = config.sim.rtol;
+  opt.atol = config.sim.atol;
+  opt.max_step = config.sim.max_step > 0.0 ? config.sim.max_step : default_max_step;
+  opt.marks = marks;
+  TimeSeries* series = nullptr;
+  if (record) {
+    opt.output_dt = config.sim.output_dt > 0.0 ? config.sim.output_dt : config.sim.dt;
+    result.series.reserve(static_cast<std::size_t>(duration / opt.output_dt) + 2);
+    series = &result.series;
+  }
+  WindowObserver<System, State> obs(sys, ws, we, series, speed_index);
+  const IntegrationStats stats = config.sim.scheme == Scheme::rk4
+                                     ? integrate_fixed_rk4(sys, x, opt, obs)
+                                     : integrate_adaptive_events(sys, x, opt, obs);
+  fill_window_summary<Idx>(result.summary, obs, sys.params().drive, config, ws, we, stats);
+  result.summary.events = sys.event_counts();
+  return obs;
+}
+
+// The lines every run's text report shares (summary.cpp): the power, energy, tension and speed
+// figures, and the events with the step counts.
+void append_run_figures(fmt::memory_buffer& out, const Summary& s);
+void append_run_events(fmt::memory_buffer& out, const Summary& s);
+
+}  // namespace wavebuoy::detail

@@ -1,0 +1,102 @@
+// MODEL.md §5–§6: one run, its observer and its outputs.
+#include "wavebuoy/run/simulate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "run_window.hpp"
+#include "simulate_detail.hpp"
+#include "wavebuoy/model/integrate.hpp"
+
+namespace wavebuoy {
+
+void TimeSeries::reserve(std::size_t n) {
+  for (auto* v : {&t, &eta, &z, &zdot, &omega, &rpm, &tension, &power, &load}) v->reserve(n);
+  mode.reserve(n);
+}
+
+void TimeSeries::push(const Sample& s) {
+  t.push_back(s.t);
+  eta.push_back(s.eta);
+  z.push_back(s.z);
+  zdot.push_back(s.v);
+  omega.push_back(s.omega);
+  rpm.push_back(s.rpm);
+  tension.push_back(s.tension);
+  power.push_back(s.power);
+  load.push_back(s.load);
+  mode.push_back(s.mode);
+}
+
+// MODEL.md §9.
+PhysicalBounds regular_wave_bounds(const Config& c) {
+  PhysicalBounds b;
+  const double rho = c.water.density, g = c.water.gravity;
+  const double H = 2.0 * c.wave.amplitude, T = 1.0 / c.wave.frequency;
+  const double omega = 2.0 * hydro::pi * c.wave.frequency;
+  const double k = wavenumber(omega, g, c.wave.depth);
+  double cg = g / (2.0 * omega);  // deep water
+  if (c.wave.depth > 0.0 && k * c.wave.depth < 20.0) {
+    const double kh = k * c.wave.depth;
+    cg = 0.5 * omega / k * (1.0 + 2.0 * kh / std::sinh(2.0 * kh));
+  }
+  b.energy_flux_w_per_m = rho * g * H * H / 8.0 * cg;  // deep: rho g^2 H^2 T / (32 pi)
+  b.wavelength_m = 2.0 * hydro::pi / k;
+  b.capture_width_bound_w = b.energy_flux_w_per_m * b.wavelength_m / (2.0 * hydro::pi);
+  b.budal_bound_w = hydro::pi * rho * g * H * hydro::sphere_volume(c.buoy.radius) / (4.0 * T);
+  return b;
+}
+
+namespace detail {
+
+void check_buoy_policy(const Config& config) {
+  // The relay policies of the prototype (MODEL.md §7) are only modelled on the bench.
+  if (config.control.policy != LoadPolicy::threshold) {
+    throw ConfigError(
+        SourceLocation{"control.policy"}, "control.policy",
+        std::string("control.policy = \"") +
+            (config.control.policy == LoadPolicy::always ? "always" : "threshold_upstroke") +
+            "\" is only available in bench mode (wavebuoy bench)");
+  }
+}
+
+RunWindow run_window(const Config& config) {
+  RunWindow w;
+  w.duration = config.sim.duration;
+  w.start = config.sim.average_start;
+  w.end = config.sim.average_end > 0.0 ? config.sim.average_end : w.duration;
+  return w;
+}
+
+void finish_summary(const Config& config, const BuoySystem& sys, double peak_speed, Summary& s) {
+  s.peak_reynolds =
+      config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
+  s.z_equilibrium_m = sys.equilibrium_z();
+  s.bounds = regular_wave_bounds(config);
+  s.absorbed_to_budal =
+      s.bounds.budal_bound_w > 0.0 ? s.mean_absorbed_power_w / s.bounds.budal_bound_w : 0.0;
+}
+
+}  // namespace detail
+
+Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {
+  check_buoy_policy(config);
+  BuoySystem sys(std::move(params));
+  BuoyState x = sys.initial_state();
+  // MODEL.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
+  const detail::RunWindow w = detail::run_window(config);
+  Result result;
+  const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
+                                                         0.05 / config.wave.frequency,
+                                                         options.record_timeseries, result, sx::v);
+  detail::finish_summary(config, sys, obs.peak_speed(), result.summary);
+  return result;
+}
+
+Result simulate(const Config& config, const RunOptions& options) {
+  detail::check_buoy_policy(config);
+  return detail::simulate_params(config, BuoyParams::from_config(config), options);
+}
+
+}  // namespace wavebuoy

@@ -1,0 +1,383 @@
+// IEC TS 62600-100 power matrix and annual energy production.
+#include "wavebuoy/study/matrix.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/sea/spectra.hpp"
+#include "wavebuoy/study/engine.hpp"
+#include "wavebuoy/study/sweep.hpp"
+
+namespace wavebuoy {
+
+namespace {
+
+bool to_double(std::string_view s, double& v) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.remove_suffix(1);
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && p == s.data() + s.size() && !s.empty();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    const std::size_t end = nl == std::string::npos ? text.size() : nl;
+    out.emplace_back(text.substr(pos, end - pos));
+    pos = end + 1;
+  }
+  return out;
+}
+
+void fill_derived(PowerMatrix& m, const Config& design) {
+  m.width = 2.0 * design.buoy.radius;
+  m.flux.assign(m.power.size(), 0.0);
+  m.capture.assign(m.power.size(), 0.0);
+  for (std::size_t i = 0; i < m.hs.size(); ++i) {
+    for (std::size_t j = 0; j < m.te.size(); ++j) {
+      const std::size_t k = m.index(i, j);
+      m.flux[k] = sea_state_flux(sea_state_config(design, m.hs[i], m.te[j], 0.0, 1.0));
+      m.capture[k] = m.flux[k] > 0.0 ? m.power[k] / m.flux[k] : 0.0;
+    }
+  }
+}
+
+// Mean and sample standard deviation.
+std::pair<double, double> mean_spread(const std::vector<double>& v) {
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  return {mean, sd};
+}
+
+}  // namespace
+
+// IEC TS 62600-100 / MODEL.md §9 irregular-sea energy flux.
+double sea_state_flux(const Config& c) {
+  const double rho = c.water.density, g = c.water.gravity;
+  const double gamma = c.wave.type == WaveType::pm ? 1.0 : c.wave.gamma;
+  const double te = c.wave.te > 0.0 ? c.wave.te : c.wave.tp * te_over_tp(gamma);
+  if (c.wave.depth <= 0.0) {
+    return rho * g * g * c.wave.hs * c.wave.hs * te / (64.0 * std::numbers::pi);
+  }
+  const double tp = te / te_over_tp(gamma);
+  const double fp = 1.0 / tp, hs = c.wave.hs;
+  const DiscreteSpectrum s = discretize([=](double f) { return jonswap(f, hs, tp, gamma); },
+                                        0.2 * fp, 50.0 * fp, 20000, FrequencyGrid::fixed);
+  return energy_flux(s, rho, g, c.wave.depth);
+}
+
+Config sea_state_config(const Config& design, double hs, double te, double seed, double duration) {
+  Config c = design;
+  if (c.wave.type != WaveType::pm) c.wave.type = WaveType::jonswap;
+  c.wave.hs = hs;
+  c.wave.te = te;
+  c.wave.tp = 0.0;
+  c.wave.seed = seed;
+  c.sim.duration = duration;
+  if (c.sim.average_end > duration) c.sim.average_end = 0.0;
+  return c;
+}
+
+MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
+  if (o.hs.empty() || o.te.empty()) {
+    throw ConfigError(SourceLocation{"--hs/--te"}, "", "the matrix needs Hm0 and Te bins");
+  }
+  if (o.seeds < 1) throw ConfigError(SourceLocation{"--seeds"}, "", "--seeds must be >= 1");
+  const Config base =
+      sea_state_config(design, o.hs.front(), o.te.front(), design.wave.seed, o.duration);
+  Grid grid;
+  grid.axes.push_back({"wave.hs", o.hs, "wave.hs"});
+  grid.axes.push_back({"wave.te", o.te, "wave.te"});
+  std::vector<double> seeds;
+  for (int s = 0; s < o.seeds; ++s) seeds.push_back(design.wave.seed + s);
+  grid.axes.push_back({"wave.seed", seeds, "wave.seed"});
+  SweepOptions so;
+  so.threads = o.threads;
+  so.out = o.runs_out;
+  so.resume = o.resume;
+  so.progress = o.progress;
+  so.transport = o.transport;
+  const SweepReport sr = run_sweep(base, grid, so);
+  if (!sr.root) {
+    MatrixReport other;
+    other.root = false;
+    return other;
+  }
+  if (sr.interrupted) throw IoError("the matrix was interrupted: run again with --resume");
+
+  // Aggregate the per-run CSV (grid order: hs, te, seed).
+  const std::vector<std::string> lines = lines_of(read_file(o.runs_out));
+  if (lines.empty()) throw IoError("empty matrix run file '" + o.runs_out + "'");
+  const auto header = split_spec(lines.front(), ',');
+  const auto col = std::find(header.begin(), header.end(), "mean_electrical_power_w");
+  if (col == header.end()) throw IoError("no mean_electrical_power_w in '" + o.runs_out + "'");
+  const auto pcol = static_cast<std::size_t>(col - header.begin());
+  MatrixReport r;
+  PowerMatrix& m = r.matrix;
+  m.hs = o.hs;
+  m.te = o.te;
+  m.seeds = o.seeds;
+  const std::size_t cells = o.hs.size() * o.te.size();
+  if (lines.size() != 1 + cells * seeds.size()) {
+    throw IoError(fmt::format("'{}' has {} rows, expected {}", o.runs_out, lines.size() - 1,
+                              cells * seeds.size()));
+  }
+  m.power.assign(cells, 0.0);
+  m.spread.assign(cells, 0.0);
+  for (std::size_t k = 0; k < cells; ++k) {
+    std::vector<double> p;
+    for (std::size_t s = 0; s < seeds.size(); ++s) {
+      const auto f = split_spec(lines[1 + k * seeds.size() + s], ',');
+      double v = 0.0;
+      if (f.size() <= pcol || !to_double(f[pcol], v)) {
+        throw IoError(fmt::format("bad row {} in '{}'", 2 + k * seeds.size() + s, o.runs_out));
+      }
+      p.push_back(v);
+    }
+    std::tie(m.power[k], m.spread[k]) = mean_spread(p);
+  }
+  fill_derived(m, design);
+  r.runs = sr.cases;
+  r.computed = sr.computed;
+  r.wall_s = sr.wall_s;
+  r.threads = sr.manifest.value("threads", 0u);
+  return r;
+}
+
+std::string power_matrix_csv(const PowerMatrix& m) {
+  std::string out =
+      "hs_m,te_s,mean_power_w,std_power_w,energy_flux_w_per_m,capture_width_m,"
+      "capture_width_ratio,seeds\n";
+  for (std::size_t i = 0; i < m.hs.size(); ++i) {
+    for (std::size_t j = 0; j < m.te.size(); ++j) {
+      const std::size_t k = m.index(i, j);
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", m.hs[i], m.te[j], m.power[k], m.spread[k],
+                         m.flux[k], m.capture[k], m.capture[k] / m.width, m.seeds);
+    }
+  }
+  return out;
+}
+
+nlohmann::json power_matrix_json(const PowerMatrix& m) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (std::size_t i = 0; i < m.hs.size(); ++i) {
+    for (std::size_t j = 0; j < m.te.size(); ++j) {
+      const std::size_t k = m.index(i, j);
+      bins.push_back({{"hs_m", m.hs[i]},
+                      {"te_s", m.te[j]},
+                      {"mean_power_w", m.power[k]},
+                      {"std_power_w", m.spread[k]},
+                      {"energy_flux_w_per_m", m.flux[k]},
+                      {"capture_width_m", m.capture[k]},
+                      {"capture_width_ratio", m.capture[k] / m.width}});
+    }
+  }
+  return {{"hs_m", m.hs}, {"te_s", m.te}, {"seeds", m.seeds}, {"width_m", m.width}, {"bins", bins}};
+}
+
+PowerMatrix parse_power_matrix_csv(const std::string& text, const std::string& origin) {
+  const std::vector<std::string> lines = lines_of(text);
+  if (lines.empty() || !lines.front().starts_with("hs_m,te_s,mean_power_w")) {
+    throw ConfigError(SourceLocation{origin, 1, 1}, "",
+                      "not a power matrix (expected the header of `wavebuoy matrix --out`)");
+  }
+  std::map<double, std::map<double, std::array<double, 2>>> cells;
+  PowerMatrix m;
+  for (std::size_t n = 1; n < lines.size(); ++n) {
+    if (lines[n].empty()) continue;
+    const auto f = split_spec(lines[n], ',');
+    std::array<double, 8> v{};
+    bool ok = f.size() == 8;
+    for (std::size_t i = 0; ok && i < 8; ++i) ok = to_double(f[i], v[i]);
+    if (!ok) {
+      throw ConfigError(SourceLocation{origin, static_cast<int>(n + 1), 1}, "",
+                        "expected 8 numbers as in the header");
+    }
+    cells[v[0]][v[1]] = {v[2], v[3]};
+    m.seeds = static_cast<int>(v[7]);
+    m.width = v[6] > 0.0 ? v[5] / v[6] : m.width;
+  }
+  for (const auto& [h, row] : cells) {
+    m.hs.push_back(h);
+    if (m.te.empty()) {
+      for (const auto& [t, _] : row) m.te.push_back(t);
+    } else if (row.size() != m.te.size()) {
+      throw ConfigError(SourceLocation{origin}, "", "the matrix is not a full Hm0 x Te grid");
+    }
+  }
+  for (const auto& [h, row] : cells) {
+    for (double t : m.te) {
+      const auto it = row.find(t);
+      if (it == row.end()) {
+        throw ConfigError(SourceLocation{origin}, "", "the matrix is not a full Hm0 x Te grid");
+      }
+      m.power.push_back(it->second[0]);
+      m.spread.push_back(it->second[1]);
+    }
+  }
+  return m;
+}
+
+PowerMatrix read_power_matrix(const std::string& path) {
+  return parse_power_matrix_csv(read_file(path), path);
+}
+
+double mean_site_flux(const ScatterTable& site, const Config& design) {
+  double j = 0.0, covered = 0.0;
+  for (std::size_t a = 0; a < site.hs.size(); ++a) {
+    for (std::size_t b = 0; b < site.te.size(); ++b) {
+      const double f = site.frequency(a, b);
+      if (f <= 0.0) continue;
+      j += f * sea_state_flux(sea_state_config(design, site.hs[a], site.te[b], 0.0, 1.0));
+      covered += f;
+    }
+  }
+  return covered > 0.0 ? j / covered : 0.0;
+}
+
+namespace {
+
+AepResult finish_aep(const ScatterTable& site, const Config& design, std::vector<double> power) {
+  AepResult r;
+  r.records = site.records;
+  r.outside_share = site.records > 0.0 ? site.outside / site.records : 0.0;
+  for (std::size_t a = 0; a < site.hs.size(); ++a) {
+    for (std::size_t b = 0; b < site.te.size(); ++b) {
+      r.mean_power_w += power[a * site.te.size() + b] * site.frequency(a, b);
+    }
+  }
+  r.aep_kwh = kHoursPerYear * r.mean_power_w / 1000.0;
+  r.mean_flux_w_per_m = mean_site_flux(site, design);
+  const double covered = 1.0 - r.outside_share;
+  r.capture_width_ratio =
+      r.mean_flux_w_per_m > 0.0 && covered > 0.0
+          ? r.mean_power_w / covered / (r.mean_flux_w_per_m * 2.0 * design.buoy.radius)
+          : 0.0;
+  r.bin_power = std::move(power);
+  return r;
+}
+
+}  // namespace
+
+AepResult annual_energy(const PowerMatrix& m, const ScatterTable& site, const Config& design) {
+  std::vector<double> power(site.hs.size() * site.te.size(), 0.0);
+  for (std::size_t a = 0; a < site.hs.size(); ++a) {
+    for (std::size_t b = 0; b < site.te.size(); ++b) {
+      if (site.count[a * site.te.size() + b] <= 0.0) continue;
+      const auto i = std::find_if(m.hs.begin(), m.hs.end(),
+                                  [&](double h) { return std::abs(h - site.hs[a]) < 1e-9; });
+      const auto j = std::find_if(m.te.begin(), m.te.end(),
+                                  [&](double t) { return std::abs(t - site.te[b]) < 1e-9; });
+      if (i == m.hs.end() || j == m.te.end()) {
+        throw ConfigError(SourceLocation{"--matrix"}, "",
+                          fmt::format("the scatter bin Hm0 = {} m, Te = {} s is not in the matrix",
+                                      site.hs[a], site.te[b]));
+      }
+      power[a * site.te.size() + b] = m.power[m.index(static_cast<std::size_t>(i - m.hs.begin()),
+                                                      static_cast<std::size_t>(j - m.te.begin()))];
+    }
+  }
+  return finish_aep(site, design, std::move(power));
+}
+
+AepResult annual_energy(const Config& design, const ScatterTable& site, const AepOptions& o) {
+  if (o.seeds < 1) throw ConfigError(SourceLocation{"seeds"}, "", "seeds must be >= 1");
+  struct Job {
+    std::size_t bin;
+    double hs, te, seed;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t a = 0; a < site.hs.size(); ++a) {
+    for (std::size_t b = 0; b < site.te.size(); ++b) {
+      if (site.count[a * site.te.size() + b] <= 0.0) continue;
+      for (int s = 0; s < o.seeds; ++s) {
+        jobs.push_back({a * site.te.size() + b, site.hs[a], site.te[b], design.wave.seed + s});
+      }
+    }
+  }
+  for (const Job& j : jobs) validate(sea_state_config(design, j.hs, j.te, j.seed, o.duration));
+  std::vector<double> result(jobs.size(), 0.0);
+  parallel_for(jobs.size(), o.threads, [&](std::size_t k) {
+    const Job& j = jobs[k];
+    result[k] = simulate(sea_state_config(design, j.hs, j.te, j.seed, o.duration))
+                    .summary.mean_electrical_power_w;
+  });
+  std::vector<double> power(site.hs.size() * site.te.size(), 0.0);
+  for (std::size_t k = 0; k < jobs.size(); ++k) power[jobs[k].bin] += result[k] / o.seeds;
+  return finish_aep(site, design, std::move(power));
+}
+
+ScatterOptions site_scatter_options(const Config& design, PeriodSource period) {
+  ScatterOptions so;
+  so.period = period;
+  so.gamma = design.wave.type == WaveType::pm ? 1.0 : design.wave.gamma;
+  return so;
+}
+
+ScheduledAep scheduled_threshold_aep(const Config& design, const ScatterTable& site,
+                                     const std::vector<double>& candidates,
+                                     const AepOptions& options) {
+  if (candidates.empty()) {
+    throw ConfigError(SourceLocation{"--schedule-threshold"}, "control.threshold_rpm",
+                      "no candidate thresholds");
+  }
+  auto with_threshold = [&](double L, double seed_offset) {
+    Config c = design;
+    c.control.threshold_rpm = L;
+    c.control.hysteresis_rpm = std::min(design.control.hysteresis_rpm, L);
+    c.wave.seed = design.wave.seed + seed_offset;
+    validate(c);
+    return c;
+  };
+  const std::size_t bins = site.hs.size() * site.te.size();
+  ScheduledAep r;
+  r.candidates = candidates;
+  // Selection, on seeds the evaluation does not use.
+  std::vector<double> best(bins, -1.0);
+  r.threshold.assign(bins, std::numeric_limits<double>::quiet_NaN());
+  for (double L : candidates) {
+    const AepResult a = annual_energy(with_threshold(L, 1000.0), site, options);
+    for (std::size_t b = 0; b < bins; ++b) {
+      if (site.count[b] <= 0.0) continue;
+      if (a.bin_power[b] > best[b]) {  // ties keep the lower threshold
+        best[b] = a.bin_power[b];
+        r.threshold[b] = L;
+      }
+    }
+  }
+  // Evaluation: the fixed threshold, and each candidate on the bins that chose it.
+  r.fixed = annual_energy(design, site, options);
+  std::vector<double> power(bins, 0.0);
+  for (double L : candidates) {
+    ScatterTable part = site;
+    bool any = false;
+    for (std::size_t b = 0; b < bins; ++b) {
+      const bool mine = site.count[b] > 0.0 && r.threshold[b] == L;
+      if (!mine) part.count[b] = 0.0;
+      any = any || mine;
+    }
+    if (!any) continue;
+    const AepResult a = annual_energy(with_threshold(L, 0.0), part, options);
+    for (std::size_t b = 0; b < bins; ++b) {
+      if (part.count[b] > 0.0) power[b] = a.bin_power[b];
+    }
+  }
+  r.scheduled = finish_aep(site, design, std::move(power));
+  return r;
+}
+
+}  // namespace wavebuoy

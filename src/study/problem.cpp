@@ -1,0 +1,301 @@
+// The design problem: named outputs, parameters, objective, constraints, parallel evaluation.
+#include "wavebuoy/study/problem.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/batch.hpp"
+
+namespace wavebuoy {
+
+namespace {
+
+#define WAVEBUOY_OUTPUT(name, unit, expr)                                  \
+  SummaryOutput {                                                          \
+    name, unit, [](const Summary& s) { return static_cast<double>(expr); } \
+  }
+
+std::string_view trim(std::string_view t) {
+  while (!t.empty() && t.front() == ' ') t.remove_prefix(1);
+  while (!t.empty() && t.back() == ' ') t.remove_suffix(1);
+  return t;
+}
+
+// The canonical name of an output: a summary output or one of the evaluator's extras.
+std::string resolve_output(std::string_view name, const std::vector<std::string>& extra,
+                           const SourceLocation& where) {
+  const std::string_view n = trim(name);
+  for (const auto& e : extra) {
+    if (e == n) return e;
+  }
+  if (const SummaryOutput* o = find_summary_output(n)) return o->name;
+  std::string known;
+  for (const auto& o : summary_outputs()) known += std::string(known.empty() ? "" : ", ") + o.name;
+  for (const auto& e : extra) known += ", " + e;
+  throw ConfigError(where, std::string(n),
+                    fmt::format("unknown output '{}' (one of: {}; or the aliases mean_power, "
+                                "peak_tension, ... without the unit suffix)",
+                                std::string(n), known));
+}
+
+}  // namespace
+
+std::vector<std::string_view> split_spec(std::string_view text, char sep) {
+  std::vector<std::string_view> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = text.find(sep, start);
+    parts.push_back(text.substr(start, c == std::string_view::npos ? text.npos : c - start));
+    if (c == std::string_view::npos) break;
+    start = c + 1;
+  }
+  return parts;
+}
+
+double parse_spec_number(std::string_view text, const SourceLocation& where, const std::string& key,
+                         const char* expected) {
+  const std::string_view t = trim(text);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(v)) {
+    throw ConfigError(where, key,
+                      fmt::format("'{}' is not a number (expected {})", std::string(t), expected));
+  }
+  return v;
+}
+
+const std::vector<SummaryOutput>& summary_outputs() {
+  static const std::vector<SummaryOutput> outputs = {
+      WAVEBUOY_OUTPUT("mean_electrical_power_w", "W", s.mean_electrical_power_w),
+      WAVEBUOY_OUTPUT("electrical_energy_j", "J", s.electrical_energy_j),
+      WAVEBUOY_OUTPUT("mean_generator_input_w", "W", s.mean_generator_input_w),
+      WAVEBUOY_OUTPUT("absorbed_energy_j", "J", s.absorbed_energy_j),
+      WAVEBUOY_OUTPUT("mean_absorbed_power_w", "W", s.mean_absorbed_power_w),
+      WAVEBUOY_OUTPUT("peak_tension_n", "N", s.peak_tension_n),
+      WAVEBUOY_OUTPUT("mean_tension_n", "N", s.mean_tension_n),
+      WAVEBUOY_OUTPUT("mean_rpm", "RPM", s.mean_rpm),
+      WAVEBUOY_OUTPUT("peak_rpm", "RPM", s.peak_rpm),
+      WAVEBUOY_OUTPUT("coupled_fraction", "-", s.coupled_fraction),
+      WAVEBUOY_OUTPUT("stuck_fraction", "-", s.stuck_fraction),
+      WAVEBUOY_OUTPUT("loaded_fraction", "-", s.loaded_fraction),
+      WAVEBUOY_OUTPUT("sliding_fraction", "-", s.sliding_fraction),
+      WAVEBUOY_OUTPUT("energy_balance_residual", "-", s.energy.residual),
+      WAVEBUOY_OUTPUT("absorbed_to_budal", "-", s.absorbed_to_budal),
+      WAVEBUOY_OUTPUT("z_equilibrium_m", "m", s.z_equilibrium_m),
+      WAVEBUOY_OUTPUT("budal_bound_w", "W", s.bounds.budal_bound_w),
+      WAVEBUOY_OUTPUT("capture_width_bound_w", "W", s.bounds.capture_width_bound_w),
+      WAVEBUOY_OUTPUT("peak_reynolds", "-", s.peak_reynolds),
+      WAVEBUOY_OUTPUT("steps", "-", s.steps),
+      WAVEBUOY_OUTPUT("rhs_evaluations", "-", s.rhs_evaluations),
+  };
+  return outputs;
+}
+
+#undef WAVEBUOY_OUTPUT
+
+const SummaryOutput* find_summary_output(std::string_view name) {
+  if (name == "mean_power" || name == "power") name = "mean_electrical_power_w";
+  for (const auto& o : summary_outputs()) {
+    if (name == o.name) return &o;
+  }
+  // The name without its unit suffix: "peak_tension" for "peak_tension_n".
+  for (const auto& o : summary_outputs()) {
+    const std::string_view full = o.name;
+    const std::size_t u = full.rfind('_');
+    if (u != std::string_view::npos && full.size() - u <= 2 && full.substr(0, u) == name) {
+      return &o;
+    }
+  }
+  return nullptr;
+}
+
+double Figures::value(std::string_view name) const {
+  for (const auto& [k, v] : extra) {
+    if (k == name) return v;
+  }
+  if (has_summary) {
+    if (const SummaryOutput* o = find_summary_output(name)) return o->get(summary);
+  }
+  throw ConfigError(SourceLocation{}, std::string(name),
+                    fmt::format("this evaluation has no output '{}'", std::string(name)));
+}
+
+DesignEvaluator simulate_evaluator() {
+  return [](const Config& c) {
+    Figures f;
+    f.summary = simulate(c).summary;
+    return f;
+  };
+}
+
+DesignParameter parse_parameter(std::string_view spec) {
+  DesignParameter p;
+  p.spec = std::string(spec);
+  const SourceLocation where{"--param " + p.spec};
+  const std::size_t eq = spec.find('=');
+  if (eq == std::string_view::npos) throw ConfigError(where, "", "expected KEY=LO:HI[:STEP]");
+  p.key = std::string(trim(spec.substr(0, eq)));
+  const KeySpec* k = find_key(p.key);
+  if (k == nullptr || k->kind != KeySpec::Kind::real) {
+    throw ConfigError(where, p.key,
+                      fmt::format("cannot optimize '{}': not a numeric key (did you mean '{}'?)",
+                                  p.key, suggest_key(p.key)));
+  }
+  const std::vector<std::string_view> parts = split_spec(spec.substr(eq + 1), ':');
+  if (parts.size() != 2 && parts.size() != 3) {
+    throw ConfigError(where, p.key, "expected KEY=LO:HI or KEY=LO:HI:STEP");
+  }
+  p.lower = parse_spec_number(parts[0], where, p.key, "KEY=LO:HI[:STEP]");
+  p.upper = parse_spec_number(parts[1], where, p.key, "KEY=LO:HI[:STEP]");
+  if (!(p.upper > p.lower)) throw ConfigError(where, p.key, "expected LO < HI");
+  if (parts.size() == 3) {
+    p.step = parse_spec_number(parts[2], where, p.key, "KEY=LO:HI[:STEP]");
+    if (!(p.step > 0.0)) throw ConfigError(where, p.key, "expected STEP > 0");
+  }
+  return p;
+}
+
+Objective parse_objective(std::string_view spec, const std::vector<std::string>& extra) {
+  Objective o;
+  o.extra_names = extra;
+  const SourceLocation where{"--objective " + std::string(spec)};
+  std::string_view name = trim(spec);
+  if (name.substr(0, 4) == "max:") {
+    name.remove_prefix(4);
+  } else if (name.substr(0, 4) == "min:") {
+    o.maximize = false;
+    name.remove_prefix(4);
+  }
+  o.output = resolve_output(name, extra, where);
+  return o;
+}
+
+Constraint parse_constraint(std::string_view spec, const std::vector<std::string>& extra) {
+  Constraint c;
+  c.spec = std::string(spec);
+  const SourceLocation where{"--constraint " + c.spec};
+  std::size_t op = spec.find("<=");
+  if (op == std::string_view::npos) {
+    op = spec.find(">=");
+    c.at_most = false;
+  }
+  if (op == std::string_view::npos) {
+    throw ConfigError(where, "", "expected OUTPUT<=VALUE or OUTPUT>=VALUE");
+  }
+  c.output = resolve_output(spec.substr(0, op), extra, where);
+  c.bound = parse_spec_number(spec.substr(op + 2), where, c.output, "OUTPUT<=VALUE");
+  return c;
+}
+
+double Constraint::g(double value) const {
+  const double d = at_most ? value - bound : bound - value;
+  return d / std::max(1.0, std::abs(bound));
+}
+
+SimulationProblem::SimulationProblem(Config base, std::vector<std::string> keys,
+                                     std::vector<double> lower, std::vector<double> upper)
+    : base_(std::move(base)),
+      keys_(std::move(keys)),
+      lower_(std::move(lower)),
+      upper_(std::move(upper)),
+      evaluator_(simulate_evaluator()) {}
+
+SimulationProblem::SimulationProblem(Config base, const std::vector<DesignParameter>& parameters,
+                                     Objective objective, std::vector<Constraint> constraints,
+                                     DesignEvaluator evaluator)
+    : base_(std::move(base)),
+      parameters_(parameters),
+      objective_(std::move(objective)),
+      constraints_(std::move(constraints)),
+      evaluator_(evaluator ? std::move(evaluator) : simulate_evaluator()),
+      simulates_(!evaluator) {
+  for (const auto& p : parameters_) {
+    keys_.push_back(p.key);
+    lower_.push_back(p.lower);
+    upper_.push_back(p.upper);
+  }
+}
+
+std::pair<std::vector<double>, std::vector<double>> SimulationProblem::bounds() const {
+  return {lower_, upper_};
+}
+
+Config SimulationProblem::configure(const std::vector<double>& x) const {
+  Config c = base_;
+  for (std::size_t i = 0; i < keys_.size(); ++i) set_number(c, keys_[i], x[i]);
+  return c;
+}
+
+Summary SimulationProblem::evaluate(const std::vector<double>& x) const {
+  return simulate(configure(x)).summary;
+}
+
+Evaluation SimulationProblem::score(std::vector<double> x, Figures figures) const {
+  Evaluation e;
+  e.x = std::move(x);
+  e.figures = std::move(figures);
+  e.objective = e.figures.value(objective_.output);
+  for (const auto& c : constraints_) {
+    const double g = c.g(e.figures.value(c.output));
+    e.g.push_back(g);
+    if (g > 0.0) {
+      e.feasible = false;
+      e.violation += g;
+    }
+  }
+  return e;
+}
+
+Evaluation SimulationProblem::evaluate_design(const std::vector<double>& x) const {
+  Config c = configure(x);
+  validate(c);
+  return score(x, evaluator_(c));
+}
+
+std::vector<Evaluation> SimulationProblem::evaluate_designs(
+    const std::vector<std::vector<double>>& xs) const {
+  std::vector<Evaluation> out;
+  out.reserve(xs.size());
+  if (!simulates_) {
+    for (const auto& x : xs) out.push_back(evaluate_design(x));
+    return out;
+  }
+  std::vector<Config> configs;
+  configs.reserve(xs.size());
+  for (const auto& x : xs) {
+    configs.push_back(configure(x));
+    validate(configs.back());
+  }
+  std::vector<Summary> summaries = simulate_summaries(configs);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    Figures f;
+    f.summary = std::move(summaries[i]);
+    out.push_back(score(xs[i], std::move(f)));
+  }
+  return out;
+}
+
+std::vector<double> SimulationProblem::fitness(const std::vector<double>& x) const {
+  const Evaluation e = evaluate_design(x);
+  std::vector<double> f{objective_.maximize ? -e.objective : e.objective};
+  f.insert(f.end(), e.g.begin(), e.g.end());
+  return f;
+}
+
+SimulationProblem make_design_problem(const Config& base, const std::vector<std::string>& params,
+                                      const Objective& objective,
+                                      const std::vector<std::string>& constraints,
+                                      DesignEvaluator evaluator,
+                                      const std::vector<std::string>& extra) {
+  std::vector<DesignParameter> ps;
+  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  std::vector<Constraint> cs;
+  for (const auto& c : constraints) cs.push_back(parse_constraint(c, extra));
+  return SimulationProblem(base, ps, objective, cs, std::move(evaluator));
+}
+
+}  // namespace wavebuoy
