@@ -41,6 +41,7 @@ add_library(wavebuoy_design
   study/optimize.cpp
   study/study.cpp
   study/matrix.cpp
+  study/site.cpp
   study/calibrate.cpp
 )
 add_library(wavebuoy::design ALIAS wavebuoy_design)

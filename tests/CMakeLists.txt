@@ -28,6 +28,7 @@ wavebuoy_test(test_validation validation validation/test_energy_convergence.cpp)
 wavebuoy_test(test_spectra unit unit/test_spectra.cpp)
 wavebuoy_test(test_ndbc unit unit/test_ndbc.cpp)
 wavebuoy_test(test_matrix unit unit/test_matrix.cpp)
+wavebuoy_test(test_site unit unit/test_site.cpp)
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)

@@ -11,9 +11,8 @@
 #include "commands.hpp"
 #include "plot.hpp"
 #include "wavebuoy/io/io.hpp"
-#include "wavebuoy/sea/ndbc.hpp"
-#include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
+#include "wavebuoy/study/site.hpp"
 
 namespace wavebuoy::cli {
 
@@ -34,77 +33,31 @@ struct OptimizeCommandOptions {
   double aep_duration = 1200.0;
 };
 
-// The outputs the site evaluator adds.
-const std::vector<std::string> aep_outputs = {"annual_energy_kwh", "aep_mean_power_w",
-                                              "aep_capture_width_ratio"};
-
-DesignEvaluator site_evaluator(const OptimizeCommandOptions& o, const Config& base) {
-  const ScatterOptions so =
-      site_scatter_options(base, o.period == "dpd" ? PeriodSource::dpd : PeriodSource::apd);
-  auto site = std::make_shared<const ScatterTable>(scatter_table(read_stdmet(o.ndbc), {}, {}, so));
-  AepOptions ao;
-  ao.seeds = o.aep_seeds;
-  ao.duration = o.aep_duration;
-  return [site, ao](const Config& design) {
-    const AepResult r = annual_energy(design, *site, ao);
-    Figures f;
-    f.has_summary = false;
-    f.extra = {{"annual_energy_kwh", r.aep_kwh},
-               {"aep_mean_power_w", r.mean_power_w},
-               {"aep_capture_width_ratio", r.capture_width_ratio}};
-    return f;
-  };
-}
-
 // Tunes the design to the site's climate, and reports the gain over the regular-wave optimum
-// (the same parameters optimized for the configured regular wave, then taken to the site).
+// (the same parameters optimized for the configured regular wave, then taken to the site):
+// site.hpp's optimize_site.
 void run_site_optimize(const OptimizeCommandOptions& o) {
   if (o.ndbc.empty()) {
     throw ConfigError(SourceLocation{"--objective aep"}, "", "the annual energy needs --ndbc FILE");
   }
   const Config base = o.config.build();
-  const DesignEvaluator site = site_evaluator(o, base);
-  const SimulationProblem problem =
-      make_design_problem(base, o.params, parse_objective("max:annual_energy_kwh", aep_outputs),
-                          o.constraints, site, aep_outputs);
-  // First the regular-wave optimum (cheap), then the site optimum, started from it.
-  const SimulationProblem regular =
-      make_design_problem(base, o.params, parse_objective("mean_power"), {});
-  OptimizeOptions ro = o.run;
-  ro.max_evaluations = 500;
-  ro.initial.clear();
-  const OptimizeResult reg = optimize(regular, ro);
-  OptimizeOptions so = o.run;
-  so.initial = {reg.best.x};
-  const OptimizeResult r = optimize(problem, so);
-  const double reg_aep = r.history.front().objective;  // the start design: the regular optimum
-  const double gain = 100.0 * (r.best.objective / reg_aep - 1.0);
-  if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
-  nlohmann::json j = optimize_to_json(r, problem);
-  nlohmann::json reg_design = nlohmann::json::object();
-  for (std::size_t i = 0; i < regular.keys().size(); ++i)
-    reg_design[regular.keys()[i]] = reg.best.x[i];
-  j["site"] = {{"ndbc", o.ndbc},
-               {"period_source", o.period},
-               {"seeds", o.aep_seeds},
-               {"duration_s", o.aep_duration}};
-  j["regular_wave_optimum"] = {{"best", reg_design},
-                               {"mean_electrical_power_w", reg.best.objective},
-                               {"annual_energy_kwh", reg_aep}};
-  j["gain_over_regular_wave_optimum_pct"] = gain;
+  const PeriodSource period = parse_period_source(o.period);
+  const ScatterTable site = read_site(o.ndbc, base, period);
+  std::vector<DesignParameter> params;
+  for (const auto& p : o.params) params.push_back(parse_parameter(p));
+  std::vector<Constraint> constraints;
+  for (const auto& c : o.constraints) constraints.push_back(parse_constraint(c, site_outputs()));
+  SiteOptimizeOptions so;
+  so.run = o.run;
+  so.aep.seeds = o.aep_seeds;
+  so.aep.duration = o.aep_duration;
+  const SiteOptimizeResult r = optimize_site(base, site, params, constraints, so);
+  if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r.result, r.problem));
   if (o.json) {
-    std::cout << j.dump(2) << '\n';
+    std::cout << site_optimize_json(r, o.ndbc, period).dump(2) << '\n';
     return;
   }
-  std::cout << optimize_to_text(r, problem);
-  std::string d;
-  for (std::size_t i = 0; i < regular.keys().size(); ++i) {
-    d += fmt::format("{}{} = {:.4g}", i ? ", " : "", regular.keys()[i], reg.best.x[i]);
-  }
-  fmt::print(
-      "regular-wave optimum ({}; {:.2f} W in the configured wave): {:.1f} kWh/yr at the site\n"
-      "site optimum: {:.1f} kWh/yr, {:+.2f} % over the regular-wave optimum\n",
-      d, reg.best.objective, reg_aep, r.best.objective, gain);
+  std::cout << site_optimize_to_text(r);
 }
 
 struct ParetoCommandOptions {

@@ -32,6 +32,7 @@
 #include "wavebuoy/study/calibrate.hpp"
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
+#include "wavebuoy/study/site.hpp"
 #include "wavebuoy/study/sweep.hpp"
 #include "wavebuoy/version.hpp"
 
@@ -402,6 +403,37 @@ py::object optimize_py(const Config& base, const std::vector<std::string>& param
   return to_python(j);
 }
 
+// As `wavebuoy optimize --objective aep --ndbc FILE --json` (and --history FILE): site.hpp's
+// optimize_site, the site's record read with the GIL released too.
+py::object optimize_site_py(const Config& base, const std::vector<std::string>& params,
+                            const std::vector<std::string>& constraints,
+                            const OptimizeOptions& options, const std::optional<std::string>& ndbc,
+                            const std::string& period, int aep_seeds, double aep_duration,
+                            const std::optional<std::string>& history) {
+  if (!ndbc) {
+    throw ConfigError(SourceLocation{"objective='aep'"}, "",
+                      "the annual energy needs the site's NDBC record (ndbc=PATH)");
+  }
+  const PeriodSource source = parse_period_source(period);
+  std::vector<DesignParameter> ps;
+  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  std::vector<Constraint> cs;
+  for (const auto& c : constraints) cs.push_back(parse_constraint(c, site_outputs()));
+  SiteOptimizeOptions so;
+  so.run = options;
+  so.aep.seeds = aep_seeds;
+  so.aep.duration = aep_duration;
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    const ScatterTable site = read_site(*ndbc, base, source);
+    const SiteOptimizeResult r = optimize_site(base, site, ps, cs, so);
+    if (history) write_file_atomic(*history, history_to_csv(r.result, r.problem));
+    j = site_optimize_json(r, *ndbc, source);
+  }
+  return to_python(j);
+}
+
 // As `wavebuoy pareto --json` (and --out FILE).
 py::object pareto_py(const Config& base, const std::vector<std::string>& params,
                      const std::vector<std::string>& objectives,
@@ -615,6 +647,11 @@ void define_module(py::module_& m) {
   m.def("optimize", &optimize_py, py::arg("config"), py::arg("params"), py::arg("objective"),
         py::arg("constraints"), py::arg("options"), py::arg("history") = py::none(),
         "Design optimization (grid or NLopt) as `wavebuoy optimize --json` (GIL released).");
+  m.def("optimize_site", &optimize_site_py, py::arg("config"), py::arg("params"),
+        py::arg("constraints"), py::arg("options"), py::arg("ndbc"), py::arg("period") = "apd",
+        py::arg("aep_seeds") = 1, py::arg("aep_duration") = 1200.0, py::arg("history") = py::none(),
+        "Design for a site (optimize_site) as `wavebuoy optimize --objective aep --json` (GIL "
+        "released).");
   m.def("pareto", &pareto_py, py::arg("config"), py::arg("params"), py::arg("objectives"),
         py::arg("constraints"), py::arg("options"), py::arg("out") = py::none(),
         "Pareto front of two outputs (NSGA-II) as `wavebuoy pareto --json` (GIL released).");

@@ -1,6 +1,10 @@
 """optimize, pareto and matrix give the CLI's results (the library's JSON converters)."""
 
 import json
+import os
+import sys
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -31,6 +35,67 @@ def test_optimize_nlopt_equals_the_cli(cli_json):
                         "--duration", "20")
     got = wavebuoy.optimize("pto.inertia=0.05:0.5", max_evaluations=20, sim__duration=20)
     assert without_timing(got) == without_timing(expected)
+
+
+def test_site_optimize_equals_the_cli(cli_json, source_dir, tmp_path):
+    site = os.path.join(source_dir, "tests", "data", "ndbc", "41009h2021.txt")
+    expected = cli_json("optimize", "--objective", "aep", "--ndbc", site, "--param",
+                        "control.threshold_rpm=0:200", "--scheme", "rk4", "--duration", "10",
+                        "--max-evals", "4", "--aep-duration", "20", "--period", "dpd",
+                        "--history", tmp_path / "cli.csv")
+    got = wavebuoy.optimize("control.threshold_rpm=0:200", objective="aep", ndbc=site,
+                            period="dpd", max_evaluations=4, aep_duration=20, sim__scheme="rk4",
+                            sim__duration=10, history=tmp_path / "py.csv")
+    assert without_timing(got) == without_timing(expected)
+    assert (tmp_path / "py.csv").read_text() == (tmp_path / "cli.csv").read_text()
+    assert got["site"] == {"ndbc": site, "period_source": "dpd", "seeds": 1, "duration_s": 20.0}
+    regular = got["regular_wave_optimum"]["annual_energy_kwh"]
+    assert got["stages"][0]["name"] == "start"
+    assert got["objective"]["value"] >= regular > 0
+    assert got["gain_over_regular_wave_optimum_pct"] == 100.0 * (
+        got["objective"]["value"] / regular - 1.0)
+
+
+def test_site_optimize_releases_the_gil(source_dir):
+    # As test_threads.py: with a long switch interval the counter thread can only tick while the
+    # main thread is inside a call that released the GIL.
+    site = os.path.join(source_dir, "tests", "data", "ndbc", "41009h2021.txt")
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(1)
+            time.sleep(0)
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(5.0)
+    counter = threading.Thread(target=count)
+    try:
+        counter.start()
+        time.sleep(0.01)
+        before = len(ticks)
+        r = wavebuoy.optimize("control.threshold_rpm=0:200", objective="aep", ndbc=site,
+                              max_evaluations=2, aep_duration=10, sim__scheme="rk4",
+                              sim__duration=10)
+        during = len(ticks) - before
+    finally:
+        done.set()
+        counter.join()
+        sys.setswitchinterval(interval)
+    assert r["stages"][0]["name"] == "start"
+    assert during > 0
+
+
+def test_site_optimize_needs_the_site(tmp_path):
+    with pytest.raises(wavebuoy.ConfigError, match="ndbc"):
+        wavebuoy.optimize("pto.inertia=0.05:0.5", objective="aep")
+    with pytest.raises(ValueError, match="ndbc"):
+        wavebuoy.optimize("pto.inertia=0.05:0.5", ndbc="site.txt")
+    with pytest.raises(ValueError, match="period"):
+        wavebuoy.optimize("pto.inertia=0.05:0.5", objective="aep", ndbc="site.txt", period="tp")
+    with pytest.raises(OSError):
+        wavebuoy.optimize("pto.inertia=0.05:0.5", objective="aep", ndbc=tmp_path / "none.txt")
 
 
 def test_pareto_equals_the_cli(cli_json):

@@ -299,7 +299,8 @@ def _list(value):
 
 def optimize(params, config=None, overrides=None, *, objective="mean_power", constraints=(),
              method="nlopt", global_method="direct-l", local_method="auto", max_evaluations=500,
-             global_share=0.8, seed=1, threads=0, history=None, **kwargs):
+             global_share=0.8, seed=1, threads=0, history=None, ndbc=None, period=None,
+             aep_seeds=None, aep_duration=None, **kwargs):
     """Find the best design, as ``wavebuoy optimize --json``; returns that dict.
 
     ``params``: design variables ``"KEY=LO:HI"`` or ``"KEY=LO:HI:STEP"`` (the grid method needs
@@ -309,6 +310,14 @@ def optimize(params, config=None, overrides=None, *, objective="mean_power", con
     none, within ``max_evaluations`` runs). ``history``: also write every evaluated design to this
     CSV. The result has best (key -> value), objective, feasible, summary, evaluations, stages.
     GIL released during the search.
+
+    ``objective="aep"``: the annual energy at a measured site, as ``wavebuoy optimize --objective
+    aep --ndbc FILE --json``: ``ndbc`` is the site's NDBC stdmet file, ``period`` ``"apd"``
+    (default) or ``"dpd"`` gives Te, ``aep_seeds`` (default 1) and ``aep_duration`` (default
+    1200 s) are the seeds and seconds per sea state. The search starts from the same parameters
+    optimized for the configured regular wave; the dict adds ``site``, ``regular_wave_optimum``
+    (best, mean_electrical_power_w, annual_energy_kwh) and ``gain_over_regular_wave_optimum_pct``.
+    Constraints may also name annual_energy_kwh, aep_mean_power_w, aep_capture_width_ratio.
     """
     cfg = _build(config, overrides, kwargs)
     options = _core.OptimizeOptions()
@@ -319,8 +328,19 @@ def optimize(params, config=None, overrides=None, *, objective="mean_power", con
     options.global_share = float(global_share)
     options.seed = int(seed)
     options.threads = int(threads)
-    return _core.optimize(cfg, _list(params), objective, _list(constraints), options,
-                          None if history is None else os.fspath(history))
+    history = None if history is None else os.fspath(history)
+    site = {"ndbc": ndbc, "period": period, "aep_seeds": aep_seeds, "aep_duration": aep_duration}
+    if objective == "aep":
+        return _core.optimize_site(
+            cfg, _list(params), _list(constraints), options,
+            None if ndbc is None else os.fspath(ndbc),
+            "apd" if period is None else period,
+            1 if aep_seeds is None else int(aep_seeds),
+            1200.0 if aep_duration is None else float(aep_duration), history)
+    given = [name for name, value in site.items() if value is not None]
+    if given:
+        raise ValueError("only objective='aep' takes {}".format(", ".join(given)))
+    return _core.optimize(cfg, _list(params), objective, _list(constraints), options, history)
 
 
 def pareto(params, config=None, overrides=None, *, objectives=None, constraints=(), population=48,

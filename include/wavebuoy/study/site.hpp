@@ -1,0 +1,84 @@
+// Design for a site (`wavebuoy optimize --objective aep`, Python `optimize(objective="aep")`):
+// the design parameters tuned to the annual energy at a measured site (matrix.hpp's
+// annual_energy over the occupied sea states of its scatter table), warm-started from the same
+// parameters optimized for the configured regular wave, with the gain over that regular-wave
+// optimum reported.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/sea/ndbc.hpp"
+#include "wavebuoy/study/matrix.hpp"
+#include "wavebuoy/study/optimize.hpp"
+#include "wavebuoy/study/problem.hpp"
+
+namespace wavebuoy {
+
+// The outputs a site evaluation adds (Figures::extra; no run summary): "annual_energy_kwh",
+// "aep_mean_power_w", "aep_capture_width_ratio". Constraints may name them
+// (parse_constraint(spec, site_outputs())).
+const std::vector<std::string>& site_outputs();
+
+// "apd" / "dpd" <-> PeriodSource. parse_period_source throws ConfigError (at "period") for
+// anything else.
+PeriodSource parse_period_source(std::string_view name);
+const char* period_source_name(PeriodSource period);
+
+// A site's NDBC stdmet record as a scatter table on the IEC default bins, Te converted from the
+// record's APD or DPD with the spectral shape of the design (site_scatter_options). Throws
+// IoError / ConfigError as read_stdmet.
+ScatterTable read_site(const std::string& ndbc_path, const Config& design, PeriodSource period);
+
+// An evaluator of designs at the site: annual_energy(design, site, aep) as the site_outputs().
+DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep);
+
+struct SiteOptimizeOptions {
+  // The site search (method, stages, budget, seed, threads). Its `initial` is replaced by the
+  // regular-wave optimum.
+  OptimizeOptions run;
+  // Budget of the regular-wave optimum (max mean electrical power in the configured wave), which
+  // otherwise uses `run`'s method, stages and seed, without constraints.
+  std::size_t regular_evaluations = 500;
+  // Per design at the site: seeds per occupied sea state, seconds per run, threads (0 = all
+  // cores; deterministic for any count).
+  AepOptions aep;
+};
+
+struct SiteOptimizeResult {
+  SimulationProblem problem;  // the site problem: max annual_energy_kwh, with the constraints
+  OptimizeResult result;      // the site search; with nlopt its first evaluation is the start
+  SimulationProblem regular_problem;  // max mean electrical power in the configured wave
+  OptimizeResult regular;             // the regular-wave optimum
+  AepOptions aep;                     // as used for every site evaluation
+  // The annual energy of the site search's first evaluated design: with method nlopt, the
+  // regular-wave optimum at the site. (method grid takes no start design: it is then the first
+  // grid point's.)
+  double regular_aep_kwh = 0.0;
+  double gain_pct = 0.0;  // 100 (result.best.objective / regular_aep_kwh - 1)
+};
+
+// Optimizes `parameters` for the configured regular wave (cheap), then for the annual energy at
+// `site` subject to `constraints` (which may name site_outputs()), started from the regular-wave
+// optimum. Throws ConfigError as optimize() and annual_energy() (e.g. aep.seeds < 1, no
+// parameters, an unknown method).
+SiteOptimizeResult optimize_site(const Config& base, const ScatterTable& site,
+                                 const std::vector<DesignParameter>& parameters,
+                                 const std::vector<Constraint>& constraints,
+                                 const SiteOptimizeOptions& options);
+
+// `optimize --objective aep --json`: optimize_to_json of the site search plus "site" {ndbc (as
+// given), period_source, seeds, duration_s}, "regular_wave_optimum" {best, mean_electrical_power_w,
+// annual_energy_kwh} and "gain_over_regular_wave_optimum_pct".
+nlohmann::json site_optimize_json(const SiteOptimizeResult& result, const std::string& ndbc,
+                                  PeriodSource period);
+// The text report: optimize_to_text of the site search, then the regular-wave optimum and the
+// gain.
+std::string site_optimize_to_text(const SiteOptimizeResult& result);
+
+}  // namespace wavebuoy

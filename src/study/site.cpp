@@ -1,0 +1,106 @@
+// Design for a site: the regular-wave optimum, then the annual-energy optimum started from it.
+#include "wavebuoy/study/site.hpp"
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <utility>
+
+#include "wavebuoy/errors.hpp"
+
+namespace wavebuoy {
+
+const std::vector<std::string>& site_outputs() {
+  static const std::vector<std::string> names = {"annual_energy_kwh", "aep_mean_power_w",
+                                                 "aep_capture_width_ratio"};
+  return names;
+}
+
+PeriodSource parse_period_source(std::string_view name) {
+  if (name == "apd") return PeriodSource::apd;
+  if (name == "dpd") return PeriodSource::dpd;
+  throw ConfigError(SourceLocation{"period"}, "",
+                    fmt::format("unknown period source '{}' (apd, dpd)", name));
+}
+
+const char* period_source_name(PeriodSource period) {
+  return period == PeriodSource::dpd ? "dpd" : "apd";
+}
+
+ScatterTable read_site(const std::string& ndbc_path, const Config& design, PeriodSource period) {
+  return scatter_table(read_stdmet(ndbc_path), {}, {}, site_scatter_options(design, period));
+}
+
+DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) {
+  auto table = std::make_shared<const ScatterTable>(site);
+  return [table, aep](const Config& design) {
+    const AepResult r = annual_energy(design, *table, aep);
+    Figures f;
+    f.has_summary = false;
+    const auto& names = site_outputs();
+    f.extra = {
+        {names[0], r.aep_kwh}, {names[1], r.mean_power_w}, {names[2], r.capture_width_ratio}};
+    return f;
+  };
+}
+
+SiteOptimizeResult optimize_site(const Config& base, const ScatterTable& site,
+                                 const std::vector<DesignParameter>& parameters,
+                                 const std::vector<Constraint>& constraints,
+                                 const SiteOptimizeOptions& options) {
+  SimulationProblem problem(base, parameters,
+                            parse_objective("max:annual_energy_kwh", site_outputs()), constraints,
+                            site_evaluator(site, options.aep));
+  // First the regular-wave optimum (cheap), then the site optimum, started from it.
+  SimulationProblem regular(base, parameters, parse_objective("mean_power"), {});
+  OptimizeOptions ro = options.run;
+  ro.max_evaluations = options.regular_evaluations;
+  ro.initial.clear();
+  OptimizeResult reg = optimize(regular, ro);
+  OptimizeOptions so = options.run;
+  so.initial = {reg.best.x};
+  OptimizeResult r = optimize(problem, so);
+  // The start design: the regular optimum (nlopt evaluates it first).
+  const double reg_aep = r.history.front().objective;
+  const double gain = 100.0 * (r.best.objective / reg_aep - 1.0);
+  return SiteOptimizeResult{std::move(problem),
+                            std::move(r),
+                            std::move(regular),
+                            std::move(reg),
+                            options.aep,
+                            reg_aep,
+                            gain};
+}
+
+nlohmann::json site_optimize_json(const SiteOptimizeResult& s, const std::string& ndbc,
+                                  PeriodSource period) {
+  nlohmann::json j = optimize_to_json(s.result, s.problem);
+  nlohmann::json reg_design = nlohmann::json::object();
+  const auto& keys = s.regular_problem.keys();
+  for (std::size_t i = 0; i < keys.size(); ++i) reg_design[keys[i]] = s.regular.best.x[i];
+  j["site"] = {{"ndbc", ndbc},
+               {"period_source", period_source_name(period)},
+               {"seeds", s.aep.seeds},
+               {"duration_s", s.aep.duration}};
+  j["regular_wave_optimum"] = {{"best", reg_design},
+                               {"mean_electrical_power_w", s.regular.best.objective},
+                               {"annual_energy_kwh", s.regular_aep_kwh}};
+  j["gain_over_regular_wave_optimum_pct"] = s.gain_pct;
+  return j;
+}
+
+std::string site_optimize_to_text(const SiteOptimizeResult& s) {
+  std::string text = optimize_to_text(s.result, s.problem);
+  std::string d;
+  const auto& keys = s.regular_problem.keys();
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    d += fmt::format("{}{} = {:.4g}", i ? ", " : "", keys[i], s.regular.best.x[i]);
+  }
+  text += fmt::format(
+      "regular-wave optimum ({}; {:.2f} W in the configured wave): {:.1f} kWh/yr at the site\n"
+      "site optimum: {:.1f} kWh/yr, {:+.2f} % over the regular-wave optimum\n",
+      d, s.regular.best.objective, s.regular_aep_kwh, s.result.best.objective, s.gain_pct);
+  return text;
+}
+
+}  // namespace wavebuoy

@@ -1,0 +1,153 @@
+// Design for a site (site.hpp): the regular-wave optimum, then the annual-energy optimum started
+// from it.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/sea/ndbc.hpp"
+#include "wavebuoy/study/matrix.hpp"
+#include "wavebuoy/study/optimize.hpp"
+#include "wavebuoy/study/site.hpp"
+
+namespace {
+
+using namespace wavebuoy;
+
+const std::string site_file = std::string(WAVEBUOY_TEST_DATA_DIR) + "/ndbc/41009h2021.txt";
+
+Config design() {
+  Config c = ConfigBuilder{}.build();
+  c.sim.scheme = Scheme::rk4;
+  c.sim.duration = 20.0;
+  c.wave.components = 40;
+  return c;
+}
+
+// Three occupied sea states (4, 1 and 1 records).
+ScatterTable small_site() {
+  StdmetData data;
+  auto add = [&](double hs, double apd, int n) {
+    for (int i = 0; i < n; ++i) data.records.push_back({{}, hs, 8.0, apd});
+  };
+  add(0.8, 4.6, 4);
+  add(1.3, 5.8, 1);
+  add(1.8, 6.5, 1);
+  return scatter_table(data, {}, {}, site_scatter_options(design(), PeriodSource::apd));
+}
+
+std::vector<DesignParameter> parameters() {
+  return {parse_parameter("pto.inertia=0.05:0.5"), parse_parameter("pto.gear_ratio=1:3")};
+}
+
+SiteOptimizeOptions small_budget(unsigned threads) {
+  SiteOptimizeOptions o;
+  o.run.max_evaluations = 5;
+  o.run.threads = threads;
+  o.regular_evaluations = 8;
+  o.aep.seeds = 1;
+  o.aep.duration = 20.0;
+  o.aep.threads = threads;
+  return o;
+}
+
+TEST(Site, ResultIsTheAnnualEnergyOfTheBestDesignStartedFromTheRegularOptimum) {
+  const ScatterTable site = small_site();
+  const SiteOptimizeOptions o = small_budget(0);
+  const SiteOptimizeResult r = optimize_site(design(), site, parameters(), {}, o);
+  EXPECT_EQ(r.problem.objective().output, "annual_energy_kwh");
+  EXPECT_TRUE(r.problem.objective().maximize);
+  EXPECT_EQ(r.regular_problem.objective().output, "mean_electrical_power_w");
+  EXPECT_LE(r.regular.evaluations, 8U);
+  EXPECT_LE(r.result.evaluations, 5U);
+  // The site search evaluated the regular-wave optimum first ("start"), and reports its AEP.
+  ASSERT_FALSE(r.result.history.empty());
+  EXPECT_EQ(r.result.history.front().x, r.regular.best.x);
+  EXPECT_EQ(r.result.stages.front().name, "start");
+  const AepResult at_regular =
+      annual_energy(r.regular_problem.configure(r.regular.best.x), site, o.aep);
+  EXPECT_EQ(r.regular_aep_kwh, at_regular.aep_kwh);
+  // The best design's objective is annual_energy() of that design, to the bit.
+  const AepResult at_best = annual_energy(r.problem.configure(r.result.best.x), site, o.aep);
+  EXPECT_EQ(r.result.best.objective, at_best.aep_kwh);
+  EXPECT_EQ(r.result.best.figures.value("aep_mean_power_w"), at_best.mean_power_w);
+  EXPECT_GT(r.result.best.objective, 0.0);
+  EXPECT_GE(r.result.best.objective, r.regular_aep_kwh);
+  EXPECT_EQ(r.gain_pct, 100.0 * (r.result.best.objective / r.regular_aep_kwh - 1.0));
+
+  const nlohmann::json j = site_optimize_json(r, "site.txt", PeriodSource::dpd);
+  EXPECT_EQ(j["site"]["ndbc"], "site.txt");
+  EXPECT_EQ(j["site"]["period_source"], "dpd");
+  EXPECT_EQ(j["site"]["seeds"], 1);
+  EXPECT_EQ(j["site"]["duration_s"], 20.0);
+  EXPECT_EQ(j["objective"]["value"].get<double>(), r.result.best.objective);
+  EXPECT_EQ(j["regular_wave_optimum"]["annual_energy_kwh"].get<double>(), r.regular_aep_kwh);
+  EXPECT_EQ(j["regular_wave_optimum"]["best"]["pto.inertia"].get<double>(), r.regular.best.x[0]);
+  EXPECT_EQ(j["regular_wave_optimum"]["mean_electrical_power_w"].get<double>(),
+            r.regular.best.objective);
+  EXPECT_EQ(j["gain_over_regular_wave_optimum_pct"].get<double>(), r.gain_pct);
+  const std::string text = site_optimize_to_text(r);
+  EXPECT_NE(text.find("wavebuoy optimize | method nlopt"), std::string::npos) << text;
+  EXPECT_NE(text.find("% over the regular-wave optimum\n"), std::string::npos) << text;
+}
+
+TEST(Site, SameResultOnOneAndTwoThreads) {
+  const ScatterTable site = small_site();
+  const SiteOptimizeResult a = optimize_site(design(), site, parameters(), {}, small_budget(1));
+  const SiteOptimizeResult b = optimize_site(design(), site, parameters(), {}, small_budget(2));
+  nlohmann::json ja = site_optimize_json(a, "", PeriodSource::apd);
+  nlohmann::json jb = site_optimize_json(b, "", PeriodSource::apd);
+  ja.erase("wall_s");
+  jb.erase("wall_s");
+  EXPECT_EQ(ja.dump(), jb.dump());
+  EXPECT_EQ(history_to_csv(a.result, a.problem), history_to_csv(b.result, b.problem));
+}
+
+TEST(Site, ConstraintsMayNameTheSiteOutputs) {
+  const Constraint c = parse_constraint("annual_energy_kwh>=100", site_outputs());
+  EXPECT_EQ(c.output, "annual_energy_kwh");
+  EXPECT_FALSE(c.at_most);
+  EXPECT_THROW((void)parse_constraint("annual_energy_kwh>=100"), ConfigError);
+}
+
+TEST(Site, ReadSiteIsTheScatterTableOfTheRecord) {
+  const Config d = design();
+  for (PeriodSource p : {PeriodSource::apd, PeriodSource::dpd}) {
+    const ScatterTable a = read_site(site_file, d, p);
+    const ScatterTable b =
+        scatter_table(read_stdmet(site_file), {}, {}, site_scatter_options(d, p));
+    EXPECT_EQ(a.hs, b.hs);
+    EXPECT_EQ(a.te, b.te);
+    EXPECT_EQ(a.count, b.count);
+    EXPECT_EQ(a.records, b.records);
+    EXPECT_GT(a.records, 0.0);
+  }
+  EXPECT_THROW((void)read_site("no_such_site.txt", d, PeriodSource::apd), IoError);
+}
+
+TEST(Site, PeriodSourceNamesAndErrorsWithoutCommandLineFlags) {
+  EXPECT_EQ(parse_period_source("apd"), PeriodSource::apd);
+  EXPECT_EQ(parse_period_source("dpd"), PeriodSource::dpd);
+  EXPECT_STREQ(period_source_name(PeriodSource::dpd), "dpd");
+  try {
+    (void)parse_period_source("tp");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+  }
+  // Seeds are checked by annual_energy (at the first site evaluation), not named as a flag.
+  SiteOptimizeOptions o = small_budget(0);
+  o.regular_evaluations = 2;
+  o.aep.seeds = 0;
+  try {
+    (void)optimize_site(design(), small_site(), parameters(), {}, o);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
