@@ -8,6 +8,7 @@
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
 #include "wavebuoy/run/batch.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace {
@@ -49,7 +50,7 @@ void BM_Threshold150_Adaptive(benchmark::State& state) {
 
 // One right-hand-side evaluation of the coupled buoy (forces + drivetrain), in isolation.
 void BM_RightHandSide(benchmark::State& state) {
-  wavebuoy::BuoySystem sys(wavebuoy::BuoyParams::from_config(table1(wavebuoy::Scheme::rk4)));
+  wavebuoy::BuoySystem sys(wavebuoy::buoy_params(table1(wavebuoy::Scheme::rk4)));
   wavebuoy::BuoyState x = sys.initial_state();
   wavebuoy::BuoyState dx{};
   double t = 0.0;

@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Peers: the paper's joint design grid by wavebuoy, by NumPy and by SciPy, side by side.
 
-The grid (MODEL.md §8, issue #3): flywheel inertia I = 0.05..0.5 step 0.01 kg m^2, gear ratio
+The grid (docs/model.md §8, issue #3): flywheel inertia I = 0.05..0.5 step 0.01 kg m^2, gear ratio
 GR = 0.5..5 step 0.1, load threshold L = 0..200 step 5 RPM, i.e. 46 x 46 x 41 = 86,756 runs of
-60 s, everything else the paper's Table 1 (MODEL.md §1). Three implementations compute the mean
+60 s, everything else the paper's Table 1 (docs/model.md §1). Three implementations compute the mean
 electrical power of each run:
 
 1. wavebuoy itself: ``wavebuoy sweep --scheme rk4 --vary ... --threads N`` (the C++ fixed-step
@@ -16,7 +16,7 @@ electrical power of each run:
 3. a plain ``scipy.integrate.solve_ivp`` loop, one case at a time: Dormand-Prince RK45 with the
    switching instants (engage, release, stick, break-away, fall, shaft stop, load on/off,
    sliding on RPM = L) located as terminal events and the switching rules of
-   ``BuoySystem::handle`` applied there. That is the *accurate* scheme of MODEL.md §5, not rk4:
+   ``BuoySystem::handle`` applied there. That is the *accurate* scheme of docs/model.md §5, not rk4:
    its powers are compared with ``wavebuoy simulate --scheme adaptive`` (same model, same
    tolerances), at those tolerances and at rtol 1e-10 / atol 1e-12 (convergence), and, for
    information, with the rk4 CSV (the difference there is rk4's discretisation error). It runs
@@ -75,7 +75,7 @@ QUICK_GRID = {KEY_I: [0.1, 0.25], KEY_GR: [1.0, 2.2], KEY_L: [0.0, 170.0]}
 ADAPTIVE_GRID = {KEY_I: (0.05, 0.5, 0.05), KEY_GR: (0.5, 5.0, 0.5), KEY_L: (0.0, 200.0, 25.0)}
 TIGHT = (1e-10, 1e-12)  # rtol, atol of the convergence check of SciPy against wavebuoy
 
-# Table 1 (MODEL.md §1); `wavebuoy config` prints the same defaults.
+# Table 1 (docs/model.md §1); `wavebuoy config` prints the same defaults.
 AMP, FREQ, PHASE = 1.0, 0.2, 0.0
 RADIUS, MASS = 0.5, 200.0
 RHO, GRAV = 997.0, 9.81
@@ -150,11 +150,11 @@ def case_key(inertia, gear, threshold):
 
 
 # ---------------------------------------------------------------------------------------------
-# Hydrodynamics (MODEL.md §3; include/wavebuoy/model/hydro.hpp), scalar versions for SciPy
+# Hydrodynamics (docs/model.md §3; include/wavebuoy/model/hydro.hpp), scalar versions for SciPy
 
 
 def equilibrium_height():
-    """MODEL.md §5: hydro::equilibrium_height (bisection, then three Newton steps)."""
+    """docs/model.md §5: hydro::equilibrium_height (bisection, then three Newton steps)."""
     target = (MASS * GRAV + T0) / (RHO * GRAV)
     lo, hi = -RADIUS, RADIUS
     for _ in range(200):
@@ -316,7 +316,7 @@ def rk4_wave_table(t_end=T_END):
 
 
 def numpy_rk4(inertia, gear, threshold, table, z_eq, t_end=T_END):
-    """Mean electrical power [W] of each lane by wavebuoy's rk4 scheme (MODEL.md §5)."""
+    """Mean electrical power [W] of each lane by wavebuoy's rk4 scheme (docs/model.md §5)."""
     n = inertia.size
     big_g = CHAIN * gear / SPROCKET
     inv_i = 1.0 / inertia
@@ -422,7 +422,7 @@ def run_numpy(cases, chunk):
 
 
 # ---------------------------------------------------------------------------------------------
-# SciPy: solve_ivp with the switching instants as events (MODEL.md §4-§5, BuoySystem::guards and
+# SciPy: solve_ivp with the switching instants as events (docs/model.md §4-§5, BuoySystem::guards and
 # ::handle)
 
 STUCK, FREE, COUPLED, SLIDING = range(4)

@@ -26,6 +26,7 @@ WAVEBUOY_APT_PACKAGES=(
   # --- fuzzing (libFuzzer) and sanitizers with clang ---
   clang
   libclang-rt-14-dev
+  clang-format          # the formatting check of .ci/run
   # --- optimizer and Python bindings / plotting ---
   libnlopt-cxx-dev
   libeigen3-dev

@@ -6,6 +6,7 @@
 #                     pareto, matrix and AEP, calibrate, study paper); links NLopt, pagmo, Eigen.
 #   wavebuoy::core    both (what the program, the Python package and most users link).
 add_library(wavebuoy_model
+  model/types.cpp
   model/waves.cpp
   model/hydro.cpp
   model/buoy_system.cpp
@@ -13,6 +14,7 @@ add_library(wavebuoy_model
   sea/spectra.cpp
   sea/ndbc.cpp
   config/config.cpp
+  run/inputs.cpp
   run/simulate.cpp
   run/summary.cpp
   run/bench.cpp
@@ -38,6 +40,7 @@ add_library(wavebuoy_design
   study/engine.cpp
   study/problem.cpp
   study/sweep.cpp
+  study/sweep_files.cpp
   study/optimize.cpp
   study/study.cpp
   study/matrix.cpp

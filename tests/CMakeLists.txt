@@ -29,6 +29,7 @@ wavebuoy_test(test_spectra unit unit/test_spectra.cpp)
 wavebuoy_test(test_ndbc unit unit/test_ndbc.cpp)
 wavebuoy_test(test_matrix unit unit/test_matrix.cpp)
 wavebuoy_test(test_site unit unit/test_site.cpp)
+wavebuoy_test(test_engine unit unit/test_engine.cpp)
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)

@@ -9,8 +9,12 @@
 #include <vector>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/study/problem.hpp"
 
 namespace wavebuoy::cli {
+
+// How the program names the library's spec strings in error messages.
+inline const SpecLabels kSpecLabels{"--param", "--constraint"};
 
 struct ConfigOptions {
   std::string config_file;

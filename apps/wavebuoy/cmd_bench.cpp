@@ -1,4 +1,4 @@
-// `wavebuoy bench`: the prototype bench of MODEL.md §7 (the mechanism on a motion platform).
+// `wavebuoy bench`: the prototype bench of docs/model.md §7 (the mechanism on a motion platform).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -87,7 +87,7 @@ void add_bench_command(CLI::App& app) {
   auto o = std::make_shared<BenchCommandOptions>();
   auto* sub = app.add_subcommand(
       "bench",
-      "Prototype bench (MODEL.md §7): the drivetrain on a platform z(t) = a sin(2 pi f t), chain "
+      "Prototype bench (docs/model.md §7): the drivetrain on a platform z(t) = a sin(2 pi f t), chain "
       "fixed to the floor; prints the summary");
   o->config.add_to(*sub);
   sub->add_option("--amplitude", o->amplitude, "Platform amplitude a [m] (bench.amplitude)");

@@ -1,4 +1,4 @@
-// `wavebuoy calibrate` and `wavebuoy validate` (MODEL.md §7).
+// `wavebuoy calibrate` and `wavebuoy validate` (docs/model.md §7).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -75,7 +75,7 @@ struct CalibrateOptions {
 };
 
 void run_calibrate(const CalibrateOptions& o) {
-  const std::vector<FitParameter> params = parse_fit_list(o.fit);
+  const std::vector<FitParameter> params = parse_fit_list(o.fit, "--fit");
   const Config base = o.config.build();
   const std::vector<Experiment> all =
       o.experiments.empty() ? paper_experiments() : read_experiments(o.experiments);

@@ -76,8 +76,9 @@ void run_optimize_command(const OptimizeCommandOptions& o) {
     run_site_optimize(o);
     return;
   }
-  const SimulationProblem problem =
-      make_design_problem(o.config.build(), o.params, parse_objective(o.objective), o.constraints);
+  const SimulationProblem problem = make_design_problem(
+      o.config.build(), o.params, parse_objective(o.objective, {}, "--objective"), o.constraints,
+      {}, {}, kSpecLabels);
   const OptimizeResult r = optimize(problem, o.run);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
   if (o.json) {
@@ -128,11 +129,13 @@ void plot_pareto(const ParetoResult& r, const SimulationProblem& problem, const 
 
 void run_pareto_command(const ParetoCommandOptions& o) {
   ParetoOptions run = o.run;
-  for (const auto& spec : o.objectives) run.objectives.push_back(parse_objective(spec));
+  for (const auto& spec : o.objectives) {
+    run.objectives.push_back(parse_objective(spec, {}, "--objective"));
+  }
   // The problem's own objective is the front's first one (the front uses both).
-  const SimulationProblem problem =
-      make_design_problem(o.config.build(), o.params,
-                          run.objectives.empty() ? Objective{} : run.objectives[0], o.constraints);
+  const SimulationProblem problem = make_design_problem(
+      o.config.build(), o.params, run.objectives.empty() ? Objective{} : run.objectives[0],
+      o.constraints, {}, {}, kSpecLabels);
   const ParetoResult r = pareto_front(problem, run);
   if (!o.out.empty()) write_file_atomic(o.out, pareto_to_csv(r, problem));
   if (!o.plot.empty()) plot_pareto(r, problem, run, o.plot);

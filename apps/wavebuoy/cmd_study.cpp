@@ -1,4 +1,4 @@
-// `wavebuoy study paper`: the paper's §System Optimization in one command (MODEL.md §8): the
+// `wavebuoy study paper`: the paper's §System Optimization in one command (docs/model.md §8): the
 // three 1-D sweeps, the joint grid, the NLopt route, a table beside the paper's optima, CSVs and
 // the curves as PNG/SVG.
 #include <fmt/format.h>
@@ -105,7 +105,7 @@ void run_study_command(const StudyCommandOptions& o) {
     std::cout << j.dump(2) << '\n';
     return;
   }
-  std::cout << "wavebuoy study paper: the paper's System Optimization (MODEL.md §8)\n\n"
+  std::cout << "wavebuoy study paper: the paper's System Optimization (docs/model.md §8)\n\n"
             << table << "\nfiles in " << o.out_dir
             << ": sweep_*.csv, joint_grid.csv, table.md, study.json";
   for (const auto& p : plots) std::cout << ", " << fs::path(p).filename().string();

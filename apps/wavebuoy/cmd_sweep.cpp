@@ -93,7 +93,8 @@ void check_plot_options(const SweepCommandOptions& o, const Grid& grid) {
   }
 }
 
-void plot_sweep_file(const SweepCommandOptions& o, const Grid& grid, const Config& base) {
+void plot_sweep_table(const SweepCommandOptions& o, const Grid& grid, const Config& base,
+                      const SweepTable& table) {
   SweepPlot p;
   std::string varied, what;
   for (const auto& a : grid.axes) {
@@ -116,7 +117,7 @@ void plot_sweep_file(const SweepCommandOptions& o, const Grid& grid, const Confi
       what, varied, grid.size(), base.wave.amplitude, base.wave.frequency, base.buoy.radius,
       base.buoy.mass, base.pto.inertia, base.pto.gear_ratio, base.control.threshold_rpm,
       base.sim.scheme == Scheme::rk4 ? "rk4" : "adaptive");
-  plot_sweep(read_file(o.out), p, o.plot);
+  plot_sweep(table, p, o.plot);
 }
 
 // A progress bar with rate and ETA on a terminal; nothing when stderr is not a TTY.
@@ -151,7 +152,8 @@ class ProgressBar {
 
 void run_sweep_command(const SweepCommandOptions& o) {
   Grid grid;
-  for (const auto& spec : o.vary) grid.axes.push_back(parse_axis(spec));
+  for (const auto& spec : o.vary) grid.axes.push_back(parse_axis(spec, "--vary"));
+  if (o.out.empty()) throw ConfigError(SourceLocation{"--out"}, "", "no output file");
   check_plot_options(o, grid);
   const Config base = o.config.build();
   SweepOptions options;
@@ -169,11 +171,10 @@ void run_sweep_command(const SweepCommandOptions& o) {
     fmt::print(
         "{}: {} cases ({} computed now, {} from the journal) in {:.2f} s on {} threads; "
         "manifest {}.json\n",
-        o.out, r.cases, r.computed, r.cases - r.computed, r.wall_s, r.manifest.value("threads", 0),
-        o.out);
+        o.out, r.cases, r.computed, r.cases - r.computed, r.wall_s, r.threads, o.out);
   }
   if (!o.plot.empty() && !r.interrupted) {
-    plot_sweep_file(o, grid, base);
+    plot_sweep_table(o, grid, base, r.table);
     fmt::print("{}: figure\n", o.plot);
   }
 }

@@ -1,6 +1,6 @@
 // wavebuoy command-line program: parses, calls the library, writes results. Every error is caught
 // here once and turned into one message and an exit code (2 bad input, 3 numerical failure,
-// 4 file error, 1 anything else).
+// 4 file error, 130 interrupted, 1 anything else).
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -13,7 +13,14 @@
 
 namespace {
 
-enum ExitCode : int { ok = 0, failure = 1, bad_input = 2, numerical = 3, file_error = 4 };
+enum ExitCode : int {
+  ok = 0,
+  failure = 1,
+  bad_input = 2,
+  numerical = 3,
+  file_error = 4,
+  interrupted = 130
+};
 
 int fail(int code, const std::string& message) {
   std::cout.flush();
@@ -64,6 +71,8 @@ int main(int argc, char** argv) {
     return fail(numerical, e.what());
   } catch (const wavebuoy::IoError& e) {
     return fail(file_error, e.what());
+  } catch (const wavebuoy::Interrupted& e) {
+    return fail(interrupted, e.what());
   } catch (const std::exception& e) {
     return fail(failure, e.what());
   }

@@ -1,9 +1,11 @@
 // SweepTransport over MPI (point-to-point rows to rank 0, a broadcast of the cases to do).
 #include "mpi_transport.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -58,12 +60,13 @@ class MpiTransport final : public SweepTransport {
       MPI_Bcast(buf.data(), static_cast<int>(n), MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
     todo.assign(buf.begin(), buf.end());
   }
-  void send_row(std::size_t index, const std::string& row) override {
-    std::string msg(sizeof(unsigned long long), '\0');
-    const unsigned long long i = index;
-    std::memcpy(msg.data(), &i, sizeof i);
-    msg += row;
-    send(msg, tag_row);
+  // A row travels as doubles: the case index (exact below 2^53), then the summary columns.
+  void send_row(std::size_t index, std::span<const double> values) override {
+    std::vector<double> msg;
+    msg.reserve(values.size() + 1);
+    msg.push_back(static_cast<double>(index));
+    msg.insert(msg.end(), values.begin(), values.end());
+    MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_DOUBLE, 0, tag_row, MPI_COMM_WORLD);
   }
   void send_failure(int kind, const std::string& message) override {
     send(std::string(1, static_cast<char>(kind)) + message, tag_failure);
@@ -77,17 +80,21 @@ class MpiTransport final : public SweepTransport {
     MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
     if (!flag) return m;
     int count = 0;
+    if (st.MPI_TAG == tag_row) {
+      MPI_Get_count(&st, MPI_DOUBLE, &count);
+      std::vector<double> buf(static_cast<std::size_t>(std::max(count, 1)));
+      MPI_Recv(buf.data(), count, MPI_DOUBLE, st.MPI_SOURCE, tag_row, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      m.type = Message::Type::row;
+      m.index = static_cast<std::size_t>(buf[0]);
+      m.values.assign(buf.begin() + 1, buf.begin() + std::max(count, 1));
+      return m;
+    }
     MPI_Get_count(&st, MPI_CHAR, &count);
     std::string buf(static_cast<std::size_t>(count), '\0');
     MPI_Recv(buf.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
-    if (st.MPI_TAG == tag_row) {
-      unsigned long long i = 0;
-      std::memcpy(&i, buf.data(), sizeof i);
-      m.type = Message::Type::row;
-      m.index = i;
-      m.text = buf.substr(sizeof i);
-    } else if (st.MPI_TAG == tag_failure) {
+    if (st.MPI_TAG == tag_failure) {
       m.type = Message::Type::failure;
       m.kind = buf.empty() ? 4 : buf[0];
       m.text = buf.substr(1);

@@ -129,34 +129,32 @@ void plot_bench(const TimeSeries& s, double frequency_hz, int cycles, const std:
   run_gnuplot(fmt::to_string(data), body, path);
 }
 
-namespace {}  // namespace
-
-void plot_sweep(const std::string& csv, const SweepPlot& p, const std::string& path) {
-  const auto rows = csv_rows(csv);
-  if (rows.empty() || p.axes.empty() || p.axes.size() > 2) {
+void plot_sweep(const SweepTable& table, const SweepPlot& p, const std::string& path) {
+  if (table.rows == 0 || p.axes.empty() || p.axes.size() > 2) {
     throw ConfigError(SourceLocation{"--plot " + path}, "",
                       "a sweep plot draws 1-D and 2-D sweeps");
   }
-  const auto& header = rows.front();
   auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) {
+    try {
+      return table.column_index(name);
+    } catch (const std::out_of_range&) {
       throw ConfigError(SourceLocation{"--plot-y " + name}, name,
                         "the sweep has no column '" + name + "'");
     }
-    return static_cast<std::size_t>(it - header.begin());
   };
   std::vector<std::size_t> cols;  // data file columns: the axes, then the y's
   for (const auto& a : p.axes) cols.push_back(column(a));
   for (const auto& y : p.y) cols.push_back(column(y));
   const bool two_d = p.axes.size() == 2;
+  // A cell as the sweep's CSV has it (shortest round-trip number).
+  auto cell = [&](std::size_t r, std::size_t c) { return fmt::format("{}", table.row(r)[c]); };
 
   // Data: for curves, one gnuplot data block (index) per value of the second key, in order of
   // first appearance; otherwise the rows in grid order.
   std::vector<std::string> second_values;
   std::vector<std::vector<std::size_t>> blocks;
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    const std::string v = two_d && !p.heatmap ? rows[r][cols[1]] : std::string();
+  for (std::size_t r = 0; r < table.rows; ++r) {
+    const std::string v = two_d && !p.heatmap ? cell(r, cols[1]) : std::string();
     auto b = static_cast<std::size_t>(std::find(second_values.begin(), second_values.end(), v) -
                                       second_values.begin());
     if (b == second_values.size()) {
@@ -170,7 +168,7 @@ void plot_sweep(const std::string& csv, const SweepPlot& p, const std::string& p
     if (b > 0) fmt::format_to(std::back_inserter(data), "\n\n");
     for (std::size_t r : blocks[b]) {
       for (std::size_t k = 0; k < cols.size(); ++k) {
-        fmt::format_to(std::back_inserter(data), "{}{}", k ? " " : "", rows[r][cols[k]]);
+        fmt::format_to(std::back_inserter(data), "{}{}", k ? " " : "", cell(r, cols[k]));
       }
       fmt::format_to(std::back_inserter(data), "\n");
     }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy::cli {
 
@@ -36,6 +37,6 @@ struct SweepPlot {
 // 1-D: each y against the varied key. 2-D: one curve per value of the second key over the first
 // (or a heat map: first key across, second key up, y as colour). Throws ConfigError for a column
 // the CSV does not have, IoError if gnuplot fails.
-void plot_sweep(const std::string& csv, const SweepPlot& plot, const std::string& path);
+void plot_sweep(const SweepTable& table, const SweepPlot& plot, const std::string& path);
 
 }  // namespace wavebuoy::cli

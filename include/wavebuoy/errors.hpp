@@ -50,6 +50,13 @@ class NumericalError : public std::runtime_error {
   double t_;
 };
 
+// A study was stopped before it finished (Ctrl-C, a progress callback that returned false): not
+// an error of the input. Whatever was journaled is kept, to be resumed.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A file could not be read or written.
 class IoError : public std::runtime_error {
  public:

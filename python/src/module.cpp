@@ -226,77 +226,36 @@ struct ScratchDir {
   }
 };
 
-// The sweep CSV as columns: {name: float64 array}, steps and rhs_evaluations as int64.
-py::dict read_sweep_csv(const std::string& path, std::vector<std::string>& names) {
-  const std::string text = read_file(path);
-  std::vector<std::vector<std::string>> cells;
-  std::size_t pos = 0;
-  bool header = true;
-  while (pos < text.size()) {
-    std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) nl = text.size();
-    const std::string_view line(text.data() + pos, nl - pos);
-    pos = nl + 1;
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    std::size_t s = 0;
-    for (;;) {
-      const std::size_t c = line.find(',', s);
-      fields.emplace_back(
-          line.substr(s, c == std::string_view::npos ? std::string_view::npos : c - s));
-      if (c == std::string_view::npos) break;
-      s = c + 1;
-    }
-    if (header) {
-      names = std::move(fields);
-      cells.resize(names.size());
-      header = false;
-      continue;
-    }
-    if (fields.size() != names.size()) throw IoError("malformed sweep file '" + path + "'");
-    for (std::size_t k = 0; k < fields.size(); ++k) cells[k].push_back(std::move(fields[k]));
-  }
+// A sweep's table as columns: {name: float64 array}, the whole-number outputs (steps,
+// rhs_evaluations) as int64.
+py::dict sweep_columns(const SweepTable& table, std::vector<std::string>& names) {
+  names = table.keys;
+  names.insert(names.end(), table.columns.begin(), table.columns.end());
   py::dict out;
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    const bool integer = names[k] == "steps" || names[k] == "rhs_evaluations";
-    const auto& column = cells[k];
-    if (integer) {
-      std::vector<std::int64_t> v(column.size());
-      for (std::size_t i = 0; i < column.size(); ++i) {
-        const auto [p, ec] =
-            std::from_chars(column[i].data(), column[i].data() + column[i].size(), v[i]);
-        if (ec != std::errc()) throw IoError("malformed number in '" + path + "': " + column[i]);
-      }
-      out[py::str(names[k])] = to_array(std::move(v));
+  for (std::size_t k = 0; k < table.keys.size(); ++k) {
+    out[py::str(table.keys[k])] = to_array(table.column(table.keys[k]));
+  }
+  for (const auto& o : summary_outputs()) {
+    std::vector<double> v = table.column(o.name);
+    if (o.integer) {
+      out[py::str(o.name)] = to_array(std::vector<std::int64_t>(v.begin(), v.end()));
     } else {
-      std::vector<double> v(column.size());
-      for (std::size_t i = 0; i < column.size(); ++i) {
-        const auto [p, ec] =
-            std::from_chars(column[i].data(), column[i].data() + column[i].size(), v[i]);
-        if (ec != std::errc()) throw IoError("malformed number in '" + path + "': " + column[i]);
-      }
-      out[py::str(names[k])] = to_array(std::move(v));
+      out[py::str(o.name)] = to_array(std::move(v));
     }
   }
   return out;
 }
 
-// run_sweep into `out` (or a scratch folder), then the rows as columns. Ctrl-C stops the sweep
+// run_sweep (with its files in `out`, if given), the table as columns. Ctrl-C stops the sweep
 // between cases (KeyboardInterrupt; with `out` the journal is kept for resume=True).
 py::dict sweep_py(const Config& base, const std::vector<std::string>& vary, unsigned threads,
                   const std::optional<std::string>& out, bool resume) {
   Grid grid;
   for (const auto& spec : vary) grid.axes.push_back(parse_axis(spec));
-  std::optional<ScratchDir> scratch;
   SweepOptions options;
   options.threads = threads;
   options.resume = resume;
-  if (out) {
-    options.out = *out;
-  } else {
-    scratch.emplace();
-    options.out = (scratch->path / "sweep.csv").string();
-  }
+  if (out) options.out = *out;
   // Signals are checked at most every 50 ms, so that other Python threads holding the GIL do not
   // slow the sweep down.
   bool signalled = false;
@@ -319,7 +278,7 @@ py::dict sweep_py(const Config& base, const std::vector<std::string>& vary, unsi
   }
   if (signalled) throw py::error_already_set();
   std::vector<std::string> names;
-  py::dict columns = read_sweep_csv(options.out, names);
+  py::dict columns = sweep_columns(report.table, names);
   py::list keys;
   for (const auto& a : grid.axes) keys.append(a.key);
   py::dict d;
@@ -546,7 +505,8 @@ void define_module(py::module_& m) {
   m.attr("__version__") = version_string;
 
   // ConfigError -> wavebuoy.ConfigError (a ValueError), NumericalError -> wavebuoy.NumericalError
-  // (a RuntimeError), IoError -> OSError. The message is the library's, as the CLI prints it.
+  // (a RuntimeError), IoError -> OSError, Interrupted -> KeyboardInterrupt. The message is the
+  // library's, as the CLI prints it.
   config_error_type = PyErr_NewExceptionWithDoc(
       "wavebuoy._core.ConfigError",
       "Bad configuration (unknown key, wrong type, value out of range, inconsistent parameters). "
@@ -571,6 +531,8 @@ void define_module(py::module_& m) {
       raise_with(numerical_error_type, e.what(), {{"time", py::float_(e.time())}});
     } catch (const IoError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const Interrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }
   });
 

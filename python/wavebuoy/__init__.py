@@ -220,7 +220,7 @@ def simulate(config=None, overrides=None, *, timeseries=True, **kwargs):
 
 
 def bench(config=None, overrides=None, *, timeseries=True, tension_input=None, **kwargs):
-    """Run the prototype bench (MODEL.md §7), as ``wavebuoy bench``; returns a :class:`Result`.
+    """Run the prototype bench (docs/model.md §7), as ``wavebuoy bench``; returns a :class:`Result`.
 
     The platform is set by ``bench__amplitude``, ``bench__frequency``, ``bench__rectifier`` and
     ``control__policy`` (the CLI's shortcuts); ``tension_input`` is a CSV path with columns t,

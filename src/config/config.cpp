@@ -1036,7 +1036,7 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
                      format_real(c.sim.duration)));
   }
 
-  // 7. Irregular seas (MODEL.md §2, IEC TS 62600-2).
+  // 7. Irregular seas (docs/model.md §2, IEC TS 62600-2).
   const auto whole = [&](std::string_view key, double v, double hi) {
     if (v != std::floor(v) || v > hi) {
       fail(where, {key},

@@ -1,4 +1,4 @@
-// MODEL.md §7 (with the drivetrain of §4): right-hand side, guards and switching rules of the
+// docs/model.md §7 (with the drivetrain of §4): right-hand side, guards and switching rules of the
 // prototype bench.
 #include "wavebuoy/model/bench_system.hpp"
 
@@ -8,24 +8,11 @@
 #include <numbers>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/run/bench.hpp"
 
 namespace wavebuoy {
 
-BenchParams BenchParams::from_config(const Config& c) {
-  BenchParams p;
-  p.amplitude = c.bench.amplitude;
-  p.frequency = c.bench.frequency;
-  p.T0 = c.pto.spool_tension;
-  p.both = c.bench.rectifier == Rectifier::both;
-  p.policy = c.control.policy;
-  p.drive = drivetrain_from_config(c);
-  p.relay = relay_from_config(c);
-  return p;
-}
-
 BenchSystem::BenchSystem(const BenchParams& params, const TensionRecord* record)
-    : p_(params), record_(record) {
+    : DiscreteState(Mode::free), p_(params), record_(record) {
   omega_p_ = 2.0 * std::numbers::pi * p_.frequency;
   av_ = p_.amplitude * omega_p_;
   aa_ = av_ * omega_p_;

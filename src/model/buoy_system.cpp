@@ -1,59 +1,15 @@
-// MODEL.md §4–§5: switching rules of the buoy + drivetrain hybrid system.
+// docs/model.md §4–§5: switching rules of the buoy + drivetrain hybrid system.
 #include "wavebuoy/model/buoy_system.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/sea/spectra.hpp"
 
 namespace wavebuoy {
 
-const char* mode_name(Mode mode) {
-  switch (mode) {
-    case Mode::stuck:
-      return "stuck";
-    case Mode::free:
-      return "free";
-    case Mode::coupled:
-      return "coupled";
-    case Mode::sliding:
-      return "sliding";
-  }
-  return "?";
-}
-
-const char* event_name(EventKind kind) {
-  switch (kind) {
-    case EventKind::engage:
-      return "engage";
-    case EventKind::release:
-      return "release";
-    case EventKind::stick:
-      return "stick";
-    case EventKind::breakaway:
-      return "breakaway";
-    case EventKind::fall:
-      return "fall";
-    case EventKind::shaft_stop:
-      return "shaft_stop";
-    case EventKind::load_on:
-      return "load_on";
-    case EventKind::load_off:
-      return "load_off";
-    case EventKind::slide_enter:
-      return "slide_enter";
-    case EventKind::slide_exit:
-      return "slide_exit";
-    case EventKind::count_:
-      break;
-  }
-  return "?";
-}
-
-// MODEL.md §3: every force term, for any sea.
+// docs/model.md §3: every force term, for any sea.
 Forces BuoySystem::forces(double t, double z, double v) const {
   wave_at(t);
   const Sea& sea = p_.sea;
@@ -89,40 +45,7 @@ Forces BuoySystem::forces(double t, double z, double v) const {
   return f;
 }
 
-// MODEL.md §1, §4: the drivetrain and load relay of a configuration (buoy and bench alike).
-Drivetrain drivetrain_from_config(const Config& c) {
-  Drivetrain d;
-  d.G = transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius);
-  d.inertia = c.pto.inertia;
-  d.friction = c.pto.friction;
-  d.back_torque = c.generator.back_torque;
-  d.start_torque = c.generator.start_torque;
-  d.power_constant = c.generator.power_constant;
-  return d;
-}
-
-LoadRelay relay_from_config(const Config& c) {
-  return {c.control.threshold_rpm, c.control.threshold_rpm - c.control.hysteresis_rpm};
-}
-
-// MODEL.md §1: parameters from the configuration.
-BuoyParams BuoyParams::from_config(const Config& c) {
-  BuoyParams p;
-  p.rho = c.water.density;
-  p.g = c.water.gravity;
-  p.R = c.buoy.radius;
-  p.m = c.buoy.mass;
-  p.T0 = c.pto.spool_tension;
-  p.Cd = c.hydro.drag_coefficient;
-  p.froude_krylov = c.hydro.froude_krylov;
-  p.drag_relative = c.hydro.drag_model == DragModel::relative;
-  p.drive = drivetrain_from_config(c);
-  p.relay = relay_from_config(c);
-  p.sea = sea_from_config(c);  // MODEL.md §2: regular, synthesised or measured sea
-  return p;
-}
-
-BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
+BuoySystem::BuoySystem(BuoyParams params) : DiscreteState(Mode::stuck), p_(std::move(params)) {
   omega_L_ = from_rpm(p_.relay.on_rpm);
   if (p_.sea.components.size() > 1)
     scratch_heap_.assign(scratch_rows * p_.sea.components.size(), 0.0);
@@ -140,7 +63,24 @@ BuoySystem::BuoySystem(BuoyParams params) : p_(std::move(params)) {
   z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
 }
 
-// MODEL.md §5: start at static equilibrium, at rest; the drivetrain holds the buoy (stuck).
+// docs/model.md §5: start at static equilibrium, at rest; the drivetrain holds the buoy (stuck).
+bool BuoySystem::merge_and_engage(double t, State& x) {
+  const Drivetrain& d = p_.drive;
+  const Merge mg = plastic_merge(d, p_.m, x[sx::v], x[sx::w]);
+  x[sx::e_abs] += mg.work;
+  loss_ += mg.loss;
+  x[sx::v] = mg.v;
+  x[sx::w] = mg.omega;
+  const double F = net_force(t, x[sx::z], mg.v);
+  const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
+  if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
+    mode_ = Mode::coupled;
+    count(EventKind::engage);
+    return true;
+  }
+  return false;
+}
+
 BuoyState BuoySystem::initial_state() {
   State x{};
   x[sx::z] = z_eq_;
@@ -164,7 +104,7 @@ BuoyState BuoySystem::initial_state() {
   return x;
 }
 
-// MODEL.md §4 static-friction rule at z' = 0, omega = 0.
+// docs/model.md §4 static-friction rule at z' = 0, omega = 0.
 void BuoySystem::settle_at_rest(double t, State& x) {
   x[sx::v] = 0.0;
   x[sx::w] = 0.0;
@@ -188,7 +128,7 @@ void BuoySystem::settle_at_rest(double t, State& x) {
   set_load(p_.relay.next(load_, 0.0));
 }
 
-// MODEL.md §4 switching rules, applied just past the located root of guard `guard`.
+// docs/model.md §4 switching rules, applied just past the located root of guard `guard`.
 void BuoySystem::handle(int guard, double t, State& x) {
   const Drivetrain& d = p_.drive;
   switch (mode_) {
@@ -213,17 +153,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
           settle_at_rest(t, x);
           return;
         }
-        const Merge mg = plastic_merge(d, p_.m, x[sx::v], x[sx::w]);
-        x[sx::e_abs] += mg.work;
-        loss_ += mg.loss;
-        x[sx::v] = mg.v;
-        x[sx::w] = mg.omega;
-        const double F = net_force(t, x[sx::z], mg.v);
-        const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
-        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
-          mode_ = Mode::coupled;
-          count(EventKind::engage);
-        }
+        merge_and_engage(t, x);
       } else if (guard == 1) {  // shaft spun down to rest
         loss_ += 0.5 * d.inertia * x[sx::w] * x[sx::w];
         x[sx::w] = 0.0;
@@ -243,7 +173,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
         settle_at_rest(t, x);
       } else {
         if (!p_.relay.has_hysteresis()) {
-          // MODEL.md §4: a bare threshold traps the relay on RPM = L when the load decelerates
+          // docs/model.md §4: a bare threshold traps the relay on RPM = L when the load decelerates
           // and no load accelerates, i.e. the equivalent load fraction c* lies in (0, 1).
           const double F = net_force(t, x[sx::z], x[sx::v]);
           const double cs = sliding_load_fraction(d, F, omega_L_);
@@ -267,7 +197,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
   }
 }
 
-// MODEL.md §2 at the RK4 stage times (the same expressions as Boost.Odeint's stage times,
+// docs/model.md §2 at the RK4 stage times (the same expressions as Boost.Odeint's stage times,
 // t + c dt, so that the lookups in wave_at match exactly): sin/cos at t, then rotations by h/2.
 void BuoySystem::prepare_fixed_step(double t, double h) const {
   const Sea& sea = p_.sea;
@@ -329,7 +259,7 @@ void BuoySystem::prepare_fixed_step(double t, double h) const {
   wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the stage rows were rewritten
 }
 
-// MODEL.md §2: every component's elevation at t, by a rotation from the adaptive step's start
+// docs/model.md §2: every component's elevation at t, by a rotation from the adaptive step's start
 // when t lies within half a radian of phase of it, by its sine otherwise.
 void BuoySystem::wave_row(double t) const {
   const std::size_t n = p_.sea.components.size();
@@ -359,7 +289,7 @@ void BuoySystem::wave_row(double t) const {
   wave_t_ = t;
 }
 
-// MODEL.md §2 for the adaptive step from t: each component's sine and cosine of its phase there.
+// docs/model.md §2 for the adaptive step from t: each component's sine and cosine of its phase there.
 void BuoySystem::prepare_step(double t) const {
   if (t == base_t_) return;
   const Sea& sea = p_.sea;
@@ -375,7 +305,7 @@ void BuoySystem::prepare_step(double t) const {
   wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the wave at t may now round differently
 }
 
-// MODEL.md §5: the paper's fixed-step scheme re-decides the mode and load after each step: the
+// docs/model.md §5: the paper's fixed-step scheme re-decides the mode and load after each step: the
 // rule for stuck, free and a coupled buoy at rest (after_fixed_step has already taken the moving
 // coupled buoy and the free steps where only the relay may switch).
 void BuoySystem::switch_after_fixed_step(double t, State& x) {
@@ -403,21 +333,9 @@ void BuoySystem::switch_after_fixed_step(double t, State& x) {
       }
       const double v = x[sx::v];
       if (v > 0.0 && d.G * v >= x[sx::w]) {
-        // Overshoot past the engagement: merge the momenta plastically (MODEL.md §4).
-        const Merge mg = plastic_merge(d, p_.m, v, x[sx::w]);
-        x[sx::e_abs] += mg.work;
-        loss_ += mg.loss;
-        x[sx::v] = mg.v;
-        x[sx::w] = mg.omega;
-        const double F = net_force(t, x[sx::z], mg.v);
-        const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
-        if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
-          mode_ = Mode::coupled;
-          shaft_stopped_ = false;
-          count(EventKind::engage);
-        } else {
-          shaft_stopped_ = false;
-        }
+        // Overshoot past the engagement: merge the momenta plastically (docs/model.md §4).
+        merge_and_engage(t, x);
+        shaft_stopped_ = false;
       }
       break;
     }

@@ -1,4 +1,4 @@
-// MODEL.md §3: sphere hydrostatics and Froude-Krylov force (the parts that are not inline).
+// docs/model.md §3: sphere hydrostatics and Froude-Krylov force (the parts that are not inline).
 #include "wavebuoy/model/hydro.hpp"
 
 #include <array>
@@ -17,7 +17,7 @@ constexpr std::array<double, 8> kGlWeights = {
     0.1246289712555339, 0.0951585116824928, 0.0622535239386479, 0.0271524594117541};
 }  // namespace
 
-// MODEL.md §3 with the finite-depth pressure profile of §2.
+// docs/model.md §3 with the finite-depth pressure profile of §2.
 double froude_krylov_finite(double rho, double g, double R, double z, double eta_i, double eta,
                             double k, double depth) {
   const double zb = z - R;
@@ -41,7 +41,7 @@ double froude_krylov_finite(double rho, double g, double R, double z, double eta
   return -2.0 * pi * rho * g * eta_i * half * sum;
 }
 
-// MODEL.md §5: bisection then Newton on V(s) = (m g + T0) / (rho g), z = -s.
+// docs/model.md §5: bisection then Newton on V(s) = (m g + T0) / (rho g), z = -s.
 double equilibrium_height(double rho, double g, double R, double m, double T0) {
   const double target = (m * g + T0) / (rho * g);
   if (!(target > 0.0) || target >= sphere_volume(R)) {

@@ -1,4 +1,4 @@
-// MODEL.md §2: waves.
+// docs/model.md §2: waves.
 #include "wavebuoy/model/waves.hpp"
 
 #include <cmath>
@@ -6,7 +6,7 @@
 
 namespace wavebuoy {
 
-// MODEL.md §2: solve omega^2 = g k tanh(k h) by Newton from the deep-water guess.
+// docs/model.md §2: solve omega^2 = g k tanh(k h) by Newton from the deep-water guess.
 double wavenumber(double omega, double g, double depth) {
   const double k_deep = deep_water_wavenumber(omega, g);
   if (depth <= 0.0 || k_deep * depth > 20.0) return k_deep;  // tanh(20) = 1 - 8e-18

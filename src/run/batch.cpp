@@ -1,4 +1,4 @@
-// MODEL.md §5 (the paper's RK4) for four runs at once, across SIMD lanes. The lanes do exactly the
+// docs/model.md §5 (the paper's RK4) for four runs at once, across SIMD lanes. The lanes do exactly the
 // floating-point operations of BuoySystem's fast path (buoy_system.hpp: net_force, operator()) and
 // of Boost.Odeint's runge_kutta4_classic, in the same order, so every lane's result is bit-for-bit
 // the one simulate() gives; each run keeps its own discrete state, switching rules and observer.
@@ -17,6 +17,7 @@
 #include "run_window.hpp"
 #include "simulate_detail.hpp"
 #include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/inputs.hpp"
 
 namespace wavebuoy {
 
@@ -148,23 +149,35 @@ bool fixed_step_threshold(const Config& c) {
   return c.sim.scheme == Scheme::rk4 && c.control.policy == LoadPolicy::threshold;
 }
 
+// BuoyParams::has_fast_path() of the configuration's sea, without loading it: a regular wave is
+// one component at wave.depth.
+bool fast_path(const Config& c) {
+  return c.wave.type == WaveType::regular && c.wave.depth <= 0.0 &&
+         c.hydro.drag_model != DragModel::relative;
+}
+
 }  // namespace
 
 bool batchable(const Config& c) {
-  return fixed_step_threshold(c) && BuoyParams::from_config(c).has_fast_path();
+  return fixed_step_threshold(c) && fast_path(c);
 }
 
 std::vector<Summary> simulate_summaries(std::span<const Config> configs) {
+  SeaCache seas;
+  return simulate_summaries(configs, seas);
+}
+
+std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCache& seas) {
   std::vector<Summary> out(configs.size());
   std::vector<std::size_t> order;                                 // the batchable cases
   std::vector<std::optional<BuoyParams>> params(configs.size());  // derived once per case
   for (std::size_t i = 0; i < configs.size(); ++i) {
     detail::check_buoy_policy(configs[i]);
+    BuoyParams p = buoy_params(configs[i], *seas.get(configs[i]));
     if (!fixed_step_threshold(configs[i])) {
-      out[i] = simulate(configs[i]).summary;
+      out[i] = detail::simulate_params(configs[i], std::move(p), {}).summary;
       continue;
     }
-    BuoyParams p = BuoyParams::from_config(configs[i]);
     if (p.has_fast_path()) {
       params[i] = std::move(p);
       order.push_back(i);

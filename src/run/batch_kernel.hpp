@@ -12,7 +12,7 @@ namespace wavebuoy::batch_kernel {
 inline constexpr std::size_t lanes = 4;
 inline constexpr std::size_t state_size = 9;  // sx::count
 
-// Per-lane constants of BuoySystem (MODEL.md §1, §3, §4).
+// Per-lane constants of BuoySystem (docs/model.md §1, §3, §4).
 struct Constants {
   double R[lanes], sphere[lanes], pi_rr[lanes], rho_g[lanes], weight[lanes], fk_scale[lanes],
       drag_scale[lanes], inv_m[lanes], inv_inertia[lanes], inv_coupled_mass[lanes], k[lanes],
@@ -20,7 +20,7 @@ struct Constants {
   std::int64_t fk_on[lanes];  // -1: Froude-Krylov term on
 };
 
-// The lanes' discrete state during the step (MODEL.md §4) and the wave at the stage times. The
+// The lanes' discrete state during the step (docs/model.md §4) and the wave at the stage times. The
 // fixed-step scheme has no sliding mode (its relay chatters instead; BuoySystem::after_fixed_step).
 struct StepState {
   std::int64_t stuck[lanes], free[lanes], coupled[lanes], spinning[lanes];

@@ -91,7 +91,7 @@ inline V fk_antiderivative(V zp, V z, V eta, V k) {
   return select(u == 0.0, splat(0.0), x * u * (w * psi - u * chi));
 }
 
-// BuoySystem::net_force, fast path (MODEL.md §3).
+// BuoySystem::net_force, fast path (docs/model.md §3).
 inline V net_force(const Lanes& p, V eta, V z, V v) {
   const V R = p.R;
   const V lo = -R;

@@ -1,4 +1,4 @@
-// MODEL.md §7: one run of the prototype bench, its summary (the outputs of §6 that apply), the
+// docs/model.md §7: one run of the prototype bench, its summary (the outputs of §6 that apply), the
 // tension-record reader and the bench reports.
 #include "wavebuoy/run/bench.hpp"
 
@@ -15,6 +15,7 @@
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/model/bench_system.hpp"
 #include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace wavebuoy {
@@ -165,7 +166,7 @@ Result run_bench(const Config& config, const BenchOptions& options) {
                                   "{:g} s)",
                                   ws, we, duration));
   }
-  BenchSystem sys(BenchParams::from_config(config), rec);
+  BenchSystem sys(bench_params(config), rec);
   BenchState x = sys.initial_state();
   // The prescribed motion leaves the error estimate little to act on (the integrals of §6 carry
   // the tolerance), so the default largest step is a hundredth of the platform period: the energy
@@ -190,7 +191,7 @@ std::string bench_summary_to_text(const Summary& s, const Config& c) {
   fmt::memory_buffer o;
   auto out = std::back_inserter(o);
   const char* scheme = s.scheme == "rk4" ? "fixed-step RK4" : "adaptive Dormand-Prince 5(4)";
-  fmt::format_to(out, "wavebuoy {} bench (MODEL.md §7) | {} | window {:g}-{:g} s", version_string,
+  fmt::format_to(out, "wavebuoy {} bench (docs/model.md §7) | {} | window {:g}-{:g} s", version_string,
                  scheme, s.window_start_s, s.window_end_s);
   if (c.sim.scheme == Scheme::rk4) fmt::format_to(out, " | dt {:g} s", c.sim.dt);
   fmt::format_to(out,
@@ -203,7 +204,7 @@ std::string bench_summary_to_text(const Summary& s, const Config& c) {
   detail::append_run_figures(o, s);
   fmt::format_to(out, "  time coupled / loaded      {:9.1f} % / {:.1f} %\n",
                  100.0 * s.coupled_fraction, 100.0 * s.loaded_fraction);
-  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (MODEL.md §6)\n", s.energy.residual);
+  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n", s.energy.residual);
   detail::append_run_events(o, s);
   return fmt::to_string(o);
 }

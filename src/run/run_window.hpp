@@ -1,5 +1,5 @@
 // Shared by simulate() and run_bench() (private header): the observer of a run over its averaging
-// window and the MODEL.md §6 summary computed from it. A System provides mode(), merge_loss(),
+// window and the docs/model.md §6 summary computed from it. A System provides mode(), merge_loss(),
 // probe(t, x) -> {tension, omega, load} and sample(t, x); its state layout names the indices
 // e_abs, q_cw2, q_w2, q_w, q_tension, q_load (Idx).
 #pragma once
@@ -119,7 +119,7 @@ class WindowObserver {
   std::array<double, 4> mode_time_{};
 };
 
-// MODEL.md §6 over the window [ws, we]: means, peaks, fractions and the energy balance.
+// docs/model.md §6 over the window [ws, we]: means, peaks, fractions and the energy balance.
 template <class Idx, class System, class State>
 void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, const Drivetrain& d,
                          const Config& config, double ws, double we,
@@ -162,7 +162,7 @@ void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, c
   s.rhs_evaluations = stats.rhs_evaluations;
 }
 
-// MODEL.md §5: runs `sys` from x over [0, duration] with the configured scheme, observed over the
+// docs/model.md §5: runs `sys` from x over [0, duration] with the configured scheme, observed over the
 // averaging window [ws, we] (the time series in result.series if `record`), and fills the window
 // summary of result. Returns the observer for what a caller adds to the summary.
 template <class Idx, class System, class State>

@@ -1,4 +1,4 @@
-// MODEL.md §5–§6: one run, its observer and its outputs.
+// docs/model.md §5–§6: one run, its observer and its outputs.
 #include "wavebuoy/run/simulate.hpp"
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include "run_window.hpp"
 #include "simulate_detail.hpp"
 #include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/inputs.hpp"
 
 namespace wavebuoy {
 
@@ -29,7 +30,7 @@ void TimeSeries::push(const Sample& s) {
   mode.push_back(s.mode);
 }
 
-// MODEL.md §9.
+// docs/model.md §9.
 PhysicalBounds regular_wave_bounds(const Config& c) {
   PhysicalBounds b;
   const double rho = c.water.density, g = c.water.gravity;
@@ -51,7 +52,7 @@ PhysicalBounds regular_wave_bounds(const Config& c) {
 namespace detail {
 
 void check_buoy_policy(const Config& config) {
-  // The relay policies of the prototype (MODEL.md §7) are only modelled on the bench.
+  // The relay policies of the prototype (docs/model.md §7) are only modelled on the bench.
   if (config.control.policy != LoadPolicy::threshold) {
     throw ConfigError(
         SourceLocation{"control.policy"}, "control.policy",
@@ -84,7 +85,7 @@ Result detail::simulate_params(const Config& config, BuoyParams params, const Ru
   check_buoy_policy(config);
   BuoySystem sys(std::move(params));
   BuoyState x = sys.initial_state();
-  // MODEL.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
+  // docs/model.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
   const detail::RunWindow w = detail::run_window(config);
   Result result;
   const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
@@ -96,7 +97,12 @@ Result detail::simulate_params(const Config& config, BuoyParams params, const Ru
 
 Result simulate(const Config& config, const RunOptions& options) {
   detail::check_buoy_policy(config);
-  return detail::simulate_params(config, BuoyParams::from_config(config), options);
+  return detail::simulate_params(config, buoy_params(config), options);
+}
+
+Result simulate(const Config& config, const Sea& sea, const RunOptions& options) {
+  detail::check_buoy_policy(config);
+  return detail::simulate_params(config, buoy_params(config, sea), options);
 }
 
 }  // namespace wavebuoy

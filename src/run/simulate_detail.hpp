@@ -1,5 +1,5 @@
 // What simulate() and the batch of fixed-step runs (batch.cpp) share: the checks, the averaging
-// window and the end of the summary (MODEL.md §5, §6, §9).
+// window and the end of the summary (docs/model.md §5, §6, §9).
 #pragma once
 
 #include <cstddef>
@@ -19,7 +19,7 @@ struct BuoyIdx {
 // Throws ConfigError for the bench-only relay policies.
 void check_buoy_policy(const Config& config);
 
-// MODEL.md §6: the run's duration and averaging window [start, end].
+// docs/model.md §6: the run's duration and averaging window [start, end].
 struct RunWindow {
   double duration = 0.0, start = 0.0, end = 0.0;
 };

@@ -1,8 +1,12 @@
-// MODEL.md §6/§9 outputs as JSON and as a readable report.
+// docs/model.md §6/§9 outputs as JSON and as a readable report.
+#include "wavebuoy/run/summary.hpp"
+
 #include <fmt/format.h>
 
+#include <cstdint>
+
 #include "run_window.hpp"
-#include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace wavebuoy {
@@ -35,23 +39,97 @@ void append_run_events(fmt::memory_buffer& o, const Summary& s) {
 
 }  // namespace detail
 
+namespace {
+
+using Json = SummaryOutput::Json;
+
+template <class F>
+constexpr SummaryOutput field(const char* name, const char* unit, F get, Json json = Json::run,
+                              bool column = true) {
+  return {name, unit, get, json, false, column};
+}
+
+}  // namespace
+
+const std::vector<SummaryOutput>& summary_fields() {
+  // clang-format off
+  static const std::vector<SummaryOutput> fields = {
+      field("mean_electrical_power_w", "W", [](const Summary& s) { return s.mean_electrical_power_w; }),
+      field("electrical_energy_j", "J", [](const Summary& s) { return s.electrical_energy_j; }),
+      field("mean_generator_input_w", "W", [](const Summary& s) { return s.mean_generator_input_w; }),
+      field("absorbed_energy_j", "J", [](const Summary& s) { return s.absorbed_energy_j; }),
+      field("mean_absorbed_power_w", "W", [](const Summary& s) { return s.mean_absorbed_power_w; }),
+      field("peak_tension_n", "N", [](const Summary& s) { return s.peak_tension_n; }),
+      field("mean_tension_n", "N", [](const Summary& s) { return s.mean_tension_n; }),
+      field("mean_rpm", "RPM", [](const Summary& s) { return s.mean_rpm; }),
+      field("peak_rpm", "RPM", [](const Summary& s) { return s.peak_rpm; }),
+      field("coupled_fraction", "-", [](const Summary& s) { return s.coupled_fraction; }),
+      field("stuck_fraction", "-", [](const Summary& s) { return s.stuck_fraction; }, Json::buoy),
+      field("loaded_fraction", "-", [](const Summary& s) { return s.loaded_fraction; }),
+      field("sliding_fraction", "-", [](const Summary& s) { return s.sliding_fraction; }, Json::buoy),
+      field("energy_balance_residual", "-", [](const Summary& s) { return s.energy.residual; }),
+      field("absorbed_to_budal", "-", [](const Summary& s) { return s.absorbed_to_budal; }, Json::buoy),
+      field("z_equilibrium_m", "m", [](const Summary& s) { return s.z_equilibrium_m; }, Json::buoy),
+      field("budal_bound_w", "W", [](const Summary& s) { return s.bounds.budal_bound_w; }, Json::buoy),
+      field("capture_width_bound_w", "W", [](const Summary& s) { return s.bounds.capture_width_bound_w; }, Json::buoy),
+      field("peak_reynolds", "-", [](const Summary& s) { return s.peak_reynolds; }, Json::buoy),
+      {"steps", "-", [](const Summary& s) { return static_cast<double>(s.steps); }, Json::run, true},
+      {"rhs_evaluations", "-", [](const Summary& s) { return static_cast<double>(s.rhs_evaluations); }, Json::run, true},
+      field("energy_flux_w_per_m", "W/m", [](const Summary& s) { return s.bounds.energy_flux_w_per_m; }, Json::buoy, false),
+      field("wavelength_m", "m", [](const Summary& s) { return s.bounds.wavelength_m; }, Json::buoy, false),
+  };
+  // clang-format on
+  return fields;
+}
+
+const std::vector<SummaryOutput>& summary_outputs() {
+  static const std::vector<SummaryOutput> columns = [] {
+    std::vector<SummaryOutput> c;
+    for (const auto& f : summary_fields()) {
+      if (f.column) c.push_back(f);
+    }
+    return c;
+  }();
+  return columns;
+}
+
+const SummaryOutput* find_summary_output(std::string_view name) {
+  if (name == "mean_power" || name == "power") name = "mean_electrical_power_w";
+  for (const auto& o : summary_outputs()) {
+    if (name == o.name) return &o;
+  }
+  // The name without its unit suffix: "peak_tension" for "peak_tension_n".
+  for (const auto& o : summary_outputs()) {
+    const std::string_view full = o.name;
+    const std::size_t u = full.rfind('_');
+    if (u != std::string_view::npos && full.size() - u <= 2 && full.substr(0, u) == name) {
+      return &o;
+    }
+  }
+  return nullptr;
+}
+
+namespace {
+
+void put_fields(nlohmann::json& j, const Summary& s, Json scope) {
+  for (const auto& f : summary_fields()) {
+    if (f.json != scope) continue;
+    if (f.integer) {
+      j[f.name] = static_cast<std::uint64_t>(f.get(s));
+    } else {
+      j[f.name] = f.get(s);
+    }
+  }
+}
+
+}  // namespace
+
 nlohmann::json run_summary_json(const Summary& s, const Config& config) {
   nlohmann::json j;
   j["version"] = version_string;
   j["scheme"] = s.scheme;
   j["window_s"] = {s.window_start_s, s.window_end_s};
-  j["mean_electrical_power_w"] = s.mean_electrical_power_w;
-  j["electrical_energy_j"] = s.electrical_energy_j;
-  j["mean_generator_input_w"] = s.mean_generator_input_w;
-  j["absorbed_energy_j"] = s.absorbed_energy_j;
-  j["mean_absorbed_power_w"] = s.mean_absorbed_power_w;
-  j["peak_tension_n"] = s.peak_tension_n;
-  j["mean_tension_n"] = s.mean_tension_n;
-  j["mean_rpm"] = s.mean_rpm;
-  j["peak_rpm"] = s.peak_rpm;
-  j["coupled_fraction"] = s.coupled_fraction;
-  j["loaded_fraction"] = s.loaded_fraction;
-  j["energy_balance_residual"] = s.energy.residual;
+  put_fields(j, s, Json::run);
   j["energy_balance"] = {{"absorbed_j", s.energy.absorbed_j},
                          {"flywheel_delta_j", s.energy.flywheel_delta_j},
                          {"generator_j", s.energy.generator_j},
@@ -59,8 +137,6 @@ nlohmann::json run_summary_json(const Summary& s, const Config& config) {
                          {"start_torque_j", s.energy.start_torque_j},
                          {"merge_loss_j", s.energy.merge_loss_j},
                          {"residual", s.energy.residual}};
-  j["steps"] = s.steps;
-  j["rhs_evaluations"] = s.rhs_evaluations;
   nlohmann::json ev = nlohmann::json::object();
   for (std::size_t i = 0; i < event_kind_count; ++i) {
     ev[event_name(static_cast<EventKind>(i))] = s.events[i];
@@ -72,15 +148,7 @@ nlohmann::json run_summary_json(const Summary& s, const Config& config) {
 
 nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   nlohmann::json j = run_summary_json(s, config);
-  j["stuck_fraction"] = s.stuck_fraction;
-  j["sliding_fraction"] = s.sliding_fraction;
-  j["peak_reynolds"] = s.peak_reynolds;
-  j["z_equilibrium_m"] = s.z_equilibrium_m;
-  j["energy_flux_w_per_m"] = s.bounds.energy_flux_w_per_m;
-  j["wavelength_m"] = s.bounds.wavelength_m;
-  j["capture_width_bound_w"] = s.bounds.capture_width_bound_w;
-  j["budal_bound_w"] = s.bounds.budal_bound_w;
-  j["absorbed_to_budal"] = s.absorbed_to_budal;
+  put_fields(j, s, Json::buoy);
   return j;
 }
 
@@ -102,11 +170,11 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                  100.0 * s.coupled_fraction, 100.0 * s.stuck_fraction);
   fmt::format_to(out, "  time loaded / sliding      {:9.1f} % / {:.1f} %\n",
                  100.0 * s.loaded_fraction, 100.0 * s.sliding_fraction);
-  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (MODEL.md §6)\n", s.energy.residual);
+  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n", s.energy.residual);
   fmt::format_to(out, "  static equilibrium         {:10.4f} m above still water\n",
                  s.z_equilibrium_m);
   fmt::format_to(out,
-                 "\n  bounds (MODEL.md §9): energy flux {:.2f} kW/m, capture-width limit "
+                 "\n  bounds (docs/model.md §9): energy flux {:.2f} kW/m, capture-width limit "
                  "{:.2f} kW, Budal {:.2f} kW\n",
                  s.bounds.energy_flux_w_per_m / 1e3, s.bounds.capture_width_bound_w / 1e3,
                  s.bounds.budal_bound_w / 1e3);

@@ -10,7 +10,7 @@
 #include <string_view>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io/io.hpp"
+#include "wavebuoy/io/files.hpp"
 
 namespace wavebuoy {
 

@@ -1,4 +1,4 @@
-// MODEL.md §2 irregular seas: IEC TS 62600-2 spectra, moments, synthesis, measured inputs.
+// docs/model.md §2 irregular seas: IEC TS 62600-2 spectra, moments, synthesis, measured inputs.
 #include "wavebuoy/sea/spectra.hpp"
 
 #include <fmt/format.h>
@@ -9,8 +9,7 @@
 #include <numbers>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io/io.hpp"
-#include "wavebuoy/sea/ndbc.hpp"
+#include "wavebuoy/io/files.hpp"
 
 namespace wavebuoy {
 
@@ -45,6 +44,8 @@ double parse_number(std::string_view s, bool& ok) {
   return v;
 }
 
+}  // namespace
+
 // Linear interpolation of measured S(f) between the bin centres, 0 outside.
 double interpolate(const DiscreteSpectrum& s, double f) {
   if (s.f.empty() || f < s.f.front() || f > s.f.back()) return 0.0;
@@ -55,8 +56,6 @@ double interpolate(const DiscreteSpectrum& s, double f) {
   const double w = (f - s.f[j - 1]) / (s.f[j] - s.f[j - 1]);
   return s.S[j - 1] + w * (s.S[j] - s.S[j - 1]);
 }
-
-}  // namespace
 
 // IEC TS 62600-2 (MHKiT pierson_moskowitz_spectrum): S = A f^-5 exp(-B f^-4).
 double pierson_moskowitz(double f, double hs, double tp) {
@@ -106,7 +105,7 @@ SpectralMoments spectral_moments(const DiscreteSpectrum& s) {
   return m;
 }
 
-// MODEL.md §2: c_g = (omega / 2k)(1 + 2kh / sinh 2kh); deep water g / (2 omega).
+// docs/model.md §2: c_g = (omega / 2k)(1 + 2kh / sinh 2kh); deep water g / (2 omega).
 double group_velocity(double omega, double g, double depth) {
   const double k = wavenumber(omega, g, depth);
   if (depth <= 0.0 || k * depth > 20.0) return 0.5 * g / omega;
@@ -285,58 +284,6 @@ std::vector<WaveComponent> record_components(const ElevationRecord& r, double g,
   }
   std::erase_if(out, [&](const WaveComponent& w) { return !(w.amplitude > 1e-12 * a_max); });
   return out;
-}
-
-DiscreteSpectrum config_spectrum(const Config& c) {
-  const WaveConfig& w = c.wave;
-  const int n = static_cast<int>(w.components);
-  if (w.type == WaveType::pm || w.type == WaveType::jonswap) {
-    const double gamma = w.type == WaveType::pm ? 1.0 : w.gamma;
-    const double tp = w.tp > 0.0 ? w.tp : w.te / te_over_tp(gamma);
-    const double fp = 1.0 / tp;
-    const double lo = w.f_min > 0.0 ? w.f_min : auto_f_min(fp);
-    const double hi = w.f_max > 0.0 ? w.f_max : auto_f_max(fp);
-    const double hs = w.hs;
-    return discretize([=](double f) { return jonswap(f, hs, tp, gamma); }, lo, hi, n,
-                      w.frequency_grid);
-  }
-  if (w.type == WaveType::spectrum) {
-    const SwdenData data = read_swden(w.spectrum_file);
-    const auto row = static_cast<std::size_t>(w.spectrum_row);
-    if (row >= data.density.size()) {
-      throw ConfigError(SourceLocation{w.spectrum_file}, "wave.spectrum_row",
-                        fmt::format("wave.spectrum_row = {} but the file has {} spectra", row,
-                                    data.density.size()));
-    }
-    const DiscreteSpectrum measured = swden_spectrum(data, row);
-    const double lo = w.f_min > 0.0 ? w.f_min : measured.f.front();
-    const double hi = w.f_max > 0.0 ? w.f_max : measured.f.back();
-    return discretize([&](double f) { return interpolate(measured, f); }, lo, hi, n,
-                      w.frequency_grid);
-  }
-  return {};
-}
-
-Sea sea_from_config(const Config& c) {
-  const WaveConfig& w = c.wave;
-  const double g = c.water.gravity;
-  if (w.type == WaveType::regular) {
-    return Sea::regular(w.amplitude, w.frequency, w.phase, g, w.depth, w.ramp);
-  }
-  Sea sea;
-  sea.depth = w.depth;
-  sea.ramp.duration = w.ramp;
-  if (w.type == WaveType::record) {
-    sea.components = record_components(read_elevation_record(w.record_file), g, w.depth, w.f_max);
-  } else {
-    sea.components =
-        random_phase_components(config_spectrum(c), static_cast<std::uint64_t>(w.seed), g, w.depth);
-  }
-  if (sea.components.empty()) {
-    throw ConfigError(SourceLocation{"wave.type"}, "wave.type",
-                      "the sea has no wave components (an empty or all-zero spectrum/record)");
-  }
-  return sea;
 }
 
 }  // namespace wavebuoy

@@ -1,4 +1,4 @@
-// MODEL.md §7: calibration of the prototype's unknown parameters on bench measurements.
+// docs/model.md §7: calibration of the prototype's unknown parameters on bench measurements.
 #include "wavebuoy/study/calibrate.hpp"
 
 #include <fmt/format.h>
@@ -160,9 +160,9 @@ std::vector<Experiment> paper_experiments() {
   return parse_experiments(kPaperCsv, "data/prototype_measurements.csv");
 }
 
-std::vector<FitParameter> parse_fit_list(std::string_view list) {
+std::vector<FitParameter> parse_fit_list(std::string_view list, std::string_view label) {
   std::vector<FitParameter> out;
-  const SourceLocation where{"--fit " + std::string(list)};
+  const SourceLocation where{std::string(label) + " " + std::string(list)};
   std::size_t start = 0;
   while (start <= list.size()) {
     const std::size_t comma = list.find(',', start);
@@ -211,7 +211,7 @@ std::vector<FitParameter> parse_fit_list(std::string_view list) {
     }
     out.push_back(p);
   }
-  if (out.empty()) throw ConfigError(where, "", "--fit needs at least one key");
+  if (out.empty()) throw ConfigError(where, "", "the fit needs at least one key");
   return out;
 }
 

@@ -4,18 +4,92 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <exception>
 #include <mutex>
 #include <thread>
-#include <vector>
+#include <utility>
+
+#include "wavebuoy/study/problem.hpp"
 
 namespace wavebuoy {
 
 unsigned effective_threads(unsigned threads, std::size_t n) {
   unsigned t = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
   return static_cast<unsigned>(std::min<std::size_t>(t, std::max<std::size_t>(1, n)));
+}
+
+bool run_chunks(std::size_t n, std::size_t chunk, unsigned threads,
+                const std::function<void(std::size_t, std::size_t)>& work,
+                const EngineHooks& hooks) {
+  chunk = std::max<std::size_t>(1, chunk);
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  const unsigned nt = effective_threads(threads, n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<std::size_t> finished;  // first index of each finished chunk
+  std::size_t finished_count = 0;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t c = next.fetch_add(1);
+      if (c >= chunks || stop.load()) break;
+      const std::size_t first = c * chunk;
+      try {
+        work(first, std::min(chunk, n - first));
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mu);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+      }
+      {
+        const std::lock_guard<std::mutex> lock(mu);
+        finished.push_back(first);
+      }
+      cv.notify_one();
+    }
+    cv.notify_one();
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(nt);
+  for (unsigned t = 0; t < nt && chunks > 0; ++t) pool.emplace_back(worker);
+
+  bool completed = true;
+  std::exception_ptr hook_failure;
+  try {
+    for (;;) {
+      std::deque<std::size_t> batch;
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        cv.wait_for(lock, hooks.tick, [&] { return !finished.empty() || stop.load(); });
+        batch.swap(finished);
+        if (failure) break;
+      }
+      for (const std::size_t first : batch) {
+        ++finished_count;
+        if (hooks.on_chunk && !hooks.on_chunk(first, std::min(chunk, n - first))) {
+          completed = false;
+          break;
+        }
+      }
+      if (!completed) break;
+      if (hooks.idle && !hooks.idle()) {
+        completed = false;
+        break;
+      }
+      if (finished_count == chunks) break;
+    }
+  } catch (...) {
+    hook_failure = std::current_exception();
+  }
+  stop = true;
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  if (hook_failure) std::rethrow_exception(hook_failure);
+  return completed;
 }
 
 bool parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& f,
@@ -25,52 +99,40 @@ bool parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
     for (std::size_t i = 0; i < n; ++i) f(i);
     return true;
   }
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::atomic<bool> stop{false};
-  std::mutex mu;
-  std::condition_variable cv;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n || stop.load()) break;
-      try {
-        f(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-      }
-      done.fetch_add(1);
-      cv.notify_one();
-    }
-    cv.notify_one();
+  std::size_t done = 0, reported = 0;
+  EngineHooks hooks;
+  hooks.tick = std::chrono::milliseconds(100);
+  hooks.on_chunk = [&](std::size_t, std::size_t count) {
+    done += count;
+    return true;
   };
-  std::vector<std::thread> pool;
-  pool.reserve(nt);
-  for (unsigned t = 0; t < nt; ++t) pool.emplace_back(worker);
-  bool completed = true;
   if (progress) {
-    std::size_t reported = 0;
-    for (;;) {
-      std::unique_lock<std::mutex> lock(mu);
-      cv.wait_for(lock, std::chrono::milliseconds(100),
-                  [&] { return done.load() != reported || stop.load(); });
-      lock.unlock();
-      reported = done.load();
-      if (stop.load() || reported >= n) break;
-      if (!progress(reported, n)) {
-        stop = true;
-        completed = false;
-        break;
-      }
-    }
+    hooks.idle = [&] {
+      if (done == reported || done >= n) return true;
+      reported = done;
+      return progress(done, n);
+    };
   }
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  const bool completed = run_chunks(
+      n, 1, nt, [&](std::size_t first, std::size_t) { f(first); }, hooks);
   if (completed && progress) progress(n, n);
   return completed;
+}
+
+bool evaluate_parallel(const SimulationProblem& problem, std::size_t n,
+                       const std::function<std::vector<double>(std::size_t)>& point,
+                       unsigned threads, std::vector<Evaluation>& out, const EngineHooks& hooks) {
+  out.assign(n, Evaluation{});
+  return run_chunks(
+      n, engine_chunk, threads,
+      [&](std::size_t first, std::size_t count) {
+        std::vector<std::vector<double>> xs;
+        xs.reserve(count);
+        for (std::size_t j = first; j < first + count; ++j) xs.push_back(point(j));
+        std::vector<Evaluation> es = problem.evaluate_designs(xs);
+        for (std::size_t j = 0; j < count; ++j) out[first + j] = std::move(es[j]);
+      },
+      hooks);
 }
 
 }  // namespace wavebuoy

@@ -15,6 +15,7 @@
 #include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/sea/spectra.hpp"
 #include "wavebuoy/study/engine.hpp"
+#include "wavebuoy/study/problem.hpp"
 #include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy {
@@ -65,7 +66,7 @@ std::pair<double, double> mean_spread(const std::vector<double>& v) {
 
 }  // namespace
 
-// IEC TS 62600-100 / MODEL.md §9 irregular-sea energy flux.
+// IEC TS 62600-100 / docs/model.md §9 irregular-sea energy flux.
 double sea_state_flux(const Config& c) {
   const double rho = c.water.density, g = c.water.gravity;
   const double gamma = c.wave.type == WaveType::pm ? 1.0 : c.wave.gamma;
@@ -94,9 +95,9 @@ Config sea_state_config(const Config& design, double hs, double te, double seed,
 
 MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
   if (o.hs.empty() || o.te.empty()) {
-    throw ConfigError(SourceLocation{"--hs/--te"}, "", "the matrix needs Hm0 and Te bins");
+    throw ConfigError(SourceLocation{"matrix"}, "", "the matrix needs Hm0 and Te bins");
   }
-  if (o.seeds < 1) throw ConfigError(SourceLocation{"--seeds"}, "", "--seeds must be >= 1");
+  if (o.seeds < 1) throw ConfigError(SourceLocation{"matrix"}, "", "the seeds must be >= 1");
   const Config base =
       sea_state_config(design, o.hs.front(), o.te.front(), design.wave.seed, o.duration);
   Grid grid;
@@ -117,44 +118,28 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
     other.root = false;
     return other;
   }
-  if (sr.interrupted) throw IoError("the matrix was interrupted: run again with --resume");
+  if (sr.interrupted) throw Interrupted("the matrix was interrupted: run it again to resume");
 
-  // Aggregate the per-run CSV (grid order: hs, te, seed).
-  const std::vector<std::string> lines = lines_of(read_file(o.runs_out));
-  if (lines.empty()) throw IoError("empty matrix run file '" + o.runs_out + "'");
-  const auto header = split_spec(lines.front(), ',');
-  const auto col = std::find(header.begin(), header.end(), "mean_electrical_power_w");
-  if (col == header.end()) throw IoError("no mean_electrical_power_w in '" + o.runs_out + "'");
-  const auto pcol = static_cast<std::size_t>(col - header.begin());
+  // Aggregate the runs (grid order: hs, te, seed).
+  const std::vector<double> power = sr.table.column("mean_electrical_power_w");
   MatrixReport r;
   PowerMatrix& m = r.matrix;
   m.hs = o.hs;
   m.te = o.te;
   m.seeds = o.seeds;
   const std::size_t cells = o.hs.size() * o.te.size();
-  if (lines.size() != 1 + cells * seeds.size()) {
-    throw IoError(fmt::format("'{}' has {} rows, expected {}", o.runs_out, lines.size() - 1,
-                              cells * seeds.size()));
-  }
   m.power.assign(cells, 0.0);
   m.spread.assign(cells, 0.0);
   for (std::size_t k = 0; k < cells; ++k) {
-    std::vector<double> p;
-    for (std::size_t s = 0; s < seeds.size(); ++s) {
-      const auto f = split_spec(lines[1 + k * seeds.size() + s], ',');
-      double v = 0.0;
-      if (f.size() <= pcol || !to_double(f[pcol], v)) {
-        throw IoError(fmt::format("bad row {} in '{}'", 2 + k * seeds.size() + s, o.runs_out));
-      }
-      p.push_back(v);
-    }
-    std::tie(m.power[k], m.spread[k]) = mean_spread(p);
+    const auto first = power.begin() + static_cast<std::ptrdiff_t>(k * seeds.size());
+    std::tie(m.power[k], m.spread[k]) =
+        mean_spread({first, first + static_cast<std::ptrdiff_t>(seeds.size())});
   }
   fill_derived(m, design);
   r.runs = sr.cases;
   r.computed = sr.computed;
   r.wall_s = sr.wall_s;
-  r.threads = sr.manifest.value("threads", 0u);
+  r.threads = sr.already_complete ? sr.manifest.value("threads", 0u) : sr.threads;
   return r;
 }
 
@@ -283,7 +268,7 @@ AepResult annual_energy(const PowerMatrix& m, const ScatterTable& site, const Co
       const auto j = std::find_if(m.te.begin(), m.te.end(),
                                   [&](double t) { return std::abs(t - site.te[b]) < 1e-9; });
       if (i == m.hs.end() || j == m.te.end()) {
-        throw ConfigError(SourceLocation{"--matrix"}, "",
+        throw ConfigError(SourceLocation{"power matrix"}, "",
                           fmt::format("the scatter bin Hm0 = {} m, Te = {} s is not in the matrix",
                                       site.hs[a], site.te[b]));
       }
@@ -313,8 +298,9 @@ AepResult annual_energy(const Config& design, const ScatterTable& site, const Ae
   std::vector<double> result(jobs.size(), 0.0);
   parallel_for(jobs.size(), o.threads, [&](std::size_t k) {
     const Job& j = jobs[k];
-    result[k] = simulate(sea_state_config(design, j.hs, j.te, j.seed, o.duration))
-                    .summary.mean_electrical_power_w;
+    const Config c = sea_state_config(design, j.hs, j.te, j.seed, o.duration);
+    result[k] =
+        (o.seas ? simulate(c, *o.seas->get(c)) : simulate(c)).summary.mean_electrical_power_w;
   });
   std::vector<double> power(site.hs.size() * site.te.size(), 0.0);
   for (std::size_t k = 0; k < jobs.size(); ++k) power[jobs[k].bin] += result[k] / o.seeds;
@@ -332,7 +318,7 @@ ScheduledAep scheduled_threshold_aep(const Config& design, const ScatterTable& s
                                      const std::vector<double>& candidates,
                                      const AepOptions& options) {
   if (candidates.empty()) {
-    throw ConfigError(SourceLocation{"--schedule-threshold"}, "control.threshold_rpm",
+    throw ConfigError(SourceLocation{"scheduled threshold"}, "control.threshold_rpm",
                       "no candidate thresholds");
   }
   auto with_threshold = [&](double L, double seed_offset) {

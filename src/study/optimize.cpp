@@ -45,12 +45,10 @@ OptimizeResult run_grid(const SimulationProblem& problem, const OptimizeOptions&
   Grid grid;
   for (const auto& p : problem.parameters()) {
     if (!(p.step > 0.0)) {
-      throw ConfigError(SourceLocation{"--param " + p.spec}, p.key,
+      throw ConfigError(SourceLocation{"param " + p.spec}, p.key,
                         "the grid method needs a step: KEY=LO:HI:STEP");
     }
-    Axis a = parse_axis(fmt::format("{}={}:{}:{}", p.key, p.lower, p.upper, p.step));
-    a.spec = p.spec;
-    grid.axes.push_back(std::move(a));
+    grid.axes.push_back(Axis::range(p.key, p.lower, p.upper, p.step, p.spec));
   }
   const std::size_t n = grid.size();
   // Every point must be a valid configuration before anything runs.
@@ -58,28 +56,19 @@ OptimizeResult run_grid(const SimulationProblem& problem, const OptimizeOptions&
   OptimizeResult r;
   r.method = "grid";
   r.threads = effective_threads(opt.threads, n);
-  r.history.resize(n);
-  // Four points at a time: one SIMD batch of fixed-step runs (batch.hpp).
-  constexpr std::size_t chunk = 4;
-  const std::size_t chunks = (n + chunk - 1) / chunk;
-  std::function<bool(std::size_t, std::size_t)> progress;
+  EngineHooks hooks;
   if (opt.progress) {
-    progress = [&](std::size_t done, std::size_t) {
-      return opt.progress(std::min(n, done * chunk), n);
+    std::size_t done = 0;
+    hooks.on_chunk = [&, done](std::size_t, std::size_t count) mutable {
+      done += count;
+      return opt.progress(done, n);
     };
   }
-  const bool done = parallel_for(
-      chunks, opt.threads,
-      [&](std::size_t c) {
-        std::vector<std::vector<double>> xs;
-        for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
-          xs.push_back(grid.point(i));
-        }
-        std::vector<Evaluation> es = problem.evaluate_designs(xs);
-        for (std::size_t j = 0; j < es.size(); ++j) r.history[c * chunk + j] = std::move(es[j]);
-      },
-      progress);
-  if (!done) throw ConfigError(SourceLocation{"optimize"}, "", "interrupted");
+  if (!evaluate_parallel(
+          problem, n, [&](std::size_t i) { return grid.point(i); }, opt.threads, r.history,
+          hooks)) {
+    throw Interrupted("the grid search was interrupted");
+  }
   r.evaluations = n;
   r.best = r.history.front();
   for (const auto& e : r.history) {
@@ -196,7 +185,8 @@ void run_stage(NloptRun& run, nlopt::algorithm algorithm, const std::string& nam
 OptimizeResult run_nlopt(const SimulationProblem& problem, const OptimizeOptions& opt) {
   const auto [lo, hi] = problem.bounds();
   if (opt.max_evaluations < 2) {
-    throw ConfigError(SourceLocation{"--max-evals"}, "", "at least 2 evaluations are needed");
+    throw ConfigError(SourceLocation{"optimize"}, "",
+                      "at least 2 evaluations are needed (max_evaluations)");
   }
   const bool constrained = problem.nic() > 0;
   nlopt::algorithm global{};
@@ -208,7 +198,7 @@ OptimizeResult run_nlopt(const SimulationProblem& problem, const OptimizeOptions
     global = nlopt::GN_CRS2_LM;
     global_name = "CRS2-LM";
   } else if (opt.global != "none") {
-    throw ConfigError(SourceLocation{"--global"}, "",
+    throw ConfigError(SourceLocation{"optimize"}, "",
                       fmt::format("unknown global method '{}' (direct-l, crs2, none)", opt.global));
   }
   std::string local = opt.local == "auto" ? (constrained ? "cobyla" : "bobyqa") : opt.local;
@@ -225,11 +215,11 @@ OptimizeResult run_nlopt(const SimulationProblem& problem, const OptimizeOptions
     local_name = "COBYLA";
   } else if (local != "none") {
     throw ConfigError(
-        SourceLocation{"--local"}, "",
+        SourceLocation{"optimize"}, "",
         fmt::format("unknown local method '{}' (bobyqa, neldermead, cobyla, none)", opt.local));
   }
   if (opt.global == "none" && local == "none") {
-    throw ConfigError(SourceLocation{"--global"}, "", "both stages are 'none'");
+    throw ConfigError(SourceLocation{"optimize"}, "", "both stages (global, local) are 'none'");
   }
 
   NloptRun run(problem, opt.max_evaluations);
@@ -295,7 +285,10 @@ struct ParetoUdp {
   std::shared_ptr<std::atomic<std::size_t>> runs;  // simulations, repeats included
 
   [[nodiscard]] pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    Evaluation e = problem->evaluate_design(x);
+    return record(x, problem->evaluate_design(x));
+  }
+  // The fitness of an evaluated design, which is kept (and counted as one simulation).
+  pagmo::vector_double record(const pagmo::vector_double& x, Evaluation e) const {
     runs->fetch_add(1);
     pagmo::vector_double f;
     // Infeasible designs are pushed behind every feasible one (NSGA-II has no constraints).
@@ -319,23 +312,31 @@ struct ParetoUdp {
   [[nodiscard]] std::string get_name() const { return "wavebuoy design problem"; }
 };
 
-// pagmo's batch fitness evaluator on parallel_for: the batch's results by index.
+// pagmo's batch fitness evaluator on the evaluation engine: the batch's designs four at a time
+// (one SIMD batch each), results by index, so the front is the same for any thread count.
 struct BatchEvaluator {
   unsigned threads = 1;
   pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
     const std::size_t dim = p.get_nx();
     const std::size_t n = dvs.size() / dim;
     const std::size_t nf = p.get_nf();
-    pagmo::vector_double out(n * nf);
-    parallel_for(n, threads, [&](std::size_t i) {
+    const ParetoUdp* udp = p.extract<ParetoUdp>();
+    if (udp == nullptr)
+      throw std::logic_error("the batch evaluator serves wavebuoy's problem only");
+    auto design = [&](std::size_t i) {
       const auto first = dvs.begin() + static_cast<std::ptrdiff_t>(i * dim);
-      const pagmo::vector_double x(first, first + static_cast<std::ptrdiff_t>(dim));
-      const pagmo::vector_double f = p.fitness(x);
+      return pagmo::vector_double(first, first + static_cast<std::ptrdiff_t>(dim));
+    };
+    std::vector<Evaluation> es;
+    evaluate_parallel(*udp->problem, n, design, threads, es);
+    pagmo::vector_double out(n * nf);
+    for (std::size_t i = 0; i < n; ++i) {
+      const pagmo::vector_double f = udp->record(design(i), std::move(es[i]));
       std::copy(f.begin(), f.end(), out.begin() + static_cast<std::ptrdiff_t>(i * nf));
-    });
+    }
     return out;
   }
-  [[nodiscard]] std::string get_name() const { return "wavebuoy parallel_for"; }
+  [[nodiscard]] std::string get_name() const { return "wavebuoy evaluation engine"; }
 };
 
 }  // namespace
@@ -343,7 +344,7 @@ struct BatchEvaluator {
 OptimizeResult optimize(const SimulationProblem& problem, const OptimizeOptions& options) {
   const auto t0 = Clock::now();
   if (problem.parameters().empty()) {
-    throw ConfigError(SourceLocation{"--param"}, "", "nothing to optimize: give --param");
+    throw ConfigError(SourceLocation{"optimize"}, "", "nothing to optimize: no design parameter");
   }
   OptimizeResult r;
   if (options.method == "grid") {
@@ -351,7 +352,7 @@ OptimizeResult optimize(const SimulationProblem& problem, const OptimizeOptions&
   } else if (options.method == "nlopt") {
     r = run_nlopt(problem, options);
   } else {
-    throw ConfigError(SourceLocation{"--method"}, "",
+    throw ConfigError(SourceLocation{"optimize"}, "",
                       fmt::format("unknown method '{}' (grid, nlopt)", options.method));
   }
   r.feasible = r.best.feasible;
@@ -439,7 +440,7 @@ std::string history_to_csv(const OptimizeResult& r, const SimulationProblem& pro
 ParetoResult pareto_front(const SimulationProblem& problem, const ParetoOptions& options) {
   const auto t0 = Clock::now();
   if (problem.parameters().empty()) {
-    throw ConfigError(SourceLocation{"--param"}, "", "nothing to vary: give --param");
+    throw ConfigError(SourceLocation{"pareto"}, "", "nothing to vary: no design parameter");
   }
   ParetoResult r;
   r.objectives = options.objectives;
@@ -448,14 +449,14 @@ ParetoResult pareto_front(const SimulationProblem& problem, const ParetoOptions&
                     parse_objective("min:peak_tension_n")};
   }
   if (r.objectives.size() != 2) {
-    throw ConfigError(SourceLocation{"--objective"}, "", "a Pareto front needs two objectives");
+    throw ConfigError(SourceLocation{"pareto"}, "", "a Pareto front needs two objectives");
   }
   if (options.population < 8 || options.population % 4 != 0) {
-    throw ConfigError(SourceLocation{"--population"}, "",
+    throw ConfigError(SourceLocation{"pareto"}, "",
                       "NSGA-II needs a population that is a multiple of 4 and at least 8");
   }
   if (options.generations < 1) {
-    throw ConfigError(SourceLocation{"--generations"}, "", "at least one generation");
+    throw ConfigError(SourceLocation{"pareto"}, "", "at least one generation");
   }
   ParetoUdp udp{std::make_shared<const SimulationProblem>(problem), r.objectives,
                 std::make_shared<std::mutex>(),

@@ -14,11 +14,6 @@ namespace wavebuoy {
 
 namespace {
 
-#define WAVEBUOY_OUTPUT(name, unit, expr)                                  \
-  SummaryOutput {                                                          \
-    name, unit, [](const Summary& s) { return static_cast<double>(expr); } \
-  }
-
 std::string_view trim(std::string_view t) {
   while (!t.empty() && t.front() == ' ') t.remove_prefix(1);
   while (!t.empty() && t.back() == ' ') t.remove_suffix(1);
@@ -68,51 +63,6 @@ double parse_spec_number(std::string_view text, const SourceLocation& where, con
   return v;
 }
 
-const std::vector<SummaryOutput>& summary_outputs() {
-  static const std::vector<SummaryOutput> outputs = {
-      WAVEBUOY_OUTPUT("mean_electrical_power_w", "W", s.mean_electrical_power_w),
-      WAVEBUOY_OUTPUT("electrical_energy_j", "J", s.electrical_energy_j),
-      WAVEBUOY_OUTPUT("mean_generator_input_w", "W", s.mean_generator_input_w),
-      WAVEBUOY_OUTPUT("absorbed_energy_j", "J", s.absorbed_energy_j),
-      WAVEBUOY_OUTPUT("mean_absorbed_power_w", "W", s.mean_absorbed_power_w),
-      WAVEBUOY_OUTPUT("peak_tension_n", "N", s.peak_tension_n),
-      WAVEBUOY_OUTPUT("mean_tension_n", "N", s.mean_tension_n),
-      WAVEBUOY_OUTPUT("mean_rpm", "RPM", s.mean_rpm),
-      WAVEBUOY_OUTPUT("peak_rpm", "RPM", s.peak_rpm),
-      WAVEBUOY_OUTPUT("coupled_fraction", "-", s.coupled_fraction),
-      WAVEBUOY_OUTPUT("stuck_fraction", "-", s.stuck_fraction),
-      WAVEBUOY_OUTPUT("loaded_fraction", "-", s.loaded_fraction),
-      WAVEBUOY_OUTPUT("sliding_fraction", "-", s.sliding_fraction),
-      WAVEBUOY_OUTPUT("energy_balance_residual", "-", s.energy.residual),
-      WAVEBUOY_OUTPUT("absorbed_to_budal", "-", s.absorbed_to_budal),
-      WAVEBUOY_OUTPUT("z_equilibrium_m", "m", s.z_equilibrium_m),
-      WAVEBUOY_OUTPUT("budal_bound_w", "W", s.bounds.budal_bound_w),
-      WAVEBUOY_OUTPUT("capture_width_bound_w", "W", s.bounds.capture_width_bound_w),
-      WAVEBUOY_OUTPUT("peak_reynolds", "-", s.peak_reynolds),
-      WAVEBUOY_OUTPUT("steps", "-", s.steps),
-      WAVEBUOY_OUTPUT("rhs_evaluations", "-", s.rhs_evaluations),
-  };
-  return outputs;
-}
-
-#undef WAVEBUOY_OUTPUT
-
-const SummaryOutput* find_summary_output(std::string_view name) {
-  if (name == "mean_power" || name == "power") name = "mean_electrical_power_w";
-  for (const auto& o : summary_outputs()) {
-    if (name == o.name) return &o;
-  }
-  // The name without its unit suffix: "peak_tension" for "peak_tension_n".
-  for (const auto& o : summary_outputs()) {
-    const std::string_view full = o.name;
-    const std::size_t u = full.rfind('_');
-    if (u != std::string_view::npos && full.size() - u <= 2 && full.substr(0, u) == name) {
-      return &o;
-    }
-  }
-  return nullptr;
-}
-
 double Figures::value(std::string_view name) const {
   for (const auto& [k, v] : extra) {
     if (k == name) return v;
@@ -132,10 +82,10 @@ DesignEvaluator simulate_evaluator() {
   };
 }
 
-DesignParameter parse_parameter(std::string_view spec) {
+DesignParameter parse_parameter(std::string_view spec, std::string_view label) {
   DesignParameter p;
   p.spec = std::string(spec);
-  const SourceLocation where{"--param " + p.spec};
+  const SourceLocation where{fmt::format("{} {}", label, p.spec)};
   const std::size_t eq = spec.find('=');
   if (eq == std::string_view::npos) throw ConfigError(where, "", "expected KEY=LO:HI[:STEP]");
   p.key = std::string(trim(spec.substr(0, eq)));
@@ -159,10 +109,11 @@ DesignParameter parse_parameter(std::string_view spec) {
   return p;
 }
 
-Objective parse_objective(std::string_view spec, const std::vector<std::string>& extra) {
+Objective parse_objective(std::string_view spec, const std::vector<std::string>& extra,
+                          std::string_view label) {
   Objective o;
   o.extra_names = extra;
-  const SourceLocation where{"--objective " + std::string(spec)};
+  const SourceLocation where{fmt::format("{} {}", label, spec)};
   std::string_view name = trim(spec);
   if (name.substr(0, 4) == "max:") {
     name.remove_prefix(4);
@@ -174,10 +125,11 @@ Objective parse_objective(std::string_view spec, const std::vector<std::string>&
   return o;
 }
 
-Constraint parse_constraint(std::string_view spec, const std::vector<std::string>& extra) {
+Constraint parse_constraint(std::string_view spec, const std::vector<std::string>& extra,
+                            std::string_view label) {
   Constraint c;
   c.spec = std::string(spec);
-  const SourceLocation where{"--constraint " + c.spec};
+  const SourceLocation where{fmt::format("{} {}", label, c.spec)};
   std::size_t op = spec.find("<=");
   if (op == std::string_view::npos) {
     op = spec.find(">=");
@@ -202,7 +154,8 @@ SimulationProblem::SimulationProblem(Config base, std::vector<std::string> keys,
       keys_(std::move(keys)),
       lower_(std::move(lower)),
       upper_(std::move(upper)),
-      evaluator_(simulate_evaluator()) {}
+      evaluator_(simulate_evaluator()),
+      seas_(std::make_shared<SeaCache>()) {}
 
 SimulationProblem::SimulationProblem(Config base, const std::vector<DesignParameter>& parameters,
                                      Objective objective, std::vector<Constraint> constraints,
@@ -211,8 +164,10 @@ SimulationProblem::SimulationProblem(Config base, const std::vector<DesignParame
       parameters_(parameters),
       objective_(std::move(objective)),
       constraints_(std::move(constraints)),
-      evaluator_(evaluator ? std::move(evaluator) : simulate_evaluator()),
-      simulates_(!evaluator) {
+      seas_(std::make_shared<SeaCache>()) {
+  // (Set here, not in the initialiser list: `evaluator` must be read before it is moved from.)
+  simulates_ = !evaluator;
+  evaluator_ = evaluator ? std::move(evaluator) : simulate_evaluator();
   for (const auto& p : parameters_) {
     keys_.push_back(p.key);
     lower_.push_back(p.lower);
@@ -231,7 +186,8 @@ Config SimulationProblem::configure(const std::vector<double>& x) const {
 }
 
 Summary SimulationProblem::evaluate(const std::vector<double>& x) const {
-  return simulate(configure(x)).summary;
+  const Config c = configure(x);
+  return simulate(c, *seas_->get(c)).summary;
 }
 
 Evaluation SimulationProblem::score(std::vector<double> x, Figures figures) const {
@@ -253,6 +209,11 @@ Evaluation SimulationProblem::score(std::vector<double> x, Figures figures) cons
 Evaluation SimulationProblem::evaluate_design(const std::vector<double>& x) const {
   Config c = configure(x);
   validate(c);
+  if (simulates_) {
+    Figures f;
+    f.summary = simulate(c, *seas_->get(c)).summary;
+    return score(x, std::move(f));
+  }
   return score(x, evaluator_(c));
 }
 
@@ -270,7 +231,7 @@ std::vector<Evaluation> SimulationProblem::evaluate_designs(
     configs.push_back(configure(x));
     validate(configs.back());
   }
-  std::vector<Summary> summaries = simulate_summaries(configs);
+  std::vector<Summary> summaries = simulate_summaries(configs, *seas_);
   for (std::size_t i = 0; i < xs.size(); ++i) {
     Figures f;
     f.summary = std::move(summaries[i]);
@@ -290,11 +251,12 @@ SimulationProblem make_design_problem(const Config& base, const std::vector<std:
                                       const Objective& objective,
                                       const std::vector<std::string>& constraints,
                                       DesignEvaluator evaluator,
-                                      const std::vector<std::string>& extra) {
+                                      const std::vector<std::string>& extra,
+                                      const SpecLabels& labels) {
   std::vector<DesignParameter> ps;
-  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  for (const auto& p : params) ps.push_back(parse_parameter(p, labels.parameter));
   std::vector<Constraint> cs;
-  for (const auto& c : constraints) cs.push_back(parse_constraint(c, extra));
+  for (const auto& c : constraints) cs.push_back(parse_constraint(c, extra, labels.constraint));
   return SimulationProblem(base, ps, objective, cs, std::move(evaluator));
 }
 

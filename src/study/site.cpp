@@ -33,8 +33,13 @@ ScatterTable read_site(const std::string& ndbc_path, const Config& design, Perio
 
 DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) {
   auto table = std::make_shared<const ScatterTable>(site);
-  return [table, aep](const Config& design) {
-    const AepResult r = annual_energy(design, *table, aep);
+  // The site's sea states are the same for every design: each is synthesised once for the
+  // whole search (unless the caller brings its own cache).
+  auto seas = std::make_shared<SeaCache>();
+  return [table, aep, seas](const Config& design) {
+    AepOptions o = aep;
+    if (o.seas == nullptr) o.seas = seas.get();
+    const AepResult r = annual_energy(design, *table, o);
     Figures f;
     f.has_summary = false;
     const auto& names = site_outputs();

@@ -1,4 +1,4 @@
-// `study paper` (MODEL.md §8): the paper's sweeps, its joint grid and the NLopt route.
+// `study paper` (docs/model.md §8): the paper's sweeps, its joint grid and the NLopt route.
 #include "wavebuoy/study/study.hpp"
 
 #include <fmt/format.h>
@@ -14,28 +14,6 @@
 namespace wavebuoy {
 
 namespace {
-
-// The columns of a sweep CSV that the study reads back, by name.
-std::map<std::string, std::vector<double>> read_columns(const std::string& path,
-                                                        const std::vector<std::string>& names) {
-  const std::vector<std::vector<std::string>> rows = csv_rows(read_file(path));
-  if (rows.empty()) throw IoError("'" + path + "' is empty");
-  const std::vector<std::string>& header = rows.front();
-  std::vector<std::size_t> idx;
-  for (const auto& n : names) {
-    std::size_t k = 0;
-    while (k < header.size() && header[k] != n) ++k;
-    if (k == header.size()) throw IoError(fmt::format("'{}' has no column '{}'", path, n));
-    idx.push_back(k);
-  }
-  std::map<std::string, std::vector<double>> cols;
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      cols[names[i]].push_back(std::stod(rows[r].at(idx[i])));
-    }
-  }
-  return cols;
-}
 
 double power_with(const Config& base, const std::vector<std::string>& keys,
                   const std::vector<double>& values) {
@@ -69,7 +47,7 @@ const std::vector<std::string>& paper_axes() {
 
 PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
   namespace fs = std::filesystem;
-  if (o.out_dir.empty()) throw ConfigError(SourceLocation{"--out-dir"}, "", "no output folder");
+  if (o.out_dir.empty()) throw ConfigError(SourceLocation{"study paper"}, "", "no output folder");
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec) throw IoError(fmt::format("cannot create '{}': {}", o.out_dir, ec.message()));
@@ -103,12 +81,11 @@ PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
     c.paper_optimum = spec.paper;
     Grid grid;
     grid.axes.push_back(parse_axis(c.spec));
-    sweep(spec.symbol, grid, c.csv);
+    const SweepReport r = sweep(spec.symbol, grid, c.csv);
     if (stopped) break;
-    auto cols = read_columns(c.csv, {c.key, "mean_electrical_power_w", "peak_tension_n"});
-    c.x = cols[c.key];
-    c.power_w = cols["mean_electrical_power_w"];
-    c.peak_tension_n = cols["peak_tension_n"];
+    c.x = r.table.column(c.key);
+    c.power_w = r.table.column("mean_electrical_power_w");
+    c.peak_tension_n = r.table.column("peak_tension_n");
     std::size_t best = 0;
     for (std::size_t k = 1; k < c.x.size(); ++k) {
       if (c.power_w[k] > c.power_w[best]) best = k;
@@ -118,7 +95,7 @@ PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
     c.power_at_paper_optimum = power_with(base, {c.key}, {c.paper_optimum});
     st.curves.push_back(std::move(c));
   }
-  if (stopped) throw ConfigError(SourceLocation{"study paper"}, "", "interrupted");
+  if (stopped) throw Interrupted("the paper study was interrupted");
 
   std::vector<std::string> keys;
   for (const auto& spec : curve_specs) keys.emplace_back(spec.key);
@@ -128,18 +105,16 @@ PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
     for (const auto& a : paper_axes()) grid.axes.push_back(parse_axis(a));
     st.joint_csv = (fs::path(o.out_dir) / "joint_grid.csv").string();
     const SweepReport r = sweep("joint grid", grid, st.joint_csv);
-    if (stopped) throw ConfigError(SourceLocation{"study paper"}, "", "interrupted");
+    if (stopped) throw Interrupted("the paper study was interrupted");
     st.joint_cases = r.cases;
     st.joint_wall_s = r.already_complete ? r.manifest.value("wall_s", 0.0) : r.wall_s;
-    std::vector<std::string> names = keys;
-    names.emplace_back("mean_electrical_power_w");
-    auto cols = read_columns(st.joint_csv, names);
-    const auto& p = cols["mean_electrical_power_w"];
+    const std::vector<double> p = r.table.column("mean_electrical_power_w");
     std::size_t best = 0;
     for (std::size_t k = 1; k < p.size(); ++k) {
       if (p[k] > p[best]) best = k;
     }
-    st.joint_best = {cols[keys[0]][best], cols[keys[1]][best], cols[keys[2]][best]};
+    st.joint_best = {r.table.at(best, keys[0]), r.table.at(best, keys[1]),
+                     r.table.at(best, keys[2])};
     st.joint_best_power_w = p[best];
   }
   std::vector<DesignParameter> params;

@@ -1,36 +1,29 @@
-// Grid sweeps: parsing, the problem type, parallel evaluation, the resumable journal.
+// Grid sweeps: axes, the table of results, and run_sweep in its parts (validation, sharing between
+// processes, the engine's pool, progress, the files' sink).
 #include "wavebuoy/study/sweep.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
-#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <cstdio>
 #include <cstdlib>
-#include <deque>
 #include <exception>
 #include <filesystem>
-#include <map>
-#include <mutex>
+#include <memory>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "wavebuoy/errors.hpp"
-#include "wavebuoy/io/io.hpp"
-#include "wavebuoy/run/batch.hpp"
+#include "wavebuoy/study/engine.hpp"
+#include "wavebuoy/study/problem.hpp"
+#include "wavebuoy/study/sweep_files.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace wavebuoy {
 
 namespace {
-
-double parse_value(std::string_view text, const SourceLocation& where, const std::string& key) {
-  const std::string expected = key + "=LO:HI:STEP or " + key + "=v1,v2,...";
-  return parse_spec_number(text, where, key, expected.c_str());
-}
 
 // Decimal-friendly grid values: lo + i step rounded to 15 significant digits (0.05 + 7 * 0.01
 // gives 0.12, not 0.12000000000000001).
@@ -39,63 +32,61 @@ double tidy(double v) {
   return std::strtod(s.c_str(), nullptr);
 }
 
-// FNV-1a: a stable fingerprint of what a journal belongs to.
-std::string fingerprint(std::string_view text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return fmt::format("{:016x}", h);
-}
-
-std::string number(double v) {
-  return fmt::format("{}", v);
-}
-
 }  // namespace
 
-Axis parse_axis(std::string_view spec) {
+Axis Axis::range(std::string key, double lo, double hi, double step, std::string spec) {
   Axis axis;
-  axis.spec = std::string(spec);
-  const SourceLocation where{"--vary " + axis.spec};
+  axis.key = std::move(key);
+  axis.spec = spec.empty() ? fmt::format("{}={}:{}:{}", axis.key, lo, hi, step) : std::move(spec);
+  const SourceLocation where{axis.spec};
+  if (!(step > 0.0) || hi < lo)
+    throw ConfigError(where, axis.key, "expected LO <= HI and STEP > 0");
+  const double n = std::round((hi - lo) / step);
+  if (std::abs(lo + n * step - hi) > 1e-9 * std::max({std::abs(lo), std::abs(hi), step})) {
+    throw ConfigError(where, axis.key,
+                      fmt::format("HI - LO = {} is not a whole number of steps {}", hi - lo, step));
+  }
+  if (n > 1e7) throw ConfigError(where, axis.key, "more than 10 million values on one axis");
+  for (long i = 0; i <= static_cast<long>(n); ++i) {
+    axis.values.push_back(i == static_cast<long>(n) ? hi
+                                                    : tidy(lo + static_cast<double>(i) * step));
+  }
+  return axis;
+}
+
+Axis parse_axis(std::string_view spec, std::string_view label) {
+  const std::string text(spec);
+  const SourceLocation where{fmt::format("{} {}", label, text)};
   const std::size_t eq = spec.find('=');
   if (eq == std::string_view::npos) {
     throw ConfigError(where, "", "expected KEY=LO:HI:STEP or KEY=v1,v2,...");
   }
-  axis.key = std::string(spec.substr(0, eq));
-  const KeySpec* k = find_key(axis.key);
+  const std::string key(spec.substr(0, eq));
+  const KeySpec* k = find_key(key);
   if (k == nullptr || k->kind != KeySpec::Kind::real) {
-    throw ConfigError(where, axis.key,
-                      fmt::format("cannot vary '{}': not a numeric key (did you mean '{}'?)",
-                                  axis.key, suggest_key(axis.key)));
+    throw ConfigError(where, key,
+                      fmt::format("cannot vary '{}': not a numeric key (did you mean '{}'?)", key,
+                                  suggest_key(key)));
   }
+  const std::string expected = key + "=LO:HI:STEP or " + key + "=v1,v2,...";
+  auto value = [&](std::string_view t) {
+    return parse_spec_number(t, where, key, expected.c_str());
+  };
   const std::string_view rest = spec.substr(eq + 1);
   if (rest.find(':') != std::string_view::npos) {
     const std::vector<std::string_view> parts = split_spec(rest, ':');
-    if (parts.size() != 3) throw ConfigError(where, axis.key, "expected LO:HI:STEP");
-    const double lo = parse_value(parts[0], where, axis.key);
-    const double hi = parse_value(parts[1], where, axis.key);
-    const double step = parse_value(parts[2], where, axis.key);
-    if (!(step > 0.0) || hi < lo) {
-      throw ConfigError(where, axis.key, "expected LO <= HI and STEP > 0");
-    }
-    const double n = std::round((hi - lo) / step);
-    if (std::abs(lo + n * step - hi) > 1e-9 * std::max({std::abs(lo), std::abs(hi), step})) {
-      throw ConfigError(
-          where, axis.key,
-          fmt::format("HI - LO = {} is not a whole number of steps {}", hi - lo, step));
-    }
-    if (n > 1e7) throw ConfigError(where, axis.key, "more than 10 million values on one axis");
-    for (long i = 0; i <= static_cast<long>(n); ++i) {
-      axis.values.push_back(i == static_cast<long>(n) ? hi
-                                                      : tidy(lo + static_cast<double>(i) * step));
-    }
-  } else {
-    for (const std::string_view v : split_spec(rest, ',')) {
-      axis.values.push_back(parse_value(v, where, axis.key));
+    if (parts.size() != 3) throw ConfigError(where, key, "expected LO:HI:STEP");
+    const double lo = value(parts[0]), hi = value(parts[1]), step = value(parts[2]);
+    try {
+      return Axis::range(key, lo, hi, step, text);
+    } catch (const ConfigError& e) {
+      throw ConfigError(where, key, e.message());
     }
   }
+  Axis axis;
+  axis.key = key;
+  axis.spec = text;
+  for (const std::string_view v : split_spec(rest, ',')) axis.values.push_back(value(v));
   return axis;
 }
 
@@ -115,6 +106,12 @@ std::vector<double> Grid::point(std::size_t index) const {
   return x;
 }
 
+std::vector<std::string> Grid::keys() const {
+  std::vector<std::string> k;
+  for (const auto& a : axes) k.push_back(a.key);
+  return k;
+}
+
 const std::vector<std::string>& sweep_summary_columns() {
   static const std::vector<std::string> columns = [] {
     std::vector<std::string> c;
@@ -124,75 +121,89 @@ const std::vector<std::string>& sweep_summary_columns() {
   return columns;
 }
 
-std::string sweep_header(const Grid& grid) {
+std::vector<double> sweep_values(const Summary& summary) {
+  std::vector<double> v;
+  v.reserve(summary_outputs().size());
+  for (const auto& o : summary_outputs()) v.push_back(o.get(summary));
+  return v;
+}
+
+// ---- the table ----
+
+SweepTable::SweepTable(const Grid& grid, std::size_t n)
+    : keys(grid.keys()), columns(sweep_summary_columns()), rows(n), cells(n * width(), 0.0) {}
+
+std::span<const double> SweepTable::row(std::size_t i) const {
+  return {cells.data() + i * width(), width()};
+}
+
+std::span<double> SweepTable::row(std::size_t i) {
+  return {cells.data() + i * width(), width()};
+}
+
+std::size_t SweepTable::column_index(std::string_view name) const {
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (keys[k] == name) return k;
+  }
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    if (columns[k] == name) return keys.size() + k;
+  }
+  throw std::out_of_range(fmt::format("the sweep has no column '{}'", std::string(name)));
+}
+
+std::vector<double> SweepTable::column(std::string_view name) const {
+  const std::size_t k = column_index(name);
+  std::vector<double> v(rows);
+  for (std::size_t i = 0; i < rows; ++i) v[i] = cells[i * width() + k];
+  return v;
+}
+
+double SweepTable::at(std::size_t i, std::string_view name) const {
+  return cells[i * width() + column_index(name)];
+}
+
+std::string sweep_csv_header(const SweepTable& table) {
   std::string h;
-  for (const auto& a : grid.axes) h += a.key + ",";
-  for (const auto& c : sweep_summary_columns()) h += c + ",";
+  for (const auto& k : table.keys) h += k + ",";
+  for (const auto& c : table.columns) h += c + ",";
   h.back() = '\n';
   return h;
 }
 
-std::string sweep_row(const std::vector<double>& x, const Summary& summary) {
-  std::string row;
-  for (double v : x) row += number(v) + ",";
-  for (const auto& o : summary_outputs()) {
-    row += number(o.get(summary));
-    row += ",";
+std::string sweep_csv_row(std::span<const double> row) {
+  std::string r;
+  for (const double v : row) {
+    fmt::format_to(std::back_inserter(r), "{}", v);
+    r += ',';
   }
-  row.back() = '\n';
-  return row;
+  r.back() = '\n';
+  return r;
 }
+
+std::string sweep_csv(const SweepTable& table) {
+  std::string csv = sweep_csv_header(table);
+  for (std::size_t i = 0; i < table.rows; ++i) csv += sweep_csv_row(table.row(i));
+  return csv;
+}
+
+// ---- run_sweep, in its parts ----
 
 namespace {
 
-// The root's side of a sweep's files: the journal of finished rows (resume), and the fingerprint
-// that ties a journal and a manifest to one grid, base configuration and column set.
-struct SweepFiles {
-  std::string header, print, journal, manifest_path, magic;
-};
-
-// Resume: the rows already in the journal (or `complete` if a finished sweep's CSV and manifest
-// are there); then rewrites the journal with its complete rows only.
-std::map<std::size_t, std::string> load_journal(const SweepFiles& f, const SweepOptions& opt,
-                                                std::size_t total, SweepReport& report) {
-  namespace fs = std::filesystem;
-  std::map<std::size_t, std::string> rows;
-  if (opt.resume) {
-    if (!fs::exists(f.journal) && fs::exists(opt.out) && fs::exists(f.manifest_path)) {
-      const nlohmann::json m = nlohmann::json::parse(read_file(f.manifest_path), nullptr, false);
-      if (!m.is_discarded() && m.value("fingerprint", "") == f.print) {
-        report.already_complete = true;
-        report.manifest = m;
-        return rows;
-      }
-    }
-    if (fs::exists(f.journal)) {
-      const std::string text = read_file(f.journal);
-      if (text.compare(0, f.magic.size(), f.magic) != 0) {
-        throw ConfigError(SourceLocation{f.journal}, "",
-                          "this journal belongs to another sweep (other grid, keys or base "
-                          "configuration): delete it or run without --resume");
-      }
-      std::size_t pos = f.magic.size() + f.header.size();
-      while (pos < text.size()) {
-        const std::size_t nl = text.find('\n', pos);
-        if (nl == std::string::npos) break;  // a row cut by the interruption: computed again
-        const std::string line = text.substr(pos, nl + 1 - pos);
-        pos = nl + 1;
-        const std::size_t comma = line.find(',');
-        std::size_t index = 0;
-        const auto [p, ec] = std::from_chars(line.data(), line.data() + comma, index);
-        if (ec != std::errc() || p != line.data() + comma || index >= total) {
-          throw ConfigError(SourceLocation{f.journal}, "", "corrupt journal line: " + line);
-        }
-        rows[index] = line.substr(comma + 1);
-      }
+// Validation: every case must be a valid configuration before anything runs (on every rank
+// alike); the message names the case's key values.
+void validate_cases(const SimulationProblem& problem, const Grid& grid) {
+  const std::vector<std::string> keys = grid.keys();
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const std::vector<double> x = grid.point(i);
+    try {
+      validate(problem.configure(x));
+    } catch (const ConfigError& e) {
+      std::string where = "sweep case";
+      for (std::size_t k = 0; k < keys.size(); ++k) where += fmt::format(" {}={}", keys[k], x[k]);
+      throw ConfigError(SourceLocation{where}, e.key(), e.message());
     }
   }
-  std::string text = f.magic + f.header;
-  for (const auto& [i, r] : rows) text += std::to_string(i) + "," + r;
-  write_file_atomic(f.journal, text);
-  return rows;
 }
 
 [[noreturn]] void rethrow_remote(int kind, const std::string& message) {
@@ -203,6 +214,8 @@ std::map<std::size_t, std::string> load_journal(const SweepFiles& f, const Sweep
       throw NumericalError(0.0, message);
     case SweepFailure::io:
       throw IoError(message);
+    case SweepFailure::interrupted:
+      throw Interrupted(message);
     default:
       throw std::runtime_error(message);
   }
@@ -217,6 +230,8 @@ std::pair<int, std::string> classify(const std::exception_ptr& e) {
     return {static_cast<int>(SweepFailure::numerical), x.what()};
   } catch (const IoError& x) {
     return {static_cast<int>(SweepFailure::io), x.what()};
+  } catch (const Interrupted& x) {
+    return {static_cast<int>(SweepFailure::interrupted), x.what()};
   } catch (const std::exception& x) {
     return {static_cast<int>(SweepFailure::other), x.what()};
   } catch (...) {
@@ -224,252 +239,35 @@ std::pair<int, std::string> classify(const std::exception_ptr& e) {
   }
 }
 
-}  // namespace
-
-SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& opt) {
-  namespace fs = std::filesystem;
-  const auto t0 = std::chrono::steady_clock::now();
-  if (grid.axes.empty()) throw ConfigError(SourceLocation{"--vary"}, "", "nothing to vary");
-  if (opt.out.empty()) throw ConfigError(SourceLocation{"--out"}, "", "no output file");
-  SweepTransport* net = opt.transport;
-  const int rank = net ? net->rank() : 0;
-  const int ranks = net ? net->size() : 1;
-  const bool root = rank == 0;
-  std::vector<std::string> keys;
-  for (const auto& a : grid.axes) keys.push_back(a.key);
-  const SimulationProblem problem(base, keys);
-  const std::size_t total = grid.size();
-
-  // Every case must be a valid configuration before anything runs (on every rank alike).
-  for (std::size_t i = 0; i < total; ++i) {
-    const std::vector<double> x = grid.point(i);
-    try {
-      validate(problem.configure(x));
-    } catch (const ConfigError& e) {
-      std::string where = "--vary";
-      for (std::size_t k = 0; k < keys.size(); ++k) where += fmt::format(" {}={}", keys[k], x[k]);
-      throw ConfigError(SourceLocation{where}, e.key(), e.message());
-    }
-  }
-
-  SweepFiles files;
-  files.header = sweep_header(grid);
-  {
-    std::string what = files.header + config_to_json(base).dump();
-    for (const auto& a : grid.axes) {
-      what += '\n';
-      what += a.key;
-      for (double v : a.values) {
-        what += ',';
-        what += number(v);
-      }
-    }
-    files.print = fingerprint(what);
-  }
-  files.journal = opt.out + ".partial";
-  files.manifest_path = opt.out + ".json";
-  files.magic = "# wavebuoy sweep journal " + files.print + "\n";
-
-  SweepReport report;
-  report.cases = total;
-  report.root = root;
-  std::map<std::size_t, std::string> rows;
-  std::vector<std::size_t> todo;
-  if (root) {
-    try {
-      rows = load_journal(files, opt, total, report);
-    } catch (...) {
-      if (net) {
-        bool ok = false;
-        net->broadcast(todo, ok);
-      }
-      throw;
-    }
-    if (!report.already_complete) {
-      for (std::size_t i = 0; i < total; ++i) {
-        if (!rows.count(i)) todo.push_back(i);
-      }
-    }
-  }
+// Sharing: the root's cases still to do, broadcast to every rank; this rank's share is every
+// size-th of them.
+std::vector<std::size_t> share_cases(SweepTransport* net, bool root_ok,
+                                     std::vector<std::size_t>& todo) {
   if (net) {
-    bool ok = true;
+    bool ok = root_ok;
     net->broadcast(todo, ok);
     if (!ok) throw std::runtime_error("the root rank failed before the sweep started");
   }
-  // This rank's share: every ranks-th case still to do.
+  const std::size_t rank = net ? static_cast<std::size_t>(net->rank()) : 0;
+  const std::size_t ranks = net ? static_cast<std::size_t>(net->size()) : 1;
   std::vector<std::size_t> mine;
-  for (std::size_t k = static_cast<std::size_t>(rank); k < todo.size();
-       k += static_cast<std::size_t>(ranks)) {
-    mine.push_back(todo[k]);
-  }
-  const int local = net ? std::max(1, net->local_size()) : 1;
+  for (std::size_t k = rank; k < todo.size(); k += ranks) mine.push_back(todo[k]);
+  return mine;
+}
+
+// The pool's size: all cores (shared by the ranks on this machine), at most one per case.
+unsigned pool_threads(const SweepOptions& opt, std::size_t cases) {
+  const int local = opt.transport ? std::max(1, opt.transport->local_size()) : 1;
   unsigned threads = opt.threads;
   if (threads == 0) {
     threads = std::max(1u, std::thread::hardware_concurrency() / static_cast<unsigned>(local));
   }
-  threads =
-      static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
+  return static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, cases)));
+}
 
-  std::FILE* jf = nullptr;
-  if (root && !report.already_complete) {
-    jf = std::fopen(files.journal.c_str(), "ab");
-    if (jf == nullptr) throw IoError("cannot append to '" + files.journal + "'");
-  }
-
-  std::mutex mu;
-  std::condition_variable cv;
-  std::deque<std::pair<std::size_t, std::string>> finished;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr failure;
-  // Cases are taken four at a time: the fixed-step ones run as one SIMD batch (batch.hpp), with
-  // the same results as one at a time.
-  constexpr std::size_t chunk = 4;
-  auto worker = [&] {
-    std::vector<Config> configs;
-    std::vector<std::vector<double>> points;
-    for (;;) {
-      const std::size_t k = next.fetch_add(chunk);
-      if (k >= mine.size() || stop.load()) return;
-      try {
-        configs.clear();
-        points.clear();
-        for (std::size_t j = k; j < std::min(k + chunk, mine.size()); ++j) {
-          points.push_back(grid.point(mine[j]));
-          configs.push_back(problem.configure(points.back()));
-        }
-        const std::vector<Summary> summaries = simulate_summaries(configs);
-        std::vector<std::pair<std::size_t, std::string>> rows_done;
-        for (std::size_t j = 0; j < configs.size(); ++j) {
-          rows_done.emplace_back(mine[k + j], sweep_row(points[j], summaries[j]));
-        }
-        const std::lock_guard<std::mutex> lock(mu);
-        for (auto& r : rows_done) finished.push_back(std::move(r));
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mu);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-      }
-      cv.notify_one();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads && !mine.empty(); ++t) pool.emplace_back(worker);
-
-  std::size_t computed = 0;    // rows finished this run (all ranks, on the root)
-  std::size_t local_done = 0;  // this rank's rows
-  int ranks_done = 1;          // the root counts itself; others report `done`
-  bool io_failed = false;
-  std::exception_ptr remote;
-  const auto tick = std::chrono::milliseconds(net ? 2 : 200);
-  // Rows go to the journal as they arrive; it is flushed once per batch (below), so a row is
-  // "finished" once it is in the journal: an interruption recomputes at most the last batch.
-  auto take_row = [&](std::size_t index, std::string row) {
-    const std::string line = std::to_string(index) + "," + row;
-    if (std::fwrite(line.data(), 1, line.size(), jf) != line.size()) {
-      io_failed = true;
-      stop = true;
-      return false;
-    }
-    rows[index] = std::move(row);
-    ++computed;
-    if (opt.progress && !opt.progress(rows.size(), total, computed)) {
-      report.interrupted = true;
-      stop = true;
-      return false;
-    }
-    return true;
-  };
-  for (;;) {
-    // This rank's finished rows.
-    std::deque<std::pair<std::size_t, std::string>> batch;
-    {
-      std::unique_lock<std::mutex> lock(mu);
-      cv.wait_for(lock, tick, [&] { return !finished.empty() || stop.load(); });
-      batch.swap(finished);
-    }
-    bool go = true;
-    for (auto& [index, row] : batch) {
-      ++local_done;
-      if (root) {
-        if (!take_row(index, std::move(row))) {
-          go = false;
-          break;
-        }
-      } else {
-        net->send_row(index, row);
-      }
-    }
-    if (!go) break;
-    // The other ranks' rows.
-    if (root && net) {
-      for (;;) {
-        SweepTransport::Message m = net->poll();
-        if (m.type == SweepTransport::Message::Type::none) break;
-        if (m.type == SweepTransport::Message::Type::row) {
-          if (!take_row(m.index, std::move(m.text))) {
-            go = false;
-            break;
-          }
-        } else if (m.type == SweepTransport::Message::Type::done) {
-          ++ranks_done;
-        } else {
-          try {
-            rethrow_remote(m.kind, m.text);
-          } catch (...) {
-            remote = std::current_exception();
-          }
-          stop = true;
-          go = false;
-          break;
-        }
-      }
-    }
-    if (root && jf != nullptr && std::fflush(jf) != 0) {
-      io_failed = true;
-      stop = true;
-      go = false;
-    }
-    if (!go) break;
-    bool local_failed = false;
-    {
-      const std::lock_guard<std::mutex> lock(mu);
-      local_failed = failure != nullptr;
-    }
-    if (local_failed) break;
-    const bool local_finished = local_done == mine.size();
-    if (root ? (local_finished && ranks_done == ranks && computed == todo.size())
-             : local_finished) {
-      break;
-    }
-  }
-  for (auto& t : pool) t.join();
-  if (jf != nullptr) std::fclose(jf);
-  if (!root) {
-    if (failure) {
-      const auto [kind, message] = classify(failure);
-      net->send_failure(kind, message);
-      std::rethrow_exception(failure);
-    }
-    net->send_done();
-    report.computed = local_done;
-    report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return report;
-  }
-  if (io_failed) throw IoError("cannot append to '" + files.journal + "'");
-  if (failure) std::rethrow_exception(failure);
-  if (remote) std::rethrow_exception(remote);
-  if (report.already_complete) return report;
-  if (report.interrupted) {
-    report.computed = computed;
-    return report;
-  }
-
-  std::string csv = files.header;
-  for (const auto& [i, r] : rows) csv += r;
-  write_file_atomic(opt.out, csv);
-  report.computed = computed;
-  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+nlohmann::json sweep_manifest(const Grid& grid, const Config& base, const SweepTable& table,
+                              const std::string& print, const std::string& out,
+                              std::size_t computed, unsigned threads, int ranks, double wall_s) {
   nlohmann::json grid_json = nlohmann::json::array();
   for (const auto& a : grid.axes) {
     grid_json.push_back({{"key", a.key},
@@ -478,30 +276,176 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
                          {"first", a.values.front()},
                          {"last", a.values.back()}});
   }
-  report.manifest = {{"version", version_string},
-                     {"fingerprint", files.print},
-                     {"csv", fs::path(opt.out).filename().string()},
-                     {"cases", total},
-                     {"computed_this_run", computed},
-                     {"threads", threads},
-                     {"ranks", ranks},
-                     {"wall_s", report.wall_s},
-                     {"grid", grid_json},
-                     {"base_config", config_to_json(base)}};
-  {
-    nlohmann::json cols = nlohmann::json::array();
-    std::size_t s = 0;
-    const std::string h = files.header.substr(0, files.header.size() - 1);
-    for (;;) {
-      const std::size_t c = h.find(',', s);
-      cols.push_back(h.substr(s, c == std::string::npos ? std::string::npos : c - s));
-      if (c == std::string::npos) break;
-      s = c + 1;
+  nlohmann::json cols = nlohmann::json::array();
+  for (const auto& k : table.keys) cols.push_back(k);
+  for (const auto& c : table.columns) cols.push_back(c);
+  return {{"version", version_string},
+          {"fingerprint", print},
+          {"csv", std::filesystem::path(out).filename().string()},
+          {"cases", table.rows},
+          {"computed_this_run", computed},
+          {"threads", threads},
+          {"ranks", ranks},
+          {"wall_s", wall_s},
+          {"grid", grid_json},
+          {"base_config", config_to_json(base)},
+          {"columns", cols}};
+}
+
+}  // namespace
+
+SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (grid.axes.empty()) throw ConfigError(SourceLocation{"sweep"}, "", "nothing to vary");
+  SweepTransport* net = opt.transport;
+  const bool root = !net || net->rank() == 0;
+  const int ranks = net ? net->size() : 1;
+  const SimulationProblem problem(base, grid.keys());
+  const std::size_t total = grid.size();
+  validate_cases(problem, grid);
+
+  SweepReport report;
+  report.cases = total;
+  report.root = root;
+  SweepTable table(grid, root ? total : 0);
+  std::vector<bool> have(root ? total : 0, false);
+  std::optional<SweepFiles> files;
+  std::vector<std::size_t> todo;
+  if (root) {
+    bool ok = true;
+    try {
+      if (!opt.out.empty()) {
+        files.emplace(opt.out, grid, base);
+        SweepFiles::Resumed r = files->open(opt.resume, table);
+        report.already_complete = r.complete;
+        report.manifest = std::move(r.manifest);
+        have = std::move(r.done);
+      }
+    } catch (...) {
+      ok = false;
+      if (net) share_cases(net, ok, todo);
+      throw;
     }
-    report.manifest["columns"] = cols;
+    if (!report.already_complete) {
+      for (std::size_t i = 0; i < total; ++i) {
+        if (!have[i]) todo.push_back(i);
+      }
+    }
   }
-  write_file_atomic(files.manifest_path, report.manifest.dump(2) + "\n");
-  fs::remove(files.journal);
+  const std::vector<std::size_t> mine = share_cases(net, true, todo);
+  report.threads = pool_threads(opt, mine.size());
+
+  // Progress: the root takes each finished row (its own and the other ranks'), journals it and
+  // reports it; the other ranks send theirs to the root.
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < have.size(); ++i) done += have[i] ? 1 : 0;
+  std::size_t computed = 0;  // rows finished this run (all ranks, on the root)
+  auto take_row = [&](std::size_t index, std::span<const double> values) {
+    if (index >= total || values.size() != table.columns.size()) {
+      throw std::runtime_error(fmt::format("a rank sent a malformed row for case {}", index));
+    }
+    std::span<double> row = table.row(index);
+    const std::vector<double> x = grid.point(index);
+    std::copy(x.begin(), x.end(), row.begin());
+    std::copy(values.begin(), values.end(), row.begin() + static_cast<std::ptrdiff_t>(x.size()));
+    if (!have[index]) ++done;
+    have[index] = true;
+    ++computed;
+    if (files) files->append(index, row);
+    if (opt.progress && !opt.progress(done, total, computed)) {
+      report.interrupted = true;
+      return false;
+    }
+    return true;
+  };
+  int ranks_done = 1;  // the root counts itself; the others report `done`
+  std::exception_ptr remote;
+  // The other ranks' rows, polled by the root; false once one of them failed.
+  auto poll_ranks = [&] {
+    for (;;) {
+      SweepTransport::Message m = net->poll();
+      switch (m.type) {
+        case SweepTransport::Message::Type::none:
+          return true;
+        case SweepTransport::Message::Type::row:
+          if (!take_row(m.index, m.values)) return false;
+          break;
+        case SweepTransport::Message::Type::done:
+          ++ranks_done;
+          break;
+        case SweepTransport::Message::Type::failure:
+          try {
+            rethrow_remote(m.kind, m.text);
+          } catch (...) {
+            remote = std::current_exception();
+          }
+          return false;
+      }
+    }
+  };
+
+  // The pool: this rank's cases through the evaluation engine, four at a time.
+  std::vector<Evaluation> results;
+  EngineHooks hooks;
+  hooks.tick = std::chrono::milliseconds(net ? 2 : 200);
+  hooks.on_chunk = [&](std::size_t first, std::size_t count) {
+    for (std::size_t j = first; j < first + count; ++j) {
+      const std::vector<double> values = sweep_values(results[j].figures.summary);
+      if (root) {
+        if (!take_row(mine[j], values)) return false;
+      } else {
+        net->send_row(mine[j], values);
+      }
+    }
+    return true;
+  };
+  hooks.idle = [&] {
+    if (files) files->flush();
+    return !(root && net) || poll_ranks();
+  };
+  bool completed = true;
+  try {
+    completed = evaluate_parallel(
+        problem, mine.size(), [&](std::size_t j) { return grid.point(mine[j]); }, report.threads,
+        results, hooks);
+    // The root waits for the other ranks' rows.
+    while (completed && root && net && (ranks_done < ranks || computed < todo.size())) {
+      completed = poll_ranks();
+      if (files) files->flush();
+      if (completed) std::this_thread::sleep_for(hooks.tick);
+    }
+  } catch (...) {
+    if (!root) {
+      const auto [kind, message] = classify(std::current_exception());
+      net->send_failure(kind, message);
+    }
+    throw;
+  }
+  if (!root) {
+    net->send_done();
+    report.computed = mine.size();
+    report.wall_s = elapsed();
+    return report;
+  }
+  if (files) files->flush();
+  if (remote) std::rethrow_exception(remote);
+  report.computed = computed;
+  if (report.interrupted) {
+    report.wall_s = elapsed();
+    return report;
+  }
+  report.table = std::move(table);
+  if (report.already_complete) return report;
+
+  // Output: the CSV and the manifest.
+  report.wall_s = elapsed();
+  report.manifest = sweep_manifest(grid, base, report.table,
+                                   files ? files->fingerprint() : sweep_fingerprint(grid, base),
+                                   opt.out, computed, report.threads, ranks, report.wall_s);
+  if (files) files->finish(report.table, report.manifest);
   return report;
 }
 

@@ -136,7 +136,7 @@ TEST(Cli, ExamplesRun) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// wavebuoy bench (MODEL.md §7)
+// wavebuoy bench (docs/model.md §7)
 
 TEST(Cli, BenchPrintsTheSummary) {
   const fs::path d = scratch("bench");

@@ -1,4 +1,5 @@
-# A minimal consumer of an installed wavebuoy: find_package(wavebuoy) and link wavebuoy::core.
+# Minimal consumers of an installed wavebuoy: find_package(wavebuoy), then one program on
+# wavebuoy::core (the umbrella header) and one on wavebuoy::model alone (no optimizer libraries).
 # Driven by run_install_test.cmake (ctest: install_find_package, label "install").
 cmake_minimum_required(VERSION 3.25)
 project(wavebuoy_install_consumer LANGUAGES CXX)
@@ -16,13 +17,23 @@ if(DEFINED WAVEBUOY_EXPECTED_PREFIX)
 endif()
 message(STATUS "wavebuoy ${wavebuoy_VERSION} from ${wavebuoy_DIR}")
 
-if(NOT TARGET wavebuoy::core)
-  message(FATAL_ERROR "find_package(wavebuoy) did not define wavebuoy::core")
-endif()
+foreach(target core model design)
+  if(NOT TARGET wavebuoy::${target})
+    message(FATAL_ERROR "find_package(wavebuoy) did not define wavebuoy::${target}")
+  endif()
+endforeach()
+get_target_property(model_links wavebuoy::model INTERFACE_LINK_LIBRARIES)
+foreach(lib IN LISTS model_links)
+  if(lib MATCHES "nlopt|pagmo|Pagmo|Eigen")
+    message(FATAL_ERROR "wavebuoy::model links ${lib}: the model must not need the optimizers")
+  endif()
+endforeach()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE wavebuoy::core)
-set_target_properties(consumer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+add_executable(model_consumer model_main.cpp)
+target_link_libraries(model_consumer PRIVATE wavebuoy::model)
+set_target_properties(consumer model_consumer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   RUNTIME_OUTPUT_DIRECTORY_DEBUG ${CMAKE_BINARY_DIR}/bin
   RUNTIME_OUTPUT_DIRECTORY_RELEASE ${CMAKE_BINARY_DIR}/bin
   RUNTIME_OUTPUT_DIRECTORY_RELWITHDEBINFO ${CMAKE_BINARY_DIR}/bin

@@ -1,12 +1,11 @@
-// Consumer of the installed wavebuoy::core: builds the default (Table 1) configuration and
-// writes it as TOML. Exits non-zero on any failure.
+// Consumer of the installed wavebuoy::core through the umbrella header: builds the default (Table
+// 1) configuration and writes it as TOML. Exits non-zero on any failure.
 #include <exception>
 #include <iostream>
 #include <string>
 #include <string_view>
 
-#include <wavebuoy/config/config.hpp>
-#include <wavebuoy/version.hpp>
+#include <wavebuoy/wavebuoy.hpp>
 
 int main() {
   try {

@@ -32,7 +32,7 @@ endif()
 # 1. Install.
 run("cmake --install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}" ${config_args})
 file(GLOB_RECURSE package_config "${prefix}/*/wavebuoyConfig.cmake")
-if(NOT package_config OR NOT EXISTS "${prefix}/include/wavebuoy/config/config.hpp"
+if(NOT package_config OR NOT EXISTS "${prefix}/include/wavebuoy/wavebuoy.hpp"
    OR NOT EXISTS "${prefix}/include/wavebuoy/version.hpp")
   message(FATAL_ERROR "[install test] the install under ${prefix} lacks wavebuoyConfig.cmake "
                       "or the headers")
@@ -63,4 +63,5 @@ run("configure consumer" "${CMAKE_COMMAND}" ${configure_args})
 # 3. Build and run it.
 run("build consumer" "${CMAKE_COMMAND}" --build "${consumer_build}" ${config_args})
 run("run consumer" "${consumer_build}/bin/consumer")
+run("run model consumer" "${consumer_build}/bin/model_consumer")
 message(STATUS "[install test] passed")

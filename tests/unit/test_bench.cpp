@@ -1,4 +1,4 @@
-// The prototype bench (MODEL.md §7): rectifier, relay policies, energy balance, the two schemes,
+// The prototype bench (docs/model.md §7): rectifier, relay policies, energy balance, the two schemes,
 // invariants of the clutch, the free spin-down, the tension-record input and the shape of the
 // paper's Figure 5.
 #include <gtest/gtest.h>
@@ -50,7 +50,7 @@ std::uint64_t events(const Summary& s, EventKind k) {
   return s.events[static_cast<std::size_t>(k)];
 }
 
-// MODEL.md §4 on the bench: the clutch only pulls, the shaft never turns backwards, and while
+// docs/model.md §4 on the bench: the clutch only pulls, the shaft never turns backwards, and while
 // coupled omega = u(t).
 void expect_invariants(const Result& r, const Config& c) {
   ASSERT_GT(r.series.size(), 100u);
@@ -356,7 +356,7 @@ TEST(Bench, JsonAndText) {
 // ---------------------------------------------------------------------------------------------
 // The paper's Figure 5: on the prototype (relay by RPM and platform position, one clutch) the
 // RPM rises fast while the chain drives the shaft and decays slowly once it runs free, unloaded.
-// The prototype's r, GR and generator constants are not given (MODEL.md §7); a light generator
+// The prototype's r, GR and generator constants are not given (docs/model.md §7); a light generator
 // and drivetrain friction (C_gen = 0.1 N m s: ~40 W at 190 RPM, the measured order of 113 W) with
 // GR = 1.5 (peak drive speed 216 RPM, above L = 150 RPM) stand in for the calibrated values.
 TEST(Bench, Figure5Shape) {

@@ -1,4 +1,4 @@
-// Calibration against bench measurements (MODEL.md §7): experiment files, fit lists, recovery of
+// Calibration against bench measurements (docs/model.md §7): experiment files, fit lists, recovery of
 // known parameters from data the model generated itself, and the identifiability warning.
 #include <gtest/gtest.h>
 

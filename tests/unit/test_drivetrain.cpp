@@ -1,4 +1,4 @@
-// Unit tests of the drivetrain (MODEL.md §4): transmission, shaft torque, coupled dynamics and
+// Unit tests of the drivetrain (docs/model.md §4): transmission, shaft torque, coupled dynamics and
 // clutch force, sliding load fraction, static-friction rule, plastic merge, generator power, load
 // relay, and the free shaft spin-down end to end through BuoySystem and both integrators.
 #include <array>
@@ -17,6 +17,7 @@
 #include "wavebuoy/model/buoy_system.hpp"
 #include "wavebuoy/model/drivetrain.hpp"
 #include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
@@ -183,7 +184,7 @@ TEST(DrivetrainGenerator, ElectricalPowerAndEfficiency) {
   EXPECT_NEAR(electrical_power(d, 0.5, from_rpm(100.0)), 0.5 * 1e4 / 16.6, 1e-9);
   EXPECT_EQ(electrical_power(d, 0.0, 30.0), 0.0);
   EXPECT_NEAR(generator_input_power(d, 1.0, 20.0), 6.36 * 400.0, 1e-9);
-  // MODEL.md §4: P_e / input = (60 / 2 pi)^2 / (K_P C_gen) ~ 0.86, independent of speed and c.
+  // docs/model.md §4: P_e / input = (60 / 2 pi)^2 / (K_P C_gen) ~ 0.86, independent of speed and c.
   const double ratio = (60.0 / (2.0 * kPi)) * (60.0 / (2.0 * kPi)) / (16.6 * 6.36);
   EXPECT_NEAR(ratio, 0.8637, 1e-4);
   for (double w : {1.0, 10.0, 25.0, 60.0}) {
@@ -229,7 +230,7 @@ TEST(DrivetrainRelay, ZeroThresholdIsAlwaysOn) {
     for (double rpm : {0.0, 1e-300, 1.0, 500.0}) EXPECT_TRUE(zero.next(on, rpm)) << rpm;
   }
   // Through the configuration: L = 0 by default.
-  const BuoyParams p = BuoyParams::from_config(Config{});
+  const BuoyParams p = buoy_params(Config{});
   EXPECT_TRUE(p.relay.next(false, 0.0));
   EXPECT_NEAR(p.drive.G, 20.0, 1e-13);
 }
@@ -276,7 +277,7 @@ struct FreeSpinSetup {
   BuoyState x{};
   explicit FreeSpinSetup(double w0)
       : sys([] {
-          BuoyParams p = BuoyParams::from_config(Config{});
+          BuoyParams p = buoy_params(Config{});
           p.sea.components.at(0).amplitude = 0.0;  // calm: the shaft is all that moves fast
           return p;
         }()) {
@@ -347,7 +348,7 @@ TEST(DrivetrainSpinDown, AdaptiveSimulatorMatchesAnalytic) {
   for (const auto& [t, x] : obs.samples) {
     EXPECT_NEAR(x[sx::w], s.omega(t), 1e-8) << "t = " << t;
   }
-  // The integrals of MODEL.md §6 over the spin-down (load on: c = 1).
+  // The integrals of docs/model.md §6 over the spin-down (load on: c = 1).
   const BuoyState& end = setup.x;
   const double ts = s.stop_time();
   EXPECT_EQ(end[sx::w], 0.0);

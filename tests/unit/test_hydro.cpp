@@ -1,6 +1,6 @@
-// Unit tests of the hydrodynamics and waves (MODEL.md §2, §3, §5): sphere hydrostatics, static
+// Unit tests of the hydrodynamics and waves (docs/model.md §2, §3, §5): sphere hydrostatics, static
 // equilibrium, Froude-Krylov force (deep and finite depth) against an independent quadrature of
-// MODEL.md's integral, drag, projected area, dispersion relation, ramp and the regular sea.
+// docs/model.md's integral, drag, projected area, dispersion relation, ramp and the regular sea.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -106,7 +106,7 @@ struct Reference {
   double scale = 0.0;  // 2 pi rho g |eta_i| int |f|: the size the error is measured against
 };
 
-// MODEL.md §3, eq. (9) by quadrature, with a given "e^{k(z'-eta)} - 1" profile.
+// docs/model.md §3, eq. (9) by quadrature, with a given "e^{k(z'-eta)} - 1" profile.
 Reference fk_reference(double z, double eta_i, double eta, const std::function<double(double)>& d) {
   Reference r;
   const double zb = z - kR;
@@ -205,7 +205,7 @@ TEST(HydroStatics, BuoyancyIsRhoGTimesCapVolume) {
 
 TEST(HydroStatics, EquilibriumHeightTable1) {
   const double z = hydro::equilibrium_height(kRho, kG, kR, kMass, kT0);
-  EXPECT_NEAR(z, 0.0653, 1e-4);  // MODEL.md §5
+  EXPECT_NEAR(z, 0.0653, 1e-4);  // docs/model.md §5
   EXPECT_NEAR(z, reference_equilibrium(kRho, kG, kR, kMass, kT0), 1e-12);
   // rho g V(-z) = m g + T0, with the cap formula (draft R - z).
   const double weight = kMass * kG + kT0;
@@ -236,7 +236,7 @@ TEST(HydroStatics, EquilibriumHeightThrowsWhenTooHeavy) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Froude-Krylov, deep water (MODEL.md §3, eq. (9)).
+// Froude-Krylov, deep water (docs/model.md §3, eq. (9)).
 
 struct FkCase {
   double z, eta_i, eta, k;
@@ -275,7 +275,7 @@ TEST(HydroFroudeKrylovDeep, MatchesQuadratureOfModelIntegral) {
 }
 
 TEST(HydroFroudeKrylovDeep, TinyWavenumberKeepsRelativeAccuracy) {
-  // k = 1e-6: MODEL.md's closed form G(z') has 1/k^2 terms that cancel; the library's must not.
+  // k = 1e-6: docs/model.md's closed form G(z') has 1/k^2 terms that cancel; the library's must not.
   for (const FkCase& c : fk_cases({1e-6})) {
     if (c.eta <= c.z - kR || c.eta_i == 0.0) continue;
     const double F = hydro::froude_krylov_deep(kRho, kG, kR, c.z, c.eta_i, c.eta, c.k);
@@ -302,7 +302,7 @@ TEST(HydroFroudeKrylovDeep, ZeroComponentOrAirborneGivesZero) {
   EXPECT_EQ(hydro::froude_krylov_deep(kRho, kG, kR, 0.0, 0.0, 0.3, 0.16), 0.0);
   EXPECT_EQ(hydro::froude_krylov_deep(kRho, kG, kR, 1.0, 0.4, 0.4, 0.16), 0.0);  // eta < z - R
   EXPECT_EQ(hydro::froude_krylov_deep(kRho, kG, kR, 1.0, 0.5, 0.5, 0.16), 0.0);  // touching
-  // Linear in eta_i at fixed eta (the per-component form of MODEL.md §3).
+  // Linear in eta_i at fixed eta (the per-component form of docs/model.md §3).
   const double f1 = hydro::froude_krylov_deep(kRho, kG, kR, 0.1, 0.2, 0.5, 0.3);
   const double f2 = hydro::froude_krylov_deep(kRho, kG, kR, 0.1, 0.6, 0.5, 0.3);
   EXPECT_NEAR(f2, 3.0 * f1, 1e-12 * std::abs(f2));
@@ -317,7 +317,7 @@ TEST(HydroFroudeKrylovDeep, ContinuousAtTheSphereTop) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Froude-Krylov, finite depth (MODEL.md §2/§3).
+// Froude-Krylov, finite depth (docs/model.md §2/§3).
 
 TEST(HydroFroudeKrylovFinite, MatchesQuadratureOfCoshProfile) {
   int checked = 0;
@@ -357,7 +357,7 @@ TEST(HydroFroudeKrylovFinite, TendsToDeepResultAsDepthGrows) {
 }
 
 TEST(HydroFroudeKrylovFinite, DeepOceanDepthDoesNotOverflow) {
-  // MODEL.md §2 finite depth h is any positive depth (the configuration accepts wave.depth =
+  // docs/model.md §2 finite depth h is any positive depth (the configuration accepts wave.depth =
   // 5000 m). With k h > ~710, cosh(k h) overflows; the profile cosh(k(z'-eta+h))/cosh(kh) is still
   // e^{k(z'-eta)} to double precision, so the force must equal the deep-water one.
   const double k_table1 = wavenumber(2.0 * kPi * 0.2, kG, 5000.0);  // k h = 805
@@ -374,7 +374,7 @@ TEST(HydroFroudeKrylovFinite, DeepOceanDepthDoesNotOverflow) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Drag and projected area (MODEL.md §3, eq. (5) sign-corrected).
+// Drag and projected area (docs/model.md §3, eq. (5) sign-corrected).
 
 TEST(HydroDrag, AlwaysOpposesVelocityAndScalesQuadratically) {
   const double area = kPi * kR * kR;
@@ -415,7 +415,7 @@ TEST(HydroDrag, ProjectedArea) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Waves (MODEL.md §2).
+// Waves (docs/model.md §2).
 
 TEST(HydroWaves, DeepWaterWavenumber) {
   const double w = 2.0 * kPi * 0.2;

@@ -1,4 +1,4 @@
-// Unit tests of the generic hybrid-system integrators (integrate.hpp, MODEL.md §5) on small
+// Unit tests of the generic hybrid-system integrators (integrate.hpp, docs/model.md §5) on small
 // systems with known solutions: root location, fixed-step RK4 order and bookkeeping, adaptive
 // Dormand-Prince with events (bouncing ball, shaft spin-down with a stop event), tolerance
 // convergence and the failure modes (check() throwing, a guard that never settles).
@@ -466,7 +466,7 @@ TEST(IntegratorAdaptive, OscillatorWithoutEventsConverges) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Shaft spin-down with a stop event (MODEL.md §4 free shaft).
+// Shaft spin-down with a stop event (docs/model.md §4 free shaft).
 
 TEST(IntegratorAdaptive, ShaftSpinDownStopEvent) {
   ShaftSpinDown sys;

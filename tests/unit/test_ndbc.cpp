@@ -5,6 +5,7 @@
 #include <string>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/sea/spectra.hpp"
 

@@ -1,4 +1,4 @@
-// End-to-end properties of one run (MODEL.md §4–§6): start state, invariants of the switching
+// End-to-end properties of one run (docs/model.md §4–§6): start state, invariants of the switching
 // logic, determinism, the averaging window, physical bounds (§9) and error reporting.
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
@@ -50,7 +51,7 @@ TEST(WaveRotation, ElevationWithinAStepMatchesTheSine) {
   irregular.wave.tp = 6.0;
   irregular.wave.components = 50;
   for (const Config& c : {table1(), irregular}) {
-    const BuoyParams p = BuoyParams::from_config(c);
+    const BuoyParams p = buoy_params(c);
     BuoySystem exact(p), rotated(p);
     for (const double t0 : {0.0, 3.7, 59.2}) {
       rotated.prepare_step(t0);
@@ -80,7 +81,7 @@ TEST(Simulate, StartsStuckAtStaticEquilibrium) {
   EXPECT_NEAR(r.series.tension[0], 100.0, 1e-6);
 }
 
-// MODEL.md §4: the clutch only pulls (T >= T0), the shaft never turns backwards, and while
+// docs/model.md §4: the clutch only pulls (T >= T0), the shaft never turns backwards, and while
 // coupled omega = G z'.
 void expect_invariants(const Result& r, const Config& c) {
   const double G = c.pto.chain_ratio * c.pto.gear_ratio / c.pto.sprocket_radius;
@@ -134,7 +135,7 @@ TEST(Simulate, IdenticalResultsOnRepeatedRuns) {
 TEST(Simulate, PhysicalBoundsOfTable1) {
   const Config c = table1();
   const PhysicalBounds b = regular_wave_bounds(c);
-  // MODEL.md §9: J = rho g^2 H^2 T / (32 pi), Budal pi rho g H V / (4 T) ~ 1.61 kW.
+  // docs/model.md §9: J = rho g^2 H^2 T / (32 pi), Budal pi rho g H V / (4 T) ~ 1.61 kW.
   const double pi = 3.14159265358979323846;
   EXPECT_NEAR(b.energy_flux_w_per_m, 997.0 * 9.81 * 9.81 * 4.0 * 5.0 / (32.0 * pi), 1e-9);
   EXPECT_NEAR(b.budal_bound_w, 1608.8, 0.5);
@@ -144,7 +145,7 @@ TEST(Simulate, PhysicalBoundsOfTable1) {
   EXPECT_LT(r.summary.mean_absorbed_power_w, b.budal_bound_w);
   EXPECT_NEAR(r.summary.absorbed_to_budal, r.summary.mean_absorbed_power_w / b.budal_bound_w,
               1e-12);
-  // Generator output / input = (60/2pi)^2 / (K_P C_gen) whenever power flows (MODEL.md §4).
+  // Generator output / input = (60/2pi)^2 / (K_P C_gen) whenever power flows (docs/model.md §4).
   const double ratio = std::pow(60.0 / (2.0 * pi), 2) / (16.6 * 6.36);
   EXPECT_NEAR(r.summary.mean_electrical_power_w / r.summary.mean_generator_input_w, ratio, 1e-12);
 }
@@ -227,7 +228,7 @@ TEST(Simulate, RuntimeOptionsChangeTheAnswerSensibly) {
 }
 
 TEST(Simulate, NonFiniteStateIsReportedWithTimeAndState) {
-  BuoySystem sys(BuoyParams::from_config(table1()));
+  BuoySystem sys(buoy_params(table1()));
   BuoyState x = sys.initial_state();
   x[sx::v] = std::nan("");
   try {

@@ -11,6 +11,7 @@
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/sea/spectra.hpp"
 

@@ -8,7 +8,9 @@
 
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/study/problem.hpp"
 #include "wavebuoy/study/sweep.hpp"
+#include "wavebuoy/study/sweep_files.hpp"
 
 namespace wavebuoy {
 namespace {
@@ -89,9 +91,11 @@ TEST(Sweep, SameBytesForAnyThreadCountAndMatchesSimulate) {
   Config c = short_base();
   c.pto.inertia = 0.1;
   c.pto.gear_ratio = 2.2;
-  const std::string row = sweep_row({0.1, 2.2}, simulate(c).summary);
+  std::vector<double> cells{0.1, 2.2};
+  for (double v : sweep_values(simulate(c).summary)) cells.push_back(v);
+  const std::string row = sweep_csv_row(cells);
   EXPECT_NE(first.find("\n" + row), std::string::npos) << row;
-  EXPECT_EQ(first.substr(0, first.find('\n') + 1), sweep_header(g));
+  EXPECT_EQ(first.substr(0, first.find('\n') + 1), sweep_csv_header(SweepTable(g, 0)));
 }
 
 TEST(Sweep, ResumesFromAnInterruptedJournal) {
@@ -168,6 +172,65 @@ TEST(Sweep, InvalidCaseIsRejectedBeforeAnythingRuns) {
   }
   EXPECT_FALSE(fs::exists(o.out));
   EXPECT_FALSE(fs::exists(o.out + ".partial"));
+}
+
+TEST(Sweep, ResultsAreAValueTableTheSameWithOrWithoutFiles) {
+  const fs::path d = scratch("table");
+  SweepOptions with_files;
+  with_files.out = (d / "s.csv").string();
+  const SweepReport a = run_sweep(short_base(), small_grid(), with_files);
+  const SweepReport b = run_sweep(short_base(), small_grid(), SweepOptions{});
+  ASSERT_EQ(a.table.rows, 15u);
+  EXPECT_EQ(a.table.cells, b.table.cells);
+  EXPECT_EQ(a.table.keys, (std::vector<std::string>{"pto.inertia", "pto.gear_ratio"}));
+  EXPECT_EQ(a.table.columns, sweep_summary_columns());
+  // The CSV is the table, and a row is its case's simulate().
+  EXPECT_EQ(read_file(with_files.out), sweep_csv(a.table));
+  Config c = short_base();
+  c.pto.inertia = 0.1;
+  c.pto.gear_ratio = 2.2;
+  EXPECT_EQ(a.table.at(5, "pto.inertia"), 0.1);
+  EXPECT_EQ(a.table.at(5, "mean_electrical_power_w"), simulate(c).summary.mean_electrical_power_w);
+  EXPECT_EQ(a.table.column("peak_tension_n").size(), 15u);
+  EXPECT_THROW((void)a.table.column("nonsense"), std::out_of_range);
+  // A finished sweep resumed gives the same table, read back from its CSV.
+  with_files.resume = true;
+  const SweepReport again = run_sweep(short_base(), small_grid(), with_files);
+  EXPECT_TRUE(again.already_complete);
+  EXPECT_EQ(again.table.cells, a.table.cells);
+}
+
+TEST(Sweep, ACorruptJournalLineIsRefusedWithItsLocation) {
+  const fs::path d = scratch("corrupt");
+  SweepOptions o;
+  o.out = (d / "s.csv").string();
+  o.progress = [](std::size_t done, std::size_t, std::size_t) { return done < 3; };
+  (void)run_sweep(short_base(), small_grid(), o);
+  const std::string journal = read_file(o.out + ".partial");
+  o.progress = nullptr;
+  o.resume = true;
+  auto resume_with = [&](const std::string& extra) {
+    write_file_atomic(o.out + ".partial", journal + extra);
+    try {
+      (void)run_sweep(short_base(), small_grid(), o);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Too few cells, a NaN, a key value that is not the case's (case 4 is I = 0.1, GR = 1.5).
+  const std::size_t columns = sweep_summary_columns().size();
+  auto row = [&](const std::string& keys, const std::string& first) {
+    std::string r = "4," + keys + "," + first;
+    for (std::size_t i = 1; i < columns; ++i) r += ",1";
+    return r + "\n";
+  };
+  EXPECT_NE(resume_with("4,0.1,1.5,1\n").find("s.csv.partial:6:1: corrupt journal line"),
+            std::string::npos);
+  EXPECT_NE(resume_with(row("0.1,1.5", "nan")).find("corrupt journal line"), std::string::npos);
+  EXPECT_NE(resume_with(row("9.9,1.5", "1")).find("corrupt journal line"), std::string::npos);
+  // A well-formed row is taken as it is.
+  EXPECT_EQ(resume_with(row("0.1,1.5", "1")), "");
 }
 
 TEST(Sweep, ProblemHasFitnessAndBounds) {

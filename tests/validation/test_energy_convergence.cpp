@@ -1,4 +1,4 @@
-// Validation of the integrators on the full model (MODEL.md §5–§6): energy balance, convergence
+// Validation of the integrators on the full model (docs/model.md §5–§6): energy balance, convergence
 // of the paper's RK4 towards the event-located adaptive solution, and tolerance convergence of the
 // adaptive scheme, for Table 1, a load-threshold (sliding) case and a strong static-friction case.
 #include <gtest/gtest.h>
@@ -66,7 +66,7 @@ TEST_P(Validation, CaseExercisesItsRegime) {
   EXPECT_GT(s.mean_electrical_power_w, 1.0);
 }
 
-// MODEL.md §6: absorbed work = flywheel energy change + generator + friction + start torque
+// docs/model.md §6: absorbed work = flywheel energy change + generator + friction + start torque
 // (+ merge losses), to 1e-6 relative with the adaptive scheme.
 TEST_P(Validation, EnergyBalanceAdaptive) {
   const Config c = make(GetParam());
@@ -76,7 +76,7 @@ TEST_P(Validation, EnergyBalanceAdaptive) {
   EXPECT_LT(s.energy.merge_loss_j, 1e-6 * s.energy.absorbed_j);  // events leave no merges
 }
 
-// MODEL.md §5: the two schemes agree as dt -> 0.
+// docs/model.md §5: the two schemes agree as dt -> 0.
 TEST_P(Validation, Rk4ConvergesToAdaptive) {
   const Config c = make(GetParam());
   const double reference = mean_power(c, Scheme::adaptive, 1e-10);

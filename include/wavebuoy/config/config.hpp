@@ -1,4 +1,4 @@
-// The complete run configuration (MODEL.md §1 parameters, §2–§5 options), its schema
+// The complete run configuration (docs/model.md §1 parameters, §2–§5 options), its schema
 // (key, type, unit, meaning, range), TOML loading with source locations, overrides and validation.
 #pragma once
 
@@ -10,24 +10,21 @@
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/model/drivetrain.hpp"
+#include "wavebuoy/sea/spectra.hpp"
 
 namespace wavebuoy {
 
 enum class Scheme { rk4, adaptive };
 enum class DragModel { absolute, relative };
-// Load relay policy (MODEL.md §4, §7): threshold = RPM >= L; threshold_upstroke = RPM >= L while
-// the platform moves up (the prototype's relay, bench mode only); always = load always on.
-enum class LoadPolicy { threshold, threshold_upstroke, always };
-// Bench motion rectifier (MODEL.md §7): both = two reversed one-way clutches (the prototype),
+// Bench motion rectifier (docs/model.md §7): both = two reversed one-way clutches (the prototype),
 // single = up-stroke only.
 enum class Rectifier { both, single };
 
-// MODEL.md §2 sea: the paper's regular wave, an IEC TS 62600-2 spectrum (Pierson-Moskowitz /
+// docs/model.md §2 sea: the paper's regular wave, an IEC TS 62600-2 spectrum (Pierson-Moskowitz /
 // Bretschneider, JONSWAP) by random-phase synthesis, a measured NDBC spectrum, or a measured
 // elevation record.
 enum class WaveType { regular, pm, jonswap, spectrum, record };
-// Frequency grid of the synthesis: fixed = equal spacing; equal_energy = equal m0 per component.
-enum class FrequencyGrid { fixed, equal_energy };
 
 struct WaveConfig {
   double amplitude = 1.0;  // A [m]
@@ -101,7 +98,7 @@ struct SimConfig {
   double average_end = 0.0;    // averaging window end [s]; 0 = duration
 };
 
-// MODEL.md §7: the prototype bench, platform z(t) = amplitude sin(2 pi frequency t).
+// docs/model.md §7: the prototype bench, platform z(t) = amplitude sin(2 pi frequency t).
 struct BenchConfig {
   double amplitude = 0.10;  // a [m]
   double frequency = 0.3;   // f [Hz]

@@ -1,25 +1,15 @@
-// File output: every file is written atomically (temporary file in the same folder, then rename),
-// so a failed or interrupted run never leaves a half-written result.
+// Run output as files: the time series as CSV (and, from files.hpp, the atomic writer, the CSV
+// splitter and the file reader).
 #pragma once
 
 #include <string>
-#include <string_view>
-#include <vector>
 
+#include "wavebuoy/io/files.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
 
-// Writes `content` to `path` atomically. Throws IoError naming the path and the reason.
-void write_file_atomic(const std::string& path, std::string_view content);
-
-// MODEL.md §6 time series as CSV: t,eta,z,zdot,omega,rpm,tension,p_e,mode,load.
+// docs/model.md §6 time series as CSV: t,eta,z,zdot,omega,rpm,tension,p_e,mode,load.
 std::string timeseries_to_csv(const TimeSeries& series);
-
-// A simple CSV text (no quoting, as wavebuoy writes it) as rows of cells; empty lines skipped.
-std::vector<std::vector<std::string>> csv_rows(std::string_view csv);
-
-// Reads a whole text file. Throws IoError.
-std::string read_file(const std::string& path);
 
 }  // namespace wavebuoy

@@ -1,4 +1,4 @@
-// The prototype bench (MODEL.md §7) as a hybrid system for integrate.hpp: the drivetrain of §4 on
+// The prototype bench (docs/model.md §7) as a hybrid system for integrate.hpp: the drivetrain of §4 on
 // a platform moving z(t) = a sin(2 pi f t) with the chain fixed to the floor. The platform motion
 // is prescribed, so the only dynamic state is the shaft speed (plus the integrals of §6).
 //
@@ -22,15 +22,18 @@
 #include <cstdint>
 #include <vector>
 
-#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
 #include "wavebuoy/model/drivetrain.hpp"
 
 namespace wavebuoy {
 
-struct TensionRecord;
+// A measured cable-tension record T(t) [N] that drives the shaft instead of the platform motion
+// (the paper's simulation-vs-prototype comparison): the chain pulls the shaft while T > T0.
+struct TensionRecord {
+  std::vector<double> t, tension;
+};
 
-// Continuous state of the bench (MODEL.md §6 integrals as extra components).
+// Continuous state of the bench (docs/model.md §6 integrals as extra components).
 namespace bx {
 enum : std::size_t {
   w,          // shaft speed omega [rad/s]
@@ -54,10 +57,10 @@ struct BenchParams {
   Drivetrain drive;
   LoadRelay relay;
 
-  static BenchParams from_config(const Config& config);
+  // (bench_params() in run/inputs.hpp derives them from a configuration.)
 };
 
-class BenchSystem {
+class BenchSystem : public DiscreteState {
  public:
   using State = BenchState;
   static constexpr int max_guards = 4;
@@ -67,19 +70,13 @@ class BenchSystem {
   explicit BenchSystem(const BenchParams& params, const TensionRecord* record = nullptr);
 
   [[nodiscard]] const BenchParams& params() const { return p_; }
-  [[nodiscard]] Mode mode() const { return mode_; }
-  [[nodiscard]] bool load_on() const { return load_; }
   [[nodiscard]] bool shaft_stopped() const { return stopped_; }
-  [[nodiscard]] double merge_loss() const { return loss_; }
-  [[nodiscard]] const std::array<std::uint64_t, event_kind_count>& event_counts() const {
-    return events_;
-  }
 
   // At t = 0: shaft at rest, free; the first settle engages it (the platform starts at full speed:
   // a plastic merge whose impulsive work is counted as absorbed).
   [[nodiscard]] State initial_state();
 
-  // Platform motion (MODEL.md §7).
+  // Platform motion (docs/model.md §7).
   [[nodiscard]] double platform_z(double t) const { return p_.amplitude * std::sin(omega_p_ * t); }
   [[nodiscard]] double platform_v(double t) const { return av_ * std::cos(omega_p_ * t); }
   [[nodiscard]] double platform_a(double t) const { return -aa_ * std::sin(omega_p_ * t); }
@@ -135,11 +132,6 @@ class BenchSystem {
   }
   [[nodiscard]] bool relay_next(double rpm) const;
   void redecide_load(double t, const State& x);
-  void set_load(bool on) {
-    if (on != load_) count(on ? EventKind::load_on : EventKind::load_off);
-    load_ = on;
-  }
-  void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }
   // Speed jump of the shaft to u by the chain impulse (infinitely stiff platform): the chain does
   // the work I u (u - omega); the kinetic energy I (u - omega)^2 / 2 is lost.
   void snap_to(double u, State& x);
@@ -161,14 +153,10 @@ class BenchSystem {
   double av_ = 0.0;       // a 2 pi f
   double aa_ = 0.0;       // a (2 pi f)^2
   double inv_inertia_ = 0.0;
-  Mode mode_ = Mode::free;
-  bool load_ = false;
   bool stopped_ = true;
   double stroke_ = 1.0;         // sign of z' in the current segment
   std::size_t segment_ = 0;     // tension input: samples segment_, segment_ + 1
   bool before_record_ = false;  // tension input: t before the first sample
-  double loss_ = 0.0;
-  std::array<std::uint64_t, event_kind_count> events_{};
 };
 
 }  // namespace wavebuoy

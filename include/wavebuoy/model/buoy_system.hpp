@@ -1,4 +1,4 @@
-// The buoy + drivetrain as a hybrid system (MODEL.md §4–§6): continuous state, right-hand side in
+// The buoy + drivetrain as a hybrid system (docs/model.md §4–§6): continuous state, right-hand side in
 // the current discrete state, guard functions whose sign change is a switching instant, and the
 // switching rules. The integrators (integrate.hpp) see only this interface, not the physics.
 #pragma once
@@ -12,38 +12,12 @@
 
 #include "wavebuoy/model/drivetrain.hpp"
 #include "wavebuoy/model/hydro.hpp"
+#include "wavebuoy/model/types.hpp"
 #include "wavebuoy/model/waves.hpp"
 
 namespace wavebuoy {
 
-struct Config;
-
-// MODEL.md §1, §4: the drivetrain constants and the load relay of a configuration.
-Drivetrain drivetrain_from_config(const Config& config);
-LoadRelay relay_from_config(const Config& config);
-
-// MODEL.md §4 modes.
-enum class Mode : std::uint8_t { stuck, free, coupled, sliding };
-const char* mode_name(Mode mode);
-
-// Switching instants (MODEL.md §5), counted per run.
-enum class EventKind : std::uint8_t {
-  engage,      // free -> coupled (clutch catches the shaft)
-  release,     // coupled -> free (clutch force falls to 0)
-  stick,       // -> stuck (at rest, held by static friction)
-  breakaway,   // stuck -> coupled
-  fall,        // stuck/rest -> free (net force turns downward)
-  shaft_stop,  // free shaft spins down to rest
-  load_on,
-  load_off,
-  slide_enter,  // relay trapped on RPM = L: equivalent load fraction c*
-  slide_exit,
-  count_
-};
-inline constexpr std::size_t event_kind_count = static_cast<std::size_t>(EventKind::count_);
-const char* event_name(EventKind kind);
-
-// Continuous state: buoy height and speed, shaft speed, and the integrals of MODEL.md §6 that are
+// Continuous state: buoy height and speed, shaft speed, and the integrals of docs/model.md §6 that are
 // integrated with the same accuracy as the motion (so that windowed means and the energy balance
 // are exact to the integration tolerance). Time spent per mode is exact from the event times and
 // is kept by the observer; merge losses happen at events and are kept by the system.
@@ -63,7 +37,7 @@ enum : std::size_t {
 }  // namespace sx
 using BuoyState = std::array<double, sx::count>;
 
-// Physical parameters of a run, derived once from a Config (MODEL.md §1).
+// Physical parameters of a run, derived once from a Config (docs/model.md §1).
 struct BuoyParams {
   double rho = 997.0, g = 9.81, R = 0.5, m = 200.0, T0 = 100.0, Cd = 0.45;
   bool froude_krylov = true;
@@ -72,7 +46,7 @@ struct BuoyParams {
   LoadRelay relay;
   Sea sea;
 
-  static BuoyParams from_config(const Config& config);
+  // (buoy_params() in run/inputs.hpp derives them from a configuration.)
   // The case of the lean net-force path (and of the SIMD batch): one deep-water component, drag
   // on the buoy's velocity.
   [[nodiscard]] bool has_fast_path() const {
@@ -80,7 +54,7 @@ struct BuoyParams {
   }
 };
 
-// Forces on the buoy apart from the clutch (MODEL.md §3).
+// Forces on the buoy apart from the clutch (docs/model.md §3).
 struct Forces {
   double eta = 0.0;  // free surface at the buoy [m]
   double buoyancy = 0.0;
@@ -89,16 +63,7 @@ struct Forces {
   double net = 0.0;  // F = F_b + F_excite + F_drag - m g - T0
 };
 
-// What an observer reads at a point of the solution.
-struct Sample {
-  double t = 0.0, eta = 0.0, z = 0.0, v = 0.0, omega = 0.0, rpm = 0.0;
-  double tension = 0.0;  // T [N]
-  double power = 0.0;    // P_e [W]
-  double load = 0.0;     // c (c* while sliding)
-  Mode mode = Mode::stuck;
-};
-
-class BuoySystem {
+class BuoySystem : public DiscreteState {
  public:
   using State = BuoyState;
   static constexpr int max_guards = 3;
@@ -107,35 +72,28 @@ class BuoySystem {
   explicit BuoySystem(BuoyParams params);
 
   [[nodiscard]] const BuoyParams& params() const { return p_; }
-  [[nodiscard]] Mode mode() const { return mode_; }
-  [[nodiscard]] bool load_on() const { return load_; }
   [[nodiscard]] double equilibrium_z() const { return z_eq_; }
-  // Kinetic energy lost so far in plastic merges and speed snaps at switching instants [J].
-  [[nodiscard]] double merge_loss() const { return loss_; }
-  [[nodiscard]] const std::array<std::uint64_t, event_kind_count>& event_counts() const {
-    return events_;
-  }
 
-  // MODEL.md §5: at static equilibrium, at rest, stuck.
+  // docs/model.md §5: at static equilibrium, at rest, stuck.
   [[nodiscard]] State initial_state();
 
-  // MODEL.md §3: the forces on the buoy apart from the clutch, term by term.
+  // docs/model.md §3: the forces on the buoy apart from the clutch, term by term.
   [[nodiscard]] Forces forces(double t, double z, double v) const;
   // Their sum F (the hot path: cached for the last (t, z, z') asked).
   [[nodiscard]] double net_force(double t, double z, double v) const;
 
-  // MODEL.md §4: right-hand side in the current discrete state (mode and load held fixed).
+  // docs/model.md §4: right-hand side in the current discrete state (mode and load held fixed).
   void operator()(const State& x, State& dxdt, double t) const;
 
   // Guard functions of the current mode: the mode stays valid while every g_i >= 0.
   // Returns how many are active.
   int guards(const State& x, double t, Guards& g) const;
 
-  // MODEL.md §4 switching rules: guard i has just become negative at t (x is the state there).
+  // docs/model.md §4 switching rules: guard i has just become negative at t (x is the state there).
   // Updates the discrete state and snaps/merges x as the rules say.
   void handle(int guard, double t, State& x);
 
-  // MODEL.md §5, the paper's scheme: re-decide mode and load after a fixed step (inline: the
+  // docs/model.md §5, the paper's scheme: re-decide mode and load after a fixed step (inline: the
   // coupled mode and the free steps that change nothing but the relay; the rest, out of line, in
   // switch_after_fixed_step).
   void after_fixed_step(double t, State& x);
@@ -168,15 +126,13 @@ class BuoySystem {
                            // constants
   [[nodiscard]] double net_force_at_rest(double t, double z) const { return net_force(t, z, 0.0); }
   [[nodiscard]] double sliding_fraction(double t, const State& x) const;
-  void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }
   [[noreturn]] void fail_check(double t, const State& x) const;
   void switch_after_fixed_step(double t, State& x);
   void relay_after_fixed_step(const State& x) { set_load(p_.relay.next(load_, to_rpm(x[sx::w]))); }
   void settle_at_rest(double t, State& x);  // static-friction rule at z' = 0, omega = 0
-  void set_load(bool on) {
-    if (on != load_) count(on ? EventKind::load_on : EventKind::load_off);
-    load_ = on;
-  }
+  // docs/model.md §4: the plastic merge of the buoy and the shaft, then the clutch engages if it
+  // pulls. Returns whether it engaged.
+  bool merge_and_engage(double t, State& x);
   [[nodiscard]] bool relay_active() const { return p_.relay.on_rpm > 0.0; }
 
   BuoyParams p_;
@@ -190,11 +146,7 @@ class BuoySystem {
   double inv_coupled_mass_ = 0.0;  // 1 / (m + I G^2)
   double rest_tolerance_ = 0.0;    // force below which "at rest, F = 0" counts as held [N]
   double z_eq_ = 0.0;
-  Mode mode_ = Mode::stuck;
-  bool load_ = false;
   bool shaft_stopped_ = true;  // free mode: shaft at rest (omega held at 0)
-  double loss_ = 0.0;
-  std::array<std::uint64_t, event_kind_count> events_{};
 
   // One-entry cache: the guards and samples are evaluated where the last RHS call was.
   mutable double cache_t_ = std::numeric_limits<double>::quiet_NaN();

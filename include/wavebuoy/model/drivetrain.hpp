@@ -1,4 +1,4 @@
-// Drivetrain, clutch, generator and load control (MODEL.md §4). Pure functions; the hybrid
+// Drivetrain, clutch, generator and load control (docs/model.md §4). Pure functions; the hybrid
 // system (buoy_system.hpp) composes them.
 #pragma once
 
@@ -6,6 +6,10 @@
 #include <numbers>
 
 namespace wavebuoy {
+
+// Load relay policy (docs/model.md §4, §7): threshold = RPM >= L; threshold_upstroke = RPM >= L while
+// the platform moves up (the prototype's relay, bench mode only); always = load always on.
+enum class LoadPolicy { threshold, threshold_upstroke, always };
 
 // Shaft-side constants of the power take-off.
 struct Drivetrain {
@@ -17,7 +21,7 @@ struct Drivetrain {
   double power_constant = 16.6;  // K_P [RPM^2 / W]
 };
 
-// MODEL.md §4: G = n GR / r.
+// docs/model.md §4: G = n GR / r.
 inline double transmission(double chain_ratio, double gear_ratio, double sprocket_radius) {
   return chain_ratio * gear_ratio / sprocket_radius;
 }
@@ -30,38 +34,38 @@ inline double from_rpm(double rpm) {
   return rpm / rpm_per_rad_s;
 }
 
-// MODEL.md §4: tau(omega) = (c C_gen + beta) omega + T_start [coupled or omega > 0].
+// docs/model.md §4: tau(omega) = (c C_gen + beta) omega + T_start [coupled or omega > 0].
 // `turning` is the bracket [coupled or omega > 0]; c in [0, 1] is the load fraction.
 inline double shaft_torque(const Drivetrain& d, double omega, double c, bool turning) {
   return (c * d.back_torque + d.friction) * omega + (turning ? d.start_torque : 0.0);
 }
 
-// MODEL.md §4, coupled: the buoy and the shaft move as one mass m + I G^2 (in buoy units).
+// docs/model.md §4, coupled: the buoy and the shaft move as one mass m + I G^2 (in buoy units).
 inline double coupled_mass(const Drivetrain& d, double m) {
   return m + d.inertia * d.G * d.G;
 }
 
-// MODEL.md §4, coupled: (m + I G^2) z'' = F - G tau, given 1 / (m + I G^2) (the hot path
+// docs/model.md §4, coupled: (m + I G^2) z'' = F - G tau, given 1 / (m + I G^2) (the hot path
 // multiplies by the reciprocal: a division would sit on the step's critical path).
 inline double coupled_acceleration(const Drivetrain& d, double inv_coupled_mass, double F,
                                    double tau) {
   return (F - d.G * tau) * inv_coupled_mass;
 }
 
-// MODEL.md §4, coupled: clutch force T - T0 = G (I omega' + tau) = G (I G F + m tau) / (m + I G^2),
+// docs/model.md §4, coupled: clutch force T - T0 = G (I omega' + tau) = G (I G F + m tau) / (m + I G^2),
 // given 1 / (m + I G^2) as coupled_acceleration is.
 inline double clutch_force(const Drivetrain& d, double m, double inv_coupled_mass, double F,
                            double tau) {
   return d.G * (d.inertia * d.G * F + m * tau) * inv_coupled_mass;
 }
 
-// MODEL.md §4, sliding on RPM = L: the load fraction that makes z'' = 0,
+// docs/model.md §4, sliding on RPM = L: the load fraction that makes z'' = 0,
 // c* = (F/G - beta omega - T_start) / (C_gen omega).
 inline double sliding_load_fraction(const Drivetrain& d, double F, double omega) {
   return (F / d.G - d.friction * omega - d.start_torque) / (d.back_torque * omega);
 }
 
-// MODEL.md §4, static friction at rest (z' = 0, omega = 0) under net upward force F.
+// docs/model.md §4, static friction at rest (z' = 0, omega = 0) under net upward force F.
 enum class RestOutcome { stuck, breakaway, fall };
 inline RestOutcome rest_rule(const Drivetrain& d, double F) {
   if (F <= 0.0) return RestOutcome::fall;
@@ -69,7 +73,7 @@ inline RestOutcome rest_rule(const Drivetrain& d, double F) {
   return RestOutcome::stuck;
 }
 
-// MODEL.md §4: plastic merge when the clutch engages with mismatched speeds.
+// docs/model.md §4: plastic merge when the clutch engages with mismatched speeds.
 struct Merge {
   double v = 0.0;      // common buoy speed after the merge
   double omega = 0.0;  // G v
@@ -86,18 +90,18 @@ inline Merge plastic_merge(const Drivetrain& d, double m, double v, double omega
   return r;
 }
 
-// MODEL.md §4, eq. (10): electrical power P_e = c RPM^2 / K_P.
+// docs/model.md §4, eq. (10): electrical power P_e = c RPM^2 / K_P.
 inline double electrical_power(const Drivetrain& d, double c, double omega) {
   const double rpm = to_rpm(omega);
   return c * rpm * rpm / d.power_constant;
 }
 
-// MODEL.md §4: generator shaft input c C_gen omega^2.
+// docs/model.md §4: generator shaft input c C_gen omega^2.
 inline double generator_input_power(const Drivetrain& d, double c, double omega) {
   return c * d.back_torque * omega * omega;
 }
 
-// MODEL.md §4, load control: relay on at RPM >= on_rpm, off below off_rpm (= on_rpm - hysteresis).
+// docs/model.md §4, load control: relay on at RPM >= on_rpm, off below off_rpm (= on_rpm - hysteresis).
 struct LoadRelay {
   double on_rpm = 0.0;
   double off_rpm = 0.0;

@@ -1,4 +1,4 @@
-// Hydrodynamic forces on the heaving sphere (MODEL.md §3). Pure functions of the sphere's centre
+// Hydrodynamic forces on the heaving sphere (docs/model.md §3). Pure functions of the sphere's centre
 // height z above still water and the local free surface; s = eta - z is the surface above the
 // centre, clamped to [-R, R].
 #pragma once
@@ -16,7 +16,7 @@ inline double sphere_volume(double R) {
   return 4.0 / 3.0 * pi * R * R * R;
 }
 
-// MODEL.md §3, eq. (4): submerged volume with the water a height s above the centre.
+// docs/model.md §3, eq. (4): submerged volume with the water a height s above the centre.
 inline double submerged_volume(double R, double s) {
   if (s <= -R) return 0.0;
   if (s >= R) return sphere_volume(R);
@@ -24,19 +24,19 @@ inline double submerged_volume(double R, double s) {
   return pi * (R * R * (2.0 * third * R + s) - third * s * s * s);
 }
 
-// MODEL.md §3: buoyancy with the instantaneous free surface as the water level.
+// docs/model.md §3: buoyancy with the instantaneous free surface as the water level.
 inline double buoyancy(double rho, double g, double R, double s) {
   return rho * g * submerged_volume(R, s);
 }
 
-// MODEL.md §3: area of the submerged part projected on the horizontal plane.
+// docs/model.md §3: area of the submerged part projected on the horizontal plane.
 inline double projected_area(double R, double s) {
   if (s <= -R) return 0.0;
   if (s >= 0.0) return pi * R * R;
   return pi * (R * R - s * s);
 }
 
-// MODEL.md §3, eq. (5) with the sign corrected: always opposes the (relative) velocity u.
+// docs/model.md §3, eq. (5) with the sign corrected: always opposes the (relative) velocity u.
 inline double drag(double rho, double Cd, double area, double u) {
   return -0.5 * rho * Cd * area * std::abs(u) * u;
 }
@@ -70,7 +70,7 @@ inline PsiChi psi_chi(double x) {
 }
 
 // Antiderivative in z' of (e^{k(z'-eta)} - 1)(z' - z), up to a constant that cancels between the
-// limits. MODEL.md's G(z') = e^{ku}(w/k - 1/k^2) - w^2/2 (u = z' - eta, w = z' - z) equals
+// limits. docs/model.md's G(z') = e^{ku}(w/k - 1/k^2) - w^2/2 (u = z' - eta, w = z' - z) equals
 // x (u w psi(x) - u^2 chi(x)) + (eta - z)/k - 1/k^2 - (eta - z)^2/2 with x = k u; the constant
 // is dropped, so that nothing cancels for small k and the surface limit (u = 0) gives exactly 0.
 inline double fk_antiderivative(double zp, double z, double eta, double k) {
@@ -82,7 +82,7 @@ inline double fk_antiderivative(double zp, double z, double eta, double k) {
   return x * u * (w * pc.psi - u * pc.chi);
 }
 
-// MODEL.md §3, eq. (9): Froude-Krylov residual force of one deep-water component of elevation
+// docs/model.md §3, eq. (9): Froude-Krylov residual force of one deep-water component of elevation
 // eta_i (Wheeler-stretched about the total elevation eta, wavenumber k), on a sphere of radius R
 // centred at z:  F = -2 pi rho g eta_i  int_{z-R}^{min(eta, z+R)} (e^{k(z'-eta)} - 1)(z'-z) dz'.
 inline double froude_krylov_deep(double rho, double g, double R, double z, double eta_i, double eta,
@@ -94,12 +94,12 @@ inline double froude_krylov_deep(double rho, double g, double R, double z, doubl
          (fk_antiderivative(zt, z, eta, k) - fk_antiderivative(zb, z, eta, k));
 }
 
-// MODEL.md §2/§3, finite depth h: the same integral with the pressure profile
+// docs/model.md §2/§3, finite depth h: the same integral with the pressure profile
 // cosh(k(z' - eta + h)) / cosh(k h), by 16-point Gauss-Legendre quadrature.
 double froude_krylov_finite(double rho, double g, double R, double z, double eta_i, double eta,
                             double k, double depth);
 
-// MODEL.md §5: centre height of the static equilibrium, rho g V(-z) = m g + T0.
+// docs/model.md §5: centre height of the static equilibrium, rho g V(-z) = m g + T0.
 // Throws std::domain_error if the buoy cannot float.
 double equilibrium_height(double rho, double g, double R, double m, double T0);
 

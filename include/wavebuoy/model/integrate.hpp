@@ -1,4 +1,4 @@
-// Integrators for hybrid systems (MODEL.md §5), independent of the physics. A System provides
+// Integrators for hybrid systems (docs/model.md §5), independent of the physics. A System provides
 //   void operator()(const State& x, State& dxdt, double t) const;   // RHS, discrete state held
 //   int guards(const State& x, double t, Guards& g) const;          // stay valid while g_i >= 0
 //   void handle(int i, double t, State& x);                         // switching rule for guard i
@@ -146,12 +146,12 @@ class PiStepAdjuster {
 
 }  // namespace detail
 
-// MODEL.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
+// docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
 // stages and re-decided after each step. Marks are reported at the first step point at or after
 // each mark time.
 namespace detail {
 
-// The fixed-step grid of MODEL.md §5: n steps of dt from t0, the last one landing on t1 (the
+// The fixed-step grid of docs/model.md §5: n steps of dt from t0, the last one landing on t1 (the
 // nominal step; the grid t0 + i dt only rounds differently).
 struct FixedGrid {
   explicit FixedGrid(const IntegrationOptions& o)
@@ -205,7 +205,7 @@ void after_fixed_step(System& sys, State& x, const FixedGrid& grid, std::size_t 
 
 }  // namespace detail
 
-// MODEL.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
+// docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
 // stages and re-decided after each step. Marks are reported at the first step point at or after
 // each mark time.
 template <class System, class State, class Observer>
@@ -234,7 +234,7 @@ IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOpt
   return stats;
 }
 
-// MODEL.md §5, the accurate scheme: adaptive Dormand-Prince 5(4) with dense output; every
+// docs/model.md §5, the accurate scheme: adaptive Dormand-Prince 5(4) with dense output; every
 // switching instant is located as a root of the guard functions on the dense output, the
 // discrete state is switched there and the stepper restarted.
 template <class System, class State, class Observer>

@@ -1,4 +1,4 @@
-// Incident waves at the buoy (MODEL.md §2): regular wave, finite-depth dispersion, start-up ramp,
+// Incident waves at the buoy (docs/model.md §2): regular wave, finite-depth dispersion, start-up ramp,
 // and sums of components (the same machinery serves irregular seas).
 #pragma once
 
@@ -8,12 +8,12 @@
 
 namespace wavebuoy {
 
-// MODEL.md §2: deep water k = omega^2 / g.
+// docs/model.md §2: deep water k = omega^2 / g.
 inline double deep_water_wavenumber(double omega, double g) {
   return omega * omega / g;
 }
 
-// MODEL.md §2: finite depth, omega^2 = g k tanh(k h); depth <= 0 means deep water.
+// docs/model.md §2: finite depth, omega^2 = g k tanh(k h); depth <= 0 means deep water.
 double wavenumber(double omega, double g, double depth);
 
 // One linear component eta_i(t) = a sin(omega t + phase), wavenumber k.
@@ -24,7 +24,7 @@ struct WaveComponent {
   double phase = 0.0;      // [rad]
 };
 
-// MODEL.md §2: ramp R(t) = 1/2 (1 - cos(pi t / t_ramp)) for t < t_ramp, 1 after; t_ramp <= 0: off.
+// docs/model.md §2: ramp R(t) = 1/2 (1 - cos(pi t / t_ramp)) for t < t_ramp, 1 after; t_ramp <= 0: off.
 struct Ramp {
   double duration = 0.0;
   [[nodiscard]] double value(double t) const {
@@ -67,7 +67,7 @@ struct Sea {
 
 namespace detail {
 // sin(d) and cos(d) for |d| <= 1/2 by their Taylor series to d^15 and d^16 (truncation below
-// 5e-20 relative), in Estrin's scheme (MODEL.md §2: the wave within an adaptive step is a rotation
+// 5e-20 relative), in Estrin's scheme (docs/model.md §2: the wave within an adaptive step is a rotation
 // of its phase at the step's start by d).
 struct SinCos {
   double s, c;

@@ -1,4 +1,4 @@
-// Several fixed-step runs at once, across SIMD lanes (MODEL.md §5, the paper's RK4): the
+// Several fixed-step runs at once, across SIMD lanes (docs/model.md §5, the paper's RK4): the
 // right-hand sides and the RK4 stages of four runs are computed as vectors; each run keeps its own
 // discrete state, switching rules and observer. The results are bit-for-bit those of simulate():
 // the lanes do the same floating-point operations in the same order (tests/unit/test_batch.cpp).
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
@@ -19,5 +20,7 @@ bool batchable(const Config& config);
 // The summaries of simulate(config) for every configuration (which must be valid), the batchable
 // ones four at a time. Throws NumericalError like simulate().
 std::vector<Summary> simulate_summaries(std::span<const Config> configs);
+// Same, with the seas taken from (and loaded into) a study's cache.
+std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCache& seas);
 
 }  // namespace wavebuoy

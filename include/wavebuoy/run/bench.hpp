@@ -1,4 +1,4 @@
-// The prototype bench (MODEL.md §7): the mechanism on a motion platform z(t) = a sin(2 pi f t),
+// The prototype bench (docs/model.md §7): the mechanism on a motion platform z(t) = a sin(2 pi f t),
 // chain fixed to the floor, no hydrodynamics. The platform motion is prescribed, so the only
 // dynamics is the shaft's; the cable tension is an output (what the strain gauge measured).
 #pragma once
@@ -9,15 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/model/bench_system.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
 
-// A measured cable-tension record T(t) [N] that drives the shaft instead of the platform motion
-// (the paper's simulation-vs-prototype comparison): the chain pulls the shaft while T > T0.
-struct TensionRecord {
-  std::vector<double> t, tension;
-};
 // Reads a CSV with a header line naming columns `t` and `tension` (other columns ignored; t
 // strictly increasing). Throws ConfigError naming file:line for bad content, IoError if unreadable.
 TensionRecord read_tension_csv(const std::string& path);

@@ -1,4 +1,4 @@
-// Irregular seas (MODEL.md §2): the wave spectra of IEC TS 62600-2 (the conventions of MHKiT and
+// Irregular seas (docs/model.md §2): the wave spectra of IEC TS 62600-2 (the conventions of MHKiT and
 // WEC-Sim), spectral moments, random-phase synthesis of wave components, and components from a
 // measured spectrum or a measured elevation record.
 #pragma once
@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/waves.hpp"
 
 namespace wavebuoy {
+
+// Frequency grid of the synthesis: fixed = equal spacing; equal_energy = equal m0 per component.
+enum class FrequencyGrid { fixed, equal_energy };
 
 // IEC TS 62600-2 Pierson-Moskowitz / Bretschneider spectrum, one-sided, S(f) [m^2/Hz]:
 // S = 5/16 Hs^2 fp^4 f^-5 exp(-5/4 (fp/f)^4), fp = 1/Tp.
@@ -38,6 +40,9 @@ struct DiscreteSpectrum {
   std::vector<double> f, df, S;
 };
 
+// A measured S(f) at f: linear between the bin centres, 0 outside them.
+double interpolate(const DiscreteSpectrum& spectrum, double f);
+
 // Spectral moments m_n = sum f^n S df and the derived periods (IEC TS 62600-101 / 62600-100).
 struct SpectralMoments {
   double m_minus1 = 0.0, m0 = 0.0, m1 = 0.0, m2 = 0.0;
@@ -51,7 +56,7 @@ SpectralMoments spectral_moments(const DiscreteSpectrum& spectrum);
 // IEC TS 62600-100 omnidirectional energy flux J = rho g sum S c_g df [W/m], c_g at the depth
 // (depth <= 0: deep water, where J = rho g^2 m-1 / (4 pi) = rho g^2 Hm0^2 Te / (64 pi)).
 double energy_flux(const DiscreteSpectrum& spectrum, double rho, double g, double depth);
-// MODEL.md §2 group velocity c_g = d omega / d k at the depth.
+// docs/model.md §2 group velocity c_g = d omega / d k at the depth.
 double group_velocity(double omega, double g, double depth);
 
 // A continuous spectrum sampled for synthesis over [f_min, f_max] with n components:
@@ -85,12 +90,5 @@ ElevationRecord parse_elevation_record(const std::string& text, const std::strin
 // the Froude-Krylov force. Components above f_max (> 0) are dropped; zero amplitudes are skipped.
 std::vector<WaveComponent> record_components(const ElevationRecord& record, double g, double depth,
                                              double f_max = 0.0);
-
-// The spectrum a configuration asks for (pm, jonswap: on the synthesis grid; spectrum: the
-// measured bins within [f_min, f_max]); empty for regular and record seas.
-DiscreteSpectrum config_spectrum(const Config& config);
-// The sea of any configuration (MODEL.md §2): regular wave, synthesis or record. Throws
-// ConfigError / IoError for files that cannot be used.
-Sea sea_from_config(const Config& config);
 
 }  // namespace wavebuoy

@@ -1,5 +1,5 @@
 // Calibration of the prototype's unknown parameters against motion-platform measurements
-// (MODEL.md §7), and prediction of held-out experiments. The optimizer sees a problem with
+// (docs/model.md §7), and prediction of held-out experiments. The optimizer sees a problem with
 // bounds() and fitness(x), as pagmo's user-defined problems do.
 #pragma once
 
@@ -43,7 +43,8 @@ struct FitParameter {
   double upper = 0.0;
 };
 // "transmission,generator.power_constant=5:50,pto.friction": defaults bounds where not given.
-std::vector<FitParameter> parse_fit_list(std::string_view list);
+// `label` names the list in error messages (the program passes "--fit").
+std::vector<FitParameter> parse_fit_list(std::string_view list, std::string_view label = "fit");
 void apply_parameter(Config& config, const std::string& key, double value);
 double read_parameter(const Config& config, const std::string& key);
 

@@ -11,13 +11,14 @@
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy {
 
 // IEC TS 62600-100 omnidirectional energy flux of the sea state of a configuration [W/m]:
-// deep water rho g^2 Hm0^2 Te / (64 pi) (MODEL.md §9); finite depth by quadrature of the
+// deep water rho g^2 Hm0^2 Te / (64 pi) (docs/model.md §9); finite depth by quadrature of the
 // spectrum with the group velocity at the depth. Uses wave.hs, wave.te (or tp), wave.gamma.
 double sea_state_flux(const Config& config);
 
@@ -89,6 +90,8 @@ struct AepOptions {
   int seeds = 1;             // realisations per occupied bin
   double duration = 1200.0;  // [s] per run
   unsigned threads = 0;      // 0 = all cores; 1 = in the calling thread (for nested parallelism)
+  // A study's seas (each sea state's synthesis done once over many designs); nullptr: none.
+  SeaCache* seas = nullptr;
 };
 // The handover for `optimize --objective aep`: the annual energy of a design at a site, running
 // the occupied bins of the scatter table only (in parallel, deterministic for any thread count).
@@ -98,7 +101,7 @@ AepResult annual_energy(const Config& design, const ScatterTable& site, const Ae
 // shape the runs use (Pierson-Moskowitz for wave.type = pm, else JONSWAP wave.gamma).
 ScatterOptions site_scatter_options(const Config& design, PeriodSource period);
 
-// Load control scheduled on the sea state (MODEL.md §4's relay, its threshold L chosen per sea
+// Load control scheduled on the sea state (docs/model.md §4's relay, its threshold L chosen per sea
 // state, as a controller that knows the hourly Hm0 and Te would): per occupied bin, the candidate
 // L with the highest mean power on *selection* seeds (wave.seed + 1000 + s), then the annual
 // energy of that schedule and of the design's fixed L on the *evaluation* seeds (wave.seed + s),

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -12,21 +13,10 @@
 
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy {
-
-// A scalar output of a run's summary (the scalar keys of `simulate --json`).
-struct SummaryOutput {
-  const char* name;  // e.g. "peak_tension_n"
-  const char* unit;  // e.g. "N"
-  double (*get)(const Summary&);
-};
-// Every scalar output, in the column order of a sweep CSV.
-const std::vector<SummaryOutput>& summary_outputs();
-// Looks an output up by its name or a short alias ("mean_power", "peak_tension", "power"):
-// nullptr if there is none.
-const SummaryOutput* find_summary_output(std::string_view name);
 
 // What one evaluation of a design gives: the summary of its run, plus outputs that the evaluator
 // adds (an annual-energy evaluator adds "annual_energy_kwh", say).
@@ -56,7 +46,7 @@ struct DesignParameter {
   double step = 0.0;  // 0: none given
   std::string spec;
 };
-DesignParameter parse_parameter(std::string_view spec);
+DesignParameter parse_parameter(std::string_view spec, std::string_view label = "param");
 
 // What to optimize: "mean_power" (maximised), "max:OUTPUT" or "min:OUTPUT".
 struct Objective {
@@ -64,7 +54,8 @@ struct Objective {
   bool maximize = true;
   std::vector<std::string> extra_names;  // outputs a custom evaluator provides (for checking)
 };
-Objective parse_objective(std::string_view spec, const std::vector<std::string>& extra = {});
+Objective parse_objective(std::string_view spec, const std::vector<std::string>& extra = {},
+                          std::string_view label = "objective");
 
 // An inequality on an output: "peak_tension<=3000" or "mean_rpm>=60".
 struct Constraint {
@@ -75,7 +66,8 @@ struct Constraint {
   // g <= 0 when satisfied (pagmo's convention), scaled by max(1, |bound|).
   [[nodiscard]] double g(double value) const;
 };
-Constraint parse_constraint(std::string_view spec, const std::vector<std::string>& extra = {});
+Constraint parse_constraint(std::string_view spec, const std::vector<std::string>& extra = {},
+                            std::string_view label = "constraint");
 
 // One evaluated design.
 struct Evaluation {
@@ -128,15 +120,22 @@ class SimulationProblem {
   std::vector<Constraint> constraints_;
   DesignEvaluator evaluator_;
   bool simulates_ = true;  // the evaluator is simulate()
+  // The seas of the problem's designs, loaded once and shared by every copy of the problem.
+  std::shared_ptr<SeaCache> seas_;
 };
 
-// The problem of the command line and the Python package: --param specs, an objective, and
-// --constraint specs (parsed with the functions above).
+// How the caller names the specs in error messages (the program: "--param", "--constraint").
+struct SpecLabels {
+  std::string_view parameter = "param", constraint = "constraint";
+};
+// The problem of the command line and the Python package: parameter specs, an objective, and
+// constraint specs (parsed with the functions above).
 // `evaluator` (default: simulate) may add outputs, named in `extra`.
 SimulationProblem make_design_problem(const Config& base, const std::vector<std::string>& params,
                                       const Objective& objective,
                                       const std::vector<std::string>& constraints,
                                       DesignEvaluator evaluator = {},
-                                      const std::vector<std::string>& extra = {});
+                                      const std::vector<std::string>& extra = {},
+                                      const SpecLabels& labels = {});
 
 }  // namespace wavebuoy

@@ -1,4 +1,4 @@
-// `study paper`: the paper's §System Optimization (MODEL.md §8) in one call — the three 1-D
+// `study paper`: the paper's §System Optimization (docs/model.md §8) in one call — the three 1-D
 // sweeps with the paper's ranges and steps, the joint brute-force grid, the NLopt route, and the
 // paper's optima evaluated in this model.
 #pragma once
@@ -53,7 +53,7 @@ struct PaperStudyOptions {
   std::function<bool(const std::string&, std::size_t, std::size_t)> progress;
 };
 
-// The ranges of the paper (MODEL.md §8): I 0.05:0.5:0.01, GR 0.5:5:0.1, L 0:200:5.
+// The ranges of the paper (docs/model.md §8): I 0.05:0.5:0.01, GR 0.5:5:0.1, L 0:200:5.
 const std::vector<std::string>& paper_axes();
 
 PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& options);

@@ -1,19 +1,20 @@
-// Parameter sweeps over any numeric configuration key: an N-D grid evaluated on all cores, rows
-// in grid order and identical for any thread count, resumable after an interruption.
+// Parameter sweeps over any numeric configuration key: an N-D grid evaluated on all cores by the
+// evaluation engine, returned as a table of numbers (rows in grid order, identical for any thread
+// count), optionally kept in files (journal, CSV, manifest: sweep_files.hpp) so that an
+// interrupted sweep resumes.
 #pragma once
 
 #include <cstddef>
 #include <functional>
+#include <span>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/config/config.hpp"
-#include "wavebuoy/run/simulate.hpp"
-#include "wavebuoy/study/problem.hpp"
+#include "wavebuoy/run/summary.hpp"
 
 namespace wavebuoy {
 
@@ -23,26 +24,56 @@ struct Axis {
   std::string key;
   std::vector<double> values;
   std::string spec;  // as given
+  // LO, LO + STEP, ..., HI (HI - LO a whole number of steps; decimal-friendly values: 0.05 + 7 *
+  // 0.01 gives 0.12). Throws ConfigError at `spec` otherwise.
+  static Axis range(std::string key, double lo, double hi, double step, std::string spec = {});
 };
-Axis parse_axis(std::string_view spec);
+// `label` names where the spec came from in error messages (the program passes "--vary").
+Axis parse_axis(std::string_view spec, std::string_view label = "vary");
 
 // The full grid: row-major, the last axis varies fastest.
 struct Grid {
   std::vector<Axis> axes;
   [[nodiscard]] std::size_t size() const;
   [[nodiscard]] std::vector<double> point(std::size_t index) const;
+  [[nodiscard]] std::vector<std::string> keys() const;
 };
 
-// The summary columns of a sweep row, in order (the scalar keys of `simulate --json`).
+// The summary columns of a sweep row, in order (the column fields of summary_outputs()).
 const std::vector<std::string>& sweep_summary_columns();
-// One CSV row: the varied values, then the summary columns (shortest round-trip numbers).
-std::string sweep_row(const std::vector<double>& x, const Summary& summary);
-std::string sweep_header(const Grid& grid);
+// The summary columns' values of one run.
+std::vector<double> sweep_values(const Summary& summary);
+
+// A sweep's results as numbers: per row (grid order), the varied keys' values, then the summary
+// columns.
+struct SweepTable {
+  std::vector<std::string> keys;     // the varied keys
+  std::vector<std::string> columns;  // sweep_summary_columns()
+  std::size_t rows = 0;
+  std::vector<double> cells;  // row-major, width() per row
+
+  SweepTable() = default;
+  SweepTable(const Grid& grid, std::size_t rows);
+  [[nodiscard]] std::size_t width() const { return keys.size() + columns.size(); }
+  [[nodiscard]] std::span<const double> row(std::size_t i) const;
+  [[nodiscard]] std::span<double> row(std::size_t i);
+  // A column (a varied key or a summary column) by name; throws std::out_of_range if unknown.
+  [[nodiscard]] std::size_t column_index(std::string_view name) const;
+  [[nodiscard]] std::vector<double> column(std::string_view name) const;
+  [[nodiscard]] double at(std::size_t row, std::string_view name) const;
+};
+
+// The sweep CSV: a header with the keys and columns, then one row per line (shortest round-trip
+// numbers), as `wavebuoy sweep` writes it.
+std::string sweep_csv_header(const SweepTable& table);
+std::string sweep_csv_row(std::span<const double> row);
+std::string sweep_csv(const SweepTable& table);
 
 // How the cases of one sweep are shared between processes (MPI ranks, say): rank r computes every
 // size-th case still to do, the root (rank 0) keeps the journal and writes the CSV and manifest,
-// which are the same bytes as a single process writes. The library knows no MPI: the program
-// implements this (apps/wavebuoy/mpi_transport.cpp). Only the calling thread calls it.
+// which are the same bytes as a single process writes. Rows travel as numbers: the summary
+// columns of a case. The library knows no MPI: the program implements this
+// (apps/wavebuoy/mpi_transport.cpp). Only the calling thread calls it.
 class SweepTransport {
  public:
   virtual ~SweepTransport() = default;
@@ -53,28 +84,32 @@ class SweepTransport {
   // Root -> all: the case indices still to compute; `ok` false means the root failed before
   // the cases could be shared (the others then stop too).
   virtual void broadcast(std::vector<std::size_t>& todo, bool& ok) = 0;
-  // A non-root rank's finished row, or its failure, or its end, to the root.
-  virtual void send_row(std::size_t index, const std::string& row) = 0;
+  // A non-root rank's finished case (its summary columns), or its failure, or its end, to the
+  // root.
+  virtual void send_row(std::size_t index, std::span<const double> values) = 0;
   virtual void send_failure(int kind, const std::string& message) = 0;  // kind: see SweepFailure
   virtual void send_done() = 0;
   // Root: one message from another rank if one is waiting (non-blocking).
   struct Message {
     enum class Type { none, row, failure, done } type = Type::none;
     std::size_t index = 0;
-    std::string text;  // the row, or the failure's message
+    std::vector<double> values;  // a row's summary columns
+    std::string text;            // a failure's message
     int kind = 0;
   };
   virtual Message poll() = 0;
 };
 
 // What a failure on another rank was (to rethrow it as the same type on the root).
-enum class SweepFailure : int { config = 1, numerical = 2, io = 3, other = 4 };
+enum class SweepFailure : int { config = 1, numerical = 2, io = 3, other = 4, interrupted = 5 };
 
 struct SweepOptions {
   unsigned threads = 0;  // 0 = all cores
-  std::string out;       // CSV path; its journal is out + ".partial", its manifest out + ".json"
+  // CSV path; its journal is out + ".partial", its manifest out + ".json". Empty: no files (the
+  // results are only returned).
+  std::string out;
   bool resume = false;
-  // Called from the writing thread after each finished case (done, total, newly computed);
+  // Called from the calling thread after each finished case (done, total, newly computed);
   // returning false stops the sweep cleanly (the journal keeps every finished case).
   std::function<bool(std::size_t, std::size_t, std::size_t)> progress;
   // Several processes share the sweep (nullptr: this process does all of it).
@@ -88,13 +123,16 @@ struct SweepReport {
   bool already_complete = false;
   bool interrupted = false;  // stopped by the progress callback: no CSV yet, resume later
   bool root = true;          // false on the other ranks of a shared sweep (they write nothing)
+  unsigned threads = 0;      // threads of this process
   nlohmann::json manifest;
+  SweepTable table;  // every row (the root only; empty if interrupted)
 };
 
-// Runs the grid. Every finished case is appended to the journal (flushed), so an interrupted
-// sweep (Ctrl-C, kill -9) continues with `resume` without recomputing or losing a row; the CSV
-// and manifest are written atomically at the end and the journal removed. Throws ConfigError for
-// a journal that belongs to another sweep, IoError for files.
+// Runs the grid. With an output file, every finished case is appended to the journal (flushed),
+// so an interrupted sweep (Ctrl-C, kill -9) continues with `resume` without recomputing or
+// losing a row; the CSV and manifest are written atomically at the end and the journal removed.
+// Throws ConfigError for a case that is not a valid configuration or a journal that belongs to
+// another sweep, IoError for files.
 SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& options);
 
 }  // namespace wavebuoy

@@ -1,0 +1,70 @@
+// The discrete vocabulary of a run (docs/model.md §4, §5): drivetrain modes, switching events and the
+// sample an observer reads. A small header, so that the run and summary layers need not include
+// the inline hot path of the hybrid systems.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace wavebuoy {
+
+// docs/model.md §4 modes.
+enum class Mode : std::uint8_t { stuck, free, coupled, sliding };
+const char* mode_name(Mode mode);
+
+// Switching instants (docs/model.md §5), counted per run.
+enum class EventKind : std::uint8_t {
+  engage,      // free -> coupled (clutch catches the shaft)
+  release,     // coupled -> free (clutch force falls to 0)
+  stick,       // -> stuck (at rest, held by static friction)
+  breakaway,   // stuck -> coupled
+  fall,        // stuck/rest -> free (net force turns downward)
+  shaft_stop,  // free shaft spins down to rest
+  load_on,
+  load_off,
+  slide_enter,  // relay trapped on RPM = L: equivalent load fraction c*
+  slide_exit,
+  count_
+};
+inline constexpr std::size_t event_kind_count = static_cast<std::size_t>(EventKind::count_);
+const char* event_name(EventKind kind);
+
+// What an observer reads at a point of the solution.
+struct Sample {
+  double t = 0.0, eta = 0.0, z = 0.0, v = 0.0, omega = 0.0, rpm = 0.0;
+  double tension = 0.0;  // T [N]
+  double power = 0.0;    // P_e [W]
+  double load = 0.0;     // c (c* while sliding)
+  Mode mode = Mode::stuck;
+};
+
+// The discrete state every hybrid system of the model keeps (docs/model.md §4, §5): the drivetrain
+// mode, the load relay, the kinetic energy lost at switching instants, and the count of each
+// kind of event. The buoy and the bench systems derive from it.
+class DiscreteState {
+ public:
+  [[nodiscard]] Mode mode() const { return mode_; }
+  [[nodiscard]] bool load_on() const { return load_; }
+  // Kinetic energy lost so far in plastic merges and speed snaps at switching instants [J].
+  [[nodiscard]] double merge_loss() const { return loss_; }
+  [[nodiscard]] const std::array<std::uint64_t, event_kind_count>& event_counts() const {
+    return events_;
+  }
+
+ protected:
+  explicit DiscreteState(Mode initial) : mode_(initial) {}
+  void count(EventKind kind) { ++events_[static_cast<std::size_t>(kind)]; }
+  // The relay switches (counted as an event when it changes).
+  void set_load(bool on) {
+    if (on != load_) count(on ? EventKind::load_on : EventKind::load_off);
+    load_ = on;
+  }
+
+  Mode mode_;
+  bool load_ = false;
+  double loss_ = 0.0;
+  std::array<std::uint64_t, event_kind_count> events_{};
+};
+
+}  // namespace wavebuoy

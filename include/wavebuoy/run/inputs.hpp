@@ -1,0 +1,54 @@
+// The inputs of a run derived from its configuration (docs/model.md §1, §2), above the model: the
+// model (model/, sea/) knows no configuration, and the configuration's files (spectra, records)
+// are read here. A study loads each distinct sea once and shares it, immutable (SeaCache).
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/model/bench_system.hpp"
+#include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/sea/spectra.hpp"
+
+namespace wavebuoy {
+
+// docs/model.md §1, §4: the drivetrain constants and the load relay of a configuration (buoy and bench
+// alike).
+Drivetrain drivetrain_params(const Config& config);
+LoadRelay relay_params(const Config& config);
+
+// docs/model.md §1: the buoy's physical parameters, with a sea already loaded.
+BuoyParams buoy_params(const Config& config, const Sea& sea);
+// Same, loading the configuration's sea (sea_from_config).
+BuoyParams buoy_params(const Config& config);
+// docs/model.md §7: the bench's parameters.
+BenchParams bench_params(const Config& config);
+
+// The spectrum a configuration asks for (pm, jonswap: on the synthesis grid; spectrum: the
+// measured bins within [f_min, f_max], read from its swden file); empty for regular and record
+// seas.
+DiscreteSpectrum config_spectrum(const Config& config);
+// The sea of any configuration (docs/model.md §2): regular wave, synthesis or record. Throws
+// ConfigError / IoError for files that cannot be used.
+Sea sea_from_config(const Config& config);
+
+// The seas of a study: each distinct sea (same wave section and gravity) is loaded from its files
+// and synthesised once, then shared, immutable, by every case that has it. Thread-safe.
+class SeaCache {
+ public:
+  // The sea of `config` (sea_from_config), computed on the first request.
+  [[nodiscard]] std::shared_ptr<const Sea> get(const Config& config);
+  [[nodiscard]] std::size_t size() const;
+  // A study with more distinct seas than this (a large power matrix) starts the cache afresh.
+  static constexpr std::size_t max_entries = 4096;
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::string, std::shared_ptr<const Sea>, std::less<>> seas_;
+};
+
+}  // namespace wavebuoy

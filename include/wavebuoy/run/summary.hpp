@@ -1,0 +1,93 @@
+// The summary of a run (docs/model.md §6, §9) and its one field list: every scalar output is named once,
+// in summary_outputs(), which the JSON writers, the sweep's columns, the optimizers' objectives
+// and constraints and the Python package all read.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wavebuoy/model/types.hpp"
+
+namespace wavebuoy {
+
+struct Config;
+
+// docs/model.md §9: physical bounds for a regular wave (deep-water formulas unless depth > 0, where
+// the group velocity of finite depth is used).
+struct PhysicalBounds {
+  double energy_flux_w_per_m = 0.0;    // J
+  double wavelength_m = 0.0;           // lambda
+  double capture_width_bound_w = 0.0;  // J lambda / (2 pi)
+  double budal_bound_w = 0.0;          // pi rho g H V / (4 T)
+};
+
+// docs/model.md §6: the energy balance over the averaging window.
+struct EnergyBalance {
+  double absorbed_j = 0.0;        // int (T - T0) z' dt (+ impulsive work of merges)
+  double flywheel_delta_j = 0.0;  // change of 1/2 I omega^2
+  double generator_j = 0.0;       // int c C_gen omega^2 dt
+  double friction_j = 0.0;        // int beta omega^2 dt
+  double start_torque_j = 0.0;    // int T_start omega dt
+  double merge_loss_j = 0.0;      // kinetic energy lost in plastic merges
+  double residual = 0.0;          // (absorbed - sum of the others) / |absorbed|
+};
+
+struct Summary {
+  std::string scheme;
+  double window_start_s = 0.0, window_end_s = 0.0;
+  double mean_electrical_power_w = 0.0;
+  double electrical_energy_j = 0.0;
+  double mean_generator_input_w = 0.0;
+  double absorbed_energy_j = 0.0;
+  double mean_absorbed_power_w = 0.0;
+  double peak_tension_n = 0.0;
+  double mean_tension_n = 0.0;
+  double mean_rpm = 0.0;
+  double peak_rpm = 0.0;
+  double coupled_fraction = 0.0;
+  double stuck_fraction = 0.0;
+  double loaded_fraction = 0.0;  // time-average of c (c* while sliding)
+  double sliding_fraction = 0.0;
+  double peak_reynolds = 0.0;  // rho |z'| 2R / mu
+  double z_equilibrium_m = 0.0;
+  EnergyBalance energy;
+  PhysicalBounds bounds;
+  double absorbed_to_budal = 0.0;  // mean absorbed power / Budal bound
+  std::size_t steps = 0, rhs_evaluations = 0;
+  std::array<std::uint64_t, event_kind_count> events{};
+};
+
+// A scalar output of a run's summary.
+struct SummaryOutput {
+  const char* name;  // e.g. "peak_tension_n"
+  const char* unit;  // e.g. "N"
+  double (*get)(const Summary&);
+  // Where it appears besides the sweep columns: every run's JSON (simulate and bench), or the
+  // buoy's only (simulate --json: the wave bounds, equilibrium, stuck and sliding time).
+  enum class Json : std::uint8_t { run, buoy } json = Json::run;
+  bool integer = false;  // written to JSON as a whole number (steps, counts)
+  bool column = true;    // a column of a sweep's CSV (and an objective or constraint)
+};
+// Every scalar output: the sweep columns in their order, then the JSON-only ones.
+const std::vector<SummaryOutput>& summary_fields();
+// The sweep columns (the `column` fields of summary_fields(), in order).
+const std::vector<SummaryOutput>& summary_outputs();
+// Looks an output up by its name or a short alias ("mean_power", "peak_tension", "power"):
+// nullptr if there is none.
+const SummaryOutput* find_summary_output(std::string_view name);
+
+// The keys every run's JSON summary has (means, peaks, fractions, energy balance, events, steps,
+// `config`, `version`); summary_to_json and bench_summary_to_json add their own.
+nlohmann::json run_summary_json(const Summary& summary, const Config& config);
+// The `--json` summary: one object with the docs/model.md §6 outputs, bounds, `config`, `version`.
+nlohmann::json summary_to_json(const Summary& summary, const Config& config);
+// A short readable report.
+std::string summary_to_text(const Summary& summary, const Config& config);
+
+}  // namespace wavebuoy

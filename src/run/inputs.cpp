@@ -1,0 +1,153 @@
+// The inputs of a run derived from its configuration, above the model (docs/model.md §1, §2): the
+// physical parameters of the buoy and of the bench, and the sea, loaded and synthesised once per
+// study (SeaCache).
+#include "wavebuoy/run/inputs.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdint>
+
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/sea/ndbc.hpp"
+
+namespace wavebuoy {
+
+// docs/model.md §1, §4: the drivetrain and load relay of a configuration (buoy and bench alike).
+Drivetrain drivetrain_params(const Config& c) {
+  Drivetrain d;
+  d.G = transmission(c.pto.chain_ratio, c.pto.gear_ratio, c.pto.sprocket_radius);
+  d.inertia = c.pto.inertia;
+  d.friction = c.pto.friction;
+  d.back_torque = c.generator.back_torque;
+  d.start_torque = c.generator.start_torque;
+  d.power_constant = c.generator.power_constant;
+  return d;
+}
+
+LoadRelay relay_params(const Config& c) {
+  return {c.control.threshold_rpm, c.control.threshold_rpm - c.control.hysteresis_rpm};
+}
+
+// docs/model.md §1: parameters from the configuration.
+BuoyParams buoy_params(const Config& c, const Sea& sea) {
+  BuoyParams p;
+  p.rho = c.water.density;
+  p.g = c.water.gravity;
+  p.R = c.buoy.radius;
+  p.m = c.buoy.mass;
+  p.T0 = c.pto.spool_tension;
+  p.Cd = c.hydro.drag_coefficient;
+  p.froude_krylov = c.hydro.froude_krylov;
+  p.drag_relative = c.hydro.drag_model == DragModel::relative;
+  p.drive = drivetrain_params(c);
+  p.relay = relay_params(c);
+  p.sea = sea;  // docs/model.md §2: regular, synthesised or measured sea
+  return p;
+}
+
+BuoyParams buoy_params(const Config& c) {
+  return buoy_params(c, sea_from_config(c));
+}
+
+BenchParams bench_params(const Config& c) {
+  BenchParams p;
+  p.amplitude = c.bench.amplitude;
+  p.frequency = c.bench.frequency;
+  p.T0 = c.pto.spool_tension;
+  p.both = c.bench.rectifier == Rectifier::both;
+  p.policy = c.control.policy;
+  p.drive = drivetrain_params(c);
+  p.relay = relay_params(c);
+  return p;
+}
+
+DiscreteSpectrum config_spectrum(const Config& c) {
+  const WaveConfig& w = c.wave;
+  const int n = static_cast<int>(w.components);
+  if (w.type == WaveType::pm || w.type == WaveType::jonswap) {
+    const double gamma = w.type == WaveType::pm ? 1.0 : w.gamma;
+    const double tp = w.tp > 0.0 ? w.tp : w.te / te_over_tp(gamma);
+    const double fp = 1.0 / tp;
+    const double lo = w.f_min > 0.0 ? w.f_min : auto_f_min(fp);
+    const double hi = w.f_max > 0.0 ? w.f_max : auto_f_max(fp);
+    const double hs = w.hs;
+    return discretize([=](double f) { return jonswap(f, hs, tp, gamma); }, lo, hi, n,
+                      w.frequency_grid);
+  }
+  if (w.type == WaveType::spectrum) {
+    const SwdenData data = read_swden(w.spectrum_file);
+    const auto row = static_cast<std::size_t>(w.spectrum_row);
+    if (row >= data.density.size()) {
+      throw ConfigError(SourceLocation{w.spectrum_file}, "wave.spectrum_row",
+                        fmt::format("wave.spectrum_row = {} but the file has {} spectra", row,
+                                    data.density.size()));
+    }
+    const DiscreteSpectrum measured = swden_spectrum(data, row);
+    const double lo = w.f_min > 0.0 ? w.f_min : measured.f.front();
+    const double hi = w.f_max > 0.0 ? w.f_max : measured.f.back();
+    return discretize([&](double f) { return interpolate(measured, f); }, lo, hi, n,
+                      w.frequency_grid);
+  }
+  return {};
+}
+
+Sea sea_from_config(const Config& c) {
+  const WaveConfig& w = c.wave;
+  const double g = c.water.gravity;
+  if (w.type == WaveType::regular) {
+    return Sea::regular(w.amplitude, w.frequency, w.phase, g, w.depth, w.ramp);
+  }
+  Sea sea;
+  sea.depth = w.depth;
+  sea.ramp.duration = w.ramp;
+  if (w.type == WaveType::record) {
+    sea.components = record_components(read_elevation_record(w.record_file), g, w.depth, w.f_max);
+  } else {
+    sea.components =
+        random_phase_components(config_spectrum(c), static_cast<std::uint64_t>(w.seed), g, w.depth);
+  }
+  if (sea.components.empty()) {
+    throw ConfigError(SourceLocation{"wave.type"}, "wave.type",
+                      "the sea has no wave components (an empty or all-zero spectrum/record)");
+  }
+  return sea;
+}
+
+namespace {
+
+// Every input of sea_from_config(): the wave section and gravity, as exact text.
+std::string sea_key(const Config& c) {
+  const WaveConfig& w = c.wave;
+  return fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}",
+                     static_cast<int>(w.type), w.amplitude, w.frequency, w.depth, w.phase, w.ramp,
+                     w.hs, w.tp, w.te, w.gamma, w.seed, w.components,
+                     static_cast<int>(w.frequency_grid), w.f_min, w.f_max, w.spectrum_row,
+                     c.water.gravity, w.spectrum_file.size(), w.spectrum_file, w.record_file);
+}
+
+}  // namespace
+
+std::shared_ptr<const Sea> SeaCache::get(const Config& config) {
+  // A regular wave costs nothing to build: no key, no lock.
+  if (config.wave.type == WaveType::regular) {
+    return std::make_shared<const Sea>(sea_from_config(config));
+  }
+  const std::string key = sea_key(config);
+  {
+    const std::lock_guard<std::mutex> lock(mu_);
+    if (const auto it = seas_.find(key); it != seas_.end()) return it->second;
+  }
+  // Loaded outside the lock (files, synthesis); two threads asking for the same new sea at once
+  // both compute it, and the first stored is kept: the two are identical.
+  auto sea = std::make_shared<const Sea>(sea_from_config(config));
+  const std::lock_guard<std::mutex> lock(mu_);
+  if (seas_.size() >= max_entries) seas_.clear();
+  return seas_.emplace(key, std::move(sea)).first->second;
+}
+
+std::size_t SeaCache::size() const {
+  const std::lock_guard<std::mutex> lock(mu_);
+  return seas_.size();
+}
+
+}  // namespace wavebuoy
