@@ -12,7 +12,13 @@ add_library(wavebuoy_model
   model/bench_system.cpp
   sea/spectra.cpp
   sea/ndbc.cpp
-  config/config.cpp
+  config/schema.cpp
+  config/text.cpp
+  config/suggest.cpp
+  config/load.cpp
+  config/layers.cpp
+  config/validate.cpp
+  config/write.cpp
   run/simulate.cpp
   run/summary.cpp
   run/bench.cpp

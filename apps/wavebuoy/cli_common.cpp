@@ -1,6 +1,23 @@
 #include "cli_common.hpp"
 
+#include <exception>
+#include <utility>
+
 namespace wavebuoy::cli {
+
+namespace {
+
+// A --set assignment (or a command's base override) as a layer setting, located as --set.
+ConfigSetting set_assignment(const std::string& assignment) {
+  return ConfigSetting::assignment(assignment, "--set " + assignment);
+}
+
+}  // namespace
+
+void add_shortcut(std::vector<ConfigSetting>& settings, const std::optional<std::string>& value,
+                  const char* key, const char* flag) {
+  if (value) settings.push_back(ConfigSetting::text_value(key, *value, flag + (" " + *value)));
+}
 
 void ConfigOptions::add_to(CLI::App& app, bool with_sim_shortcuts) {
   app.add_option("-c,--config", config_file, "TOML configuration file (see `wavebuoy config`)");
@@ -19,40 +36,40 @@ void ConfigOptions::add_to(CLI::App& app, bool with_sim_shortcuts) {
   app.add_option("--output-dt", output_dt, "Time-series sampling interval [s] (sim.output_dt)");
 }
 
-Config ConfigOptions::build() const {
-  return build({});
-}
-
-Config ConfigOptions::build(const std::function<void(ConfigBuilder&)>& extra_shortcuts) const {
-  return builder(extra_shortcuts).build();
-}
-
-ConfigBuilder ConfigOptions::builder(
-    const std::function<void(ConfigBuilder&)>& extra_shortcuts) const {
-  ConfigBuilder builder;
-  for (const auto& assignment : base_overrides) builder.apply_override(assignment);
-  if (!config_file.empty()) builder.load_file(config_file);
-  auto shortcut = [&](const std::optional<std::string>& value, const char* key, const char* flag) {
-    if (value) builder.set(key, *value, SourceLocation{std::string(flag) + " " + *value});
-  };
-  shortcut(scheme, "sim.scheme", "--scheme");
-  shortcut(dt, "sim.dt", "--dt");
-  shortcut(rtol, "sim.rtol", "--rtol");
-  shortcut(atol, "sim.atol", "--atol");
-  shortcut(duration, "sim.duration", "--duration");
-  shortcut(output_dt, "sim.output_dt", "--output-dt");
+ConfigLayers ConfigOptions::layers(std::vector<ConfigSetting> extra_shortcuts) const {
+  ConfigLayers layers;
+  for (const auto& assignment : base_overrides) layers.base.push_back(set_assignment(assignment));
+  if (!config_file.empty()) layers.config = ConfigSource::file(config_file);
+  std::vector<ConfigSetting>& s = layers.shortcuts;
+  add_shortcut(s, scheme, "sim.scheme", "--scheme");
+  add_shortcut(s, dt, "sim.dt", "--dt");
+  add_shortcut(s, rtol, "sim.rtol", "--rtol");
+  add_shortcut(s, atol, "sim.atol", "--atol");
+  add_shortcut(s, duration, "sim.duration", "--duration");
+  add_shortcut(s, output_dt, "sim.output_dt", "--output-dt");
   if (window) {
     const auto colon = window->find(':');
-    const SourceLocation where{"--window " + *window};
+    const std::string where = "--window " + *window;
     if (colon == std::string::npos) {
-      throw ConfigError(where, "sim.average_start", "expected --window START:END");
+      // Thrown in the window's turn: the file and the shortcuts before it report first.
+      s.push_back(ConfigSetting::failed(std::make_exception_ptr(
+          ConfigError(SourceLocation{where}, "sim.average_start", "expected --window START:END"))));
+    } else {
+      s.push_back(ConfigSetting::text_value("sim.average_start", window->substr(0, colon), where));
+      s.push_back(ConfigSetting::text_value("sim.average_end", window->substr(colon + 1), where));
     }
-    builder.set("sim.average_start", window->substr(0, colon), where);
-    builder.set("sim.average_end", window->substr(colon + 1), where);
   }
-  if (extra_shortcuts) extra_shortcuts(builder);
-  for (const auto& assignment : overrides) builder.apply_override(assignment);
-  return builder;
+  for (auto& extra : extra_shortcuts) s.push_back(std::move(extra));
+  for (const auto& assignment : overrides) layers.overrides.push_back(set_assignment(assignment));
+  return layers;
+}
+
+Config ConfigOptions::build() const {
+  return layered_config(layers());
+}
+
+ConfigBuilder ConfigOptions::builder(std::vector<ConfigSetting> extra_shortcuts) const {
+  return layered_builder(layers(std::move(extra_shortcuts)));
 }
 
 }  // namespace wavebuoy::cli

@@ -3,12 +3,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/config/layers.hpp"
 
 namespace wavebuoy::cli {
 
@@ -21,14 +21,18 @@ struct ConfigOptions {
   std::optional<std::string> scheme, dt, rtol, atol, duration, window, output_dt;
 
   void add_to(CLI::App& app, bool with_sim_shortcuts = true);
-  // Defaults, then the file, then the shortcuts, then each --set in order; validated.
+  // The layers (the library's layered_builder): the base overrides, the file, the sim shortcuts,
+  // then `extra_shortcuts` (a command's own shortcut flags), then each --set in order.
+  [[nodiscard]] ConfigLayers layers(std::vector<ConfigSetting> extra_shortcuts = {}) const;
+  // The validated configuration of layers().
   [[nodiscard]] Config build() const;
-  // Same, with `extra_shortcuts` (a command's own shortcut flags) applied after the sim shortcuts
-  // and before the --set overrides.
-  [[nodiscard]] Config build(const std::function<void(ConfigBuilder&)>& extra_shortcuts) const;
-  // The layers of build(extra_shortcuts) without the final validation.
-  [[nodiscard]] ConfigBuilder builder(
-      const std::function<void(ConfigBuilder&)>& extra_shortcuts = {}) const;
+  // The layers of layers(extra_shortcuts) applied, without the final validation.
+  [[nodiscard]] ConfigBuilder builder(std::vector<ConfigSetting> extra_shortcuts = {}) const;
 };
+
+// A shortcut flag as a layer setting: `key` set from the flag's value, located at "FLAG VALUE"
+// (e.g. "--dt 0.01"); nothing when the flag was not given.
+void add_shortcut(std::vector<ConfigSetting>& settings, const std::optional<std::string>& value,
+                  const char* key, const char* flag);
 
 }  // namespace wavebuoy::cli

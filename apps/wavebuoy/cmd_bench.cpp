@@ -6,6 +6,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -34,22 +36,12 @@ struct BenchCommandOptions {
 };
 
 void run_bench_command(const BenchCommandOptions& o) {
-  const ConfigBuilder builder = o.config.builder([&o](ConfigBuilder& b) {
-    auto shortcut = [&](const std::optional<std::string>& value, const char* key,
-                        const char* flag) {
-      if (value) b.set(key, *value, SourceLocation{std::string(flag) + " " + *value});
-    };
-    shortcut(o.amplitude, "bench.amplitude", "--amplitude");
-    shortcut(o.frequency, "bench.frequency", "--frequency");
-    shortcut(o.rectifier, "bench.rectifier", "--rectifier");
-    shortcut(o.policy, "control.policy", "--policy");
-  });
-  const Config cfg = builder.build();
-  // sim.dt against the bench period: report it where sim.dt (or else bench.frequency) was set.
-  const SourceLocation dt_where = builder.location_of("sim.dt").origin != "default"
-                                      ? builder.location_of("sim.dt")
-                                      : builder.location_of("bench.frequency");
-  validate_bench(cfg, dt_where);
+  std::vector<ConfigSetting> shortcuts;
+  add_shortcut(shortcuts, o.amplitude, "bench.amplitude", "--amplitude");
+  add_shortcut(shortcuts, o.frequency, "bench.frequency", "--frequency");
+  add_shortcut(shortcuts, o.rectifier, "bench.rectifier", "--rectifier");
+  add_shortcut(shortcuts, o.policy, "control.policy", "--policy");
+  const Config cfg = build_bench_config(o.config.builder(std::move(shortcuts)));
   TensionRecord record;
   BenchOptions options;
   options.record_timeseries = !o.timeseries.empty() || !o.plot.empty();

@@ -15,16 +15,19 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <system_error>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/config/layers.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/run/bench.hpp"
@@ -100,6 +103,52 @@ nlohmann::json to_json(py::handle h) {
   throw py::type_error("cannot use a value of type " +
                        py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>() +
                        " in a configuration");
+}
+
+// ---- configuration layers ----
+
+// The library's layering (layered_builder) of the package's arguments: `base` as (assignment,
+// label) pairs; `config` None or (form "file" | "toml" | "dict", value, origin); `overrides` as
+// (key, value, label) with Python values, or an exception instance to be raised in its turn. A
+// value that cannot be used is raised in its turn too, after the errors of the layers before it.
+ConfigBuilder layered_builder_py(const std::vector<std::pair<std::string, std::string>>& base,
+                                 const py::object& config, const py::list& overrides) {
+  ConfigLayers layers;
+  for (const auto& [assignment, label] : base) {
+    layers.base.push_back(ConfigSetting::assignment(assignment, label));
+  }
+  if (!config.is_none()) {
+    const auto [form, value, origin] =
+        config.cast<std::tuple<std::string, py::object, std::string>>();
+    if (form == "file") {
+      layers.config = ConfigSource::file(value.cast<std::string>());
+    } else if (form == "toml") {
+      layers.config = ConfigSource::toml(value.cast<std::string>(), origin);
+    } else {
+      layers.config = ConfigSource::json(to_json(value), origin);
+    }
+  }
+  for (const py::handle item : overrides) {
+    if (PyExceptionInstance_Check(item.ptr()) != 0) {
+      PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(item.ptr())), item.ptr());
+      layers.overrides.push_back(
+          ConfigSetting::failed(std::make_exception_ptr(py::error_already_set())));
+      continue;
+    }
+    const auto entry = item.cast<py::tuple>();
+    try {
+      if (!py::isinstance<py::str>(entry[0])) {
+        throw py::type_error(
+            "configuration keys must be str, not " +
+            py::str(py::type::handle_of(entry[0]).attr("__name__")).cast<std::string>());
+      }
+      layers.overrides.push_back(ConfigSetting::json_value(
+          entry[0].cast<std::string>(), to_json(entry[1]), entry[2].cast<std::string>()));
+    } catch (...) {
+      layers.overrides.push_back(ConfigSetting::failed(std::current_exception()));
+    }
+  }
+  return layered_builder(layers);
 }
 
 // ---- results ----
@@ -181,11 +230,7 @@ py::tuple simulate_py(const Config& config, bool timeseries) {
 // bench.frequency) was set, run, and the JSON summary with bench.tension_input.
 py::tuple bench_py(const ConfigBuilder& builder, bool timeseries,
                    const std::optional<std::string>& tension_input) {
-  const Config config = builder.build();
-  const SourceLocation dt_where = builder.location_of("sim.dt").origin != "default"
-                                      ? builder.location_of("sim.dt")
-                                      : builder.location_of("bench.frequency");
-  validate_bench(config, dt_where);
+  const Config config = build_bench_config(builder);
   Series series;
   nlohmann::json summary;
   {
@@ -583,6 +628,11 @@ void define_module(py::module_& m) {
           [](const ConfigBuilder& b, const std::string& key) { return b.location_of(key).str(); },
           py::arg("key"), "Where a key was last set ('default' if never).");
 
+  m.def("layered_builder", &layered_builder_py, py::arg("base"), py::arg("config"),
+        py::arg("overrides"),
+        "The library's layering: base (assignment, label) pairs, then config (None or (form "
+        "'file' | 'toml' | 'dict', value, origin)), then overrides ((key, value, label), or an "
+        "exception raised in its turn). Returns the ConfigBuilder (not yet validated).");
   m.def("simulate", &simulate_py, py::arg("config"), py::arg("timeseries") = true,
         "Run one case (GIL released). Returns (summary dict as `simulate --json`, time-series "
         "dict of arrays or None).");

@@ -75,36 +75,39 @@ def _is_toml_text(text):
     return "\n" in text or "=" in text or "[" in text
 
 
-def _builder(config, overrides, kwargs, base_overrides=()):
-    """The layered ConfigBuilder of a call: base, config, overrides dict, then keywords."""
-    builder = _core.ConfigBuilder()
-    for assignment in base_overrides:
-        builder.apply_override(assignment)
+def _source(config):
+    """The configuration layer of a call as _core.layered_builder takes it: None or (form, value,
+    origin)."""
     if config is None:
-        pass
-    elif isinstance(config, dict):
-        builder.load_dict(config, "config dict")
-    elif isinstance(config, os.PathLike):
-        builder.load_file(os.fspath(config))
-    elif isinstance(config, str):
+        return None
+    if isinstance(config, dict):
+        return ("dict", config, "config dict")
+    if isinstance(config, os.PathLike):
+        return ("file", os.fspath(config), "")
+    if isinstance(config, str):
         if _is_toml_text(config):
-            builder.load_string(config, "<toml string>")
-        else:
-            builder.load_file(config)
-    else:
-        raise TypeError(
-            "config must be None, a TOML path, a TOML string or a dict, not "
-            + type(config).__name__
-        )
+            return ("toml", config, "<toml string>")
+        return ("file", config, "")
+    raise TypeError(
+        "config must be None, a TOML path, a TOML string or a dict, not " + type(config).__name__
+    )
+
+
+def _builder(config, overrides, kwargs, base_overrides=()):
+    """The layered ConfigBuilder of a call (the library's layering): base, config, overrides dict,
+    then keywords, each located in messages as the caller wrote it."""
+    settings = []
     if overrides is not None:
         if not isinstance(overrides, dict):
-            raise TypeError("overrides must be a dict {'section.key': value}")
-        for key, value in overrides.items():
-            builder.set_value(key, value, "overrides[{!r}]={!r}".format(key, value))
+            # Raised in its turn, after the errors of the configuration.
+            settings.append(TypeError("overrides must be a dict {'section.key': value}"))
+        else:
+            for key, value in overrides.items():
+                settings.append((key, value, "overrides[{!r}]={!r}".format(key, value)))
     for name, value in kwargs.items():
-        key = name.replace("__", ".", 1)
-        builder.set_value(key, value, "{}={!r}".format(name, value))
-    return builder
+        settings.append((name.replace("__", ".", 1), value, "{}={!r}".format(name, value)))
+    base = [(assignment, "--set " + assignment) for assignment in base_overrides]
+    return _core.layered_builder(base, _source(config), settings)
 
 
 def _build(config, overrides, kwargs, base_overrides=()):

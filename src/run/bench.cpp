@@ -142,6 +142,15 @@ void validate_bench(const Config& config, const SourceLocation& dt_where) {
   }
 }
 
+Config build_bench_config(const ConfigBuilder& builder) {
+  const Config config = builder.build();
+  const SourceLocation dt_where = builder.location_of("sim.dt").origin != "default"
+                                      ? builder.location_of("sim.dt")
+                                      : builder.location_of("bench.frequency");
+  validate_bench(config, dt_where);
+  return config;
+}
+
 Result run_bench(const Config& config, const BenchOptions& options) {
   const TensionRecord* rec = options.tension_input;
   validate_bench(config);

@@ -1,6 +1,7 @@
 // Unit tests of the configuration: schema, defaults (the paper's Table 1), TOML/JSON loading with
-// source locations, overrides, cross-key validation and TOML/JSON output.
+// source locations, overrides, cross-key validation, TOML/JSON output and the layering.
 #include <cmath>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/config/layers.hpp"
 #include "wavebuoy/errors.hpp"
 
 namespace wavebuoy {
@@ -863,6 +865,163 @@ TEST(ConfigAccess, GetAndSetNumber) {
     EXPECT_EQ(get_number(x, spec.key), v) << spec.key;
     EXPECT_EQ(get_text(x, spec.key) == get_text(defaults, spec.key), false) << spec.key;
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Layering (layers.hpp): base, configuration, shortcuts, overrides
+
+// The first two layers as the program gives them for a command with a base override (as
+// `wavebuoy study`: sim.scheme=rk4) and `--config FILE`.
+ConfigLayers cli_like_layers(const std::string& file) {
+  ConfigLayers layers;
+  layers.base.push_back(ConfigSetting::assignment("sim.scheme=rk4", "--set sim.scheme=rk4"));
+  layers.config = ConfigSource::file(file);
+  return layers;
+}
+
+ConfigError layers_error(const ConfigLayers& layers) {
+  try {
+    (void)layered_config(layers);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError from the layers";
+  return ConfigError(SourceLocation{}, "", "none");
+}
+
+TEST(ConfigLayers, NoLayersAreTheDefaults) {
+  expect_same(layered_config(ConfigLayers{}), Config{});
+  EXPECT_EQ(layered_builder(ConfigLayers{}).location_of("sim.dt").str(), "default");
+}
+
+TEST(ConfigLayers, FileBeatsBase) {
+  const std::string path = kDataDir + "/case.toml";  // sim.scheme = "rk4", pto.gear_ratio = 2.2
+  ConfigLayers layers;
+  layers.base.push_back(ConfigSetting::assignment("sim.scheme=adaptive", "base"));
+  layers.base.push_back(ConfigSetting::assignment("pto.inertia=0.3", "base"));
+  layers.config = ConfigSource::file(path);
+  const ConfigBuilder b = layered_builder(layers);
+  EXPECT_EQ(b.current().sim.scheme, Scheme::rk4);
+  EXPECT_EQ(b.location_of("sim.scheme").str(), path + ":15:10");
+  EXPECT_EQ(b.current().pto.inertia, 0.3);  // the file does not set it
+  EXPECT_EQ(b.location_of("pto.inertia").str(), "base");
+}
+
+TEST(ConfigLayers, ShortcutBeatsFileAndSetBeatsShortcut) {
+  const std::string path = kDataDir + "/case.toml";  // pto.gear_ratio = 2.2 at 8:14
+  ConfigLayers layers = cli_like_layers(path);
+  layers.shortcuts.push_back(ConfigSetting::text_value("pto.gear_ratio", "3", "--gear 3"));
+  ConfigBuilder b = layered_builder(layers);
+  EXPECT_EQ(b.current().pto.gear_ratio, 3.0);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "--gear 3");
+  EXPECT_EQ(b.current().pto.chain_ratio, 4.0);  // from the file, still there
+  EXPECT_EQ(b.location_of("pto.chain_ratio").str(), path + ":7:15");
+
+  layers.overrides.push_back(
+      ConfigSetting::assignment("pto.gear_ratio=3.5", "--set pto.gear_ratio=3.5"));
+  b = layered_builder(layers);
+  EXPECT_EQ(b.current().pto.gear_ratio, 3.5);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "--set pto.gear_ratio=3.5");
+
+  // Overrides in order: the last one wins.
+  layers.overrides.push_back(ConfigSetting::assignment("pto.gear_ratio=4", "second"));
+  EXPECT_EQ(layered_config(layers).pto.gear_ratio, 4.0);
+}
+
+TEST(ConfigLayers, ExtraShortcutsBetweenSimShortcutsAndSets) {
+  // The program: the sim shortcuts, then a command's own (the bench's), then each --set.
+  ConfigLayers layers;
+  layers.shortcuts.push_back(ConfigSetting::text_value("sim.dt", "0.01", "--dt 0.01"));
+  layers.shortcuts.push_back(
+      ConfigSetting::text_value("bench.frequency", "0.5", "--frequency 0.5"));
+  layers.shortcuts.push_back(ConfigSetting::text_value("sim.dt", "0.02", "--extra-dt 0.02"));
+  layers.overrides.push_back(
+      ConfigSetting::assignment("bench.frequency=0.4", "--set bench.frequency=0.4"));
+  const ConfigBuilder b = layered_builder(layers);
+  EXPECT_EQ(b.current().sim.dt, 0.02);
+  EXPECT_EQ(b.location_of("sim.dt").str(), "--extra-dt 0.02");
+  EXPECT_EQ(b.current().bench.frequency, 0.4);
+  EXPECT_EQ(b.location_of("bench.frequency").str(), "--set bench.frequency=0.4");
+}
+
+TEST(ConfigLayers, TextAndJsonValues) {
+  ConfigLayers layers;
+  layers.config = ConfigSource::toml("[pto]\ninertia = 0.2\n", "<toml string>");
+  layers.overrides.push_back(
+      ConfigSetting::json_value("pto.gear_ratio", 2.5, "overrides['pto.gear_ratio']=2.5"));
+  layers.overrides.push_back(ConfigSetting::json_value(
+      "sim", nlohmann::json{{"scheme", "rk4"}, {"dt", 0.01}}, "sim={'scheme': 'rk4'}"));
+  layers.overrides.push_back(ConfigSetting::text_value("sim.scheme", "adaptive", "scheme"));
+  const ConfigBuilder b = layered_builder(layers);
+  EXPECT_EQ(b.current().pto.inertia, 0.2);
+  EXPECT_EQ(b.location_of("pto.inertia").str(), "<toml string>:2:11");
+  EXPECT_EQ(b.current().pto.gear_ratio, 2.5);
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "overrides['pto.gear_ratio']=2.5");
+  EXPECT_EQ(b.current().sim.dt, 0.01);  // a section name takes an object of its keys
+  EXPECT_EQ(b.location_of("sim.dt").str(), "sim={'scheme': 'rk4'}");
+  EXPECT_EQ(b.current().sim.scheme, Scheme::adaptive);
+
+  layers.config = ConfigSource::json(nlohmann::json{{"pto", {{"inertia", 0.4}}}}, "config dict");
+  EXPECT_EQ(layered_builder(layers).location_of("pto.inertia").str(), "config dict");
+}
+
+TEST(ConfigLayers, ErrorsAtTheirLabels) {
+  const std::string path = kDataDir + "/case.toml";
+  ConfigLayers layers = cli_like_layers(path);
+  layers.shortcuts.push_back(ConfigSetting::text_value("sim.dt", "1", "--dt 1"));
+  // Validation names the shortcut that set sim.dt (case.toml sets wave.frequency = 0.25 Hz).
+  EXPECT_EQ(std::string(layers_error(layers).what()),
+            "--dt 1: sim.dt = 1 s is above a tenth of the wave period (0.4 s)");
+
+  // A per-key error at the setting's label, in its turn.
+  layers.shortcuts.push_back(ConfigSetting::text_value("sim.rtol", "1", "--rtol 1"));
+  EXPECT_EQ(std::string(layers_error(layers).what()),
+            "--rtol 1: sim.rtol must be in (0, 0.01] (got 1)");
+  layers.shortcuts.pop_back();
+
+  layers.overrides.push_back(
+      ConfigSetting::assignment("pto.gear_ratoi=2", "--set pto.gear_ratoi=2"));
+  EXPECT_EQ(
+      std::string(layers_error(layers).what()),
+      "--set pto.gear_ratoi=2: unknown key 'pto.gear_ratoi' (did you mean 'pto.gear_ratio'?)");
+  layers.overrides.clear();
+
+  layers.overrides.push_back(ConfigSetting::json_value("dt", 1, "dt=1"));
+  EXPECT_EQ(std::string(layers_error(layers).what()),
+            "dt=1: unknown key 'dt' (did you mean 'sim.dt'?)");
+  layers.overrides.clear();
+  layers.overrides.push_back(ConfigSetting::json_value("sim.dt", "x", "sim__dt='x'"));
+  EXPECT_EQ(std::string(layers_error(layers).what()),
+            "sim__dt='x': sim.dt must be a number (got string \"x\")");
+  layers.overrides.clear();
+
+  // The first bad layer reports: a bad file before a bad shortcut.
+  layers.config = ConfigSource::toml("[pto]\ngear_ratio = -2\n", "bad.toml");
+  layers.shortcuts.push_back(ConfigSetting::text_value("sim.rtol", "1", "--rtol 1"));
+  EXPECT_EQ(std::string(layers_error(layers).what()),
+            "bad.toml:2:14: pto.gear_ratio must be > 0 (got -2)");
+}
+
+TEST(ConfigLayers, FailureThrownInItsTurn) {
+  const ConfigError window(SourceLocation{"--window 5"}, "sim.average_start",
+                           "expected --window START:END");
+  ConfigLayers layers;
+  layers.shortcuts.push_back(ConfigSetting::failed(std::make_exception_ptr(window)));
+  layers.overrides.push_back(ConfigSetting::assignment("pto.inertia=-1", "--set pto.inertia=-1"));
+  ConfigError e = layers_error(layers);
+  EXPECT_EQ(std::string(e.what()), "--window 5: expected --window START:END");
+  EXPECT_EQ(e.key(), "sim.average_start");
+
+  // An earlier bad setting reports first.
+  layers.shortcuts.insert(layers.shortcuts.begin(),
+                          ConfigSetting::text_value("sim.dt", "-1", "--dt -1"));
+  e = layers_error(layers);
+  EXPECT_EQ(std::string(e.what()), "--dt -1: sim.dt must be > 0 (got -1)");
+
+  // A missing file is an IoError, in its turn.
+  layers.shortcuts.clear();
+  layers.config = ConfigSource::file(kDataDir + "/no_such_file.toml");
+  EXPECT_THROW((void)layered_builder(layers), IoError);
 }
 
 }  // namespace

@@ -161,8 +161,11 @@ class ConfigBuilder {
   void load_string(std::string_view toml, const std::string& origin);
   // Loads a nested JSON object with the same structure as the TOML file (Python dict configs).
   void load_json(const nlohmann::json& object, const std::string& origin);
-  // "section.key=value"; value is TOML (2.2, true, "rk4") or a bare word for choice keys (rk4).
+  // "section.key=value"; value is TOML (2.2, true, "rk4") or a bare word for choice keys (rk4);
+  // located at "--set section.key=value".
   void apply_override(std::string_view assignment);
+  // The same, recording `where` as its location.
+  void apply_assignment(std::string_view assignment, const SourceLocation& where);
   // Sets one key from TOML-ish text, recording `where` as its location.
   void set(std::string_view dotted_key, std::string_view value_text, const SourceLocation& where);
   // Cross-key validation (floating buoy, dt vs wave period, window, hysteresis <= threshold ...),

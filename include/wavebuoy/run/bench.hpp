@@ -31,6 +31,11 @@ struct BenchOptions {
 // Throws ConfigError (key sim.dt) at `dt_where` (where sim.dt or bench.frequency was set).
 void validate_bench(const Config& config, const SourceLocation& dt_where = {"sim.dt", 0, 0});
 
+// The bench's configuration from its layers, as `wavebuoy bench` and the Python bench take it:
+// builder.build() (cross-key validation), then validate_bench with sim.dt reported where sim.dt
+// was set, or else where bench.frequency was.
+Config build_bench_config(const ConfigBuilder& builder);
+
 // One bench run over [0, sim.duration] with the configured scheme (validate_bench first). The
 // summary uses the same fields as simulate() where they apply (mean electrical power, mean RPM,
 // peak/mean tension, fractions, energy balance, events); the wave bounds and equilibrium are not

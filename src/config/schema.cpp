@@ -1,0 +1,398 @@
+// The configuration schema: the table of every key with its accessors, the public schema
+// (config_schema, find_key), per-key ranges and numeric/text access by dotted key.
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "config_detail.hpp"
+#include "wavebuoy/config/config.hpp"
+
+namespace wavebuoy {
+namespace config_detail {
+namespace {
+
+Field make_field(const char* section, const char* name, Kind kind, const char* unit,
+                 const char* doc) {
+  Field f;
+  f.section = section;
+  f.name = name;
+  f.key = f.section + "." + f.name;
+  f.kind = kind;
+  f.unit = unit;
+  f.doc = doc;
+  return f;
+}
+
+Field real_field(const char* section, const char* name, const char* unit, Range range,
+                 const char* doc, double& (*ref)(Config&), double (*get)(const Config&)) {
+  Field f = make_field(section, name, Kind::real, unit, doc);
+  f.range = range;
+  f.real_ref = ref;
+  f.real_get = get;
+  return f;
+}
+
+Field bool_field(const char* section, const char* name, const char* doc, bool& (*ref)(Config&),
+                 bool (*get)(const Config&)) {
+  Field f = make_field(section, name, Kind::boolean, "-", doc);
+  f.bool_ref = ref;
+  f.bool_get = get;
+  return f;
+}
+
+Field choice_field(const char* section, const char* name, const char* doc,
+                   std::vector<std::string> choices, std::size_t (*get)(const Config&),
+                   void (*set)(Config&, std::size_t)) {
+  Field f = make_field(section, name, Kind::choice, "-", doc);
+  f.choices = std::move(choices);
+  f.choice_get = get;
+  f.choice_set = set;
+  return f;
+}
+
+Field text_field(const char* section, const char* name, const char* doc,
+                 std::string& (*ref)(Config&), const std::string& (*get)(const Config&)) {
+  Field f = make_field(section, name, Kind::text, "path", doc);
+  f.text_ref = ref;
+  f.text_get = get;
+  return f;
+}
+
+}  // namespace
+
+#define WB_REAL(sec, nm, unit, range, doc)                                        \
+  real_field(                                                                     \
+      #sec, #nm, unit, range, doc, [](Config& c) -> double& { return c.sec.nm; }, \
+      [](const Config& c) -> double { return c.sec.nm; })
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> table = [] {
+    using R = Range;
+    std::vector<Field> v;
+    v.push_back(WB_REAL(wave, amplitude, "m", R::non_negative, "Wave amplitude A"));
+    v.push_back(WB_REAL(wave, frequency, "Hz", R::positive, "Wave frequency F"));
+    v.push_back(WB_REAL(wave, depth, "m", R::non_negative, "Water depth h; 0 = deep water"));
+    v.push_back(WB_REAL(wave, phase, "rad", R::any,
+                        "Wave phase: surface elevation eta = A sin(2 pi F t + phase)"));
+    v.push_back(WB_REAL(wave, ramp, "s", R::non_negative,
+                        "Start-up ramp time t_ramp of the wave amplitude; 0 = no ramp"));
+    v.push_back(choice_field(
+        "wave", "type",
+        "Sea: regular = the paper's wave (amplitude, frequency); pm = Pierson-Moskowitz / "
+        "Bretschneider and jonswap = JONSWAP spectra (IEC TS 62600-2; hs with tp or te), "
+        "random-phase synthesis; spectrum = a measured NDBC swden spectrum; record = a measured "
+        "elevation record (CSV t, eta)",
+        {"regular", "pm", "jonswap", "spectrum", "record"},
+        [](const Config& c) { return static_cast<std::size_t>(c.wave.type); },
+        [](Config& c, std::size_t i) { c.wave.type = static_cast<WaveType>(i); }));
+    v.push_back(WB_REAL(wave, hs, "m", R::positive,
+                        "Significant wave height Hm0 = 4 sqrt(m0) of the spectrum (pm, jonswap)"));
+    v.push_back(WB_REAL(wave, tp, "s", R::non_negative,
+                        "Peak period Tp of the spectrum; 0 = derived from wave.te (give one)"));
+    v.push_back(WB_REAL(wave, te, "s", R::non_negative,
+                        "Energy period Te = m-1/m0 of the spectrum; 0 = derived from wave.tp"));
+    v.push_back(
+        WB_REAL(wave, gamma, "-", R::positive,
+                "JONSWAP peak enhancement factor gamma, in [1, 20] (1 = Pierson-Moskowitz)"));
+    v.push_back(WB_REAL(wave, seed, "-", R::non_negative,
+                        "Random-phase seed (a whole number): same seed, same sea"));
+    v.push_back(WB_REAL(wave, components, "-", R::positive,
+                        "Number of synthesised wave components (a whole number)"));
+    v.push_back(choice_field(
+        "wave", "frequency_grid",
+        "Synthesis frequency grid: fixed = equal spacing over [f_min, f_max] (the sea repeats "
+        "after 1/df); equal_energy = the same m0 share per component (no repetition)",
+        {"fixed", "equal_energy"},
+        [](const Config& c) { return static_cast<std::size_t>(c.wave.frequency_grid); },
+        [](Config& c, std::size_t i) { c.wave.frequency_grid = static_cast<FrequencyGrid>(i); }));
+    v.push_back(WB_REAL(wave, f_min, "Hz", R::non_negative,
+                        "Lowest synthesised frequency; 0 = automatic (0.5 fp, or the file's)"));
+    v.push_back(WB_REAL(wave, f_max, "Hz", R::non_negative,
+                        "Highest synthesised frequency; 0 = automatic (4 fp, or the file's)"));
+    v.push_back(text_field(
+        "wave", "spectrum_file",
+        "NDBC spectral density (swden) file for wave.type = spectrum; relative to the "
+        "configuration file",
+        [](Config& c) -> std::string& { return c.wave.spectrum_file; },
+        [](const Config& c) -> const std::string& { return c.wave.spectrum_file; }));
+    v.push_back(WB_REAL(wave, spectrum_row, "-", R::non_negative,
+                        "Which spectrum of wave.spectrum_file (0-based data row, a whole number)"));
+    v.push_back(text_field(
+        "wave", "record_file",
+        "Measured surface elevation record, CSV columns t [s], eta [m], for wave.type = record; "
+        "relative to the configuration file",
+        [](Config& c) -> std::string& { return c.wave.record_file; },
+        [](const Config& c) -> const std::string& { return c.wave.record_file; }));
+    v.push_back(WB_REAL(buoy, radius, "m", R::positive, "Radius R of the spherical buoy"));
+    v.push_back(WB_REAL(buoy, mass, "kg", R::positive, "Buoy mass m"));
+    v.push_back(WB_REAL(water, density, "kg/m^3", R::positive, "Water density rho"));
+    v.push_back(WB_REAL(water, viscosity, "kg/(m s)", R::positive,
+                        "Dynamic viscosity mu of the water (Reynolds number only)"));
+    v.push_back(WB_REAL(water, gravity, "m/s^2", R::positive, "Gravitational acceleration g"));
+    v.push_back(WB_REAL(hydro, drag_coefficient, "-", R::non_negative, "Drag coefficient C_d"));
+    v.push_back(choice_field(
+        "hydro", "drag_model",
+        "Drag model: absolute = drag on buoy velocity (paper); relative = on velocity relative to "
+        "the water's vertical particle velocity",
+        {"absolute", "relative"},
+        [](const Config& c) { return static_cast<std::size_t>(c.hydro.drag_model); },
+        [](Config& c, std::size_t i) { c.hydro.drag_model = static_cast<DragModel>(i); }));
+    v.push_back(bool_field(
+        "hydro", "froude_krylov", "Include the Froude-Krylov dynamic pressure force",
+        [](Config& c) -> bool& { return c.hydro.froude_krylov; },
+        [](const Config& c) -> bool { return c.hydro.froude_krylov; }));
+    v.push_back(WB_REAL(pto, spool_tension, "N", R::non_negative,
+                        "Spool (return spring) tension T0 on the chain"));
+    v.push_back(WB_REAL(pto, sprocket_radius, "m", R::positive,
+                        "Driving sprocket radius r. Transmission is G = n*GR/r"));
+    v.push_back(
+        WB_REAL(pto, gear_ratio, "-", R::positive,
+                "Gear ratio GR from sprocket shaft to generator. Transmission is G = n*GR/r"));
+    v.push_back(
+        WB_REAL(pto, chain_ratio, "-", R::positive,
+                "Chain velocity ratio n at the driving sprocket (the prototype's double loop "
+                "gives 4)"));
+    v.push_back(WB_REAL(pto, inertia, "kg m^2", R::positive,
+                        "Rotational inertia I of the drivetrain on the generator shaft"));
+    v.push_back(WB_REAL(pto, friction, "N m s", R::non_negative,
+                        "Viscous friction coefficient beta of the drivetrain"));
+    v.push_back(WB_REAL(generator, back_torque, "N m s", R::non_negative,
+                        "Generator back-torque coefficient C_gen: load torque = C_gen * omega"));
+    v.push_back(WB_REAL(generator, start_torque, "N m", R::non_negative,
+                        "Generator starting torque T_start"));
+    v.push_back(WB_REAL(generator, power_constant, "RPM^2/W", R::positive,
+                        "Generator power constant K_P: electrical power P = RPM^2 / K_P"));
+    v.push_back(WB_REAL(control, threshold_rpm, "RPM", R::non_negative,
+                        "Load-control threshold L: load on iff shaft RPM >= L (0 = always on)"));
+    v.push_back(
+        WB_REAL(control, hysteresis_rpm, "RPM", R::non_negative,
+                "Load-control hysteresis: once on, the load goes off below L - hysteresis"));
+    v.push_back(choice_field(
+        "control", "policy",
+        "Load relay policy: threshold = load on iff RPM >= L; threshold_upstroke = RPM >= L and "
+        "the platform moving up (the prototype's relay; bench only); always = load always on "
+        "(bench only)",
+        {"threshold", "threshold_upstroke", "always"},
+        [](const Config& c) { return static_cast<std::size_t>(c.control.policy); },
+        [](Config& c, std::size_t i) { c.control.policy = static_cast<LoadPolicy>(i); }));
+    v.push_back(WB_REAL(sim, duration, "s", R::positive, "Simulated duration T_end"));
+    v.push_back(WB_REAL(sim, dt, "s", R::positive,
+                        "Fixed step of the rk4 scheme (at most a tenth of the wave period)"));
+    v.push_back(choice_field(
+        "sim", "scheme",
+        "Integration scheme: rk4 = the paper's fixed-step RK4; adaptive = Dormand-Prince with "
+        "every "
+        "clutch/load switching instant located as an event",
+        {"rk4", "adaptive"}, [](const Config& c) { return static_cast<std::size_t>(c.sim.scheme); },
+        [](Config& c, std::size_t i) { c.sim.scheme = static_cast<Scheme>(i); }));
+    v.push_back(WB_REAL(sim, rtol, "-", R::rtol, "Relative tolerance of the adaptive scheme"));
+    v.push_back(WB_REAL(sim, atol, "-", R::positive, "Absolute tolerance of the adaptive scheme"));
+    v.push_back(WB_REAL(sim, max_step, "s", R::non_negative,
+                        "Largest adaptive step; 0 = a twentieth of the wave period"));
+    v.push_back(
+        WB_REAL(sim, output_dt, "s", R::non_negative, "Time-series sampling interval; 0 = sim.dt"));
+    v.push_back(WB_REAL(sim, average_start, "s", R::non_negative,
+                        "Start of the time-averaging window of the mean power"));
+    v.push_back(WB_REAL(sim, average_end, "s", R::non_negative,
+                        "End of the time-averaging window; 0 = sim.duration"));
+    v.push_back(WB_REAL(bench, amplitude, "m", R::positive,
+                        "Bench platform amplitude a: z(t) = a sin(2 pi f t) (wavebuoy bench)"));
+    v.push_back(WB_REAL(bench, frequency, "Hz", R::positive,
+                        "Bench platform frequency f (wavebuoy bench; sim.dt <= a tenth of 1/f)"));
+    v.push_back(choice_field(
+        "bench", "rectifier",
+        "Bench motion rectifier: both = two reversed one-way clutches drive the shaft on both "
+        "strokes (the prototype); single = up-stroke only",
+        {"both", "single"},
+        [](const Config& c) { return static_cast<std::size_t>(c.bench.rectifier); },
+        [](Config& c, std::size_t i) { c.bench.rectifier = static_cast<Rectifier>(i); }));
+    return v;
+  }();
+  return table;
+}
+
+#undef WB_REAL
+
+const std::vector<std::string>& section_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const Field& f : fields()) {
+      if (std::find(v.begin(), v.end(), f.section) == v.end()) v.push_back(f.section);
+    }
+    return v;
+  }();
+  return names;
+}
+
+bool is_section(std::string_view name) {
+  const auto& s = section_names();
+  return std::find(s.begin(), s.end(), name) != s.end();
+}
+
+const Field* find_field(std::string_view key) {
+  for (const Field& f : fields()) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+std::string range_rule(Range r) {
+  switch (r) {
+    case Range::positive:
+      return "> 0";
+    case Range::non_negative:
+      return ">= 0";
+    case Range::rtol:
+      return "in (0, 0.01]";
+    case Range::any:
+      break;
+  }
+  return "";
+}
+
+// The per-key range violation message for a real value, or empty if the value is valid.
+std::string range_error(const Field& f, double v) {
+  if (!std::isfinite(v)) return fmt::format("{} must be finite (got {})", f.key, format_real(v));
+  bool ok = true;
+  switch (f.range) {
+    case Range::positive:
+      ok = v > 0.0;
+      break;
+    case Range::non_negative:
+      ok = v >= 0.0;
+      break;
+    case Range::rtol:
+      ok = v > 0.0 && v <= 0.01;
+      break;
+    case Range::any:
+      break;
+  }
+  if (ok) return {};
+  return fmt::format("{} must be {} (got {})", f.key, range_rule(f.range), format_real(v));
+}
+
+SourceLocation plain_location(std::string origin) {
+  SourceLocation loc;
+  loc.origin = std::move(origin);
+  return loc;
+}
+
+std::string value_text(const Config& config, const Field& f) {
+  switch (f.kind) {
+    case Kind::real:
+      return toml_real(f.real_get(config));
+    case Kind::boolean:
+      return f.bool_get(config) ? "true" : "false";
+    case Kind::choice:
+      return quote(f.choices.at(f.choice_get(config)));
+    case Kind::text:
+      return quote(f.text_get(config));
+  }
+  return {};
+}
+
+}  // namespace config_detail
+
+using namespace config_detail;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+// =============================================================================================
+// Schema
+
+const std::vector<KeySpec>& config_schema() {
+  static const std::vector<KeySpec> schema = [] {
+    std::vector<KeySpec> out;
+    out.reserve(fields().size());
+    for (const Field& f : fields()) {
+      KeySpec s{};
+      s.kind = f.kind;  // before the strings: GCC 12 warns (maybe-uninitialized) otherwise
+      s.key = f.key;
+      s.unit = f.unit;
+      s.doc = f.doc;
+      s.choices = f.choices;
+      s.min = kNaN;
+      s.max = kNaN;
+      if (f.kind == Kind::real) {
+        switch (f.range) {
+          case Range::positive:
+            s.has_min = true;
+            s.min = 0.0;
+            s.min_inclusive = false;
+            break;
+          case Range::non_negative:
+            s.has_min = true;
+            s.min = 0.0;
+            s.min_inclusive = true;
+            break;
+          case Range::rtol:
+            s.has_min = true;
+            s.min = 0.0;
+            s.min_inclusive = false;
+            s.has_max = true;
+            s.max = 0.01;
+            s.max_inclusive = true;
+            break;
+          case Range::any:
+            break;
+        }
+      }
+      out.push_back(std::move(s));
+    }
+    return out;
+  }();
+  return schema;
+}
+
+const KeySpec* find_key(std::string_view dotted_key) {
+  const auto& schema = config_schema();
+  for (const KeySpec& s : schema) {
+    if (s.key == dotted_key) return &s;
+  }
+  return nullptr;
+}
+
+// =============================================================================================
+// Access by key
+
+double get_number(const Config& config, std::string_view dotted_key) {
+  const Field* f = find_field(dotted_key);
+  const SourceLocation loc = plain_location("get_number");
+  if (f == nullptr) {
+    throw ConfigError(loc, std::string(dotted_key), unknown_key_message(dotted_key));
+  }
+  if (f->kind != Kind::real) {
+    throw ConfigError(loc, f->key, fmt::format("{} is not a numeric key", f->key));
+  }
+  return f->real_get(config);
+}
+
+void set_number(Config& config, std::string_view dotted_key, double value) {
+  const Field* f = find_field(dotted_key);
+  const SourceLocation loc = plain_location("set_number");
+  if (f == nullptr) {
+    throw ConfigError(loc, std::string(dotted_key), unknown_key_message(dotted_key));
+  }
+  if (f->kind != Kind::real) {
+    throw ConfigError(loc, f->key, fmt::format("{} is not a numeric key", f->key));
+  }
+  const std::string err = range_error(*f, value);
+  if (!err.empty()) throw ConfigError(loc, f->key, err);
+  f->real_ref(config) = value;
+}
+
+std::string get_text(const Config& config, std::string_view dotted_key) {
+  const Field* f = find_field(dotted_key);
+  if (f == nullptr) {
+    throw ConfigError(plain_location("get_text"), std::string(dotted_key),
+                      unknown_key_message(dotted_key));
+  }
+  return value_text(config, *f);
+}
+
+}  // namespace wavebuoy

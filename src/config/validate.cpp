@@ -1,0 +1,175 @@
+// Cross-key validation of a complete configuration (the checks of ConfigBuilder::build).
+#include <cmath>
+#include <initializer_list>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "config_detail.hpp"
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/sea/spectra.hpp"
+
+namespace wavebuoy {
+
+using namespace config_detail;
+
+namespace {
+
+SourceLocation locate(const WhereMap& where, std::initializer_list<std::string_view> keys) {
+  for (std::string_view k : keys) {
+    const auto it = where.find(k);
+    if (it != where.end()) return it->second;
+  }
+  return plain_location("default");
+}
+
+[[noreturn]] void fail(const WhereMap& where, std::initializer_list<std::string_view> keys,
+                       const std::string& message) {
+  throw ConfigError(locate(where, keys), std::string(*keys.begin()), message);
+}
+
+}  // namespace
+
+// =============================================================================================
+// Validation
+
+void validate(const Config& c, const std::map<std::string, SourceLocation, std::less<>>& where) {
+  // Per-key ranges (a Config may have been filled in code, not through the loaders).
+  for (const Field& f : fields()) {
+    if (f.kind != Kind::real) continue;
+    const std::string err = range_error(f, f.real_get(c));
+    if (!err.empty()) throw ConfigError(locate(where, {f.key}), f.key, err);
+  }
+
+  // 1. The buoy floats: weight + spool tension below the buoyancy of the submerged sphere.
+  const double g = c.water.gravity;
+  const double weight = c.buoy.mass * g + c.pto.spool_tension;
+  const double R = c.buoy.radius;
+  const double buoyancy = c.water.density * g * (4.0 / 3.0) * std::numbers::pi * R * R * R;
+  if (!(weight < buoyancy)) {
+    fail(where, {"buoy.mass", "pto.spool_tension", "buoy.radius", "water.density", "water.gravity"},
+         fmt::format("buoy too heavy to float: weight + spool tension = {:.1f} N exceeds the "
+                     "buoyancy of the fully submerged sphere ({:.1f} N)",
+                     weight, buoyancy));
+  }
+
+  // 2. Time step: at most a tenth of the wave period, and not longer than the run.
+  const double tenth = 0.1 / c.wave.frequency;
+  constexpr double kRel = 1e-12;  // tolerance for values that equal the bound up to rounding
+  if (c.sim.dt > tenth * (1.0 + kRel)) {
+    fail(where, {"sim.dt", "wave.frequency"},
+         fmt::format("sim.dt = {} s is above a tenth of the wave period ({} s)",
+                     format_real(c.sim.dt), format_real(tenth)));
+  }
+  if (c.sim.dt > c.sim.duration) {
+    fail(where, {"sim.dt", "sim.duration"},
+         fmt::format("sim.dt = {} s exceeds sim.duration = {} s", format_real(c.sim.dt),
+                     format_real(c.sim.duration)));
+  }
+
+  // 3. Finite depth must leave room for the buoy's excursion.
+  const bool spectral = c.wave.type == WaveType::pm || c.wave.type == WaveType::jonswap;
+  const double excursion = c.wave.type == WaveType::regular ? c.wave.amplitude
+                           : spectral                       ? c.wave.hs
+                                                            : 0.0;
+  const double min_depth = 2.0 * (c.buoy.radius + excursion);
+  if (c.wave.depth != 0.0 && !(c.wave.depth > min_depth)) {
+    fail(where, {"wave.depth", "buoy.radius", spectral ? "wave.hs" : "wave.amplitude"},
+         fmt::format("wave.depth = {} m must be 0 (deep water) or greater than "
+                     "2*(buoy.radius + {}) = {} m",
+                     format_real(c.wave.depth), spectral ? "wave.hs" : "wave.amplitude",
+                     format_real(min_depth)));
+  }
+
+  // 4. Hysteresis band inside [0, L].
+  if (c.control.hysteresis_rpm > c.control.threshold_rpm) {
+    fail(where, {"control.hysteresis_rpm", "control.threshold_rpm"},
+         fmt::format("control.hysteresis_rpm = {} RPM exceeds control.threshold_rpm = {} RPM",
+                     format_real(c.control.hysteresis_rpm), format_real(c.control.threshold_rpm)));
+  }
+
+  // 5. Averaging window.
+  const double end = c.sim.average_end > 0.0 ? c.sim.average_end : c.sim.duration;
+  if (!(c.sim.average_start < end)) {
+    fail(where, {"sim.average_start", "sim.average_end", "sim.duration"},
+         fmt::format("sim.average_start = {} s must be before the end of the averaging window "
+                     "({} s)",
+                     format_real(c.sim.average_start), format_real(end)));
+  }
+  if (end > c.sim.duration) {
+    fail(where, {"sim.average_end", "sim.duration"},
+         fmt::format("sim.average_end = {} s exceeds sim.duration = {} s", format_real(end),
+                     format_real(c.sim.duration)));
+  }
+
+  // 6. Output interval and largest step within the run.
+  if (c.sim.output_dt > c.sim.duration) {
+    fail(where, {"sim.output_dt", "sim.duration"},
+         fmt::format("sim.output_dt = {} s exceeds sim.duration = {} s",
+                     format_real(c.sim.output_dt), format_real(c.sim.duration)));
+  }
+  if (c.sim.max_step > c.sim.duration) {
+    fail(where, {"sim.max_step", "sim.duration"},
+         fmt::format("sim.max_step = {} s exceeds sim.duration = {} s", format_real(c.sim.max_step),
+                     format_real(c.sim.duration)));
+  }
+
+  // 7. Irregular seas (MODEL.md §2, IEC TS 62600-2).
+  const auto whole = [&](std::string_view key, double v, double hi) {
+    if (v != std::floor(v) || v > hi) {
+      fail(where, {key},
+           fmt::format("{} = {} must be a whole number no larger than {}", key, format_real(v),
+                       format_real(hi)));
+    }
+  };
+  whole("wave.seed", c.wave.seed, 9007199254740992.0);  // 2^53: exact in a double
+  whole("wave.components", c.wave.components, 100000.0);
+  whole("wave.spectrum_row", c.wave.spectrum_row, 1e9);
+  if (c.wave.gamma < 1.0 || c.wave.gamma > 20.0) {
+    fail(where, {"wave.gamma"},
+         fmt::format("wave.gamma = {} must be in [1, 20]", format_real(c.wave.gamma)));
+  }
+  if (c.wave.f_max > 0.0 && !(c.wave.f_min < c.wave.f_max)) {
+    fail(where, {"wave.f_min", "wave.f_max"},
+         fmt::format("wave.f_min = {} Hz must be below wave.f_max = {} Hz",
+                     format_real(c.wave.f_min), format_real(c.wave.f_max)));
+  }
+  const std::string type_name =
+      lower(find_field("wave.type")->choices.at(static_cast<std::size_t>(c.wave.type)));
+  if (spectral) {
+    if (c.wave.tp > 0.0 && c.wave.te > 0.0) {
+      fail(where, {"wave.te", "wave.tp"},
+           fmt::format("give wave.tp or wave.te, not both (got wave.tp = {} s, wave.te = {} s): "
+                       "the other follows from the spectral shape",
+                       format_real(c.wave.tp), format_real(c.wave.te)));
+    }
+    if (!(c.wave.tp > 0.0) && !(c.wave.te > 0.0)) {
+      fail(where, {"wave.type", "wave.tp", "wave.te"},
+           fmt::format("wave.type = \"{}\" needs wave.tp or wave.te (> 0)", type_name));
+    }
+    const double gamma = c.wave.type == WaveType::pm ? 1.0 : c.wave.gamma;
+    const double tp = c.wave.tp > 0.0 ? c.wave.tp : c.wave.te / te_over_tp(gamma);
+    const double f_hi = c.wave.f_max > 0.0 ? c.wave.f_max : auto_f_max(1.0 / tp);
+    if (c.wave.f_min >= f_hi) {
+      fail(where, {"wave.f_min"},
+           fmt::format("wave.f_min = {} Hz must be below the highest frequency {} Hz",
+                       format_real(c.wave.f_min), format_real(f_hi)));
+    }
+    if (c.sim.dt > 0.1 / f_hi * (1.0 + kRel)) {
+      fail(where, {"sim.dt", "wave.f_max", "wave.tp", "wave.te"},
+           fmt::format("sim.dt = {} s is above a tenth of the shortest synthesised wave period "
+                       "({} s at {} Hz)",
+                       format_real(c.sim.dt), format_real(1.0 / f_hi), format_real(f_hi)));
+    }
+  }
+  if (c.wave.type == WaveType::spectrum && c.wave.spectrum_file.empty()) {
+    fail(where, {"wave.spectrum_file", "wave.type"},
+         "wave.type = \"spectrum\" needs wave.spectrum_file (an NDBC swden file)");
+  }
+  if (c.wave.type == WaveType::record && c.wave.record_file.empty()) {
+    fail(where, {"wave.record_file", "wave.type"},
+         "wave.type = \"record\" needs wave.record_file (a CSV of t, eta)");
+  }
+}
+
+}  // namespace wavebuoy
