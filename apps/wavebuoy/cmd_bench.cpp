@@ -77,10 +77,10 @@ void run_bench_command(const BenchCommandOptions& o) {
 
 void add_bench_command(CLI::App& app) {
   auto o = std::make_shared<BenchCommandOptions>();
-  auto* sub = app.add_subcommand(
-      "bench",
-      "Prototype bench (docs/model.md §7): the drivetrain on a platform z(t) = a sin(2 pi f t), chain "
-      "fixed to the floor; prints the summary");
+  auto* sub = app.add_subcommand("bench",
+                                 "Prototype bench (docs/model.md §7): the drivetrain on a platform "
+                                 "z(t) = a sin(2 pi f t), chain "
+                                 "fixed to the floor; prints the summary");
   o->config.add_to(*sub);
   sub->add_option("--amplitude", o->amplitude, "Platform amplitude a [m] (bench.amplitude)");
   sub->add_option("--frequency", o->frequency, "Platform frequency f [Hz] (bench.frequency)");

@@ -289,7 +289,8 @@ void BuoySystem::wave_row(double t) const {
   wave_t_ = t;
 }
 
-// docs/model.md §2 for the adaptive step from t: each component's sine and cosine of its phase there.
+// docs/model.md §2 for the adaptive step from t: each component's sine and cosine of its phase
+// there.
 void BuoySystem::prepare_step(double t) const {
   if (t == base_t_) return;
   const Sea& sea = p_.sea;

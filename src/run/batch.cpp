@@ -1,7 +1,8 @@
-// docs/model.md §5 (the paper's RK4) for four runs at once, across SIMD lanes. The lanes do exactly the
-// floating-point operations of BuoySystem's fast path (buoy_system.hpp: net_force, operator()) and
-// of Boost.Odeint's runge_kutta4_classic, in the same order, so every lane's result is bit-for-bit
-// the one simulate() gives; each run keeps its own discrete state, switching rules and observer.
+// docs/model.md §5 (the paper's RK4) for four runs at once, across SIMD lanes. The lanes do exactly
+// the floating-point operations of BuoySystem's fast path (buoy_system.hpp: net_force, operator())
+// and of Boost.Odeint's runge_kutta4_classic, in the same order, so every lane's result is
+// bit-for-bit the one simulate() gives; each run keeps its own discrete state, switching rules and
+// observer.
 #include "wavebuoy/run/batch.hpp"
 
 #include <algorithm>

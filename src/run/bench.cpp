@@ -200,8 +200,8 @@ std::string bench_summary_to_text(const Summary& s, const Config& c) {
   fmt::memory_buffer o;
   auto out = std::back_inserter(o);
   const char* scheme = s.scheme == "rk4" ? "fixed-step RK4" : "adaptive Dormand-Prince 5(4)";
-  fmt::format_to(out, "wavebuoy {} bench (docs/model.md §7) | {} | window {:g}-{:g} s", version_string,
-                 scheme, s.window_start_s, s.window_end_s);
+  fmt::format_to(out, "wavebuoy {} bench (docs/model.md §7) | {} | window {:g}-{:g} s",
+                 version_string, scheme, s.window_start_s, s.window_end_s);
   if (c.sim.scheme == Scheme::rk4) fmt::format_to(out, " | dt {:g} s", c.sim.dt);
   fmt::format_to(out,
                  "\nplatform a = {:g} m, f = {:g} Hz, rectifier {} | I = {:g} kg m^2, "
@@ -213,7 +213,8 @@ std::string bench_summary_to_text(const Summary& s, const Config& c) {
   detail::append_run_figures(o, s);
   fmt::format_to(out, "  time coupled / loaded      {:9.1f} % / {:.1f} %\n",
                  100.0 * s.coupled_fraction, 100.0 * s.loaded_fraction);
-  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n", s.energy.residual);
+  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n",
+                 s.energy.residual);
   detail::append_run_events(o, s);
   return fmt::to_string(o);
 }

@@ -162,9 +162,9 @@ void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, c
   s.rhs_evaluations = stats.rhs_evaluations;
 }
 
-// docs/model.md §5: runs `sys` from x over [0, duration] with the configured scheme, observed over the
-// averaging window [ws, we] (the time series in result.series if `record`), and fills the window
-// summary of result. Returns the observer for what a caller adds to the summary.
+// docs/model.md §5: runs `sys` from x over [0, duration] with the configured scheme, observed over
+// the averaging window [ws, we] (the time series in result.series if `record`), and fills the
+// window summary of result. Returns the observer for what a caller adds to the summary.
 template <class Idx, class System, class State>
 WindowObserver<System, State> run_observed(
     System& sys, State& x, const Config& config, double duration, double ws, double we,

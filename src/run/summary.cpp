@@ -170,7 +170,8 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                  100.0 * s.coupled_fraction, 100.0 * s.stuck_fraction);
   fmt::format_to(out, "  time loaded / sliding      {:9.1f} % / {:.1f} %\n",
                  100.0 * s.loaded_fraction, 100.0 * s.sliding_fraction);
-  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n", s.energy.residual);
+  fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n",
+                 s.energy.residual);
   fmt::format_to(out, "  static equilibrium         {:10.4f} m above still water\n",
                  s.z_equilibrium_m);
   fmt::format_to(out,

@@ -1,6 +1,6 @@
-// The prototype bench (docs/model.md §7): rectifier, relay policies, energy balance, the two schemes,
-// invariants of the clutch, the free spin-down, the tension-record input and the shape of the
-// paper's Figure 5.
+// The prototype bench (docs/model.md §7): rectifier, relay policies, energy balance, the two
+// schemes, invariants of the clutch, the free spin-down, the tension-record input and the shape of
+// the paper's Figure 5.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// Calibration against bench measurements (docs/model.md §7): experiment files, fit lists, recovery of
-// known parameters from data the model generated itself, and the identifiability warning.
+// Calibration against bench measurements (docs/model.md §7): experiment files, fit lists, recovery
+// of known parameters from data the model generated itself, and the identifiability warning.
 #include <gtest/gtest.h>
 
 #include <cmath>

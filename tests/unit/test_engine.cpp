@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -53,9 +54,15 @@ TEST(Engine, AHookStopsTheRunAndExceptionsAreRethrown) {
   EngineHooks stop_after_two;
   std::size_t chunks = 0;
   stop_after_two.on_chunk = [&](std::size_t, std::size_t) { return ++chunks < 2; };
+  // Each chunk takes a millisecond: the run stops long before the 100 chunks are done.
   EXPECT_FALSE(run_chunks(
-      400, 4, 2, [&](std::size_t, std::size_t) { ran.fetch_add(1); }, stop_after_two));
-  EXPECT_LT(ran.load(), 100u);
+      400, 4, 2,
+      [&](std::size_t, std::size_t) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        ran.fetch_add(1);
+      },
+      stop_after_two));
+  EXPECT_LT(ran.load(), 50u);
 
   EXPECT_THROW(run_chunks(40, 4, 2,
                           [](std::size_t first, std::size_t) {

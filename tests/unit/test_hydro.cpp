@@ -275,7 +275,8 @@ TEST(HydroFroudeKrylovDeep, MatchesQuadratureOfModelIntegral) {
 }
 
 TEST(HydroFroudeKrylovDeep, TinyWavenumberKeepsRelativeAccuracy) {
-  // k = 1e-6: docs/model.md's closed form G(z') has 1/k^2 terms that cancel; the library's must not.
+  // k = 1e-6: docs/model.md's closed form G(z') has 1/k^2 terms that cancel; the library's must
+  // not.
   for (const FkCase& c : fk_cases({1e-6})) {
     if (c.eta <= c.z - kR || c.eta_i == 0.0) continue;
     const double F = hydro::froude_krylov_deep(kRho, kG, kR, c.z, c.eta_i, c.eta, c.k);

@@ -1,6 +1,7 @@
-// Validation of the integrators on the full model (docs/model.md §5–§6): energy balance, convergence
-// of the paper's RK4 towards the event-located adaptive solution, and tolerance convergence of the
-// adaptive scheme, for Table 1, a load-threshold (sliding) case and a strong static-friction case.
+// Validation of the integrators on the full model (docs/model.md §5–§6): energy balance,
+// convergence of the paper's RK4 towards the event-located adaptive solution, and tolerance
+// convergence of the adaptive scheme, for Table 1, a load-threshold (sliding) case and a strong
+// static-friction case.
 #include <gtest/gtest.h>
 
 #include <cmath>

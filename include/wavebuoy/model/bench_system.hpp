@@ -1,6 +1,6 @@
-// The prototype bench (docs/model.md §7) as a hybrid system for integrate.hpp: the drivetrain of §4 on
-// a platform moving z(t) = a sin(2 pi f t) with the chain fixed to the floor. The platform motion
-// is prescribed, so the only dynamic state is the shaft speed (plus the integrals of §6).
+// The prototype bench (docs/model.md §7) as a hybrid system for integrate.hpp: the drivetrain of §4
+// on a platform moving z(t) = a sin(2 pi f t) with the chain fixed to the floor. The platform
+// motion is prescribed, so the only dynamic state is the shaft speed (plus the integrals of §6).
 //
 // Drive speed of the chain at the shaft: u(t) = G |z'| (rectifier "both": two reversed one-way
 // clutches) or G max(z', 0) ("single": up-stroke only). Modes (wavebuoy::Mode):

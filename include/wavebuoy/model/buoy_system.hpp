@@ -1,5 +1,5 @@
-// The buoy + drivetrain as a hybrid system (docs/model.md §4–§6): continuous state, right-hand side in
-// the current discrete state, guard functions whose sign change is a switching instant, and the
+// The buoy + drivetrain as a hybrid system (docs/model.md §4–§6): continuous state, right-hand side
+// in the current discrete state, guard functions whose sign change is a switching instant, and the
 // switching rules. The integrators (integrate.hpp) see only this interface, not the physics.
 #pragma once
 
@@ -17,10 +17,10 @@
 
 namespace wavebuoy {
 
-// Continuous state: buoy height and speed, shaft speed, and the integrals of docs/model.md §6 that are
-// integrated with the same accuracy as the motion (so that windowed means and the energy balance
-// are exact to the integration tolerance). Time spent per mode is exact from the event times and
-// is kept by the observer; merge losses happen at events and are kept by the system.
+// Continuous state: buoy height and speed, shaft speed, and the integrals of docs/model.md §6 that
+// are integrated with the same accuracy as the motion (so that windowed means and the energy
+// balance are exact to the integration tolerance). Time spent per mode is exact from the event
+// times and is kept by the observer; merge losses happen at events and are kept by the system.
 namespace sx {
 enum : std::size_t {
   z,          // buoy centre above still water [m]

@@ -7,8 +7,8 @@
 
 namespace wavebuoy {
 
-// Load relay policy (docs/model.md §4, §7): threshold = RPM >= L; threshold_upstroke = RPM >= L while
-// the platform moves up (the prototype's relay, bench mode only); always = load always on.
+// Load relay policy (docs/model.md §4, §7): threshold = RPM >= L; threshold_upstroke = RPM >= L
+// while the platform moves up (the prototype's relay, bench mode only); always = load always on.
 enum class LoadPolicy { threshold, threshold_upstroke, always };
 
 // Shaft-side constants of the power take-off.
@@ -52,8 +52,8 @@ inline double coupled_acceleration(const Drivetrain& d, double inv_coupled_mass,
   return (F - d.G * tau) * inv_coupled_mass;
 }
 
-// docs/model.md §4, coupled: clutch force T - T0 = G (I omega' + tau) = G (I G F + m tau) / (m + I G^2),
-// given 1 / (m + I G^2) as coupled_acceleration is.
+// docs/model.md §4, coupled: clutch force T - T0 = G (I omega' + tau) = G (I G F + m tau) / (m + I
+// G^2), given 1 / (m + I G^2) as coupled_acceleration is.
 inline double clutch_force(const Drivetrain& d, double m, double inv_coupled_mass, double F,
                            double tau) {
   return d.G * (d.inertia * d.G * F + m * tau) * inv_coupled_mass;
@@ -101,7 +101,8 @@ inline double generator_input_power(const Drivetrain& d, double c, double omega)
   return c * d.back_torque * omega * omega;
 }
 
-// docs/model.md §4, load control: relay on at RPM >= on_rpm, off below off_rpm (= on_rpm - hysteresis).
+// docs/model.md §4, load control: relay on at RPM >= on_rpm, off below off_rpm (= on_rpm -
+// hysteresis).
 struct LoadRelay {
   double on_rpm = 0.0;
   double off_rpm = 0.0;

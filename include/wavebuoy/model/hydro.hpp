@@ -1,6 +1,6 @@
-// Hydrodynamic forces on the heaving sphere (docs/model.md §3). Pure functions of the sphere's centre
-// height z above still water and the local free surface; s = eta - z is the surface above the
-// centre, clamped to [-R, R].
+// Hydrodynamic forces on the heaving sphere (docs/model.md §3). Pure functions of the sphere's
+// centre height z above still water and the local free surface; s = eta - z is the surface above
+// the centre, clamped to [-R, R].
 #pragma once
 
 #include <algorithm>

@@ -146,9 +146,9 @@ class PiStepAdjuster {
 
 }  // namespace detail
 
-// docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
-// stages and re-decided after each step. Marks are reported at the first step point at or after
-// each mark time.
+// docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the
+// four stages and re-decided after each step. Marks are reported at the first step point at or
+// after each mark time.
 namespace detail {
 
 // The fixed-step grid of docs/model.md §5: n steps of dt from t0, the last one landing on t1 (the
@@ -205,9 +205,9 @@ void after_fixed_step(System& sys, State& x, const FixedGrid& grid, std::size_t 
 
 }  // namespace detail
 
-// docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the four
-// stages and re-decided after each step. Marks are reported at the first step point at or after
-// each mark time.
+// docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the
+// four stages and re-decided after each step. Marks are reported at the first step point at or
+// after each mark time.
 template <class System, class State, class Observer>
 IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOptions& opt,
                                      Observer& obs) {

@@ -1,5 +1,5 @@
-// The discrete vocabulary of a run (docs/model.md §4, §5): drivetrain modes, switching events and the
-// sample an observer reads. A small header, so that the run and summary layers need not include
+// The discrete vocabulary of a run (docs/model.md §4, §5): drivetrain modes, switching events and
+// the sample an observer reads. A small header, so that the run and summary layers need not include
 // the inline hot path of the hybrid systems.
 #pragma once
 

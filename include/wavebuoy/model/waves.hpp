@@ -1,5 +1,5 @@
-// Incident waves at the buoy (docs/model.md §2): regular wave, finite-depth dispersion, start-up ramp,
-// and sums of components (the same machinery serves irregular seas).
+// Incident waves at the buoy (docs/model.md §2): regular wave, finite-depth dispersion, start-up
+// ramp, and sums of components (the same machinery serves irregular seas).
 #pragma once
 
 #include <cmath>
@@ -24,7 +24,8 @@ struct WaveComponent {
   double phase = 0.0;      // [rad]
 };
 
-// docs/model.md §2: ramp R(t) = 1/2 (1 - cos(pi t / t_ramp)) for t < t_ramp, 1 after; t_ramp <= 0: off.
+// docs/model.md §2: ramp R(t) = 1/2 (1 - cos(pi t / t_ramp)) for t < t_ramp, 1 after; t_ramp <= 0:
+// off.
 struct Ramp {
   double duration = 0.0;
   [[nodiscard]] double value(double t) const {
@@ -67,8 +68,8 @@ struct Sea {
 
 namespace detail {
 // sin(d) and cos(d) for |d| <= 1/2 by their Taylor series to d^15 and d^16 (truncation below
-// 5e-20 relative), in Estrin's scheme (docs/model.md §2: the wave within an adaptive step is a rotation
-// of its phase at the step's start by d).
+// 5e-20 relative), in Estrin's scheme (docs/model.md §2: the wave within an adaptive step is a
+// rotation of its phase at the step's start by d).
 struct SinCos {
   double s, c;
 };

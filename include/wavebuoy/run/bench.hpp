@@ -1,5 +1,5 @@
-// The prototype bench (docs/model.md §7): the mechanism on a motion platform z(t) = a sin(2 pi f t),
-// chain fixed to the floor, no hydrodynamics. The platform motion is prescribed, so the only
+// The prototype bench (docs/model.md §7): the mechanism on a motion platform z(t) = a sin(2 pi f
+// t), chain fixed to the floor, no hydrodynamics. The platform motion is prescribed, so the only
 // dynamics is the shaft's; the cable tension is an output (what the strain gauge measured).
 #pragma once
 

@@ -16,8 +16,8 @@
 
 namespace wavebuoy {
 
-// docs/model.md §1, §4: the drivetrain constants and the load relay of a configuration (buoy and bench
-// alike).
+// docs/model.md §1, §4: the drivetrain constants and the load relay of a configuration (buoy and
+// bench alike).
 Drivetrain drivetrain_params(const Config& config);
 LoadRelay relay_params(const Config& config);
 

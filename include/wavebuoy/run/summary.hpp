@@ -1,6 +1,6 @@
-// The summary of a run (docs/model.md §6, §9) and its one field list: every scalar output is named once,
-// in summary_outputs(), which the JSON writers, the sweep's columns, the optimizers' objectives
-// and constraints and the Python package all read.
+// The summary of a run (docs/model.md §6, §9) and its one field list: every scalar output is named
+// once, in summary_outputs(), which the JSON writers, the sweep's columns, the optimizers'
+// objectives and constraints and the Python package all read.
 #pragma once
 
 #include <array>

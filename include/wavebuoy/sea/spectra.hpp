@@ -1,5 +1,5 @@
-// Irregular seas (docs/model.md §2): the wave spectra of IEC TS 62600-2 (the conventions of MHKiT and
-// WEC-Sim), spectral moments, random-phase synthesis of wave components, and components from a
+// Irregular seas (docs/model.md §2): the wave spectra of IEC TS 62600-2 (the conventions of MHKiT
+// and WEC-Sim), spectral moments, random-phase synthesis of wave components, and components from a
 // measured spectrum or a measured elevation record.
 #pragma once
 
