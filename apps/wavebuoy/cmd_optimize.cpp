@@ -44,9 +44,11 @@ void run_site_optimize(const OptimizeCommandOptions& o) {
   const PeriodSource period = parse_period_source(o.period);
   const ScatterTable site = read_site(o.ndbc, base, period);
   std::vector<DesignParameter> params;
-  for (const auto& p : o.params) params.push_back(parse_parameter(p));
+  for (const auto& p : o.params) params.push_back(parse_parameter(p, "--param"));
   std::vector<Constraint> constraints;
-  for (const auto& c : o.constraints) constraints.push_back(parse_constraint(c, site_outputs()));
+  for (const auto& c : o.constraints) {
+    constraints.push_back(parse_constraint(c, site_outputs(), "--constraint"));
+  }
   SiteOptimizeOptions so;
   so.run = o.run;
   so.aep.seeds = o.aep_seeds;

@@ -614,7 +614,9 @@ void define_module(py::module_& m) {
           py::arg("key"), py::arg("value"), py::arg("origin"),
           "Set one dotted key to a Python value; `origin` names it in messages.")
       .def("apply_override", &ConfigBuilder::apply_override, py::arg("assignment"),
-           "A `--set` assignment 'section.key=value' (value as TOML or a bare word).")
+           py::arg("label") = "set",
+           "An assignment 'section.key=value' (value as TOML or a bare word), located at "
+           "'LABEL section.key=value' in messages.")
       .def("build", &ConfigBuilder::build,
            "Cross-key validation, then the effective configuration.")
       .def(

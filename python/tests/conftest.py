@@ -4,6 +4,9 @@ import json
 import os
 import struct
 import subprocess
+import sys
+import threading
+import time
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -60,3 +63,38 @@ def svg_root(path):
     assert root.tag.endswith("svg"), root.tag
     assert (root.get("width") and root.get("height")) or root.get("viewBox")
     return root
+
+
+@pytest.fixture(scope="session")
+def ticks_during():
+    """ticks_during(call) -> (result of call(), ticks of a counter thread while it ran).
+
+    With a long switch interval the GIL changes hands only where a thread gives it up: the counter
+    thread (sleep(0) after each tick) can only tick while the main thread is inside a call that
+    released the GIL, so ticks > 0 shows that it did."""
+
+    def run(call):
+        ticks = []
+        done = threading.Event()
+
+        def count():
+            while not done.is_set():
+                ticks.append(1)
+                time.sleep(0)
+
+        interval = sys.getswitchinterval()
+        sys.setswitchinterval(5.0)
+        counter = threading.Thread(target=count)
+        try:
+            counter.start()
+            time.sleep(0.01)
+            before = len(ticks)
+            result = call()
+            during = len(ticks) - before
+        finally:
+            done.set()
+            counter.join()
+            sys.setswitchinterval(interval)
+        return result, during
+
+    return run

@@ -2,9 +2,6 @@
 
 import json
 import os
-import sys
-import threading
-import time
 
 import numpy as np
 import pytest
@@ -56,33 +53,11 @@ def test_site_optimize_equals_the_cli(cli_json, source_dir, tmp_path):
         got["objective"]["value"] / regular - 1.0)
 
 
-def test_site_optimize_releases_the_gil(source_dir):
-    # As test_threads.py: with a long switch interval the counter thread can only tick while the
-    # main thread is inside a call that released the GIL.
+def test_site_optimize_releases_the_gil(source_dir, ticks_during):
     site = os.path.join(source_dir, "tests", "data", "ndbc", "41009h2021.txt")
-    ticks = []
-    done = threading.Event()
-
-    def count():
-        while not done.is_set():
-            ticks.append(1)
-            time.sleep(0)
-
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(5.0)
-    counter = threading.Thread(target=count)
-    try:
-        counter.start()
-        time.sleep(0.01)
-        before = len(ticks)
-        r = wavebuoy.optimize("control.threshold_rpm=0:200", objective="aep", ndbc=site,
-                              max_evaluations=2, aep_duration=10, sim__scheme="rk4",
-                              sim__duration=10)
-        during = len(ticks) - before
-    finally:
-        done.set()
-        counter.join()
-        sys.setswitchinterval(interval)
+    r, during = ticks_during(lambda: wavebuoy.optimize(
+        "control.threshold_rpm=0:200", objective="aep", ndbc=site, max_evaluations=2,
+        aep_duration=10, sim__scheme="rk4", sim__duration=10))
     assert r["stages"][0]["name"] == "start"
     assert during > 0
 

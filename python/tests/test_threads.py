@@ -1,9 +1,6 @@
 """Runs release the GIL: threads give exactly the sequential results (no timing asserted here;
 bench/python_threads.py measures the speed-up)."""
 
-import sys
-import threading
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -27,31 +24,8 @@ def test_threads_give_the_sequential_results():
             np.testing.assert_array_equal(a.timeseries[name], b.timeseries[name])
 
 
-def test_the_gil_is_released_during_a_run():
-    # With a long switch interval, the GIL changes hands only where a thread gives it up: the
-    # counter thread (sleep(0) after each tick) can only tick while the main thread is inside a
-    # run that released the GIL.
-    ticks = []
-    done = threading.Event()
-
-    def count():
-        while not done.is_set():
-            ticks.append(1)
-            time.sleep(0)
-
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(5.0)
-    counter = threading.Thread(target=count)
-    try:
-        counter.start()
-        time.sleep(0.01)
-        before = len(ticks)
-        wavebuoy.simulate(sim__duration=3000, timeseries=False)
-        during = len(ticks) - before
-    finally:
-        done.set()
-        counter.join()
-        sys.setswitchinterval(interval)
+def test_the_gil_is_released_during_a_run(ticks_during):
+    _, during = ticks_during(lambda: wavebuoy.simulate(sim__duration=3000, timeseries=False))
     assert during > 0
 
 

@@ -238,7 +238,7 @@ void set_json_key(Config& config, WhereMap& where, const std::string& dotted,
 Value parse_value_text(const std::string& text) {
   try {
     const std::string doc = "v = " + text + "\n";
-    const toml::table table = toml::parse(std::string_view{doc}, std::string_view{"--set"});
+    const toml::table table = toml::parse(std::string_view{doc}, std::string_view{"value"});
     if (table.size() == 1) {
       if (const toml::node* node = table.get("v")) return from_toml(*node);
     }
@@ -326,8 +326,8 @@ void ConfigBuilder::load_json(const nlohmann::json& object, const std::string& o
   where_ = std::move(next_where);
 }
 
-void ConfigBuilder::apply_override(std::string_view assignment) {
-  apply_assignment(assignment, plain_location("--set " + std::string(assignment)));
+void ConfigBuilder::apply_override(std::string_view assignment, std::string_view label) {
+  apply_assignment(assignment, plain_location(std::string(label) + " " + std::string(assignment)));
 }
 
 void ConfigBuilder::apply_assignment(std::string_view assignment, const SourceLocation& loc) {

@@ -301,7 +301,7 @@ void BenchSystem::after_fixed_step_record(double t, State& x) {
   redecide_load(t, x);
 }
 
-BenchSystem::Probe BenchSystem::probe(double t, const State& x) const {
+Probe BenchSystem::probe(double t, const State& x) const {
   Probe p;
   p.load = load_c();
   p.omega = omega_now(t, x);

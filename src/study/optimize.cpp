@@ -45,7 +45,7 @@ OptimizeResult run_grid(const SimulationProblem& problem, const OptimizeOptions&
   Grid grid;
   for (const auto& p : problem.parameters()) {
     if (!(p.step > 0.0)) {
-      throw ConfigError(SourceLocation{"param " + p.spec}, p.key,
+      throw ConfigError(SourceLocation{p.origin.empty() ? p.spec : p.origin}, p.key,
                         "the grid method needs a step: KEY=LO:HI:STEP");
     }
     grid.axes.push_back(Axis::range(p.key, p.lower, p.upper, p.step, p.spec));

@@ -85,7 +85,8 @@ DesignEvaluator simulate_evaluator() {
 DesignParameter parse_parameter(std::string_view spec, std::string_view label) {
   DesignParameter p;
   p.spec = std::string(spec);
-  const SourceLocation where{fmt::format("{} {}", label, p.spec)};
+  p.origin = fmt::format("{} {}", label, p.spec);
+  const SourceLocation where{p.origin};
   const std::size_t eq = spec.find('=');
   if (eq == std::string_view::npos) throw ConfigError(where, "", "expected KEY=LO:HI[:STEP]");
   p.key = std::string(trim(spec.substr(0, eq)));

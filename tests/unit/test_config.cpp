@@ -650,7 +650,7 @@ TEST(ConfigOverride, ValidForms) {
   ConfigBuilder b;
   b.apply_override("pto.gear_ratio=2.2");
   EXPECT_EQ(b.current().pto.gear_ratio, 2.2);
-  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "--set pto.gear_ratio=2.2");
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "set pto.gear_ratio=2.2");
 
   b.apply_override("control.threshold_rpm=190");
   EXPECT_EQ(b.current().control.threshold_rpm, 190.0);
@@ -683,13 +683,13 @@ TEST(ConfigOverride, BadForms) {
   EXPECT_TRUE(contains(override_error("=2").what(), "missing key"));
   EXPECT_TRUE(contains(override_error("pto.gear_ratio=").what(), "pto.gear_ratio has no value"));
   EXPECT_EQ(std::string(override_error("pto.gear_ratio=two").what()),
-            "--set pto.gear_ratio=two: pto.gear_ratio must be a number (got \"two\")");
+            "set pto.gear_ratio=two: pto.gear_ratio must be a number (got \"two\")");
   EXPECT_EQ(std::string(override_error("sim.scheme=rk45").what()),
-            "--set sim.scheme=rk45: sim.scheme must be one of rk4, adaptive (got \"rk45\")");
+            "set sim.scheme=rk45: sim.scheme must be one of rk4, adaptive (got \"rk45\")");
   EXPECT_TRUE(contains(override_error("sim.scheme=\"rk45\"").what(),
                        "must be one of rk4, adaptive (got \"rk45\")"));
   EXPECT_EQ(std::string(override_error("pto.gear_ratoi=2").what()),
-            "--set pto.gear_ratoi=2: unknown key 'pto.gear_ratoi' (did you mean "
+            "set pto.gear_ratoi=2: unknown key 'pto.gear_ratoi' (did you mean "
             "'pto.gear_ratio'?)");
   EXPECT_TRUE(contains(override_error("gear_ratio=2").what(), "did you mean 'pto.gear_ratio'?"));
   EXPECT_TRUE(contains(override_error("hydro.froude_krylov=1").what(),
@@ -697,7 +697,7 @@ TEST(ConfigOverride, BadForms) {
   EXPECT_TRUE(contains(override_error("hydro.froude_krylov=yes").what(),
                        "must be true or false (got \"yes\")"));
   EXPECT_EQ(std::string(override_error("pto.gear_ratio=-1").what()),
-            "--set pto.gear_ratio=-1: pto.gear_ratio must be > 0 (got -1)");
+            "set pto.gear_ratio=-1: pto.gear_ratio must be > 0 (got -1)");
   EXPECT_TRUE(contains(override_error("pto.gear_ratio=1 2").what(), "must be a number"));
   EXPECT_TRUE(contains(override_error("pto.gear_ratio=1\nsim.dt = 2").what(), "must be a number"));
   EXPECT_TRUE(contains(override_error("sim.scheme=true").what(), "(got boolean true)"));
@@ -729,7 +729,7 @@ TEST(ConfigOverride, LaterLayersOverrideEarlier) {
   const Config c = b.build();
   EXPECT_EQ(c.pto.gear_ratio, 4.0);
   EXPECT_EQ(c.sim.scheme, Scheme::rk4);
-  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "--set pto.gear_ratio=4");
+  EXPECT_EQ(b.location_of("pto.gear_ratio").str(), "set pto.gear_ratio=4");
 
   // A validation error located at the override that caused it.
   b.apply_override("sim.dt=1");
@@ -737,7 +737,7 @@ TEST(ConfigOverride, LaterLayersOverrideEarlier) {
     (void)b.build();
     FAIL() << "no ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("--set sim.dt=1: sim.dt = 1 s is above", 0), 0U)
+    EXPECT_EQ(std::string(e.what()).rfind("set sim.dt=1: sim.dt = 1 s is above", 0), 0U)
         << e.what();
   }
 }

@@ -159,8 +159,8 @@ class ConfigBuilder {
   // Loads a nested JSON object with the same structure as the TOML file (Python dict configs).
   void load_json(const nlohmann::json& object, const std::string& origin);
   // "section.key=value"; value is TOML (2.2, true, "rk4") or a bare word for choice keys (rk4);
-  // located at "--set section.key=value".
-  void apply_override(std::string_view assignment);
+  // located at "LABEL section.key=value" (the program's layering passes "--set").
+  void apply_override(std::string_view assignment, std::string_view label = "set");
   // The same, recording `where` as its location.
   void apply_assignment(std::string_view assignment, const SourceLocation& where);
   // Sets one key from TOML-ish text, recording `where` as its location.

@@ -101,9 +101,6 @@ class BenchSystem : public DiscreteState {
     if (!ok) fail_check(t, x);
   }
 
-  struct Probe {
-    double tension = 0.0, omega = 0.0, load = 0.0;
-  };
   [[nodiscard]] Probe probe(double t, const State& x) const;
   [[nodiscard]] Sample sample(double t, const State& x) const;
 

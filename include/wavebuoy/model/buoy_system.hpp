@@ -114,10 +114,6 @@ class BuoySystem : public DiscreteState {
     if (!ok) fail_check(t, x);
   }
 
-  // Cable tension and shaft speed at a point (what the observers track for peaks).
-  struct Probe {
-    double tension = 0.0, omega = 0.0, load = 0.0;
-  };
   [[nodiscard]] Probe probe(double t, const State& x) const;
   [[nodiscard]] Sample sample(double t, const State& x) const;
 
@@ -302,7 +298,7 @@ inline double BuoySystem::sliding_fraction(double t, const State& x) const {
   return sliding_load_fraction(p_.drive, net_force(t, x[sx::z], x[sx::v]), omega_L_);
 }
 
-inline BuoySystem::Probe BuoySystem::probe(double t, const State& x) const {
+inline Probe BuoySystem::probe(double t, const State& x) const {
   const Drivetrain& d = p_.drive;
   Probe p;
   p.omega = x[sx::w];

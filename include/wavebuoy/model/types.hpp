@@ -39,6 +39,12 @@ struct Sample {
   Mode mode = Mode::stuck;
 };
 
+// Cable tension, shaft speed and load fraction at a point of a run (what the observers track for
+// peaks and means), as every hybrid system of the model reports it.
+struct Probe {
+  double tension = 0.0, omega = 0.0, load = 0.0;
+};
+
 // The discrete state every hybrid system of the model keeps (docs/model.md §4, §5): the drivetrain
 // mode, the load relay, the kinetic energy lost at switching instants, and the count of each
 // kind of event. The buoy and the bench systems derive from it.

@@ -45,6 +45,7 @@ struct DesignParameter {
   double lower = 0.0, upper = 0.0;
   double step = 0.0;  // 0: none given
   std::string spec;
+  std::string origin;  // where it was given, for messages: "--param pto.inertia=0.05:0.5"
 };
 DesignParameter parse_parameter(std::string_view spec, std::string_view label = "param");
 
