@@ -1,7 +1,17 @@
 #include "cli_common.hpp"
 
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <utility>
+
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/io/files.hpp"
 
 namespace wavebuoy::cli {
 
@@ -13,6 +23,53 @@ ConfigSetting set_assignment(const std::string& assignment) {
 }
 
 }  // namespace
+
+void check_output(const std::string& flag, const std::string& path, OutputKind kind) {
+  if (path.empty()) return;
+  namespace fs = std::filesystem;
+  if (kind == OutputKind::plot) {
+    const std::string ext = fs::path(path).extension().string();
+    if (ext != ".png" && ext != ".svg") {
+      throw ConfigError(SourceLocation{flag + " " + path}, "",
+                        "the plot file must end in .png or .svg");
+    }
+  }
+  try {
+    if (kind != OutputKind::folder) {
+      check_output_file(path);
+      return;
+    }
+    // A folder: an existing one must be writable; a missing one is created under the nearest
+    // existing ancestor, which must be a writable folder.
+    fs::path p = fs::path(path).lexically_normal();
+    for (;;) {
+      struct stat st {};
+      if (::stat(p.c_str(), &st) == 0) {
+        if (!S_ISDIR(st.st_mode)) {
+          throw IoError(
+              fmt::format("cannot create the folder '{}': '{}' is not a folder", path, p.string()));
+        }
+        if (::access(p.c_str(), W_OK | X_OK) != 0) {
+          throw IoError(fmt::format("cannot write in '{}': '{}': {}", path, p.string(),
+                                    std::strerror(errno)));
+        }
+        return;
+      }
+      if (errno != ENOENT && errno != ENOTDIR) {
+        throw IoError(
+            fmt::format("cannot write in '{}': '{}': {}", path, p.string(), std::strerror(errno)));
+      }
+      const fs::path parent = p.parent_path();
+      if (p == "." || parent == p) {
+        throw IoError(
+            fmt::format("cannot create the folder '{}': '{}' does not exist", path, p.string()));
+      }
+      p = parent.empty() ? fs::path(".") : parent;
+    }
+  } catch (const IoError& e) {
+    throw IoError(flag + ": " + e.what());
+  }
+}
 
 void add_shortcut(std::vector<ConfigSetting>& settings, const std::optional<std::string>& value,
                   const char* key, const char* flag) {

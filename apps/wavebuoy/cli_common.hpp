@@ -34,6 +34,20 @@ struct ConfigOptions {
   [[nodiscard]] ConfigBuilder builder(std::vector<ConfigSetting> extra_shortcuts = {}) const;
 };
 
+// What an output option names.
+enum class OutputKind {
+  file,    // a file written by write_file_atomic
+  plot,    // a figure: a file ending in .png or .svg
+  folder,  // a folder, created if missing (study paper --out-dir)
+};
+// Checks an output option before anything runs, so that no command computes (or writes its other
+// files) and then fails on a bad output: a plot's extension (ConfigError, exit 2), then that the
+// path can be written (io's check_output_file: not a directory, the folder exists and is
+// writable; IoError naming the option, exit 4). Every command calls it for every output option,
+// with each file derived from it (a sweep's journal and manifest). Nothing when `path` is empty.
+void check_output(const std::string& flag, const std::string& path,
+                  OutputKind kind = OutputKind::file);
+
 // A shortcut flag as a layer setting: `key` set from the flag's value, located at "FLAG VALUE"
 // (e.g. "--dt 0.01"); nothing when the flag was not given.
 void add_shortcut(std::vector<ConfigSetting>& settings, const std::optional<std::string>& value,

@@ -36,6 +36,8 @@ struct BenchCommandOptions {
 };
 
 void run_bench_command(const BenchCommandOptions& o) {
+  check_output("--timeseries", o.timeseries);
+  check_output("--plot", o.plot, OutputKind::plot);
   std::vector<ConfigSetting> shortcuts;
   add_shortcut(shortcuts, o.amplitude, "bench.amplitude", "--amplitude");
   add_shortcut(shortcuts, o.frequency, "bench.frequency", "--frequency");

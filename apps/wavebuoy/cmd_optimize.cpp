@@ -74,6 +74,7 @@ struct ParetoCommandOptions {
 };
 
 void run_optimize_command(const OptimizeCommandOptions& o) {
+  check_output("--history", o.history);
   if (o.objective == "aep") {
     run_site_optimize(o);
     return;
@@ -130,6 +131,8 @@ void plot_pareto(const ParetoResult& r, const SimulationProblem& problem, const 
 }
 
 void run_pareto_command(const ParetoCommandOptions& o) {
+  check_output("--out", o.out);
+  check_output("--plot", o.plot, OutputKind::plot);
   ParetoOptions run = o.run;
   for (const auto& spec : o.objectives) {
     run.objectives.push_back(parse_objective(spec, {}, "--objective"));

@@ -23,6 +23,8 @@ struct SimulateOptions {
 };
 
 void run_simulate(const SimulateOptions& o) {
+  check_output("--timeseries", o.timeseries);
+  check_output("--plot", o.plot, OutputKind::plot);
   const Config cfg = o.config.build();
   RunOptions options;
   options.record_timeseries = !o.timeseries.empty() || !o.plot.empty();
@@ -50,6 +52,7 @@ struct ConfigCommandOptions {
 };
 
 void run_config(const ConfigCommandOptions& o) {
+  check_output("--out", o.out);
   const std::string text = config_to_toml(o.config.build(), !o.plain);
   if (o.out.empty()) {
     std::cout << text;

@@ -74,6 +74,7 @@ class StageProgress {
 };
 
 void run_study_command(const StudyCommandOptions& o) {
+  check_output("--out-dir", o.out_dir, OutputKind::folder);
   const Config base = o.config.build();
   PaperStudyOptions so;
   so.out_dir = o.out_dir;

@@ -70,14 +70,11 @@ std::string key_label(const std::string& key) {
   return spec == nullptr || spec->unit.empty() ? key : key + " [" + spec->unit + "]";
 }
 
-// Checks --plot before anything runs: extension, 1-D or 2-D grid, known --plot-y columns.
+// Checks --plot before anything runs: the file (check_output), 1-D or 2-D grid, known --plot-y
+// columns.
 void check_plot_options(const SweepCommandOptions& o, const Grid& grid) {
   if (o.plot.empty()) return;
-  const std::string ext = o.plot.size() >= 4 ? o.plot.substr(o.plot.size() - 4) : "";
-  if (ext != ".png" && ext != ".svg") {
-    throw ConfigError(SourceLocation{"--plot " + o.plot}, "",
-                      "the plot file must end in .png or .svg");
-  }
+  check_output("--plot", o.plot, OutputKind::plot);
   if (grid.axes.size() > 2) {
     throw ConfigError(
         SourceLocation{"--plot " + o.plot}, "",
@@ -154,6 +151,7 @@ void run_sweep_command(const SweepCommandOptions& o) {
   Grid grid;
   for (const auto& spec : o.vary) grid.axes.push_back(parse_axis(spec, "--vary"));
   if (o.out.empty()) throw ConfigError(SourceLocation{"--out"}, "", "no output file");
+  for (const char* suffix : {"", ".partial", ".json"}) check_output("--out", o.out + suffix);
   check_plot_options(o, grid);
   const Config base = o.config.build();
   SweepOptions options;

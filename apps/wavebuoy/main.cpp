@@ -3,6 +3,9 @@
 // 4 file error, 130 interrupted, 1 anything else).
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <string>
 
@@ -37,6 +40,23 @@ int fail(int code, const std::string& message) {
   return code;
 }
 
+// Everything a command printed has reached standard output: std::cout and the C stdout (which
+// fmt::print writes to) flushed, and neither saw a write error. Throws IoError otherwise, so that
+// a full disk or a closed pipe is exit 4, not a silent exit 0.
+void finish_stdout() {
+  errno = 0;
+  std::cout.flush();
+  const bool cout_failed = std::cout.fail();
+  int err = errno;
+  if (std::fflush(stdout) != 0) err = errno;
+  if (cout_failed || std::ferror(stdout) != 0) {
+    std::clearerr(stdout);
+    std::cout.clear();
+    throw wavebuoy::IoError(std::string("cannot write to standard output: ") +
+                            (err != 0 ? std::strerror(err) : "write error"));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,13 +75,16 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_study_command(app);
   wavebuoy::cli::add_matrix_commands(app);
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+      app.exit(e);
+    }
+    finish_stdout();
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return bad_input;

@@ -1,14 +1,18 @@
 // gnuplot figures: the data and the script go to temporary files, gnuplot draws into a temporary
-// image in the target folder, which is renamed into place only when gnuplot succeeded.
+// image, which goes to the target through write_file_atomic only when gnuplot succeeded.
 #include "plot.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/io.hpp"
@@ -47,10 +51,26 @@ std::string gnuplot_text(const std::string& s) {
   return out + "\"";
 }
 
-// Runs `script` (which reads DATA and writes OUT) through gnuplot.
+// Every occurrence of `from` in `s` replaced by `to`.
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t k = s.find(from); k != std::string::npos; k = s.find(from, k + to.size())) {
+    s.replace(k, from.size(), to);
+  }
+  return s;
+}
+
+// Runs `script` (which reads DATA and writes OUT) through gnuplot. The data, the script and the
+// image are temporaries of one name in the system's temporary folder ("wavebuoy-plot.tmp.<pid>.
+// <n>.*", removed on every exit, and those of killed processes by the next plot); the image then
+// goes to `path` through write_file_atomic like every other output (so a device or FIFO is
+// written in place and a directory refused).
 void run_gnuplot(const std::string& data, const std::string& script_body, const std::string& path) {
   const std::string terminal = terminal_for(path);
-  const std::string stem = fmt::format("{}.tmp.{}", path, static_cast<long>(::getpid()));
+  std::error_code ec;
+  const fs::path tmp_dir = fs::temp_directory_path(ec);
+  const std::string base = ((ec ? fs::path("/tmp") : tmp_dir) / "wavebuoy-plot").string();
+  remove_stale_temporaries(base);
+  const std::string stem = temporary_name(base);
   const std::string data_file = stem + ".dat", script_file = stem + ".gp";
   const std::string image = stem + fs::path(path).extension().string();
   struct Cleanup {
@@ -59,11 +79,19 @@ void run_gnuplot(const std::string& data, const std::string& script_body, const 
       for (const auto& f : files) std::remove(f.c_str());
     }
   } cleanup{{data_file, script_file, image}};
-  write_file_atomic(data_file, data);
   const std::string script =
       fmt::format("set terminal {}\nset output {}\nDATA = {}\n{}\nunset output\n", terminal,
                   gnuplot_quote(image), gnuplot_quote(data_file), script_body);
-  write_file_atomic(script_file, script);
+  for (const auto& [file, text] :
+       {std::pair{&data_file, &data}, std::pair{&script_file, &script}}) {
+    std::FILE* f = std::fopen(file->c_str(), "wb");
+    bool ok = f != nullptr && std::fwrite(text->data(), 1, text->size(), f) == text->size();
+    if (f != nullptr) ok = std::fclose(f) == 0 && ok;
+    if (!ok) {
+      throw IoError(fmt::format("cannot draw '{}': cannot write in the temporary folder '{}': {}",
+                                path, fs::path(base).parent_path().string(), std::strerror(errno)));
+    }
+  }
   const std::string cmd = "gnuplot " + gnuplot_quote(script_file) + " 2>&1";
   std::FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) throw IoError("cannot run gnuplot (install the gnuplot-nox package)");
@@ -71,13 +99,20 @@ void run_gnuplot(const std::string& data, const std::string& script_body, const 
   char buf[512];
   while (std::fgets(buf, sizeof buf, pipe) != nullptr) output += buf;
   const int status = ::pclose(pipe);
-  if (status != 0 || !fs::exists(image) || fs::file_size(image) == 0) {
+  if (status != 0 || !fs::exists(image, ec) || fs::file_size(image, ec) == 0) {
+    // gnuplot's messages name the user's figure, not the temporaries.
+    output = replace_all(replace_all(replace_all(output, image, path), data_file, "DATA"),
+                         script_file, "the plot script");
     throw IoError(fmt::format("gnuplot failed to draw '{}'{}{}", path, output.empty() ? "" : ": ",
                               output.empty() ? "" : output));
   }
-  std::error_code ec;
-  fs::rename(image, path, ec);
-  if (ec) throw IoError(fmt::format("cannot write '{}': {}", path, ec.message()));
+  std::string bytes;
+  try {
+    bytes = read_file(image);
+  } catch (const IoError&) {
+    throw IoError(fmt::format("cannot draw '{}': gnuplot's image cannot be read back", path));
+  }
+  write_file_atomic(path, bytes);
 }
 
 void plot_simulation(const TimeSeries& s, const std::string& path, const std::string& title) {

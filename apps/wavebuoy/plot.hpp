@@ -10,8 +10,9 @@
 namespace wavebuoy::cli {
 
 // Draws `data` (whitespace-separated columns) with the gnuplot commands `script_body`, which read
-// the data file as DATA, into `path` (.png or .svg, 1200x900). Atomic: the image is renamed into
-// place only when gnuplot succeeded. Throws ConfigError for a bad extension, IoError otherwise.
+// the data file as DATA, into `path` (.png or .svg, 1200x900). The image goes to `path` through
+// write_file_atomic only when gnuplot succeeded. Throws ConfigError for a bad extension, IoError
+// otherwise.
 void run_gnuplot(const std::string& data, const std::string& script_body, const std::string& path);
 // A string as a gnuplot single-quoted literal.
 std::string gnuplot_quote(const std::string& s);

@@ -1,12 +1,17 @@
 // Atomic file output and CSV formatting.
 #include "wavebuoy/io/io.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -17,17 +22,139 @@
 namespace wavebuoy {
 
 namespace {
-std::string errno_text() {
-  return std::strerror(errno);
+
+namespace fs = std::filesystem;
+
+std::string errno_text(int err = errno) {
+  return std::strerror(err);
 }
+
+// Where and how write_file_atomic writes `path`.
+struct OutputTarget {
+  std::string file;  // the file renamed over (a symlink's target), or the path written in place
+  bool in_place = false;
+};
+
+// A device, FIFO or socket, and anything under /dev or /proc (/dev/stdout is a symlink to the
+// process's own descriptor, which may be a regular file the shell opened), is written in place;
+// a directory is refused; a regular file is replaced through its symlinks, if any.
+OutputTarget output_target(const std::string& path) {
+  if (path.empty()) throw IoError("cannot write: empty output path");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    if (err == ENOENT) return {path, false};  // a new file (or a dangling symlink: replaced)
+    throw IoError(fmt::format("cannot write '{}': {}", path, errno_text(err)));
+  }
+  if (S_ISDIR(st.st_mode)) throw IoError(fmt::format("cannot write '{}': it is a directory", path));
+  std::error_code ec;
+  const std::string absolute = fs::absolute(path, ec).lexically_normal().string();
+  const bool system_file =
+      !ec && (absolute.rfind("/dev/", 0) == 0 || absolute.rfind("/proc/", 0) == 0);
+  if (!S_ISREG(st.st_mode) || system_file) return {path, true};
+  struct stat lst {};
+  if (::lstat(path.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
+    const fs::path real = fs::canonical(path, ec);
+    if (!ec) return {real.string(), false};
+  }
+  return {path, false};
+}
+
+// Opens and writes (appending: a device or FIFO has no length, and a regular file reached
+// through /dev/stdout keeps what the shell put there); no temporary, no rename, no fsync.
+void write_in_place(const std::string& path, std::string_view content) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? errno_text() : std::string("nothing written");
+      ::close(fd);
+      throw IoError(fmt::format("cannot write '{}': {}", path, why));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 && errno != EINTR) {
+    throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
+  }
+}
+
+// The folder a new file `file` goes in.
+fs::path folder_of(const std::string& file) {
+  const fs::path folder = fs::path(file).parent_path();
+  return folder.empty() ? fs::path(".") : folder;
+}
+
 }  // namespace
 
-void write_file_atomic(const std::string& path, std::string_view content) {
+std::string temporary_name(const std::string& path) {
   static std::atomic<unsigned> counter{0};
-  if (path.empty()) throw IoError("cannot write: empty output path");
-  const std::filesystem::path target(path);
-  const std::string tmp =
-      fmt::format("{}.tmp.{}.{}", path, static_cast<long>(::getpid()), counter.fetch_add(1));
+  return fmt::format("{}.tmp.{}.{}", path, static_cast<long>(::getpid()), counter.fetch_add(1));
+}
+
+std::size_t remove_stale_temporaries(const std::string& path, bool all_others) {
+  if (path.empty()) return 0;
+  const std::string prefix = fs::path(path).filename().string() + ".tmp.";
+  const long self = static_cast<long>(::getpid());
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(folder_of(path), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    // "<pid>." then anything: the pid of the process that made it.
+    std::size_t k = prefix.size();
+    long pid = 0;
+    while (k < name.size() && k - prefix.size() < 9 && name[k] >= '0' && name[k] <= '9') {
+      pid = pid * 10 + (name[k++] - '0');
+    }
+    if (k == prefix.size() || k + 1 >= name.size() || name[k] != '.' || pid <= 0) continue;
+    if (pid == self) continue;
+    const bool gone = ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+    if (!gone && !all_others) continue;
+    std::error_code e2;
+    if (!fs::is_regular_file(it->symlink_status(e2)) || e2) continue;
+    if (fs::remove(it->path(), e2) && !e2) ++removed;
+  }
+  return removed;
+}
+
+void check_output_file(const std::string& path) {
+  const OutputTarget t = output_target(path);
+  if (t.in_place) {
+    if (::access(t.file.c_str(), W_OK) != 0) {
+      throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
+    }
+    return;
+  }
+  const fs::path folder = folder_of(t.file);
+  struct stat st {};
+  if (::stat(folder.c_str(), &st) != 0) {
+    const int err = errno;
+    if (err == ENOENT) {
+      throw IoError(
+          fmt::format("cannot write '{}': the folder '{}' does not exist", path, folder.string()));
+    }
+    throw IoError(fmt::format("cannot write '{}': {}: {}", path, folder.string(), errno_text(err)));
+  }
+  if (!S_ISDIR(st.st_mode)) {
+    throw IoError(fmt::format("cannot write '{}': '{}' is not a folder", path, folder.string()));
+  }
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+    throw IoError(
+        fmt::format("cannot write '{}': the folder '{}': {}", path, folder.string(), errno_text()));
+  }
+}
+
+void write_file_atomic(const std::string& path, std::string_view content) {
+  const OutputTarget target = output_target(path);
+  if (target.in_place) {
+    write_in_place(path, content);
+    return;
+  }
+  remove_stale_temporaries(target.file);
+  const std::string tmp = temporary_name(target.file);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
   bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
@@ -40,11 +167,59 @@ void write_file_atomic(const std::string& path, std::string_view content) {
     throw IoError(
         fmt::format("cannot write '{}': {}", path, reason.empty() ? errno_text() : reason));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp.c_str(), target.file.c_str()) != 0) {
     const std::string why = errno_text();
     std::remove(tmp.c_str());
     throw IoError(fmt::format("cannot write '{}': {}", path, why));
   }
+}
+
+OutputLock::OutputLock(const std::string& path) : path_(path), lock_path_(path + ".lock") {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0) {
+      throw IoError(
+          fmt::format("cannot lock '{}' (lock file '{}'): {}", path_, lock_path_, errno_text()));
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      if (err == EWOULDBLOCK) {
+        char buf[32] = {};
+        const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+        ::close(fd);
+        const long pid = n > 0 ? std::strtol(buf, nullptr, 10) : 0;
+        throw IoError(fmt::format("'{}' is being written by another wavebuoy process{}", path_,
+                                  pid > 0 ? fmt::format(" (pid {})", pid) : std::string()));
+      }
+      ::close(fd);
+      throw IoError(
+          fmt::format("cannot lock '{}' (lock file '{}'): {}", path_, lock_path_, errno_text(err)));
+    }
+    // The previous owner may have removed the file between our open and our flock: then this
+    // lock is on a file nobody else sees, and we try again.
+    struct stat held {
+    }, named{};
+    if (::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &named) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+      const std::string pid = fmt::format("{}\n", static_cast<long>(::getpid()));
+      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+        const std::string why = errno_text();
+        ::close(fd);
+        throw IoError(fmt::format("cannot lock '{}' (lock file '{}'): {}", path_, lock_path_, why));
+      }
+      fd_ = fd;
+      return;
+    }
+    ::close(fd);
+  }
+  throw IoError(
+      fmt::format("cannot lock '{}': its lock file '{}' keeps changing", path_, lock_path_));
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  ::unlink(lock_path_.c_str());  // while still holding it: the next owner sees a new file
+  ::close(fd_);
 }
 
 std::string read_file(const std::string& path) {

@@ -120,6 +120,13 @@ void SweepFiles::close() {
 
 SweepFiles::Resumed SweepFiles::open(bool resume, SweepTable& table) {
   namespace fs = std::filesystem;
+  if (!lock_) {
+    lock_.emplace(out_);
+    // Holding the lock, no other process writes these files: every other temporary is stale.
+    for (const std::string* p : {&out_, &journal_, &manifest_path_}) {
+      remove_stale_temporaries(*p, true);
+    }
+  }
   Resumed r;
   r.done.assign(table.rows, false);
   if (resume) {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,9 +14,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_harness.hpp"
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/io/files.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace {
@@ -447,3 +452,151 @@ TEST(CliIrregular, IrregularSimulateIsDeterministic) {
 }
 
 }  // namespace
+
+namespace {
+
+// The program with its stdout sent to `stdout_target` (e.g. /dev/full), stderr captured.
+CliRun wavebuoy_stdout_to(const std::string& args, const fs::path& dir,
+                          const std::string& stdout_target) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + WAVEBUOY_CLI + "' " +
+                          args + " > '" + stdout_target + "' 2> '" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err);
+  fs::remove(err);
+  return r;
+}
+
+// A pid that is certainly not running: a child that has exited and been reaped.
+long gone_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return static_cast<long>(child);
+}
+
+}  // namespace
+
+// A device, FIFO or directory given as an output: a device is written in place (the node stays),
+// a directory is refused with exit 4 before the run.
+TEST(CliFiles, DevicesAreWrittenInPlaceAndDirectoriesRefused) {
+  const fs::path d = scratch("special_outputs");
+  const fs::path dev = d / "null";
+  if (::mknod(dev.c_str(), S_IFCHR | 0666, ::makedev(1, 3)) == 0) {
+    CliRun r = wavebuoy_cli("simulate --duration 2 --timeseries null", d);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::is_character_file(dev));
+    r = wavebuoy_cli("config -o null", d);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::is_character_file(dev));
+  }
+  fs::create_directories(d / "folder");
+  for (const std::string args :
+       {"simulate --duration 2 --timeseries folder", "config -o folder",
+        "bench --duration 2 --timeseries folder", "sweep --vary pto.inertia=0.1,0.2 -o folder"}) {
+    const CliRun r = wavebuoy_cli(args, d);
+    EXPECT_EQ(r.code, 4) << args << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "'folder': it is a directory")) << args << ": " << r.err;
+  }
+  EXPECT_TRUE(fs::is_directory(d / "folder"));
+}
+
+// A write error on standard output is exit 4, for every command that prints results.
+TEST(CliFiles, StdoutWriteErrorIsExitFour) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const fs::path d = scratch("stdout_full");
+  for (const std::string args :
+       {"simulate --duration 2 --json", "simulate --duration 2", "config", "bench --duration 2",
+        "sweep --vary pto.inertia=0.1,0.2 --duration 2 -o s.csv",
+        "matrix --hs 1 --te 6 --seeds 1 --duration 20 --set wave.components=20 -o m.csv",
+        "--help"}) {
+    const CliRun r = wavebuoy_stdout_to(args, d, "/dev/full");
+    EXPECT_EQ(r.code, 4) << args << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "error: cannot write to standard output: "))
+        << args << ": " << r.err;
+  }
+  const CliRun ok = wavebuoy_stdout_to("simulate --duration 2 --json", d, "/dev/null");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+// Every output option is checked before the run starts, in every command: a bad plot extension
+// is exit 2, a missing folder exit 4, and no other file of the command is written.
+TEST(CliFiles, OutputsAreCheckedBeforeTheRun) {
+  const fs::path d = scratch("outputs_first");
+  const std::string pareto =
+      "pareto --param pto.inertia=0.1:0.3 --population 8 --generations 1 --duration 5 ";
+  for (const std::string& args : std::vector<std::string>{
+           "simulate --duration 5 --timeseries ts.csv --plot x.jpg",
+           "bench --duration 5 --timeseries ts.csv --plot x.jpg",
+           "matrix --hs 1 --te 6 --seeds 1 --duration 20 -o m.csv --plot x.jpg",
+           pareto + "-o front.csv --plot x.jpg",
+           "sweep --vary pto.inertia=0.1,0.2 --duration 5 -o s.csv --plot x.jpg"}) {
+    const CliRun r = wavebuoy_cli(args, d);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "--plot x.jpg: the plot file must end in .png or .svg"))
+        << args << ": " << r.err;
+    EXPECT_EQ(file_count(d), 0u) << args;
+  }
+  for (const auto& [args, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"simulate --duration 5 --timeseries ts.csv --plot nodir/x.png", "--plot"},
+           {"simulate --duration 5 --timeseries nodir/ts.csv", "--timeseries"},
+           {"bench --duration 5 --timeseries ts.csv --plot nodir/x.svg", "--plot"},
+           {"config -o nodir/c.toml", "--out"},
+           {"matrix --hs 1 --te 6 --seeds 1 --duration 20 -o m.csv --plot nodir/m.png", "--plot"},
+           {"matrix --hs 1 --te 6 --seeds 1 --duration 20 -o nodir/m.csv", "--out"},
+           {pareto + "-o front.csv --plot nodir/p.png", "--plot"},
+           {pareto + "-o nodir/front.csv", "--out"},
+           {"optimize --param pto.inertia=0.1:0.3 --max-evals 5 --duration 5 --history "
+            "nodir/h.csv",
+            "--history"},
+           {"sweep --vary pto.inertia=0.1,0.2 --duration 5 -o nodir/s.csv", "--out"},
+           {"sweep --vary pto.inertia=0.1,0.2 --duration 5 -o s.csv --plot nodir/s.png",
+            "--plot"}}) {
+    const CliRun r = wavebuoy_cli(args, d);
+    EXPECT_EQ(r.code, 4) << args << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "error: " + flag + ": cannot write '")) << args << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "the folder 'nodir' does not exist")) << args << ": " << r.err;
+    EXPECT_EQ(file_count(d), 0u) << args;
+  }
+  std::ofstream(d / "afile") << "x";
+  const CliRun r = wavebuoy_cli("study paper --no-joint --max-evals 5 --out-dir afile/study", d);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_TRUE(contains(r.err, "--out-dir: cannot create the folder 'afile/study'")) << r.err;
+  EXPECT_EQ(file_count(d), 1u);
+}
+
+// Two processes writing the same --out: the second is refused (exit 4) naming the holder, and
+// touches nothing. Temporaries of killed processes do not outlive the next sweep of that --out,
+// including a resume that finds the sweep finished.
+TEST(CliSweep, LockedOutputAndStaleTemporaries) {
+  const fs::path d = scratch("sweep_lock");
+  const std::string sweep = "sweep --vary pto.inertia=0.1,0.2 --duration 5 -o s.csv";
+  {
+    const wavebuoy::OutputLock lock((d / "s.csv").string());
+    const CliRun r = wavebuoy_cli(sweep, d);
+    EXPECT_EQ(r.code, 4) << r.err;
+    EXPECT_TRUE(contains(r.err, "'s.csv' is being written by another wavebuoy process (pid " +
+                                    std::to_string(static_cast<long>(::getpid())) + ")"))
+        << r.err;
+    EXPECT_EQ(file_count(d), 1u);  // the lock file only
+  }
+  const std::string gone = std::to_string(gone_pid());
+  auto stale = [&] {
+    for (const char* f : {"s.csv.tmp.", "s.csv.partial.tmp.", "s.csv.json.tmp."}) {
+      std::ofstream(d / (f + gone + ".0")) << "half";
+    }
+  };
+  stale();
+  CliRun r = wavebuoy_cli(sweep, d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(file_count(d), 2u);  // s.csv, s.csv.json
+  stale();
+  r = wavebuoy_cli(sweep + " --resume", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "nothing to do")) << r.out;
+  EXPECT_EQ(file_count(d), 2u);
+  EXPECT_TRUE(fs::exists(d / "s.csv.json"));
+}

@@ -1,5 +1,8 @@
-// Files, at the bottom of the layers: every file is written atomically (temporary file in the
-// same folder, then rename), so a failed or interrupted run never leaves a half-written result.
+// Files, at the bottom of the layers. Every output goes through write_file_atomic: a regular file
+// (or a new one) is written to a temporary file "<path>.tmp.<pid>.<n>" in the same folder, then
+// renamed, so a failed or interrupted run never leaves a half-written result; a device or FIFO
+// (/dev/null, /dev/stdout, a named pipe) is written in place; a directory is refused. Nothing
+// ever renames over something that is not a regular file.
 #pragma once
 
 #include <string>
@@ -8,8 +11,39 @@
 
 namespace wavebuoy {
 
-// Writes `content` to `path` atomically. Throws IoError naming the path and the reason.
+// Writes `content` to `path` as above, first removing the temporaries of `path` left by
+// processes that no longer run. Throws IoError naming `path` (never a temporary) and the reason.
 void write_file_atomic(const std::string& path, std::string_view content);
+
+// Whether write_file_atomic(path, ...) can succeed, checked without writing anything: not a
+// directory, the folder exists and is writable (or the device/FIFO is writable). Throws IoError
+// naming `path` and the reason.
+void check_output_file(const std::string& path);
+
+// The name of a new temporary of `path`: "<path>.tmp.<pid>.<n>" (unique in this process).
+std::string temporary_name(const std::string& path);
+
+// Removes the temporaries "<path>.tmp.<pid>.*" of processes that no longer run; with
+// `all_others`, those of every other process (for a caller that holds the path's OutputLock).
+// Returns how many were removed. Never throws.
+std::size_t remove_stale_temporaries(const std::string& path, bool all_others = false);
+
+// An exclusive lock on an output that several steps write (a sweep's journal, CSV and manifest):
+// the file "<path>.lock" holding the owner's pid, locked with flock for the lock's lifetime and
+// removed when released. The kernel drops the lock of a killed process, so a stale lock file
+// never blocks. Throws IoError "'<path>' is being written by another wavebuoy process (pid N)".
+class OutputLock {
+ public:
+  explicit OutputLock(const std::string& path);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  [[nodiscard]] const std::string& lock_path() const { return lock_path_; }
+
+ private:
+  std::string path_, lock_path_;
+  int fd_ = -1;
+};
 
 // A simple CSV text (no quoting, as wavebuoy writes it) as rows of cells; empty lines skipped.
 std::vector<std::vector<std::string>> csv_rows(std::string_view csv);

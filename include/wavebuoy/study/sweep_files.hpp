@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/io/files.hpp"
 #include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy {
@@ -38,10 +40,13 @@ class SweepFiles {
     nlohmann::json manifest;  // of a complete sweep
     std::vector<bool> done;   // per row: in the table already (from the journal or the CSV)
   };
-  // Starts the sink. With `resume`: a finished sweep's CSV is loaded into `table` (complete), or
-  // the journal's rows are; the journal is then rewritten with its complete rows only (a row cut
-  // by an interruption is computed again). Without: a fresh journal. Throws ConfigError for a
-  // journal or CSV of another sweep or with a corrupt line (file:line), IoError for files.
+  // Starts the sink: first takes the lock of `out` (OutputLock, "<out>.lock", held until the
+  // sink is destroyed: a second process writing the same `out` gets an IoError naming the
+  // holder's pid) and removes every other process's temporaries of the three files. With `resume`:
+  // a finished sweep's CSV is loaded into `table` (complete), or the journal's rows are; the
+  // journal is then rewritten with its complete rows only (a row cut by an interruption is computed
+  // again). Without: a fresh journal. Throws ConfigError for a journal or CSV of another sweep or
+  // with a corrupt line (file:line), IoError for files.
   Resumed open(bool resume, SweepTable& table);
   // A finished row (the varied keys' values, then the summary columns) into the journal.
   void append(std::size_t index, std::span<const double> row);
@@ -56,6 +61,7 @@ class SweepFiles {
   std::string header_, print_, magic_;
   Grid grid_;
   std::FILE* jf_ = nullptr;
+  std::optional<OutputLock> lock_;
 };
 
 }  // namespace wavebuoy
