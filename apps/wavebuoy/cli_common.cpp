@@ -37,6 +37,10 @@ void check_output(const std::string& flag, const std::string& path, OutputKind k
   try {
     if (kind != OutputKind::folder) {
       check_output_file(path);
+      if (kind == OutputKind::journaled && written_in_place(path)) {
+        throw IoError(fmt::format(
+            "cannot write '{}': not a regular file (its journal and lock go beside it)", path));
+      }
       return;
     }
     // A folder: an existing one must be writable; a missing one is created under the nearest

@@ -39,6 +39,9 @@ enum class OutputKind {
   file,    // a file written by write_file_atomic
   plot,    // a figure: a file ending in .png or .svg
   folder,  // a folder, created if missing (study paper --out-dir)
+  // A regular file with companions beside it (a sweep's or matrix's journal, manifest and lock):
+  // a device or FIFO is refused.
+  journaled,
 };
 // Checks an output option before anything runs, so that no command computes (or writes its other
 // files) and then fails on a bad output: a plot's extension (ConfigError, exit 2), then that the

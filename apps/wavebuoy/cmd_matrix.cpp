@@ -119,7 +119,7 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
   for (const std::string& path :
        {o_in.out, json_path(o_in.out), runs_path(o_in.out), runs_path(o_in.out) + ".partial",
         runs_path(o_in.out) + ".json"}) {
-    check_output("--out", path);
+    check_output("--out", path, OutputKind::journaled);
   }
   check_output("--plot", o_in.plot, OutputKind::plot);
   const Config design = o_in.config.build();

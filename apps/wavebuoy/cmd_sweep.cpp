@@ -151,7 +151,9 @@ void run_sweep_command(const SweepCommandOptions& o) {
   Grid grid;
   for (const auto& spec : o.vary) grid.axes.push_back(parse_axis(spec, "--vary"));
   if (o.out.empty()) throw ConfigError(SourceLocation{"--out"}, "", "no output file");
-  for (const char* suffix : {"", ".partial", ".json"}) check_output("--out", o.out + suffix);
+  for (const char* suffix : {"", ".partial", ".json"}) {
+    check_output("--out", o.out + suffix, OutputKind::journaled);
+  }
   check_plot_options(o, grid);
   const Config base = o.config.build();
   SweepOptions options;

@@ -120,6 +120,10 @@ std::size_t remove_stale_temporaries(const std::string& path, bool all_others) {
   return removed;
 }
 
+bool written_in_place(const std::string& path) {
+  return output_target(path).in_place;
+}
+
 void check_output_file(const std::string& path) {
   const OutputTarget t = output_target(path);
   if (t.in_place) {

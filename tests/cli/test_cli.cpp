@@ -492,6 +492,11 @@ TEST(CliFiles, DevicesAreWrittenInPlaceAndDirectoriesRefused) {
     r = wavebuoy_cli("config -o null", d);
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(fs::is_character_file(dev));
+    // A sweep's output has its journal and lock beside it: a device is refused.
+    r = wavebuoy_cli("sweep --vary pto.inertia=0.1,0.2 --duration 2 -o null", d);
+    EXPECT_EQ(r.code, 4) << r.err;
+    EXPECT_TRUE(contains(r.err, "--out: cannot write 'null': not a regular file")) << r.err;
+    EXPECT_EQ(file_count(d), 1u);
   }
   fs::create_directories(d / "folder");
   for (const std::string args :

@@ -20,6 +20,10 @@ void write_file_atomic(const std::string& path, std::string_view content);
 // naming `path` and the reason.
 void check_output_file(const std::string& path);
 
+// Whether write_file_atomic writes `path` in place (a device, a FIFO, anything under /dev or
+// /proc) rather than through a temporary and a rename. Throws IoError for a directory.
+bool written_in_place(const std::string& path);
+
 // The name of a new temporary of `path`: "<path>.tmp.<pid>.<n>" (unique in this process).
 std::string temporary_name(const std::string& path);
 
