@@ -63,8 +63,27 @@ OutputTarget output_target(const std::string& path) {
 // Opens and writes (appending: a device or FIFO has no length, and a regular file reached
 // through /dev/stdout keeps what the shell put there); no temporary, no rename, no fsync.
 void write_in_place(const std::string& path, std::string_view content) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC);
+  int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
+  // The program's own standard output or error given as a file (/dev/stdout redirected to a
+  // file): written through that descriptor, after what is buffered for it, so that the two
+  // streams do not overwrite each other in the file.
+  struct stat st {
+  }, std_st{};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+    for (const int std_fd : {STDOUT_FILENO, STDERR_FILENO}) {
+      if (::fstat(std_fd, &std_st) == 0 && std_st.st_dev == st.st_dev &&
+          std_st.st_ino == st.st_ino) {
+        std::fflush(std_fd == STDOUT_FILENO ? stdout : stderr);
+        const int dup = ::fcntl(std_fd, F_DUPFD_CLOEXEC, 0);
+        if (dup >= 0) {
+          ::close(fd);
+          fd = dup;
+        }
+        break;
+      }
+    }
+  }
   std::size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);

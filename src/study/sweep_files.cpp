@@ -3,9 +3,11 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 
 #include "wavebuoy/errors.hpp"
@@ -168,20 +170,23 @@ SweepFiles::Resumed SweepFiles::open(bool resume, SweepTable& table) {
   }
   write_file_atomic(journal_, text);
   jf_ = std::fopen(journal_.c_str(), "ab");
-  if (jf_ == nullptr) throw IoError("cannot append to '" + journal_ + "'");
+  if (jf_ == nullptr) {
+    throw IoError(fmt::format("cannot append to '{}': {}", journal_, std::strerror(errno)));
+  }
   return r;
 }
 
 void SweepFiles::append(std::size_t index, std::span<const double> row) {
   const std::string line = std::to_string(index) + "," + sweep_csv_row(row);
   if (jf_ == nullptr || std::fwrite(line.data(), 1, line.size(), jf_) != line.size()) {
-    throw IoError("cannot append to '" + journal_ + "'");
+    throw IoError(fmt::format("cannot append to '{}': {}", journal_,
+                              jf_ == nullptr ? "the journal is closed" : std::strerror(errno)));
   }
 }
 
 void SweepFiles::flush() {
   if (jf_ != nullptr && std::fflush(jf_) != 0) {
-    throw IoError("cannot append to '" + journal_ + "'");
+    throw IoError(fmt::format("cannot append to '{}': {}", journal_, std::strerror(errno)));
   }
 }
 

@@ -498,6 +498,12 @@ TEST(CliFiles, DevicesAreWrittenInPlaceAndDirectoriesRefused) {
     EXPECT_TRUE(contains(r.err, "--out: cannot write 'null': not a regular file")) << r.err;
     EXPECT_EQ(file_count(d), 1u);
   }
+  // /dev/stdout with stdout redirected to a file: the CSV, then the summary, neither overwritten.
+  const CliRun both = wavebuoy_cli("simulate --duration 1 --timeseries /dev/stdout", d);
+  EXPECT_EQ(both.code, 0) << both.err;
+  EXPECT_TRUE(both.out.starts_with("t,eta,z,")) << both.out.substr(0, 200);
+  EXPECT_TRUE(contains(both.out, "\nwavebuoy 0.1.0 | ")) << both.out;
+  EXPECT_TRUE(contains(both.out, "mean electrical power")) << both.out;
   fs::create_directories(d / "folder");
   for (const std::string args :
        {"simulate --duration 2 --timeseries folder", "config -o folder",
