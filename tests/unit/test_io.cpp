@@ -121,6 +121,18 @@ TEST(Io, SpecialFilesAreWrittenInPlaceAndDirectoriesRefused) {
   fs::remove_all(d);
 }
 
+// Through a symlink, the file it points to is replaced; the link stays a link.
+TEST(Io, SymlinkedOutputReplacesItsTarget) {
+  const fs::path d = scratch_dir("symlink");
+  fs::create_directories(d / "data");
+  write_file_atomic((d / "data" / "real.csv").string(), "old\n");
+  fs::create_symlink(d / "data" / "real.csv", d / "link.csv");
+  write_file_atomic((d / "link.csv").string(), "new\n");
+  EXPECT_TRUE(fs::is_symlink(d / "link.csv"));
+  EXPECT_EQ(read_file((d / "data" / "real.csv").string()), "new\n");
+  fs::remove_all(d);
+}
+
 TEST(Io, CheckOutputFileWritesNothingAndNamesTheFolder) {
   const fs::path d = scratch_dir("check");
   check_output_file((d / "new.csv").string());
