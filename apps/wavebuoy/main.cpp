@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 #include <string>
 
 #include "commands.hpp"
@@ -73,6 +74,12 @@ int main(int argc, char** argv) {
     return fail(file_error, e.what());
   } catch (const wavebuoy::Interrupted& e) {
     return fail(interrupted, e.what());
+  } catch (const std::bad_alloc&) {
+    // Exit 1, not 2 or 3: the machine ran out of memory, which says nothing about the input (the
+    // inputs that would need too much, like a too fine time series, are refused up front).
+    return fail(failure,
+                "out of memory: the run needs more memory than this machine can give it (try "
+                "fewer threads, a shorter run or a coarser --output-dt)");
   } catch (const std::exception& e) {
     return fail(failure, e.what());
   }

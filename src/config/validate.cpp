@@ -1,6 +1,7 @@
 // Cross-key validation of a complete configuration (the checks of ConfigBuilder::build).
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -37,8 +38,43 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   // Per-key ranges (a Config may have been filled in code, not through the loaders).
   for (const Field& f : fields()) {
     if (f.kind != Kind::real) continue;
-    const std::string err = range_error(f, f.real_get(c));
+    const double v = f.real_get(c);
+    std::string err = range_error(f, v);
+    // A subnormal value (0 < |v| < 2.2e-308) is no physical quantity and overflows whatever
+    // divides by it: refused for every key.
+    if (err.empty() && v != 0.0 && !std::isnormal(v)) {
+      err = fmt::format(
+          "{} = {} is too close to zero (a subnormal number): give 0 or a value of "
+          "magnitude at least {}",
+          f.key, format_real(v), format_real(std::numeric_limits<double>::min()));
+    }
     if (!err.empty()) throw ConfigError(locate(where, {f.key}), f.key, err);
+  }
+
+  // 0. Degenerate combinations: the generator puts out no more than its shaft input (eq. 10:
+  // P_e / input = (60/2 pi)^2 / (K_P C_gen), docs/model.md §6), and the wave's period and
+  // wavelength are numbers (a frequency so low that g T^2 / (2 pi) overflows is not a wave).
+  const double efficiency = (60.0 / (2.0 * std::numbers::pi)) * (60.0 / (2.0 * std::numbers::pi)) /
+                            (c.generator.power_constant * c.generator.back_torque);
+  if (!(efficiency <= 1.0 + 1e-12)) {
+    fail(where, {"generator.back_torque", "generator.power_constant"},
+         fmt::format("generator.back_torque = {} N m s and generator.power_constant = {} RPM^2/W "
+                     "give a generator efficiency (60/2 pi)^2/(K_P C_gen) of {}, above 1: the "
+                     "electrical output would exceed the generator's shaft input (eq. 10)",
+                     format_real(c.generator.back_torque), format_real(c.generator.power_constant),
+                     c.generator.back_torque > 0.0 ? fmt::format("{:.4g}", efficiency)
+                                                   : std::string("infinity")));
+  }
+  if (c.wave.type == WaveType::regular) {
+    const double period = 1.0 / c.wave.frequency;
+    const double wavelength = c.water.gravity * period * period / (2.0 * std::numbers::pi);
+    if (!std::isnormal(period) || !std::isnormal(wavelength)) {
+      fail(
+          where, {"wave.frequency"},
+          fmt::format("wave.frequency = {} Hz is too low: its period ({} s) and deep-water "
+                      "wavelength ({} m) must be finite numbers",
+                      format_real(c.wave.frequency), format_real(period), format_real(wavelength)));
+    }
   }
 
   // 1. The buoy floats: weight + spool tension below the buoyancy of the submerged sphere.

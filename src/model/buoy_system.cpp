@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "wavebuoy/errors.hpp"
@@ -61,6 +62,11 @@ BuoySystem::BuoySystem(BuoyParams params) : DiscreteState(Mode::stuck), p_(std::
   k0_ = p_.sea.components.empty() ? 0.0 : p_.sea.components[0].k;
   rest_tolerance_ = 1e-9 * (p_.m * p_.g + p_.T0);
   z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
+  // Runaway: |z| beyond 100 radii plus ten times the largest wave height plus the depth (never
+  // below the former absolute 1 km).
+  double height = 0.0;
+  for (const WaveComponent& c : p_.sea.components) height += 2.0 * std::abs(c.amplitude);
+  z_bound_ = std::max(1e3, 100.0 * p_.R + 10.0 * height + p_.sea.depth);
 }
 
 // docs/model.md §5: start at static equilibrium, at rest; the drivetrain holds the buoy (stuck).

@@ -214,7 +214,7 @@ std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCach
                                                    *lane.config, lane.window.start, lane.window.end,
                                                    lane.stats);
       s.events = lane.sys.event_counts();
-      detail::finish_summary(*lane.config, lane.sys, lane.obs.peak_speed(), s);
+      detail::finish_summary(*lane.config, lane.sys, lane.x, lane.obs.peak_speed(), s);
     }
     k = end;
   }

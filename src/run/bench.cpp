@@ -184,6 +184,10 @@ Result run_bench(const Config& config, const BenchOptions& options) {
   (void)detail::run_observed<BenchIdx>(sys, x, config, duration, ws, we,
                                        0.01 / config.bench.frequency, options.record_timeseries,
                                        result);
+  check_summary_finite(result.summary, duration, [&] {
+    return fmt::format("omega = {:.6g} rad/s, mode = {}", sys.probe(duration, x).omega,
+                       mode_name(sys.mode()));
+  });
   return result;
 }
 

@@ -5,7 +5,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <numbers>
 
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
@@ -28,8 +30,32 @@ LoadRelay relay_params(const Config& c) {
   return {c.control.threshold_rpm, c.control.threshold_rpm - c.control.hysteresis_rpm};
 }
 
+namespace {
+
+// The time-step rule of the synthesised seas (config validation: sim.dt at most a tenth of the
+// shortest period) for the seas read from files (a record, a measured spectrum), whose highest
+// frequency is known only once they are read: that of their highest component.
+void check_sea_dt(const Config& c, const Sea& sea) {
+  if (c.wave.type != WaveType::record && c.wave.type != WaveType::spectrum) return;
+  double omega_max = 0.0;
+  for (const WaveComponent& w : sea.components) omega_max = std::max(omega_max, w.omega);
+  if (!(omega_max > 0.0)) return;
+  const double f_hi = omega_max / (2.0 * std::numbers::pi);
+  if (c.sim.dt > 0.1 / f_hi * (1.0 + 1e-12)) {
+    throw ConfigError(
+        SourceLocation{"sim.dt"}, "sim.dt",
+        fmt::format("sim.dt = {:g} s is above a tenth of the shortest wave period of the {} "
+                    "({:g} s at {:g} Hz): give a smaller sim.dt, or a lower wave.f_max",
+                    c.sim.dt, c.wave.type == WaveType::record ? "record" : "measured spectrum",
+                    1.0 / f_hi, f_hi));
+  }
+}
+
+}  // namespace
+
 // docs/model.md §1: parameters from the configuration.
 BuoyParams buoy_params(const Config& c, const Sea& sea) {
+  check_sea_dt(c, sea);
   BuoyParams p;
   p.rho = c.water.density;
   p.g = c.water.gravity;

@@ -135,6 +135,7 @@ void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, c
   s.electrical_energy_j = cw2 * rpm_per_rad_s * rpm_per_rad_s / d.power_constant;
   s.mean_electrical_power_w = s.electrical_energy_j / span;
   s.mean_generator_input_w = d.back_torque * cw2 / span;
+  s.generator_efficiency = rpm_per_rad_s * rpm_per_rad_s / (d.power_constant * d.back_torque);
   s.absorbed_energy_j = delta(Idx::e_abs);
   s.mean_absorbed_power_w = s.absorbed_energy_j / span;
   s.peak_tension_n = obs.peak_tension();
@@ -182,7 +183,17 @@ WindowObserver<System, State> run_observed(
   TimeSeries* series = nullptr;
   if (record) {
     opt.output_dt = config.sim.output_dt > 0.0 ? config.sim.output_dt : config.sim.dt;
-    result.series.reserve(static_cast<std::size_t>(duration / opt.output_dt) + 2);
+    const double samples = std::floor(duration / opt.output_dt) + 2.0;
+    const double bytes = samples * static_cast<double>(TimeSeries::bytes_per_sample);
+    if (!(bytes <= TimeSeries::memory_budget_bytes)) {
+      const char* key = config.sim.output_dt > 0.0 ? "sim.output_dt" : "sim.dt";
+      throw ConfigError(SourceLocation{key}, key,
+                        fmt::format("{} = {:g} s over {:g} s gives {:.4g} samples: the time "
+                                    "series would need {:.4g} GiB, above its budget of {:g} GiB",
+                                    key, opt.output_dt, duration, samples, bytes / (1 << 30),
+                                    TimeSeries::memory_budget_bytes / (1 << 30)));
+    }
+    result.series.reserve(static_cast<std::size_t>(samples));
     series = &result.series;
   }
   WindowObserver<System, State> obs(sys, ws, we, series, speed_index);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "run_window.hpp"
 #include "simulate_detail.hpp"
 #include "wavebuoy/model/integrate.hpp"
@@ -70,13 +72,18 @@ RunWindow run_window(const Config& config) {
   return w;
 }
 
-void finish_summary(const Config& config, const BuoySystem& sys, double peak_speed, Summary& s) {
+void finish_summary(const Config& config, const BuoySystem& sys, const BuoyState& x,
+                    double peak_speed, Summary& s) {
   s.peak_reynolds =
       config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
   s.z_equilibrium_m = sys.equilibrium_z();
   s.bounds = regular_wave_bounds(config);
   s.absorbed_to_budal =
       s.bounds.budal_bound_w > 0.0 ? s.mean_absorbed_power_w / s.bounds.budal_bound_w : 0.0;
+  check_summary_finite(s, config.sim.duration, [&] {
+    return fmt::format("z = {:.6g} m, z' = {:.6g} m/s, omega = {:.6g} rad/s, mode = {}", x[sx::z],
+                       x[sx::v], sys.probe(config.sim.duration, x).omega, mode_name(sys.mode()));
+  });
 }
 
 }  // namespace detail
@@ -91,7 +98,7 @@ Result detail::simulate_params(const Config& config, BuoyParams params, const Ru
   const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
                                                          0.05 / config.wave.frequency,
                                                          options.record_timeseries, result, sx::v);
-  detail::finish_summary(config, sys, obs.peak_speed(), result.summary);
+  detail::finish_summary(config, sys, x, obs.peak_speed(), result.summary);
   return result;
 }
 

@@ -28,7 +28,9 @@ RunWindow run_window(const Config& config);
 // simulate() with the physical parameters already derived from the configuration.
 Result simulate_params(const Config& config, BuoyParams params, const RunOptions& options);
 
-// The outputs simulate() adds to the window summary: Reynolds number, equilibrium, bounds.
-void finish_summary(const Config& config, const BuoySystem& sys, double peak_speed, Summary& s);
+// The outputs simulate() adds to the window summary: Reynolds number, equilibrium, bounds; then
+// check_summary_finite() with the state x at the end of the run (t = sim.duration).
+void finish_summary(const Config& config, const BuoySystem& sys, const BuoyState& x,
+                    double peak_speed, Summary& s);
 
 }  // namespace wavebuoy::detail

@@ -3,10 +3,13 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "run_window.hpp"
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/errors.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace wavebuoy {
@@ -18,6 +21,9 @@ void append_run_figures(fmt::memory_buffer& o, const Summary& s) {
   fmt::format_to(out, "  mean electrical power      {:10.2f} W     (eq. 10; {:.0f} J)\n",
                  s.mean_electrical_power_w, s.electrical_energy_j);
   fmt::format_to(out, "  mean generator input       {:10.2f} W\n", s.mean_generator_input_w);
+  fmt::format_to(out,
+                 "  generator efficiency       {:10.1f} %     (eq. 10: (60/2 pi)^2/(K_P C_gen))\n",
+                 100.0 * s.generator_efficiency);
   fmt::format_to(out, "  absorbed by drivetrain     {:10.1f} J     (mean {:.2f} W)\n",
                  s.absorbed_energy_j, s.mean_absorbed_power_w);
   fmt::format_to(out, "  cable tension              {:10.1f} N peak, {:.1f} N mean\n",
@@ -77,6 +83,7 @@ const std::vector<SummaryOutput>& summary_fields() {
       {"rhs_evaluations", "-", [](const Summary& s) { return static_cast<double>(s.rhs_evaluations); }, Json::run, true},
       field("energy_flux_w_per_m", "W/m", [](const Summary& s) { return s.bounds.energy_flux_w_per_m; }, Json::buoy, false),
       field("wavelength_m", "m", [](const Summary& s) { return s.bounds.wavelength_m; }, Json::buoy, false),
+      field("generator_efficiency", "-", [](const Summary& s) { return s.generator_efficiency; }, Json::run, false),
   };
   // clang-format on
   return fields;
@@ -107,6 +114,24 @@ const SummaryOutput* find_summary_output(std::string_view name) {
     }
   }
   return nullptr;
+}
+
+bool summary_is_finite(const Summary& s) {
+  for (const auto& f : summary_fields()) {
+    if (!std::isfinite(f.get(s))) return false;
+  }
+  return true;
+}
+
+void throw_non_finite_summary(const Summary& s, double t, std::string_view state) {
+  std::string bad;
+  for (const auto& f : summary_fields()) {
+    const double v = f.get(s);
+    if (!std::isfinite(v)) bad += fmt::format("{}{} = {}", bad.empty() ? "" : ", ", f.name, v);
+  }
+  throw NumericalError(t, fmt::format("non-finite result at the end of the run (t = {:.6g} s): "
+                                      "{}; state: {}",
+                                      t, bad, state));
 }
 
 namespace {

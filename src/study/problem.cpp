@@ -37,6 +37,21 @@ std::string resolve_output(std::string_view name, const std::vector<std::string>
                                 std::string(n), known));
 }
 
+// A key varied (or optimised) twice would have every case computed at the last value and
+// labelled with the others: refused. `origin(i)` is where the i-th key was given.
+template <class Origin>
+void check_distinct_keys(const std::vector<std::string>& keys, Origin origin) {
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (keys[i] == keys[j]) {
+        throw ConfigError(
+            SourceLocation{origin(i)}, keys[i],
+            fmt::format("{} is given twice: each key may be varied only once", keys[i]));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::string_view> split_spec(std::string_view text, char sep) {
@@ -156,7 +171,9 @@ SimulationProblem::SimulationProblem(Config base, std::vector<std::string> keys,
       lower_(std::move(lower)),
       upper_(std::move(upper)),
       evaluator_(simulate_evaluator()),
-      seas_(std::make_shared<SeaCache>()) {}
+      seas_(std::make_shared<SeaCache>()) {
+  check_distinct_keys(keys_, [&](std::size_t i) { return keys_[i]; });
+}
 
 SimulationProblem::SimulationProblem(Config base, const std::vector<DesignParameter>& parameters,
                                      Objective objective, std::vector<Constraint> constraints,
@@ -174,6 +191,20 @@ SimulationProblem::SimulationProblem(Config base, const std::vector<DesignParame
     lower_.push_back(p.lower);
     upper_.push_back(p.upper);
   }
+  check_distinct_keys(keys_, [&](std::size_t i) { return parameters_[i].origin; });
+}
+
+std::string SimulationProblem::describe(const std::vector<double>& x) const {
+  std::string s;
+  for (std::size_t i = 0; i < keys_.size() && i < x.size(); ++i) {
+    s += fmt::format("{}{}={}", i == 0 ? "" : " ", keys_[i], x[i]);
+  }
+  return s;
+}
+
+NumericalError SimulationProblem::case_error(const std::vector<double>& x,
+                                             const NumericalError& e) const {
+  return NumericalError(e.time(), fmt::format("case {}: {}", describe(x), e.what()));
 }
 
 std::pair<std::vector<double>, std::vector<double>> SimulationProblem::bounds() const {
@@ -208,6 +239,14 @@ Evaluation SimulationProblem::score(std::vector<double> x, Figures figures) cons
 }
 
 Evaluation SimulationProblem::evaluate_design(const std::vector<double>& x) const {
+  try {
+    return evaluate_one(x);
+  } catch (const NumericalError& e) {
+    throw case_error(x, e);
+  }
+}
+
+Evaluation SimulationProblem::evaluate_one(const std::vector<double>& x) const {
   Config c = configure(x);
   validate(c);
   if (simulates_) {
@@ -232,7 +271,14 @@ std::vector<Evaluation> SimulationProblem::evaluate_designs(
     configs.push_back(configure(x));
     validate(configs.back());
   }
-  std::vector<Summary> summaries = simulate_summaries(configs, *seas_);
+  std::vector<Summary> summaries;
+  try {
+    summaries = simulate_summaries(configs, *seas_);
+  } catch (const NumericalError&) {
+    // Which of the cases failed: each on its own (with the batch's results), for the message.
+    for (const auto& x : xs) (void)evaluate_design(x);
+    throw;
+  }
   for (std::size_t i = 0; i < xs.size(); ++i) {
     Figures f;
     f.summary = std::move(summaries[i]);

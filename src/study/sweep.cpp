@@ -418,11 +418,20 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
       if (completed) std::this_thread::sleep_for(hooks.tick);
     }
   } catch (...) {
+    // A numerical failure names its case ("case pto.inertia=0.1: ...", SimulationProblem):
+    // "sweep case ...", of the same type (exit 3).
+    std::exception_ptr failure = std::current_exception();
+    try {
+      std::rethrow_exception(failure);
+    } catch (const NumericalError& e) {
+      failure = std::make_exception_ptr(NumericalError(e.time(), std::string("sweep ") + e.what()));
+    } catch (...) {
+    }
     if (!root) {
-      const auto [kind, message] = classify(std::current_exception());
+      const auto [kind, message] = classify(failure);
       net->send_failure(kind, message);
     }
-    throw;
+    std::rethrow_exception(failure);
   }
   if (!root) {
     net->send_done();

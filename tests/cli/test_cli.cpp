@@ -157,10 +157,11 @@ TEST(Cli, BenchJsonKeysAndShortcuts) {
       d);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  for (const char* key : {"mean_electrical_power_w", "mean_generator_input_w", "absorbed_energy_j",
-                          "peak_tension_n", "mean_tension_n", "mean_rpm", "peak_rpm",
-                          "coupled_fraction", "loaded_fraction", "energy_balance_residual",
-                          "events", "steps", "rhs_evaluations", "bench", "config", "version"}) {
+  for (const char* key :
+       {"mean_electrical_power_w", "mean_generator_input_w", "absorbed_energy_j", "peak_tension_n",
+        "mean_tension_n", "mean_rpm", "peak_rpm", "coupled_fraction", "loaded_fraction",
+        "energy_balance_residual", "events", "steps", "rhs_evaluations", "bench", "config",
+        "version", "generator_efficiency"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["bench"]["amplitude_m"], 0.12);
@@ -444,6 +445,54 @@ TEST(CliIrregular, IrregularSimulateIsDeterministic) {
   const CliRun c = wavebuoy_cli(cmd + " --set wave.seed=8", d);
   EXPECT_NE(nlohmann::json::parse(a.out).at("mean_electrical_power_w"),
             nlohmann::json::parse(c.out).at("mean_electrical_power_w"));
+}
+
+// Reliability (README "Reliability"): no non-finite result with exit 0, degenerate inputs exit 2
+// naming the key, bounded time and memory.
+TEST(Cli, NoNonFiniteResultDegenerateInputsExitTwo) {
+  const fs::path d = scratch("degenerate");
+  for (const char* s : {"generator.power_constant=1e-320", "wave.frequency=1e-300",
+                        "generator.back_torque=0", "generator.power_constant=10"}) {
+    const CliRun r = wavebuoy_cli(std::string("simulate --json --set ") + s, d);
+    EXPECT_EQ(r.code, 2) << s << r.err;
+    const std::string key = std::string(s).substr(0, std::string(s).find('='));
+    EXPECT_TRUE(contains(r.err, key)) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  const CliRun ok = wavebuoy_cli("simulate --json --duration 10", d);
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NEAR(nlohmann::json::parse(ok.out).at("generator_efficiency").get<double>(), 0.8637, 1e-4);
+  const CliRun text = wavebuoy_cli("simulate --duration 10", d);
+  EXPECT_TRUE(contains(text.out, "generator efficiency")) << text.out;
+}
+
+TEST(Cli, BoundedTimeAndMemory) {
+  const fs::path d = scratch("bounded");
+  CliRun r = wavebuoy_cli("simulate --set buoy.mass=1e-9", d);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "gives up at t = ")) << r.err;
+  r = wavebuoy_cli("simulate --output-dt 1e-9 --timeseries ts.csv", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "sim.output_dt")) << r.err;
+  EXPECT_TRUE(contains(r.err, "GiB")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "ts.csv"));
+  r = wavebuoy_cli("simulate --set buoy.radius=2000 --duration 5", d);
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(Cli, SweepSameKeyTwiceAndFailingCase) {
+  const fs::path d = scratch("sweep_twice");
+  CliRun r = wavebuoy_cli(
+      "sweep --vary pto.inertia=0.1,0.2 --vary pto.inertia=0.3 --duration 5 --out s.csv", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "pto.inertia")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "s.csv"));
+  r = wavebuoy_cli(
+      "sweep --vary buoy.mass=200,0.01 --scheme rk4 --set pto.spool_tension=0 "
+      "--set pto.inertia=0.0001 --duration 20 --out f.csv",
+      d);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "sweep case buoy.mass=0.01: ")) << r.err;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/run/summary.hpp"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -40,6 +41,7 @@ long allocations_of_run(Config c, double duration, bool series) {
 }
 
 TEST(Allocation, IndependentOfDuration) {
+  (void)summary_fields();  // its one-time initialisation (read by every run's end-of-run check)
   for (Scheme scheme : {Scheme::rk4, Scheme::adaptive}) {
     for (bool series : {false, true}) {
       Config c = ConfigBuilder{}.build();

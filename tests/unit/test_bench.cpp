@@ -28,7 +28,7 @@ Config bench_config(const std::vector<std::string>& overrides = {}) {
 // each stroke (with Table 1's start torque the shaft is dragged to rest at every stroke end).
 std::vector<std::string> light(std::vector<std::string> extra = {}) {
   std::vector<std::string> v = {"generator.start_torque=0.05", "pto.friction=0.01",
-                                "generator.back_torque=0.5"};
+                                "generator.back_torque=0.5", "generator.power_constant=200"};
   v.insert(v.end(), extra.begin(), extra.end());
   return v;
 }
@@ -188,8 +188,9 @@ TEST(Bench, AlwaysPolicyKeepsTheLoadOn) {
 // A free, unloaded shaft: I w' = -(beta w + T_start), so
 // w(t) = (w0 + T_start/beta) exp(-beta (t - t0) / I) - T_start / beta.
 TEST(Bench, FreeSpinDownMatchesTheAnalyticSolution) {
-  const Config c = bench_config({"generator.back_torque=0", "generator.start_torque=0.2",
-                                 "pto.friction=0.05", "bench.rectifier=single"});
+  const Config c =
+      bench_config({"generator.back_torque=1e-9", "generator.power_constant=1e11",
+                    "generator.start_torque=0.2", "pto.friction=0.05", "bench.rectifier=single"});
   const Result r = run(c, 0.001);
   const double I = c.pto.inertia, beta = c.pto.friction, Ts = c.generator.start_torque;
   std::size_t checked = 0;
@@ -335,7 +336,7 @@ TEST(Bench, JsonAndText) {
        {"mean_electrical_power_w", "mean_generator_input_w", "absorbed_energy_j", "peak_tension_n",
         "mean_tension_n", "mean_rpm", "peak_rpm", "coupled_fraction", "loaded_fraction",
         "energy_balance_residual", "energy_balance", "events", "steps", "rhs_evaluations", "scheme",
-        "window_s", "config", "version"}) {
+        "generator_efficiency", "window_s", "config", "version"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["bench"]["amplitude_m"], 0.1);
@@ -360,11 +361,11 @@ TEST(Bench, JsonAndText) {
 // and drivetrain friction (C_gen = 0.1 N m s: ~40 W at 190 RPM, the measured order of 113 W) with
 // GR = 1.5 (peak drive speed 216 RPM, above L = 150 RPM) stand in for the calibrated values.
 TEST(Bench, Figure5Shape) {
-  const Config c = bench_config({"bench.amplitude=0.10", "bench.frequency=0.3", "pto.inertia=0.10",
-                                 "pto.chain_ratio=4", "pto.gear_ratio=1.5",
-                                 "generator.start_torque=0.05", "pto.friction=0.01",
-                                 "generator.back_torque=0.1", "control.policy=threshold_upstroke",
-                                 "control.threshold_rpm=150", "bench.rectifier=single"});
+  const Config c = bench_config(
+      {"bench.amplitude=0.10", "bench.frequency=0.3", "pto.inertia=0.10", "pto.chain_ratio=4",
+       "pto.gear_ratio=1.5", "generator.start_torque=0.05", "pto.friction=0.01",
+       "generator.back_torque=0.1", "generator.power_constant=1000",
+       "control.policy=threshold_upstroke", "control.threshold_rpm=150", "bench.rectifier=single"});
   const Result r = run(c, 0.001);
   const double t_from = c.sim.duration - 4.0 / c.bench.frequency;  // the last 4 cycles
   double rise = 0.0, rise_time = 0.0, decay = 0.0, decay_time = 0.0;

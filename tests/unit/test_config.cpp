@@ -103,7 +103,7 @@ Config modified_config() {
   c.pto.friction = 1e-3;
   c.generator.back_torque = 3.3;
   c.generator.start_torque = 2.5;
-  c.generator.power_constant = 17.25;
+  c.generator.power_constant = 31.25;  // efficiency (60/2 pi)^2/(K_P C_gen) = 0.88
   c.control.threshold_rpm = 190.5;
   c.control.hysteresis_rpm = 12.0;
   c.control.policy = LoadPolicy::threshold_upstroke;

@@ -3,14 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/run/batch.hpp"
+#include "wavebuoy/run/bench.hpp"
 #include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
+#include "wavebuoy/run/summary.hpp"
 
 namespace wavebuoy {
 namespace {
@@ -258,6 +265,149 @@ TEST(Simulate, JsonSummaryHasTheDocumentedKeys) {
   }
   EXPECT_EQ(j["config"]["pto"]["gear_ratio"], 1.0);
   EXPECT_EQ(j["config"]["sim"]["scheme"], "adaptive");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reliability (README "Reliability"): no non-finite result with success, degenerate inputs
+// refused, bounded time and memory.
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+ConfigError config_error(const std::vector<std::string>& overrides) {
+  ConfigBuilder b;
+  for (const auto& o : overrides) b.apply_override(o);
+  try {
+    (void)b.build();
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError";
+  return ConfigError(SourceLocation{}, "", "");
+}
+
+// Every run ends with check_summary_finite: a configuration that bypasses validation (filled in
+// code) and gives an infinite power fails with the outputs, the time and the state named.
+TEST(Reliability, NonFiniteResultIsANumericalError) {
+  for (Scheme scheme : {Scheme::adaptive, Scheme::rk4}) {
+    Config c = table1(scheme);
+    c.sim.duration = 10.0;
+    c.generator.power_constant = 1e-320;
+    try {
+      (void)simulate(c);
+      FAIL() << "no NumericalError";
+    } catch (const NumericalError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.time(), 10.0);
+      EXPECT_NE(what.find("mean_electrical_power_w = inf"), std::string::npos) << what;
+      EXPECT_NE(what.find("generator_efficiency = inf"), std::string::npos) << what;
+      EXPECT_NE(what.find("t = 10 s"), std::string::npos) << what;
+      EXPECT_NE(what.find("mode = "), std::string::npos) << what;
+    }
+    // The SIMD batch finishes its summaries itself: the same check.
+    const std::vector<Config> cs(5, c);
+    EXPECT_THROW((void)simulate_summaries(cs), NumericalError);
+  }
+  Config b = ConfigBuilder{}.build();
+  b.sim.duration = 10.0;
+  b.generator.power_constant = 1e-320;
+  EXPECT_NE(error_of([&] { (void)run_bench(b); }).find("non-finite result"), std::string::npos);
+  Summary s;
+  s.peak_rpm = std::nan("");
+  EXPECT_NE(error_of([&] {
+              check_summary_finite(s, 3.0, [] { return std::string("z = 0 m"); });
+            }).find("peak_rpm = nan"),
+            std::string::npos);
+}
+
+// Validation refuses finite values that make the model degenerate, naming the key.
+TEST(Reliability, DegenerateInputsAreRefusedNamingTheKey) {
+  EXPECT_EQ(config_error({"generator.power_constant=1e-320"}).key(), "generator.power_constant");
+  EXPECT_EQ(config_error({"pto.friction=1e-310"}).key(), "pto.friction");  // any key: subnormal
+  EXPECT_EQ(config_error({"wave.frequency=1e-300"}).key(), "wave.frequency");
+  // Eq. 10's efficiency (60/2 pi)^2/(K_P C_gen) above 1: more electrical output than input.
+  const ConfigError e = config_error({"generator.back_torque=0"});
+  EXPECT_EQ(e.key(), "generator.back_torque");
+  EXPECT_NE(e.message().find("efficiency"), std::string::npos) << e.message();
+  EXPECT_EQ(config_error({"generator.power_constant=10"}).key(), "generator.back_torque");
+  EXPECT_NO_THROW((void)ConfigBuilder{}.build());
+  const Summary s = simulate(table1()).summary;
+  EXPECT_NEAR(s.generator_efficiency, 0.8637, 1e-4);
+  EXPECT_NEAR(s.electrical_energy_j / s.energy.generator_j, s.generator_efficiency, 1e-12);
+  const nlohmann::json j = summary_to_json(s, table1());
+  EXPECT_EQ(j.at("generator_efficiency"), s.generator_efficiency);
+  EXPECT_EQ(find_summary_output("generator_efficiency"), nullptr);  // not a sweep column
+}
+
+// The adaptive scheme gives up (step budget, step-size floor) instead of running for ever.
+TEST(Reliability, AdaptiveSchemeGivesUpWithinItsBudget) {
+  for (const char* o : {"buoy.mass=1e-9", "pto.friction=1e12"}) {
+    ConfigBuilder b;
+    b.apply_override(o);
+    const std::string what = error_of([&] { (void)simulate(b.build()); });
+    EXPECT_NE(what.find("the adaptive scheme gives up at t = "), std::string::npos) << o << what;
+    EXPECT_NE(what.find("step size"), std::string::npos) << what;
+  }
+}
+
+// A time series above its memory budget is refused before the run, with the size it needs.
+TEST(Reliability, TimeSeriesAboveItsBudgetIsRefused) {
+  Config c = table1();
+  c.sim.output_dt = 1e-9;
+  try {
+    (void)run(c);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "sim.output_dt");
+    EXPECT_NE(e.message().find("GiB"), std::string::npos) << e.message();
+  }
+  c.sim.output_dt = 0.0;
+  EXPECT_NO_THROW((void)run(c));
+}
+
+// The runaway bound is relative to the body and the wave.
+TEST(Reliability, RunawayBoundIsRelativeToTheBody) {
+  ConfigBuilder b;
+  b.apply_override("buoy.radius=2000");
+  b.apply_override("sim.duration=5");
+  EXPECT_NO_THROW((void)simulate(b.build()));
+}
+
+// A record sea gets the time-step rule of the synthesised seas, from its highest component.
+TEST(Reliability, RecordSeaTimeStepRule) {
+  const auto dir = std::filesystem::temp_directory_path() / "wavebuoy_test_record_dt";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "eta.csv";
+  {
+    std::ofstream out(file);
+    out << "t,eta\n";
+    for (int i = 0; i < 2000; ++i) {
+      const double t = 0.01 * i;
+      out << t << "," << 0.5 * std::sin(2.0 * 3.141592653589793 * 2.0 * t) << "\n";
+    }
+  }
+  ConfigBuilder b;
+  b.apply_override("wave.type=record");
+  b.apply_override("wave.record_file=" + file.string());
+  b.apply_override("sim.duration=5");
+  b.apply_override("sim.dt=0.1");  // above a tenth of the 2 Hz component's period
+  try {
+    (void)simulate(b.build());
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "sim.dt");
+    EXPECT_NE(e.message().find("record"), std::string::npos) << e.message();
+  }
+  // Measured records carry noise up to their Nyquist frequency: wave.f_max cuts it.
+  b.apply_override("wave.f_max=3");
+  b.apply_override("sim.dt=0.03");
+  EXPECT_NO_THROW((void)simulate(b.build()));
 }
 
 }  // namespace

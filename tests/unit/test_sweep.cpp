@@ -243,5 +243,46 @@ TEST(Sweep, ProblemHasFitnessAndBounds) {
   EXPECT_EQ(f[0], -simulate(c).summary.mean_electrical_power_w);
 }
 
+// The same key varied twice is refused: every row would be computed at the last value.
+TEST(Sweep, SameKeyVariedTwiceIsRefused) {
+  Grid g;
+  g.axes.push_back(parse_axis("pto.inertia=0.1,0.2"));
+  g.axes.push_back(parse_axis("pto.inertia=0.3"));
+  try {
+    (void)run_sweep(short_base(), g, SweepOptions{});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "pto.inertia");
+    EXPECT_NE(e.message().find("twice"), std::string::npos) << e.message();
+  }
+  // And a design parameter given twice.
+  EXPECT_THROW((void)make_design_problem(short_base(), {"pto.inertia=0.1:0.2", "pto.inertia=0.1:1"},
+                                         parse_objective("mean_power"), {}),
+               ConfigError);
+}
+
+// A numerical failure of a case names the case's key values and stays a NumericalError.
+TEST(Sweep, NumericalFailureNamesTheCase) {
+  Config c = short_base();
+  c.sim.scheme = Scheme::rk4;
+  c.pto.spool_tension = 0.0;
+  c.pto.inertia = 1e-4;
+  Grid g;
+  g.axes.push_back(parse_axis("buoy.mass=200,0.01"));
+  g.axes.push_back(parse_axis("pto.gear_ratio=1"));
+  for (unsigned threads : {1u, 2u}) {
+    SweepOptions o;
+    o.threads = threads;
+    try {
+      (void)run_sweep(c, g, o);
+      FAIL() << "no NumericalError";
+    } catch (const NumericalError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("sweep case buoy.mass=0.01 pto.gear_ratio=1: ", 0), 0u) << what;
+      EXPECT_NE(what.find("runaway"), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace wavebuoy

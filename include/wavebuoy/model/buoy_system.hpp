@@ -108,7 +108,7 @@ class BuoySystem : public DiscreteState {
   // Throws NumericalError naming t and the state if the state is non-finite or runaway.
   void check(double t, const State& x) const {
     // Written so that NaN fails every comparison.
-    const bool ok = std::abs(x[sx::z]) <= 1e3 && std::abs(x[sx::v]) <= 1e3 &&
+    const bool ok = std::abs(x[sx::z]) <= z_bound_ && std::abs(x[sx::v]) <= 1e3 &&
                     std::abs(x[sx::w]) <= 1e6 && std::abs(x[sx::e_abs]) <= 1e300 &&
                     std::abs(x[sx::q_tension]) <= 1e300;
     if (!ok) fail_check(t, x);
@@ -186,6 +186,9 @@ class BuoySystem : public DiscreteState {
   }
   mutable std::array<double, scratch_rows> scratch_inline_{};
   mutable std::vector<double> scratch_heap_;
+  // The runaway bound on |z| (check): relative to the body and the wave, set by the constructor
+  // (last, so that no member of the hot path moves).
+  double z_bound_ = 1e3;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -19,11 +19,15 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <utility>
+
+#include <fmt/format.h>
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4_classic.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+#include <boost/numeric/odeint/util/odeint_error.hpp>
 
 #include "wavebuoy/errors.hpp"
 
@@ -39,6 +43,10 @@ struct IntegrationOptions {
   double output_dt = 0.0;         // 0 = no uniform samples
   std::span<const double> marks;  // sorted times in [t0, t1] reported through Observer::mark
   std::size_t max_events = 10'000'000;
+  // Adaptive: the step budget. 0 derives it from the run: the steps of an average step of a
+  // thousandth of max_step over [t0, t1], plus a million (about 200 times what the runs of the
+  // test suite take); more steps, or a step below 64 ulp of the run's largest time, is a failure.
+  std::size_t max_steps = 0;
 };
 
 struct IntegrationStats {
@@ -308,10 +316,31 @@ IntegrationStats integrate_adaptive_events(System& sys, State& x, const Integrat
   typename System::Guards g0{};
   int n0 = sys.guards(x, t, g0);
 
+  // Bounded time: a step budget and a step-size floor (both checked once per step).
+  const double span = t_end - opt.t0;
+  const std::size_t max_steps =
+      opt.max_steps > 0
+          ? opt.max_steps
+          : 1'000'000 +
+                static_cast<std::size_t>(std::min(1e3 * span / std::min(opt.max_step, span), 1e15));
+  const double h_floor = 16.0 * time_tol;
+  const auto give_up = [&](const char* why) {
+    throw NumericalError(t, fmt::format("the adaptive scheme gives up at t = {:.9g} s: {} (step "
+                                        "size {:.3g} s after {} steps)",
+                                        t, why, stepper.current_time_step(), stats.steps));
+  };
+
   while (t < t_end) {
     if constexpr (requires { sys.prepare_step(t); }) sys.prepare_step(t);
-    const auto [ta, tb] = stepper.do_step(rhs);
-    ++stats.steps;
+    std::pair<double, double> step;
+    try {
+      step = stepper.do_step(rhs);
+    } catch (const odeint::step_adjustment_error&) {
+      give_up("no step size meets the tolerance");
+    }
+    const auto [ta, tb] = step;
+    if (++stats.steps > max_steps) give_up("the step budget is exhausted");
+    if (tb - ta < h_floor) give_up("the step size underflows");
     const State& xb = stepper.current_state();
     sys.check(tb, xb);
     const int n = sys.guards(xb, tb, g);

@@ -19,6 +19,10 @@ PhysicalBounds regular_wave_bounds(const Config& config);
 struct TimeSeries {
   std::vector<double> t, eta, z, zdot, omega, rpm, tension, power, load;
   std::vector<Mode> mode;
+  static constexpr std::size_t bytes_per_sample = 9 * sizeof(double) + sizeof(Mode);
+  // The most a recorded time series may take (2 GiB): a run that would need more is refused
+  // before it starts (ConfigError naming sim.output_dt, or sim.dt when that is the interval).
+  static constexpr double memory_budget_bytes = 2.0 * 1024 * 1024 * 1024;
   [[nodiscard]] std::size_t size() const { return t.size(); }
   void reserve(std::size_t n);
   void push(const Sample& s);

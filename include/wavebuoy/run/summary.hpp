@@ -59,6 +59,9 @@ struct Summary {
   EnergyBalance energy;
   PhysicalBounds bounds;
   double absorbed_to_budal = 0.0;  // mean absorbed power / Budal bound
+  // Electrical output over the generator's shaft input implied by eq. 10: (60/2 pi)^2/(K_P C_gen)
+  // (docs/model.md §6; validation refuses a configuration where it exceeds 1).
+  double generator_efficiency = 0.0;
   std::size_t steps = 0, rhs_evaluations = 0;
   std::array<std::uint64_t, event_kind_count> events{};
 };
@@ -81,6 +84,18 @@ const std::vector<SummaryOutput>& summary_outputs();
 // Looks an output up by its name or a short alias ("mean_power", "peak_tension", "power"):
 // nullptr if there is none.
 const SummaryOutput* find_summary_output(std::string_view name);
+
+// docs/model.md §6: every output of summary_fields() is a finite number. Throws NumericalError
+// naming the outputs that are not, the time `t` and the state (`state()`, the caller's description
+// of it, only formed on failure) otherwise. Every run (simulate, the batch, run_bench) ends with
+// this check.
+[[noreturn]] void throw_non_finite_summary(const Summary& summary, double t,
+                                           std::string_view state);
+[[nodiscard]] bool summary_is_finite(const Summary& summary);
+template <class StateText>
+void check_summary_finite(const Summary& summary, double t, StateText&& state) {
+  if (!summary_is_finite(summary)) throw_non_finite_summary(summary, t, state());
+}
 
 // The keys every run's JSON summary has (means, peaks, fractions, energy balance, events, steps,
 // `config`, `version`); summary_to_json and bench_summary_to_json add their own.

@@ -106,6 +106,9 @@ class SimulationProblem {
   // The objective and constraints of given figures (for designs evaluated elsewhere).
   [[nodiscard]] Evaluation score(std::vector<double> x, Figures figures) const;
 
+  // The case's key values, "pto.inertia=0.1 pto.gear_ratio=2" (for messages).
+  [[nodiscard]] std::string describe(const std::vector<double>& x) const;
+
   [[nodiscard]] const std::vector<std::string>& keys() const { return keys_; }
   [[nodiscard]] const Config& base() const { return base_; }
   [[nodiscard]] const Objective& objective() const { return objective_; }
@@ -113,6 +116,10 @@ class SimulationProblem {
   [[nodiscard]] const std::vector<DesignParameter>& parameters() const { return parameters_; }
 
  private:
+  [[nodiscard]] Evaluation evaluate_one(const std::vector<double>& x) const;
+  // A NumericalError of case x, its message prefixed with "case <key values>: ".
+  [[nodiscard]] NumericalError case_error(const std::vector<double>& x,
+                                          const NumericalError& e) const;
   Config base_;
   std::vector<std::string> keys_;
   std::vector<double> lower_, upper_;
