@@ -197,9 +197,14 @@ WindowObserver<System, State> run_observed(
     series = &result.series;
   }
   WindowObserver<System, State> obs(sys, ws, we, series, speed_index);
-  const IntegrationStats stats = config.sim.scheme == Scheme::rk4
-                                     ? integrate_fixed_rk4(sys, x, opt, obs)
-                                     : integrate_adaptive_events(sys, x, opt, obs);
+  IntegrationStats stats;
+  try {
+    stats = config.sim.scheme == Scheme::rk4 ? integrate_fixed_rk4(sys, x, opt, obs)
+                                             : integrate_adaptive_events(sys, x, opt, obs);
+  } catch (const boost::numeric::odeint::step_adjustment_error& e) {
+    // Odeint's controller found no step size that meets the tolerance.
+    throw NumericalError(duration, fmt::format("the adaptive scheme gives up: {}", e.what()));
+  }
   fill_window_summary<Idx>(result.summary, obs, sys.params().drive, config, ws, we, stats);
   result.summary.events = sys.event_counts();
   return obs;

@@ -152,6 +152,14 @@ class PiStepAdjuster {
   bool rejected_ = false;
 };
 
+// The adaptive scheme's failure to make progress (out of the stepping loop's way).
+[[noreturn, gnu::cold, gnu::noinline]] inline void give_up(double t, double h, std::size_t steps,
+                                                           const char* why) {
+  throw NumericalError(t, fmt::format("the adaptive scheme gives up at t = {:.9g} s: {} (step "
+                                      "size {:.3g} s after {} steps)",
+                                      t, why, h, steps));
+}
+
 }  // namespace detail
 
 // docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the
@@ -324,23 +332,15 @@ IntegrationStats integrate_adaptive_events(System& sys, State& x, const Integrat
           : 1'000'000 +
                 static_cast<std::size_t>(std::min(1e3 * span / std::min(opt.max_step, span), 1e15));
   const double h_floor = 16.0 * time_tol;
-  const auto give_up = [&](const char* why) {
-    throw NumericalError(t, fmt::format("the adaptive scheme gives up at t = {:.9g} s: {} (step "
-                                        "size {:.3g} s after {} steps)",
-                                        t, why, stepper.current_time_step(), stats.steps));
-  };
 
   while (t < t_end) {
     if constexpr (requires { sys.prepare_step(t); }) sys.prepare_step(t);
-    std::pair<double, double> step;
-    try {
-      step = stepper.do_step(rhs);
-    } catch (const odeint::step_adjustment_error&) {
-      give_up("no step size meets the tolerance");
+    const auto [ta, tb] = stepper.do_step(rhs);
+    if (++stats.steps > max_steps || tb - ta < h_floor) [[unlikely]] {
+      detail::give_up(
+          t, tb - ta, stats.steps,
+          stats.steps > max_steps ? "the step budget is exhausted" : "the step size underflows");
     }
-    const auto [ta, tb] = step;
-    if (++stats.steps > max_steps) give_up("the step budget is exhausted");
-    if (tb - ta < h_floor) give_up("the step size underflows");
     const State& xb = stepper.current_state();
     sys.check(tb, xb);
     const int n = sys.guards(xb, tb, g);
