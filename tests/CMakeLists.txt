@@ -30,6 +30,7 @@ wavebuoy_test(test_ndbc unit unit/test_ndbc.cpp)
 wavebuoy_test(test_matrix unit unit/test_matrix.cpp)
 wavebuoy_test(test_site unit unit/test_site.cpp)
 wavebuoy_test(test_engine unit unit/test_engine.cpp)
+wavebuoy_test(test_readers unit unit/test_readers.cpp)
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)

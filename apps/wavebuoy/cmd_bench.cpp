@@ -46,7 +46,7 @@ void run_bench_command(const BenchCommandOptions& o) {
   BenchOptions options;
   options.record_timeseries = !o.timeseries.empty() || !o.plot.empty();
   if (!o.tension_input.empty()) {
-    record = read_tension_csv(o.tension_input);
+    record = read_tension_csv(o.tension_input, "--tension-input");
     options.tension_input = &record;
   }
   const Result result = run_bench(cfg, options);

@@ -77,8 +77,9 @@ struct CalibrateOptions {
 void run_calibrate(const CalibrateOptions& o) {
   const std::vector<FitParameter> params = parse_fit_list(o.fit, "--fit");
   const Config base = o.config.build();
-  const std::vector<Experiment> all =
-      o.experiments.empty() ? paper_experiments() : read_experiments(o.experiments);
+  const std::vector<Experiment> all = o.experiments.empty()
+                                          ? paper_experiments()
+                                          : read_experiments(o.experiments, "--experiments");
   const std::vector<Experiment> used = select(all, o.use);
   const CalibrationResult r = calibrate(base, used, params);
   if (o.json) {
@@ -97,8 +98,9 @@ struct ValidateOptions {
 
 // Calibrate on the first experiment (10 cm, I = 0.10), predict the others, report honestly.
 void run_validate(const ValidateOptions& o) {
-  const std::vector<Experiment> all =
-      o.experiments.empty() ? paper_experiments() : read_experiments(o.experiments);
+  const std::vector<Experiment> all = o.experiments.empty()
+                                          ? paper_experiments()
+                                          : read_experiments(o.experiments, "--experiments");
   if (all.size() < 2) {
     throw ConfigError(SourceLocation{o.experiments}, "", "validate needs at least 2 experiments");
   }

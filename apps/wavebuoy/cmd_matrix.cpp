@@ -141,8 +141,7 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
   j["version"] = version_string;
   j["sea"] = sea_name(design);
   j["duration_s"] = o.duration;
-  j["runs"] = r.runs;
-  j["computed_this_run"] = r.computed;
+  j["runs"] = r.runs;  // run statistics (computed now, wall time, threads) are printed, not kept
   j["config"] = config_to_json(
       sea_state_config(design, m.hs.front(), m.te.front(), design.wave.seed, o.duration));
   write_file_atomic(json_path(o.out), j.dump(2) + "\n");
@@ -175,7 +174,7 @@ struct AepCommandOptions {
 void run_aep_command(const AepCommandOptions& o) {
   const Config design = o.config.build();
   const double duration = design.sim.duration;
-  const StdmetData data = read_stdmet(o.ndbc);
+  const StdmetData data = read_stdmet(o.ndbc, "--ndbc");
   const ScatterOptions so =
       site_scatter_options(design, o.period == "dpd" ? PeriodSource::dpd : PeriodSource::apd);
   AepResult r;
@@ -195,7 +194,7 @@ void run_aep_command(const AepCommandOptions& o) {
     sched = scheduled_threshold_aep(design, site, candidates, ao);
     r = sched->fixed;
   } else if (!o.matrix.empty()) {
-    const PowerMatrix m = read_power_matrix(o.matrix);
+    const PowerMatrix m = read_power_matrix(o.matrix, "--matrix");
     site = scatter_table(data, m.hs, m.te, so);
     r = annual_energy(m, site, design);
   } else {

@@ -42,7 +42,7 @@ void run_site_optimize(const OptimizeCommandOptions& o) {
   }
   const Config base = o.config.build();
   const PeriodSource period = parse_period_source(o.period);
-  const ScatterTable site = read_site(o.ndbc, base, period);
+  const ScatterTable site = read_site(o.ndbc, base, period, "--ndbc");
   std::vector<DesignParameter> params;
   for (const auto& p : o.params) params.push_back(parse_parameter(p, "--param"));
   std::vector<Constraint> constraints;

@@ -69,7 +69,8 @@ def test_site_optimize_needs_the_site(tmp_path):
         wavebuoy.optimize("pto.inertia=0.05:0.5", ndbc="site.txt")
     with pytest.raises(ValueError, match="period"):
         wavebuoy.optimize("pto.inertia=0.05:0.5", objective="aep", ndbc="site.txt", period="tp")
-    with pytest.raises(OSError):
+    # A site file that cannot be read is bad input (ConfigError), as in the CLI (exit 2).
+    with pytest.raises(ValueError, match="none.txt: cannot read"):
         wavebuoy.optimize("pto.inertia=0.05:0.5", objective="aep", ndbc=tmp_path / "none.txt")
 
 

@@ -56,6 +56,25 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+std::string_view without_bom(std::string_view text) {
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+  return text;
+}
+
+std::string read_text_input(const std::string& path, const std::string& label) {
+  const SourceLocation where{label.empty() ? path : label + " " + path};
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(where, "", "is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(where, "", fmt::format("cannot read: {}", errno_text()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw ConfigError(where, "", fmt::format("cannot read: {}", errno_text()));
+  std::string text = ss.str();
+  if (without_bom(text).size() != text.size()) text.erase(0, 3);
+  return text;
+}
+
 std::string timeseries_to_csv(const TimeSeries& s) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "t,eta,z,zdot,omega,rpm,tension,p_e,mode,load\n");

@@ -65,17 +65,16 @@ const char* policy_name(LoadPolicy p) {
 
 }  // namespace
 
-TensionRecord read_tension_csv(const std::string& path) {
-  const std::string text = read_file(path);
+TensionRecord parse_tension_csv(std::string_view text, const std::string& origin) {
   TensionRecord rec;
-  const auto fail = [&](int line, const std::string& msg) -> ConfigError {
-    return ConfigError(SourceLocation{path, line, 0}, "", msg);
+  const auto fail = [&](int line, const std::string& msg, int column = 1) -> ConfigError {
+    return ConfigError(SourceLocation{origin, line, column}, "", msg);
   };
   std::size_t col_t = 0, col_T = 0, needed = 0;
   bool have_header = false;
   int line_no = 0;
   int last_line = 0;
-  std::string_view rest(text);
+  std::string_view rest = without_bom(text);
   while (!rest.empty()) {
     const auto nl = rest.find('\n');
     const std::string_view raw = rest.substr(0, nl);
@@ -103,24 +102,31 @@ TensionRecord read_tension_csv(const std::string& path) {
       throw fail(line_no,
                  fmt::format("expected at least {} columns, got {}", needed, cells.size()));
     }
+    const auto column_of = [&](std::size_t col) {
+      return static_cast<int>(cells[col].data() - raw.data()) + 1;
+    };
     const auto number = [&](std::size_t col, const char* name) {
       const std::string_view cell = cells[col];
       double v = 0.0;
       const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), v);
       if (res.ec != std::errc() || res.ptr != cell.data() + cell.size()) {
-        throw fail(line_no, fmt::format("column '{}': '{}' is not a number", name, cell));
+        throw fail(line_no, fmt::format("column '{}': '{}' is not a number", name, cell),
+                   column_of(col));
       }
       if (!std::isfinite(v)) {
-        throw fail(line_no, fmt::format("column '{}': value '{}' is not finite", name, cell));
+        throw fail(line_no, fmt::format("column '{}': value '{}' is not finite", name, cell),
+                   column_of(col));
       }
       return v;
     };
     const double t = number(col_t, "t");
     const double T = number(col_T, "tension");
     if (!rec.t.empty() && !(t > rec.t.back())) {
-      throw fail(line_no, fmt::format("t = {} is not after the previous sample (t = {}): t must be "
-                                      "strictly increasing",
-                                      t, rec.t.back()));
+      throw fail(line_no,
+                 fmt::format("t = {} is not after the previous sample (t = {}): t must be "
+                             "strictly increasing",
+                             t, rec.t.back()),
+                 column_of(col_t));
     }
     rec.t.push_back(t);
     rec.tension.push_back(T);
@@ -132,6 +138,10 @@ TensionRecord read_tension_csv(const std::string& path) {
                fmt::format("a tension record needs at least 2 samples (got {})", rec.t.size()));
   }
   return rec;
+}
+
+TensionRecord read_tension_csv(const std::string& path, const std::string& label) {
+  return parse_tension_csv(read_text_input(path, label), path);
 }
 
 void validate_bench(const Config& config, const SourceLocation& dt_where) {

@@ -75,7 +75,7 @@ DiscreteSpectrum config_spectrum(const Config& c) {
                       w.frequency_grid);
   }
   if (w.type == WaveType::spectrum) {
-    const SwdenData data = read_swden(w.spectrum_file);
+    const SwdenData data = read_swden(w.spectrum_file, "wave.spectrum_file");
     const auto row = static_cast<std::size_t>(w.spectrum_row);
     if (row >= data.density.size()) {
       throw ConfigError(SourceLocation{w.spectrum_file}, "wave.spectrum_row",
@@ -101,7 +101,8 @@ Sea sea_from_config(const Config& c) {
   sea.depth = w.depth;
   sea.ramp.duration = w.ramp;
   if (w.type == WaveType::record) {
-    sea.components = record_components(read_elevation_record(w.record_file), g, w.depth, w.f_max);
+    sea.components = record_components(read_elevation_record(w.record_file, "wave.record_file"), g,
+                                       w.depth, w.f_max);
   } else {
     sea.components =
         random_phase_components(config_spectrum(c), static_cast<std::uint64_t>(w.seed), g, w.depth);

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string_view>
 
 #include "wavebuoy/errors.hpp"
@@ -38,7 +39,7 @@ bool to_double(std::string_view s, double& v) {
 
 // Calls f(line_number, line) for each line.
 template <typename F>
-void for_each_line(const std::string& text, F&& f) {
+void for_each_line(std::string_view text, F&& f) {
   std::size_t pos = 0;
   int n = 0;
   while (pos < text.size()) {
@@ -61,26 +62,81 @@ std::string upper_name(std::string_view token) {
   return s;
 }
 
-int to_int(std::string_view s, const SourceLocation& where, std::string_view what) {
+// The location of a token of `line` (a view into it): file:line:column of its first character.
+SourceLocation cell_at(const std::string& origin, int n, std::string_view line,
+                       std::string_view token) {
+  return SourceLocation{origin, n, static_cast<int>(token.data() - line.data()) + 1};
+}
+
+// One whole number of a time field in [lo, hi].
+int time_field(std::string_view s, const SourceLocation& where, std::string_view what, int lo,
+               int hi) {
   double v = 0.0;
-  if (!to_double(s, v) || v != std::floor(v)) {
+  if (!to_double(s, v) || !std::isfinite(v) || v != std::floor(v) || std::abs(v) > 1e6) {
     throw ConfigError(
         where, "",
         fmt::format("bad {} field '{}' (expected a whole number)", what, std::string(s)));
   }
+  if (v < lo || v > hi) {
+    throw ConfigError(where, "",
+                      fmt::format("{} {} is outside {}..{}", what, std::string(s), lo, hi));
+  }
   return static_cast<int>(v);
 }
 
-// NDBC missing-value codes: MM (realtime), 99 / 99.0 / 99.00 / 999 / 9999 (historical).
+// The time stamps of a file, each checked (every field in its range) and unique.
+class TimeStamps {
+ public:
+  explicit TimeStamps(const std::string& origin) : origin_(origin) {}
+  // The time of line n from the tokens at the given columns (minute < 0: none).
+  NdbcTime read(int n, std::string_view line, const std::vector<std::string_view>& tok,
+                std::size_t year, std::size_t month, std::size_t day, std::size_t hour,
+                std::ptrdiff_t minute) {
+    const auto at = [&](std::size_t i) { return cell_at(origin_, n, line, tok[i]); };
+    NdbcTime t;
+    t.year = time_field(tok[year], at(year), "year", 0, 9999);
+    if (t.year < 100) t.year += 1900;  // two-digit years of the old files
+    t.month = time_field(tok[month], at(month), "month", 1, 12);
+    t.day = time_field(tok[day], at(day), "day", 1, 31);
+    t.hour = time_field(tok[hour], at(hour), "hour", 0, 23);
+    if (minute >= 0) {
+      const auto m = static_cast<std::size_t>(minute);
+      t.minute = time_field(tok[m], at(m), "minute", 0, 59);
+    }
+    const long long key =
+        (((static_cast<long long>(t.year) * 13 + t.month) * 32 + t.day) * 24 + t.hour) * 60 +
+        t.minute;
+    const auto [it, fresh] = seen_.emplace(key, n);
+    if (!fresh) {
+      throw ConfigError(at(year), "",
+                        fmt::format("duplicate time stamp {:04}-{:02}-{:02} {:02}:{:02} (first at "
+                                    "line {})",
+                                    t.year, t.month, t.day, t.hour, t.minute, it->second));
+    }
+    return t;
+  }
+
+ private:
+  const std::string& origin_;
+  std::map<long long, int> seen_;
+};
+
+// NDBC missing-value codes: MM (realtime), 99 / 99.0 / 99.00 / 999 / 9999 (historical). A
+// negative or non-finite number is an error.
 double wave_value(std::string_view s, const SourceLocation& where, std::string_view column) {
   if (s == "MM") return kNaN;
   double v = 0.0;
-  if (!to_double(s, v)) {
+  if (!to_double(s, v) || !std::isfinite(v)) {
     throw ConfigError(where, "",
                       fmt::format("bad {} value '{}' (expected a number or MM)",
                                   std::string(column), std::string(s)));
   }
-  return v >= 99.0 || v < 0.0 ? kNaN : v;
+  if (v < 0.0) {
+    throw ConfigError(where, "",
+                      fmt::format("negative {} value {} (missing values are 99, 999, 9999 or MM)",
+                                  std::string(column), std::string(s)));
+  }
+  return v >= 99.0 ? kNaN : v;
 }
 
 }  // namespace
@@ -91,16 +147,19 @@ std::size_t StdmetData::valid_waves() const {
   }));
 }
 
-StdmetData parse_stdmet(const std::string& text, const std::string& origin) {
+StdmetData parse_stdmet(const std::string& input, const std::string& origin) {
+  const std::string_view text = without_bom(input);
   StdmetData data;
+  data.origin = origin;
   int c_year = -1, c_month = -1, c_day = -1, c_hour = -1, c_minute = -1;
   int c_wvht = -1, c_dpd = -1, c_apd = -1;
   std::size_t columns = 0;
   bool have_header = false;
+  TimeStamps stamps(origin);
   for_each_line(text, [&](int n, std::string_view line) {
     const auto tok = split_ws(line);
     if (tok.empty()) return;
-    const SourceLocation where{origin, n, 1};
+    const SourceLocation where = cell_at(origin, n, line, tok.front());
     if (is_header(tok.front())) {
       if (have_header) return;  // the units line ("#yr mo dy hr mn ...")
       have_header = true;
@@ -134,17 +193,15 @@ StdmetData parse_stdmet(const std::string& text, const std::string& origin) {
           fmt::format("expected {} fields as in the header, got {}", columns, tok.size()));
     }
     StdmetRecord r;
-    r.time.year = to_int(tok[static_cast<std::size_t>(c_year)], where, "year");
-    if (r.time.year < 100) r.time.year += 1900;  // two-digit years of the old files
-    r.time.month = to_int(tok[static_cast<std::size_t>(c_month)], where, "month");
-    r.time.day = to_int(tok[static_cast<std::size_t>(c_day)], where, "day");
-    r.time.hour = to_int(tok[static_cast<std::size_t>(c_hour)], where, "hour");
-    if (c_minute >= 0) {
-      r.time.minute = to_int(tok[static_cast<std::size_t>(c_minute)], where, "minute");
-    }
-    r.wvht = wave_value(tok[static_cast<std::size_t>(c_wvht)], where, "WVHT");
-    r.dpd = wave_value(tok[static_cast<std::size_t>(c_dpd)], where, "DPD");
-    r.apd = wave_value(tok[static_cast<std::size_t>(c_apd)], where, "APD");
+    const auto col = [](int c) { return static_cast<std::size_t>(c); };
+    r.time =
+        stamps.read(n, line, tok, col(c_year), col(c_month), col(c_day), col(c_hour), c_minute);
+    const auto value = [&](int c, std::string_view name) {
+      return wave_value(tok[col(c)], cell_at(origin, n, line, tok[col(c)]), name);
+    };
+    r.wvht = value(c_wvht, "WVHT");
+    r.dpd = value(c_dpd, "DPD");
+    r.apd = value(c_apd, "APD");
     data.records.push_back(r);
   });
   if (!have_header) {
@@ -153,29 +210,37 @@ StdmetData parse_stdmet(const std::string& text, const std::string& origin) {
   return data;
 }
 
-StdmetData read_stdmet(const std::string& path) {
-  return parse_stdmet(read_file(path), path);
+StdmetData read_stdmet(const std::string& path, const std::string& label) {
+  return parse_stdmet(read_text_input(path, label), path);
 }
 
-SwdenData parse_swden(const std::string& text, const std::string& origin) {
+SwdenData parse_swden(const std::string& input, const std::string& origin) {
+  const std::string_view text = without_bom(input);
   SwdenData data;
   std::size_t time_fields = 0;
   bool have_header = false;
+  TimeStamps stamps(origin);
   for_each_line(text, [&](int n, std::string_view line) {
     const auto tok = split_ws(line);
     if (tok.empty()) return;
-    const SourceLocation where{origin, n, 1};
+    const SourceLocation where = cell_at(origin, n, line, tok.front());
     if (is_header(tok.front())) {
       if (have_header) return;
       have_header = true;
       for (const auto& t : tok) {
         double f = 0.0;
         if (t.find('.') != std::string_view::npos && to_double(t, f)) {
+          if (!(f > 0.0) || !std::isfinite(f)) {
+            throw ConfigError(cell_at(origin, n, line, t), "",
+                              fmt::format("bad frequency '{}' in the swden header (expected a "
+                                          "positive number)",
+                                          std::string(t)));
+          }
           data.frequency.push_back(f);
         } else if (data.frequency.empty()) {
           ++time_fields;
         } else {
-          throw ConfigError(where, "",
+          throw ConfigError(cell_at(origin, n, line, t), "",
                             fmt::format("bad frequency '{}' in the swden header", std::string(t)));
         }
       }
@@ -186,7 +251,8 @@ SwdenData parse_swden(const std::string& text, const std::string& origin) {
       }
       for (std::size_t i = 1; i < data.frequency.size(); ++i) {
         if (!(data.frequency[i] > data.frequency[i - 1])) {
-          throw ConfigError(where, "", "swden frequencies must increase");
+          throw ConfigError(cell_at(origin, n, line, tok[time_fields + i]), "",
+                            "swden frequencies must increase");
         }
       }
       return;
@@ -197,21 +263,21 @@ SwdenData parse_swden(const std::string& text, const std::string& origin) {
                         fmt::format("expected {} fields as in the header, got {}",
                                     time_fields + data.frequency.size(), tok.size()));
     }
-    NdbcTime t;
-    t.year = to_int(tok[0], where, "year");
-    if (t.year < 100) t.year += 1900;
-    t.month = to_int(tok[1], where, "month");
-    t.day = to_int(tok[2], where, "day");
-    t.hour = to_int(tok[3], where, "hour");
-    if (time_fields > 4) t.minute = to_int(tok[4], where, "minute");
+    const NdbcTime t = stamps.read(n, line, tok, 0, 1, 2, 3, time_fields > 4 ? 4 : -1);
     std::vector<double> s;
     s.reserve(data.frequency.size());
     for (std::size_t i = time_fields; i < tok.size(); ++i) {
+      const SourceLocation at = cell_at(origin, n, line, tok[i]);
       double v = 0.0;
-      if (!to_double(tok[i], v)) {
-        throw ConfigError(where, "", fmt::format("bad spectral density '{}'", std::string(tok[i])));
+      if (!to_double(tok[i], v) || !std::isfinite(v)) {
+        throw ConfigError(at, "", fmt::format("bad spectral density '{}'", std::string(tok[i])));
       }
-      s.push_back(v >= 999.0 || v < 0.0 ? kNaN : v);
+      if (v < 0.0) {
+        throw ConfigError(at, "",
+                          fmt::format("negative spectral density {} (missing values are 999)",
+                                      std::string(tok[i])));
+      }
+      s.push_back(v >= 999.0 ? kNaN : v);
     }
     data.time.push_back(t);
     data.density.push_back(std::move(s));
@@ -220,8 +286,8 @@ SwdenData parse_swden(const std::string& text, const std::string& origin) {
   return data;
 }
 
-SwdenData read_swden(const std::string& path) {
-  return parse_swden(read_file(path), path);
+SwdenData read_swden(const std::string& path, const std::string& label) {
+  return parse_swden(read_text_input(path, label), path);
 }
 
 std::vector<double> ndbc_bandwidths(const std::vector<double>& f) {
@@ -262,6 +328,13 @@ ScatterTable scatter_table(const StdmetData& data, std::vector<double> hs, std::
       continue;
     }
     states.emplace_back(r.wvht, p * factor);
+  }
+  if (states.empty()) {
+    throw ConfigError(
+        SourceLocation{data.origin}, "",
+        fmt::format("no valid sea state: none of the {} data rows has both WVHT and "
+                    "{}",
+                    data.records.size(), opt.period == PeriodSource::apd ? "APD" : "DPD"));
   }
   if (hs.empty() || te.empty()) {
     double hmax = 0.0, tmin = 1e300, tmax = 0.0;

@@ -190,8 +190,10 @@ std::vector<WaveComponent> random_phase_components(const DiscreteSpectrum& s, st
   return out;
 }
 
-ElevationRecord parse_elevation_record(const std::string& text, const std::string& origin) {
+ElevationRecord parse_elevation_record(const std::string& input, const std::string& origin) {
+  const std::string_view text = without_bom(input);
   ElevationRecord r;
+  std::vector<int> lines;  // the line of each sample
   std::size_t pos = 0;
   int line_no = 0;
   bool header_allowed = true;
@@ -215,12 +217,15 @@ ElevationRecord parse_elevation_record(const std::string& text, const std::strin
         header_allowed = false;
         continue;
       }
-      throw ConfigError(SourceLocation{origin, line_no, 1}, "wave.record_file",
+      // The column of the offending cell: the first one, or the one after the separator.
+      const int column = ok1 ? static_cast<int>(sep) + 2 : 1;
+      throw ConfigError(SourceLocation{origin, line_no, column}, "wave.record_file",
                         fmt::format("expected two numbers 't,eta' (got '{}')", std::string(line)));
     }
     header_allowed = false;
     r.t.push_back(t);
     r.eta.push_back(eta);
+    lines.push_back(line_no);
   }
   const SourceLocation where{origin};
   if (r.t.size() < 8) {
@@ -230,11 +235,14 @@ ElevationRecord parse_elevation_record(const std::string& text, const std::strin
   }
   const std::size_t n = r.t.size();
   const double dt = (r.t.back() - r.t.front()) / static_cast<double>(n - 1);
-  if (!(dt > 0.0)) throw ConfigError(where, "wave.record_file", "the times must increase");
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    throw ConfigError(SourceLocation{origin, lines.back(), 1}, "wave.record_file",
+                      "the times must increase");
+  }
   for (std::size_t j = 0; j < n; ++j) {
     const double expected = r.t.front() + dt * static_cast<double>(j);
     if (std::abs(r.t[j] - expected) > 1e-6 * dt + 1e-12 * std::abs(expected)) {
-      throw ConfigError(where, "wave.record_file",
+      throw ConfigError(SourceLocation{origin, lines[j], 1}, "wave.record_file",
                         fmt::format("the record must be uniformly sampled: sample {} is at t = {} "
                                     "s, expected {} s (dt = {} s)",
                                     j + 1, r.t[j], expected, dt));
@@ -243,8 +251,8 @@ ElevationRecord parse_elevation_record(const std::string& text, const std::strin
   return r;
 }
 
-ElevationRecord read_elevation_record(const std::string& path) {
-  return parse_elevation_record(read_file(path), path);
+ElevationRecord read_elevation_record(const std::string& path, const std::string& label) {
+  return parse_elevation_record(read_text_input(path, label), path);
 }
 
 // Discrete Fourier transform of the record (direct, with an exact cosine table): for 0 < k < N/2,

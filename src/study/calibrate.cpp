@@ -80,7 +80,8 @@ const char* paper_experiments_csv() {
   return kPaperCsv;
 }
 
-std::vector<Experiment> parse_experiments(std::string_view csv, const std::string& origin) {
+std::vector<Experiment> parse_experiments(std::string_view input, const std::string& origin) {
+  const std::string_view csv = without_bom(input);
   static const std::vector<std::string> required = {"name", "amplitude_m", "frequency_hz",
                                                     "inertia_kgm2"};
   std::vector<Experiment> out;
@@ -98,7 +99,12 @@ std::vector<Experiment> parse_experiments(std::string_view csv, const std::strin
     if (line.empty() || line[0] == '#') continue;
     const std::vector<Cell> cells = split_csv_line(raw);
     if (!have_header) {
-      for (std::size_t i = 0; i < cells.size(); ++i) column[cells[i].text] = i;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (!column.emplace(cells[i].text, i).second) {
+          throw ConfigError(SourceLocation{origin, line_no, cells[i].column}, cells[i].text,
+                            fmt::format("the header names the column '{}' twice", cells[i].text));
+        }
+      }
       for (const auto& r : required) {
         if (!column.count(r)) {
           throw ConfigError(SourceLocation{origin, line_no, 1}, r,
@@ -152,8 +158,8 @@ std::vector<Experiment> parse_experiments(std::string_view csv, const std::strin
   return out;
 }
 
-std::vector<Experiment> read_experiments(const std::string& path) {
-  return parse_experiments(read_file(path), path);
+std::vector<Experiment> read_experiments(const std::string& path, const std::string& label) {
+  return parse_experiments(read_text_input(path, label), path);
 }
 
 std::vector<Experiment> paper_experiments() {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -139,7 +140,7 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
   r.runs = sr.cases;
   r.computed = sr.computed;
   r.wall_s = sr.wall_s;
-  r.threads = sr.already_complete ? sr.manifest.value("threads", 0u) : sr.threads;
+  r.threads = sr.threads;
   return r;
 }
 
@@ -174,51 +175,97 @@ nlohmann::json power_matrix_json(const PowerMatrix& m) {
   return {{"hs_m", m.hs}, {"te_s", m.te}, {"seeds", m.seeds}, {"width_m", m.width}, {"bins", bins}};
 }
 
-PowerMatrix parse_power_matrix_csv(const std::string& text, const std::string& origin) {
+PowerMatrix parse_power_matrix_csv(const std::string& input, const std::string& origin) {
+  const std::string text(without_bom(input));
   const std::vector<std::string> lines = lines_of(text);
   if (lines.empty() || !lines.front().starts_with("hs_m,te_s,mean_power_w")) {
     throw ConfigError(SourceLocation{origin, 1, 1}, "",
                       "not a power matrix (expected the header of `wavebuoy matrix --out`)");
   }
-  std::map<double, std::map<double, std::array<double, 2>>> cells;
+  static constexpr const char* kNames[8] = {"hs_m",
+                                            "te_s",
+                                            "mean_power_w",
+                                            "std_power_w",
+                                            "energy_flux_w_per_m",
+                                            "capture_width_m",
+                                            "capture_width_ratio",
+                                            "seeds"};
+  struct Bin {
+    double power = 0.0, spread = 0.0;
+    int line = 0;
+  };
+  std::map<double, std::map<double, Bin>> cells;
   PowerMatrix m;
   for (std::size_t n = 1; n < lines.size(); ++n) {
-    if (lines[n].empty()) continue;
-    const auto f = split_spec(lines[n], ',');
-    std::array<double, 8> v{};
-    bool ok = f.size() == 8;
-    for (std::size_t i = 0; ok && i < 8; ++i) ok = to_double(f[i], v[i]);
-    if (!ok) {
-      throw ConfigError(SourceLocation{origin, static_cast<int>(n + 1), 1}, "",
-                        "expected 8 numbers as in the header");
+    std::string_view line = lines[n];
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
+    if (line.empty()) continue;
+    const int line_no = static_cast<int>(n + 1);
+    // The cells and their columns.
+    std::vector<std::pair<std::string_view, int>> f;
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = line.find(',', start);
+      const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
+      f.emplace_back(line.substr(start, end - start), static_cast<int>(start) + 1);
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
     }
-    cells[v[0]][v[1]] = {v[2], v[3]};
-    m.seeds = static_cast<int>(v[7]);
+    if (f.size() != 8) {
+      throw ConfigError(SourceLocation{origin, line_no, 1}, "",
+                        fmt::format("expected 8 numbers as in the header, got {} cells", f.size()));
+    }
+    std::array<double, 8> v{};
+    for (std::size_t i = 0; i < 8; ++i) {
+      const SourceLocation at{origin, line_no, f[i].second};
+      if (!to_double(f[i].first, v[i]) || !std::isfinite(v[i])) {
+        throw ConfigError(
+            at, "",
+            fmt::format("{}: '{}' is not a finite number", kNames[i], std::string(f[i].first)));
+      }
+      // Bin centres and seeds are positive; powers, fluxes and widths are not negative.
+      const bool bad = i < 2 || i == 7 ? !(v[i] > 0.0) : v[i] < 0.0;
+      if (bad || (i == 7 && v[i] != std::floor(v[i]))) {
+        throw ConfigError(at, "",
+                          fmt::format("{} = {} must be {}", kNames[i], std::string(f[i].first),
+                                      i == 7  ? "a whole number >= 1"
+                                      : i < 2 ? "> 0"
+                                              : ">= 0"));
+      }
+    }
+    const auto [it, fresh] = cells[v[0]].emplace(v[1], Bin{v[2], v[3], line_no});
+    if (!fresh) {
+      throw ConfigError(SourceLocation{origin, line_no, 1}, "",
+                        fmt::format("duplicate bin hs = {} m, te = {} s (first at line {})", v[0],
+                                    v[1], it->second.line));
+    }
+    m.seeds = v[7] < 1e9 ? static_cast<int>(v[7]) : 1000000000;
     m.width = v[6] > 0.0 ? v[5] / v[6] : m.width;
   }
+  if (cells.empty()) throw ConfigError(SourceLocation{origin}, "", "the matrix has no bins");
+  std::map<double, int> te_axis;  // every te of the file, with a line that has it
+  for (const auto& [h, row] : cells) {
+    for (const auto& [t, bin] : row) te_axis.emplace(t, bin.line);
+  }
+  for (const auto& [t, _] : te_axis) m.te.push_back(t);
   for (const auto& [h, row] : cells) {
     m.hs.push_back(h);
-    if (m.te.empty()) {
-      for (const auto& [t, _] : row) m.te.push_back(t);
-    } else if (row.size() != m.te.size()) {
-      throw ConfigError(SourceLocation{origin}, "", "the matrix is not a full Hm0 x Te grid");
-    }
-  }
-  for (const auto& [h, row] : cells) {
     for (double t : m.te) {
       const auto it = row.find(t);
       if (it == row.end()) {
-        throw ConfigError(SourceLocation{origin}, "", "the matrix is not a full Hm0 x Te grid");
+        throw ConfigError(SourceLocation{origin}, "",
+                          fmt::format("the matrix is not a full Hm0 x Te grid: no bin hs = {} m, "
+                                      "te = {} s",
+                                      h, t));
       }
-      m.power.push_back(it->second[0]);
-      m.spread.push_back(it->second[1]);
+      m.power.push_back(it->second.power);
+      m.spread.push_back(it->second.spread);
     }
   }
   return m;
 }
 
-PowerMatrix read_power_matrix(const std::string& path) {
-  return parse_power_matrix_csv(read_file(path), path);
+PowerMatrix read_power_matrix(const std::string& path, const std::string& label) {
+  return parse_power_matrix_csv(read_text_input(path, label), path);
 }
 
 double mean_site_flux(const ScatterTable& site, const Config& design) {

@@ -27,8 +27,9 @@ const char* period_source_name(PeriodSource period) {
   return period == PeriodSource::dpd ? "dpd" : "apd";
 }
 
-ScatterTable read_site(const std::string& ndbc_path, const Config& design, PeriodSource period) {
-  return scatter_table(read_stdmet(ndbc_path), {}, {}, site_scatter_options(design, period));
+ScatterTable read_site(const std::string& ndbc_path, const Config& design, PeriodSource period,
+                       const std::string& label) {
+  return scatter_table(read_stdmet(ndbc_path, label), {}, {}, site_scatter_options(design, period));
 }
 
 DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) {

@@ -265,9 +265,13 @@ unsigned pool_threads(const SweepOptions& opt, std::size_t cases) {
   return static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, cases)));
 }
 
+// What the sweep is (its grid, base configuration, columns), never how this run went: the run
+// statistics (cases computed now, threads, ranks, wall time) are the caller's to print, so that a
+// resumed sweep writes the same manifest, byte for byte, as an uninterrupted one.
 nlohmann::json sweep_manifest(const Grid& grid, const Config& base, const SweepTable& table,
                               const std::string& print, const std::string& out,
-                              std::size_t computed, unsigned threads, int ranks, double wall_s) {
+                              std::size_t /*computed*/, unsigned /*threads*/, int /*ranks*/,
+                              double /*wall_s*/) {
   nlohmann::json grid_json = nlohmann::json::array();
   for (const auto& a : grid.axes) {
     grid_json.push_back({{"key", a.key},
@@ -283,10 +287,6 @@ nlohmann::json sweep_manifest(const Grid& grid, const Config& base, const SweepT
           {"fingerprint", print},
           {"csv", std::filesystem::path(out).filename().string()},
           {"cases", table.rows},
-          {"computed_this_run", computed},
-          {"threads", threads},
-          {"ranks", ranks},
-          {"wall_s", wall_s},
           {"grid", grid_json},
           {"base_config", config_to_json(base)},
           {"columns", cols}};

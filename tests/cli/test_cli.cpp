@@ -211,7 +211,8 @@ TEST(Cli, BenchTensionInput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "nocol.csv:1:")) << r.err;
   r = wavebuoy_cli("bench --tension-input missing.csv", d);
-  EXPECT_EQ(r.code, 4);
+  EXPECT_EQ(r.code, 2);  // an input that cannot be read is bad input, naming the option
+  EXPECT_TRUE(contains(r.err, "--tension-input missing.csv: cannot read")) << r.err;
 }
 
 }  // namespace
@@ -425,11 +426,91 @@ TEST(CliIrregular, BadInputsAreClearErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, "--hs 0.5:0.2:0.1")) << r.err;
   r = wavebuoy_cli("aep --ndbc missing.txt", d);
-  EXPECT_EQ(r.code, 4);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "--ndbc missing.txt: cannot read")) << r.err;
   std::ofstream(d / "bad.toml") << "[wave]\ntype = \"spectrum\"\nspectrum_file = \"none.txt\"\n";
   r = wavebuoy_cli("simulate --config bad.toml", d);
-  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "wave.spectrum_file ")) << r.err;
   EXPECT_FALSE(fs::exists(d / "x.csv"));
+}
+
+// Issue #11 §5: every input option refuses a directory with its name (exit 2), and a site
+// record without a single valid sea state is an error naming the file, not "AEP 0.0 kWh".
+TEST(CliReaders, InputsNameTheirOptionAndEmptySitesAreErrors) {
+  const fs::path d = scratch("readers");
+  fs::create_directories(d / "x");
+  for (const std::string& cmd :
+       {std::string("aep --ndbc x"), std::string("aep --ndbc site.txt --matrix x"),
+        std::string("bench --tension-input x"), std::string("calibrate --experiments x"),
+        std::string("validate --experiments x")}) {
+    std::ofstream(d / "site.txt") << "#YY MM DD hh mm WVHT DPD APD\n2021 1 1 0 40 1.1 7.0 5.0\n";
+    const CliRun r = wavebuoy_cli(cmd, d);
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    const std::string option =
+        cmd.substr(cmd.rfind(" --") + 1, cmd.rfind(' ') - cmd.rfind(" --") - 1);
+    EXPECT_TRUE(contains(r.err, option + " x: is a directory")) << cmd << ": " << r.err;
+  }
+  std::ofstream(d / "record.toml") << "[wave]\ntype = \"record\"\nrecord_file = \"x\"\n";
+  CliRun r = wavebuoy_cli("simulate --config record.toml", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "wave.record_file")) << r.err;
+  EXPECT_TRUE(contains(r.err, "is a directory")) << r.err;
+
+  std::ofstream(d / "calm.txt") << "\xEF\xBB\xBF#YY MM DD hh mm WVHT DPD APD\n"
+                                   "2021 1 1 0 40 99.0 99.0 99.0\n"
+                                   "2021 1 1 1 40 MM MM MM\n";
+  r = wavebuoy_cli("aep --ndbc calm.txt --seeds 1 --duration 20", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "calm.txt: no valid sea state")) << r.err;
+  std::ofstream(d / "twice.txt") << "#YY MM DD hh mm WVHT DPD APD\n"
+                                    "2021 1 1 0 40 1.1 7.0 5.0\n"
+                                    "2021 1 1 0 40 1.2 7.0 5.0\n";
+  r = wavebuoy_cli("aep --ndbc twice.txt", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "twice.txt:3:1: duplicate time stamp 2021-01-01 00:40")) << r.err;
+  std::ofstream(d / "nan.csv")
+      << "hs_m,te_s,mean_power_w,std_power_w,energy_flux_w_per_m,capture_width_m,"
+         "capture_width_ratio,seeds\n0.75,5.5,nan,3,1520,0.08,0.08,1\n";
+  r = wavebuoy_cli("aep --ndbc site.txt --matrix nan.csv", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "nan.csv:2:10: mean_power_w: 'nan' is not a finite number")) << r.err;
+}
+
+// Issue #11 §6: a matrix killed (SIGKILL) once its journal has rows, then resumed, writes the
+// same bytes in every file as an uninterrupted one: no run statistics in the result files. Two
+// seeds, so that the 8 runs make two chunks of four and the journal has rows before the end.
+TEST(CliMatrix, KilledMatrixResumesToTheSameFiles) {
+  const fs::path d = scratch("matrix_kill"), straight = scratch("matrix_straight");
+  const std::string args = "matrix --hs 0.75,1.25 --te 5.5,6.5 --seeds 2 --duration 1200 -o m.csv";
+  const std::string cmd = std::string("cd '") + d.string() + "' && ('" + WAVEBUOY_CLI + "' " +
+                          args + " --threads 1 > /dev/null 2>&1 & echo $! > pid)";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const fs::path journal = d / "m.runs.csv.partial";
+  for (int i = 0; i < 4000 && !(fs::exists(journal) && line_count(journal) >= 3); ++i) {
+    ::usleep(2000);
+  }
+  const std::string kill = "kill -9 $(cat '" + (d / "pid").string() + "')";
+  ASSERT_EQ(std::system(kill.c_str()), 0);
+  ::usleep(100000);
+  ASSERT_TRUE(fs::exists(journal)) << "the matrix finished before it could be killed";
+  ASSERT_GE(line_count(journal), 3u) << "the journal has no row yet";
+  EXPECT_FALSE(fs::exists(d / "m.json"));
+  fs::remove(d / "pid");
+  CliRun r = wavebuoy_cli(args + " --threads 2 --resume", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = wavebuoy_cli(args + " --threads 2", straight);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(straight)) {
+    SCOPED_TRACE(e.path().filename().string());
+    ++files;
+    EXPECT_EQ(slurp(d / e.path().filename()), slurp(e.path()));
+  }
+  EXPECT_EQ(files, 4u);  // m.csv, m.json, m.runs.csv, m.runs.csv.json
+  EXPECT_EQ(file_count(d), files);
+  EXPECT_FALSE(contains(slurp(d / "m.json"), "computed"));
+  EXPECT_FALSE(contains(slurp(d / "m.runs.csv.json"), "wall_s"));
 }
 
 TEST(CliIrregular, IrregularSimulateIsDeterministic) {

@@ -176,7 +176,12 @@ TEST(CliMpi, TwoRanksWriteTheSameCsvAsOneProcess) {
                           "' sweep " + grid + " -o two.csv > mpi.out 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(d / "mpi.out");
   EXPECT_EQ(slurp(d / "one.csv"), slurp(d / "two.csv"));
-  EXPECT_EQ(nlohmann::json::parse(slurp(d / "two.csv.json"))["ranks"].get<int>(), 2);
+  // The manifests too, but for the CSV's name: no run statistics (ranks, threads) in them.
+  nlohmann::json one = nlohmann::json::parse(slurp(d / "one.csv.json"));
+  nlohmann::json two = nlohmann::json::parse(slurp(d / "two.csv.json"));
+  one.erase("csv");
+  two.erase("csv");
+  EXPECT_EQ(one, two);
   // One line of report (rank 0 only).
   const std::string report = slurp(d / "mpi.out");
   EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), 1) << report;

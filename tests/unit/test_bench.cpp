@@ -296,7 +296,7 @@ TEST(Bench, BadTensionCsvNamesTheLine) {
   e = csv_error("empty.csv", "");
   EXPECT_EQ(e.where().line, 1);
 
-  EXPECT_THROW((void)read_tension_csv("/nonexistent_dir/none.csv"), IoError);
+  EXPECT_THROW((void)read_tension_csv("/nonexistent_dir/none.csv"), ConfigError);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -55,7 +55,7 @@ TEST(Experiments, BadFilesGiveLocatedErrors) {
   EXPECT_NE(std::string(e.what()).find("exp.csv:2:"), std::string::npos) << e.what();
   e = csv_error(header);
   EXPECT_NE(std::string(e.what()).find("no experiments"), std::string::npos) << e.what();
-  EXPECT_THROW((void)read_experiments("/nonexistent/exp.csv"), IoError);
+  EXPECT_THROW((void)read_experiments("/nonexistent/exp.csv"), ConfigError);
 }
 
 TEST(FitList, DefaultsBoundsAndErrors) {

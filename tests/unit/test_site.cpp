@@ -125,7 +125,7 @@ TEST(Site, ReadSiteIsTheScatterTableOfTheRecord) {
     EXPECT_EQ(a.records, b.records);
     EXPECT_GT(a.records, 0.0);
   }
-  EXPECT_THROW((void)read_site("no_such_site.txt", d, PeriodSource::apd), IoError);
+  EXPECT_THROW((void)read_site("no_such_site.txt", d, PeriodSource::apd), ConfigError);
 }
 
 TEST(Site, PeriodSourceNamesAndErrorsWithoutCommandLineFlags) {

@@ -151,7 +151,7 @@ TEST(Spectra, RecordCsvErrorsNameTheLine) {
     (void)parse_elevation_record("t,eta\n0,0\n0.5,x\n", "r.csv");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("r.csv:3:1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("r.csv:3:5"), std::string::npos) << e.what();
   }
   EXPECT_THROW(
       (void)parse_elevation_record("0,0\n0.5,0\n1.1,0\n1.5,0\n2,0\n2.5,0\n3,0\n3.5,0\n", "r.csv"),

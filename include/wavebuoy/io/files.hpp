@@ -17,4 +17,13 @@ std::vector<std::vector<std::string>> csv_rows(std::string_view csv);
 // Reads a whole text file. Throws IoError.
 std::string read_file(const std::string& path);
 
+// Reads a whole input file given by the user (every reader of data files goes through it): a
+// leading UTF-8 byte-order mark is dropped; a path that is a directory, missing or unreadable is
+// bad input (ConfigError "LABEL PATH: is a directory" / "LABEL PATH: cannot read: REASON"), where
+// `label` names where the path was given (an option or a configuration key; may be empty).
+std::string read_text_input(const std::string& path, const std::string& label = "");
+
+// `text` without a leading UTF-8 byte-order mark.
+std::string_view without_bom(std::string_view text);
+
 }  // namespace wavebuoy

@@ -15,8 +15,10 @@
 namespace wavebuoy {
 
 // Reads a CSV with a header line naming columns `t` and `tension` (other columns ignored; t
-// strictly increasing). Throws ConfigError naming file:line for bad content, IoError if unreadable.
-TensionRecord read_tension_csv(const std::string& path);
+// strictly increasing). Throws ConfigError naming file:line:column for bad content, and
+// "LABEL PATH: ..." if the path is a directory or unreadable (read_text_input).
+TensionRecord read_tension_csv(const std::string& path, const std::string& label = "");
+TensionRecord parse_tension_csv(std::string_view text, const std::string& origin);
 
 struct BenchOptions {
   bool record_timeseries = false;

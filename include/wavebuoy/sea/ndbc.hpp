@@ -25,25 +25,30 @@ struct StdmetRecord {
 
 struct StdmetData {
   std::vector<StdmetRecord> records;              // every data row, in file order
+  std::string origin;                             // the file it was read from
   [[nodiscard]] std::size_t valid_waves() const;  // rows with WVHT, DPD and APD all present
 };
 
 // The official format (a "#YY MM DD hh mm ..." header and a "#yr mo dy ..." units line), older
 // headers without '#' ("YYYY MM DD hh ..."), two-digit years, and whitespace variants (any run
-// of blanks, months without a leading zero). Columns are found by name (WVHT, DPD, APD). Throws
-// ConfigError (file:line) for a missing column or a malformed row; IoError if it cannot be read.
+// of blanks, months without a leading zero), a leading UTF-8 BOM. Columns are found by name
+// (WVHT, DPD, APD). Throws ConfigError (file:line:column of the cell) for a missing column, a
+// malformed row, a time field out of its range (month 1-12, day 1-31, hour 0-23, minute 0-59), a
+// duplicate time stamp, a negative or non-finite value; read_stdmet throws "LABEL PATH: ..." for
+// a directory or an unreadable file (read_text_input; `label` names the option or key).
 StdmetData parse_stdmet(const std::string& text, const std::string& origin);
-StdmetData read_stdmet(const std::string& path);
+StdmetData read_stdmet(const std::string& path, const std::string& label = "");
 
 // A swden file: a "#YY MM DD hh mm f1 f2 ..." header giving the frequencies [Hz], then one row
-// of S(f) [m^2/Hz] per time.
+// of S(f) [m^2/Hz] per time. Checked as parse_stdmet checks (times, duplicates, negative values),
+// and the frequencies must be positive and increasing.
 struct SwdenData {
   std::vector<double> frequency;
   std::vector<NdbcTime> time;
   std::vector<std::vector<double>> density;  // [row][bin]; NaN for missing (999)
 };
 SwdenData parse_swden(const std::string& text, const std::string& origin);
-SwdenData read_swden(const std::string& path);
+SwdenData read_swden(const std::string& path, const std::string& label = "");
 
 // Bin widths of an NDBC frequency layout: edges halfway between neighbouring centres, the first
 // and last bins symmetric about their centres.
@@ -75,6 +80,7 @@ struct ScatterOptions {
 };
 
 // The table on the given bins. Empty hs/te: IEC default bins (0.5 m, 1 s) covering the record.
+// A record without any valid sea state (WVHT and the period) is a ConfigError naming its file.
 ScatterTable scatter_table(const StdmetData& data, std::vector<double> hs, std::vector<double> te,
                            const ScatterOptions& options = {});
 

@@ -79,9 +79,10 @@ std::vector<WaveComponent> random_phase_components(const DiscreteSpectrum& spect
 struct ElevationRecord {
   std::vector<double> t, eta;
 };
-// CSV with a header line naming two columns (t, eta) or none, then "t,eta" rows. Throws
-// ConfigError (file:line) for bad rows, a non-uniform or too short time grid; IoError if unread.
-ElevationRecord read_elevation_record(const std::string& path);
+// CSV with a header line naming two columns (t, eta) or none, then "t,eta" rows (a UTF-8 BOM is
+// skipped). Throws ConfigError (file:line:column) for bad rows, a non-uniform or too short time
+// grid, and "LABEL PATH: ..." for a directory or an unreadable file (read_text_input).
+ElevationRecord read_elevation_record(const std::string& path, const std::string& label = "");
 ElevationRecord parse_elevation_record(const std::string& text, const std::string& origin);
 
 // The record as wave components by its discrete Fourier transform (mean removed): the sum of the

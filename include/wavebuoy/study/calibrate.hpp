@@ -27,9 +27,10 @@ struct Experiment {
 };
 
 // CSV with a header line naming name, amplitude_m, frequency_hz, inertia_kgm2, mean_power_w,
-// mean_rpm (any order; '#' lines are comments; an empty cell = not measured). Throws ConfigError
-// with file:line:column for bad content and IoError if unreadable.
-std::vector<Experiment> read_experiments(const std::string& path);
+// mean_rpm (any order; '#' lines are comments; an empty cell = not measured; a UTF-8 BOM is
+// skipped). Throws ConfigError with file:line:column for bad content, and "LABEL PATH: ..." for a
+// directory or an unreadable file (read_text_input; `label` names the option).
+std::vector<Experiment> read_experiments(const std::string& path, const std::string& label = "");
 std::vector<Experiment> parse_experiments(std::string_view csv, const std::string& origin);
 // The paper's measurements (data/prototype_measurements.csv, compiled in).
 std::vector<Experiment> paper_experiments();

@@ -67,9 +67,12 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& options
 // capture_width_ratio, seeds. The JSON has the same per bin plus the axes.
 std::string power_matrix_csv(const PowerMatrix& m);
 nlohmann::json power_matrix_json(const PowerMatrix& m);
-// Reads power_matrix_csv's output back. Throws ConfigError (file:line) / IoError.
+// Reads power_matrix_csv's output back (a UTF-8 BOM is skipped). Throws ConfigError
+// (file:line:column) for a malformed row, a non-finite number, a bin centre or seed count <= 0, a
+// negative power, spread, flux or width, a duplicate bin, or an incomplete Hm0 x Te grid;
+// read_power_matrix throws "LABEL PATH: ..." for a directory or an unreadable file.
 PowerMatrix parse_power_matrix_csv(const std::string& text, const std::string& origin);
-PowerMatrix read_power_matrix(const std::string& path);
+PowerMatrix read_power_matrix(const std::string& path, const std::string& label = "");
 
 // IEC TS 62600-100 annual energy production: AEP = 8766 h x sum P_ij f_ij.
 struct AepResult {

@@ -33,7 +33,8 @@ const char* period_source_name(PeriodSource period);
 // A site's NDBC stdmet record as a scatter table on the IEC default bins, Te converted from the
 // record's APD or DPD with the spectral shape of the design (site_scatter_options). Throws
 // IoError / ConfigError as read_stdmet.
-ScatterTable read_site(const std::string& ndbc_path, const Config& design, PeriodSource period);
+ScatterTable read_site(const std::string& ndbc_path, const Config& design, PeriodSource period,
+                       const std::string& label = "");
 
 // An evaluator of designs at the site: annual_energy(design, site, aep) as the site_outputs().
 DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep);
