@@ -1,7 +1,8 @@
 # libFuzzer targets. Configure with clang:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DWAVEBUOY_BUILD_FUZZ=ON \
 #         -DWAVEBUOY_BUILD_TESTS=OFF -DWAVEBUOY_BUILD_BENCH=OFF -DWAVEBUOY_BUILD_APPS=OFF
-#   cmake --build build-fuzz --target fuzz_config
+#   cmake --build build-fuzz --target fuzz_config   (or fuzz_stdmet, fuzz_swden, fuzz_record,
+#                                                    fuzz_tension, fuzz_experiments, fuzz_power_matrix)
 #   cp -r fuzz/corpus/config /tmp/corpus && build-fuzz/fuzz/fuzz_config -max_total_time=60 /tmp/corpus
 # The top-level CMakeLists.txt compiles everything (wavebuoy::core too) with
 # -fsanitize=fuzzer-no-link,address,undefined when WAVEBUOY_BUILD_FUZZ is ON.
@@ -13,7 +14,10 @@ endif()
 
 set(WAVEBUOY_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
 
-add_executable(fuzz_config fuzz_config.cpp)
-target_link_libraries(fuzz_config PRIVATE wavebuoy::core)
-target_compile_options(fuzz_config PRIVATE ${WAVEBUOY_FUZZ_FLAGS} ${WAVEBUOY_WARNINGS})
-target_link_options(fuzz_config PRIVATE ${WAVEBUOY_FUZZ_FLAGS})
+foreach(target fuzz_config fuzz_stdmet fuzz_swden fuzz_record fuzz_tension fuzz_experiments
+               fuzz_power_matrix)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE wavebuoy::core)
+  target_compile_options(${target} PRIVATE ${WAVEBUOY_FUZZ_FLAGS} ${WAVEBUOY_WARNINGS})
+  target_link_options(${target} PRIVATE ${WAVEBUOY_FUZZ_FLAGS})
+endforeach()
