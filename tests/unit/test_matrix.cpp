@@ -133,4 +133,37 @@ TEST(Matrix, AnnualEnergyFromMatrixAndFromDesignAgree) {
   fs::remove_all(d);
 }
 
+// Issue #11 §5: the power-matrix reader refuses what would give "nan kWh" or a silently wrong
+// AEP, at the offending cell.
+TEST(Matrix, ReaderRefusesNonFiniteNegativeAndDuplicateBins) {
+  const std::string header =
+      "hs_m,te_s,mean_power_w,std_power_w,energy_flux_w_per_m,capture_width_m,"
+      "capture_width_ratio,seeds\n";
+  const auto error = [&](const std::string& rows) -> std::string {
+    try {
+      (void)parse_power_matrix_csv(header + rows, "m.csv");
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  const std::string ok = "0.75,5.5,100,1,1000,0.1,0.1,1\n";
+  EXPECT_EQ(error(ok), "no error");
+  EXPECT_EQ(error(ok + "1.25,5.5,NaN,1,1000,0.1,0.1,1\n"),
+            "m.csv:3:10: mean_power_w: 'NaN' is not a finite number");
+  EXPECT_EQ(error("0.75,5.5,100,inf,1000,0.1,0.1,1\n"),
+            "m.csv:2:14: std_power_w: 'inf' is not a finite number");
+  EXPECT_EQ(error("0.75,5.5,-3,1,1000,0.1,0.1,1\n"), "m.csv:2:10: mean_power_w = -3 must be >= 0");
+  EXPECT_EQ(error("-0.75,5.5,3,1,1000,0.1,0.1,1\n"), "m.csv:2:1: hs_m = -0.75 must be > 0");
+  EXPECT_EQ(error("0.75,0,3,1,1000,0.1,0.1,1\n"), "m.csv:2:6: te_s = 0 must be > 0");
+  EXPECT_EQ(error("0.75,5.5,3,1,1000,0.1,0.1,1.5\n"),
+            "m.csv:2:27: seeds = 1.5 must be a whole number >= 1");
+  EXPECT_EQ(error(ok + "0.75,5.50,900,1,1000,0.1,0.1,1\n"),
+            "m.csv:3:1: duplicate bin hs = 0.75 m, te = 5.5 s (first at line 2)");
+  EXPECT_EQ(error(ok + "1.25,6.5,100,1,1000,0.1,0.1,1\n"),
+            "m.csv: the matrix is not a full Hm0 x Te grid: no bin hs = 0.75 m, te = 6.5 s");
+  EXPECT_EQ(error(""), "m.csv: the matrix has no bins");
+  EXPECT_EQ(error("0.75,5.5,100\n"), "m.csv:2:1: expected 8 numbers as in the header, got 3 cells");
+}
+
 }  // namespace

@@ -133,4 +133,52 @@ TEST(Ndbc, ScatterTableOnIecBins) {
   EXPECT_NE(dpd.count[2 * 10 + 2], t.count[2 * 10 + 2]);
 }
 
+// Issue #11 §5: what an NDBC reader refuses, located at the offending cell; a record without a
+// valid sea state is an error naming its file when the scatter table is built.
+TEST(Ndbc, BadTimesDuplicatesAndNegativeValuesAreLocatedErrors) {
+  const auto error = [](const std::string& rows, bool swden = false) -> std::string {
+    try {
+      if (swden) {
+        (void)parse_swden("#YY MM DD hh mm .05 .10\n" + rows, "s.txt");
+      } else {
+        (void)parse_stdmet("#YY MM DD hh mm WVHT DPD APD\n" + rows, "s.txt");
+      }
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(error("2021 13 1 0 0 1.0 8.0 6.0\n"), "s.txt:2:6: month 13 is outside 1..12");
+  EXPECT_EQ(error("2021 0 1 0 0 1.0 8.0 6.0\n"), "s.txt:2:6: month 0 is outside 1..12");
+  EXPECT_EQ(error("2021 1 32 0 0 1.0 8.0 6.0\n"), "s.txt:2:8: day 32 is outside 1..31");
+  EXPECT_EQ(error("2021 1 1 24 0 1.0 8.0 6.0\n"), "s.txt:2:10: hour 24 is outside 0..23");
+  EXPECT_EQ(error("2021 1 1 0 60 1.0 8.0 6.0\n"), "s.txt:2:12: minute 60 is outside 0..59");
+  EXPECT_EQ(error("2021 1 1 0 0 1.0 8.0 6.0\n2021 1 1 1 0 1.0 8.0 6.0\n2021 01 01 00 00 1 8 6\n"),
+            "s.txt:4:1: duplicate time stamp 2021-01-01 00:00 (first at line 2)");
+  EXPECT_EQ(error("2021 1 1 0 0 -0.5 8.0 6.0\n"),
+            "s.txt:2:14: negative WVHT value -0.5 (missing values are 99, 999, 9999 or MM)");
+  EXPECT_EQ(error("2021 1 1 0 0 1.0 nan 6.0\n"),
+            "s.txt:2:18: bad DPD value 'nan' (expected a number or MM)");
+  EXPECT_EQ(error("2021 1 1 0 0 1e300000 8 6\n"),
+            "s.txt:2:14: bad WVHT value '1e300000' (expected a number or MM)");
+  EXPECT_EQ(error("2019 2 6 0 0 1.0 -2.0\n", true),
+            "s.txt:2:18: negative spectral density -2.0 (missing values are 999)");
+  EXPECT_EQ(error("2019 2 6 0 0 1.0 2.0\n2019 2 6 0 0 1.0 2.0\n", true),
+            "s.txt:3:1: duplicate time stamp 2019-02-06 00:00 (first at line 2)");
+  EXPECT_EQ(error("2019 2 0 0 0 1.0 2.0\n", true), "s.txt:2:8: day 0 is outside 1..31");
+  // The missing codes stay missing; a record with none valid has no sea state.
+  const StdmetData calm = parse_stdmet(
+      "#YY MM DD hh mm WVHT DPD APD\n2021 1 1 0 0 99.0 99.0 99.0\n2021 1 1 1 0 MM MM MM\n",
+      "calm.txt");
+  EXPECT_EQ(calm.records.size(), 2u);
+  EXPECT_EQ(calm.valid_waves(), 0u);
+  try {
+    (void)scatter_table(calm, {}, {});
+    FAIL() << "a record without a sea state gave a scatter table";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "calm.txt: no valid sea state: none of the 2 data rows has both WVHT and APD");
+  }
+}
+
 }  // namespace
