@@ -100,7 +100,7 @@ void ConfigOptions::add_to(CLI::App& app, bool with_sim_shortcuts) {
 ConfigLayers ConfigOptions::layers(std::vector<ConfigSetting> extra_shortcuts) const {
   ConfigLayers layers;
   for (const auto& assignment : base_overrides) layers.base.push_back(set_assignment(assignment));
-  if (!config_file.empty()) layers.config = ConfigSource::file(config_file);
+  if (!config_file.empty()) layers.config = ConfigSource::file(config_file, "--config");
   std::vector<ConfigSetting>& s = layers.shortcuts;
   add_shortcut(s, scheme, "sim.scheme", "--scheme");
   add_shortcut(s, dt, "sim.dt", "--dt");

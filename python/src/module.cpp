@@ -593,7 +593,8 @@ void define_module(py::module_& m) {
                             "Layers of a configuration: defaults, files, strings, dicts, "
                             "overrides; remembers where each key was set.")
       .def(py::init<>())
-      .def("load_file", &ConfigBuilder::load_file, py::arg("path"), "Load a TOML file.")
+      .def("load_file", &ConfigBuilder::load_file, py::arg("path"),
+           py::arg("label") = "configuration file", "Load a TOML file.")
       .def("load_string", &ConfigBuilder::load_string, py::arg("toml"), py::arg("origin"),
            "Load TOML text; `origin` names it in messages.")
       .def(

@@ -81,7 +81,9 @@ def test_runaway_raises_numerical_error(cli):
 
 
 def test_missing_file_raises_oserror(tmp_path):
-    with pytest.raises(OSError, match="no_such.toml"):
+    # A configuration file that cannot be read is bad input (as every input file); an output
+    # that cannot be written is an OSError.
+    with pytest.raises(wavebuoy.ConfigError, match="no_such.toml: cannot read"):
         wavebuoy.simulate(str(tmp_path / "no_such.toml"))
     with pytest.raises(OSError):
         wavebuoy.sweep("pto.inertia=0.1,0.2", out=tmp_path / "no" / "dir" / "s.csv")

@@ -45,8 +45,8 @@ ConfigSetting ConfigSetting::failed(std::exception_ptr error) {
   return {Form::failure, {}, {}, {}, {}, std::move(error)};
 }
 
-ConfigSource ConfigSource::file(std::string path) {
-  return {Form::file, std::move(path), {}, {}};
+ConfigSource ConfigSource::file(std::string path, std::string label) {
+  return {Form::file, std::move(path), {}, std::move(label)};
 }
 
 ConfigSource ConfigSource::toml(std::string toml_text, std::string origin) {
@@ -65,7 +65,7 @@ ConfigBuilder layered_builder(const ConfigLayers& layers) {
     case ConfigSource::Form::none:
       break;
     case ConfigSource::Form::file:
-      builder.load_file(config.text);
+      builder.load_file(config.text, config.origin);
       break;
     case ConfigSource::Form::toml:
       builder.load_string(config.text, config.origin);

@@ -15,6 +15,7 @@
 
 #include "config_detail.hpp"
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/io/files.hpp"
 
 namespace wavebuoy {
 
@@ -259,26 +260,10 @@ Value parse_value_text(const std::string& text) {
 
 ConfigBuilder::ConfigBuilder() = default;
 
-void ConfigBuilder::load_file(const std::string& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) {
-    const int err = errno;
-    throw IoError(fmt::format("cannot read configuration file '{}': {}", path, std::strerror(err)));
-  }
-  std::string text;
-  std::array<char, 8192> buf{};
-  for (;;) {
-    const std::size_t n = std::fread(buf.data(), 1, buf.size(), file);
-    text.append(buf.data(), n);
-    if (n < buf.size()) break;
-  }
-  const bool failed = std::ferror(file) != 0;
-  const int err = errno;
-  std::fclose(file);
-  if (failed) {
-    throw IoError(fmt::format("cannot read configuration file '{}': {}", path, std::strerror(err)));
-  }
-  load_string(text, path);
+void ConfigBuilder::load_file(const std::string& path, const std::string& label) {
+  // A configuration file is an input like any other (io/files.hpp): a missing or unreadable file
+  // or a directory is bad input naming its label; a UTF-8 BOM is skipped.
+  load_string(read_text_input(path, label), path);
 }
 
 void ConfigBuilder::load_string(std::string_view toml_text, const std::string& origin) {

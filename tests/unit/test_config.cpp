@@ -357,17 +357,23 @@ TEST(ConfigLoad, FileSetsValuesAndLocations) {
   EXPECT_EQ(builder.location_of("buoy.radius").str(), "default");
 }
 
-TEST(ConfigLoad, MissingFileIsIoError) {
+TEST(ConfigLoad, MissingFileOrADirectoryIsBadInputNamingItsLabel) {
   ConfigBuilder builder;
   const std::string path = kDataDir + "/does_not_exist.toml";
   try {
-    builder.load_file(path);
-    FAIL() << "no IoError";
-  } catch (const IoError& e) {
-    EXPECT_TRUE(contains(e.what(), path)) << e.what();
-    EXPECT_TRUE(contains(e.what(), "No such file")) << e.what();
+    builder.load_file(path, "--config");
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--config " + path + ": cannot read: No such file", 0),
+              0U)
+        << e.what();
   }
-  EXPECT_THROW(builder.load_file(kDataDir), IoError);  // a directory
+  try {
+    builder.load_file(kDataDir);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "configuration file " + kDataDir + ": is a directory");
+  }
 }
 
 TEST(ConfigLoad, UnknownKeyInFile) {
@@ -1018,10 +1024,10 @@ TEST(ConfigLayers, FailureThrownInItsTurn) {
   e = layers_error(layers);
   EXPECT_EQ(std::string(e.what()), "--dt -1: sim.dt must be > 0 (got -1)");
 
-  // A missing file is an IoError, in its turn.
+  // A missing file is bad input, in its turn.
   layers.shortcuts.clear();
-  layers.config = ConfigSource::file(kDataDir + "/no_such_file.toml");
-  EXPECT_THROW((void)layered_builder(layers), IoError);
+  layers.config = ConfigSource::file(kDataDir + "/no_such_file.toml", "--config");
+  EXPECT_THROW((void)layered_builder(layers), ConfigError);
 }
 
 }  // namespace

@@ -151,9 +151,9 @@ class ConfigBuilder {
  public:
   ConfigBuilder();
   // Loads a TOML file on top of the current values. Throws ConfigError (file:line:column) on a
-  // syntax error, unknown key (with a suggestion), wrong type, or a per-key range violation;
-  // IoError if it cannot be read.
-  void load_file(const std::string& path);
+  // syntax error, unknown key (with a suggestion), wrong type, or a per-key range violation, and
+  // ConfigError "LABEL PATH: cannot read: ..." / "is a directory" if it cannot be read.
+  void load_file(const std::string& path, const std::string& label = "configuration file");
   // Same, for TOML text; `origin` names it in messages.
   void load_string(std::string_view toml, const std::string& origin);
   // Loads a nested JSON object with the same structure as the TOML file (Python dict configs).

@@ -44,9 +44,10 @@ struct ConfigSource {
   Form form = Form::none;
   std::string text;       // file: the path; toml: the text
   nlohmann::json object;  // json: the object
-  std::string origin;     // toml, json: its name in messages ("<toml string>", "config dict")
+  std::string origin;     // toml, json: its name in messages ("<toml string>", "config dict");
+                          // file: the label of a file that cannot be read ("--config")
 
-  static ConfigSource file(std::string path);
+  static ConfigSource file(std::string path, std::string label = "configuration file");
   static ConfigSource toml(std::string toml_text, std::string origin);
   static ConfigSource json(nlohmann::json json_object, std::string origin);
 };
