@@ -99,10 +99,12 @@ void run_study_command(const StudyCommandOptions& o) {
   }
   const std::string table = paper_study_table(st);
   write_file_atomic((fs::path(o.out_dir) / "table.md").string(), table);
-  nlohmann::json j = paper_study_to_json(st, base);
-  j["plots"] = plots;
-  write_file_atomic((fs::path(o.out_dir) / "study.json").string(), j.dump(2) + "\n");
+  nlohmann::json results = paper_study_to_json(st, base, false);
+  results["plots"] = plots;
+  write_file_atomic((fs::path(o.out_dir) / "study.json").string(), results.dump(2) + "\n");
   if (o.json) {
+    nlohmann::json j = paper_study_to_json(st, base);
+    j["plots"] = plots;
     std::cout << j.dump(2) << '\n';
     return;
   }

@@ -127,7 +127,7 @@ PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
   return st;
 }
 
-nlohmann::json paper_study_to_json(const PaperStudy& st, const Config& base) {
+nlohmann::json paper_study_to_json(const PaperStudy& st, const Config& base, bool run_statistics) {
   nlohmann::json curves = nlohmann::json::array();
   for (const auto& c : st.curves) {
     curves.push_back({{"key", c.key},
@@ -138,21 +138,23 @@ nlohmann::json paper_study_to_json(const PaperStudy& st, const Config& base) {
                       {"paper_optimum", c.paper_optimum},
                       {"power_at_paper_optimum_w", c.power_at_paper_optimum}});
   }
-  nlohmann::json j = {
-      {"base_power_w", st.base_power_w}, {"curves", curves},
-      {"paper_joint", st.paper_joint},   {"power_at_paper_joint_w", st.power_at_paper_joint},
-      {"threads", st.threads},           {"base_config", config_to_json(base)}};
+  nlohmann::json j = {{"base_power_w", st.base_power_w},
+                      {"curves", curves},
+                      {"paper_joint", st.paper_joint},
+                      {"power_at_paper_joint_w", st.power_at_paper_joint},
+                      {"base_config", config_to_json(base)}};
+  if (run_statistics) j["threads"] = st.threads;
   if (!st.joint_best.empty()) {
     j["joint_grid"] = {{"csv", std::filesystem::path(st.joint_csv).filename().string()},
                        {"cases", st.joint_cases},
-                       {"wall_s", st.joint_wall_s},
                        {"best", st.joint_best},
                        {"best_power_w", st.joint_best_power_w}};
+    if (run_statistics) j["joint_grid"]["wall_s"] = st.joint_wall_s;
   }
   j["nlopt"] = {{"best", st.nlopt.best.x},
                 {"best_power_w", st.nlopt.best.objective},
-                {"evaluations", st.nlopt.evaluations},
-                {"wall_s", st.nlopt.wall_s}};
+                {"evaluations", st.nlopt.evaluations}};
+  if (run_statistics) j["nlopt"]["wall_s"] = st.nlopt.wall_s;
   return j;
 }
 

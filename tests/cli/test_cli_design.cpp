@@ -158,10 +158,15 @@ TEST(CliStudy, PaperStudyWritesTablesCurvesAndPlots) {
   EXPECT_EQ(lines, 47u);
   EXPECT_EQ(j["curves"][1]["paper_optimum"].get<double>(), 2.0);
   EXPECT_EQ(j["paper_joint"][2].get<double>(), 190.0);
-  // A second run resumes every sweep from its finished files.
+  // A second run resumes every sweep from its finished files and writes the same study.json
+  // (results only: no thread count or wall time in it).
+  const std::string first = slurp(d / "out" / "study.json");
+  EXPECT_FALSE(contains(first, "wall_s")) << first;
+  EXPECT_FALSE(contains(first, "\"threads\"")) << first;
   const CliRun again =
       wavebuoy_cli("study paper --out-dir out --no-joint --duration 10 --max-evals 60", d);
   ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(slurp(d / "out" / "study.json"), first);
 }
 
 #ifdef WAVEBUOY_TEST_MPIRUN

@@ -57,7 +57,11 @@ struct PaperStudyOptions {
 const std::vector<std::string>& paper_axes();
 
 PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& options);
-nlohmann::json paper_study_to_json(const PaperStudy& study, const Config& base);
+// The study's results; with `run_statistics`, also the thread count and wall times (the
+// program's --json on stdout has them; the study.json file holds results only, so that a study
+// resumed writes the same bytes).
+nlohmann::json paper_study_to_json(const PaperStudy& study, const Config& base,
+                                   bool run_statistics = true);
 // The table of optima, wavebuoy beside the paper, as Markdown.
 std::string paper_study_table(const PaperStudy& study);
 
