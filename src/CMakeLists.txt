@@ -10,6 +10,7 @@ add_library(wavebuoy_model
   model/waves.cpp
   model/hydro.cpp
   model/buoy_system.cpp
+  model/radiation.cpp
   model/bench_system.cpp
   sea/spectra.cpp
   sea/ndbc.cpp

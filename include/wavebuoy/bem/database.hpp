@@ -1,0 +1,75 @@
+// Heave hydrodynamic coefficients of a floating body (docs/model.md §14): read from a BEM database
+// (WEC-Sim BEMIO .h5, Capytaine NetCDF, WAMIT .out) or built in (Hulme's floating hemisphere), and
+// the state-space fit of its radiation impulse response.
+#pragma once
+
+#include <complex>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "wavebuoy/model/radiation.hpp"
+
+namespace wavebuoy {
+
+// Heave (dof 3) coefficients, dimensional, at the database's own rho and g.
+// Excitation convention: WAMIT's / BEMIO's e^{+i omega t}: for the incident wave
+// eta = a cos(omega t) at the origin the force is Re{X a e^{i omega t}} = a |X| cos(omega t + arg
+// X).
+struct HeaveDatabase {
+  std::string source;  // the file's path, or "hulme"
+  std::string format;  // "bemio-h5", "capytaine-nc", "wamit-out", "hulme"
+  double rho = 1000.0, g = 9.81;
+  double depth = 0.0;              // water depth [m]; <= 0: infinite
+  std::vector<double> omega;       // ascending [rad/s]
+  std::vector<double> added_mass;  // A33(omega) [kg]
+  std::vector<double> damping;     // B33(omega) [kg/s]
+  double added_mass_inf = std::numeric_limits<double>::quiet_NaN();  // A33(inf) [kg]
+  bool added_mass_inf_computed = false;  // not in the file: computed from A(omega) and K(t)
+  std::vector<double> irf_t, irf_k;      // K33(t) [N s^-1 m^-1] on t >= 0
+  bool irf_computed = false;             // not in the file: computed from B(omega)
+  double stiffness = std::numeric_limits<double>::quiet_NaN();  // C33 [N/m]
+  double volume = std::numeric_limits<double>::quiet_NaN();     // displaced volume [m^3]
+  std::vector<double> headings;                                 // wave headings [rad]
+  // [heading][omega], [N/m]; empty when the source has none.
+  std::vector<std::vector<std::complex<double>>> excitation, froude_krylov, diffraction;
+
+  enum class Excitation { total, froude_krylov, diffraction };
+  [[nodiscard]] bool has_excitation() const { return !excitation.empty(); }
+  // X(omega) at the heading nearest `heading`, interpolated linearly in omega (modulus and
+  // unwrapped phase). Throws ConfigError naming the source outside the database's omega range.
+  [[nodiscard]] std::complex<double> excitation_at(Excitation kind, double omega,
+                                                   double heading = 0.0) const;
+  // The same body at another rho, g (A, B, K scale with rho; C33 and X with rho g).
+  [[nodiscard]] HeaveDatabase rescaled(double rho, double g) const;
+};
+
+// Reads a BEM database; the format follows from the extension (.h5, .nc, .out). Errors are
+// ConfigError naming the file and the dataset.
+HeaveDatabase read_bem_file(const std::string& path);
+// Hulme (1982): the floating hemisphere of radius R, deep water, from the built-in table.
+HeaveDatabase hulme_hemisphere(double radius, double rho, double g);
+
+// K(t) = 2/pi int_0^inf B(omega) cos(omega t) dt on the grid t = 0, dt, ..., t_end.
+std::vector<double> impulse_response(const HeaveDatabase& db, double dt, double t_end);
+// A_inf from A(omega) and K(t), as BEMIO computes it when a database has none.
+double infinite_frequency_added_mass(const HeaveDatabase& db);
+
+struct RadiationFitOptions {
+  std::size_t max_order = 12;
+  double max_kernel_error = 0.01;  // largest |K_fit - K| / max |K| accepted
+  double min_r2 = 0.999;           // R^2 of K_fit against K
+};
+struct RadiationFit {
+  RadiationModel model;
+  std::size_t order = 0;
+  double r2 = 0.0;
+  double max_kernel_error = 0.0;  // max |K_fit - K| [N s^-1 m^-1]
+  double max_kernel_relative = 0.0;
+  std::string method;  // one line naming the method
+};
+// Identifies the state space of db's K(t) (the smallest order meeting `options`).
+RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& options = {});
+
+}  // namespace wavebuoy
