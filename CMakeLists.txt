@@ -55,6 +55,12 @@ find_package(Threads REQUIRED)             # parallel sweeps (std::thread)
 find_package(NLopt 2.7 REQUIRED)           # calibration and design optimization
 find_package(Eigen3 3.4 REQUIRED NO_MODULE) # small dense linear algebra (identifiability)
 find_package(Pagmo 2.18 REQUIRED)          # NSGA-II Pareto fronts
+# BEMIO .h5 hydrodynamic databases (HDF5 C API). FindHDF5 test-compiles C, hence C enabled here;
+# wavebuoy::model links the library files it finds (absolute paths: consumers of an installed
+# static wavebuoy::model need no FindHDF5, which needs C too).
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(netCDF REQUIRED)              # Capytaine NetCDF hydrodynamic databases (C API)
 
 add_subdirectory(src)
 if(WAVEBUOY_BUILD_APPS)

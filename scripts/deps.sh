@@ -20,6 +20,8 @@ WAVEBUOY_APT_PACKAGES=(
   nlohmann-json3-dev    # JSON output / Python dict configs
   libfmt-dev
   libcli11-dev          # command-line parsing of apps/wavebuoy
+  libhdf5-dev           # BEM databases: WEC-Sim BEMIO .h5 (HDF5 C API)
+  libnetcdf-dev         # BEM databases: Capytaine NetCDF (netCDF C API)
   # --- tests and benchmarks ---
   libgtest-dev
   libbenchmark-dev

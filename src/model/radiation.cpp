@@ -39,7 +39,7 @@ std::complex<double> RadiationModel::transfer(double omega) const {
 }
 
 double RadiationModel::added_mass(double omega) const {
-  return added_mass_inf - transfer(omega).imag() / omega;
+  return added_mass_inf + transfer(omega).imag() / omega;
 }
 
 double RadiationModel::damping(double omega) const {

@@ -34,6 +34,7 @@ struct HeaveDatabase {
   std::vector<double> headings;                                 // wave headings [rad]
   // [heading][omega], [N/m]; empty when the source has none.
   std::vector<std::vector<std::complex<double>>> excitation, froude_krylov, diffraction;
+  std::string note;  // how A_inf / K(t) were obtained when not read (e.g. Hulme's tail), or empty
 
   enum class Excitation { total, froude_krylov, diffraction };
   [[nodiscard]] bool has_excitation() const { return !excitation.empty(); }
@@ -61,6 +62,13 @@ struct RadiationFitOptions {
   double max_kernel_error = 0.01;  // largest |K_fit - K| / max |K| accepted
   double min_r2 = 0.999;           // R^2 of K_fit against K
 };
+// One order tried by fit_radiation.
+struct RadiationFitCandidate {
+  std::size_t order = 0;  // states of the realisation (after unphysical poles are dropped)
+  double r2 = 0.0;
+  double max_kernel_relative = 0.0;  // max |K_fit - K| / max |K|
+  bool met = false;                  // meets both criteria
+};
 struct RadiationFit {
   RadiationModel model;
   std::size_t order = 0;
@@ -68,8 +76,18 @@ struct RadiationFit {
   double max_kernel_error = 0.0;  // max |K_fit - K| [N s^-1 m^-1]
   double max_kernel_relative = 0.0;
   std::string method;  // one line naming the method
+  // Added (docs/model.md §14.3):
+  bool met = false;  // the chosen order meets max_kernel_error and min_r2 (else: the best one)
+  std::vector<RadiationFitCandidate> candidates;  // every order tried, ascending
+  // The realisation's A(omega), B(omega) against the database's, on its omega grid:
+  // max |B_fit - B| / max B and max |A_fit - A| / A_inf.
+  double damping_error = 0.0;
+  double added_mass_error = 0.0;
 };
 // Identifies the state space of db's K(t) (the smallest order meeting `options`).
 RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& options = {});
+// Added: max |B_m - B| / max B and max |A_m - A| / A_inf of a realisation m on db's omega grid.
+void frequency_errors(const HeaveDatabase& db, const RadiationModel& model, double& damping_error,
+                      double& added_mass_error);
 
 }  // namespace wavebuoy

@@ -32,7 +32,7 @@ struct RadiationModel {
   [[nodiscard]] bool empty() const { return modes.empty() && added_mass_inf == 0.0; }
   // K(t) of the realisation, t >= 0.
   [[nodiscard]] double kernel(double t) const;
-  // int_0^inf K(t) e^{-i omega t} dt = B(omega) + i omega (A_inf - A(omega)).
+  // int_0^inf K(t) e^{-i omega t} dt = B(omega) + i omega (A(omega) - A_inf).
   [[nodiscard]] std::complex<double> transfer(double omega) const;
   // The realisation's A(omega) [kg] and B(omega) [kg/s].
   [[nodiscard]] double added_mass(double omega) const;

@@ -1,0 +1,32 @@
+// docs/model.md §14: what the BEM readers share (not installed).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "wavebuoy/bem/database.hpp"
+#include "wavebuoy/errors.hpp"
+
+namespace wavebuoy::bem_detail {
+
+// A ConfigError "FILE: message".
+[[noreturn]] void fail(const std::string& file, const std::string& message);
+// The readers' common last step: sort by omega, drop omega <= 0 or non-finite entries, and
+// compute K(t) (from B) and A_inf (BEMIO's way) where the source has none.
+void finish(HeaveDatabase& db);
+// K(t) = 2/pi int B cos(omega t) d omega over [omega.front(), omega.back()], B linear between
+// the samples, integrated exactly (the limit of BEMIO's trapezoid on a fine omega grid).
+std::vector<double> kernel_from_damping(const std::vector<double>& omega,
+                                        const std::vector<double>& damping,
+                                        const std::vector<double>& t);
+// The time grid for a computed K(t): dt = pi / (8 omega_max); t_end the time where K has decayed
+// to 0.1 % of its peak (times 1.5), at most half the period 2 pi / d omega the omega grid aliases
+// at, and at most 100 s (BEMIO's default).
+std::vector<double> default_irf_grid(const std::vector<double>& omega,
+                                     const std::vector<double>& damping);
+
+HeaveDatabase read_h5(const std::string& path);
+HeaveDatabase read_nc(const std::string& path);
+HeaveDatabase read_wamit(const std::string& path);
+
+}  // namespace wavebuoy::bem_detail

@@ -1,0 +1,174 @@
+// docs/model.md §14.2: the Capytaine NetCDF database (netCDF C API). Capytaine stores dimensional
+// coefficients; complex forces carry a leading `complex` dimension [re, im] and use the
+// e^{-i omega t} convention, conjugated here to WAMIT's / BEMIO's e^{+i omega t}. The Heave dof is
+// found by its label in the radiating_dof / influenced_dof coordinates.
+#include <netcdf.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bem_detail.hpp"
+
+namespace wavebuoy::bem_detail {
+namespace {
+
+class NcFile {
+ public:
+  explicit NcFile(const std::string& path) : path_(path) {
+    const int rc = nc_open(path.c_str(), NC_NOWRITE, &id_);
+    if (rc != NC_NOERR)
+      fail(path, std::string("not a readable NetCDF file (") + nc_strerror(rc) + ")");
+  }
+  NcFile(const NcFile&) = delete;
+  NcFile& operator=(const NcFile&) = delete;
+  ~NcFile() { nc_close(id_); }
+
+  [[nodiscard]] bool has(const std::string& name) const {
+    int v = 0;
+    return nc_inq_varid(id_, name.c_str(), &v) == NC_NOERR;
+  }
+  [[nodiscard]] int var(const std::string& name) const {
+    int v = 0;
+    if (nc_inq_varid(id_, name.c_str(), &v) != NC_NOERR)
+      fail(path_, "variable " + name + ": missing");
+    return v;
+  }
+  // Dimension names and lengths of a variable.
+  [[nodiscard]] std::vector<std::pair<std::string, std::size_t>> dims(
+      const std::string& name) const {
+    const int v = var(name);
+    int nd = 0;
+    nc_inq_varndims(id_, v, &nd);
+    std::vector<int> ids(static_cast<std::size_t>(std::max(nd, 1)));
+    nc_inq_vardimid(id_, v, ids.data());
+    std::vector<std::pair<std::string, std::size_t>> out;
+    for (int i = 0; i < nd; ++i) {
+      char buf[NC_MAX_NAME + 1] = {};
+      std::size_t len = 0;
+      nc_inq_dim(id_, ids[static_cast<std::size_t>(i)], buf, &len);
+      out.emplace_back(buf, len);
+    }
+    return out;
+  }
+  [[nodiscard]] std::vector<double> doubles(const std::string& name) const {
+    const int v = var(name);
+    std::size_t n = 1;
+    for (const auto& d : dims(name)) n *= d.second;
+    std::vector<double> out(n);
+    const int rc = nc_get_var_double(id_, v, out.data());
+    if (rc != NC_NOERR)
+      fail(path_, "variable " + name + ": " + nc_strerror(rc) + " (truncated file?)");
+    return out;
+  }
+  [[nodiscard]] double scalar(const std::string& name) const {
+    const std::vector<double> v = doubles(name);
+    if (v.size() != 1) fail(path_, "variable " + name + ": expected a scalar");
+    return v[0];
+  }
+  // A char coordinate (label, strlen): its labels.
+  [[nodiscard]] std::vector<std::string> labels(const std::string& name) const {
+    const auto d = dims(name);
+    const int v = var(name);
+    nc_type type = 0;
+    nc_inq_vartype(id_, v, &type);
+    if (type != NC_CHAR || d.size() != 2)
+      fail(path_, "variable " + name + ": expected a (label, string) character array");
+    std::vector<char> buf(d[0].second * d[1].second);
+    if (nc_get_var_text(id_, v, buf.data()) != NC_NOERR)
+      fail(path_, "variable " + name + ": unreadable");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < d[0].second; ++i) {
+      std::string s(buf.data() + i * d[1].second, d[1].second);
+      s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+      while (!s.empty() && s.back() == ' ') s.pop_back();
+      out.push_back(s);
+    }
+    return out;
+  }
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int id_ = -1;
+};
+
+std::size_t heave_index(const NcFile& f, const std::string& coord) {
+  const std::vector<std::string> l = f.labels(coord);
+  for (std::size_t i = 0; i < l.size(); ++i)
+    if (l[i] == "Heave") return i;
+  fail(f.path(), "variable " + coord + ": no 'Heave' dof");
+}
+
+void expect_dims(const NcFile& f, const std::string& name,
+                 const std::vector<std::string>& expected) {
+  const auto d = f.dims(name);
+  std::string want, got;
+  for (const auto& e : expected) want += (want.empty() ? "" : ", ") + e;
+  for (const auto& e : d) got += (got.empty() ? "" : ", ") + e.first;
+  if (d.size() != expected.size())
+    fail(f.path(), "variable " + name + ": expected " + std::to_string(expected.size()) +
+                       " dimensions (" + want + "), found (" + got + ")");
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i].first != expected[i])
+      fail(f.path(),
+           "variable " + name + ": expected dimensions (" + want + "), found (" + got + ")");
+}
+
+}  // namespace
+
+HeaveDatabase read_nc(const std::string& path) {
+  const NcFile f(path);
+  HeaveDatabase db;
+  db.source = path;
+  db.format = "capytaine-nc";
+  db.rho = f.has("rho") ? f.scalar("rho") : 1000.0;
+  db.g = f.has("g") ? f.scalar("g") : 9.81;
+  if (f.has("water_depth")) {
+    db.depth = f.scalar("water_depth");
+    if (!std::isfinite(db.depth)) db.depth = 0.0;  // Capytaine writes inf for deep water
+  }
+  db.omega = f.doubles("omega");
+  const std::size_t nw = db.omega.size();
+  const std::size_t ir = heave_index(f, "radiating_dof"), ii = heave_index(f, "influenced_dof");
+  for (const char* name : {"added_mass", "radiation_damping"}) {
+    expect_dims(f, name, {"omega", "radiating_dof", "influenced_dof"});
+    const auto d = f.dims(name);
+    const std::vector<double> v = f.doubles(name);
+    std::vector<double>& out = std::string(name) == "added_mass" ? db.added_mass : db.damping;
+    out.resize(nw);
+    for (std::size_t k = 0; k < nw; ++k) out[k] = v[(k * d[1].second + ir) * d[2].second + ii];
+  }
+  if (f.has("hydrostatic_stiffness")) {
+    expect_dims(f, "hydrostatic_stiffness", {"influenced_dof", "radiating_dof"});
+    const auto d = f.dims("hydrostatic_stiffness");
+    db.stiffness = f.doubles("hydrostatic_stiffness")[ii * d[1].second + ir];
+  }
+  if (f.has("disp_vol")) db.volume = f.scalar("disp_vol");
+  if (f.has("wave_direction")) db.headings = f.doubles("wave_direction");  // radians
+  auto forces = [&](const char* name) {
+    std::vector<std::vector<std::complex<double>>> x;
+    if (!f.has(name)) return x;
+    expect_dims(f, name, {"complex", "omega", "wave_direction", "influenced_dof"});
+    const auto d = f.dims(name);
+    const std::size_t nh = d[2].second, nd = d[3].second;
+    if (d[0].second != 2) fail(path, std::string("variable ") + name + ": complex dimension != 2");
+    const std::vector<double> v = f.doubles(name);
+    x.assign(nh, std::vector<std::complex<double>>(nw));
+    const std::size_t half = nw * nh * nd;
+    for (std::size_t h = 0; h < nh; ++h)
+      for (std::size_t k = 0; k < nw; ++k) {
+        const std::size_t i = (k * nh + h) * nd + ii;
+        // e^{-i omega t} -> e^{+i omega t}: the complex conjugate.
+        x[h][k] = std::complex<double>(v[i], -v[half + i]);
+      }
+    return x;
+  };
+  db.excitation = forces("excitation_force");
+  db.froude_krylov = forces("Froude_Krylov_force");
+  db.diffraction = forces("diffraction_force");
+  if (db.headings.empty() && !db.excitation.empty()) db.headings.assign(db.excitation.size(), 0.0);
+  finish(db);
+  return db;
+}
+
+}  // namespace wavebuoy::bem_detail
