@@ -31,6 +31,10 @@ wavebuoy_test(test_matrix unit unit/test_matrix.cpp)
 wavebuoy_test(test_site unit unit/test_site.cpp)
 wavebuoy_test(test_engine unit unit/test_engine.cpp)
 wavebuoy_test(test_readers unit unit/test_readers.cpp)
+wavebuoy_test(test_bem unit unit/test_bem.cpp)
+# The test writes small bad .h5 files with the HDF5 C API.
+target_include_directories(test_bem SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(test_bem PRIVATE ${HDF5_C_LIBRARIES})
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)

@@ -182,10 +182,25 @@ HeaveDatabase read_h5(const std::string& path) {
     if (db.headings.empty()) db.headings.assign(1, 0.0);
     const double s = db.rho * db.g;
     db.excitation = f.excitation(hc + "excitation", nh, nw, s);
-    if (f.has(hc + "excitation/froude-krylov/re"))
-      db.froude_krylov = f.excitation(hc + "excitation/froude-krylov", nh, nw, s);
-    if (f.has(hc + "excitation/scattering/re"))
-      db.diffraction = f.excitation(hc + "excitation/scattering", nh, nw, s);
+    // BEMIO writes these groups filled with NaN when the BEM output had no Froude-Krylov force
+    // (readWAMIT on a report without it): then they are not kept.
+    auto finite = [](const std::vector<std::vector<std::complex<double>>>& x) {
+      for (const auto& row : x)
+        for (const auto& v : row)
+          if (!std::isfinite(v.real()) || !std::isfinite(v.imag())) return false;
+      return true;
+    };
+    for (const auto& [group, out] : {std::pair{"froude-krylov", &db.froude_krylov},
+                                     std::pair{"scattering", &db.diffraction}}) {
+      const std::string g = hc + "excitation/" + group;
+      if (!f.has(g + "/re")) continue;
+      *out = f.excitation(g, nh, nw, s);
+      if (!finite(*out)) {
+        out->clear();
+        db.note += (db.note.empty() ? "" : "; ") + std::string("excitation/") + group +
+                   ": NaN in the file, not kept";
+      }
+    }
   }
   finish(db);
   return db;
