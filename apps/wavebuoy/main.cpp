@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_pareto_command(app);
   wavebuoy::cli::add_study_command(app);
   wavebuoy::cli::add_matrix_commands(app);
+  wavebuoy::cli::add_hydro_command(app);
   try {
     try {
       app.parse(argc, argv);

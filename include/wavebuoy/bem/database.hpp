@@ -27,7 +27,7 @@ struct HeaveDatabase {
   std::vector<double> damping;     // B33(omega) [kg/s]
   double added_mass_inf = std::numeric_limits<double>::quiet_NaN();  // A33(inf) [kg]
   bool added_mass_inf_computed = false;  // not in the file: computed from A(omega) and K(t)
-  std::vector<double> irf_t, irf_k;      // K33(t) [N s^-1 m^-1] on t >= 0
+  std::vector<double> irf_t, irf_k;      // K33(t) [N/m] on t >= 0
   bool irf_computed = false;             // not in the file: computed from B(omega)
   double stiffness = std::numeric_limits<double>::quiet_NaN();  // C33 [N/m]
   double volume = std::numeric_limits<double>::quiet_NaN();     // displaced volume [m^3]
@@ -73,7 +73,7 @@ struct RadiationFit {
   RadiationModel model;
   std::size_t order = 0;
   double r2 = 0.0;
-  double max_kernel_error = 0.0;  // max |K_fit - K| [N s^-1 m^-1]
+  double max_kernel_error = 0.0;  // max |K_fit - K| [N/m]
   double max_kernel_relative = 0.0;
   std::string method;  // one line naming the method
   // Added (docs/model.md §14.3):

@@ -18,11 +18,11 @@ namespace wavebuoy {
 struct RadiationMode {
   double sigma = 0.0;  // decay rate [1/s], < 0
   double omega = 0.0;  // oscillation [rad/s], >= 0
-  double c1 = 0.0;     // [N s^-1 m^-1 per state unit]
+  double c1 = 0.0;     // [N/m per state unit]
   double c2 = 0.0;
 };
 
-// The radiation of a heaving body: A_inf [kg] and the modes of K(t) [N s^-1 m^-1].
+// The radiation of a heaving body: A_inf [kg] and the modes of K(t) [N/m].
 struct RadiationModel {
   double added_mass_inf = 0.0;
   std::vector<RadiationMode> modes;
