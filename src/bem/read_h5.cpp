@@ -165,6 +165,15 @@ HeaveDatabase read_h5(const std::string& path) {
     db.irf_t = f.read(hc + "radiation_damping/impulse_response_fun/t").data;
     db.irf_k = f.heave3(hc + "radiation_damping/impulse_response_fun/K", db.irf_t.size());
     for (double& k : db.irf_k) k *= db.rho;
+    // Older BEMIO versions store K on -t_end ... t_end: the causal half t >= 0 is kept.
+    std::size_t first = 0;
+    while (first < db.irf_t.size() && db.irf_t[first] < 0.0) ++first;
+    db.irf_t.erase(db.irf_t.begin(), db.irf_t.begin() + static_cast<std::ptrdiff_t>(first));
+    db.irf_k.erase(db.irf_k.begin(), db.irf_k.begin() + static_cast<std::ptrdiff_t>(first));
+    if (db.irf_t.size() < 8) {
+      db.irf_t.clear();  // too short to use: computed from B instead
+      db.irf_k.clear();
+    }
   }
   if (f.has(hc + "linear_restoring_stiffness")) {
     const Array c = f.read(hc + "linear_restoring_stiffness");
