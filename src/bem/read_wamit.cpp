@@ -6,14 +6,15 @@
 // infinite-frequency limit (A_inf), "Wave period = infinite" the zero-frequency one (A(0), not
 // kept). Excitation (mode, modulus, phase in degrees) is e^{+i omega t}.
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <sstream>
 
 #include "bem_detail.hpp"
+#include "wavebuoy/io/files.hpp"
 
-namespace wavebuoy::bem_detail {
+namespace wavebuoy {
+namespace bem_detail {
 namespace {
 
 bool contains(const std::string& s, const std::string& p) {
@@ -34,8 +35,18 @@ double number_after(const std::string& file, int line_no, const std::string& lin
 }  // namespace
 
 HeaveDatabase read_wamit(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot open");
+  return parse_wamit_out(read_text_input(path), path);
+}
+
+}  // namespace bem_detail
+
+using bem_detail::contains;
+using bem_detail::fail;
+using bem_detail::finish;
+using bem_detail::number_after;
+
+HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   HeaveDatabase db;
   db.source = path;
   db.format = "wamit-out";
@@ -76,7 +87,13 @@ HeaveDatabase read_wamit(const std::string& path) {
       std::istringstream s(line.substr(line.find("Water depth:") + 12));
       std::string word;
       s >> word;
-      db.depth = word == "infinite" ? 0.0 : std::strtod(word.c_str(), nullptr);
+      if (word == "infinite") {
+        db.depth = 0.0;
+      } else {
+        std::istringstream d(word);
+        if (!(d >> db.depth) || !std::isfinite(db.depth) || db.depth <= 0.0)
+          fail(where, "water depth must be 'infinite' or a positive number, not '" + word + "'");
+      }
       continue;
     }
     if (contains(line, "Volumes (VOLX,VOLY,VOLZ):")) {
@@ -162,6 +179,8 @@ HeaveDatabase read_wamit(const std::string& path) {
       double mod = 0.0, pha = 0.0;
       if (!(s >> i >> mod >> pha)) continue;
       if (i != 3) continue;
+      if (!(std::isfinite(mod) && mod >= 0.0 && std::isfinite(pha) && std::abs(pha) <= 360.0))
+        fail(where, "expected a modulus >= 0 and a phase in degrees");
       auto& m = table == Table::diffraction ? diff.back() : fk.back();
       m[cur_heading] = std::polar(mod, pha * std::numbers::pi / 180.0);
     }
@@ -169,6 +188,8 @@ HeaveDatabase read_wamit(const std::string& path) {
   if (w.empty()) fail(path, "no 'Wave period (sec) =' block: not a WAMIT .out report");
   if (!have_gravity || !have_length)
     fail(path, "no 'Gravity: ... Length scale: ...' line in the header");
+  if (!(std::isfinite(db.g) && db.g > 0.0 && std::isfinite(len) && len > 0.0))
+    fail(path, "the gravity and the length scale must be positive");
   const double rho = db.rho, g = db.g;
   const double l3 = len * len * len, l2 = len * len;
   for (std::size_t k = 0; k < w.size(); ++k) {
@@ -190,7 +211,11 @@ HeaveDatabase read_wamit(const std::string& path) {
     if (headings.empty()) return x;
     x.assign(headings.size(), std::vector<std::complex<double>>(src.size()));
     for (std::size_t k = 0; k < src.size(); ++k)
-      for (const auto& [h, v] : src[k]) x[h][k] = v * rho * g * l2;
+      for (const auto& [h, v] : src[k]) {
+        x[h][k] = v * rho * g * l2;
+        if (!std::isfinite(x[h][k].real()) || !std::isfinite(x[h][k].imag()))
+          fail(path, "an excitation modulus overflows");
+      }
     return x;
   };
   db.excitation = gather(diff);
@@ -206,4 +231,4 @@ HeaveDatabase read_wamit(const std::string& path) {
   return db;
 }
 
-}  // namespace wavebuoy::bem_detail
+}  // namespace wavebuoy

@@ -49,6 +49,8 @@ struct HeaveDatabase {
 // Reads a BEM database; the format follows from the extension (.h5, .nc, .out). Errors are
 // ConfigError naming the file and the dataset.
 HeaveDatabase read_bem_file(const std::string& path);
+// The WAMIT .out report from its text; `origin` names it in errors (file:line).
+HeaveDatabase parse_wamit_out(const std::string& text, const std::string& origin);
 // Hulme (1982): the floating hemisphere of radius R, deep water, from the built-in table.
 HeaveDatabase hulme_hemisphere(double radius, double rho, double g);
 
