@@ -7,6 +7,7 @@
 #   wavebuoy::core    both (what the program, the Python package and most users link).
 add_library(wavebuoy_model
   model/types.cpp
+  model/drivetrain.cpp
   model/waves.cpp
   model/hydro.cpp
   model/buoy_system.cpp

@@ -1,8 +1,11 @@
 // `wavebuoy calibrate` and `wavebuoy validate` (docs/model.md §7).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli_common.hpp"
@@ -94,7 +97,55 @@ struct ValidateOptions {
   ConfigOptions config;
   std::string experiments;
   bool json = false;
+  bool splits = false;
+  int starts = 5, evaluations = 300;
 };
+
+std::string cell_pct(double v) {
+  return std::isfinite(v) ? fmt::format("{:+.1f}", v) : "-";
+}
+
+// validate --splits (docs/model.md §15): one line per split and model, the held-out errors first.
+void print_splits(const SplitTable& t) {
+  const auto& ex = t.experiments;
+  fmt::print(
+      "validate --splits: every split of the {} experiments, fit on the listed ones, the others "
+      "held out (errors in %, [brackets] = fitted, not held out)\n",
+      ex.size());
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    fmt::print("  E{} = {}: {}{}\n", i + 1, ex[i].name,
+               ex[i].mean_power_w ? fmt::format("{:.2f} W", *ex[i].mean_power_w) : "",
+               ex[i].mean_rpm ? fmt::format(", {:.2f} RPM", *ex[i].mean_rpm) : " (no RPM)");
+  }
+  fmt::print("\n{:<15} {:<8}", "model", "fit on");
+  for (std::size_t i = 0; i < ex.size(); ++i)
+    fmt::print(" {:>8} {:>8}", fmt::format("E{} P", i + 1), fmt::format("E{} RPM", i + 1));
+  fmt::print("  {:>7} {:>6} {:>7}  {}\n", "G", "eff", "corner", "flags");
+  for (const SplitResult& r : t.splits) {
+    std::string fit;
+    for (std::size_t i : r.fitted) fit += (fit.empty() ? "E" : "+E") + std::to_string(i + 1);
+    fmt::print("{:<15} {:<8}", r.model, fit);
+    for (std::size_t i = 0; i < ex.size(); ++i) {
+      const bool held = std::find(r.held_out.begin(), r.held_out.end(), i) != r.held_out.end();
+      const Prediction& p = r.predictions[i];
+      auto show = [&](const std::optional<double>& m, double v) {
+        if (!m) return std::string("-");
+        const std::string c = cell_pct(100.0 * (v - *m) / *m);
+        return held ? c : "[" + c + "]";
+      };
+      fmt::print(" {:>8} {:>8}", show(ex[i].mean_power_w, p.mean_power_w),
+                 show(ex[i].mean_rpm, p.mean_rpm));
+    }
+    const std::string flags = [&] {
+      std::string f;
+      for (const auto& x : r.flags) f += (f.empty() ? "" : "; ") + x;
+      return f;
+    }();
+    fmt::print("  {:>7.1f} {:>6.3f} {:>7}  {}\n", r.G, r.efficiency,
+               std::isfinite(r.corner_rpm) ? fmt::format("{:.0f}", r.corner_rpm) : "inf", flags);
+  }
+  fmt::print("{:<15} {}\n", "compliant chain", "not yet (not in this model)");
+}
 
 // Calibrate on the first experiment (10 cm, I = 0.10), predict the others, report honestly.
 void run_validate(const ValidateOptions& o) {
@@ -103,6 +154,15 @@ void run_validate(const ValidateOptions& o) {
                                           : read_experiments(o.experiments, "--experiments");
   if (all.size() < 2) {
     throw ConfigError(SourceLocation{o.experiments}, "", "validate needs at least 2 experiments");
+  }
+  if (o.splits) {
+    const SplitTable t = validate_splits(o.config.build(), all, {o.starts, o.evaluations});
+    if (o.json) {
+      std::cout << t.json.dump(2) << '\n';
+    } else {
+      print_splits(t);
+    }
+    return;
   }
   const Validation v = validate_prototype(o.config.build(), all);
   const auto& params = v.parameters;
@@ -171,6 +231,14 @@ void add_calibrate_commands(CLI::App& app) {
   v->config.add_to(*val);
   val->add_option("--experiments", v->experiments, "Experiments CSV (default: the paper's)");
   val->add_flag("--json", v->json, "Print the result as JSON");
+  val->add_flag("--splits", v->splits,
+                "Every split of the experiments (fit on one, predict the others; fit on all but "
+                "one, predict it) for the paper and circuit generators and both downstroke modes "
+                "(docs/model.md §15)");
+  val->add_option("--starts", v->starts, "--splits: optimizer starts per fit (1-5)")
+      ->capture_default_str();
+  val->add_option("--max-evals", v->evaluations, "--splits: model evaluations per start")
+      ->capture_default_str();
   val->callback([v] { run_validate(*v); });
 }
 

@@ -40,7 +40,14 @@ struct Field {
   void (*choice_set)(Config&, std::size_t) = nullptr;
   std::string& (*text_ref)(Config&) = nullptr;
   const std::string& (*text_get)(const Config&) = nullptr;
+  // Written (config_to_toml, config_to_json) only when generator.model = circuit or the value is
+  // not the default: the circuit generator's keys (docs/model.md §15), so that the configuration
+  // of a paper run (and a sweep's fingerprint) reads as before they existed.
+  bool circuit_only = false;
 };
+
+// Whether config_to_toml / config_to_json write the field.
+bool written(const Config& config, const Field& f);
 
 // Every key, in the order `wavebuoy config` prints them.
 const std::vector<Field>& fields();

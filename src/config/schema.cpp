@@ -165,6 +165,43 @@ const std::vector<Field>& fields() {
                         "Generator starting torque T_start"));
     v.push_back(WB_REAL(generator, power_constant, "RPM^2/W", R::positive,
                         "Generator power constant K_P: electrical power P = RPM^2 / K_P"));
+    {
+      // docs/model.md §15: the circuit generator (written only when generator.model = circuit).
+      const std::size_t first = v.size();
+      v.push_back(choice_field(
+          "generator", "model",
+          "Generator law: paper = eq. (10) with the linear back torque C_gen omega; circuit = the "
+          "permanent-magnet generator as a circuit (EMF ke omega, winding resistance and "
+          "inductance, resistive load; docs/model.md §15): give generator.ke (with the winding "
+          "and load keys) or a rated point (rated_power, rated_rpm, rated_efficiency and "
+          "corner_rpm or winding_inductance)",
+          {"paper", "circuit"},
+          [](const Config& c) { return static_cast<std::size_t>(c.generator.model); },
+          [](Config& c, std::size_t i) { c.generator.model = static_cast<GeneratorModel>(i); }));
+      v.push_back(WB_REAL(generator, ke, "V s/rad", R::non_negative,
+                          "Circuit generator: EMF constant k_e (EMF = k_e omega); 0 = from the "
+                          "rated point"));
+      v.push_back(WB_REAL(generator, pole_pairs, "-", R::positive,
+                          "Circuit generator: pole pairs p (electrical frequency p omega)"));
+      v.push_back(WB_REAL(generator, winding_resistance, "ohm", R::non_negative,
+                          "Circuit generator: winding resistance R_w per equivalent phase"));
+      v.push_back(WB_REAL(generator, winding_inductance, "H", R::non_negative,
+                          "Circuit generator: winding inductance L_w per equivalent phase"));
+      v.push_back(WB_REAL(generator, load_resistance, "ohm", R::positive,
+                          "Circuit generator: load resistance R_L seen through the rectifier "
+                          "(switched by the relay)"));
+      v.push_back(WB_REAL(generator, rated_power, "W", R::non_negative,
+                          "Circuit generator rated point: electrical output; 0 = give ke"));
+      v.push_back(WB_REAL(generator, rated_rpm, "RPM", R::non_negative,
+                          "Circuit generator rated point: shaft speed"));
+      v.push_back(WB_REAL(generator, rated_efficiency, "-", R::non_negative,
+                          "Circuit generator rated point: electrical output / shaft input, in "
+                          "(0, 1]"));
+      v.push_back(WB_REAL(generator, corner_rpm, "RPM", R::non_negative,
+                          "Circuit generator rated point: corner speed (R_w + R_L)/(p L_w) above "
+                          "which the load torque falls as 1/omega; 0 = from winding_inductance"));
+      for (std::size_t i = first; i < v.size(); ++i) v[i].circuit_only = true;
+    }
     v.push_back(WB_REAL(control, threshold_rpm, "RPM", R::non_negative,
                         "Load-control threshold L: load on iff shaft RPM >= L (0 = always on)"));
     v.push_back(

@@ -3,6 +3,7 @@
 #include <initializer_list>
 #include <limits>
 #include <numbers>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -29,7 +30,94 @@ SourceLocation locate(const WhereMap& where, std::initializer_list<std::string_v
   throw ConfigError(locate(where, keys), std::string(*keys.begin()), message);
 }
 
+// docs/model.md §15: the circuit generator's keys. Paper: none of them given. Circuit: either
+// directly (generator.ke > 0, with the winding and load keys) or by a rated point (rated_power,
+// rated_rpm, rated_efficiency, and corner_rpm or winding_inductance), never both.
+void validate_generator_circuit(const Config& c, const WhereMap& where) {
+  const GeneratorConfig& g = c.generator;
+  struct Given {
+    const char* key;
+    double value;
+  };
+  const Given direct[] = {{"generator.ke", g.ke},
+                          {"generator.winding_resistance", g.winding_resistance}};
+  const Given rated[] = {{"generator.rated_power", g.rated_power},
+                         {"generator.rated_rpm", g.rated_rpm},
+                         {"generator.rated_efficiency", g.rated_efficiency},
+                         {"generator.corner_rpm", g.corner_rpm}};
+  if (g.model == GeneratorModel::paper) {
+    for (const auto& list : {std::span<const Given>(direct), std::span<const Given>(rated)}) {
+      for (const Given& k : list) {
+        if (k.value != 0.0) {
+          throw ConfigError(locate(where, {k.key}), k.key,
+                            fmt::format("{} is a key of the circuit generator: set "
+                                        "generator.model = \"circuit\" to use it (the paper's "
+                                        "law, eq. 10, has generator.back_torque and "
+                                        "generator.power_constant)",
+                                        k.key));
+        }
+      }
+    }
+    if (g.winding_inductance != 0.0) {
+      fail(where, {"generator.winding_inductance", "generator.model"},
+           "generator.winding_inductance is a key of the circuit generator: set generator.model "
+           "= \"circuit\" to use it");
+    }
+    return;
+  }
+  const bool by_rated = g.rated_power != 0.0 || g.rated_rpm != 0.0 || g.rated_efficiency != 0.0 ||
+                        g.corner_rpm != 0.0;
+  if (by_rated) {
+    for (const Given& k : direct) {
+      if (k.value != 0.0) {
+        throw ConfigError(
+            locate(where, {k.key}), k.key,
+            fmt::format("{} = {} and the rated point (generator.rated_*) both define the circuit "
+                        "generator: give one of them (docs/model.md §15)",
+                        k.key, format_real(k.value)));
+      }
+    }
+    for (const Given& k : std::span<const Given>(rated).first(3)) {
+      if (!(k.value > 0.0)) {
+        throw ConfigError(locate(where, {k.key, "generator.rated_power"}), k.key,
+                          fmt::format("the circuit generator's rated point needs {} > 0 (give "
+                                      "generator.rated_power, generator.rated_rpm and "
+                                      "generator.rated_efficiency, docs/model.md §15)",
+                                      k.key));
+      }
+    }
+    if (!(g.rated_efficiency <= 1.0)) {
+      fail(where, {"generator.rated_efficiency"},
+           fmt::format("generator.rated_efficiency = {} is above 1: the electrical output would "
+                       "exceed the shaft input",
+                       format_real(g.rated_efficiency)));
+    }
+    if (g.corner_rpm > 0.0 && g.winding_inductance != 0.0) {
+      fail(where, {"generator.corner_rpm", "generator.winding_inductance"},
+           "generator.corner_rpm and generator.winding_inductance both fix the inductance of "
+           "the rated circuit generator: give one of them (or neither: no inductance)");
+    }
+    return;
+  }
+  if (!(g.ke > 0.0)) {
+    fail(where, {"generator.ke", "generator.model"},
+         "generator.model = \"circuit\" needs generator.ke > 0 (with "
+         "generator.winding_resistance, generator.winding_inductance, generator.load_resistance) "
+         "or a rated point (generator.rated_power, generator.rated_rpm, "
+         "generator.rated_efficiency, generator.corner_rpm; docs/model.md §15)");
+  }
+}
+
 }  // namespace
+
+GeneratorCircuit generator_circuit(const Config& c) {
+  const GeneratorConfig& g = c.generator;
+  if (g.rated_power > 0.0) {
+    return circuit_from_rated(g.rated_power, g.rated_rpm, g.rated_efficiency, g.corner_rpm,
+                              g.winding_inductance, g.pole_pairs, g.load_resistance);
+  }
+  return {g.ke, g.pole_pairs, g.winding_resistance, g.winding_inductance, g.load_resistance};
+}
 
 // =============================================================================================
 // Validation
@@ -56,7 +144,8 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   // wavelength are numbers (a frequency so low that g T^2 / (2 pi) overflows is not a wave).
   const double efficiency = (60.0 / (2.0 * std::numbers::pi)) * (60.0 / (2.0 * std::numbers::pi)) /
                             (c.generator.power_constant * c.generator.back_torque);
-  if (!(efficiency <= 1.0 + 1e-12)) {
+  validate_generator_circuit(c, where);
+  if (c.generator.model == GeneratorModel::paper && !(efficiency <= 1.0 + 1e-12)) {
     fail(where, {"generator.back_torque", "generator.power_constant"},
          fmt::format("generator.back_torque = {} N m s and generator.power_constant = {} RPM^2/W "
                      "give a generator efficiency (60/2 pi)^2/(K_P C_gen) of {}, above 1: the "

@@ -40,6 +40,16 @@ std::string constraint_text(const Field& f) {
 
 }  // namespace
 
+namespace config_detail {
+
+bool written(const Config& config, const Field& f) {
+  if (!f.circuit_only || config.generator.model == GeneratorModel::circuit) return true;
+  static const Config defaults;
+  return value_json(config, f) != value_json(defaults, f);
+}
+
+}  // namespace config_detail
+
 // =============================================================================================
 // Output
 
@@ -50,6 +60,7 @@ std::string config_to_toml(const Config& config, bool with_comments) {
   }
   std::string section;
   for (const Field& f : fields()) {
+    if (!written(config, f)) continue;
     if (f.section != section) {
       section = f.section;
       out += "\n[" + section + "]\n";
@@ -64,7 +75,9 @@ std::string config_to_toml(const Config& config, bool with_comments) {
 
 nlohmann::json config_to_json(const Config& config) {
   nlohmann::json out = nlohmann::json::object();
-  for (const Field& f : fields()) out[f.section][f.name] = value_json(config, f);
+  for (const Field& f : fields()) {
+    if (written(config, f)) out[f.section][f.name] = value_json(config, f);
+  }
   return out;
 }
 

@@ -86,7 +86,7 @@ void BenchSystem::operator()(const State& x, State& dx, double t) const {
       dx[bx::q_tension] = p_.T0 + d.G * torque;
     }
     dx[bx::e_abs] = torque * w;
-    dx[bx::q_cw2] = c * w * w;
+    dx[bx::q_cw2] = load_integrand(d, c, w);
     dx[bx::q_w2] = w * w;
     dx[bx::q_w] = w;
     return;
@@ -94,7 +94,7 @@ void BenchSystem::operator()(const State& x, State& dx, double t) const {
   if (!stopped_) {
     const double w = x[bx::w];
     dx[bx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
-    dx[bx::q_cw2] = c * w * w;
+    dx[bx::q_cw2] = load_integrand(d, c, w);
     dx[bx::q_w2] = w * w;
     dx[bx::q_w] = w;
   }

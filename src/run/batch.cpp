@@ -146,8 +146,10 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls) {
 namespace {
 
 // The configuration parts of batchable(); the rest is BuoyParams::has_fast_path().
+// The batch kernel implements the paper's generator law only (docs/model.md §15).
 bool fixed_step_threshold(const Config& c) {
-  return c.sim.scheme == Scheme::rk4 && c.control.policy == LoadPolicy::threshold;
+  return c.sim.scheme == Scheme::rk4 && c.control.policy == LoadPolicy::threshold &&
+         c.generator.model == GeneratorModel::paper;
 }
 
 // BuoyParams::has_fast_path() of the configuration's sea, without loading it: a regular wave is

@@ -23,6 +23,7 @@ Drivetrain drivetrain_params(const Config& c) {
   d.back_torque = c.generator.back_torque;
   d.start_torque = c.generator.start_torque;
   d.power_constant = c.generator.power_constant;
+  if (c.generator.model == GeneratorModel::circuit) set_circuit(d, generator_circuit(c));
   return d;
 }
 

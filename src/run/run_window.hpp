@@ -132,10 +132,16 @@ void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, c
   s.window_start_s = ws;
   s.window_end_s = we;
   const double cw2 = delta(Idx::q_cw2);
-  s.electrical_energy_j = cw2 * rpm_per_rad_s * rpm_per_rad_s / d.power_constant;
+  if (d.circuit) {  // docs/model.md §15: C_gen cw2 is the shaft input, R_L / R of it electrical
+    s.generator = GeneratorModel::circuit;
+    s.electrical_energy_j = d.back_torque * cw2 * d.load_share;
+    s.generator_efficiency = d.load_share;
+  } else {
+    s.electrical_energy_j = cw2 * rpm_per_rad_s * rpm_per_rad_s / d.power_constant;
+    s.generator_efficiency = rpm_per_rad_s * rpm_per_rad_s / (d.power_constant * d.back_torque);
+  }
   s.mean_electrical_power_w = s.electrical_energy_j / span;
   s.mean_generator_input_w = d.back_torque * cw2 / span;
-  s.generator_efficiency = rpm_per_rad_s * rpm_per_rad_s / (d.power_constant * d.back_torque);
   s.absorbed_energy_j = delta(Idx::e_abs);
   s.mean_absorbed_power_w = s.absorbed_energy_j / span;
   s.peak_tension_n = obs.peak_tension();
@@ -155,8 +161,17 @@ void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, c
   e.friction_j = d.friction * delta(Idx::q_w2);
   e.start_torque_j = d.start_torque * delta(Idx::q_w);
   e.merge_loss_j = obs.merge_loss();
-  const double out =
+  double out =
       e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j + e.merge_loss_j;
+  if (d.circuit) {  // the generator's share as electrical output + copper loss (§15)
+    e.electrical_j = s.electrical_energy_j;
+    e.copper_loss_j = d.back_torque * cw2 * (1.0 - d.load_share);
+    out = e.flywheel_delta_j + e.electrical_j + e.copper_loss_j + e.friction_j + e.start_torque_j +
+          e.merge_loss_j;
+  } else {
+    e.electrical_j = s.electrical_energy_j;
+    e.copper_loss_j = 0.0;
+  }
   const double scale = std::max(std::abs(e.absorbed_j), std::abs(out));
   e.residual = scale > 0.0 ? (e.absorbed_j - out) / scale : 0.0;
   s.steps = stats.steps;

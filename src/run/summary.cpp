@@ -21,9 +21,16 @@ void append_run_figures(fmt::memory_buffer& o, const Summary& s) {
   fmt::format_to(out, "  mean electrical power      {:10.2f} W     (eq. 10; {:.0f} J)\n",
                  s.mean_electrical_power_w, s.electrical_energy_j);
   fmt::format_to(out, "  mean generator input       {:10.2f} W\n", s.mean_generator_input_w);
-  fmt::format_to(out,
-                 "  generator efficiency       {:10.1f} %     (eq. 10: (60/2 pi)^2/(K_P C_gen))\n",
-                 100.0 * s.generator_efficiency);
+  if (s.generator == GeneratorModel::circuit) {
+    fmt::format_to(out,
+                   "  generator efficiency       {:10.1f} %     (circuit, docs/model.md §15: "
+                   "R_L/(R_w + R_L); copper loss {:.0f} J)\n",
+                   100.0 * s.generator_efficiency, s.energy.copper_loss_j);
+  } else {
+    fmt::format_to(
+        out, "  generator efficiency       {:10.1f} %     (eq. 10: (60/2 pi)^2/(K_P C_gen))\n",
+        100.0 * s.generator_efficiency);
+  }
   fmt::format_to(out, "  absorbed by drivetrain     {:10.1f} J     (mean {:.2f} W)\n",
                  s.absorbed_energy_j, s.mean_absorbed_power_w);
   fmt::format_to(out, "  cable tension              {:10.1f} N peak, {:.1f} N mean\n",
@@ -162,6 +169,10 @@ nlohmann::json run_summary_json(const Summary& s, const Config& config) {
                          {"start_torque_j", s.energy.start_torque_j},
                          {"merge_loss_j", s.energy.merge_loss_j},
                          {"residual", s.energy.residual}};
+  if (s.generator == GeneratorModel::circuit) {  // docs/model.md §15
+    j["energy_balance"]["electrical_j"] = s.energy.electrical_j;
+    j["energy_balance"]["copper_loss_j"] = s.energy.copper_loss_j;
+  }
   nlohmann::json ev = nlohmann::json::object();
   for (std::size_t i = 0; i < event_kind_count; ++i) {
     ev[event_name(static_cast<EventKind>(i))] = s.events[i];

@@ -69,7 +69,30 @@ constexpr DefaultBounds kDefaultBounds[] = {
     {"transmission", 5.0, 1000.0},         {"generator.power_constant", 1.0, 1000.0},
     {"pto.friction", 1e-3, 10.0},          {"control.threshold_rpm", 0.0, 400.0},
     {"generator.back_torque", 1e-2, 50.0}, {"generator.start_torque", 1e-2, 50.0},
+    {"circuit_efficiency", 0.05, 1.0},     {"circuit_corner_rpm", 10.0, 10000.0},
 };
+
+// docs/model.md §15: a circuit generator given by its rated point, rewritten as its direct keys
+// (the pseudo-parameters of the fit edit those).
+void to_direct_circuit(Config& c) {
+  GeneratorConfig& g = c.generator;
+  if (g.rated_power > 0.0) {
+    const GeneratorCircuit d = generator_circuit(c);
+    g.ke = d.ke;
+    g.winding_resistance = d.winding_resistance;
+    g.winding_inductance = d.winding_inductance;
+    g.rated_power = g.rated_rpm = g.rated_efficiency = g.corner_rpm = 0.0;
+  }
+}
+
+void require_circuit(const Config& c, const std::string& key) {
+  if (c.generator.model != GeneratorModel::circuit) {
+    throw ConfigError(SourceLocation{"fit"}, key,
+                      fmt::format("{} is a parameter of the circuit generator: set "
+                                  "generator.model = \"circuit\"",
+                                  key));
+  }
+}
 
 constexpr int kSettleCycles = 10;
 constexpr int kAverageCycles = 10;
@@ -179,7 +202,7 @@ std::vector<FitParameter> parse_fit_list(std::string_view list, std::string_view
     FitParameter p;
     const std::size_t eq = item.find('=');
     p.key = trim(std::string_view(item).substr(0, eq));
-    if (p.key != "transmission") {
+    if (p.key != "transmission" && p.key != "circuit_efficiency" && p.key != "circuit_corner_rpm") {
       const KeySpec* spec = find_key(p.key);
       if (spec == nullptr || spec->kind != KeySpec::Kind::real) {
         throw ConfigError(where, p.key,
@@ -222,6 +245,29 @@ std::vector<FitParameter> parse_fit_list(std::string_view list, std::string_view
 }
 
 void apply_parameter(Config& config, const std::string& key, double value) {
+  if (key == "circuit_efficiency" || key == "circuit_corner_rpm") {
+    // docs/model.md §15: the efficiency R_L / (R_w + R_L) or the corner (R_w + R_L)/(p L_w),
+    // holding R_L, p, the low-speed torque constant k_e^2 / (R_w + R_L) and the other one.
+    require_circuit(config, key);
+    to_direct_circuit(config);
+    GeneratorConfig& g = config.generator;
+    const double R = g.winding_resistance + g.load_resistance;
+    const double c0 = g.ke * g.ke / R;
+    const double corner = g.winding_inductance > 0.0 ? R / (g.pole_pairs * g.winding_inductance)
+                                                     : std::numeric_limits<double>::infinity();
+    double R_new = R;
+    double corner_new = corner;
+    if (key == "circuit_efficiency") {
+      R_new = g.load_resistance / value;
+      g.winding_resistance = std::max(0.0, R_new - g.load_resistance);
+      R_new = g.winding_resistance + g.load_resistance;
+    } else {
+      corner_new = from_rpm(value);
+    }
+    g.ke = std::sqrt(c0 * R_new);
+    g.winding_inductance = std::isfinite(corner_new) ? R_new / (g.pole_pairs * corner_new) : 0.0;
+    return;
+  }
   if (key == "transmission") {
     config.pto.gear_ratio = value * config.pto.sprocket_radius / config.pto.chain_ratio;
   } else {
@@ -230,6 +276,13 @@ void apply_parameter(Config& config, const std::string& key, double value) {
 }
 
 double read_parameter(const Config& config, const std::string& key) {
+  if (key == "circuit_efficiency" || key == "circuit_corner_rpm") {
+    require_circuit(config, key);
+    const GeneratorCircuit g = generator_circuit(config);
+    return key == "circuit_efficiency"
+               ? g.load_resistance / (g.winding_resistance + g.load_resistance)
+               : to_rpm(corner_speed(g));
+  }
   if (key == "transmission") {
     return config.pto.chain_ratio * config.pto.gear_ratio / config.pto.sprocket_radius;
   }
@@ -332,7 +385,8 @@ std::vector<double> CalibrationProblem::fitness(const std::vector<double>& x) co
 }
 
 CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& experiments,
-                            const std::vector<FitParameter>& parameters) {
+                            const std::vector<FitParameter>& parameters,
+                            const CalibrationBudget& budget) {
   const CalibrationProblem problem(base, experiments, parameters);
   const std::size_t d = parameters.size();
   std::size_t evaluations = 0;
@@ -364,6 +418,7 @@ CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& e
   }
   std::vector<double> best_x = starts[0];
   double best_f = std::numeric_limits<double>::infinity();
+  starts.resize(static_cast<std::size_t>(std::clamp(budget.starts, 1, 5)));
   for (const auto& s : starts) {
     nlopt::opt opt(d == 1 ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(d));
     opt.set_lower_bounds(lo);
@@ -373,7 +428,7 @@ CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& e
                           &ctx);
     opt.set_xtol_abs(1e-9);
     opt.set_ftol_abs(1e-16);
-    opt.set_maxeval(300);
+    opt.set_maxeval(std::max(1, budget.evaluations_per_start));
     opt.set_initial_step(0.1);
     std::vector<double> x = s;
     double f = 0.0;
@@ -508,6 +563,173 @@ Validation validate_prototype(const Config& base, std::vector<Experiment> all) {
          100.0 * (pred[1].mean_power_w / pred[0].mean_power_w - 1.0)}};
   }
   return v;
+}
+
+// ---------------------------------------------------------------------------------------------
+// validate --splits (docs/model.md §15)
+
+std::vector<PrototypeModel> prototype_models() {
+  std::vector<PrototypeModel> out;
+  for (const GeneratorModel g : {GeneratorModel::paper, GeneratorModel::circuit}) {
+    for (const Rectifier r : {Rectifier::both, Rectifier::single}) {
+      PrototypeModel m;
+      m.generator = g;
+      m.downstroke = r;
+      m.name = fmt::format("{}/{}", g == GeneratorModel::paper ? "paper" : "circuit",
+                           r == Rectifier::both ? "driven" : "free");
+      m.parameters = parse_fit_list(g == GeneratorModel::paper
+                                        ? "transmission,generator.power_constant"
+                                        : "transmission,circuit_efficiency,circuit_corner_rpm");
+      out.push_back(std::move(m));
+    }
+  }
+  return out;
+}
+
+Config model_config(const Config& base, const PrototypeModel& model) {
+  Config c = base;
+  c.bench.rectifier = model.downstroke;
+  if (model.generator == GeneratorModel::circuit && c.generator.model != GeneratorModel::circuit) {
+    // The paper's law at low speed: C_gen = k_e^2 / R, the eq. 10 efficiency = R_L / R.
+    GeneratorConfig& g = c.generator;
+    const double eta =
+        std::min(1.0, rpm_per_rad_s * rpm_per_rad_s / (g.power_constant * g.back_torque));
+    g.model = GeneratorModel::circuit;
+    const double R = g.load_resistance / eta;
+    g.winding_resistance = R - g.load_resistance;
+    g.ke = std::sqrt(g.back_torque * R);
+    g.winding_inductance = R / (g.pole_pairs * from_rpm(400.0));
+  } else if (model.generator == GeneratorModel::paper) {
+    c.generator = GeneratorConfig{};
+    c.generator.back_torque = base.generator.back_torque;
+    c.generator.start_torque = base.generator.start_torque;
+    c.generator.power_constant = base.generator.power_constant;
+  }
+  return c;
+}
+
+namespace {
+
+// Plausibility of a fitted prototype (docs/model.md §15): efficiency at most 1, a corner speed in
+// 50-3000 RPM, no negative resistance, no fitted value at a bound, identifiability.
+std::vector<std::string> plausibility_flags(const SplitResult& r) {
+  std::vector<std::string> f;
+  if (r.efficiency > 1.0) f.push_back(fmt::format("efficiency {:.3g} > 1", r.efficiency));
+  if (std::isfinite(r.corner_rpm) && (r.corner_rpm < 50.0 || r.corner_rpm > 3000.0)) {
+    f.push_back(fmt::format("corner {:.0f} RPM outside 50-3000", r.corner_rpm));
+  }
+  if (r.winding_resistance < 0.0) f.push_back("negative winding resistance");
+  for (std::size_t i = 0; i < r.fit.parameters.size(); ++i) {
+    const FitParameter& p = r.fit.parameters[i];
+    const double v = r.fit.values[i];
+    if (v <= p.lower * (1 + 1e-6) || v >= p.upper * (1 - 1e-6)) {
+      f.push_back(fmt::format("{} at a bound", p.key));
+    }
+  }
+  if (!r.fit.identifiable) f.push_back("not identifiable");
+  return f;
+}
+
+double pct(double predicted, double measured) {
+  return 100.0 * (predicted - measured) / measured;
+}
+
+}  // namespace
+
+SplitTable validate_splits(const Config& base, std::vector<Experiment> all,
+                           const CalibrationBudget& budget) {
+  if (all.size() < 2) {
+    throw ConfigError(SourceLocation{"validate"}, "", "validate needs at least 2 experiments");
+  }
+  SplitTable t;
+  t.experiments = std::move(all);
+  t.models = prototype_models();
+  const std::size_t n = t.experiments.size();
+  std::vector<std::vector<std::size_t>> fitted_sets;
+  for (std::size_t k = 0; k < n; ++k) fitted_sets.push_back({k});
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<std::size_t> s;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i != k) s.push_back(i);
+    }
+    fitted_sets.push_back(s);
+  }
+  nlohmann::json jm = nlohmann::json::array();
+  for (const PrototypeModel& m : t.models) {
+    const Config mc = model_config(base, m);
+    nlohmann::json js = nlohmann::json::array();
+    for (const auto& fitted : fitted_sets) {
+      SplitResult r;
+      r.model = m.name;
+      r.fitted = fitted;
+      std::vector<Experiment> train;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::find(fitted.begin(), fitted.end(), i) != fitted.end()) {
+          train.push_back(t.experiments[i]);
+        } else {
+          r.held_out.push_back(i);
+        }
+      }
+      r.fit = calibrate(mc, train, m.parameters, budget);
+      for (const auto& e : t.experiments) r.predictions.push_back(predict(r.fit.config, e));
+      const Config& fc = r.fit.config;
+      r.G = read_parameter(fc, "transmission");
+      if (m.generator == GeneratorModel::circuit) {
+        const GeneratorCircuit g = generator_circuit(fc);
+        r.efficiency = g.load_resistance / (g.winding_resistance + g.load_resistance);
+        r.corner_rpm = to_rpm(corner_speed(g));
+        r.winding_resistance = g.winding_resistance;
+      } else {
+        r.efficiency = rpm_per_rad_s * rpm_per_rad_s /
+                       (fc.generator.power_constant * fc.generator.back_torque);
+        r.corner_rpm = std::numeric_limits<double>::infinity();
+      }
+      r.flags = plausibility_flags(r);
+
+      nlohmann::json j;
+      nlohmann::json names = nlohmann::json::array(), held = nlohmann::json::array();
+      for (std::size_t i : r.fitted) names.push_back(t.experiments[i].name);
+      for (std::size_t i : r.held_out) held.push_back(t.experiments[i].name);
+      j["fitted_on"] = names;
+      j["held_out"] = held;
+      nlohmann::json fitted_values = nlohmann::json::object();
+      for (std::size_t i = 0; i < r.fit.parameters.size(); ++i) {
+        fitted_values[r.fit.parameters[i].key] = r.fit.values[i];
+      }
+      j["fitted"] = fitted_values;
+      j["G_rad_per_m"] = r.G;
+      j["generator_efficiency"] = r.efficiency;
+      if (std::isfinite(r.corner_rpm)) j["corner_rpm"] = r.corner_rpm;
+      j["cost"] = r.fit.cost;
+      j["identifiable"] = r.fit.identifiable;
+      nlohmann::json rows = nlohmann::json::array();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Experiment& e = t.experiments[i];
+        const Prediction& p = r.predictions[i];
+        nlohmann::json row = {
+            {"name", e.name},
+            {"held_out", std::find(r.held_out.begin(), r.held_out.end(), i) != r.held_out.end()},
+            {"predicted_power_w", p.mean_power_w},
+            {"predicted_rpm", p.mean_rpm}};
+        if (e.mean_power_w) row["power_error_pct"] = pct(p.mean_power_w, *e.mean_power_w);
+        if (e.mean_rpm) row["rpm_error_pct"] = pct(p.mean_rpm, *e.mean_rpm);
+        rows.push_back(row);
+      }
+      j["experiments"] = rows;
+      j["flags"] = r.flags;
+      js.push_back(j);
+      t.splits.push_back(std::move(r));
+    }
+    jm.push_back({{"model", m.name},
+                  {"generator", m.generator == GeneratorModel::paper ? "paper" : "circuit"},
+                  {"downstroke", m.downstroke == Rectifier::both ? "driven" : "free"},
+                  {"splits", js}});
+  }
+  t.json["models"] = jm;
+  t.json["not_yet"] = nlohmann::json::array({"compliant chain"});
+  t.json["budget"] = {{"starts", budget.starts},
+                      {"evaluations_per_start", budget.evaluations_per_start}};
+  return t;
 }
 
 }  // namespace wavebuoy

@@ -78,6 +78,18 @@ struct GeneratorConfig {
   double back_torque = 6.36;     // C_gen [N m s]
   double start_torque = 5.0;     // T_start [N m]
   double power_constant = 16.6;  // K_P [RPM^2/W]
+  // docs/model.md §15: the circuit generator, given directly (ke > 0) or by a rated point
+  // (rated_power > 0); 0 = not given.
+  GeneratorModel model = GeneratorModel::paper;
+  double ke = 0.0;                  // k_e [V s/rad]
+  double pole_pairs = 4.0;          // p [-]
+  double winding_resistance = 0.0;  // R_w [ohm]
+  double winding_inductance = 0.0;  // L_w [H]
+  double load_resistance = 10.0;    // R_L [ohm]
+  double rated_power = 0.0;         // P_r [W], electrical
+  double rated_rpm = 0.0;           // [RPM]
+  double rated_efficiency = 0.0;    // P_el / shaft input at the rated point [-]
+  double corner_rpm = 0.0;          // corner speed (R_w + R_L)/(p L_w) [RPM]; 0 = from L_w
 };
 
 struct ControlConfig {
@@ -186,5 +198,9 @@ void validate(const Config& config,
 std::string config_to_toml(const Config& config, bool with_comments = true);
 // Nested JSON object {section: {key: value}}, same structure as the TOML.
 nlohmann::json config_to_json(const Config& config);
+
+// docs/model.md §15: the circuit generator of a (validated) configuration with
+// generator.model = circuit, from its direct keys or its rated point.
+GeneratorCircuit generator_circuit(const Config& config);
 
 }  // namespace wavebuoy

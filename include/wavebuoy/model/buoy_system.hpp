@@ -254,7 +254,7 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
       if (!shaft_stopped_) {
         const double w = x[sx::w];
         dx[sx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
-        dx[sx::q_cw2] = c * w * w;
+        dx[sx::q_cw2] = load_integrand(d, c, w);
         dx[sx::q_w2] = w * w;
         dx[sx::q_w] = w;
       }
@@ -273,7 +273,7 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
       dx[sx::v] = a;
       dx[sx::w] = d.G * a;
       dx[sx::e_abs] = pull * v;
-      dx[sx::q_cw2] = c * w * w;
+      dx[sx::q_cw2] = load_integrand(d, c, w);
       dx[sx::q_w2] = w * w;
       dx[sx::q_w] = w;
       dx[sx::q_tension] = p_.T0 + pull;
@@ -287,7 +287,7 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
       const double pull = d.G * shaft_torque(d, w, cs, true);
       dx[sx::z] = v;
       dx[sx::e_abs] = pull * v;
-      dx[sx::q_cw2] = cs * w * w;
+      dx[sx::q_cw2] = load_integrand(d, cs, w);
       dx[sx::q_w2] = w * w;
       dx[sx::q_w] = w;
       dx[sx::q_tension] = p_.T0 + pull;

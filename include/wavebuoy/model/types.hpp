@@ -13,6 +13,11 @@ namespace wavebuoy {
 enum class Mode : std::uint8_t { stuck, free, coupled, sliding };
 const char* mode_name(Mode mode);
 
+// Generator law (docs/model.md §4.5, §15): paper = eq. (10) with the linear back torque C_gen
+// omega; circuit = the permanent-magnet generator as a circuit (EMF k_e omega, winding R_w and
+// L_w, rectifier and resistive load R_L), quasi-steady.
+enum class GeneratorModel : std::uint8_t { paper, circuit };
+
 // Switching instants (docs/model.md §5), counted per run.
 enum class EventKind : std::uint8_t {
   engage,      // free -> coupled (clutch catches the shaft)

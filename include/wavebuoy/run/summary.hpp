@@ -36,6 +36,10 @@ struct EnergyBalance {
   double start_torque_j = 0.0;    // int T_start omega dt
   double merge_loss_j = 0.0;      // kinetic energy lost in plastic merges
   double residual = 0.0;          // (absorbed - sum of the others) / |absorbed|
+  // docs/model.md §15, circuit generator: generator_j split into the electrical output int I^2 R_L
+  // dt and the copper loss int I^2 R_w dt, which enter the balance (JSON: circuit runs only).
+  double electrical_j = 0.0;
+  double copper_loss_j = 0.0;
 };
 
 struct Summary {
@@ -64,6 +68,8 @@ struct Summary {
   double generator_efficiency = 0.0;
   std::size_t steps = 0, rhs_evaluations = 0;
   std::array<std::uint64_t, event_kind_count> events{};
+  // docs/model.md §15: the generator law (circuit: generator_efficiency = R_L / (R_w + R_L)).
+  GeneratorModel generator = GeneratorModel::paper;
 };
 
 // A scalar output of a run's summary.

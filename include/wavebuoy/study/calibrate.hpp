@@ -104,10 +104,18 @@ struct CalibrationResult {
   Config config;                     // the calibrated configuration
 };
 
+// The optimizer's budget: deterministic starts (the centre, then Halton points; at most 5) and
+// the evaluations per start.
+struct CalibrationBudget {
+  int starts = 5;
+  int evaluations_per_start = 300;
+};
+
 // NLopt BOBYQA from several deterministic starts within the bounds, then the Jacobian's singular
 // values for identifiability (fewer residuals than parameters, or a condition number above 1e6).
 CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& experiments,
-                            const std::vector<FitParameter>& parameters);
+                            const std::vector<FitParameter>& parameters,
+                            const CalibrationBudget& budget = {});
 
 // `validate`: calibrate G (= n GR / r) and K_P on the first experiment, predict every experiment
 // with the fit. Throws ConfigError for fewer than 2 experiments.
@@ -122,5 +130,49 @@ Validation validate_prototype(const Config& base, std::vector<Experiment> experi
 
 nlohmann::json calibration_to_json(const CalibrationResult& result,
                                    const std::vector<Experiment>& experiments);
+
+// ---------------------------------------------------------------------------------------------
+// `validate --splits` (docs/model.md §15): every split of the experiments into fitted and held-out
+// ones (fit on one, predict the others; fit on all but one, predict it), for every generator
+// model and bench downstroke mode, with the held-out errors and the plausibility of each fit.
+
+// A model of the prototype: the generator law and the downstroke (rectifier "both": the platform
+// drives the shaft on the down-stroke too; "single": the down-stroke free-wheels, the chain pulled
+// back by the spool spring only), and the parameters fitted.
+struct PrototypeModel {
+  std::string name;  // "paper/both", "circuit/single", ...
+  GeneratorModel generator = GeneratorModel::paper;
+  Rectifier downstroke = Rectifier::both;
+  std::vector<FitParameter> parameters;
+};
+// paper: transmission and generator.power_constant (today's validate); circuit: transmission,
+// circuit_efficiency and circuit_corner_rpm, with the low-speed torque constant k_e^2/(R_w + R_L)
+// held at the base's generator.back_torque (so the circuit contains the paper's law as
+// corner -> infinity). Each with both downstroke modes.
+std::vector<PrototypeModel> prototype_models();
+// The base configuration of a model: the generator law and rectifier set (a paper base becomes a
+// circuit with C_gen = k_e^2/(R_w + R_L), the eq. 10 efficiency as R_L/(R_w + R_L) (at most 1)
+// and a corner of 400 RPM).
+Config model_config(const Config& base, const PrototypeModel& model);
+
+struct SplitResult {
+  std::string model;
+  std::vector<std::size_t> fitted, held_out;  // indices into the experiments
+  CalibrationResult fit;
+  std::vector<Prediction> predictions;  // every experiment
+  // Derived from the fit: G [rad/m], the generator efficiency, the circuit's corner [RPM] (inf for
+  // paper), its winding resistance [ohm] (paper: 0).
+  double G = 0.0, efficiency = 0.0, corner_rpm = 0.0, winding_resistance = 0.0;
+  std::vector<std::string> flags;  // implausible fits and non-identifiability
+};
+struct SplitTable {
+  std::vector<Experiment> experiments;
+  std::vector<PrototypeModel> models;
+  std::vector<SplitResult> splits;  // model-major, 2 n splits per model for n experiments
+  nlohmann::json json;
+};
+// Throws ConfigError for fewer than 2 experiments.
+SplitTable validate_splits(const Config& base, std::vector<Experiment> experiments,
+                           const CalibrationBudget& budget = {});
 
 }  // namespace wavebuoy
