@@ -18,8 +18,10 @@ namespace detail {
 
 void append_run_figures(fmt::memory_buffer& o, const Summary& s) {
   auto out = std::back_inserter(o);
-  fmt::format_to(out, "  mean electrical power      {:10.2f} W     (eq. 10; {:.0f} J)\n",
-                 s.mean_electrical_power_w, s.electrical_energy_j);
+  fmt::format_to(out, "  mean electrical power      {:10.2f} W     ({}; {:.0f} J)\n",
+                 s.mean_electrical_power_w,
+                 s.generator == GeneratorModel::circuit ? "circuit, §15" : "eq. 10",
+                 s.electrical_energy_j);
   fmt::format_to(out, "  mean generator input       {:10.2f} W\n", s.mean_generator_input_w);
   if (s.generator == GeneratorModel::circuit) {
     fmt::format_to(out,

@@ -116,9 +116,17 @@ TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
   const fs::path d = scratch("config");
   const CliRun r = wavebuoy_cli("config", d);
   ASSERT_EQ(r.code, 0) << r.err;
+  // Every key, except the circuit generator's (docs/model.md §15), written only for
+  // generator.model = circuit.
+  const CliRun rc = wavebuoy_cli("config --set generator.model=circuit --set generator.ke=2", d);
+  ASSERT_EQ(rc.code, 0) << rc.err;
   for (const auto& spec : wavebuoy::config_schema()) {
     const std::string field = spec.key.substr(spec.key.find('.') + 1);
-    EXPECT_TRUE(contains(r.out, "\n" + field + " = ")) << spec.key;
+    const bool circuit_key =
+        spec.key.rfind("generator.", 0) == 0 && spec.key != "generator.back_torque" &&
+        spec.key != "generator.start_torque" && spec.key != "generator.power_constant";
+    EXPECT_EQ(contains(r.out, "\n" + field + " = "), !circuit_key) << spec.key;
+    EXPECT_TRUE(contains(rc.out, "\n" + field + " = ")) << spec.key;
   }
   std::ofstream(d / "start.toml") << r.out;
   const CliRun a = wavebuoy_cli("simulate --json --config start.toml", d);

@@ -161,6 +161,16 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "generator.back_torque",
                                              "generator.start_torque",
                                              "generator.power_constant",
+                                             "generator.model",
+                                             "generator.ke",
+                                             "generator.pole_pairs",
+                                             "generator.winding_resistance",
+                                             "generator.winding_inductance",
+                                             "generator.load_resistance",
+                                             "generator.rated_power",
+                                             "generator.rated_rpm",
+                                             "generator.rated_efficiency",
+                                             "generator.corner_rpm",
                                              "control.threshold_rpm",
                                              "control.hysteresis_rpm",
                                              "control.policy",
@@ -812,7 +822,17 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
     ASSERT_TRUE(values.is_object()) << section;
     keys += values.size();
   }
-  EXPECT_EQ(keys, config_schema().size());
+  // The circuit generator's 10 keys (docs/model.md §15) are written only for generator.model =
+  // circuit (or when set).
+  EXPECT_EQ(keys, config_schema().size() - 10);
+  EXPECT_FALSE(j["generator"].contains("model"));
+  {
+    Config circuit;
+    circuit.generator.model = GeneratorModel::circuit;
+    std::size_t all = 0;
+    for (const auto& [section, values] : config_to_json(circuit).items()) all += values.size();
+    EXPECT_EQ(all, config_schema().size());
+  }
   EXPECT_TRUE(j["pto"]["inertia"].is_number_float());
   EXPECT_EQ(j["pto"]["inertia"].get<double>(), 0.1);
   EXPECT_TRUE(j["sim"]["duration"].is_number_float());
