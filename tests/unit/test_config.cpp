@@ -830,7 +830,8 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
     Config circuit;
     circuit.generator.model = GeneratorModel::circuit;
     std::size_t all = 0;
-    for (const auto& [section, values] : config_to_json(circuit).items()) all += values.size();
+    const nlohmann::json jc = config_to_json(circuit);
+    for (const auto& [section, values] : jc.items()) all += values.size();
     EXPECT_EQ(all, config_schema().size());
   }
   EXPECT_TRUE(j["pto"]["inertia"].is_number_float());
