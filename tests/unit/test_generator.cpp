@@ -194,6 +194,31 @@ TEST(BenchDownstroke, FreeDownstrokeModelsUseTheSingleRectifier) {
   EXPECT_NEAR(dc.load_share, 91.18906528 / (16.6 * 6.36), 1e-9);
 }
 
+// The free downstroke on the bench with the circuit generator: while the platform moves down the
+// chain only carries the spool tension and the shaft is never coupled, so its RPM falls.
+TEST(BenchDownstroke, FreeDownstrokeOnlySpinsDown) {
+  const PrototypeModel free_model = prototype_models()[3];  // circuit/free
+  ASSERT_EQ(free_model.name, "circuit/free");
+  Config c =
+      experiment_config(model_config(prototype_config(), free_model), paper_experiments()[0]);
+  c.pto.gear_ratio = 2.0;
+  c.sim.output_dt = 0.01;
+  BenchOptions o;
+  o.record_timeseries = true;
+  const Result r = run_bench(c, o);
+  std::size_t down = 0;
+  for (std::size_t i = 1; i < r.series.size(); ++i) {
+    if (r.series.t[i] < 10.0 || !(r.series.zdot[i] < 0.0) || !(r.series.zdot[i - 1] < 0.0))
+      continue;
+    ++down;
+    EXPECT_EQ(r.series.tension[i], c.pto.spool_tension) << r.series.t[i];
+    EXPECT_NE(r.series.mode[i], Mode::coupled) << r.series.t[i];
+    EXPECT_LE(r.series.omega[i], r.series.omega[i - 1]) << r.series.t[i];
+  }
+  EXPECT_GT(down, 100u);
+  EXPECT_LT(std::abs(r.summary.energy.residual), 1e-6);
+}
+
 TEST(ValidateSplits, SixSplitsPerModelWithFiniteNumbers) {
   const SplitTable t = validate_splits(prototype_config(), paper_experiments(), {1, 12});
   ASSERT_EQ(t.models.size(), 4u);
