@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <cstdlib>
 #include <filesystem>
@@ -267,6 +268,32 @@ TEST(CliCalibrate, ValidateReportsHeldOutErrors) {
   EXPECT_NEAR(j["experiments"][0]["rpm_error_pct"].get<double>(), 0.0, 0.01);
   EXPECT_TRUE(j["experiments"][1].contains("power_error_pct"));
   EXPECT_NEAR(j["ratios"]["rpm_increase_measured_pct"].get<double>(), 17.40, 0.005);
+}
+
+// validate --splits (docs/model.md §15) on a reduced budget: 6 splits for each of the 4 models, a
+// row for the compliant chain (not yet), finite held-out errors.
+TEST(CliCalibrate, ValidateSplitsTable) {
+  const fs::path d = scratch("validate_splits");
+  CliRun r = wavebuoy_cli("validate --splits --starts 1 --max-evals 10", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* part : {"paper/driven", "paper/free", "circuit/driven", "circuit/free",
+                           "compliant chain", "not yet", "E1+E2"}) {
+    EXPECT_TRUE(contains(r.out, part)) << part << "\n" << r.out;
+  }
+  r = wavebuoy_cli("validate --splits --starts 1 --max-evals 10 --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["models"].size(), 4u);
+  for (const auto& m : j["models"]) {
+    ASSERT_EQ(m["splits"].size(), 6u) << m["model"];
+    for (const auto& s : m["splits"]) {
+      for (const auto& e : s["experiments"]) {
+        if (e["held_out"].get<bool>() && e.contains("power_error_pct")) {
+          EXPECT_TRUE(std::isfinite(e["power_error_pct"].get<double>()));
+        }
+      }
+    }
+  }
 }
 
 TEST(CliCalibrate, CalibrateFitsWarnsAndRejectsBadFiles) {
