@@ -31,6 +31,8 @@ wavebuoy_test(test_matrix unit unit/test_matrix.cpp)
 wavebuoy_test(test_site unit unit/test_site.cpp)
 wavebuoy_test(test_engine unit unit/test_engine.cpp)
 wavebuoy_test(test_readers unit unit/test_readers.cpp)
+wavebuoy_test(test_cummins unit unit/test_cummins.cpp)
+target_include_directories(test_cummins PRIVATE ${PROJECT_SOURCE_DIR}/src/run)
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)

@@ -21,7 +21,8 @@ using WhereMap = std::map<std::string, SourceLocation, std::less<>>;
 // ---------------------------------------------------------------------------------------------
 // The schema table (schema.cpp): every key with its accessors.
 
-enum class Range { positive, non_negative, any, rtol };
+// optional: any finite value, or NaN = unset (written `nan` in TOML, null in JSON).
+enum class Range { positive, non_negative, any, rtol, optional };
 
 struct Field {
   std::string key;      // "pto.gear_ratio"

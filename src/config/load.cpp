@@ -1,6 +1,7 @@
 // Configuration input: TOML files and text, JSON objects and override text, each value checked
 // against its key with the source location remembered (ConfigBuilder).
 #include <algorithm>
+#include <limits>
 #include <array>
 #include <cerrno>
 #include <cstdint>
@@ -39,6 +40,11 @@ struct Value {
 void apply_value(Config& config, const Field& f, const Value& value, const SourceLocation& where) {
   switch (f.kind) {
     case Kind::real: {
+      if (value.type != Value::Type::number && f.range == Range::optional &&
+          value.description == "null") {  // JSON's NaN: unset
+        f.real_ref(config) = std::numeric_limits<double>::quiet_NaN();
+        return;
+      }
       if (value.type != Value::Type::number) {
         throw ConfigError(where, f.key,
                           fmt::format("{} must be a number (got {})", f.key, value.description));

@@ -144,6 +144,37 @@ const std::vector<Field>& fields() {
         "hydro", "froude_krylov", "Include the Froude-Krylov dynamic pressure force",
         [](Config& c) -> bool& { return c.hydro.froude_krylov; },
         [](const Config& c) -> bool { return c.hydro.froude_krylov; }));
+    v.push_back(choice_field(
+        "hydro", "radiation",
+        "Radiation (docs/model.md §14): none = neglected (the paper's); hulme = Hulme's floating "
+        "hemisphere of radius R; bem = the BEM database hydro.bem_file (A_inf and a state-space "
+        "fit of K(t) in the Cummins equation)",
+        {"none", "hulme", "bem"},
+        [](const Config& c) { return static_cast<std::size_t>(c.hydro.radiation); },
+        [](Config& c, std::size_t i) { c.hydro.radiation = static_cast<Radiation>(i); }));
+    v.push_back(text_field(
+        "hydro", "bem_file",
+        "BEM database of the buoy in heave (WEC-Sim BEMIO .h5, Capytaine .nc, WAMIT .out) for "
+        "hydro.radiation = bem and the linear excitation; relative to the configuration file",
+        [](Config& c) -> std::string& { return c.hydro.bem_file; },
+        [](const Config& c) -> const std::string& { return c.hydro.bem_file; }));
+    v.push_back(choice_field(
+        "hydro", "excitation",
+        "Wave force (docs/model.md §14): froude_krylov = nonlinear Froude-Krylov on the "
+        "instantaneous surface (the paper's); froude_krylov_diffraction = that plus the BEM "
+        "database's linear scattering force; linear = the BEM database's excitation |X| with "
+        "hydrostatics on the still water",
+        {"froude_krylov", "froude_krylov_diffraction", "linear"},
+        [](const Config& c) { return static_cast<std::size_t>(c.hydro.excitation); },
+        [](Config& c, std::size_t i) { c.hydro.excitation = static_cast<ExcitationModel>(i); }));
+    v.push_back(choice_field(
+        "hydro", "hydrostatics",
+        "Restoring force (docs/model.md §14): nonlinear = eq. 4 on the wetted sphere (the "
+        "paper's); linear = -C33 (z - z_eq) about the static equilibrium (C33 from the BEM "
+        "database, else the sphere's waterplane rho g pi (R^2 - z_eq^2))",
+        {"nonlinear", "linear"},
+        [](const Config& c) { return static_cast<std::size_t>(c.hydro.hydrostatics); },
+        [](Config& c, std::size_t i) { c.hydro.hydrostatics = static_cast<Hydrostatics>(i); }));
     v.push_back(WB_REAL(pto, spool_tension, "N", R::non_negative,
                         "Spool (return spring) tension T0 on the chain"));
     v.push_back(WB_REAL(pto, sprocket_radius, "m", R::positive,
@@ -159,6 +190,18 @@ const std::vector<Field>& fields() {
                         "Rotational inertia I of the drivetrain on the generator shaft"));
     v.push_back(WB_REAL(pto, friction, "N m s", R::non_negative,
                         "Viscous friction coefficient beta of the drivetrain"));
+    v.push_back(choice_field(
+        "pto", "type",
+        "Power take-off (docs/model.md §14): chain = the chain, clutches, flywheel and generator "
+        "(the paper's); linear = a spring-damper to the sea bed about the static equilibrium "
+        "(pto.damping, pto.stiffness); none = a free body (no chain, no T0)",
+        {"chain", "linear", "none"},
+        [](const Config& c) { return static_cast<std::size_t>(c.pto.type); },
+        [](Config& c, std::size_t i) { c.pto.type = static_cast<PtoKind>(i); }));
+    v.push_back(WB_REAL(pto, damping, "N s/m", R::non_negative,
+                        "Damping c of the linear PTO (pto.type = linear): force c z'"));
+    v.push_back(WB_REAL(pto, stiffness, "N/m", R::non_negative,
+                        "Stiffness k of the linear PTO (pto.type = linear): force k (z - z_eq)"));
     v.push_back(WB_REAL(generator, back_torque, "N m s", R::non_negative,
                         "Generator back-torque coefficient C_gen: load torque = C_gen * omega"));
     v.push_back(WB_REAL(generator, start_torque, "N m", R::non_negative,
@@ -198,6 +241,10 @@ const std::vector<Field>& fields() {
                         "Start of the time-averaging window of the mean power"));
     v.push_back(WB_REAL(sim, average_end, "s", R::non_negative,
                         "End of the time-averaging window; 0 = sim.duration"));
+    v.push_back(WB_REAL(sim, initial_z, "m", R::optional,
+                        "Initial height of the buoy's centre above still water; nan = the static "
+                        "equilibrium"));
+    v.push_back(WB_REAL(sim, initial_zdot, "m/s", R::any, "Initial vertical speed of the buoy"));
     v.push_back(WB_REAL(bench, amplitude, "m", R::positive,
                         "Bench platform amplitude a: z(t) = a sin(2 pi f t) (wavebuoy bench)"));
     v.push_back(WB_REAL(bench, frequency, "Hz", R::positive,
@@ -247,6 +294,8 @@ std::string range_rule(Range r) {
       return ">= 0";
     case Range::rtol:
       return "in (0, 0.01]";
+    case Range::optional:
+      return "finite, or nan = unset";
     case Range::any:
       break;
   }
@@ -255,6 +304,7 @@ std::string range_rule(Range r) {
 
 // The per-key range violation message for a real value, or empty if the value is valid.
 std::string range_error(const Field& f, double v) {
+  if (f.range == Range::optional && std::isnan(v)) return {};  // unset
   if (!std::isfinite(v)) return fmt::format("{} must be finite (got {})", f.key, format_real(v));
   bool ok = true;
   switch (f.range) {
@@ -268,6 +318,7 @@ std::string range_error(const Field& f, double v) {
       ok = v > 0.0 && v <= 0.01;
       break;
     case Range::any:
+    case Range::optional:
       break;
   }
   if (ok) return {};

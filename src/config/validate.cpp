@@ -3,6 +3,8 @@
 #include <initializer_list>
 #include <limits>
 #include <numbers>
+#include <string_view>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -42,7 +44,7 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
     std::string err = range_error(f, v);
     // A subnormal value (0 < |v| < 2.2e-308) is no physical quantity and overflows whatever
     // divides by it: refused for every key.
-    if (err.empty() && v != 0.0 && !std::isnormal(v)) {
+    if (err.empty() && v != 0.0 && !std::isnan(v) && !std::isnormal(v)) {
       err = fmt::format(
           "{} = {} is too close to zero (a subnormal number): give 0 or a value of "
           "magnitude at least {}",
@@ -79,7 +81,8 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
 
   // 1. The buoy floats: weight + spool tension below the buoyancy of the submerged sphere.
   const double g = c.water.gravity;
-  const double weight = c.buoy.mass * g + c.pto.spool_tension;
+  // (Without a chain, docs/model.md §14, there is no spool tension.)
+  const double weight = c.buoy.mass * g + (c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0);
   const double R = c.buoy.radius;
   const double buoyancy = c.water.density * g * (4.0 / 3.0) * std::numbers::pi * R * R * R;
   if (!(weight < buoyancy)) {
@@ -205,6 +208,51 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   if (c.wave.type == WaveType::record && c.wave.record_file.empty()) {
     fail(where, {"wave.record_file", "wave.type"},
          "wave.type = \"record\" needs wave.record_file (a CSV of t, eta)");
+  }
+
+  // 8. The Cummins dynamics (docs/model.md §14): the database the options need, and the linear
+  // PTO's keys only with it.
+  const bool has_bem_file = !c.hydro.bem_file.empty();
+  if (c.hydro.radiation == Radiation::bem && !has_bem_file) {
+    fail(where, {"hydro.bem_file", "hydro.radiation"},
+         "hydro.radiation = \"bem\" needs hydro.bem_file (a BEM database: .h5, .nc or .out)");
+  }
+  if (c.hydro.radiation == Radiation::hulme && has_bem_file) {
+    fail(where, {"hydro.bem_file", "hydro.radiation"},
+         fmt::format("hydro.bem_file = {} is given but hydro.radiation = \"hulme\": choose "
+                     "hydro.radiation = \"bem\" to use the database, or leave hydro.bem_file "
+                     "empty",
+                     quote(c.hydro.bem_file)));
+  }
+  if (c.hydro.excitation != ExcitationModel::froude_krylov && !has_bem_file) {
+    fail(where, {"hydro.excitation", "hydro.bem_file"},
+         fmt::format("hydro.excitation = \"{}\" needs a BEM database with excitation "
+                     "coefficients in hydro.bem_file (hydro.radiation = \"hulme\" has none)",
+                     c.hydro.excitation == ExcitationModel::linear ? "linear"
+                                                                   : "froude_krylov_diffraction"));
+  }
+  if (c.hydro.excitation == ExcitationModel::linear && !c.hydro.froude_krylov) {
+    fail(where, {"hydro.froude_krylov", "hydro.excitation"},
+         "hydro.froude_krylov = false has no meaning with hydro.excitation = \"linear\" (the "
+         "linear excitation replaces the Froude-Krylov force)");
+  }
+  if (c.pto.type == PtoKind::chain) {
+    for (const auto& [key, value] : {std::pair<std::string_view, double>{"pto.damping",
+                                                                         c.pto.damping},
+                                     std::pair<std::string_view, double>{"pto.stiffness",
+                                                                         c.pto.stiffness}}) {
+      if (value != 0.0) {
+        fail(where, {key, "pto.type"},
+             fmt::format("{} = {} is a parameter of the linear PTO, but pto.type = \"chain\" "
+                         "(set pto.type = \"linear\")",
+                         key, format_real(value)));
+      }
+    }
+  }
+  if (!std::isnan(c.sim.initial_z) && std::abs(c.sim.initial_z) > 100.0 * c.buoy.radius) {
+    fail(where, {"sim.initial_z"},
+         fmt::format("sim.initial_z = {} m is more than 100 radii from the still water",
+                     format_real(c.sim.initial_z)));
   }
 }
 

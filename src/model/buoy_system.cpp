@@ -11,16 +11,20 @@
 namespace wavebuoy {
 
 // docs/model.md §3: every force term, for any sea.
-Forces BuoySystem::forces(double t, double z, double v) const {
+template <std::size_t NX>
+Forces BasicBuoySystem<NX>::forces(double t, double z, double v) const {
   wave_at(t);
   const Sea& sea = p_.sea;
   const double eta = wave_eta_;
   const double R = p_.R;
   Forces f;
   f.eta = eta;
-  const double s = std::clamp(eta - z, -R, R);
+  // docs/model.md §14: linear excitation puts the hydrostatics on the still-water surface.
+  bool still_water = false;
+  if constexpr (cummins) still_water = ext_.c.excitation == ExcitationModel::linear;
+  const double s = std::clamp(still_water ? -z : eta - z, -R, R);
   f.buoyancy = rho_g_ * hydro::submerged_volume(R, s);
-  if (p_.froude_krylov) {
+  if (p_.froude_krylov && !still_water) {
     const double* eta_i = scratch(wave_eta_row_);
     for (std::size_t i = 0; i < sea.components.size(); ++i) {
       const double k = sea.components[i].k;
@@ -42,11 +46,22 @@ Forces BuoySystem::forces(double t, double z, double v) const {
     }
   }
   f.drag = hydro::drag(p_.rho, p_.Cd, hydro::projected_area(R, s), v - water_w);
+  if constexpr (cummins) {
+    // docs/model.md §14: the linear (or scattering) excitation, and the linear restoring force
+    // -C33 (z - z_eq) in place of the still-water buoyancy (the weight is balanced at z_eq).
+    if (ext_.c.excitation != ExcitationModel::froude_krylov) f.excitation += linear_excitation(t);
+    if (ext_.c.hydrostatics == Hydrostatics::linear) {
+      f.buoyancy += weight_ - ext_.c.stiffness * (z - z_eq_) -
+                    rho_g_ * hydro::submerged_volume(R, std::clamp(-z, -R, R));
+    }
+  }
   f.net = f.buoyancy + f.excitation + f.drag - weight_;
   return f;
 }
 
-BuoySystem::BuoySystem(BuoyParams params) : DiscreteState(Mode::stuck), p_(std::move(params)) {
+template <std::size_t NX>
+BasicBuoySystem<NX>::BasicBuoySystem(BuoyParams params, const CumminsParams& options)
+    : DiscreteState(Mode::stuck), p_(std::move(params)) {
   omega_L_ = from_rpm(p_.relay.on_rpm);
   if (p_.sea.components.size() > 1)
     scratch_heap_.assign(scratch_rows * p_.sea.components.size(), 0.0);
@@ -59,6 +74,36 @@ BuoySystem::BuoySystem(BuoyParams params) : DiscreteState(Mode::stuck), p_(std::
   inv_inertia_ = 1.0 / p_.drive.inertia;
   inv_coupled_mass_ = 1.0 / coupled_mass(p_.drive, p_.m);
   fast_path_ = p_.has_fast_path();
+  if constexpr (cummins) {
+    // docs/model.md §14: A_inf is part of the buoy's mass everywhere (free and coupled equations,
+    // the clutch force, the plastic merge); the variants of the forces take the general path.
+    const std::size_t order = options.radiation.order();
+    if (order > max_radiation_order) {
+      throw std::invalid_argument(fmt::format("a radiation realisation of order {} in a system "
+                                              "with room for {} states",
+                                              order, max_radiation_order));
+    }
+    ext_.c = options;
+    ext_.mass = p_.m + options.radiation.added_mass_inf;
+    if constexpr (max_radiation_order > 0) {
+      ext_.n_modes = options.radiation.modes.size();
+      std::copy(options.radiation.modes.begin(), options.radiation.modes.end(),
+                ext_.modes.begin());
+    }
+    inv_m_ = 1.0 / ext_.mass;
+    inv_coupled_mass_ = 1.0 / coupled_mass(p_.drive, ext_.mass);
+    if (options.hydrostatics != Hydrostatics::nonlinear ||
+        options.excitation != ExcitationModel::froude_krylov) {
+      fast_path_ = false;
+    }
+    if (options.excitation != ExcitationModel::froude_krylov &&
+        (options.excitation_modulus.size() != p_.sea.components.size() ||
+         options.excitation_phase.size() != p_.sea.components.size())) {
+      throw std::invalid_argument("linear excitation coefficients for another number of waves");
+    }
+  } else {
+    (void)options;
+  }
   k0_ = p_.sea.components.empty() ? 0.0 : p_.sea.components[0].k;
   rest_tolerance_ = 1e-9 * (p_.m * p_.g + p_.T0);
   z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
@@ -70,16 +115,17 @@ BuoySystem::BuoySystem(BuoyParams params) : DiscreteState(Mode::stuck), p_(std::
 }
 
 // docs/model.md §5: start at static equilibrium, at rest; the drivetrain holds the buoy (stuck).
-bool BuoySystem::merge_and_engage(double t, State& x) {
+template <std::size_t NX>
+bool BasicBuoySystem<NX>::merge_and_engage(double t, State& x) {
   const Drivetrain& d = p_.drive;
-  const Merge mg = plastic_merge(d, p_.m, x[sx::v], x[sx::w]);
+  const Merge mg = plastic_merge(d, buoy_mass(), x[sx::v], x[sx::w]);
   x[sx::e_abs] += mg.work;
   loss_ += mg.loss;
   x[sx::v] = mg.v;
   x[sx::w] = mg.omega;
-  const double F = net_force(t, x[sx::z], mg.v);
+  const double F = total_force(t, x);
   const double tau = shaft_torque(d, mg.omega, load_ ? 1.0 : 0.0, true);
-  if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) > 0.0) {
+  if (clutch_force(d, buoy_mass(), inv_coupled_mass_, F, tau) > 0.0) {
     mode_ = Mode::coupled;
     count(EventKind::engage);
     return true;
@@ -87,7 +133,8 @@ bool BuoySystem::merge_and_engage(double t, State& x) {
   return false;
 }
 
-BuoyState BuoySystem::initial_state() {
+template <std::size_t NX>
+auto BasicBuoySystem<NX>::initial_state() -> State {
   State x{};
   x[sx::z] = z_eq_;
   mode_ = Mode::stuck;
@@ -100,7 +147,28 @@ BuoyState BuoySystem::initial_state() {
   stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
   base_t_ = std::numeric_limits<double>::quiet_NaN();
   rotor_steps_ = 32;  // the first step starts from an exact sine/cosine
-  const double F = net_force_at_rest(0.0, z_eq_);
+  if constexpr (cummins) {
+    // docs/model.md §14: the initial height and speed; without a chain always free.
+    if (ext_.c.has_initial_z) x[sx::z] = ext_.c.initial_z;
+    x[sx::v] = ext_.c.initial_zdot;
+    if (!has_chain()) {
+      mode_ = Mode::free;
+      load_ = false;
+      return x;
+    }
+    if (x[sx::v] < 0.0) {  // falling: the clutch is open, the shaft at rest
+      mode_ = Mode::free;
+      return x;
+    }
+    if (x[sx::v] > 0.0) {  // rising: the clutch catches the shaft at rest (a plastic merge)
+      mode_ = Mode::free;
+      shaft_stopped_ = false;
+      merge_and_engage(0.0, x);
+      events_.fill(0);
+      return x;
+    }
+  }
+  const double F = total_force_at_rest(0.0, x);
   if (F < -rest_tolerance_) {
     mode_ = Mode::free;  // the wave starts by pulling the surface down: the buoy falls
   } else if (F > p_.drive.G * p_.drive.start_torque) {
@@ -111,10 +179,11 @@ BuoyState BuoySystem::initial_state() {
 }
 
 // docs/model.md §4 static-friction rule at z' = 0, omega = 0.
-void BuoySystem::settle_at_rest(double t, State& x) {
+template <std::size_t NX>
+void BasicBuoySystem<NX>::settle_at_rest(double t, State& x) {
   x[sx::v] = 0.0;
   x[sx::w] = 0.0;
-  switch (rest_rule(p_.drive, net_force_at_rest(t, x[sx::z]))) {
+  switch (rest_rule(p_.drive, total_force_at_rest(t, x))) {
     case RestOutcome::stuck:
       mode_ = Mode::stuck;
       shaft_stopped_ = true;
@@ -135,7 +204,8 @@ void BuoySystem::settle_at_rest(double t, State& x) {
 }
 
 // docs/model.md §4 switching rules, applied just past the located root of guard `guard`.
-void BuoySystem::handle(int guard, double t, State& x) {
+template <std::size_t NX>
+void BasicBuoySystem<NX>::handle(int guard, double t, State& x) {
   const Drivetrain& d = p_.drive;
   switch (mode_) {
     case Mode::stuck:
@@ -181,7 +251,7 @@ void BuoySystem::handle(int guard, double t, State& x) {
         if (!p_.relay.has_hysteresis()) {
           // docs/model.md §4: a bare threshold traps the relay on RPM = L when the load decelerates
           // and no load accelerates, i.e. the equivalent load fraction c* lies in (0, 1).
-          const double F = net_force(t, x[sx::z], x[sx::v]);
+          const double F = total_force(t, x);
           const double cs = sliding_load_fraction(d, F, omega_L_);
           if (cs > 0.0 && cs < 1.0) {
             loss_ += 0.5 * d.inertia * (x[sx::w] * x[sx::w] - omega_L_ * omega_L_);
@@ -205,7 +275,8 @@ void BuoySystem::handle(int guard, double t, State& x) {
 
 // docs/model.md §2 at the RK4 stage times (the same expressions as Boost.Odeint's stage times,
 // t + c dt, so that the lookups in wave_at match exactly): sin/cos at t, then rotations by h/2.
-void BuoySystem::prepare_fixed_step(double t, double h) const {
+template <std::size_t NX>
+void BasicBuoySystem<NX>::prepare_fixed_step(double t, double h) const {
   const Sea& sea = p_.sea;
   const std::size_t n = sea.components.size();
   double* rows = scratch(row0);
@@ -267,7 +338,8 @@ void BuoySystem::prepare_fixed_step(double t, double h) const {
 
 // docs/model.md §2: every component's elevation at t, by a rotation from the adaptive step's start
 // when t lies within half a radian of phase of it, by its sine otherwise.
-void BuoySystem::wave_row(double t) const {
+template <std::size_t NX>
+void BasicBuoySystem<NX>::wave_row(double t) const {
   const std::size_t n = p_.sea.components.size();
   const Sea& sea = p_.sea;
   const double ramp = sea.ramp.value(t);
@@ -297,7 +369,8 @@ void BuoySystem::wave_row(double t) const {
 
 // docs/model.md §2 for the adaptive step from t: each component's sine and cosine of its phase
 // there.
-void BuoySystem::prepare_step(double t) const {
+template <std::size_t NX>
+void BasicBuoySystem<NX>::prepare_step(double t) const {
   if (t == base_t_) return;
   const Sea& sea = p_.sea;
   double* bs = scratch(base_s);
@@ -315,11 +388,12 @@ void BuoySystem::prepare_step(double t) const {
 // docs/model.md §5: the paper's fixed-step scheme re-decides the mode and load after each step: the
 // rule for stuck, free and a coupled buoy at rest (after_fixed_step has already taken the moving
 // coupled buoy and the free steps where only the relay may switch).
-void BuoySystem::switch_after_fixed_step(double t, State& x) {
+template <std::size_t NX>
+void BasicBuoySystem<NX>::switch_after_fixed_step(double t, State& x) {
   const Drivetrain& d = p_.drive;
   switch (mode_) {
     case Mode::stuck: {
-      const double F = net_force_at_rest(t, x[sx::z]);
+      const double F = total_force_at_rest(t, x);
       if (F > d.G * d.start_torque) {
         mode_ = Mode::coupled;
         shaft_stopped_ = false;
@@ -357,7 +431,8 @@ void BuoySystem::switch_after_fixed_step(double t, State& x) {
   relay_after_fixed_step(x);
 }
 
-void BuoySystem::fail_check(double t, const State& x) const {
+template <std::size_t NX>
+void BasicBuoySystem<NX>::fail_check(double t, const State& x) const {
   const double z = x[sx::z], v = x[sx::v], w = x[sx::w];
   const bool finite = std::isfinite(z) && std::isfinite(v) && std::isfinite(w) &&
                       std::isfinite(x[sx::e_abs]) && std::isfinite(x[sx::q_tension]);
@@ -368,7 +443,8 @@ void BuoySystem::fail_check(double t, const State& x) const {
                      load_ ? "on" : "off"));
 }
 
-Sample BuoySystem::sample(double t, const State& x) const {
+template <std::size_t NX>
+Sample BasicBuoySystem<NX>::sample(double t, const State& x) const {
   const Probe p = probe(t, x);
   Sample s;
   s.t = t;
@@ -384,4 +460,29 @@ Sample BuoySystem::sample(double t, const State& x) const {
   s.power = electrical_power(p_.drive, s.load, s.omega);
   return s;
 }
+
+// docs/model.md §14: sum ramp(t) a_i |X_i| sin(omega_i t + phi_i + arg X_i) (the wave eta_i = a_i
+// sin(omega_i t + phi_i) is a_i cos(omega_i t + phi_i - pi/2) in the database's convention).
+template <std::size_t NX>
+double BasicBuoySystem<NX>::linear_excitation(double t) const {
+  if constexpr (cummins) {
+    const Sea& sea = p_.sea;
+    double f = 0.0;
+    for (std::size_t i = 0; i < sea.components.size(); ++i) {
+      const WaveComponent& c = sea.components[i];
+      f += c.amplitude * ext_.c.excitation_modulus[i] *
+           std::sin(c.omega * t + c.phase + ext_.c.excitation_phase[i]);
+    }
+    return sea.ramp.value(t) * f;
+  } else {
+    (void)t;
+    return 0.0;
+  }
+}
+
+template class BasicBuoySystem<0>;
+template class BasicBuoySystem<sxc::integrals>;
+template class BasicBuoySystem<sxc::integrals + 8>;
+template class BasicBuoySystem<sxc::integrals + 16>;
+
 }  // namespace wavebuoy

@@ -160,7 +160,7 @@ bool fast_path(const Config& c) {
 }  // namespace
 
 bool batchable(const Config& c) {
-  return fixed_step_threshold(c) && fast_path(c);
+  return fixed_step_threshold(c) && fast_path(c) && !cummins_active(c);  // §14: scalar path
 }
 
 std::vector<Summary> simulate_summaries(std::span<const Config> configs) {
@@ -175,7 +175,7 @@ std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCach
   for (std::size_t i = 0; i < configs.size(); ++i) {
     detail::check_buoy_policy(configs[i]);
     BuoyParams p = buoy_params(configs[i], *seas.get(configs[i]));
-    if (!fixed_step_threshold(configs[i])) {
+    if (!fixed_step_threshold(configs[i]) || cummins_active(configs[i])) {
       out[i] = detail::simulate_params(configs[i], std::move(p), {}).summary;
       continue;
     }

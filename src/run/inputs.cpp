@@ -6,9 +6,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <cstdint>
 #include <numbers>
 
+#include "wavebuoy/bem/database.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 
@@ -61,7 +64,8 @@ BuoyParams buoy_params(const Config& c, const Sea& sea) {
   p.g = c.water.gravity;
   p.R = c.buoy.radius;
   p.m = c.buoy.mass;
-  p.T0 = c.pto.spool_tension;
+  // docs/model.md §14: without a chain there is no spool tension.
+  p.T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
   p.Cd = c.hydro.drag_coefficient;
   p.froude_krylov = c.hydro.froude_krylov;
   p.drag_relative = c.hydro.drag_model == DragModel::relative;
@@ -73,6 +77,108 @@ BuoyParams buoy_params(const Config& c, const Sea& sea) {
 
 BuoyParams buoy_params(const Config& c) {
   return buoy_params(c, sea_from_config(c));
+}
+
+bool cummins_active(const Config& c) {
+  return c.hydro.radiation != Radiation::none ||
+         c.hydro.excitation != ExcitationModel::froude_krylov ||
+         c.hydro.hydrostatics != Hydrostatics::nonlinear || c.pto.type != PtoKind::chain ||
+         !std::isnan(c.sim.initial_z) || c.sim.initial_zdot != 0.0;
+}
+
+namespace {
+
+// docs/model.md §14: a configuration's hydrodynamic database (rescaled to its rho, g) and the
+// state-space fit of its radiation, read and fitted once per (source, R, rho, g) and shared.
+struct CumminsHydro {
+  HeaveDatabase db;
+  bool has_db = false;
+  RadiationFit fit;
+  bool has_fit = false;
+};
+
+std::shared_ptr<const CumminsHydro> cummins_hydro(const Config& c) {
+  static std::mutex mu;
+  static std::map<std::string, std::shared_ptr<const CumminsHydro>, std::less<>> cache;
+  const bool use_file = !c.hydro.bem_file.empty();
+  const std::string key =
+      fmt::format("{}|{}|{}|{}|{}|{}", static_cast<int>(c.hydro.radiation), use_file,
+                  c.hydro.bem_file, c.buoy.radius, c.water.density, c.water.gravity);
+  {
+    const std::lock_guard<std::mutex> lock(mu);
+    if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  }
+  auto h = std::make_shared<CumminsHydro>();
+  const double R = c.buoy.radius;
+  if (use_file) {
+    h->db = read_bem_file(c.hydro.bem_file).rescaled(c.water.density, c.water.gravity);
+    h->has_db = true;
+    // The body must be this buoy: its displaced volume that of the half-submerged sphere.
+    const double hemisphere = 2.0 / 3.0 * std::numbers::pi * R * R * R;
+    if (std::isfinite(h->db.volume) && std::abs(h->db.volume - hemisphere) > 0.03 * hemisphere) {
+      throw ConfigError(
+          SourceLocation{"hydro.bem_file"}, "hydro.bem_file",
+          fmt::format("hydro.bem_file {}: the BEM body displaces {:.6g} m^3, but the buoy's "
+                      "hemisphere (2/3) pi R^3 at buoy.radius = {:g} m is {:.6g} m^3 (more than "
+                      "3 % apart): the database is of another body",
+                      c.hydro.bem_file, h->db.volume, R, hemisphere));
+    }
+  } else if (c.hydro.radiation == Radiation::hulme) {
+    h->db = hulme_hemisphere(R, c.water.density, c.water.gravity);
+    h->has_db = true;
+  }
+  if (c.hydro.radiation != Radiation::none) {
+    h->fit = fit_radiation(h->db);
+    h->has_fit = true;
+  }
+  const std::lock_guard<std::mutex> lock(mu);
+  if (cache.size() >= 64) cache.clear();
+  return cache.emplace(key, std::move(h)).first->second;
+}
+
+}  // namespace
+
+CumminsParams cummins_params(const Config& c, const Sea& sea) {
+  CumminsParams p;
+  std::shared_ptr<const CumminsHydro> h;
+  if (c.hydro.radiation != Radiation::none || !c.hydro.bem_file.empty()) h = cummins_hydro(c);
+  if (h && h->has_fit) p.radiation = h->fit.model;
+  const double R = c.buoy.radius, rho = c.water.density, g = c.water.gravity;
+  const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
+  p.hydrostatics = c.hydro.hydrostatics;
+  if (p.hydrostatics == Hydrostatics::linear) {
+    if (h && !c.hydro.bem_file.empty() && std::isfinite(h->db.stiffness)) {
+      p.stiffness = h->db.stiffness;
+    } else {  // the sphere's waterplane at the static equilibrium
+      const double z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, T0);
+      p.stiffness = rho * g * std::numbers::pi * (R * R - z_eq * z_eq);
+    }
+  }
+  p.excitation = c.hydro.excitation;
+  if (p.excitation != ExcitationModel::froude_krylov) {
+    const bool total = p.excitation == ExcitationModel::linear;
+    if (!h || !h->has_db || (total ? !h->db.has_excitation() : h->db.diffraction.empty())) {
+      throw ConfigError(SourceLocation{"hydro.bem_file"}, "hydro.excitation",
+                        fmt::format("hydro.excitation = \"{}\" needs {} coefficients, and the "
+                                    "BEM database {} has none",
+                                    total ? "linear" : "froude_krylov_diffraction",
+                                    total ? "excitation" : "diffraction", c.hydro.bem_file));
+    }
+    for (const WaveComponent& w : sea.components) {
+      const std::complex<double> X = h->db.excitation_at(
+          total ? HeaveDatabase::Excitation::total : HeaveDatabase::Excitation::diffraction,
+          w.omega);
+      p.excitation_modulus.push_back(std::abs(X));
+      p.excitation_phase.push_back(std::arg(X));
+    }
+  }
+  p.pto = c.pto.type;
+  p.pto_damping = c.pto.damping;
+  p.pto_stiffness = c.pto.stiffness;
+  p.has_initial_z = !std::isnan(c.sim.initial_z);
+  p.initial_z = p.has_initial_z ? c.sim.initial_z : 0.0;
+  p.initial_zdot = c.sim.initial_zdot;
+  return p;
 }
 
 BenchParams bench_params(const Config& c) {

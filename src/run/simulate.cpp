@@ -72,24 +72,77 @@ RunWindow run_window(const Config& config) {
   return w;
 }
 
-void finish_summary(const Config& config, const BuoySystem& sys, const BuoyState& x,
-                    double peak_speed, Summary& s) {
-  s.peak_reynolds =
-      config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
-  s.z_equilibrium_m = sys.equilibrium_z();
-  s.bounds = regular_wave_bounds(config);
-  s.absorbed_to_budal =
-      s.bounds.budal_bound_w > 0.0 ? s.mean_absorbed_power_w / s.bounds.budal_bound_w : 0.0;
-  check_summary_finite(s, config.sim.duration, [&] {
-    return fmt::format("z = {:.6g} m, z' = {:.6g} m/s, omega = {:.6g} rad/s, mode = {}", x[sx::z],
-                       x[sx::v], sys.probe(config.sim.duration, x).omega, mode_name(sys.mode()));
-  });
+}  // namespace detail
+
+namespace {
+
+// docs/model.md §14: one run of a Cummins system, its outputs and the buoy's energy balance.
+template <std::size_t NX>
+Result simulate_cummins(const Config& config, BuoyParams params, const CumminsParams& cp,
+                        const RunOptions& options) {
+  BasicBuoySystem<NX> sys(std::move(params), cp);
+  auto x = sys.initial_state();
+  const detail::RunWindow w = detail::run_window(config);
+  Result result;
+  const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
+                                                         0.05 / config.wave.frequency,
+                                                         options.record_timeseries, result, sx::v);
+  Summary& s = result.summary;
+  const auto& a = obs.start();
+  const auto& b = obs.end();
+  const double span = w.end - w.start;
+  s.cummins = true;
+  s.radiated_energy_j = b[sxc::e_rad] - a[sxc::e_rad];
+  s.mean_radiated_power_w = s.radiated_energy_j / span;
+  s.pto_energy_j = b[sxc::e_pto] - a[sxc::e_pto];
+  s.mean_pto_power_w = s.pto_energy_j / span;
+  EnergyBalance& e = s.energy;
+  e.hydro_work_j = b[sxc::e_net] - a[sxc::e_net];
+  e.buoy_kinetic_delta_j =
+      0.5 * sys.buoy_mass() * (b[sx::v] * b[sx::v] - a[sx::v] * a[sx::v]);
+  e.radiated_j = s.radiated_energy_j;
+  e.pto_damper_j = s.pto_energy_j;
+  if (cp.pto == PtoKind::linear) {
+    const double za = a[sx::z] - sys.equilibrium_z(), zb = b[sx::z] - sys.equilibrium_z();
+    e.pto_spring_delta_j = 0.5 * cp.pto_stiffness * (zb * zb - za * za);
+  }
+  const double out = e.buoy_kinetic_delta_j + e.radiated_j + e.pto_damper_j +
+                     e.pto_spring_delta_j + e.flywheel_delta_j + e.generator_j + e.friction_j +
+                     e.start_torque_j + e.merge_loss_j;
+  const double scale = std::max(std::abs(e.hydro_work_j), std::abs(out));
+  e.residual = scale > 0.0 ? (e.hydro_work_j - out) / scale : 0.0;
+  detail::finish_summary(config, sys, x, obs.peak_speed(), s);
+  return result;
 }
 
-}  // namespace detail
+}  // namespace
+
+Result detail::simulate_cummins_params(const Config& config, BuoyParams params,
+                                       const CumminsParams& cp, const RunOptions& options) {
+  check_buoy_policy(config);
+  // docs/model.md §14: the system with room for the realisation's order.
+  const std::size_t order = cp.radiation.order();
+  if (order == 0) return simulate_cummins<sxc::integrals>(config, std::move(params), cp, options);
+  if (order <= 8) {
+    return simulate_cummins<sxc::integrals + 8>(config, std::move(params), cp, options);
+  }
+  if (order <= 16) {
+    return simulate_cummins<sxc::integrals + 16>(config, std::move(params), cp, options);
+  }
+  throw ConfigError(SourceLocation{"hydro.radiation"}, "hydro.radiation",
+                    fmt::format("the radiation fit of {} has order {}, above the largest "
+                                "supported (16)",
+                                config.hydro.bem_file.empty() ? std::string("hulme")
+                                                              : config.hydro.bem_file,
+                                order));
+}
 
 Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {
   check_buoy_policy(config);
+  if (cummins_active(config)) {
+    const CumminsParams cp = cummins_params(config, params.sea);
+    return simulate_cummins_params(config, std::move(params), cp, options);
+  }
   BuoySystem sys(std::move(params));
   BuoyState x = sys.initial_state();
   // docs/model.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.

@@ -4,6 +4,8 @@
 
 #include <cstddef>
 
+#include <fmt/format.h>
+
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
 #include "wavebuoy/run/simulate.hpp"
@@ -27,10 +29,27 @@ RunWindow run_window(const Config& config);
 
 // simulate() with the physical parameters already derived from the configuration.
 Result simulate_params(const Config& config, BuoyParams params, const RunOptions& options);
+// docs/model.md §14: simulate_params with the Cummins options already derived (cummins_params;
+// tests pass their own): the system with room for the radiation order. Throws ConfigError above
+// 16 states.
+Result simulate_cummins_params(const Config& config, BuoyParams params, const CumminsParams& cp,
+                               const RunOptions& options);
 
 // The outputs simulate() adds to the window summary: Reynolds number, equilibrium, bounds; then
 // check_summary_finite() with the state x at the end of the run (t = sim.duration).
-void finish_summary(const Config& config, const BuoySystem& sys, const BuoyState& x,
-                    double peak_speed, Summary& s);
+template <std::size_t NX>
+void finish_summary(const Config& config, const BasicBuoySystem<NX>& sys,
+                    const typename BasicBuoySystem<NX>::State& x, double peak_speed, Summary& s) {
+  s.peak_reynolds =
+      config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
+  s.z_equilibrium_m = sys.equilibrium_z();
+  s.bounds = regular_wave_bounds(config);
+  s.absorbed_to_budal =
+      s.bounds.budal_bound_w > 0.0 ? s.mean_absorbed_power_w / s.bounds.budal_bound_w : 0.0;
+  check_summary_finite(s, config.sim.duration, [&] {
+    return fmt::format("z = {:.6g} m, z' = {:.6g} m/s, omega = {:.6g} rad/s, mode = {}", x[sx::z],
+                       x[sx::v], sys.probe(config.sim.duration, x).omega, mode_name(sys.mode()));
+  });
+}
 
 }  // namespace wavebuoy::detail

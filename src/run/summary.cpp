@@ -84,6 +84,10 @@ const std::vector<SummaryOutput>& summary_fields() {
       field("energy_flux_w_per_m", "W/m", [](const Summary& s) { return s.bounds.energy_flux_w_per_m; }, Json::buoy, false),
       field("wavelength_m", "m", [](const Summary& s) { return s.bounds.wavelength_m; }, Json::buoy, false),
       field("generator_efficiency", "-", [](const Summary& s) { return s.generator_efficiency; }, Json::run, false),
+      field("radiated_energy_j", "J", [](const Summary& s) { return s.radiated_energy_j; }, Json::cummins, false),
+      field("mean_radiated_power_w", "W", [](const Summary& s) { return s.mean_radiated_power_w; }, Json::cummins, false),
+      field("pto_energy_j", "J", [](const Summary& s) { return s.pto_energy_j; }, Json::cummins, false),
+      field("mean_pto_power_w", "W", [](const Summary& s) { return s.mean_pto_power_w; }, Json::cummins, false),
   };
   // clang-format on
   return fields;
@@ -162,6 +166,13 @@ nlohmann::json run_summary_json(const Summary& s, const Config& config) {
                          {"start_torque_j", s.energy.start_torque_j},
                          {"merge_loss_j", s.energy.merge_loss_j},
                          {"residual", s.energy.residual}};
+  if (s.cummins) {  // docs/model.md §14
+    j["energy_balance"]["hydro_work_j"] = s.energy.hydro_work_j;
+    j["energy_balance"]["buoy_kinetic_delta_j"] = s.energy.buoy_kinetic_delta_j;
+    j["energy_balance"]["radiated_j"] = s.energy.radiated_j;
+    j["energy_balance"]["pto_damper_j"] = s.energy.pto_damper_j;
+    j["energy_balance"]["pto_spring_delta_j"] = s.energy.pto_spring_delta_j;
+  }
   nlohmann::json ev = nlohmann::json::object();
   for (std::size_t i = 0; i < event_kind_count; ++i) {
     ev[event_name(static_cast<EventKind>(i))] = s.events[i];
@@ -174,6 +185,7 @@ nlohmann::json run_summary_json(const Summary& s, const Config& config) {
 nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   nlohmann::json j = run_summary_json(s, config);
   put_fields(j, s, Json::buoy);
+  if (s.cummins) put_fields(j, s, Json::cummins);
   return j;
 }
 
@@ -205,6 +217,13 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                  s.bounds.energy_flux_w_per_m / 1e3, s.bounds.capture_width_bound_w / 1e3,
                  s.bounds.budal_bound_w / 1e3);
   fmt::format_to(out, "  absorbed power / Budal     {:10.1f} %\n", 100.0 * s.absorbed_to_budal);
+  if (s.cummins) {  // docs/model.md §14
+    fmt::format_to(out,
+                   "\n  Cummins (docs/model.md §14): radiated {:.6g} J (mean {:.6g} W), linear PTO "
+                   "{:.6g} J (mean {:.6g} W)\n",
+                   s.radiated_energy_j, s.mean_radiated_power_w, s.pto_energy_j,
+                   s.mean_pto_power_w);
+  }
   detail::append_run_events(o, s);
   return fmt::to_string(o);
 }

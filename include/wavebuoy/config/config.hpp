@@ -2,6 +2,7 @@
 // (key, type, unit, meaning, range), TOML loading with source locations, overrides and validation.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <string_view>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/model/cummins.hpp"
 #include "wavebuoy/model/drivetrain.hpp"
 #include "wavebuoy/sea/spectra.hpp"
 
@@ -20,6 +22,9 @@ enum class DragModel { absolute, relative };
 // Bench motion rectifier (docs/model.md §7): both = two reversed one-way clutches (the prototype),
 // single = up-stroke only.
 enum class Rectifier { both, single };
+// docs/model.md §14: the radiation of the buoy: none (the paper's), Hulme's floating hemisphere, or
+// a BEM database (hydro.bem_file).
+enum class Radiation { none, hulme, bem };
 
 // docs/model.md §2 sea: the paper's regular wave, an IEC TS 62600-2 spectrum (Pierson-Moskowitz /
 // Bretschneider, JONSWAP) by random-phase synthesis, a measured NDBC spectrum, or a measured
@@ -63,6 +68,11 @@ struct HydroConfig {
   double drag_coefficient = 0.45;  // C_d [-]
   DragModel drag_model = DragModel::absolute;
   bool froude_krylov = true;  // include the Froude-Krylov residual force
+  // docs/model.md §14.
+  Radiation radiation = Radiation::none;
+  std::string bem_file;  // BEM database (.h5, .nc, .out)
+  ExcitationModel excitation = ExcitationModel::froude_krylov;
+  Hydrostatics hydrostatics = Hydrostatics::nonlinear;
 };
 
 struct PtoConfig {
@@ -72,6 +82,10 @@ struct PtoConfig {
   double chain_ratio = 1.0;       // n [-]
   double inertia = 0.1;           // I [kg m^2]
   double friction = 0.5;          // beta [N m s]
+  // docs/model.md §14: chain = the mechanical PTO; linear = spring-damper; none.
+  PtoKind type = PtoKind::chain;
+  double damping = 0.0;    // linear PTO c [N s/m]
+  double stiffness = 0.0;  // linear PTO k [N/m]
 };
 
 struct GeneratorConfig {
@@ -96,6 +110,9 @@ struct SimConfig {
   double output_dt = 0.0;      // time-series sampling interval [s]; 0 = dt
   double average_start = 0.0;  // averaging window start [s]
   double average_end = 0.0;    // averaging window end [s]; 0 = duration
+  // docs/model.md §14: initial centre height [m] (NaN = the static equilibrium) and speed [m/s].
+  double initial_z = std::numeric_limits<double>::quiet_NaN();
+  double initial_zdot = 0.0;
 };
 
 // docs/model.md §7: the prototype bench, platform z(t) = amplitude sin(2 pi frequency t).

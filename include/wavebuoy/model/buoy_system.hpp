@@ -7,9 +7,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "wavebuoy/model/cummins.hpp"
 #include "wavebuoy/model/drivetrain.hpp"
 #include "wavebuoy/model/hydro.hpp"
 #include "wavebuoy/model/types.hpp"
@@ -37,6 +40,18 @@ enum : std::size_t {
 }  // namespace sx
 using BuoyState = std::array<double, sx::count>;
 
+// docs/model.md §14: the components the Cummins systems (BasicBuoySystem<NX>, NX > 0) add after
+// those of sx: three energy integrals, then the radiation states.
+namespace sxc {
+enum : std::size_t {
+  e_net = sx::count,  // int F z' dt, the work of the memoryless forces (F of §3, weight, T0) [J]
+  e_rad,              // int F_mem z' dt, the radiated energy [J]
+  e_pto,              // int c z'^2 dt, absorbed by the linear PTO's damper [J]
+  rad0,               // the first radiation state
+  integrals = rad0 - sx::count
+};
+}  // namespace sxc
+
 // Physical parameters of a run, derived once from a Config (docs/model.md §1).
 struct BuoyParams {
   double rho = 997.0, g = 9.81, R = 0.5, m = 200.0, T0 = 100.0, Cd = 0.45;
@@ -63,13 +78,24 @@ struct Forces {
   double net = 0.0;  // F = F_b + F_excite + F_drag - m g - T0
 };
 
-class BuoySystem : public DiscreteState {
+// The hybrid system of docs/model.md §4–§6. NX = 0 is the paper's model (BuoySystem: state sx,
+// nothing of §14 compiled in); NX > 0 is a Cummins system (docs/model.md §14) with NX extra state
+// components: the three energy integrals of sxc and room for NX - 3 radiation states. The
+// out-of-line members are instantiated for NX = 0, 3, 11, 19 (buoy_system.cpp).
+template <std::size_t NX>
+class BasicBuoySystem : public DiscreteState {
  public:
-  using State = BuoyState;
+  static constexpr bool cummins = NX > 0;
+  static_assert(NX == 0 || NX >= sxc::integrals);
+  // The most radiation states this instantiation holds.
+  static constexpr std::size_t max_radiation_order = cummins ? NX - sxc::integrals : 0;
+  using State = std::conditional_t<cummins, std::array<double, sx::count + NX>, BuoyState>;
   static constexpr int max_guards = 3;
   using Guards = std::array<double, max_guards>;
 
-  explicit BuoySystem(BuoyParams params);
+  // `options` are used (and their radiation order checked against max_radiation_order: throws
+  // std::invalid_argument) only when NX > 0.
+  explicit BasicBuoySystem(BuoyParams params, const CumminsParams& options = {});
 
   [[nodiscard]] const BuoyParams& params() const { return p_; }
   [[nodiscard]] double equilibrium_z() const { return z_eq_; }
@@ -117,10 +143,70 @@ class BuoySystem : public DiscreteState {
   [[nodiscard]] Probe probe(double t, const State& x) const;
   [[nodiscard]] Sample sample(double t, const State& x) const;
 
+  // docs/model.md §14 (Cummins systems; 0 otherwise): the buoy's mass with the infinite-frequency
+  // added mass m + A_inf, the memory force F_mem = sum c x over the radiation states, the linear
+  // PTO's force c z' + k (z - z_eq), whether there is a chain.
+  [[nodiscard]] double buoy_mass() const {
+    if constexpr (cummins) {
+      return ext_.mass;
+    } else {
+      return p_.m;
+    }
+  }
+  [[nodiscard]] double memory_force(const State& x) const;
+  [[nodiscard]] double pto_force(double z, double v) const {
+    if constexpr (cummins) {
+      return ext_.c.pto == PtoKind::linear
+                 ? ext_.c.pto_damping * v + ext_.c.pto_stiffness * (z - z_eq_)
+                 : 0.0;
+    } else {
+      return 0.0;
+    }
+  }
+  [[nodiscard]] bool has_chain() const {
+    if constexpr (cummins) {
+      return ext_.c.pto == PtoKind::chain;
+    } else {
+      return true;
+    }
+  }
+  [[nodiscard]] const CumminsParams* cummins_params() const {
+    if constexpr (cummins) {
+      return &ext_.c;
+    } else {
+      return nullptr;
+    }
+  }
+
  private:
   friend class BuoyLanes;  // the SIMD batch of fixed-step runs (src/run/batch.cpp) reads the
                            // constants
   [[nodiscard]] double net_force_at_rest(double t, double z) const { return net_force(t, z, 0.0); }
+  // The force on the buoy apart from the clutch: F of §3 less, in a Cummins system, F_mem and the
+  // linear PTO's force (docs/model.md §14); at rest z' = 0 (the stuck mode and the rest rule).
+  [[nodiscard]] double total_force(double t, const State& x) const {
+    if constexpr (cummins) {
+      const double v = x[sx::v];
+      return net_force(t, x[sx::z], v) - memory_force(x) - pto_force(x[sx::z], v);
+    } else {
+      return net_force(t, x[sx::z], x[sx::v]);
+    }
+  }
+  [[nodiscard]] double total_force_at_rest(double t, const State& x) const {
+    if constexpr (cummins) {
+      return net_force_at_rest(t, x[sx::z]) - memory_force(x) - pto_force(x[sx::z], 0.0);
+    } else {
+      return net_force_at_rest(t, x[sx::z]);
+    }
+  }
+  // docs/model.md §14: the right-hand side, guards, probe and fixed-step re-decision of a Cummins
+  // system (the same rules as the paper's system with m + A_inf and the total force).
+  void rhs_cummins(const State& x, State& dx, double t) const;
+  int guards_cummins(const State& x, double t, Guards& g) const;
+  void memory_derivative(const State& x, double u, State& dx) const;
+  // docs/model.md §14: the linear excitation force sum ramp a_i |X_i| sin(omega_i t + phi_i + arg
+  // X_i).
+  [[nodiscard]] double linear_excitation(double t) const;
   [[nodiscard]] double sliding_fraction(double t, const State& x) const;
   [[noreturn]] void fail_check(double t, const State& x) const;
   void switch_after_fixed_step(double t, State& x);
@@ -189,12 +275,29 @@ class BuoySystem : public DiscreteState {
   // The runaway bound on |z| (check): relative to the body and the wave, set by the constructor
   // (last, so that no member of the hot path moves).
   double z_bound_ = 1e3;
+
+  // docs/model.md §14, Cummins systems only (after every member of the paper's system, which
+  // keeps its layout).
+  struct Ext {
+    CumminsParams c;
+    double mass = 0.0;  // m + A_inf
+    std::size_t n_modes = 0;
+    std::array<RadiationMode, max_radiation_order> modes{};
+  };
+  struct NoExt {};
+  [[no_unique_address]] std::conditional_t<cummins, Ext, NoExt> ext_;
 };
+
+using BuoySystem = BasicBuoySystem<0>;
+// The Cummins systems (docs/model.md §14) with room for NR radiation states.
+template <std::size_t NR>
+using CumminsSystem = BasicBuoySystem<sxc::integrals + NR>;
 
 // ---------------------------------------------------------------------------------------------
 // Inline hot path.
 
-inline void BuoySystem::wave_at(double t) const {
+template <std::size_t NX>
+inline void BasicBuoySystem<NX>::wave_at(double t) const {
   if (t == wave_t_) return;
   // The fixed-step stage times; the step grid's t0 + i dt differs from the last stage time
   // t0 + (i - 1) dt + dt by rounding only, and gets its wave.
@@ -209,7 +312,8 @@ inline void BuoySystem::wave_at(double t) const {
   wave_row(t);
 }
 
-inline double BuoySystem::net_force(double t, double z, double v) const {
+template <std::size_t NX>
+inline double BasicBuoySystem<NX>::net_force(double t, double z, double v) const {
   if (t == cache_t_ && z == cache_z_ && v == cache_v_) return cache_net_;
   double net;
   if (fast_path_) {
@@ -236,7 +340,12 @@ inline double BuoySystem::net_force(double t, double z, double v) const {
   return net;
 }
 
-inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
+template <std::size_t NX>
+inline void BasicBuoySystem<NX>::operator()(const State& x, State& dx, double t) const {
+  if constexpr (cummins) {
+    rhs_cummins(x, dx, t);
+    return;
+  }
   const Drivetrain& d = p_.drive;
   const double c = load_ ? 1.0 : 0.0;
   dx.fill(0.0);
@@ -297,26 +406,33 @@ inline void BuoySystem::operator()(const State& x, State& dx, double t) const {
   }
 }
 
-inline double BuoySystem::sliding_fraction(double t, const State& x) const {
-  return sliding_load_fraction(p_.drive, net_force(t, x[sx::z], x[sx::v]), omega_L_);
+template <std::size_t NX>
+inline double BasicBuoySystem<NX>::sliding_fraction(double t, const State& x) const {
+  return sliding_load_fraction(p_.drive, total_force(t, x), omega_L_);
 }
 
-inline Probe BuoySystem::probe(double t, const State& x) const {
+template <std::size_t NX>
+inline Probe BasicBuoySystem<NX>::probe(double t, const State& x) const {
   const Drivetrain& d = p_.drive;
   Probe p;
   p.omega = x[sx::w];
   p.load = load_ ? 1.0 : 0.0;
+  if (!has_chain()) {  // docs/model.md §14: no chain, no shaft
+    p.omega = 0.0;
+    p.load = 0.0;
+    return p;
+  }
   switch (mode_) {
     case Mode::stuck:
-      p.tension = p_.T0 + net_force_at_rest(t, x[sx::z]);
+      p.tension = p_.T0 + total_force_at_rest(t, x);
       break;
     case Mode::free:
       p.tension = p_.T0;
       break;
     case Mode::coupled: {
       p.omega = d.G * x[sx::v];
-      const double F = net_force(t, x[sx::z], x[sx::v]);
-      p.tension = p_.T0 + clutch_force(d, p_.m, inv_coupled_mass_, F,
+      const double F = total_force(t, x);
+      p.tension = p_.T0 + clutch_force(d, buoy_mass(), inv_coupled_mass_, F,
                                        shaft_torque(d, p.omega, p.load, true));
       break;
     }
@@ -329,8 +445,10 @@ inline Probe BuoySystem::probe(double t, const State& x) const {
   return p;
 }
 
-inline void BuoySystem::after_fixed_step(double t, State& x) {
+template <std::size_t NX>
+inline void BasicBuoySystem<NX>::after_fixed_step(double t, State& x) {
   const Drivetrain& d = p_.drive;
+  if (!has_chain()) return;  // docs/model.md §14: always free
   switch (mode_) {
     case Mode::free:  // the shaft keeps turning (or stays at rest) and the clutch stays open
       if ((shaft_stopped_ || x[sx::w] > 0.0) && !(x[sx::v] > 0.0 && d.G * x[sx::v] >= x[sx::w])) {
@@ -346,9 +464,9 @@ inline void BuoySystem::after_fixed_step(double t, State& x) {
         return;
       }
       // The shaft runs ahead once the clutch force falls to zero.
-      const double F = net_force(t, x[sx::z], v);
+      const double F = total_force(t, x);
       const double tau = shaft_torque(d, x[sx::w], load_ ? 1.0 : 0.0, true);
-      if (clutch_force(d, p_.m, inv_coupled_mass_, F, tau) <= 0.0) {
+      if (clutch_force(d, buoy_mass(), inv_coupled_mass_, F, tau) <= 0.0) {
         mode_ = Mode::free;
         shaft_stopped_ = false;
         count(EventKind::release);
@@ -362,7 +480,9 @@ inline void BuoySystem::after_fixed_step(double t, State& x) {
   switch_after_fixed_step(t, x);
 }
 
-inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
+template <std::size_t NX>
+inline int BasicBuoySystem<NX>::guards(const State& x, double t, Guards& g) const {
+  if constexpr (cummins) return guards_cummins(x, t, g);
   const Drivetrain& d = p_.drive;
   const double rpm = to_rpm(x[sx::w]);
   const double load_guard =
@@ -399,6 +519,182 @@ inline int BuoySystem::guards(const State& x, double t, Guards& g) const {
     }
   }
   return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// docs/model.md §14: the Cummins systems' hot path.
+
+template <std::size_t NX>
+inline double BasicBuoySystem<NX>::memory_force(const State& x) const {
+  if constexpr (max_radiation_order == 0) {
+    return 0.0;
+  } else {
+    const double* r = x.data() + sxc::rad0;
+    double f = 0.0;
+    for (std::size_t i = 0; i < ext_.n_modes; ++i) {
+      const RadiationMode& m = ext_.modes[i];
+      if (m.omega > 0.0) {
+        f += m.c1 * r[0] + m.c2 * r[1];
+        r += 2;
+      } else {
+        f += m.c1 * r[0];
+        r += 1;
+      }
+    }
+    return f;
+  }
+}
+
+// The radiation states driven by the heave velocity u (RadiationModel::derivative).
+template <std::size_t NX>
+inline void BasicBuoySystem<NX>::memory_derivative(const State& x, double u, State& dx) const {
+  if constexpr (max_radiation_order > 0) {
+    const double* r = x.data() + sxc::rad0;
+    double* d = dx.data() + sxc::rad0;
+    for (std::size_t i = 0; i < ext_.n_modes; ++i) {
+      const RadiationMode& m = ext_.modes[i];
+      if (m.omega > 0.0) {
+        d[0] = m.sigma * r[0] - m.omega * r[1] + u;
+        d[1] = m.omega * r[0] + m.sigma * r[1];
+        r += 2;
+        d += 2;
+      } else {
+        d[0] = m.sigma * r[0] + u;
+        r += 1;
+        d += 1;
+      }
+    }
+  } else {
+    (void)x;
+    (void)u;
+    (void)dx;
+  }
+}
+
+// docs/model.md §14: (m + A_inf) z'' = F(t, z, z') - F_mem - F_pto - (T - T0) with the modes of
+// §4; the radiation states follow z' (0 while stuck: they decay and still push); the energy
+// integrals e_net = int F z' dt, e_rad = int F_mem z' dt, e_pto = int c z'^2 dt.
+template <std::size_t NX>
+inline void BasicBuoySystem<NX>::rhs_cummins(const State& x, State& dx, double t) const {
+  if constexpr (!cummins) {
+    (void)x;
+    (void)dx;
+    (void)t;
+  } else {
+  const Drivetrain& d = p_.drive;
+  const double c = load_ ? 1.0 : 0.0;
+  dx.fill(0.0);
+  const double z = x[sx::z];
+  const double Fm = memory_force(x);
+  if (mode_ == Mode::stuck) {
+    const double F = net_force_at_rest(t, z) - Fm - pto_force(z, 0.0);
+    dx[sx::q_tension] = p_.T0 + F;
+    dx[sx::q_load] = c;
+    memory_derivative(x, 0.0, dx);
+    return;
+  }
+  const double v = x[sx::v];
+  const double Fn = net_force(t, z, v);
+  const double F = Fn - Fm - pto_force(z, v);
+  dx[sx::z] = v;
+  dx[sxc::e_net] = Fn * v;
+  dx[sxc::e_rad] = Fm * v;
+  if (ext_.c.pto == PtoKind::linear) dx[sxc::e_pto] = ext_.c.pto_damping * v * v;
+  memory_derivative(x, v, dx);
+  switch (mode_) {
+    case Mode::stuck:
+      return;
+    case Mode::free: {
+      dx[sx::v] = F * inv_m_;
+      if (!shaft_stopped_) {
+        const double w = x[sx::w];
+        dx[sx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
+        dx[sx::q_cw2] = c * w * w;
+        dx[sx::q_w2] = w * w;
+        dx[sx::q_w] = w;
+      }
+      dx[sx::q_tension] = p_.T0;
+      dx[sx::q_load] = c;
+      return;
+    }
+    case Mode::coupled: {
+      const double w = d.G * v;
+      const double tau = shaft_torque(d, w, c, true);
+      const double a = coupled_acceleration(d, inv_coupled_mass_, F, tau);
+      const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
+      dx[sx::v] = a;
+      dx[sx::w] = d.G * a;
+      dx[sx::e_abs] = pull * v;
+      dx[sx::q_cw2] = c * w * w;
+      dx[sx::q_w2] = w * w;
+      dx[sx::q_w] = w;
+      dx[sx::q_tension] = p_.T0 + pull;
+      dx[sx::q_load] = c;
+      return;
+    }
+    case Mode::sliding: {
+      const double w = omega_L_;
+      const double cs = sliding_load_fraction(d, F, omega_L_);
+      const double pull = d.G * shaft_torque(d, w, cs, true);
+      dx[sx::e_abs] = pull * v;
+      dx[sx::q_cw2] = cs * w * w;
+      dx[sx::q_w2] = w * w;
+      dx[sx::q_w] = w;
+      dx[sx::q_tension] = p_.T0 + pull;
+      dx[sx::q_load] = cs;
+      return;
+    }
+  }
+  }
+}
+
+// docs/model.md §14: the guards of §4 with m + A_inf and the total force; none without a chain
+// (the buoy is always free).
+template <std::size_t NX>
+inline int BasicBuoySystem<NX>::guards_cummins(const State& x, double t, Guards& g) const {
+  if constexpr (!cummins) {
+    (void)x;
+    (void)t;
+    (void)g;
+    return 0;
+  } else {
+  if (!has_chain()) return 0;
+  const Drivetrain& d = p_.drive;
+  const double rpm = to_rpm(x[sx::w]);
+  const double load_guard = load_ ? rpm - p_.relay.off_rpm : p_.relay.on_rpm - rpm;
+  switch (mode_) {
+    case Mode::stuck: {
+      const double F = total_force_at_rest(t, x);
+      g[0] = F + rest_tolerance_;
+      g[1] = d.G * d.start_torque - F;
+      return 2;
+    }
+    case Mode::free: {
+      g[0] = x[sx::w] - d.G * x[sx::v];
+      g[1] = shaft_stopped_ ? 1.0 : x[sx::w];
+      if (!relay_active() || shaft_stopped_) return 2;
+      g[2] = load_guard;
+      return 3;
+    }
+    case Mode::coupled: {
+      const double v = x[sx::v];
+      const double F = total_force(t, x);
+      g[0] = clutch_force(d, ext_.mass, inv_coupled_mass_, F,
+                          shaft_torque(d, d.G * v, load_ ? 1.0 : 0.0, true));
+      g[1] = v;
+      if (!relay_active()) return 2;
+      g[2] = load_guard;
+      return 3;
+    }
+    case Mode::sliding: {
+      const double cs = sliding_fraction(t, x);
+      g[0] = cs;
+      g[1] = 1.0 - cs;
+      return 2;
+    }
+  }
+  return 0;
+  }
 }
 
 }  // namespace wavebuoy

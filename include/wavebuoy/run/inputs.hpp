@@ -25,6 +25,14 @@ LoadRelay relay_params(const Config& config);
 BuoyParams buoy_params(const Config& config, const Sea& sea);
 // Same, loading the configuration's sea (sea_from_config).
 BuoyParams buoy_params(const Config& config);
+// docs/model.md §14: whether a configuration asks for any of the Cummins dynamics' options
+// (radiation, a hydrostatics or excitation variant, a linear PTO or none, an initial state): such
+// a run takes a Cummins system (and not the SIMD batch).
+bool cummins_active(const Config& config);
+// docs/model.md §14: the options of the Cummins dynamics for the configuration and its sea: the
+// radiation realisation (fitted once per database and shared: cummins_hydro), C33, the linear
+// excitation per component, the PTO, the initial state. Throws ConfigError naming the keys.
+CumminsParams cummins_params(const Config& config, const Sea& sea);
 // docs/model.md §7: the bench's parameters.
 BenchParams bench_params(const Config& config);
 

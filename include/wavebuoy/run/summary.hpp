@@ -36,6 +36,15 @@ struct EnergyBalance {
   double start_torque_j = 0.0;    // int T_start omega dt
   double merge_loss_j = 0.0;      // kinetic energy lost in plastic merges
   double residual = 0.0;          // (absorbed - sum of the others) / |absorbed|
+  // docs/model.md §14, runs of the Cummins dynamics only (Summary::cummins): the balance of the
+  // buoy's motion, whose residual is then the reported one: hydro_work = buoy_kinetic_delta +
+  // radiated + pto_damper + pto_spring_delta + flywheel_delta + generator + friction +
+  // start_torque + merge_loss.
+  double hydro_work_j = 0.0;          // int F z' dt: the memoryless forces (F of §3, mg, T0)
+  double buoy_kinetic_delta_j = 0.0;  // change of 1/2 (m + A_inf) z'^2
+  double radiated_j = 0.0;            // int F_mem z' dt
+  double pto_damper_j = 0.0;          // int c z'^2 dt (linear PTO)
+  double pto_spring_delta_j = 0.0;    // change of 1/2 k (z - z_eq)^2 (linear PTO)
 };
 
 struct Summary {
@@ -62,6 +71,13 @@ struct Summary {
   // Electrical output over the generator's shaft input implied by eq. 10: (60/2 pi)^2/(K_P C_gen)
   // (docs/model.md §6; validation refuses a configuration where it exceeds 1).
   double generator_efficiency = 0.0;
+  // docs/model.md §14: the outputs of the Cummins dynamics (radiation, a linear PTO, the hydro
+  // variants); written to JSON only when `cummins` (a run with any of them).
+  bool cummins = false;
+  double radiated_energy_j = 0.0;     // int F_mem z' dt over the window
+  double mean_radiated_power_w = 0.0;
+  double pto_energy_j = 0.0;          // int c z'^2 dt (linear PTO; 0 for the chain)
+  double mean_pto_power_w = 0.0;
   std::size_t steps = 0, rhs_evaluations = 0;
   std::array<std::uint64_t, event_kind_count> events{};
 };
@@ -73,7 +89,9 @@ struct SummaryOutput {
   double (*get)(const Summary&);
   // Where it appears besides the sweep columns: every run's JSON (simulate and bench), or the
   // buoy's only (simulate --json: the wave bounds, equilibrium, stuck and sliding time).
-  enum class Json : std::uint8_t { run, buoy } json = Json::run;
+  // cummins: the buoy's, only for a run of the Cummins dynamics (Summary::cummins; docs/model.md
+  // §14), so that the paper's runs keep their bytes.
+  enum class Json : std::uint8_t { run, buoy, cummins } json = Json::run;
   bool integer = false;  // written to JSON as a whole number (steps, counts)
   bool column = true;    // a column of a sweep's CSV (and an objective or constraint)
 };

@@ -1,0 +1,255 @@
+// The Cummins dynamics in heave (docs/model.md §14) with radiation models built by hand: the
+// paper's model as the limit without options, the memory force against a direct convolution of
+// K(t), the radiation force on a stuck buoy, the energy balance with radiation and a linear PTO,
+// and the configuration keys and their refusals.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "simulate_detail.hpp"
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/model/hydro.hpp"
+#include "wavebuoy/run/inputs.hpp"
+#include "wavebuoy/run/simulate.hpp"
+
+namespace wavebuoy {
+namespace {
+
+// K(t) = e^{-t} (80000 cos 1.5t + 20000 sin 1.5t) + 16698 e^{-3t}: of the shape and size of the
+// OES sphere's (R = 5 m, K(0) = 96 698 N s^-1 m^-1), A_inf = 130 877 kg.
+RadiationModel oes_like_radiation() {
+  RadiationModel m;
+  m.added_mass_inf = 130877.0;
+  m.modes = {{-1.0, 1.5, 80000.0, 20000.0}, {-3.0, 0.0, 16698.0, 0.0}};
+  return m;
+}
+
+// The same scaled to the paper's R = 0.5 m (K ~ rho R^2 sqrt(g R), times ~ sqrt(R/g)).
+RadiationModel table1_radiation() {
+  RadiationModel m;
+  const double s = std::sqrt(10.0), k = std::pow(0.1, 2.5);
+  m.added_mass_inf = 130.877 * 997.0 / 1000.0;
+  m.modes = {{-1.0 * s, 1.5 * s, 80000.0 * k, 20000.0 * k}, {-3.0 * s, 0.0, 16698.0 * k, 0.0}};
+  return m;
+}
+
+Config oes_decay_config() {
+  ConfigBuilder b;
+  for (const char* o : {"buoy.radius=5", "buoy.mass=261800", "water.density=1000",
+                        "water.gravity=9.81", "hydro.drag_coefficient=0", "pto.type=none",
+                        "wave.amplitude=0", "sim.duration=40", "sim.output_dt=0.01",
+                        "sim.rtol=1e-9", "sim.atol=1e-9", "hydro.hydrostatics=linear"}) {
+    b.apply_override(o);
+  }
+  Config c = b.build();
+  const double z_eq = hydro::equilibrium_height(1000.0, 9.81, 5.0, 261800.0, 0.0);
+  c.sim.initial_z = z_eq + 1.0;
+  return c;
+}
+
+// Direct convolution: (m + A_inf) z'' = -C (z - z_eq) - int_0^t K(t - s) z'(s) ds, Heun's
+// method at step h with the memory integral by the trapezoidal rule over the whole history.
+std::vector<double> convolution_decay(const RadiationModel& rad, double m, double C, double z0,
+                                      double h, double t_end) {
+  const std::size_t n = static_cast<std::size_t>(std::llround(t_end / h));
+  std::vector<double> K(n + 2);
+  for (std::size_t i = 0; i < K.size(); ++i) K[i] = rad.kernel(static_cast<double>(i) * h);
+  const double M = m + rad.added_mass_inf;
+  std::vector<double> z(n + 1), v(n + 1);
+  z[0] = z0;
+  v[0] = 0.0;
+  // int_0^{t_j} K(t_j - s) v(s) ds with v known on 0..j (trapezoid).
+  auto memory = [&](std::size_t j, double vj) {
+    if (j == 0) return 0.0;
+    double sum = 0.5 * (K[j] * v[0] + K[0] * vj);
+    for (std::size_t k = 1; k < j; ++k) sum += K[j - k] * v[k];
+    return h * sum;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a0 = (-C * z[i] - memory(i, v[i])) / M;
+    const double zp = z[i] + h * v[i], vp = v[i] + h * a0;
+    const double a1 = (-C * zp - memory(i + 1, vp)) / M;
+    z[i + 1] = z[i] + 0.5 * h * (v[i] + vp);
+    v[i + 1] = v[i] + 0.5 * h * (a0 + a1);
+  }
+  return z;  // about the equilibrium
+}
+
+TEST(Cummins, WithoutOptionsTheCumminsSystemIsThePapersModel) {
+  // A Cummins system with no radiation, no PTO variant: the paper's model, step for step (RK4).
+  ConfigBuilder b;
+  b.apply_override("sim.scheme=rk4");
+  const Config c = b.build();
+  const Summary paper = simulate(c).summary;
+  const Summary cummins =
+      detail::simulate_cummins_params(c, buoy_params(c), CumminsParams{}, {}).summary;
+  EXPECT_EQ(paper.mean_electrical_power_w, cummins.mean_electrical_power_w);
+  EXPECT_EQ(paper.peak_tension_n, cummins.peak_tension_n);
+  EXPECT_EQ(paper.absorbed_energy_j, cummins.absorbed_energy_j);
+  EXPECT_TRUE(cummins.cummins);
+  EXPECT_FALSE(paper.cummins);
+  EXPECT_LT(std::abs(cummins.energy.residual), 1e-6);
+}
+
+TEST(Cummins, DecayMatchesADirectConvolutionOfTheKernel) {
+  const Config c = oes_decay_config();
+  CumminsParams cp = cummins_params(c, sea_from_config(c));
+  cp.radiation = oes_like_radiation();
+  const Result r =
+      detail::simulate_cummins_params(c, buoy_params(c), cp, RunOptions{.record_timeseries = true});
+  const double z_eq = r.summary.z_equilibrium_m;
+  const double h = 0.002;
+  const std::vector<double> ref =
+      convolution_decay(cp.radiation, c.buoy.mass, cp.stiffness, 1.0, h, 40.0);
+  double max_diff = 0.0;
+  for (std::size_t i = 0; i < r.series.size(); ++i) {
+    const auto j = static_cast<std::size_t>(std::llround(r.series.t[i] / h));
+    max_diff = std::max(max_diff, std::abs(r.series.z[i] - z_eq - ref[j]));
+  }
+  EXPECT_LT(max_diff, 1e-4) << "max |state space - convolution| = " << max_diff << " m";
+  // The radiation damps it: well below the 1 m start after 40 s, and energy leaves by radiation.
+  EXPECT_LT(std::abs(r.series.z.back() - z_eq), 0.05);
+  EXPECT_GT(r.summary.radiated_energy_j, 0.9 * 0.5 * cp.stiffness);
+  EXPECT_LT(std::abs(r.summary.energy.residual), 1e-6);
+}
+
+TEST(Cummins, AStuckBuoyFeelsTheRadiationForce) {
+  BuoyParams p = buoy_params(ConfigBuilder().build());
+  CumminsParams cp;
+  cp.radiation = table1_radiation();
+  CumminsSystem<8> sys(p, cp);
+  auto x = sys.initial_state();
+  ASSERT_EQ(sys.mode(), Mode::stuck);
+  x[sxc::rad0] = 0.3;  // the memory of an earlier motion
+  x[sxc::rad0 + 2] = -0.1;
+  const double Fm = sys.memory_force(x);
+  EXPECT_NE(Fm, 0.0);
+  CumminsSystem<8>::Guards g{};
+  ASSERT_EQ(sys.guards(x, 0.0, g), 2);
+  const double F = sys.net_force(0.0, x[sx::z], 0.0) - Fm;
+  EXPECT_NEAR(g[1], p.drive.G * p.drive.start_torque - F, 1e-9);
+  // The states decay while stuck (z' = 0) and the tension carries the force.
+  CumminsSystem<8>::State dx{};
+  sys(x, dx, 0.0);
+  EXPECT_EQ(dx[sx::z], 0.0);
+  EXPECT_NEAR(dx[sxc::rad0], -std::sqrt(10.0) * 0.3, 1e-12);
+  EXPECT_NEAR(dx[sxc::rad0 + 2], -3.0 * std::sqrt(10.0) * -0.1, 1e-12);
+  EXPECT_NEAR(dx[sx::q_tension], p.T0 + F, 1e-9);
+  EXPECT_EQ(sys.buoy_mass(), p.m + cp.radiation.added_mass_inf);
+}
+
+TEST(Cummins, EnergyBalanceClosesWithRadiationAndTheChain) {
+  for (const double rtol : {1e-6, 1e-9}) {
+    ConfigBuilder b;
+    b.apply_override("sim.rtol=" + std::to_string(rtol));
+    b.apply_override("sim.atol=" + std::to_string(rtol));
+    const Config c = b.build();
+    CumminsParams cp;
+    cp.radiation = table1_radiation();
+    const Summary s = detail::simulate_cummins_params(c, buoy_params(c), cp, {}).summary;
+    EXPECT_GT(s.radiated_energy_j, 0.0);
+    EXPECT_GT(s.mean_electrical_power_w, 100.0);
+    EXPECT_LT(std::abs(s.energy.residual), rtol < 1e-8 ? 1e-9 : 1e-6)
+        << "rtol " << rtol << ": residual " << s.energy.residual;
+    // The drivetrain still balances on its own.
+    const EnergyBalance& e = s.energy;
+    const double drivetrain = e.flywheel_delta_j + e.generator_j + e.friction_j +
+                              e.start_torque_j + e.merge_loss_j;
+    EXPECT_NEAR(e.absorbed_j, drivetrain, 1e-5 * std::abs(e.absorbed_j));
+  }
+}
+
+TEST(Cummins, EnergyBalanceClosesWithALinearPtoInAnIrregularSea) {
+  ConfigBuilder b;
+  for (const char* o : {"pto.type=linear", "pto.damping=400", "pto.stiffness=500",
+                        "wave.type=jonswap", "wave.hs=1", "wave.tp=5", "wave.components=40",
+                        "sim.duration=60", "sim.rtol=1e-9", "sim.atol=1e-9",
+                        "hydro.hydrostatics=linear"}) {
+    b.apply_override(o);
+  }
+  const Config c = b.build();
+  CumminsParams cp = cummins_params(c, sea_from_config(c));
+  cp.radiation = table1_radiation();
+  const Summary s = detail::simulate_cummins_params(c, buoy_params(c), cp, {}).summary;
+  EXPECT_GT(s.mean_pto_power_w, 1.0);
+  EXPECT_EQ(s.mean_electrical_power_w, 0.0);
+  EXPECT_EQ(s.peak_tension_n, 0.0);
+  EXPECT_LT(std::abs(s.energy.residual), 1e-8) << s.energy.residual;
+  // The same through the fixed-step scheme: second- to fourth-order close.
+  Config rk = c;
+  rk.sim.scheme = Scheme::rk4;
+  rk.sim.dt = 0.005;
+  const Summary r = detail::simulate_cummins_params(rk, buoy_params(rk), cp, {}).summary;
+  EXPECT_NEAR(r.mean_pto_power_w, s.mean_pto_power_w, 1e-3 * s.mean_pto_power_w);
+}
+
+TEST(Cummins, InitialStateAndChainlessBuoyIsAlwaysFree) {
+  Config c = oes_decay_config();
+  c.sim.initial_zdot = -0.5;
+  const Result r = simulate(c, RunOptions{.record_timeseries = true});
+  EXPECT_NEAR(r.series.z.front(), c.sim.initial_z, 1e-12);
+  EXPECT_NEAR(r.series.zdot.front(), -0.5, 1e-12);
+  for (Mode m : r.series.mode) ASSERT_EQ(m, Mode::free);
+  EXPECT_EQ(r.summary.events, (std::array<std::uint64_t, event_kind_count>{}));
+  // Without radiation the linear decay is undamped: z - z_eq = a cos(w t) + b sin(w t).
+  const double z_eq = r.summary.z_equilibrium_m;
+  const double C = 1000.0 * 9.81 * std::numbers::pi * (25.0 - z_eq * z_eq);
+  const double w = std::sqrt(C / 261800.0);
+  for (std::size_t i = 0; i < r.series.size(); i += 97) {
+    const double t = r.series.t[i];
+    EXPECT_NEAR(r.series.z[i] - z_eq, std::cos(w * t) - 0.5 / w * std::sin(w * t), 1e-6);
+  }
+}
+
+TEST(Cummins, RadiationOrderAboveTheLargestIsRefused) {
+  const Config c = oes_decay_config();
+  CumminsParams cp = cummins_params(c, sea_from_config(c));
+  for (int i = 0; i < 17; ++i) cp.radiation.modes.push_back({-1.0 - i, 0.0, 1.0, 0.0});
+  EXPECT_THROW((void)detail::simulate_cummins_params(c, buoy_params(c), cp, {}), ConfigError);
+}
+
+TEST(Cummins, ConfigKeysAndTheirRefusals) {
+  const auto refuses = [](std::initializer_list<const char*> overrides, const char* key) {
+    ConfigBuilder b;
+    for (const char* o : overrides) b.apply_override(o);
+    try {
+      (void)b.build();
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refuses({"hydro.radiation=bem"}, "hydro.bem_file"));
+  EXPECT_TRUE(refuses({"hydro.excitation=linear"}, "hydro.bem_file"));
+  EXPECT_TRUE(refuses({"hydro.excitation=froude_krylov_diffraction", "hydro.radiation=hulme"},
+                      "hulme"));
+  EXPECT_TRUE(refuses({"pto.damping=100"}, "pto.damping"));
+  EXPECT_TRUE(refuses({"pto.stiffness=100"}, "pto.type"));
+  EXPECT_TRUE(refuses({"hydro.radiation=hulme", "hydro.bem_file=\"x.h5\""}, "hydro.bem_file"));
+  EXPECT_FALSE(refuses({"pto.type=linear", "pto.damping=100"}, ""));
+  // Defaults: nothing of §14 active; the unset initial height round-trips through TOML and JSON.
+  const Config d = ConfigBuilder().build();
+  EXPECT_FALSE(cummins_active(d));
+  EXPECT_TRUE(std::isnan(d.sim.initial_z));
+  ConfigBuilder t;
+  t.load_string(config_to_toml(d), "toml");
+  EXPECT_TRUE(std::isnan(t.build().sim.initial_z));
+  ConfigBuilder j;
+  j.load_json(config_to_json(d), "json");
+  EXPECT_TRUE(std::isnan(j.build().sim.initial_z));
+  ConfigBuilder z;
+  z.apply_override("sim.initial_z=0.2");
+  EXPECT_TRUE(cummins_active(z.build()));
+  // A run of the Cummins dynamics is never batched.
+  ConfigBuilder l;
+  l.apply_override("pto.type=none");
+  EXPECT_TRUE(cummins_active(l.build()));
+}
+
+}  // namespace
+}  // namespace wavebuoy
