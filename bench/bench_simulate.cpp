@@ -3,6 +3,8 @@
 //   build/bench/bench_simulate --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <initializer_list>
+#include <string>
 #include <vector>
 
 #include "wavebuoy/config/config.hpp"
@@ -61,6 +63,34 @@ void BM_RightHandSide(benchmark::State& state) {
     benchmark::DoNotOptimize(dx);
   }
 }
+
+// docs/model.md §14: Table 1 with Hulme's radiation (A_inf and the memory states; the fit is
+// made once, on the first run, and shared), and the OES Task 10 sphere's 40 s free decay with
+// linear hydrostatics and the sphere.h5 radiation (targets 0.6 / 0.4 / 1 ms).
+wavebuoy::Config with(wavebuoy::Config c, std::initializer_list<std::string> overrides) {
+  wavebuoy::ConfigBuilder b;
+  b.load_json(wavebuoy::config_to_json(c), "bench");
+  for (const auto& o : overrides) b.apply_override(o);
+  return b.build();
+}
+void BM_Table1Hulme_RK4(benchmark::State& state) {
+  run(state, with(table1(wavebuoy::Scheme::rk4), {"hydro.radiation=hulme"}));
+}
+void BM_Table1Hulme_Adaptive(benchmark::State& state) {
+  run(state, with(table1(wavebuoy::Scheme::adaptive), {"hydro.radiation=hulme"}));
+}
+void BM_OesDecay(benchmark::State& state) {
+  wavebuoy::Config c = with(table1(wavebuoy::Scheme::adaptive),
+                            {"buoy.radius=5", "buoy.mass=261800", "water.density=1000",
+                             "hydro.drag_coefficient=0", "pto.type=none", "wave.amplitude=0",
+                             "sim.duration=40", "hydro.radiation=bem",
+                             "hydro.bem_file=\"" WAVEBUOY_TEST_DATA_DIR "/bem/sphere.h5\"",
+                             "hydro.hydrostatics=linear", "sim.initial_z=1"});
+  run(state, c);
+}
+BENCHMARK(BM_Table1Hulme_RK4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Table1Hulme_Adaptive)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OesDecay)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Table1_RK4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table1_Adaptive)->Unit(benchmark::kMicrosecond);
