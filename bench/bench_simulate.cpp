@@ -80,12 +80,12 @@ void BM_Table1Hulme_Adaptive(benchmark::State& state) {
   run(state, with(table1(wavebuoy::Scheme::adaptive), {"hydro.radiation=hulme"}));
 }
 void BM_OesDecay(benchmark::State& state) {
-  wavebuoy::Config c = with(table1(wavebuoy::Scheme::adaptive),
-                            {"buoy.radius=5", "buoy.mass=261800", "water.density=1000",
-                             "hydro.drag_coefficient=0", "pto.type=none", "wave.amplitude=0",
-                             "sim.duration=40", "hydro.radiation=bem",
-                             "hydro.bem_file=\"" WAVEBUOY_TEST_DATA_DIR "/bem/sphere.h5\"",
-                             "hydro.hydrostatics=linear", "sim.initial_z=1"});
+  wavebuoy::Config c =
+      with(table1(wavebuoy::Scheme::adaptive),
+           {"buoy.radius=5", "buoy.mass=261800", "water.density=1000", "hydro.drag_coefficient=0",
+            "pto.type=none", "wave.amplitude=0", "sim.duration=40", "hydro.radiation=bem",
+            "hydro.bem_file=\"" WAVEBUOY_TEST_DATA_DIR "/bem/sphere.h5\"",
+            "hydro.hydrostatics=linear", "sim.initial_z=1"});
   run(state, c);
 }
 BENCHMARK(BM_Table1Hulme_RK4)->Unit(benchmark::kMicrosecond);

@@ -1,13 +1,13 @@
 // Configuration input: TOML files and text, JSON objects and override text, each value checked
 // against its key with the source location remembered (ConfigBuilder).
 #include <algorithm>
-#include <limits>
 #include <array>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <utility>
 

@@ -82,7 +82,8 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   // 1. The buoy floats: weight + spool tension below the buoyancy of the submerged sphere.
   const double g = c.water.gravity;
   // (Without a chain, docs/model.md §14, there is no spool tension.)
-  const double weight = c.buoy.mass * g + (c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0);
+  const double weight =
+      c.buoy.mass * g + (c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0);
   const double R = c.buoy.radius;
   const double buoyancy = c.water.density * g * (4.0 / 3.0) * std::numbers::pi * R * R * R;
   if (!(weight < buoyancy)) {
@@ -237,10 +238,9 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
          "linear excitation replaces the Froude-Krylov force)");
   }
   if (c.pto.type == PtoKind::chain) {
-    for (const auto& [key, value] : {std::pair<std::string_view, double>{"pto.damping",
-                                                                         c.pto.damping},
-                                     std::pair<std::string_view, double>{"pto.stiffness",
-                                                                         c.pto.stiffness}}) {
+    for (const auto& [key, value] :
+         {std::pair<std::string_view, double>{"pto.damping", c.pto.damping},
+          std::pair<std::string_view, double>{"pto.stiffness", c.pto.stiffness}}) {
       if (value != 0.0) {
         fail(where, {key, "pto.type"},
              fmt::format("{} = {} is a parameter of the linear PTO, but pto.type = \"chain\" "

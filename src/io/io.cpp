@@ -275,12 +275,18 @@ std::string read_text_input(const std::string& path, const std::string& label) {
 
 std::string timeseries_to_csv(const TimeSeries& s) {
   fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "t,eta,z,zdot,omega,rpm,tension,p_e,mode,load\n");
+  fmt::format_to(std::back_inserter(out), "t,eta,z,zdot,omega,rpm,tension,p_e,mode,load{}\n",
+                 s.cummins ? ",f_rad,f_pto" : "");
   for (std::size_t i = 0; i < s.size(); ++i) {
     fmt::format_to(std::back_inserter(out),
-                   "{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g}\n", s.t[i],
+                   "{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g}", s.t[i],
                    s.eta[i], s.z[i], s.zdot[i], s.omega[i], s.rpm[i], s.tension[i], s.power[i],
                    mode_name(s.mode[i]), s.load[i]);
+    if (s.cummins) {  // docs/model.md §14
+      fmt::format_to(std::back_inserter(out), ",{:.9g},{:.9g}", s.radiation_force[i],
+                     s.pto_force[i]);
+    }
+    out.push_back('\n');
   }
   return fmt::to_string(out);
 }

@@ -79,16 +79,16 @@ BasicBuoySystem<NX>::BasicBuoySystem(BuoyParams params, const CumminsParams& opt
     // the clutch force, the plastic merge); the variants of the forces take the general path.
     const std::size_t order = options.radiation.order();
     if (order > max_radiation_order) {
-      throw std::invalid_argument(fmt::format("a radiation realisation of order {} in a system "
-                                              "with room for {} states",
-                                              order, max_radiation_order));
+      throw std::invalid_argument(
+          fmt::format("a radiation realisation of order {} in a system "
+                      "with room for {} states",
+                      order, max_radiation_order));
     }
     ext_.c = options;
     ext_.mass = p_.m + options.radiation.added_mass_inf;
     if constexpr (max_radiation_order > 0) {
       ext_.n_modes = options.radiation.modes.size();
-      std::copy(options.radiation.modes.begin(), options.radiation.modes.end(),
-                ext_.modes.begin());
+      std::copy(options.radiation.modes.begin(), options.radiation.modes.end(), ext_.modes.begin());
     }
     inv_m_ = 1.0 / ext_.mass;
     inv_coupled_mass_ = 1.0 / coupled_mass(p_.drive, ext_.mass);
@@ -458,6 +458,10 @@ Sample BasicBuoySystem<NX>::sample(double t, const State& x) const {
   s.eta = wave_eta_;
   s.rpm = to_rpm(s.omega);
   s.power = electrical_power(p_.drive, s.load, s.omega);
+  if constexpr (cummins) {
+    s.radiation_force = memory_force(x);
+    s.pto_force = pto_force(x[sx::z], mode_ == Mode::stuck ? 0.0 : x[sx::v]);
+  }
   return s;
 }
 

@@ -168,6 +168,13 @@ CumminsParams cummins_params(const Config& c, const Sea& sea) {
       const std::complex<double> X = h->db.excitation_at(
           total ? HeaveDatabase::Excitation::total : HeaveDatabase::Excitation::diffraction,
           w.omega);
+      if (!std::isfinite(X.real()) || !std::isfinite(X.imag())) {
+        throw ConfigError(
+            SourceLocation{"hydro.bem_file"}, "hydro.excitation",
+            fmt::format("the {} coefficient of the BEM database {} at omega = {:g} "
+                        "rad/s is not a number (the file has none there)",
+                        total ? "excitation" : "diffraction", c.hydro.bem_file, w.omega));
+      }
       p.excitation_modulus.push_back(std::abs(X));
       p.excitation_phase.push_back(std::arg(X));
     }

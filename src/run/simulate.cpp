@@ -17,6 +17,10 @@ namespace wavebuoy {
 void TimeSeries::reserve(std::size_t n) {
   for (auto* v : {&t, &eta, &z, &zdot, &omega, &rpm, &tension, &power, &load}) v->reserve(n);
   mode.reserve(n);
+  if (cummins) {
+    radiation_force.reserve(n);
+    pto_force.reserve(n);
+  }
 }
 
 void TimeSeries::push(const Sample& s) {
@@ -30,6 +34,10 @@ void TimeSeries::push(const Sample& s) {
   power.push_back(s.power);
   load.push_back(s.load);
   mode.push_back(s.mode);
+  if (cummins) {
+    radiation_force.push_back(s.radiation_force);
+    pto_force.push_back(s.pto_force);
+  }
 }
 
 // docs/model.md §9.
@@ -84,6 +92,7 @@ Result simulate_cummins(const Config& config, BuoyParams params, const CumminsPa
   auto x = sys.initial_state();
   const detail::RunWindow w = detail::run_window(config);
   Result result;
+  result.series.cummins = true;
   const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
                                                          0.05 / config.wave.frequency,
                                                          options.record_timeseries, result, sx::v);
@@ -98,17 +107,16 @@ Result simulate_cummins(const Config& config, BuoyParams params, const CumminsPa
   s.mean_pto_power_w = s.pto_energy_j / span;
   EnergyBalance& e = s.energy;
   e.hydro_work_j = b[sxc::e_net] - a[sxc::e_net];
-  e.buoy_kinetic_delta_j =
-      0.5 * sys.buoy_mass() * (b[sx::v] * b[sx::v] - a[sx::v] * a[sx::v]);
+  e.buoy_kinetic_delta_j = 0.5 * sys.buoy_mass() * (b[sx::v] * b[sx::v] - a[sx::v] * a[sx::v]);
   e.radiated_j = s.radiated_energy_j;
   e.pto_damper_j = s.pto_energy_j;
   if (cp.pto == PtoKind::linear) {
     const double za = a[sx::z] - sys.equilibrium_z(), zb = b[sx::z] - sys.equilibrium_z();
     e.pto_spring_delta_j = 0.5 * cp.pto_stiffness * (zb * zb - za * za);
   }
-  const double out = e.buoy_kinetic_delta_j + e.radiated_j + e.pto_damper_j +
-                     e.pto_spring_delta_j + e.flywheel_delta_j + e.generator_j + e.friction_j +
-                     e.start_torque_j + e.merge_loss_j;
+  const double out = e.buoy_kinetic_delta_j + e.radiated_j + e.pto_damper_j + e.pto_spring_delta_j +
+                     e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j +
+                     e.merge_loss_j;
   const double scale = std::max(std::abs(e.hydro_work_j), std::abs(out));
   e.residual = scale > 0.0 ? (e.hydro_work_j - out) / scale : 0.0;
   detail::finish_summary(config, sys, x, obs.peak_speed(), s);
@@ -129,12 +137,12 @@ Result detail::simulate_cummins_params(const Config& config, BuoyParams params,
   if (order <= 16) {
     return simulate_cummins<sxc::integrals + 16>(config, std::move(params), cp, options);
   }
-  throw ConfigError(SourceLocation{"hydro.radiation"}, "hydro.radiation",
-                    fmt::format("the radiation fit of {} has order {}, above the largest "
-                                "supported (16)",
-                                config.hydro.bem_file.empty() ? std::string("hulme")
-                                                              : config.hydro.bem_file,
-                                order));
+  throw ConfigError(
+      SourceLocation{"hydro.radiation"}, "hydro.radiation",
+      fmt::format("the radiation fit of {} has order {}, above the largest "
+                  "supported (16)",
+                  config.hydro.bem_file.empty() ? std::string("hulme") : config.hydro.bem_file,
+                  order));
 }
 
 Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {

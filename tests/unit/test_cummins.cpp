@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "simulate_detail.hpp"
@@ -39,10 +40,10 @@ RadiationModel table1_radiation() {
 
 Config oes_decay_config() {
   ConfigBuilder b;
-  for (const char* o : {"buoy.radius=5", "buoy.mass=261800", "water.density=1000",
-                        "water.gravity=9.81", "hydro.drag_coefficient=0", "pto.type=none",
-                        "wave.amplitude=0", "sim.duration=40", "sim.output_dt=0.01",
-                        "sim.rtol=1e-9", "sim.atol=1e-9", "hydro.hydrostatics=linear"}) {
+  for (const char* o :
+       {"buoy.radius=5", "buoy.mass=261800", "water.density=1000", "water.gravity=9.81",
+        "hydro.drag_coefficient=0", "pto.type=none", "wave.amplitude=0", "sim.duration=40",
+        "sim.output_dt=0.01", "sim.rtol=1e-9", "sim.atol=1e-9", "hydro.hydrostatics=linear"}) {
     b.apply_override(o);
   }
   Config c = b.build();
@@ -159,18 +160,18 @@ TEST(Cummins, EnergyBalanceClosesWithRadiationAndTheChain) {
         << "rtol " << rtol << ": residual " << s.energy.residual;
     // The drivetrain still balances on its own.
     const EnergyBalance& e = s.energy;
-    const double drivetrain = e.flywheel_delta_j + e.generator_j + e.friction_j +
-                              e.start_torque_j + e.merge_loss_j;
+    const double drivetrain =
+        e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j + e.merge_loss_j;
     EXPECT_NEAR(e.absorbed_j, drivetrain, 1e-5 * std::abs(e.absorbed_j));
   }
 }
 
 TEST(Cummins, EnergyBalanceClosesWithALinearPtoInAnIrregularSea) {
   ConfigBuilder b;
-  for (const char* o : {"pto.type=linear", "pto.damping=400", "pto.stiffness=500",
-                        "wave.type=jonswap", "wave.hs=1", "wave.tp=5", "wave.components=40",
-                        "sim.duration=60", "sim.rtol=1e-9", "sim.atol=1e-9",
-                        "hydro.hydrostatics=linear"}) {
+  for (const char* o :
+       {"pto.type=linear", "pto.damping=400", "pto.stiffness=500", "wave.type=jonswap", "wave.hs=1",
+        "wave.tp=5", "wave.components=40", "sim.duration=60", "sim.rtol=1e-9", "sim.atol=1e-9",
+        "hydro.hydrostatics=linear"}) {
     b.apply_override(o);
   }
   const Config c = b.build();
@@ -214,6 +215,69 @@ TEST(Cummins, RadiationOrderAboveTheLargestIsRefused) {
   EXPECT_THROW((void)detail::simulate_cummins_params(c, buoy_params(c), cp, {}), ConfigError);
 }
 
+// The excitation and hydrostatics variants with the OES sphere's database, in regular and
+// irregular seas with a linear PTO: every run closes its energy balance, and the linear
+// excitation's power is that of the frequency domain's order of magnitude.
+TEST(Cummins, ExcitationVariantsWithADatabase) {
+  // Capytaine's run (sphere.h5's scattering coefficients are NaN: refused, below; the WAMIT
+  // reader reads the Haskind excitation only).
+  const std::string h5 =
+      std::string(WAVEBUOY_TEST_DATA_DIR) + "/bem/wecsim_capytaine_sphere_hydrodynamics.nc";
+  for (const char* sea : {"regular", "jonswap"}) {
+    for (const char* excitation : {"linear", "froude_krylov_diffraction", "froude_krylov"}) {
+      for (const char* hydrostatics : {"linear", "nonlinear"}) {
+        ConfigBuilder b;
+        for (const std::string& o :
+             {std::string("buoy.radius=5"), std::string("buoy.mass=261800"),
+              std::string("water.density=1000"), std::string("hydro.drag_coefficient=0"),
+              std::string("hydro.radiation=bem"), "hydro.bem_file=\"" + h5 + "\"",
+              std::string("hydro.excitation=") + excitation,
+              std::string("hydro.hydrostatics=") + hydrostatics, std::string("pto.type=linear"),
+              std::string("pto.damping=300000"), std::string("wave.amplitude=0.5"),
+              std::string("wave.frequency=0.15"), std::string("wave.type=") + sea,
+              std::string("wave.hs=1"), std::string("wave.tp=7"), std::string("wave.components=30"),
+              std::string("sim.duration=60"), std::string("sim.rtol=1e-8"),
+              std::string("sim.atol=1e-8")}) {
+          b.apply_override(o);
+        }
+        const Summary s = simulate(b.build()).summary;
+        SCOPED_TRACE(std::string(sea) + " " + excitation + " " + hydrostatics);
+        EXPECT_LT(std::abs(s.energy.residual), 1e-6) << s.energy.residual;
+        EXPECT_GT(s.mean_pto_power_w, 1e3);
+        EXPECT_LT(s.mean_pto_power_w, 1e6);
+      }
+    }
+  }
+}
+
+TEST(Cummins, DatabaseCoefficientsThatAreNotNumbersAreRefused) {
+  ConfigBuilder b;
+  for (const std::string& o :
+       {std::string("buoy.radius=5"), std::string("buoy.mass=261800"),
+        std::string("hydro.radiation=bem"),
+        "hydro.bem_file=\"" + std::string(WAVEBUOY_TEST_DATA_DIR) + "/bem/sphere.h5\"",
+        std::string("hydro.excitation=froude_krylov_diffraction"), std::string("pto.type=none")}) {
+    b.apply_override(o);
+  }
+  EXPECT_THROW((void)simulate(b.build()), ConfigError);
+}
+
+TEST(Cummins, ABemBodyOfAnotherVolumeIsRefused) {
+  ConfigBuilder b;
+  b.apply_override("hydro.radiation=bem");
+  b.apply_override("hydro.bem_file=\"" + std::string(WAVEBUOY_TEST_DATA_DIR) + "/bem/sphere.h5\"");
+  const Config c = b.build();  // R = 0.5 m: the database is of the 5 m sphere
+  try {
+    (void)simulate(c);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("hydro.bem_file"), std::string::npos) << m;
+    EXPECT_NE(m.find("261.7"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.261799"), std::string::npos) << m;
+  }
+}
+
 TEST(Cummins, ConfigKeysAndTheirRefusals) {
   const auto refuses = [](std::initializer_list<const char*> overrides, const char* key) {
     ConfigBuilder b;
@@ -228,8 +292,8 @@ TEST(Cummins, ConfigKeysAndTheirRefusals) {
   };
   EXPECT_TRUE(refuses({"hydro.radiation=bem"}, "hydro.bem_file"));
   EXPECT_TRUE(refuses({"hydro.excitation=linear"}, "hydro.bem_file"));
-  EXPECT_TRUE(refuses({"hydro.excitation=froude_krylov_diffraction", "hydro.radiation=hulme"},
-                      "hulme"));
+  EXPECT_TRUE(
+      refuses({"hydro.excitation=froude_krylov_diffraction", "hydro.radiation=hulme"}, "hulme"));
   EXPECT_TRUE(refuses({"pto.damping=100"}, "pto.damping"));
   EXPECT_TRUE(refuses({"pto.stiffness=100"}, "pto.type"));
   EXPECT_TRUE(refuses({"hydro.radiation=hulme", "hydro.bem_file=\"x.h5\""}, "hydro.bem_file"));

@@ -76,10 +76,10 @@ double z_equilibrium() {
 // The OES 1 m decay: no waves, no PTO, no drag, released from rest 1 m above equilibrium.
 Config oes_config(const std::vector<std::string>& extra) {
   ConfigBuilder b;
-  for (const char* o : {"buoy.radius=5", "buoy.mass=261800", "water.density=1000",
-                        "water.gravity=9.81", "hydro.drag_coefficient=0", "pto.type=none",
-                        "wave.amplitude=0", "sim.duration=40", "sim.output_dt=0.005",
-                        "sim.rtol=1e-8", "sim.atol=1e-8"}) {
+  for (const char* o :
+       {"buoy.radius=5", "buoy.mass=261800", "water.density=1000", "water.gravity=9.81",
+        "hydro.drag_coefficient=0", "pto.type=none", "wave.amplitude=0", "sim.duration=40",
+        "sim.output_dt=0.005", "sim.rtol=1e-8", "sim.atol=1e-8"}) {
     b.apply_override(o);
   }
   for (const auto& o : extra) b.apply_override(o);
@@ -222,9 +222,10 @@ TEST(OesSphere, EveryDatabaseGivesTheSameDecay) {
   const Heave nc =
       decay(oes_config({"hydro.radiation=bem", file_key(kNc), "hydro.hydrostatics=linear"}));
   const Heave hulme = decay(oes_config({"hydro.radiation=hulme", "hydro.hydrostatics=linear"}));
-  std::printf("[OES decay] max |difference| to sphere.h5: sphere.out %.5f m, Capytaine .nc "
-              "(depth 50 m) %.5f m, Hulme %.5f m\n",
-              vs_h5(out), vs_h5(nc), vs_h5(hulme));
+  std::printf(
+      "[OES decay] max |difference| to sphere.h5: sphere.out %.5f m, Capytaine .nc "
+      "(depth 50 m) %.5f m, Hulme %.5f m\n",
+      vs_h5(out), vs_h5(nc), vs_h5(hulme));
   report("linear hydrostatics, sphere.out", out);
   report("linear hydrostatics, Capytaine .nc", nc);
   report("linear hydrostatics, Hulme", hulme);
@@ -249,8 +250,9 @@ TEST(OesSphere, LinearLimitMatchesTheFrequencyDomain) {
                                  0.961, 1.256, 1.589, 1.962, 2.374};
   const std::vector<double> c = {398.736, 118.150, 90.081,  161.049, 322.292,
                                  479.669, 633.980, 784.083, 932.118, 1077.123};
-  std::printf("[OES linear limit] T [s], A [m], c [kN s/m]: simulated / frequency-domain heave "
-              "amplitude [m], error\n");
+  std::printf(
+      "[OES linear limit] T [s], A [m], c [kN s/m]: simulated / frequency-domain heave "
+      "amplitude [m], error\n");
   for (std::size_t k = 0; k < T.size(); ++k) {
     const double w = 2.0 * std::numbers::pi / T[k];
     const double duration = 600.0;
@@ -258,10 +260,11 @@ TEST(OesSphere, LinearLimitMatchesTheFrequencyDomain) {
     for (const std::string& o :
          {std::string("buoy.radius=5"), std::string("buoy.mass=261800"),
           std::string("water.density=1000"), std::string("water.gravity=9.81"),
-          std::string("hydro.drag_coefficient=0"), std::string("hydro.radiation=bem"), file_key(kH5),
-          std::string("hydro.hydrostatics=linear"), std::string("hydro.excitation=linear"),
-          std::string("pto.type=linear"), "pto.damping=" + std::to_string(c[k] * 1e3),
-          "wave.amplitude=" + std::to_string(A[k]), "wave.frequency=" + std::to_string(1.0 / T[k]),
+          std::string("hydro.drag_coefficient=0"), std::string("hydro.radiation=bem"),
+          file_key(kH5), std::string("hydro.hydrostatics=linear"),
+          std::string("hydro.excitation=linear"), std::string("pto.type=linear"),
+          "pto.damping=" + std::to_string(c[k] * 1e3), "wave.amplitude=" + std::to_string(A[k]),
+          "wave.frequency=" + std::to_string(1.0 / T[k]),
           std::string("wave.phase=1.5707963267948966"), std::string("sim.scheme=rk4"),
           std::string("sim.dt=0.015"), "sim.duration=" + std::to_string(duration),
           std::string("sim.output_dt=0.015")}) {
@@ -298,9 +301,8 @@ TEST(OesSphere, LinearLimitMatchesTheFrequencyDomain) {
     }
     const double amplitude = std::hypot(sol[0], sol[1]);
     const std::complex<double> X = db.excitation_at(HeaveDatabase::Excitation::total, w);
-    const std::complex<double> Z(
-        -w * w * (kMass + interp(db.added_mass, w)) + db.stiffness,
-        w * (interp(db.damping, w) + c[k] * 1e3));
+    const std::complex<double> Z(-w * w * (kMass + interp(db.added_mass, w)) + db.stiffness,
+                                 w * (interp(db.damping, w) + c[k] * 1e3));
     const double expected = std::abs(X) * A[k] / std::abs(Z);
     const double err = amplitude / expected - 1.0;
     std::printf("  T %4.1f  A %.3f  c %8.3f: %.5f / %.5f m  %+.3f %%\n", T[k], A[k], c[k],
@@ -339,9 +341,10 @@ TEST(OesSphere, StateSpaceMemoryMatchesADirectConvolution) {
   for (std::size_t i = 0; i <= n; ++i) {
     max_diff = std::max(max_diff, std::abs(ss.at(static_cast<double>(i) * h) - z[i]));
   }
-  std::printf("[OES decay] state space (sphere.h5 fit) vs direct convolution of K(t) at dt = %g "
-              "s: max |difference| %.5f m\n",
-              h, max_diff);
+  std::printf(
+      "[OES decay] state space (sphere.h5 fit) vs direct convolution of K(t) at dt = %g "
+      "s: max |difference| %.5f m\n",
+      h, max_diff);
   EXPECT_LE(max_diff, 0.005);
 }
 

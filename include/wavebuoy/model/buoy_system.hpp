@@ -581,70 +581,70 @@ inline void BasicBuoySystem<NX>::rhs_cummins(const State& x, State& dx, double t
     (void)dx;
     (void)t;
   } else {
-  const Drivetrain& d = p_.drive;
-  const double c = load_ ? 1.0 : 0.0;
-  dx.fill(0.0);
-  const double z = x[sx::z];
-  const double Fm = memory_force(x);
-  if (mode_ == Mode::stuck) {
-    const double F = net_force_at_rest(t, z) - Fm - pto_force(z, 0.0);
-    dx[sx::q_tension] = p_.T0 + F;
-    dx[sx::q_load] = c;
-    memory_derivative(x, 0.0, dx);
-    return;
-  }
-  const double v = x[sx::v];
-  const double Fn = net_force(t, z, v);
-  const double F = Fn - Fm - pto_force(z, v);
-  dx[sx::z] = v;
-  dx[sxc::e_net] = Fn * v;
-  dx[sxc::e_rad] = Fm * v;
-  if (ext_.c.pto == PtoKind::linear) dx[sxc::e_pto] = ext_.c.pto_damping * v * v;
-  memory_derivative(x, v, dx);
-  switch (mode_) {
-    case Mode::stuck:
+    const Drivetrain& d = p_.drive;
+    const double c = load_ ? 1.0 : 0.0;
+    dx.fill(0.0);
+    const double z = x[sx::z];
+    const double Fm = memory_force(x);
+    if (mode_ == Mode::stuck) {
+      const double F = net_force_at_rest(t, z) - Fm - pto_force(z, 0.0);
+      dx[sx::q_tension] = p_.T0 + F;
+      dx[sx::q_load] = c;
+      memory_derivative(x, 0.0, dx);
       return;
-    case Mode::free: {
-      dx[sx::v] = F * inv_m_;
-      if (!shaft_stopped_) {
-        const double w = x[sx::w];
-        dx[sx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
+    }
+    const double v = x[sx::v];
+    const double Fn = net_force(t, z, v);
+    const double F = Fn - Fm - pto_force(z, v);
+    dx[sx::z] = v;
+    dx[sxc::e_net] = Fn * v;
+    dx[sxc::e_rad] = Fm * v;
+    if (ext_.c.pto == PtoKind::linear) dx[sxc::e_pto] = ext_.c.pto_damping * v * v;
+    memory_derivative(x, v, dx);
+    switch (mode_) {
+      case Mode::stuck:
+        return;
+      case Mode::free: {
+        dx[sx::v] = F * inv_m_;
+        if (!shaft_stopped_) {
+          const double w = x[sx::w];
+          dx[sx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
+          dx[sx::q_cw2] = c * w * w;
+          dx[sx::q_w2] = w * w;
+          dx[sx::q_w] = w;
+        }
+        dx[sx::q_tension] = p_.T0;
+        dx[sx::q_load] = c;
+        return;
+      }
+      case Mode::coupled: {
+        const double w = d.G * v;
+        const double tau = shaft_torque(d, w, c, true);
+        const double a = coupled_acceleration(d, inv_coupled_mass_, F, tau);
+        const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
+        dx[sx::v] = a;
+        dx[sx::w] = d.G * a;
+        dx[sx::e_abs] = pull * v;
         dx[sx::q_cw2] = c * w * w;
         dx[sx::q_w2] = w * w;
         dx[sx::q_w] = w;
+        dx[sx::q_tension] = p_.T0 + pull;
+        dx[sx::q_load] = c;
+        return;
       }
-      dx[sx::q_tension] = p_.T0;
-      dx[sx::q_load] = c;
-      return;
+      case Mode::sliding: {
+        const double w = omega_L_;
+        const double cs = sliding_load_fraction(d, F, omega_L_);
+        const double pull = d.G * shaft_torque(d, w, cs, true);
+        dx[sx::e_abs] = pull * v;
+        dx[sx::q_cw2] = cs * w * w;
+        dx[sx::q_w2] = w * w;
+        dx[sx::q_w] = w;
+        dx[sx::q_tension] = p_.T0 + pull;
+        dx[sx::q_load] = cs;
+        return;
+      }
     }
-    case Mode::coupled: {
-      const double w = d.G * v;
-      const double tau = shaft_torque(d, w, c, true);
-      const double a = coupled_acceleration(d, inv_coupled_mass_, F, tau);
-      const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
-      dx[sx::v] = a;
-      dx[sx::w] = d.G * a;
-      dx[sx::e_abs] = pull * v;
-      dx[sx::q_cw2] = c * w * w;
-      dx[sx::q_w2] = w * w;
-      dx[sx::q_w] = w;
-      dx[sx::q_tension] = p_.T0 + pull;
-      dx[sx::q_load] = c;
-      return;
-    }
-    case Mode::sliding: {
-      const double w = omega_L_;
-      const double cs = sliding_load_fraction(d, F, omega_L_);
-      const double pull = d.G * shaft_torque(d, w, cs, true);
-      dx[sx::e_abs] = pull * v;
-      dx[sx::q_cw2] = cs * w * w;
-      dx[sx::q_w2] = w * w;
-      dx[sx::q_w] = w;
-      dx[sx::q_tension] = p_.T0 + pull;
-      dx[sx::q_load] = cs;
-      return;
-    }
-  }
   }
 }
 
@@ -658,42 +658,42 @@ inline int BasicBuoySystem<NX>::guards_cummins(const State& x, double t, Guards&
     (void)g;
     return 0;
   } else {
-  if (!has_chain()) return 0;
-  const Drivetrain& d = p_.drive;
-  const double rpm = to_rpm(x[sx::w]);
-  const double load_guard = load_ ? rpm - p_.relay.off_rpm : p_.relay.on_rpm - rpm;
-  switch (mode_) {
-    case Mode::stuck: {
-      const double F = total_force_at_rest(t, x);
-      g[0] = F + rest_tolerance_;
-      g[1] = d.G * d.start_torque - F;
-      return 2;
+    if (!has_chain()) return 0;
+    const Drivetrain& d = p_.drive;
+    const double rpm = to_rpm(x[sx::w]);
+    const double load_guard = load_ ? rpm - p_.relay.off_rpm : p_.relay.on_rpm - rpm;
+    switch (mode_) {
+      case Mode::stuck: {
+        const double F = total_force_at_rest(t, x);
+        g[0] = F + rest_tolerance_;
+        g[1] = d.G * d.start_torque - F;
+        return 2;
+      }
+      case Mode::free: {
+        g[0] = x[sx::w] - d.G * x[sx::v];
+        g[1] = shaft_stopped_ ? 1.0 : x[sx::w];
+        if (!relay_active() || shaft_stopped_) return 2;
+        g[2] = load_guard;
+        return 3;
+      }
+      case Mode::coupled: {
+        const double v = x[sx::v];
+        const double F = total_force(t, x);
+        g[0] = clutch_force(d, ext_.mass, inv_coupled_mass_, F,
+                            shaft_torque(d, d.G * v, load_ ? 1.0 : 0.0, true));
+        g[1] = v;
+        if (!relay_active()) return 2;
+        g[2] = load_guard;
+        return 3;
+      }
+      case Mode::sliding: {
+        const double cs = sliding_fraction(t, x);
+        g[0] = cs;
+        g[1] = 1.0 - cs;
+        return 2;
+      }
     }
-    case Mode::free: {
-      g[0] = x[sx::w] - d.G * x[sx::v];
-      g[1] = shaft_stopped_ ? 1.0 : x[sx::w];
-      if (!relay_active() || shaft_stopped_) return 2;
-      g[2] = load_guard;
-      return 3;
-    }
-    case Mode::coupled: {
-      const double v = x[sx::v];
-      const double F = total_force(t, x);
-      g[0] = clutch_force(d, ext_.mass, inv_coupled_mass_, F,
-                          shaft_torque(d, d.G * v, load_ ? 1.0 : 0.0, true));
-      g[1] = v;
-      if (!relay_active()) return 2;
-      g[2] = load_guard;
-      return 3;
-    }
-    case Mode::sliding: {
-      const double cs = sliding_fraction(t, x);
-      g[0] = cs;
-      g[1] = 1.0 - cs;
-      return 2;
-    }
-  }
-  return 0;
+    return 0;
   }
 }
 

@@ -37,6 +37,9 @@ struct Sample {
   double power = 0.0;    // P_e [W]
   double load = 0.0;     // c (c* while sliding)
   Mode mode = Mode::stuck;
+  // docs/model.md §14 (the Cummins systems; 0 otherwise): the memory force F_mem and the linear
+  // PTO's force [N].
+  double radiation_force = 0.0, pto_force = 0.0;
 };
 
 // Cable tension, shaft speed and load fraction at a point of a run (what the observers track for

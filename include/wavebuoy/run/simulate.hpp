@@ -19,6 +19,10 @@ PhysicalBounds regular_wave_bounds(const Config& config);
 struct TimeSeries {
   std::vector<double> t, eta, z, zdot, omega, rpm, tension, power, load;
   std::vector<Mode> mode;
+  // docs/model.md §14: a run of the Cummins dynamics also records F_mem and the linear PTO's force
+  // (CSV columns f_rad, f_pto after the others).
+  bool cummins = false;
+  std::vector<double> radiation_force, pto_force;
   static constexpr std::size_t bytes_per_sample = 9 * sizeof(double) + sizeof(Mode);
   // The most a recorded time series may take (2 GiB): a run that would need more is refused
   // before it starts (ConfigError naming sim.output_dt, or sim.dt when that is the interval).

@@ -74,9 +74,9 @@ struct Summary {
   // docs/model.md §14: the outputs of the Cummins dynamics (radiation, a linear PTO, the hydro
   // variants); written to JSON only when `cummins` (a run with any of them).
   bool cummins = false;
-  double radiated_energy_j = 0.0;     // int F_mem z' dt over the window
+  double radiated_energy_j = 0.0;  // int F_mem z' dt over the window
   double mean_radiated_power_w = 0.0;
-  double pto_energy_j = 0.0;          // int c z'^2 dt (linear PTO; 0 for the chain)
+  double pto_energy_j = 0.0;  // int c z'^2 dt (linear PTO; 0 for the chain)
   double mean_pto_power_w = 0.0;
   std::size_t steps = 0, rhs_evaluations = 0;
   std::array<std::uint64_t, event_kind_count> events{};
