@@ -10,6 +10,7 @@ add_library(wavebuoy_model
   model/waves.cpp
   model/hydro.cpp
   model/buoy_system.cpp
+  model/buoy_system_cummins.cpp
   model/radiation.cpp
   model/bench_system.cpp
   sea/spectra.cpp
@@ -23,6 +24,7 @@ add_library(wavebuoy_model
   config/write.cpp
   run/inputs.cpp
   run/simulate.cpp
+  run/simulate_cummins.cpp
   run/summary.cpp
   run/bench.cpp
   run/batch.cpp

@@ -1,0 +1,81 @@
+// docs/model.md §14: one run of the Cummins dynamics, its outputs and the buoy's energy balance
+// (a translation unit of its own, so that the paper's runs in simulate.cpp keep the compiler's
+// inlining of the integrators as before).
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "run_window.hpp"
+#include "simulate_detail.hpp"
+#include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/inputs.hpp"
+#include "wavebuoy/run/simulate.hpp"
+
+namespace wavebuoy {
+
+namespace {
+
+// docs/model.md §14: one run of a Cummins system, its outputs and the buoy's energy balance.
+template <std::size_t NX>
+Result simulate_cummins(const Config& config, BuoyParams params, const CumminsParams& cp,
+                        const RunOptions& options) {
+  BasicBuoySystem<NX> sys(std::move(params), cp);
+  auto x = sys.initial_state();
+  const detail::RunWindow w = detail::run_window(config);
+  Result result;
+  result.series.cummins = true;
+  const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
+                                                         0.05 / config.wave.frequency,
+                                                         options.record_timeseries, result, sx::v);
+  Summary& s = result.summary;
+  const auto& a = obs.start();
+  const auto& b = obs.end();
+  const double span = w.end - w.start;
+  s.cummins = true;
+  s.radiated_energy_j = b[sxc::e_rad] - a[sxc::e_rad];
+  s.mean_radiated_power_w = s.radiated_energy_j / span;
+  s.pto_energy_j = b[sxc::e_pto] - a[sxc::e_pto];
+  s.mean_pto_power_w = s.pto_energy_j / span;
+  EnergyBalance& e = s.energy;
+  e.hydro_work_j = b[sxc::e_net] - a[sxc::e_net];
+  e.buoy_kinetic_delta_j = 0.5 * sys.buoy_mass() * (b[sx::v] * b[sx::v] - a[sx::v] * a[sx::v]);
+  e.radiated_j = s.radiated_energy_j;
+  e.pto_damper_j = s.pto_energy_j;
+  if (cp.pto == PtoKind::linear) {
+    const double za = a[sx::z] - sys.equilibrium_z(), zb = b[sx::z] - sys.equilibrium_z();
+    e.pto_spring_delta_j = 0.5 * cp.pto_stiffness * (zb * zb - za * za);
+  }
+  const double out = e.buoy_kinetic_delta_j + e.radiated_j + e.pto_damper_j + e.pto_spring_delta_j +
+                     e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j +
+                     e.merge_loss_j;
+  const double scale = std::max(std::abs(e.hydro_work_j), std::abs(out));
+  e.residual = scale > 0.0 ? (e.hydro_work_j - out) / scale : 0.0;
+  detail::finish_summary(config, sys, x, obs.peak_speed(), s);
+  return result;
+}
+
+}  // namespace
+
+Result detail::simulate_cummins_params(const Config& config, BuoyParams params,
+                                       const CumminsParams& cp, const RunOptions& options) {
+  check_buoy_policy(config);
+  // docs/model.md §14: the system with room for the realisation's order.
+  const std::size_t order = cp.radiation.order();
+  if (order == 0) return simulate_cummins<sxc::integrals>(config, std::move(params), cp, options);
+  if (order <= 8) {
+    return simulate_cummins<sxc::integrals + 8>(config, std::move(params), cp, options);
+  }
+  if (order <= 16) {
+    return simulate_cummins<sxc::integrals + 16>(config, std::move(params), cp, options);
+  }
+  throw ConfigError(
+      SourceLocation{"hydro.radiation"}, "hydro.radiation",
+      fmt::format("the radiation fit of {} has order {}, above the largest "
+                  "supported (16)",
+                  config.hydro.bem_file.empty() ? std::string("hulme") : config.hydro.bem_file,
+                  order));
+}
+
+}  // namespace wavebuoy
