@@ -23,6 +23,9 @@ wavebuoy::Config table1(wavebuoy::Scheme scheme, double threshold = 0.0) {
 }
 
 void run(benchmark::State& state, const wavebuoy::Config& c) {
+  // A first run outside the timing: it reads and fits a radiation database once (docs/model.md
+  // §14; shared by the later runs), which the timed runs should not include.
+  benchmark::DoNotOptimize(wavebuoy::simulate(c).summary.mean_electrical_power_w);
   std::size_t rhs = 0;
   for (auto _ : state) {
     const wavebuoy::Result r = wavebuoy::simulate(c);

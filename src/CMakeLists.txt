@@ -97,3 +97,8 @@ install(TARGETS wavebuoy_model wavebuoy_design wavebuoy_core EXPORT wavebuoyTarg
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(run/batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
 endif()
+# docs/model.md §14: the Cummins runs instantiate the integrators four times in one translation
+# unit; a larger inlining budget there keeps the right-hand side and the forces inlined into the
+# stepping loops as they are for the paper's system (simulate.cpp).
+set_source_files_properties(run/simulate_cummins.cpp model/buoy_system_cummins.cpp PROPERTIES
+  COMPILE_OPTIONS "--param=inline-unit-growth=400;--param=large-function-growth=400")

@@ -390,6 +390,7 @@ const std::vector<KeySpec>& config_schema() {
             s.max_inclusive = true;
             break;
           case Range::any:
+          case Range::optional:  // unbounded (NaN = unset)
             break;
         }
       }

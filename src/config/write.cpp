@@ -1,4 +1,6 @@
 // Configuration output: the complete configuration as commented TOML and as nested JSON.
+#include <cmath>
+
 #include "config_detail.hpp"
 #include "wavebuoy/config/config.hpp"
 
@@ -10,8 +12,11 @@ namespace {
 
 nlohmann::json value_json(const Config& config, const Field& f) {
   switch (f.kind) {
-    case Kind::real:
-      return f.real_get(config);
+    case Kind::real: {
+      const double v = f.real_get(config);
+      if (std::isnan(v)) return nullptr;  // Range::optional, unset (docs/model.md §14)
+      return v;
+    }
     case Kind::boolean:
       return f.bool_get(config);
     case Kind::choice:

@@ -64,6 +64,9 @@ Result detail::simulate_cummins_params(const Config& config, BuoyParams params,
   // docs/model.md §14: the system with room for the realisation's order.
   const std::size_t order = cp.radiation.order();
   if (order == 0) return simulate_cummins<sxc::integrals>(config, std::move(params), cp, options);
+  if (order <= 4) {
+    return simulate_cummins<sxc::integrals + 4>(config, std::move(params), cp, options);
+  }
   if (order <= 8) {
     return simulate_cummins<sxc::integrals + 8>(config, std::move(params), cp, options);
   }

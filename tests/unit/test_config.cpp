@@ -25,7 +25,9 @@ bool contains(const std::string& text, const std::string& part) {
 void expect_same(const Config& a, const Config& b) {
   for (const KeySpec& spec : config_schema()) {
     if (spec.kind == KeySpec::Kind::real) {
-      EXPECT_EQ(get_number(a, spec.key), get_number(b, spec.key)) << spec.key;
+      const double x = get_number(a, spec.key), y = get_number(b, spec.key);
+      // (NaN: an optional key left unset, sim.initial_z.)
+      if (!(std::isnan(x) && std::isnan(y))) EXPECT_EQ(x, y) << spec.key;
     } else {
       EXPECT_EQ(get_text(a, spec.key), get_text(b, spec.key)) << spec.key;
     }
@@ -152,12 +154,19 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "hydro.drag_coefficient",
                                              "hydro.drag_model",
                                              "hydro.froude_krylov",
+                                             "hydro.radiation",
+                                             "hydro.bem_file",
+                                             "hydro.excitation",
+                                             "hydro.hydrostatics",
                                              "pto.spool_tension",
                                              "pto.sprocket_radius",
                                              "pto.gear_ratio",
                                              "pto.chain_ratio",
                                              "pto.inertia",
                                              "pto.friction",
+                                             "pto.type",
+                                             "pto.damping",
+                                             "pto.stiffness",
                                              "generator.back_torque",
                                              "generator.start_torque",
                                              "generator.power_constant",
@@ -173,6 +182,8 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "sim.output_dt",
                                              "sim.average_start",
                                              "sim.average_end",
+                                             "sim.initial_z",
+                                             "sim.initial_zdot",
                                              "bench.amplitude",
                                              "bench.frequency",
                                              "bench.rectifier"};
@@ -866,7 +877,8 @@ TEST(ConfigAccess, GetAndSetNumber) {
   for (const KeySpec& spec : config_schema()) {
     if (spec.kind != KeySpec::Kind::real) continue;
     Config x;
-    const double v = get_number(x, spec.key) + 0.001;
+    const double v0 = get_number(x, spec.key);
+    const double v = std::isnan(v0) ? 0.25 : v0 + 0.001;  // NaN: unset (sim.initial_z)
     set_number(x, spec.key, v);
     EXPECT_EQ(get_number(x, spec.key), v) << spec.key;
     EXPECT_EQ(get_text(x, spec.key) == get_text(defaults, spec.key), false) << spec.key;

@@ -81,7 +81,8 @@ struct Forces {
 // The hybrid system of docs/model.md §4–§6. NX = 0 is the paper's model (BuoySystem: state sx,
 // nothing of §14 compiled in); NX > 0 is a Cummins system (docs/model.md §14) with NX extra state
 // components: the three energy integrals of sxc and room for NX - 3 radiation states. The
-// out-of-line members are instantiated for NX = 0, 3, 11, 19 (buoy_system.cpp).
+// out-of-line members are instantiated for NX = 0 (buoy_system.cpp) and 3, 7, 11, 19
+// (buoy_system_cummins.cpp).
 template <std::size_t NX>
 class BasicBuoySystem : public DiscreteState {
  public:
@@ -201,7 +202,7 @@ class BasicBuoySystem : public DiscreteState {
   }
   // docs/model.md §14: the right-hand side, guards, probe and fixed-step re-decision of a Cummins
   // system (the same rules as the paper's system with m + A_inf and the total force).
-  void rhs_cummins(const State& x, State& dx, double t) const;
+  [[gnu::always_inline]] void rhs_cummins(const State& x, State& dx, double t) const;
   int guards_cummins(const State& x, double t, Guards& g) const;
   void memory_derivative(const State& x, double u, State& dx) const;
   // docs/model.md §14: the linear excitation force sum ramp a_i |X_i| sin(omega_i t + phi_i + arg
