@@ -165,6 +165,15 @@ HeaveDatabase read_h5(const std::string& path) {
     db.irf_t = f.read(hc + "radiation_damping/impulse_response_fun/t").data;
     db.irf_k = f.heave3(hc + "radiation_damping/impulse_response_fun/K", db.irf_t.size());
     for (double& k : db.irf_k) k *= db.rho;
+    // Older BEMIO versions store K on -t_end ... t_end: the causal half t >= 0 is kept.
+    std::size_t first = 0;
+    while (first < db.irf_t.size() && db.irf_t[first] < 0.0) ++first;
+    db.irf_t.erase(db.irf_t.begin(), db.irf_t.begin() + static_cast<std::ptrdiff_t>(first));
+    db.irf_k.erase(db.irf_k.begin(), db.irf_k.begin() + static_cast<std::ptrdiff_t>(first));
+    if (db.irf_t.size() < 8) {
+      db.irf_t.clear();  // too short to use: computed from B instead
+      db.irf_k.clear();
+    }
   }
   if (f.has(hc + "linear_restoring_stiffness")) {
     const Array c = f.read(hc + "linear_restoring_stiffness");
@@ -182,10 +191,25 @@ HeaveDatabase read_h5(const std::string& path) {
     if (db.headings.empty()) db.headings.assign(1, 0.0);
     const double s = db.rho * db.g;
     db.excitation = f.excitation(hc + "excitation", nh, nw, s);
-    if (f.has(hc + "excitation/froude-krylov/re"))
-      db.froude_krylov = f.excitation(hc + "excitation/froude-krylov", nh, nw, s);
-    if (f.has(hc + "excitation/scattering/re"))
-      db.diffraction = f.excitation(hc + "excitation/scattering", nh, nw, s);
+    // BEMIO writes these groups filled with NaN when the BEM output had no Froude-Krylov force
+    // (readWAMIT on a report without it): then they are not kept.
+    auto finite = [](const std::vector<std::vector<std::complex<double>>>& x) {
+      for (const auto& row : x)
+        for (const auto& v : row)
+          if (!std::isfinite(v.real()) || !std::isfinite(v.imag())) return false;
+      return true;
+    };
+    for (const auto& [group, out] : {std::pair{"froude-krylov", &db.froude_krylov},
+                                     std::pair{"scattering", &db.diffraction}}) {
+      const std::string g = hc + "excitation/" + group;
+      if (!f.has(g + "/re")) continue;
+      *out = f.excitation(g, nh, nw, s);
+      if (!finite(*out)) {
+        out->clear();
+        db.note += (db.note.empty() ? "" : "; ") + std::string("excitation/") + group +
+                   ": NaN in the file, not kept";
+      }
+    }
   }
   finish(db);
   return db;
