@@ -92,8 +92,19 @@ BasicBuoySystem<NX>::BasicBuoySystem(BuoyParams params, const CumminsParams& opt
     ext_.c = options;
     ext_.mass = p_.m + options.radiation.added_mass_inf;
     if constexpr (max_radiation_order > 0) {
-      ext_.n_modes = options.radiation.modes.size();
-      std::copy(options.radiation.modes.begin(), options.radiation.modes.end(), ext_.modes.begin());
+      for (const RadiationMode& m : options.radiation.modes) {
+        if (m.omega > 0.0) {
+          ext_.osc_sigma[ext_.n_osc] = m.sigma;
+          ext_.osc_omega[ext_.n_osc] = m.omega;
+          ext_.osc_c1[ext_.n_osc] = m.c1;
+          ext_.osc_c2[ext_.n_osc] = m.c2;
+          ++ext_.n_osc;
+        } else {
+          ext_.real_sigma[ext_.n_real] = m.sigma;
+          ext_.real_c1[ext_.n_real] = m.c1;
+          ++ext_.n_real;
+        }
+      }
     }
     inv_m_ = 1.0 / ext_.mass;
     inv_coupled_mass_ = 1.0 / coupled_mass(p_.drive, ext_.mass);

@@ -204,7 +204,7 @@ class BasicBuoySystem : public DiscreteState {
   // system (the same rules as the paper's system with m + A_inf and the total force).
   [[gnu::always_inline]] void rhs_cummins(const State& x, State& dx, double t) const;
   int guards_cummins(const State& x, double t, Guards& g) const;
-  void memory_derivative(const State& x, double u, State& dx) const;
+  [[nodiscard]] double memory_rhs(const State& x, double u, State& dx) const;
   // docs/model.md §14: the linear excitation force sum ramp a_i |X_i| sin(omega_i t + phi_i + arg
   // X_i).
   [[nodiscard]] double linear_excitation(double t) const;
@@ -282,8 +282,10 @@ class BasicBuoySystem : public DiscreteState {
   struct Ext {
     CumminsParams c;
     double mass = 0.0;  // m + A_inf
-    std::size_t n_modes = 0;
-    std::array<RadiationMode, max_radiation_order> modes{};
+    // The realisation's modes (structure of arrays): oscillating, then real.
+    std::size_t n_osc = 0, n_real = 0;
+    std::array<double, max_radiation_order> osc_sigma{}, osc_omega{}, osc_c1{}, osc_c2{};
+    std::array<double, max_radiation_order> real_sigma{}, real_c1{};
   };
   struct NoExt {};
   [[no_unique_address]] std::conditional_t<cummins, Ext, NoExt> ext_;
@@ -525,50 +527,52 @@ inline int BasicBuoySystem<NX>::guards(const State& x, double t, Guards& g) cons
 // ---------------------------------------------------------------------------------------------
 // docs/model.md §14: the Cummins systems' hot path.
 
+// F_mem = sum c x: the oscillating modes' state pairs first, then the real modes' states (the
+// order the constructor lays them out in).
 template <std::size_t NX>
 inline double BasicBuoySystem<NX>::memory_force(const State& x) const {
   if constexpr (max_radiation_order == 0) {
+    (void)x;
     return 0.0;
   } else {
     const double* r = x.data() + sxc::rad0;
     double f = 0.0;
-    for (std::size_t i = 0; i < ext_.n_modes; ++i) {
-      const RadiationMode& m = ext_.modes[i];
-      if (m.omega > 0.0) {
-        f += m.c1 * r[0] + m.c2 * r[1];
-        r += 2;
-      } else {
-        f += m.c1 * r[0];
-        r += 1;
-      }
+    for (std::size_t i = 0; i < ext_.n_osc; ++i) {
+      f += ext_.osc_c1[i] * r[2 * i] + ext_.osc_c2[i] * r[2 * i + 1];
     }
+    const double* q = r + 2 * ext_.n_osc;
+    for (std::size_t i = 0; i < ext_.n_real; ++i) f += ext_.real_c1[i] * q[i];
     return f;
   }
 }
 
-// The radiation states driven by the heave velocity u (RadiationModel::derivative).
+// F_mem and the radiation states' derivatives for the heave velocity u (RadiationModel::force and
+// ::derivative), in one pass.
 template <std::size_t NX>
-inline void BasicBuoySystem<NX>::memory_derivative(const State& x, double u, State& dx) const {
-  if constexpr (max_radiation_order > 0) {
-    const double* r = x.data() + sxc::rad0;
-    double* d = dx.data() + sxc::rad0;
-    for (std::size_t i = 0; i < ext_.n_modes; ++i) {
-      const RadiationMode& m = ext_.modes[i];
-      if (m.omega > 0.0) {
-        d[0] = m.sigma * r[0] - m.omega * r[1] + u;
-        d[1] = m.omega * r[0] + m.sigma * r[1];
-        r += 2;
-        d += 2;
-      } else {
-        d[0] = m.sigma * r[0] + u;
-        r += 1;
-        d += 1;
-      }
-    }
-  } else {
+inline double BasicBuoySystem<NX>::memory_rhs(const State& x, double u, State& dx) const {
+  if constexpr (max_radiation_order == 0) {
     (void)x;
     (void)u;
     (void)dx;
+    return 0.0;
+  } else {
+    const double* r = x.data() + sxc::rad0;
+    double* d = dx.data() + sxc::rad0;
+    double f = 0.0;
+    for (std::size_t i = 0; i < ext_.n_osc; ++i) {
+      const double a = r[2 * i], b = r[2 * i + 1];
+      const double s = ext_.osc_sigma[i], w = ext_.osc_omega[i];
+      f += ext_.osc_c1[i] * a + ext_.osc_c2[i] * b;
+      d[2 * i] = s * a - w * b + u;
+      d[2 * i + 1] = w * a + s * b;
+    }
+    const double* q = r + 2 * ext_.n_osc;
+    double* e = d + 2 * ext_.n_osc;
+    for (std::size_t i = 0; i < ext_.n_real; ++i) {
+      f += ext_.real_c1[i] * q[i];
+      e[i] = ext_.real_sigma[i] * q[i] + u;
+    }
+    return f;
   }
 }
 
@@ -586,22 +590,21 @@ inline void BasicBuoySystem<NX>::rhs_cummins(const State& x, State& dx, double t
     const double c = load_ ? 1.0 : 0.0;
     dx.fill(0.0);
     const double z = x[sx::z];
-    const double Fm = memory_force(x);
     if (mode_ == Mode::stuck) {
+      const double Fm = memory_rhs(x, 0.0, dx);
       const double F = net_force_at_rest(t, z) - Fm - pto_force(z, 0.0);
       dx[sx::q_tension] = p_.T0 + F;
       dx[sx::q_load] = c;
-      memory_derivative(x, 0.0, dx);
       return;
     }
     const double v = x[sx::v];
+    const double Fm = memory_rhs(x, v, dx);
     const double Fn = net_force(t, z, v);
     const double F = Fn - Fm - pto_force(z, v);
     dx[sx::z] = v;
     dx[sxc::e_net] = Fn * v;
     dx[sxc::e_rad] = Fm * v;
     if (ext_.c.pto == PtoKind::linear) dx[sxc::e_pto] = ext_.c.pto_damping * v * v;
-    memory_derivative(x, v, dx);
     switch (mode_) {
       case Mode::stuck:
         return;
