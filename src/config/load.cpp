@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -39,6 +40,11 @@ struct Value {
 void apply_value(Config& config, const Field& f, const Value& value, const SourceLocation& where) {
   switch (f.kind) {
     case Kind::real: {
+      if (value.type != Value::Type::number && f.range == Range::optional &&
+          value.description == "null") {  // JSON's NaN: unset
+        f.real_ref(config) = std::numeric_limits<double>::quiet_NaN();
+        return;
+      }
       if (value.type != Value::Type::number) {
         throw ConfigError(where, f.key,
                           fmt::format("{} must be a number (got {})", f.key, value.description));

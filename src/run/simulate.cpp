@@ -17,6 +17,10 @@ namespace wavebuoy {
 void TimeSeries::reserve(std::size_t n) {
   for (auto* v : {&t, &eta, &z, &zdot, &omega, &rpm, &tension, &power, &load}) v->reserve(n);
   mode.reserve(n);
+  if (cummins) {
+    radiation_force.reserve(n);
+    pto_force.reserve(n);
+  }
 }
 
 void TimeSeries::push(const Sample& s) {
@@ -30,6 +34,10 @@ void TimeSeries::push(const Sample& s) {
   power.push_back(s.power);
   load.push_back(s.load);
   mode.push_back(s.mode);
+  if (cummins) {
+    radiation_force.push_back(s.radiation_force);
+    pto_force.push_back(s.pto_force);
+  }
 }
 
 // docs/model.md §9.
@@ -72,24 +80,14 @@ RunWindow run_window(const Config& config) {
   return w;
 }
 
-void finish_summary(const Config& config, const BuoySystem& sys, const BuoyState& x,
-                    double peak_speed, Summary& s) {
-  s.peak_reynolds =
-      config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
-  s.z_equilibrium_m = sys.equilibrium_z();
-  s.bounds = regular_wave_bounds(config);
-  s.absorbed_to_budal =
-      s.bounds.budal_bound_w > 0.0 ? s.mean_absorbed_power_w / s.bounds.budal_bound_w : 0.0;
-  check_summary_finite(s, config.sim.duration, [&] {
-    return fmt::format("z = {:.6g} m, z' = {:.6g} m/s, omega = {:.6g} rad/s, mode = {}", x[sx::z],
-                       x[sx::v], sys.probe(config.sim.duration, x).omega, mode_name(sys.mode()));
-  });
-}
-
 }  // namespace detail
 
 Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {
   check_buoy_policy(config);
+  if (cummins_active(config)) {
+    const CumminsParams cp = cummins_params(config, params.sea);
+    return simulate_cummins_params(config, std::move(params), cp, options);
+  }
   BuoySystem sys(std::move(params));
   BuoyState x = sys.initial_state();
   // docs/model.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
