@@ -27,7 +27,9 @@ void expect_same(const Config& a, const Config& b) {
     if (spec.kind == KeySpec::Kind::real) {
       const double x = get_number(a, spec.key), y = get_number(b, spec.key);
       // (NaN: an optional key left unset, sim.initial_z.)
-      if (!(std::isnan(x) && std::isnan(y))) EXPECT_EQ(x, y) << spec.key;
+      if (!(std::isnan(x) && std::isnan(y))) {
+        EXPECT_EQ(x, y) << spec.key;
+      }
     } else {
       EXPECT_EQ(get_text(a, spec.key), get_text(b, spec.key)) << spec.key;
     }
