@@ -5,6 +5,7 @@ function(wavebuoy_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE wavebuoy::core GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${WAVEBUOY_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     WAVEBUOY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     WAVEBUOY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

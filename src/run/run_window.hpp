@@ -199,7 +199,7 @@ WindowObserver<System, State> run_observed(
   if (record) {
     opt.output_dt = config.sim.output_dt > 0.0 ? config.sim.output_dt : config.sim.dt;
     const double samples = std::floor(duration / opt.output_dt) + 2.0;
-    const double bytes = samples * static_cast<double>(TimeSeries::bytes_per_sample);
+    const double bytes = samples * static_cast<double>(result.series.sample_bytes());
     if (!(bytes <= TimeSeries::memory_budget_bytes)) {
       const char* key = config.sim.output_dt > 0.0 ? "sim.output_dt" : "sim.dt";
       throw ConfigError(SourceLocation{key}, key,

@@ -21,6 +21,10 @@ void TimeSeries::reserve(std::size_t n) {
     radiation_force.reserve(n);
     pto_force.reserve(n);
   }
+  if (cummins) {
+    radiation_force.reserve(n);
+    pto_force.reserve(n);
+  }
 }
 
 void TimeSeries::push(const Sample& s) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/convolution.hpp"
 #include "simulate_detail.hpp"
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
@@ -52,32 +53,13 @@ Config oes_decay_config() {
   return c;
 }
 
-// Direct convolution: (m + A_inf) z'' = -C (z - z_eq) - int_0^t K(t - s) z'(s) ds, Heun's
-// method at step h with the memory integral by the trapezoidal rule over the whole history.
+// Direct convolution of the realisation's own kernel (tests/common/convolution.hpp).
 std::vector<double> convolution_decay(const RadiationModel& rad, double m, double C, double z0,
                                       double h, double t_end) {
   const std::size_t n = static_cast<std::size_t>(std::llround(t_end / h));
   std::vector<double> K(n + 2);
   for (std::size_t i = 0; i < K.size(); ++i) K[i] = rad.kernel(static_cast<double>(i) * h);
-  const double M = m + rad.added_mass_inf;
-  std::vector<double> z(n + 1), v(n + 1);
-  z[0] = z0;
-  v[0] = 0.0;
-  // int_0^{t_j} K(t_j - s) v(s) ds with v known on 0..j (trapezoid).
-  auto memory = [&](std::size_t j, double vj) {
-    if (j == 0) return 0.0;
-    double sum = 0.5 * (K[j] * v[0] + K[0] * vj);
-    for (std::size_t k = 1; k < j; ++k) sum += K[j - k] * v[k];
-    return h * sum;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a0 = (-C * z[i] - memory(i, v[i])) / M;
-    const double zp = z[i] + h * v[i], vp = v[i] + h * a0;
-    const double a1 = (-C * zp - memory(i + 1, vp)) / M;
-    z[i + 1] = z[i] + 0.5 * h * (v[i] + vp);
-    v[i + 1] = v[i] + 0.5 * h * (a0 + a1);
-  }
-  return z;  // about the equilibrium
+  return testing::convolution_decay(K, m + rad.added_mass_inf, C, z0, h, n);  // about z_eq
 }
 
 TEST(Cummins, WithoutOptionsTheCumminsSystemIsThePapersModel) {

@@ -369,6 +369,18 @@ TEST(Reliability, TimeSeriesAboveItsBudgetIsRefused) {
   }
   c.sim.output_dt = 0.0;
   EXPECT_NO_THROW((void)run(c));
+  // A run of the Cummins dynamics records two more columns, and its budget counts them: an
+  // interval that the paper's nine columns would fit is refused.
+  c.hydro.radiation = Radiation::hulme;
+  const double fits_nine = TimeSeries::memory_budget_bytes /
+                           static_cast<double>(TimeSeries::bytes_per_sample + sizeof(double));
+  c.sim.output_dt = c.sim.duration / fits_nine;
+  try {
+    (void)run(c);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "sim.output_dt");
+  }
 }
 
 // The runaway bound is relative to the body and the wave.

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/convolution.hpp"
 #include "wavebuoy/bem/database.hpp"
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/hydro.hpp"
@@ -321,21 +322,7 @@ TEST(OesSphere, StateSpaceMemoryMatchesADirectConvolution) {
   const auto n = static_cast<std::size_t>(std::llround(40.0 / h));
   std::vector<double> K(n + 2, 0.0);
   for (std::size_t i = 0; i < K.size() && i < db.irf_k.size(); ++i) K[i] = db.irf_k[i];
-  std::vector<double> z(n + 1), v(n + 1);
-  z[0] = 1.0;
-  const auto memory = [&](std::size_t j, double vj) {
-    if (j == 0) return 0.0;
-    double sum = 0.5 * (K[j] * v[0] + K[0] * vj);
-    for (std::size_t k = 1; k < j; ++k) sum += K[j - k] * v[k];
-    return h * sum;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a0 = (-C * z[i] - memory(i, v[i])) / M;
-    const double zp = z[i] + h * v[i], vp = v[i] + h * a0;
-    const double a1 = (-C * zp - memory(i + 1, vp)) / M;
-    z[i + 1] = z[i] + 0.5 * h * (v[i] + vp);
-    v[i + 1] = v[i] + 0.5 * h * (a0 + a1);
-  }
+  const std::vector<double> z = testing::convolution_decay(K, M, C, 1.0, h, n);
   const Heave& ss = linear_h5_decay();
   double max_diff = 0.0;
   for (std::size_t i = 0; i <= n; ++i) {

@@ -24,6 +24,10 @@ struct TimeSeries {
   bool cummins = false;
   std::vector<double> radiation_force, pto_force;
   static constexpr std::size_t bytes_per_sample = 9 * sizeof(double) + sizeof(Mode);
+  // With the two columns of the Cummins dynamics.
+  [[nodiscard]] std::size_t sample_bytes() const {
+    return bytes_per_sample + (cummins ? 2 * sizeof(double) : 0);
+  }
   // The most a recorded time series may take (2 GiB): a run that would need more is refused
   // before it starts (ConfigError naming sim.output_dt, or sim.dt when that is the interval).
   static constexpr double memory_budget_bytes = 2.0 * 1024 * 1024 * 1024;
