@@ -63,6 +63,13 @@ Field text_field(const char* section, const char* name, const char* doc,
 
 }  // namespace
 
+// An enumerated key: its choices in the order of the enum's values.
+#define WB_CHOICE(sec, nm, Enum, doc, ...)                                \
+  choice_field(                                                           \
+      #sec, #nm, doc, std::vector<std::string> __VA_ARGS__,               \
+      [](const Config& c) { return static_cast<std::size_t>(c.sec.nm); }, \
+      [](Config& c, std::size_t i) { c.sec.nm = static_cast<Enum>(i); })
+
 #define WB_REAL(sec, nm, unit, range, doc)                                        \
   real_field(                                                                     \
       #sec, #nm, unit, range, doc, [](Config& c) -> double& { return c.sec.nm; }, \
@@ -79,15 +86,13 @@ const std::vector<Field>& fields() {
                         "Wave phase: surface elevation eta = A sin(2 pi F t + phase)"));
     v.push_back(WB_REAL(wave, ramp, "s", R::non_negative,
                         "Start-up ramp time t_ramp of the wave amplitude; 0 = no ramp"));
-    v.push_back(choice_field(
-        "wave", "type",
+    v.push_back(WB_CHOICE(
+        wave, type, WaveType,
         "Sea: regular = the paper's wave (amplitude, frequency); pm = Pierson-Moskowitz / "
         "Bretschneider and jonswap = JONSWAP spectra (IEC TS 62600-2; hs with tp or te), "
         "random-phase synthesis; spectrum = a measured NDBC swden spectrum; record = a measured "
         "elevation record (CSV t, eta)",
-        {"regular", "pm", "jonswap", "spectrum", "record"},
-        [](const Config& c) { return static_cast<std::size_t>(c.wave.type); },
-        [](Config& c, std::size_t i) { c.wave.type = static_cast<WaveType>(i); }));
+        {"regular", "pm", "jonswap", "spectrum", "record"}));
     v.push_back(WB_REAL(wave, hs, "m", R::positive,
                         "Significant wave height Hm0 = 4 sqrt(m0) of the spectrum (pm, jonswap)"));
     v.push_back(WB_REAL(wave, tp, "s", R::non_negative,
@@ -101,13 +106,11 @@ const std::vector<Field>& fields() {
                         "Random-phase seed (a whole number): same seed, same sea"));
     v.push_back(WB_REAL(wave, components, "-", R::positive,
                         "Number of synthesised wave components (a whole number)"));
-    v.push_back(choice_field(
-        "wave", "frequency_grid",
+    v.push_back(WB_CHOICE(
+        wave, frequency_grid, FrequencyGrid,
         "Synthesis frequency grid: fixed = equal spacing over [f_min, f_max] (the sea repeats "
         "after 1/df); equal_energy = the same m0 share per component (no repetition)",
-        {"fixed", "equal_energy"},
-        [](const Config& c) { return static_cast<std::size_t>(c.wave.frequency_grid); },
-        [](Config& c, std::size_t i) { c.wave.frequency_grid = static_cast<FrequencyGrid>(i); }));
+        {"fixed", "equal_energy"}));
     v.push_back(WB_REAL(wave, f_min, "Hz", R::non_negative,
                         "Lowest synthesised frequency; 0 = automatic (0.5 fp, or the file's)"));
     v.push_back(WB_REAL(wave, f_max, "Hz", R::non_negative,
@@ -133,48 +136,40 @@ const std::vector<Field>& fields() {
                         "Dynamic viscosity mu of the water (Reynolds number only)"));
     v.push_back(WB_REAL(water, gravity, "m/s^2", R::positive, "Gravitational acceleration g"));
     v.push_back(WB_REAL(hydro, drag_coefficient, "-", R::non_negative, "Drag coefficient C_d"));
-    v.push_back(choice_field(
-        "hydro", "drag_model",
+    v.push_back(WB_CHOICE(
+        hydro, drag_model, DragModel,
         "Drag model: absolute = drag on buoy velocity (paper); relative = on velocity relative to "
         "the water's vertical particle velocity",
-        {"absolute", "relative"},
-        [](const Config& c) { return static_cast<std::size_t>(c.hydro.drag_model); },
-        [](Config& c, std::size_t i) { c.hydro.drag_model = static_cast<DragModel>(i); }));
+        {"absolute", "relative"}));
     v.push_back(bool_field(
         "hydro", "froude_krylov", "Include the Froude-Krylov dynamic pressure force",
         [](Config& c) -> bool& { return c.hydro.froude_krylov; },
         [](const Config& c) -> bool { return c.hydro.froude_krylov; }));
-    v.push_back(choice_field(
-        "hydro", "radiation",
+    v.push_back(WB_CHOICE(
+        hydro, radiation, Radiation,
         "Radiation (docs/model.md §14): none = neglected (the paper's); hulme = Hulme's floating "
         "hemisphere of radius R; bem = the BEM database hydro.bem_file (A_inf and a state-space "
         "fit of K(t) in the Cummins equation)",
-        {"none", "hulme", "bem"},
-        [](const Config& c) { return static_cast<std::size_t>(c.hydro.radiation); },
-        [](Config& c, std::size_t i) { c.hydro.radiation = static_cast<Radiation>(i); }));
+        {"none", "hulme", "bem"}));
     v.push_back(text_field(
         "hydro", "bem_file",
         "BEM database of the buoy in heave (WEC-Sim BEMIO .h5, Capytaine .nc, WAMIT .out) for "
         "hydro.radiation = bem and the linear excitation; relative to the configuration file",
         [](Config& c) -> std::string& { return c.hydro.bem_file; },
         [](const Config& c) -> const std::string& { return c.hydro.bem_file; }));
-    v.push_back(choice_field(
-        "hydro", "excitation",
+    v.push_back(WB_CHOICE(
+        hydro, excitation, ExcitationModel,
         "Wave force (docs/model.md §14): froude_krylov = nonlinear Froude-Krylov on the "
         "instantaneous surface (the paper's); froude_krylov_diffraction = that plus the BEM "
         "database's linear scattering force; linear = the BEM database's excitation |X| with "
         "hydrostatics on the still water",
-        {"froude_krylov", "froude_krylov_diffraction", "linear"},
-        [](const Config& c) { return static_cast<std::size_t>(c.hydro.excitation); },
-        [](Config& c, std::size_t i) { c.hydro.excitation = static_cast<ExcitationModel>(i); }));
-    v.push_back(choice_field(
-        "hydro", "hydrostatics",
+        {"froude_krylov", "froude_krylov_diffraction", "linear"}));
+    v.push_back(WB_CHOICE(
+        hydro, hydrostatics, Hydrostatics,
         "Restoring force (docs/model.md §14): nonlinear = eq. 4 on the wetted sphere (the "
         "paper's); linear = -C33 (z - z_eq) about the static equilibrium (C33 from the BEM "
         "database, else the sphere's waterplane rho g pi (R^2 - z_eq^2))",
-        {"nonlinear", "linear"},
-        [](const Config& c) { return static_cast<std::size_t>(c.hydro.hydrostatics); },
-        [](Config& c, std::size_t i) { c.hydro.hydrostatics = static_cast<Hydrostatics>(i); }));
+        {"nonlinear", "linear"}));
     v.push_back(WB_REAL(pto, spool_tension, "N", R::non_negative,
                         "Spool (return spring) tension T0 on the chain"));
     v.push_back(WB_REAL(pto, sprocket_radius, "m", R::positive,
@@ -190,14 +185,12 @@ const std::vector<Field>& fields() {
                         "Rotational inertia I of the drivetrain on the generator shaft"));
     v.push_back(WB_REAL(pto, friction, "N m s", R::non_negative,
                         "Viscous friction coefficient beta of the drivetrain"));
-    v.push_back(choice_field(
-        "pto", "type",
+    v.push_back(WB_CHOICE(
+        pto, type, PtoKind,
         "Power take-off (docs/model.md §14): chain = the chain, clutches, flywheel and generator "
         "(the paper's); linear = a spring-damper to the sea bed about the static equilibrium "
         "(pto.damping, pto.stiffness); none = a free body (no chain, no T0)",
-        {"chain", "linear", "none"},
-        [](const Config& c) { return static_cast<std::size_t>(c.pto.type); },
-        [](Config& c, std::size_t i) { c.pto.type = static_cast<PtoKind>(i); }));
+        {"chain", "linear", "none"}));
     v.push_back(WB_REAL(pto, damping, "N s/m", R::non_negative,
                         "Damping c of the linear PTO (pto.type = linear): force c z'"));
     v.push_back(WB_REAL(pto, stiffness, "N/m", R::non_negative,
@@ -211,16 +204,14 @@ const std::vector<Field>& fields() {
     {
       // docs/model.md §15: the circuit generator (written only when generator.model = circuit).
       const std::size_t first = v.size();
-      v.push_back(choice_field(
-          "generator", "model",
+      v.push_back(WB_CHOICE(
+          generator, model, GeneratorModel,
           "Generator law: paper = eq. (10) with the linear back torque C_gen omega; circuit = the "
           "permanent-magnet generator as a circuit (EMF ke omega, winding resistance and "
           "inductance, resistive load; docs/model.md §15): give generator.ke (with the winding "
           "and load keys) or a rated point (rated_power, rated_rpm, rated_efficiency and "
           "corner_rpm or winding_inductance)",
-          {"paper", "circuit"},
-          [](const Config& c) { return static_cast<std::size_t>(c.generator.model); },
-          [](Config& c, std::size_t i) { c.generator.model = static_cast<GeneratorModel>(i); }));
+          {"paper", "circuit"}));
       v.push_back(WB_REAL(generator, ke, "V s/rad", R::non_negative,
                           "Circuit generator: EMF constant k_e (EMF = k_e omega); 0 = from the "
                           "rated point"));
@@ -250,24 +241,21 @@ const std::vector<Field>& fields() {
     v.push_back(
         WB_REAL(control, hysteresis_rpm, "RPM", R::non_negative,
                 "Load-control hysteresis: once on, the load goes off below L - hysteresis"));
-    v.push_back(choice_field(
-        "control", "policy",
+    v.push_back(WB_CHOICE(
+        control, policy, LoadPolicy,
         "Load relay policy: threshold = load on iff RPM >= L; threshold_upstroke = RPM >= L and "
         "the platform moving up (the prototype's relay; bench only); always = load always on "
         "(bench only)",
-        {"threshold", "threshold_upstroke", "always"},
-        [](const Config& c) { return static_cast<std::size_t>(c.control.policy); },
-        [](Config& c, std::size_t i) { c.control.policy = static_cast<LoadPolicy>(i); }));
+        {"threshold", "threshold_upstroke", "always"}));
     v.push_back(WB_REAL(sim, duration, "s", R::positive, "Simulated duration T_end"));
     v.push_back(WB_REAL(sim, dt, "s", R::positive,
                         "Fixed step of the rk4 scheme (at most a tenth of the wave period)"));
-    v.push_back(choice_field(
-        "sim", "scheme",
+    v.push_back(WB_CHOICE(
+        sim, scheme, Scheme,
         "Integration scheme: rk4 = the paper's fixed-step RK4; adaptive = Dormand-Prince with "
         "every "
         "clutch/load switching instant located as an event",
-        {"rk4", "adaptive"}, [](const Config& c) { return static_cast<std::size_t>(c.sim.scheme); },
-        [](Config& c, std::size_t i) { c.sim.scheme = static_cast<Scheme>(i); }));
+        {"rk4", "adaptive"}));
     v.push_back(WB_REAL(sim, rtol, "-", R::rtol, "Relative tolerance of the adaptive scheme"));
     v.push_back(WB_REAL(sim, atol, "-", R::positive, "Absolute tolerance of the adaptive scheme"));
     v.push_back(WB_REAL(sim, max_step, "s", R::non_negative,
@@ -286,19 +274,18 @@ const std::vector<Field>& fields() {
                         "Bench platform amplitude a: z(t) = a sin(2 pi f t) (wavebuoy bench)"));
     v.push_back(WB_REAL(bench, frequency, "Hz", R::positive,
                         "Bench platform frequency f (wavebuoy bench; sim.dt <= a tenth of 1/f)"));
-    v.push_back(choice_field(
-        "bench", "rectifier",
+    v.push_back(WB_CHOICE(
+        bench, rectifier, Rectifier,
         "Bench motion rectifier: both = two reversed one-way clutches drive the shaft on both "
         "strokes (the prototype); single = up-stroke only",
-        {"both", "single"},
-        [](const Config& c) { return static_cast<std::size_t>(c.bench.rectifier); },
-        [](Config& c, std::size_t i) { c.bench.rectifier = static_cast<Rectifier>(i); }));
+        {"both", "single"}));
     return v;
   }();
   return table;
 }
 
 #undef WB_REAL
+#undef WB_CHOICE
 
 const std::vector<std::string>& section_names() {
   static const std::vector<std::string> names = [] {
