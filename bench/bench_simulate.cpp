@@ -136,7 +136,8 @@ BENCHMARK(BM_Table1_RK4_Batch4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table1_RK4_OneByOne4)->Unit(benchmark::kMicrosecond);
 
 // Issue 5: a 20-minute irregular sea state (JONSWAP Hm0 = 2 m, Te = 7 s, 200 equal-energy
-// components), the paper's RK4 at dt = 0.02 s on one core; target <= 1 s per run.
+// components), the paper's RK4 at dt = 0.02 s on one core; target <= 1 s per run (issue 5), <= 60
+// ms and <= 12 x BM_Regular1200_RK4 (issue 14).
 void BM_Irregular200_RK4(benchmark::State& state) {
   wavebuoy::ConfigBuilder b;
   for (const char* s : {"wave.type=jonswap", "wave.hs=2.0", "wave.te=7.0", "wave.components=200",
@@ -146,6 +147,17 @@ void BM_Irregular200_RK4(benchmark::State& state) {
   run(state, b.build());
 }
 BENCHMARK(BM_Irregular200_RK4)->Unit(benchmark::kMillisecond);
+
+// Issue 14: the regular wave of Table 1 for the same 20 minutes, the paper's RK4 at dt = 0.02 s
+// (the yardstick of BM_Irregular200_RK4: target <= 12 x this).
+void BM_Regular1200_RK4(benchmark::State& state) {
+  wavebuoy::ConfigBuilder b;
+  for (const char* s : {"sim.scheme=rk4", "sim.dt=0.02", "sim.duration=1200.0"}) {
+    b.apply_override(s);
+  }
+  run(state, b.build());
+}
+BENCHMARK(BM_Regular1200_RK4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

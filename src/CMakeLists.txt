@@ -10,6 +10,10 @@ add_library(wavebuoy_model
   model/drivetrain.cpp
   model/waves.cpp
   model/hydro.cpp
+  model/sea_kernel.cpp
+  model/sea_kernel_baseline.cpp
+  model/sea_kernel_avx2.cpp
+  model/sea_kernel_avx512.cpp
   model/buoy_system.cpp
   model/buoy_system_cummins.cpp
   model/radiation.cpp
@@ -97,6 +101,20 @@ install(TARGETS wavebuoy_model wavebuoy_design wavebuoy_core EXPORT wavebuoyTarg
 # CPU has it. -mavx2 without -mfma: no contraction, the same results as the baseline build.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(run/batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+endif()
+# The sea kernels (model/sea_kernel.hpp), likewise: baseline, AVX2 and AVX-512, chosen at run time,
+# all without contraction (-ffp-contract=off everywhere, so that no target fuses a * b + c), the
+# same bits as the scalar reference in sea_kernel.cpp.
+set_source_files_properties(model/sea_kernel.cpp model/sea_kernel_baseline.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set_source_files_properties(model/sea_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx2;-mno-fma;-ffp-contract=off;-Wno-psabi")
+  set_source_files_properties(model/sea_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512dq;-mno-fma;-ffp-contract=off;-Wno-psabi")
+else()
+  set_source_files_properties(model/sea_kernel_avx2.cpp model/sea_kernel_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 endif()
 # docs/model.md §14: the Cummins runs instantiate the integrators four times in one translation
 # unit; a larger inlining budget there keeps the right-hand side and the forces inlined into the

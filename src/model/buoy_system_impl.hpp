@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sea_kernel.hpp"
 #include "wavebuoy/errors.hpp"
 
 namespace wavebuoy {
@@ -29,7 +30,17 @@ Forces BasicBuoySystem<NX>::forces(double t, double z, double v) const {
   if constexpr (cummins) still_water = ext_.c.excitation == ExcitationModel::linear;
   const double s = std::clamp(still_water ? -z : eta - z, -R, R);
   f.buoyancy = rho_g_ * hydro::submerged_volume(R, s);
-  if (p_.froude_krylov && !still_water) {
+  if (p_.froude_krylov && !still_water && sea.components.size() > 1 && sea.depth <= 0.0) {
+    // docs/model.md §2.2, §3: the deep-water sum across components by the sea kernel.
+    const double zb = z - R;
+    const double zt = std::min(eta, z + R);
+    if (zt > zb) {
+      const double* k_min = scratch(c_k_block);
+      f.excitation = kern_->fk_deep(sea.components.size(), scratch(c_k), scratch(c_inv_k), k_min,
+                                    k_min + stride_ / sea_kernel::lanes, scratch(wave_eta_row_),
+                                    fk_scale_, zt - eta, zt - z, zb - eta, zb - z);
+    }
+  } else if (p_.froude_krylov && !still_water) {
     const double* eta_i = scratch(wave_eta_row_);
     for (std::size_t i = 0; i < sea.components.size(); ++i) {
       const double k = sea.components[i].k;
@@ -68,8 +79,32 @@ template <std::size_t NX>
 BasicBuoySystem<NX>::BasicBuoySystem(BuoyParams params, const CumminsParams& options)
     : DiscreteState(Mode::stuck), p_(std::move(params)) {
   omega_L_ = from_rpm(p_.relay.on_rpm);
-  if (p_.sea.components.size() > 1)
-    scratch_heap_.assign(scratch_rows * p_.sea.components.size(), 0.0);
+  if (const std::size_t n = p_.sea.components.size(); n > 1) {
+    // docs/model.md §2.2: the components as rows for the sea kernels, padded with components of
+    // zero amplitude (the last k, which keeps their terms finite and the blocks' k range).
+    stride_ = sea_kernel::padded(n);
+    scratch_heap_.assign(scratch_rows * stride_, 0.0);
+    kern_ = &sea_kernel::active();
+    double* k = scratch(c_k);
+    double* inv_k = scratch(c_inv_k);
+    for (std::size_t i = 0; i < stride_; ++i) {
+      const WaveComponent& c = p_.sea.components[std::min(i, n - 1)];
+      if (i < n) {
+        scratch(c_amp)[i] = c.amplitude;
+        scratch(c_omega)[i] = c.omega;
+        scratch(c_phase)[i] = c.phase;
+      }
+      k[i] = c.k;
+      inv_k[i] = 1.0 / c.k;
+    }
+    double* k_min = scratch(c_k_block);
+    double* k_max = k_min + stride_ / sea_kernel::lanes;
+    for (std::size_t b = 0; b < stride_ / sea_kernel::lanes; ++b) {
+      const double* kb = k + b * sea_kernel::lanes;
+      k_min[b] = *std::min_element(kb, kb + sea_kernel::lanes);
+      k_max[b] = *std::max_element(kb, kb + sea_kernel::lanes);
+    }
+  }
   stage_t_.fill(std::numeric_limits<double>::quiet_NaN());
   rho_g_ = p_.rho * p_.g;
   weight_ = p_.m * p_.g + p_.T0;
@@ -319,6 +354,19 @@ void BasicBuoySystem<NX>::prepare_fixed_step(double t, double h) const {
   const bool continue_rotation =
       rotor_steps_ < 32 && h == rotor_h_ && std::abs(t - rotor_t_end_) <= 1e-15 * (1.0 + t);
   rotor_steps_ = continue_rotation ? rotor_steps_ + 1 : 0;
+  if (n > 1) {
+    // Several components: the sea kernel rotates (s_end, c_end), the phases at t.
+    if (!continue_rotation) kern_->phases(n, scratch(c_omega), scratch(c_phase), t, s_end, c_end);
+    const double ramp[3] = {r0, r1, r2};
+    double eta[3];
+    kern_->stage(n, scratch(c_amp), rotor_cos_i, rotor_sin_i, s_end, c_end, ramp, rows, stride_,
+                 eta);
+    rotor_t_end_ = times[2];
+    stage_t_ = times;
+    stage_eta_ = {eta[0], eta[1], eta[2]};
+    wave_t_ = std::numeric_limits<double>::quiet_NaN();  // the stage rows were rewritten
+    return;
+  }
   double e0 = 0.0, e1 = 0.0, e2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = sea.components[i];
@@ -362,8 +410,15 @@ void BasicBuoySystem<NX>::wave_row(double t) const {
   double* row = scratch(row3);
   const double* bs = scratch(base_s);
   const double* bc = scratch(base_c);
-  double eta = 0.0;
   const double since_base = t - base_t_;  // NaN without a base: the exact sine
+  if (n > 1) {
+    wave_eta_ = kern_->row(n, scratch(c_amp), scratch(c_omega), scratch(c_phase), bs, bc, t,
+                           since_base, ramp, row);
+    wave_eta_row_ = row3;
+    wave_t_ = t;
+    return;
+  }
+  double eta = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = sea.components[i];
     const double d = c.omega * since_base;
@@ -391,6 +446,12 @@ void BasicBuoySystem<NX>::prepare_step(double t) const {
   const Sea& sea = p_.sea;
   double* bs = scratch(base_s);
   double* bc = scratch(base_c);
+  if (sea.components.size() > 1) {
+    kern_->phases(sea.components.size(), scratch(c_omega), scratch(c_phase), t, bs, bc);
+    base_t_ = t;
+    wave_t_ = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   for (std::size_t i = 0; i < sea.components.size(); ++i) {
     const auto& c = sea.components[i];
     const double ph = c.omega * t + c.phase;

@@ -20,6 +20,10 @@
 
 namespace wavebuoy {
 
+namespace sea_kernel {
+struct Kernels;  // the per-component work of a sea of several components (src/model/sea_kernel.hpp)
+}
+
 // Continuous state: buoy height and speed, shaft speed, and the integrals of docs/model.md §6 that
 // are integrated with the same accuracy as the motion (so that windowed means and the energy
 // balance are exact to the integration tolerance). Time spent per mode is exact from the event
@@ -255,7 +259,10 @@ class BasicBuoySystem : public DiscreteState {
   // fixed-step stage times, 3 at any other time; then cos and sin of omega_i h / 2, sin and cos at
   // the last fixed step's end, sin and cos at the adaptive step's start. One component (the fast
   // path) keeps it inside the object: heap blocks the stepping loop writes to can 4K-alias the
-  // integrator's stack (a false store-to-load dependency that cost up to 40 % of a run).
+  // integrator's stack (a false store-to-load dependency that cost up to 40 % of a run). Several
+  // components: rows of sea_kernel::padded(n) (zero-amplitude padding), and the components
+  // themselves as rows (amplitude, omega, phase, k, 1/k, k's range per block) for the sea kernels
+  // (docs/model.md §2.2).
   enum Scratch : std::size_t {
     row0,
     row3 = 3,
@@ -265,17 +272,27 @@ class BasicBuoySystem : public DiscreteState {
     rotor_c_end,
     base_s,
     base_c,
+    inline_rows,
+    c_amp = inline_rows,
+    c_omega,
+    c_phase,
+    c_k,
+    c_inv_k,
+    c_k_block,  // the least k of each block of sea_kernel::lanes, then the largest (§2.2)
     scratch_rows
   };
   [[nodiscard]] double* scratch(std::size_t row) const {
     const std::size_t n = p_.sea.components.size();
-    return (n <= 1 ? scratch_inline_.data() : scratch_heap_.data()) + row * n;
+    return n <= 1 ? scratch_inline_.data() + row * n : scratch_heap_.data() + row * stride_;
   }
-  mutable std::array<double, scratch_rows> scratch_inline_{};
+  mutable std::array<double, inline_rows> scratch_inline_{};
   mutable std::vector<double> scratch_heap_;
   // The runaway bound on |z| (check): relative to the body and the wave, set by the constructor
   // (last, so that no member of the hot path moves).
   double z_bound_ = 1e3;
+  // Several components: the row stride of the scratch and the sea kernels (docs/model.md §2.2).
+  std::size_t stride_ = 0;
+  const sea_kernel::Kernels* kern_ = nullptr;
 
   // docs/model.md §14, Cummins systems only (after every member of the paper's system, which
   // keeps its layout).
