@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -69,13 +70,32 @@ SiteOptimizeResult optimize_site(const Config& base, const ScatterTable& site,
   // The start design: the regular optimum (nlopt evaluates it first).
   const double reg_aep = r.history.front().objective;
   const double gain = 100.0 * (r.best.objective / reg_aep - 1.0);
+  const SiteOptimizeResult::Convergence conv = search_convergence(r.history);
   return SiteOptimizeResult{std::move(problem),
                             std::move(r),
                             std::move(regular),
                             std::move(reg),
                             options.aep,
                             reg_aep,
-                            gain};
+                            gain,
+                            conv};
+}
+
+SiteOptimizeResult::Convergence search_convergence(const std::vector<Evaluation>& history) {
+  SiteOptimizeResult::Convergence c;
+  c.evaluations = history.size();
+  c.at = (8 * c.evaluations + 9) / 10;  // ceil(0.8 n)
+  double best_at = std::numeric_limits<double>::quiet_NaN();
+  double best = best_at;
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    const Evaluation& e = history[i];
+    if (e.feasible && !(e.objective <= best)) best = e.objective;  // NaN best: the first
+    if (i + 1 == c.at) best_at = best;
+  }
+  c.best_at_kwh = best_at;
+  c.last_gain_kwh = best - best_at;
+  c.last_gain_pct = 100.0 * c.last_gain_kwh / best_at;
+  return c;
 }
 
 nlohmann::json site_optimize_json(const SiteOptimizeResult& s, const std::string& ndbc,
@@ -92,6 +112,12 @@ nlohmann::json site_optimize_json(const SiteOptimizeResult& s, const std::string
                                {"mean_electrical_power_w", s.regular.best.objective},
                                {"annual_energy_kwh", s.regular_aep_kwh}};
   j["gain_over_regular_wave_optimum_pct"] = s.gain_pct;
+  const SiteOptimizeResult::Convergence& c = s.convergence;
+  j["convergence"] = {{"evaluations", c.evaluations},
+                      {"at_evaluation", c.at},
+                      {"best_at_kwh", c.best_at_kwh},
+                      {"last_20pct_gain_kwh", c.last_gain_kwh},
+                      {"last_20pct_gain_pct", c.last_gain_pct}};
   return j;
 }
 
@@ -106,6 +132,11 @@ std::string site_optimize_to_text(const SiteOptimizeResult& s) {
       "regular-wave optimum ({}; {:.2f} W in the configured wave): {:.1f} kWh/yr at the site\n"
       "site optimum: {:.1f} kWh/yr, {:+.2f} % over the regular-wave optimum\n",
       d, s.regular.best.objective, s.regular_aep_kwh, s.result.best.objective, s.gain_pct);
+  const SiteOptimizeResult::Convergence& c = s.convergence;
+  text += fmt::format(
+      "convergence: {:.1f} kWh/yr after {} of {} evaluations; the last 20 % added {:.3g} kWh/yr "
+      "({:+.3g} %)\n",
+      c.best_at_kwh, c.at, c.evaluations, c.last_gain_kwh, c.last_gain_pct);
   return text;
 }
 

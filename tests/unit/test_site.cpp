@@ -92,6 +92,31 @@ TEST(Site, ResultIsTheAnnualEnergyOfTheBestDesignStartedFromTheRegularOptimum) {
   const std::string text = site_optimize_to_text(r);
   EXPECT_NE(text.find("wavebuoy optimize | method nlopt"), std::string::npos) << text;
   EXPECT_NE(text.find("% over the regular-wave optimum\n"), std::string::npos) << text;
+  // The search states its own convergence (the gain of the last 20 % of its budget).
+  const SiteOptimizeResult::Convergence want = search_convergence(r.result.history);
+  EXPECT_EQ(r.convergence.evaluations, r.result.history.size());
+  EXPECT_EQ(r.convergence.best_at_kwh, want.best_at_kwh);
+  EXPECT_EQ(j["convergence"]["evaluations"].get<std::size_t>(), r.result.history.size());
+  EXPECT_EQ(j["convergence"]["last_20pct_gain_kwh"].get<double>(), r.convergence.last_gain_kwh);
+  EXPECT_NE(text.find("the last 20 % added"), std::string::npos) << text;
+}
+
+TEST(Site, ConvergenceIsTheGainOfTheLastFifthOfTheEvaluations) {
+  std::vector<Evaluation> h(10);
+  const double objective[10] = {5, 7, 6, 9, 8, 9, 9.5, 9, 10, 12};
+  for (std::size_t i = 0; i < h.size(); ++i) h[i].objective = objective[i];
+  h[9].feasible = false;  // an infeasible design never counts as the best
+  const SiteOptimizeResult::Convergence c = search_convergence(h);
+  EXPECT_EQ(c.evaluations, 10U);
+  EXPECT_EQ(c.at, 8U);
+  EXPECT_EQ(c.best_at_kwh, 9.5);
+  EXPECT_EQ(c.last_gain_kwh, 0.5);
+  EXPECT_DOUBLE_EQ(c.last_gain_pct, 100.0 * 0.5 / 9.5);
+  h.resize(7);  // ceil(0.8 * 7) = 6: the last 20 % is the seventh evaluation
+  const SiteOptimizeResult::Convergence d = search_convergence(h);
+  EXPECT_EQ(d.at, 6U);
+  EXPECT_EQ(d.best_at_kwh, 9.0);
+  EXPECT_EQ(d.last_gain_kwh, 0.5);
 }
 
 TEST(Site, SameResultOnOneAndTwoThreads) {

@@ -62,7 +62,20 @@ struct SiteOptimizeResult {
   // grid point's.)
   double regular_aep_kwh = 0.0;
   double gain_pct = 0.0;  // 100 (result.best.objective / regular_aep_kwh - 1)
+  // The search's own convergence: the best feasible annual energy after the first 80 % of the
+  // evaluations (ceil(0.8 n), n = result.history.size()) and what the last 20 % added to it
+  // (0 when they found nothing better; NaN when no design was feasible by then).
+  struct Convergence {
+    std::size_t evaluations = 0;  // n
+    std::size_t at = 0;           // ceil(0.8 n)
+    double best_at_kwh = 0.0;     // best after `at` evaluations
+    double last_gain_kwh = 0.0;   // result.best.objective - best_at_kwh
+    double last_gain_pct = 0.0;   // 100 last_gain_kwh / best_at_kwh
+  } convergence;
 };
+
+// SiteOptimizeResult::Convergence of a search's history (maximised objective).
+SiteOptimizeResult::Convergence search_convergence(const std::vector<Evaluation>& history);
 
 // Optimizes `parameters` for the configured regular wave (cheap), then for the annual energy at
 // `site` subject to `constraints` (which may name site_outputs()), started from the regular-wave
@@ -75,7 +88,8 @@ SiteOptimizeResult optimize_site(const Config& base, const ScatterTable& site,
 
 // `optimize --objective aep --json`: optimize_to_json of the site search plus "site" {ndbc (as
 // given), period_source, seeds, duration_s}, "regular_wave_optimum" {best, mean_electrical_power_w,
-// annual_energy_kwh} and "gain_over_regular_wave_optimum_pct".
+// annual_energy_kwh}, "gain_over_regular_wave_optimum_pct" and "convergence" {evaluations,
+// at_evaluation, best_at_kwh, last_20pct_gain_kwh, last_20pct_gain_pct}.
 nlohmann::json site_optimize_json(const SiteOptimizeResult& result, const std::string& ndbc,
                                   PeriodSource period);
 // The text report: optimize_to_text of the site search, then the regular-wave optimum and the
