@@ -319,7 +319,9 @@ def optimize(params, config=None, overrides=None, *, objective="mean_power", con
     (default) or ``"dpd"`` gives Te, ``aep_seeds`` (default 1) and ``aep_duration`` (default
     1200 s) are the seeds and seconds per sea state. The search starts from the same parameters
     optimized for the configured regular wave; the dict adds ``site``, ``regular_wave_optimum``
-    (best, mean_electrical_power_w, annual_energy_kwh) and ``gain_over_regular_wave_optimum_pct``.
+    (best, mean_electrical_power_w, annual_energy_kwh), ``gain_over_regular_wave_optimum_pct``
+    and ``convergence`` (the best annual energy after 80 % of the evaluations and the gain of the
+    last 20 %: evaluations, at_evaluation, best_at_kwh, last_20pct_gain_kwh, last_20pct_gain_pct).
     Constraints may also name annual_energy_kwh, aep_mean_power_w, aep_capture_width_ratio.
     """
     cfg = _build(config, overrides, kwargs)
