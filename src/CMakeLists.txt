@@ -14,6 +14,8 @@ add_library(wavebuoy_model
   model/buoy_system_cummins.cpp
   model/radiation.cpp
   model/bench_system.cpp
+  model/chain_system.cpp
+  model/chain_bench.cpp
   sea/spectra.cpp
   sea/ndbc.cpp
   config/schema.cpp
@@ -26,6 +28,7 @@ add_library(wavebuoy_model
   run/inputs.cpp
   run/simulate.cpp
   run/simulate_cummins.cpp
+  run/simulate_chain.cpp
   run/summary.cpp
   run/bench.cpp
   run/batch.cpp

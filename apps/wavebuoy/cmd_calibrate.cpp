@@ -117,14 +117,14 @@ void print_splits(const SplitTable& t) {
                ex[i].mean_power_w ? fmt::format("{:.2f} W", *ex[i].mean_power_w) : "",
                ex[i].mean_rpm ? fmt::format(", {:.2f} RPM", *ex[i].mean_rpm) : " (no RPM)");
   }
-  fmt::print("\n{:<15} {:<8}", "model", "fit on");
+  fmt::print("\n{:<21} {:<8}", "model", "fit on");
   for (std::size_t i = 0; i < ex.size(); ++i)
     fmt::print(" {:>8} {:>8}", fmt::format("E{} P", i + 1), fmt::format("E{} RPM", i + 1));
-  fmt::print("  {:>7} {:>6} {:>7}  {}\n", "G", "eff", "corner", "flags");
+  fmt::print("  {:>7} {:>6} {:>7} {:>7}  {}\n", "G", "eff", "corner", "k_s", "flags");
   for (const SplitResult& r : t.splits) {
     std::string fit;
     for (std::size_t i : r.fitted) fit += (fit.empty() ? "E" : "+E") + std::to_string(i + 1);
-    fmt::print("{:<15} {:<8}", r.model, fit);
+    fmt::print("{:<21} {:<8}", r.model, fit);
     for (std::size_t i = 0; i < ex.size(); ++i) {
       const bool held = std::find(r.held_out.begin(), r.held_out.end(), i) != r.held_out.end();
       const Prediction& p = r.predictions[i];
@@ -141,10 +141,15 @@ void print_splits(const SplitTable& t) {
       for (const auto& x : r.flags) f += (f.empty() ? "" : "; ") + x;
       return f;
     }();
-    fmt::print("  {:>7.1f} {:>6.3f} {:>7}  {}\n", r.G, r.efficiency,
-               std::isfinite(r.corner_rpm) ? fmt::format("{:.0f}", r.corner_rpm) : "inf", flags);
+    fmt::print(
+        "  {:>7.1f} {:>6.3f} {:>7} {:>7}  {}\n", r.G, r.efficiency,
+        std::isfinite(r.corner_rpm) ? fmt::format("{:.0f}", r.corner_rpm) : "inf",
+        r.chain_shaft_stiffness > 0.0 ? fmt::format("{:.3g}", r.chain_shaft_stiffness) : "rigid",
+        flags);
   }
-  fmt::print("{:<15} {}\n", "compliant chain", "not yet (not in this model)");
+  fmt::print(
+      "(k_s = the compliant chain's shaft-side stiffness k_c/G^2 [N m/rad], docs/model.md "
+      "§16, at a damping ratio of 0.1)\n");
 }
 
 // Calibrate on the first experiment (10 cm, I = 0.10), predict the others, report honestly.

@@ -45,6 +45,9 @@ struct Field {
   // not the default: the circuit generator's keys (docs/model.md §15), so that the configuration
   // of a paper run (and a sweep's fingerprint) reads as before they existed.
   bool circuit_only = false;
+  // Likewise the compliant chain's keys (docs/model.md §16): written only when
+  // pto.chain_stiffness > 0 or the value is not the default.
+  bool chain_only = false;
 };
 
 // Whether config_to_toml / config_to_json write the field.

@@ -195,6 +195,18 @@ const std::vector<Field>& fields() {
                         "Damping c of the linear PTO (pto.type = linear): force c z'"));
     v.push_back(WB_REAL(pto, stiffness, "N/m", R::non_negative,
                         "Stiffness k of the linear PTO (pto.type = linear): force k (z - z_eq)"));
+    {
+      // docs/model.md §16: the compliant chain (written only when pto.chain_stiffness > 0).
+      const std::size_t first = v.size();
+      v.push_back(WB_REAL(pto, chain_stiffness, "N/m", R::non_negative,
+                          "Compliant chain (docs/model.md §16): stiffness k_c of the chain between "
+                          "the buoy (or the bench platform) and the sprocket; shaft side k_c/G^2 "
+                          "[N m/rad]; 0 = rigid (the paper's)"));
+      v.push_back(WB_REAL(pto, chain_damping, "N s/m", R::non_negative,
+                          "Compliant chain (docs/model.md §16): damping c_c of the chain's "
+                          "stretch; shaft side c_c/G^2 [N m s/rad]"));
+      for (std::size_t i = first; i < v.size(); ++i) v[i].chain_only = true;
+    }
     v.push_back(WB_REAL(generator, back_torque, "N m s", R::non_negative,
                         "Generator back-torque coefficient C_gen: load torque = C_gen * omega"));
     v.push_back(WB_REAL(generator, start_torque, "N m", R::non_negative,

@@ -338,6 +338,21 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
       }
     }
   }
+  // 9. The compliant chain (docs/model.md §16): a chain to make compliant, and damping only with
+  // a stiffness (a damper alone in series would let the chain stretch without bound).
+  if (c.pto.chain_stiffness > 0.0 && c.pto.type != PtoKind::chain) {
+    fail(where, {"pto.chain_stiffness", "pto.type"},
+         fmt::format("pto.chain_stiffness = {} N/m is a property of the chain, but pto.type = "
+                     "\"{}\" has none (set pto.type = \"chain\")",
+                     format_real(c.pto.chain_stiffness),
+                     c.pto.type == PtoKind::linear ? "linear" : "none"));
+  }
+  if (c.pto.chain_damping > 0.0 && !(c.pto.chain_stiffness > 0.0)) {
+    fail(where, {"pto.chain_damping", "pto.chain_stiffness"},
+         fmt::format("pto.chain_damping = {} N s/m needs a compliant chain (pto.chain_stiffness "
+                     "> 0; 0 is the rigid chain, which has no stretch to damp)",
+                     format_real(c.pto.chain_damping)));
+  }
   if (!std::isnan(c.sim.initial_z) && std::abs(c.sim.initial_z) > 100.0 * c.buoy.radius) {
     fail(where, {"sim.initial_z"},
          fmt::format("sim.initial_z = {} m is more than 100 radii from the still water",

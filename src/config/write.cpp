@@ -48,7 +48,11 @@ std::string constraint_text(const Field& f) {
 namespace config_detail {
 
 bool written(const Config& config, const Field& f) {
-  if (!f.circuit_only || config.generator.model == GeneratorModel::circuit) return true;
+  if (f.chain_only) {
+    if (config.pto.chain_stiffness > 0.0) return true;
+  } else if (!f.circuit_only || config.generator.model == GeneratorModel::circuit) {
+    return true;
+  }
   static const Config defaults;
   return value_json(config, f) != value_json(defaults, f);
 }

@@ -149,7 +149,8 @@ namespace {
 // The batch kernel implements the paper's generator law only (docs/model.md §15).
 bool fixed_step_threshold(const Config& c) {
   return c.sim.scheme == Scheme::rk4 && c.control.policy == LoadPolicy::threshold &&
-         c.generator.model == GeneratorModel::paper;
+         c.generator.model == GeneratorModel::paper &&
+         !(c.pto.chain_stiffness > 0.0);  // docs/model.md §16: the compliant chain's own system
 }
 
 // BuoyParams::has_fast_path() of the configuration's sea, without loading it: a regular wave is

@@ -10,10 +10,12 @@
 #include <limits>
 #include <string_view>
 
+#include "chain_detail.hpp"
 #include "run_window.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/model/bench_system.hpp"
+#include "wavebuoy/model/chain_bench.hpp"
 #include "wavebuoy/model/integrate.hpp"
 #include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/version.hpp"
@@ -162,6 +164,33 @@ Config build_bench_config(const ConfigBuilder& builder) {
   return config;
 }
 
+namespace {
+
+// docs/model.md §7 with §16: the bench with a compliant chain.
+Result run_chain_bench(const Config& config, const BenchOptions& options, double duration,
+                       double ws, double we) {
+  const ChainParams chain{config.pto.chain_stiffness, config.pto.chain_damping};
+  ChainBenchSystem sys(bench_params(config), chain);
+  auto x = sys.initial_state();
+  Result result;
+  const auto obs = detail::run_observed<BenchIdx>(sys, x, config, duration, ws, we,
+                                                  0.01 / config.bench.frequency,
+                                                  options.record_timeseries, result);
+  const auto& a = obs.start();
+  const auto& b = obs.end();
+  const double da = a[cbx::stretch], db = b[cbx::stretch];
+  detail::add_chain_to_summary(result.summary, chain, sys.params().drive.G,
+                               0.5 * chain.stiffness * (db * db - da * da),
+                               b[cbx::e_damp] - a[cbx::e_damp]);
+  check_summary_finite(result.summary, duration, [&] {
+    return fmt::format("omega = {:.6g} rad/s, chain stretch = {:.6g} m, mode = {}",
+                       sys.probe(duration, x).omega, x[cbx::stretch], mode_name(sys.mode()));
+  });
+  return result;
+}
+
+}  // namespace
+
 Result run_bench(const Config& config, const BenchOptions& options) {
   const TensionRecord* rec = options.tension_input;
   validate_bench(config);
@@ -184,6 +213,19 @@ Result run_bench(const Config& config, const BenchOptions& options) {
                       fmt::format("the averaging window [{:g}, {:g}] s is empty (the run ends at "
                                   "{:g} s)",
                                   ws, we, duration));
+  }
+  if (config.pto.chain_stiffness > 0.0) {
+    if (rec != nullptr) {
+      // docs/model.md §16: a recorded tension passes through a massless chain unchanged, so the
+      // compliance has no effect there.
+      throw ConfigError(SourceLocation{"pto.chain_stiffness"}, "pto.chain_stiffness",
+                        fmt::format("pto.chain_stiffness = {:g} N/m with --tension-input: a "
+                                    "measured tension drives the shaft through the chain "
+                                    "unchanged (the sprocket is massless, docs/model.md §16), so "
+                                    "a compliant chain has no effect; leave one of them out",
+                                    config.pto.chain_stiffness));
+    }
+    return run_chain_bench(config, options, duration, ws, we);
   }
   BenchSystem sys(bench_params(config), rec);
   BenchState x = sys.initial_state();
@@ -229,6 +271,7 @@ std::string bench_summary_to_text(const Summary& s, const Config& c) {
                  100.0 * s.coupled_fraction, 100.0 * s.loaded_fraction);
   fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n",
                  s.energy.residual);
+  if (s.chain) detail::append_chain_line(o, s);
   detail::append_run_events(o, s);
   return fmt::to_string(o);
 }

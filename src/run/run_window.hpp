@@ -229,5 +229,7 @@ WindowObserver<System, State> run_observed(
 // figures, and the events with the step counts.
 void append_run_figures(fmt::memory_buffer& out, const Summary& s);
 void append_run_events(fmt::memory_buffer& out, const Summary& s);
+// docs/model.md §16: the compliant chain's line (its constants and energies).
+void append_chain_line(fmt::memory_buffer& out, const Summary& s);
 
 }  // namespace wavebuoy::detail

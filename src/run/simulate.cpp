@@ -88,6 +88,8 @@ RunWindow run_window(const Config& config) {
 
 Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {
   check_buoy_policy(config);
+  if (config.pto.chain_stiffness > 0.0)
+    return simulate_chain_params(config, std::move(params), options);
   if (cummins_active(config)) {
     const CumminsParams cp = cummins_params(config, params.sea);
     return simulate_cummins_params(config, std::move(params), cp, options);

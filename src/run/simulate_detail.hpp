@@ -34,12 +34,15 @@ Result simulate_params(const Config& config, BuoyParams params, const RunOptions
 // 16 states.
 Result simulate_cummins_params(const Config& config, BuoyParams params, const CumminsParams& cp,
                                const RunOptions& options);
+// docs/model.md §16: simulate_params with a compliant chain (pto.chain_stiffness > 0;
+// simulate_chain.cpp). Throws ConfigError for the Cummins dynamics, which it does not combine with.
+Result simulate_chain_params(const Config& config, BuoyParams params, const RunOptions& options);
 
 // The outputs simulate() adds to the window summary: Reynolds number, equilibrium, bounds; then
 // check_summary_finite() with the state x at the end of the run (t = sim.duration).
-template <std::size_t NX>
-void finish_summary(const Config& config, const BasicBuoySystem<NX>& sys,
-                    const typename BasicBuoySystem<NX>::State& x, double peak_speed, Summary& s) {
+template <class System>
+void finish_summary(const Config& config, const System& sys, const typename System::State& x,
+                    double peak_speed, Summary& s) {
   s.peak_reynolds =
       config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
   s.z_equilibrium_m = sys.equilibrium_z();

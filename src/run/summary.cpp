@@ -41,6 +41,15 @@ void append_run_figures(fmt::memory_buffer& o, const Summary& s) {
                  s.mean_rpm, s.peak_rpm);
 }
 
+void append_chain_line(fmt::memory_buffer& o, const Summary& s) {
+  fmt::format_to(std::back_inserter(o),
+                 "  compliant chain (§16)      k_c {:.6g} N/m, c_c {:.6g} N s/m (shaft side "
+                 "{:.4g} N m/rad, {:.4g} N m s/rad); stored {:.4g} J, damped {:.4g} J\n",
+                 s.chain_stiffness_n_per_m, s.chain_damping_n_s_per_m,
+                 s.chain_shaft_stiffness_n_m_per_rad, s.chain_shaft_damping_n_m_s_per_rad,
+                 s.energy.chain_elastic_delta_j, s.energy.chain_damping_j);
+}
+
 void append_run_events(fmt::memory_buffer& o, const Summary& s) {
   auto out = std::back_inserter(o);
   fmt::format_to(out, "\n  events:");
@@ -179,6 +188,14 @@ nlohmann::json run_summary_json(const Summary& s, const Config& config) {
     j["energy_balance"]["electrical_j"] = s.energy.electrical_j;
     j["energy_balance"]["copper_loss_j"] = s.energy.copper_loss_j;
   }
+  if (s.chain) {  // docs/model.md §16
+    j["energy_balance"]["chain_elastic_delta_j"] = s.energy.chain_elastic_delta_j;
+    j["energy_balance"]["chain_damping_j"] = s.energy.chain_damping_j;
+    j["chain"] = {{"stiffness_n_per_m", s.chain_stiffness_n_per_m},
+                  {"damping_n_s_per_m", s.chain_damping_n_s_per_m},
+                  {"shaft_stiffness_n_m_per_rad", s.chain_shaft_stiffness_n_m_per_rad},
+                  {"shaft_damping_n_m_s_per_rad", s.chain_shaft_damping_n_m_s_per_rad}};
+  }
   if (s.cummins) {  // docs/model.md §14
     j["energy_balance"]["hydro_work_j"] = s.energy.hydro_work_j;
     j["energy_balance"]["buoy_kinetic_delta_j"] = s.energy.buoy_kinetic_delta_j;
@@ -222,6 +239,7 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                  100.0 * s.loaded_fraction, 100.0 * s.sliding_fraction);
   fmt::format_to(out, "  energy-balance residual    {:10.2e}   (docs/model.md §6)\n",
                  s.energy.residual);
+  if (s.chain) detail::append_chain_line(o, s);
   fmt::format_to(out, "  static equilibrium         {:10.4f} m above still water\n",
                  s.z_equilibrium_m);
   fmt::format_to(out,

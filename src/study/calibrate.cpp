@@ -70,7 +70,12 @@ constexpr DefaultBounds kDefaultBounds[] = {
     {"pto.friction", 1e-3, 10.0},          {"control.threshold_rpm", 0.0, 400.0},
     {"generator.back_torque", 1e-2, 50.0}, {"generator.start_torque", 1e-2, 50.0},
     {"circuit_efficiency", 0.05, 1.0},     {"circuit_corner_rpm", 10.0, 10000.0},
+    {"chain_shaft_stiffness", 0.5, 500.0},
 };
+
+// docs/model.md §16: the compliant chain's damping ratio held by the pseudo-parameter
+// chain_shaft_stiffness (light damping; three bench measurements cannot identify it as well).
+constexpr double kChainDampingRatio = 0.1;
 
 // docs/model.md §15: a circuit generator given by its rated point, rewritten as its direct keys
 // (the pseudo-parameters of the fit edit those).
@@ -202,7 +207,8 @@ std::vector<FitParameter> parse_fit_list(std::string_view list, std::string_view
     FitParameter p;
     const std::size_t eq = item.find('=');
     p.key = trim(std::string_view(item).substr(0, eq));
-    if (p.key != "transmission" && p.key != "circuit_efficiency" && p.key != "circuit_corner_rpm") {
+    if (p.key != "transmission" && p.key != "circuit_efficiency" && p.key != "circuit_corner_rpm" &&
+        p.key != "chain_shaft_stiffness") {
       const KeySpec* spec = find_key(p.key);
       if (spec == nullptr || spec->kind != KeySpec::Kind::real) {
         throw ConfigError(where, p.key,
@@ -245,6 +251,16 @@ std::vector<FitParameter> parse_fit_list(std::string_view list, std::string_view
 }
 
 void apply_parameter(Config& config, const std::string& key, double value) {
+  if (key == "chain_shaft_stiffness") {
+    // docs/model.md §16: the shaft-side stiffness k_s = k_c / G^2 [N m/rad] at the damping ratio
+    // kChainDampingRatio against the shaft's inertia: c_c / G^2 = 2 zeta sqrt(k_s I). (G as it
+    // is when applied: list transmission first.)
+    const double G = read_parameter(config, "transmission");
+    config.pto.chain_stiffness = value * G * G;
+    config.pto.chain_damping =
+        2.0 * kChainDampingRatio * std::sqrt(value * config.pto.inertia) * G * G;
+    return;
+  }
   if (key == "circuit_efficiency" || key == "circuit_corner_rpm") {
     // docs/model.md §15: the efficiency R_L / (R_w + R_L) or the corner (R_w + R_L)/(p L_w),
     // holding R_L, p, the low-speed torque constant k_e^2 / (R_w + R_L) and the other one.
@@ -276,6 +292,10 @@ void apply_parameter(Config& config, const std::string& key, double value) {
 }
 
 double read_parameter(const Config& config, const std::string& key) {
+  if (key == "chain_shaft_stiffness") {
+    const double G = read_parameter(config, "transmission");
+    return config.pto.chain_stiffness / (G * G);
+  }
   if (key == "circuit_efficiency" || key == "circuit_corner_rpm") {
     require_circuit(config, key);
     const GeneratorCircuit g = generator_circuit(config);
@@ -570,17 +590,23 @@ Validation validate_prototype(const Config& base, std::vector<Experiment> all) {
 
 std::vector<PrototypeModel> prototype_models() {
   std::vector<PrototypeModel> out;
-  for (const GeneratorModel g : {GeneratorModel::paper, GeneratorModel::circuit}) {
-    for (const Rectifier r : {Rectifier::both, Rectifier::single}) {
-      PrototypeModel m;
-      m.generator = g;
-      m.downstroke = r;
-      m.name = fmt::format("{}/{}", g == GeneratorModel::paper ? "paper" : "circuit",
-                           r == Rectifier::both ? "driven" : "free");
-      m.parameters = parse_fit_list(g == GeneratorModel::paper
-                                        ? "transmission,generator.power_constant"
-                                        : "transmission,circuit_efficiency,circuit_corner_rpm");
-      out.push_back(std::move(m));
+  for (const bool chain : {false, true}) {
+    for (const GeneratorModel g : {GeneratorModel::paper, GeneratorModel::circuit}) {
+      for (const Rectifier r : {Rectifier::both, Rectifier::single}) {
+        PrototypeModel m;
+        m.generator = g;
+        m.downstroke = r;
+        m.chain = chain;
+        m.name = fmt::format("{}{}/{}", g == GeneratorModel::paper ? "paper" : "circuit",
+                             chain ? "+chain" : "", r == Rectifier::both ? "driven" : "free");
+        std::string list = g == GeneratorModel::paper
+                               ? "transmission,generator.power_constant"
+                               : "transmission,circuit_efficiency,circuit_corner_rpm";
+        // docs/model.md §16: the compliant chain's shaft-side stiffness (after G, which it uses)
+        if (chain) list += ",chain_shaft_stiffness";
+        m.parameters = parse_fit_list(list);
+        out.push_back(std::move(m));
+      }
     }
   }
   return out;
@@ -589,6 +615,12 @@ std::vector<PrototypeModel> prototype_models() {
 Config model_config(const Config& base, const PrototypeModel& model) {
   Config c = base;
   c.bench.rectifier = model.downstroke;
+  if (model.chain && !(c.pto.chain_stiffness > 0.0)) {
+    apply_parameter(c, "chain_shaft_stiffness", 10.0);  // docs/model.md §16: a start
+  } else if (!model.chain) {
+    c.pto.chain_stiffness = 0.0;
+    c.pto.chain_damping = 0.0;
+  }
   if (model.generator == GeneratorModel::circuit && c.generator.model != GeneratorModel::circuit) {
     // The paper's law at low speed: C_gen = k_e^2 / R, the eq. 10 efficiency = R_L / R.
     GeneratorConfig& g = c.generator;
@@ -625,6 +657,10 @@ std::vector<std::string> plausibility_flags(const SplitResult& r) {
     if (v <= p.lower * (1 + 1e-6) || v >= p.upper * (1 - 1e-6)) {
       f.push_back(fmt::format("{} at a bound", p.key));
     }
+  }
+  if (r.chain_shaft_stiffness > 0.0 &&
+      (r.chain_shaft_stiffness < 1.0 || r.chain_shaft_stiffness > 300.0)) {
+    f.push_back(fmt::format("chain {:.3g} N m/rad outside 1-300", r.chain_shaft_stiffness));
   }
   if (!r.fit.identifiable) f.push_back("not identifiable");
   return f;
@@ -684,6 +720,7 @@ SplitTable validate_splits(const Config& base, std::vector<Experiment> all,
                        (fc.generator.power_constant * fc.generator.back_torque);
         r.corner_rpm = std::numeric_limits<double>::infinity();
       }
+      if (m.chain) r.chain_shaft_stiffness = read_parameter(fc, "chain_shaft_stiffness");
       r.flags = plausibility_flags(r);
 
       nlohmann::json j;
@@ -700,6 +737,12 @@ SplitTable validate_splits(const Config& base, std::vector<Experiment> all,
       j["G_rad_per_m"] = r.G;
       j["generator_efficiency"] = r.efficiency;
       if (std::isfinite(r.corner_rpm)) j["corner_rpm"] = r.corner_rpm;
+      if (m.chain) {  // docs/model.md §16: both sides, and the damping ratio held
+        j["chain_shaft_stiffness_n_m_per_rad"] = r.chain_shaft_stiffness;
+        j["chain_stiffness_n_per_m"] = fc.pto.chain_stiffness;
+        j["chain_damping_n_s_per_m"] = fc.pto.chain_damping;
+        j["chain_damping_ratio"] = kChainDampingRatio;
+      }
       j["cost"] = r.fit.cost;
       j["identifiable"] = r.fit.identifiable;
       nlohmann::json rows = nlohmann::json::array();
@@ -723,10 +766,10 @@ SplitTable validate_splits(const Config& base, std::vector<Experiment> all,
     jm.push_back({{"model", m.name},
                   {"generator", m.generator == GeneratorModel::paper ? "paper" : "circuit"},
                   {"downstroke", m.downstroke == Rectifier::both ? "driven" : "free"},
+                  {"chain", m.chain ? "compliant" : "rigid"},
                   {"splits", js}});
   }
   t.json["models"] = jm;
-  t.json["not_yet"] = nlohmann::json::array({"compliant chain"});
   t.json["budget"] = {{"starts", budget.starts},
                       {"evaluations_per_start", budget.evaluations_per_start}};
   return t;

@@ -86,6 +86,10 @@ struct PtoConfig {
   PtoKind type = PtoKind::chain;
   double damping = 0.0;    // linear PTO c [N s/m]
   double stiffness = 0.0;  // linear PTO k [N/m]
+  // docs/model.md §16: the compliant chain between the buoy (or the bench platform) and the
+  // sprocket, a spring-damper; stiffness 0 = rigid (the paper's model).
+  double chain_stiffness = 0.0;  // k_c [N/m]
+  double chain_damping = 0.0;    // c_c [N s/m]
 };
 
 struct GeneratorConfig {

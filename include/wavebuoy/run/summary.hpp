@@ -49,6 +49,9 @@ struct EnergyBalance {
   double radiated_j = 0.0;            // int F_mem z' dt
   double pto_damper_j = 0.0;          // int c z'^2 dt (linear PTO)
   double pto_spring_delta_j = 0.0;    // change of 1/2 k (z - z_eq)^2 (linear PTO)
+  // docs/model.md §16, compliant chain only (Summary::chain): they enter the balance.
+  double chain_elastic_delta_j = 0.0;  // change of 1/2 k_c delta^2
+  double chain_damping_j = 0.0;        // int c_c delta'^2 dt
 };
 
 struct Summary {
@@ -86,6 +89,11 @@ struct Summary {
   std::array<std::uint64_t, event_kind_count> events{};
   // docs/model.md §15: the generator law (circuit: generator_efficiency = R_L / (R_w + R_L)).
   GeneratorModel generator = GeneratorModel::paper;
+  // docs/model.md §16: a compliant chain (written to JSON only then): its constants on the chain
+  // side and on the generator shaft (k_c / G^2, c_c / G^2), and the peak stretch in the window.
+  bool chain = false;
+  double chain_stiffness_n_per_m = 0.0, chain_damping_n_s_per_m = 0.0;
+  double chain_shaft_stiffness_n_m_per_rad = 0.0, chain_shaft_damping_n_m_s_per_rad = 0.0;
 };
 
 // A scalar output of a run's summary.

@@ -143,12 +143,15 @@ struct PrototypeModel {
   std::string name;  // "paper/both", "circuit/single", ...
   GeneratorModel generator = GeneratorModel::paper;
   Rectifier downstroke = Rectifier::both;
+  bool chain = false;  // docs/model.md §16: a compliant chain (chain_shaft_stiffness fitted)
   std::vector<FitParameter> parameters;
 };
 // paper: transmission and generator.power_constant (today's validate); circuit: transmission,
 // circuit_efficiency and circuit_corner_rpm, with the low-speed torque constant k_e^2/(R_w + R_L)
 // held at the base's generator.back_torque (so the circuit contains the paper's law as
-// corner -> infinity). Each with both downstroke modes.
+// corner -> infinity). Each with both downstroke modes, with the rigid chain and with the compliant
+// chain of docs/model.md §16 (the pseudo-parameter chain_shaft_stiffness, k_c / G^2 in 0.5-500
+// N m/rad, at a damping ratio of 0.1 against the shaft's inertia).
 std::vector<PrototypeModel> prototype_models();
 // The base configuration of a model: the generator law and rectifier set (a paper base becomes a
 // circuit with C_gen = k_e^2/(R_w + R_L), the eq. 10 efficiency as R_L/(R_w + R_L) (at most 1)
@@ -163,7 +166,8 @@ struct SplitResult {
   // Derived from the fit: G [rad/m], the generator efficiency, the circuit's corner [RPM] (inf for
   // paper), its winding resistance [ohm] (paper: 0).
   double G = 0.0, efficiency = 0.0, corner_rpm = 0.0, winding_resistance = 0.0;
-  std::vector<std::string> flags;  // implausible fits and non-identifiability
+  double chain_shaft_stiffness = 0.0;  // docs/model.md §16: k_c / G^2 [N m/rad] (0 = rigid)
+  std::vector<std::string> flags;      // implausible fits and non-identifiability
 };
 struct SplitTable {
   std::vector<Experiment> experiments;
