@@ -270,20 +270,21 @@ TEST(CliCalibrate, ValidateReportsHeldOutErrors) {
   EXPECT_NEAR(j["ratios"]["rpm_increase_measured_pct"].get<double>(), 17.40, 0.005);
 }
 
-// validate --splits (docs/model.md §15) on a reduced budget: 6 splits for each of the 4 models, a
-// row for the compliant chain (not yet), finite held-out errors.
+// validate --splits (docs/model.md §15, §16) on a reduced budget: 6 splits for each of the 8
+// models (rigid and compliant chain), finite held-out errors.
 TEST(CliCalibrate, ValidateSplitsTable) {
   const fs::path d = scratch("validate_splits");
   CliRun r = wavebuoy_cli("validate --splits --starts 1 --max-evals 10", d);
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* part : {"paper/driven", "paper/free", "circuit/driven", "circuit/free",
-                           "compliant chain", "not yet", "E1+E2"}) {
+  for (const char* part :
+       {"paper/driven", "paper/free", "circuit/driven", "circuit/free", "paper+chain/driven",
+        "paper+chain/free", "circuit+chain/driven", "circuit+chain/free", "k_s", "E1+E2"}) {
     EXPECT_TRUE(contains(r.out, part)) << part << "\n" << r.out;
   }
   r = wavebuoy_cli("validate --splits --starts 1 --max-evals 10 --json", d);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["models"].size(), 4u);
+  ASSERT_EQ(j["models"].size(), 8u);
   for (const auto& m : j["models"]) {
     ASSERT_EQ(m["splits"].size(), 6u) << m["model"];
     for (const auto& s : m["splits"]) {

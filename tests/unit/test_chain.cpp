@@ -87,10 +87,13 @@ TEST(Chain, StiffChainConvergesToRigidTable1) {
 // shaft (the platform is prescribed) the errors fall like 1/k_c; undamped, the peak tension keeps
 // the overshoot of each engagement's step response (about 3 % here) however stiff the chain.
 TEST(Chain, StiffChainConvergesToRigidBench) {
-  const std::vector<std::string> light = {"generator.start_torque=0.05", "pto.friction=0.01",
+  const std::vector<std::string> light = {"generator.start_torque=0.05",
+                                          "pto.friction=0.01",
                                           "generator.back_torque=0.5",
-                                          "generator.power_constant=200", "sim.duration=20",
-                                          "sim.average_start=10", "sim.rtol=1e-9",
+                                          "generator.power_constant=200",
+                                          "sim.duration=20",
+                                          "sim.average_start=10",
+                                          "sim.rtol=1e-9",
                                           "sim.atol=1e-11"};
   const Config rigid_c = config(light);
   const Summary rigid = run_bench(rigid_c).summary;
@@ -152,10 +155,10 @@ TEST(Chain, EngageAndReleaseLocatedWhereTheChainForceIsZero) {
   for (double damping : {0.0, 2000.0}) {
     // a light drivetrain and a relay with hysteresis: the shaft runs ahead, the clutch releases
     // and engages again
-    const Config c = config({"sim.duration=20", "wave.frequency=0.3", "wave.amplitude=0.5",
-                             "generator.start_torque=0.05", "pto.friction=0.01",
-                             "control.threshold_rpm=150", "control.hysteresis_rpm=20",
-                             "pto.inertia=0.25", kc(2e5), cc(damping)});
+    const Config c =
+        config({"sim.duration=20", "wave.frequency=0.3", "wave.amplitude=0.5",
+                "generator.start_torque=0.05", "pto.friction=0.01", "control.threshold_rpm=150",
+                "control.hysteresis_rpm=20", "pto.inertia=0.25", kc(2e5), cc(damping)});
     ChainBuoySystem sys(buoy_params(c), ChainParams{2e5, damping});
     auto x = sys.initial_state();
     IntegrationOptions o;

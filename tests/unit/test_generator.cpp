@@ -221,8 +221,8 @@ TEST(BenchDownstroke, FreeDownstrokeOnlySpinsDown) {
 
 TEST(ValidateSplits, SixSplitsPerModelWithFiniteNumbers) {
   const SplitTable t = validate_splits(prototype_config(), paper_experiments(), {1, 12});
-  ASSERT_EQ(t.models.size(), 4u);
-  ASSERT_EQ(t.splits.size(), 4u * 6u);
+  ASSERT_EQ(t.models.size(), 8u);  // paper, circuit x driven, free x rigid, compliant chain
+  ASSERT_EQ(t.splits.size(), 8u * 6u);
   for (const SplitResult& r : t.splits) {
     EXPECT_EQ(r.fitted.size() + r.held_out.size(), 3u);
     ASSERT_EQ(r.predictions.size(), 3u);
@@ -232,6 +232,14 @@ TEST(ValidateSplits, SixSplitsPerModelWithFiniteNumbers) {
     }
     EXPECT_TRUE(std::isfinite(r.G));
     EXPECT_TRUE(std::isfinite(r.efficiency));
+    const bool chain = r.model.find("+chain") != std::string::npos;  // docs/model.md §16
+    if (chain) {
+      EXPECT_GE(r.chain_shaft_stiffness, 0.5) << r.model;
+      EXPECT_LE(r.chain_shaft_stiffness, 500.0) << r.model;
+      EXPECT_GT(r.fit.config.pto.chain_damping, 0.0) << r.model;
+    } else {
+      EXPECT_EQ(r.chain_shaft_stiffness, 0.0) << r.model;
+    }
     if (r.model.rfind("circuit", 0) == 0) {
       EXPECT_TRUE(std::isfinite(r.corner_rpm));
       if (r.fitted.size() == 1) {
@@ -239,9 +247,12 @@ TEST(ValidateSplits, SixSplitsPerModelWithFiniteNumbers) {
       }
     }
   }
-  EXPECT_EQ(t.json["models"].size(), 4u);
+  EXPECT_EQ(t.json["models"].size(), 8u);
   EXPECT_EQ(t.json["models"][0]["splits"].size(), 6u);
-  EXPECT_EQ(t.json["not_yet"][0], "compliant chain");
+  EXPECT_EQ(t.json["models"][0]["chain"], "rigid");
+  EXPECT_EQ(t.json["models"][4]["chain"], "compliant");
+  EXPECT_TRUE(t.json["models"][4]["splits"][0].contains("chain_shaft_stiffness_n_m_per_rad"));
+  EXPECT_FALSE(t.json.contains("not_yet"));
 }
 
 }  // namespace
