@@ -170,7 +170,9 @@ namespace {
 Result run_chain_bench(const Config& config, const BenchOptions& options, double duration,
                        double ws, double we) {
   const ChainParams chain{config.pto.chain_stiffness, config.pto.chain_damping};
-  ChainBenchSystem sys(bench_params(config), chain);
+  const BenchParams params = bench_params(config);
+  detail::check_chain_rk4(config, 1.0 / (params.drive.inertia * params.drive.G * params.drive.G));
+  ChainBenchSystem sys(params, chain);
   auto x = sys.initial_state();
   Result result;
   const auto obs = detail::run_observed<BenchIdx>(sys, x, config, duration, ws, we,

@@ -5,10 +5,31 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "wavebuoy/config/config.hpp"
+#include "wavebuoy/errors.hpp"
 #include "wavebuoy/model/chain_system.hpp"
 #include "wavebuoy/run/summary.hpp"
 
 namespace wavebuoy::detail {
+
+// docs/model.md §16: RK4 is stable only for sim.dt times the chain's fastest rate below 2.8 (its
+// stability limit on the real and the imaginary axis); refused above 2.5 with the dt it needs.
+// `inv_mass` is 1/m + 1/(I G^2) on the buoy, 1/(I G^2) on the bench.
+inline void check_chain_rk4(const Config& config, double inv_mass) {
+  if (config.sim.scheme != Scheme::rk4) return;
+  const double k = config.pto.chain_stiffness, c = config.pto.chain_damping;
+  const double rate = std::max(std::sqrt(k * inv_mass), c > 0.0 ? k / c : 0.0);
+  if (config.sim.dt * rate > 2.5) {
+    throw ConfigError(SourceLocation{"sim.dt"}, "sim.dt",
+                      fmt::format("sim.dt = {:g} s is too long for RK4 with the compliant chain "
+                                  "(pto.chain_stiffness = {:g} N/m, pto.chain_damping = {:g} N "
+                                  "s/m: its fastest rate is {:.4g} 1/s, docs/model.md §16): use "
+                                  "sim.dt <= {:.3g} s or the adaptive scheme",
+                                  config.sim.dt, k, c, rate, 2.5 / rate));
+  }
+}
 
 // The chain's stored energy 1/2 k_c delta^2 changes by `elastic_delta_j` over the window and its
 // damper dissipates `damping_j`: both enter the balance of §6, whose residual is formed again.

@@ -41,6 +41,8 @@ Result detail::simulate_chain_params(const Config& config, BuoyParams params,
                                   config.pto.chain_stiffness, key));
   }
   const ChainParams chain{config.pto.chain_stiffness, config.pto.chain_damping};
+  const Drivetrain& d = params.drive;
+  check_chain_rk4(config, 1.0 / params.m + 1.0 / (d.inertia * d.G * d.G));
   ChainBuoySystem sys(std::move(params), chain);
   auto x = sys.initial_state();
   const RunWindow w = run_window(config);

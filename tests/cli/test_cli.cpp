@@ -121,13 +121,18 @@ TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
   // generator.model = circuit.
   const CliRun rc = wavebuoy_cli("config --set generator.model=circuit --set generator.ke=2", d);
   ASSERT_EQ(rc.code, 0) << rc.err;
+  // Likewise the compliant chain's (docs/model.md §16), written only for pto.chain_stiffness > 0.
+  const CliRun rk = wavebuoy_cli("config --set pto.chain_stiffness=1000", d);
+  ASSERT_EQ(rk.code, 0) << rk.err;
   for (const auto& spec : wavebuoy::config_schema()) {
     const std::string field = spec.key.substr(spec.key.find('.') + 1);
     const bool circuit_key =
         spec.key.rfind("generator.", 0) == 0 && spec.key != "generator.back_torque" &&
         spec.key != "generator.start_torque" && spec.key != "generator.power_constant";
-    EXPECT_EQ(contains(r.out, "\n" + field + " = "), !circuit_key) << spec.key;
-    EXPECT_TRUE(contains(rc.out, "\n" + field + " = ")) << spec.key;
+    const bool chain_key = spec.key == "pto.chain_stiffness" || spec.key == "pto.chain_damping";
+    EXPECT_EQ(contains(r.out, "\n" + field + " = "), !circuit_key && !chain_key) << spec.key;
+    EXPECT_EQ(contains(rc.out, "\n" + field + " = "), !chain_key) << spec.key;
+    EXPECT_EQ(contains(rk.out, "\n" + field + " = "), !circuit_key) << spec.key;
   }
   std::ofstream(d / "start.toml") << r.out;
   const CliRun a = wavebuoy_cli("simulate --json --config start.toml", d);

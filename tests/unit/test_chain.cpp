@@ -239,6 +239,15 @@ TEST(Chain, ConfigValidation) {
   EXPECT_THROW((void)run_bench(config({"pto.chain_stiffness=1000"}), bo), ConfigError);
   EXPECT_THROW(ChainBuoySystem(buoy_params(config()), ChainParams{0.0, 0.0}),
                std::invalid_argument);
+  // RK4 with a step beyond the chain's stability limit is refused, naming sim.dt
+  try {
+    (void)simulate(
+        config({"pto.chain_stiffness=4.8e5", "pto.chain_damping=400", "sim.scheme=rk4"}));
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.dt"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)run_bench(config({"pto.chain_stiffness=1e7", "sim.scheme=rk4"})), ConfigError);
   // a compliant run is not batched (its own system)
   EXPECT_TRUE(batchable(config({"sim.scheme=rk4"})));
   EXPECT_FALSE(batchable(config({"sim.scheme=rk4", "pto.chain_stiffness=1000"})));

@@ -169,6 +169,8 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "pto.type",
                                              "pto.damping",
                                              "pto.stiffness",
+                                             "pto.chain_stiffness",
+                                             "pto.chain_damping",
                                              "generator.back_torque",
                                              "generator.start_torque",
                                              "generator.power_constant",
@@ -836,8 +838,8 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
     keys += values.size();
   }
   // The circuit generator's 10 keys (docs/model.md §15) are written only for generator.model =
-  // circuit (or when set).
-  EXPECT_EQ(keys, config_schema().size() - 10);
+  // circuit (or when set), the compliant chain's 2 (§16) only for pto.chain_stiffness > 0.
+  EXPECT_EQ(keys, config_schema().size() - 12);
   EXPECT_FALSE(j["generator"].contains("model"));
   {
     Config circuit;
@@ -845,6 +847,11 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
     std::size_t all = 0;
     const nlohmann::json jc = config_to_json(circuit);
     for (const auto& [section, values] : jc.items()) all += values.size();
+    EXPECT_EQ(all, config_schema().size() - 2);
+    circuit.pto.chain_stiffness = 1e5;
+    all = 0;
+    const nlohmann::json jk = config_to_json(circuit);
+    for (const auto& [section, values] : jk.items()) all += values.size();
     EXPECT_EQ(all, config_schema().size());
   }
   EXPECT_TRUE(j["pto"]["inertia"].is_number_float());
