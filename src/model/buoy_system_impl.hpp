@@ -155,6 +155,7 @@ auto BasicBuoySystem<NX>::initial_state() -> State {
   x[sx::z] = z_eq_;
   mode_ = Mode::stuck;
   shaft_stopped_ = true;
+  chatter_ = false;
   load_ = p_.relay.next(false, 0.0);
   events_.fill(0);
   loss_ = 0.0;

@@ -80,7 +80,7 @@ class WindowObserver {
       return;
     }
     const auto p = sys_.probe(t, x);
-    tension_.add(t, p.tension, interval_mode_);
+    tension_.add(t, p.tension, tension_mode());
     rpm_.add(t, to_rpm(p.omega), interval_mode_);
     if (speed_index_ != npos) peak_speed_ = std::max(peak_speed_, std::abs(x[speed_index_]));
   }
@@ -104,6 +104,16 @@ class WindowObserver {
   [[nodiscard]] double peak_speed() const { return peak_speed_; }
 
  private:
+  // The curve the tension's points lie on, for its peak's refinement: the mode, but a chattering
+  // fixed-step relay reports the sliding solution's tension (docs/model.md §5.1), so its entry
+  // and exit are jumps like the adaptive scheme's sliding events.
+  [[nodiscard]] Mode tension_mode() const {
+    if constexpr (requires { sys_.chattering(); }) {
+      if (sys_.chattering()) return Mode::sliding;
+    }
+    return interval_mode_;
+  }
+
   const System& sys_;
   double ws_, we_;
   TimeSeries* series_;

@@ -2,6 +2,7 @@
 // every mode, relay, wave and window, in any mix of batchable and other cases.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
@@ -142,6 +143,67 @@ TEST(BatchKernel, Avx2AndBaselineBuildsAgreeBitForBit) {
     bk::rk4_step_baseline(k, s, b, 0.02);
     ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << "trial " << trial;
   }
+}
+
+}  // namespace
+}  // namespace wavebuoy
+
+namespace wavebuoy {
+namespace {
+
+// docs/model.md §5.1 (issue #15): at the paper's joint optimum the fixed-step relay chatters on
+// L = 190 RPM; the peak tension reported is the sliding solution's, and converges to the adaptive
+// scheme's as dt shrinks (a bare load state's tension gave 4649, 4457 and 4376 N at dt = 0.02,
+// 0.005 and 0.001 s over 60 s against 3216 N).
+std::vector<std::string> joint_optimum(const std::string& dt) {
+  return {"pto.inertia=0.18", "pto.gear_ratio=2.2", "control.threshold_rpm=190", "sim.duration=20",
+          "sim.dt=" + dt};
+}
+
+TEST(FixedStepChatter, PeakTensionConvergesToTheAdaptiveOne) {
+  Config adaptive = make(joint_optimum("0.01"));
+  adaptive.sim.scheme = Scheme::adaptive;
+  adaptive.sim.rtol = 1e-9;
+  adaptive.sim.atol = 1e-11;
+  const double ref = simulate(adaptive).summary.peak_tension_n;
+  double last = 0.0;
+  for (const char* dt : {"0.02", "0.005", "0.001"}) {
+    const double err = std::abs(simulate(make(joint_optimum(dt))).summary.peak_tension_n - ref);
+    EXPECT_LT(err, 0.02 * ref) << "dt = " << dt;
+    if (last > 0.0) {
+      EXPECT_LT(err, last) << "dt = " << dt;
+    }
+    last = err;
+  }
+  EXPECT_LT(last, 0.002 * ref);
+}
+
+// The batch reports the same chattering tension, bit for bit, beside cases that do not chatter.
+TEST(FixedStepChatter, BatchMatchesSimulate) {
+  std::vector<Config> cs;
+  for (const char* dt : {"0.02", "0.005"}) {
+    cs.push_back(make(joint_optimum(dt)));
+    std::vector<std::string> o = joint_optimum(dt);
+    o.push_back("control.threshold_rpm=150");
+    cs.push_back(make(o));
+    o.push_back("control.hysteresis_rpm=10");  // a relay with hysteresis never chatters
+    cs.push_back(make(o));
+  }
+  expect_same(cs);
+  // The chattering lane (L = 190 RPM, dt = 0.005 s) reports the sliding solution's tension.
+  Config adaptive = cs[3];
+  adaptive.sim.scheme = Scheme::adaptive;
+  const double ref = simulate(adaptive).summary.peak_tension_n;
+  EXPECT_NEAR(simulate_summaries(cs)[3].peak_tension_n, ref, 0.01 * ref);
+}
+
+// Runs whose relay never chatters keep their peak tension bit for bit (the values of the build
+// before the chatter rule, d95afc6): Table 1 (L = 0) and a relay with hysteresis.
+TEST(FixedStepChatter, RunsThatDoNotChatterKeepTheirPeakTension) {
+  EXPECT_EQ(simulate(make({})).summary.peak_tension_n, 2736.998149163729);
+  EXPECT_EQ(simulate(make({"control.threshold_rpm=150", "control.hysteresis_rpm=10"}))
+                .summary.peak_tension_n,
+            2711.7952799864697);
 }
 
 }  // namespace

@@ -124,6 +124,10 @@ class BasicBuoySystem : public DiscreteState {
   // coupled mode and the free steps that change nothing but the relay; the rest, out of line, in
   // switch_after_fixed_step).
   void after_fixed_step(double t, State& x);
+  // docs/model.md §5.1: whether the fixed-step scheme's relay chatters on a bare threshold while
+  // coupled (the state the adaptive scheme slides in); the probe then reports the sliding
+  // solution's tension. Always false in the adaptive scheme.
+  [[nodiscard]] bool chattering() const { return chatter_; }
   // Optional hook of the fixed-step integrator, called before each step from t of size h: the
   // wave at the RK4 stage times t, t + h/2, t + h from one sine/cosine per component (§2).
   void prepare_fixed_step(double t, double h) const;
@@ -276,6 +280,17 @@ class BasicBuoySystem : public DiscreteState {
   // The runaway bound on |z| (check): relative to the body and the wave, set by the constructor
   // (last, so that no member of the hot path moves).
   double z_bound_ = 1e3;
+  // docs/model.md §5.1: the fixed-step scheme's relay chatters (see chattering()).
+  bool chatter_ = false;
+  // docs/model.md §5.1: after a coupled fixed step in which the relay switched (or while it
+  // chatters), whether it chatters: a bare threshold and 0 < c* < 1, the condition of §4.4 under
+  // which the adaptive scheme slides.
+  void update_chatter(double t, const State& x) {
+    chatter_ = relay_active() && !p_.relay.has_hysteresis() && [&] {
+      const double cs = sliding_fraction(t, x);
+      return cs > 0.0 && cs < 1.0;
+    }();
+  }
 
   // docs/model.md §14, Cummins systems only (after every member of the paper's system, which
   // keeps its layout).
@@ -434,6 +449,10 @@ inline Probe BasicBuoySystem<NX>::probe(double t, const State& x) const {
       break;
     case Mode::coupled: {
       p.omega = d.G * x[sx::v];
+      if (chatter_) [[unlikely]] {  // docs/model.md §5.1: the sliding solution's T0 + G tau
+        p.tension = p_.T0 + d.G * shaft_torque(d, omega_L_, sliding_fraction(t, x), true);
+        break;
+      }
       const double F = total_force(t, x);
       p.tension = p_.T0 + clutch_force(d, buoy_mass(), inv_coupled_mass_, F,
                                        shaft_torque(d, p.omega, p.load, true));
@@ -463,6 +482,7 @@ inline void BasicBuoySystem<NX>::after_fixed_step(double t, State& x) {
       const double v = x[sx::v];
       x[sx::w] = d.G * v;
       if (v <= 0.0) {  // the buoy came to rest: the static-friction rule, out of line
+        chatter_ = false;
         switch_after_fixed_step(t, x);
         return;
       }
@@ -472,9 +492,15 @@ inline void BasicBuoySystem<NX>::after_fixed_step(double t, State& x) {
       if (clutch_force(d, buoy_mass(), inv_coupled_mass_, F, tau) <= 0.0) {
         mode_ = Mode::free;
         shaft_stopped_ = false;
+        chatter_ = false;
         count(EventKind::release);
+        relay_after_fixed_step(x);
+        return;
       }
+      const bool was_on = load_;
       relay_after_fixed_step(x);
+      if (chatter_ || load_ != was_on) [[unlikely]]
+        update_chatter(t, x);
       return;
     }
     default:
