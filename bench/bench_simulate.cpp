@@ -135,6 +135,24 @@ void BM_Table1_RK4_OneByOne4(benchmark::State& state) {
 BENCHMARK(BM_Table1_RK4_Batch4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table1_RK4_OneByOne4)->Unit(benchmark::kMicrosecond);
 
+// Eight Table 1 designs (I 0.1 ... 0.8) per iteration through the batch: one group of eight lanes
+// where the CPU has AVX-512, two of four otherwise (WAVEBUOY_SIMD forces a kernel, README); per
+// run = time / 8.
+void BM_Table1_RK4_Batch8(benchmark::State& state) {
+  std::vector<wavebuoy::Config> cs;
+  for (double inertia : {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}) {
+    cs.push_back(table1(wavebuoy::Scheme::rk4));
+    cs.back().pto.inertia = inertia;
+  }
+  for (auto _ : state) {
+    const std::vector<wavebuoy::Summary> s = wavebuoy::simulate_summaries(cs);
+    benchmark::DoNotOptimize(s[0].mean_electrical_power_w);
+  }
+  state.counters["runs_per_s"] = benchmark::Counter(8.0 * static_cast<double>(state.iterations()),
+                                                    benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Table1_RK4_Batch8)->Unit(benchmark::kMicrosecond);
+
 // Issue 5: a 20-minute irregular sea state (JONSWAP Hm0 = 2 m, Te = 7 s, 200 equal-energy
 // components), the paper's RK4 at dt = 0.02 s on one core; target <= 1 s per run.
 void BM_Irregular200_RK4(benchmark::State& state) {

@@ -31,6 +31,7 @@ add_library(wavebuoy_model
   run/batch.cpp
   run/batch_kernel_baseline.cpp
   run/batch_kernel_avx2.cpp
+  run/batch_kernel_avx512.cpp
   io/io.cpp
   bem/database.cpp
   bem/read_h5.cpp
@@ -93,10 +94,14 @@ install(TARGETS wavebuoy_model wavebuoy_design wavebuoy_core EXPORT wavebuoyTarg
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The batch kernel is compiled twice and chosen at run time (batch_kernel.hpp): AVX2 where the
-# CPU has it. -mavx2 without -mfma: no contraction, the same results as the baseline build.
+# The batch kernel is compiled three times and chosen at run time (batch_kernel.hpp): AVX-512
+# (8 lanes) or AVX2 (4 lanes) where the CPU has it. No FMA (-mno-fma, -ffp-contract=off): no
+# contraction, the same results as the baseline build.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set_source_files_properties(run/batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  set_source_files_properties(run/batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx2;-mno-fma;-ffp-contract=off")
+  set_source_files_properties(run/batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma;-ffp-contract=off")
 endif()
 # docs/model.md §14: the Cummins runs instantiate the integrators four times in one translation
 # unit; a larger inlining budget there keeps the right-hand side and the forces inlined into the

@@ -1,8 +1,8 @@
-// docs/model.md §5 (the paper's RK4) for four runs at once, across SIMD lanes. The lanes do exactly
-// the floating-point operations of BuoySystem's fast path (buoy_system.hpp: net_force, operator())
-// and of Boost.Odeint's runge_kutta4_classic, in the same order, so every lane's result is
-// bit-for-bit the one simulate() gives; each run keeps its own discrete state, switching rules and
-// observer.
+// docs/model.md §5.3 (the paper's RK4) for four or eight runs at once, across SIMD lanes. The lanes
+// do exactly the floating-point operations of BuoySystem's fast path (buoy_system.hpp: net_force,
+// operator()) and of Boost.Odeint's runge_kutta4_classic, in the same order, so every lane's result
+// is bit-for-bit the one simulate() gives; each run keeps its own discrete state, switching rules
+// and observer.
 #include "wavebuoy/run/batch.hpp"
 
 #include <algorithm>
@@ -22,11 +22,19 @@
 
 namespace wavebuoy {
 
-// BuoySystem's constants and discrete state for the kernel (batch_kernel.hpp), read as its friend.
+// BuoySystem's constants and discrete state for the kernel (batch_kernel.hpp), read as its friend
+// (Of<lanes>, a member, shares the friendship).
 class BuoyLanes {
  public:
-  static constexpr std::size_t lanes = batch_kernel::lanes;
-  explicit BuoyLanes(const std::array<BuoySystem*, lanes>& sys) : sys_(sys) {
+  template <std::size_t lanes>
+  class Of;
+};
+
+template <std::size_t lanes>
+class BuoyLanes::Of {
+ public:
+  using StepFn = batch_kernel::StepFnT<lanes>;
+  Of(const std::array<BuoySystem*, lanes>& sys, StepFn kernel) : sys_(sys), step_(kernel) {
     for (std::size_t l = 0; l < lanes; ++l) {
       const BuoySystem& s = *sys[l];
       const Drivetrain& d = s.p_.drive;
@@ -54,7 +62,7 @@ class BuoyLanes {
   // One step of every lane from t: the wave at the stage times, the discrete state, the start
   // force (BuoySystem::net_force, usually its cached value from the switching rules), the kernel.
   void step(double t, double h, double (&x)[batch_kernel::state_size][lanes]) {
-    batch_kernel::StepState st;
+    batch_kernel::StepStateT<lanes> st;
     for (std::size_t l = 0; l < lanes; ++l) {
       BuoySystem& s = *sys_[l];
       s.prepare_fixed_step(t, h);
@@ -73,8 +81,8 @@ class BuoyLanes {
 
  private:
   std::array<BuoySystem*, lanes> sys_;
-  batch_kernel::Constants k_{};
-  batch_kernel::StepFn step_ = batch_kernel::best_step();
+  batch_kernel::ConstantsT<lanes> k_{};
+  StepFn step_;
 };
 
 namespace {
@@ -107,13 +115,13 @@ struct Lane {
   Lane& operator=(const Lane&) = delete;
 };
 
-constexpr std::size_t lanes = BuoyLanes::lanes;
-
-// Four runs of the same step grid through integrate_fixed_rk4's loop, the RK4 steps on lanes.
-void integrate_lanes(const std::array<Lane*, lanes>& ls) {
+// Four or eight runs of the same step grid through integrate_fixed_rk4's loop, the RK4 steps on
+// lanes.
+template <std::size_t lanes>
+void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<lanes> step) {
   std::array<BuoySystem*, lanes> sys{};
   for (std::size_t l = 0; l < lanes; ++l) sys[l] = &ls[l]->sys;
-  BuoyLanes lanes_of(sys);
+  BuoyLanes::Of<lanes> lanes_of(sys, step);
   const detail::FixedGrid grid(ls[0]->opt);  // the lanes share t0, t1 and dt
   std::array<std::optional<detail::MarkCursor>, lanes> marks;
   std::array<IntegrationStats, lanes> stats{};
@@ -161,6 +169,47 @@ bool fast_path(const Config& c) {
 
 }  // namespace
 
+namespace {
+
+// The batchable cases (order, grouped by step grid) in groups of `lanes`, the last one of each grid
+// maybe partly empty.
+template <std::size_t lanes>
+void run_groups(std::span<const Config> configs, const std::vector<std::size_t>& order,
+                const std::vector<std::optional<BuoyParams>>& params,
+                batch_kernel::StepFnT<lanes> step, std::vector<Summary>& out) {
+  auto grid_key = [&](std::size_t i) {
+    return std::pair{configs[i].sim.duration, configs[i].sim.dt};
+  };
+  std::size_t k = 0;
+  while (k < order.size()) {
+    std::size_t end = k + 1;
+    while (end < order.size() && end - k < lanes && grid_key(order[end]) == grid_key(order[k])) {
+      ++end;
+    }
+    // Empty lanes repeat the group's first case; their results are dropped.
+    std::array<std::unique_ptr<Lane>, lanes> owned;
+    std::array<Lane*, lanes> ls{};
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const std::size_t i = order[k + l < end ? k + l : k];
+      owned[l] = std::make_unique<Lane>(configs[i], *params[i]);
+      ls[l] = owned[l].get();
+    }
+    integrate_lanes<lanes>(ls, step);
+    for (std::size_t l = 0; k + l < end; ++l) {
+      const Lane& lane = *ls[l];
+      Summary& s = out[order[k + l]];
+      detail::fill_window_summary<detail::BuoyIdx>(s, lane.obs, lane.sys.params().drive,
+                                                   *lane.config, lane.window.start, lane.window.end,
+                                                   lane.stats);
+      s.events = lane.sys.event_counts();
+      detail::finish_summary(*lane.config, lane.sys, lane.x, lane.obs.peak_speed(), s);
+    }
+    k = end;
+  }
+}
+
+}  // namespace
+
 bool batchable(const Config& c) {
   return fixed_step_threshold(c) && fast_path(c) && !cummins_active(c);  // §14: scalar path
 }
@@ -194,31 +243,17 @@ std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCach
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return grid_key(a) < grid_key(b); });
-  std::size_t k = 0;
-  while (k < order.size()) {
-    std::size_t end = k + 1;
-    while (end < order.size() && end - k < lanes && grid_key(order[end]) == grid_key(order[k])) {
-      ++end;
-    }
-    // Empty lanes repeat the group's first case; their results are dropped.
-    std::array<std::unique_ptr<Lane>, lanes> owned;
-    std::array<Lane*, lanes> ls{};
-    for (std::size_t l = 0; l < lanes; ++l) {
-      const std::size_t i = order[k + l < end ? k + l : k];
-      owned[l] = std::make_unique<Lane>(configs[i], *params[i]);
-      ls[l] = owned[l].get();
-    }
-    integrate_lanes(ls);
-    for (std::size_t l = 0; k + l < end; ++l) {
-      const Lane& lane = *ls[l];
-      Summary& s = out[order[k + l]];
-      detail::fill_window_summary<detail::BuoyIdx>(s, lane.obs, lane.sys.params().drive,
-                                                   *lane.config, lane.window.start, lane.window.end,
-                                                   lane.stats);
-      s.events = lane.sys.event_counts();
-      detail::finish_summary(*lane.config, lane.sys, lane.x, lane.obs.peak_speed(), s);
-    }
-    k = end;
+  switch (const batch_kernel::Variant v = batch_kernel::active_variant()) {
+    case batch_kernel::Variant::avx512:
+      run_groups<8>(configs, order, params, batch_kernel::rk4_step_avx512, out);
+      break;
+    case batch_kernel::Variant::avx2:
+    case batch_kernel::Variant::baseline:
+      run_groups<4>(configs, order, params,
+                    v == batch_kernel::Variant::avx2 ? batch_kernel::rk4_step_avx2
+                                                     : batch_kernel::rk4_step_baseline,
+                    out);
+      break;
   }
   return out;
 }

@@ -1,19 +1,21 @@
-// The vector kernel of the batch of fixed-step runs (batch.cpp): one RK4 step of four lanes of
-// BuoySystem's fast path. Plain data in and out, so that it can be compiled twice, for AVX2 and
-// for the baseline x86-64, and chosen at run time (the two give identical results: neither may
-// contract a * b + c into an FMA).
+// The vector kernel of the batch of fixed-step runs (batch.cpp): one RK4 step of a few lanes of
+// BuoySystem's fast path. Plain data in and out, so that it can be compiled three times, for
+// AVX-512 (8 lanes), AVX2 (4 lanes) and the baseline x86-64 (4 lanes), and chosen at run time (all
+// give identical results: none may contract a * b + c into an FMA).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 namespace wavebuoy::batch_kernel {
 
-inline constexpr std::size_t lanes = 4;
+inline constexpr std::size_t max_lanes = 8;
 inline constexpr std::size_t state_size = 9;  // sx::count
 
 // Per-lane constants of BuoySystem (docs/model.md §1, §3, §4).
-struct Constants {
+template <std::size_t lanes>
+struct ConstantsT {
   double R[lanes], sphere[lanes], pi_rr[lanes], rho_g[lanes], weight[lanes], fk_scale[lanes],
       drag_scale[lanes], inv_m[lanes], inv_inertia[lanes], inv_coupled_mass[lanes], k[lanes],
       T0[lanes], G[lanes], inertia[lanes], friction[lanes], back[lanes], start[lanes];
@@ -22,7 +24,8 @@ struct Constants {
 
 // The lanes' discrete state during the step (docs/model.md §4) and the wave at the stage times. The
 // fixed-step scheme has no sliding mode (its relay chatters instead; BuoySystem::after_fixed_step).
-struct StepState {
+template <std::size_t lanes>
+struct StepStateT {
   std::int64_t stuck[lanes], free[lanes], coupled[lanes], spinning[lanes];
   double c[lanes];             // load fraction
   double stage_eta[3][lanes];  // eta at t, t + h/2, t + h
@@ -30,13 +33,32 @@ struct StepState {
 };
 
 // x[j][l]: component j (sx order) of lane l, advanced by one RK4 step of size dt.
-using StepFn = void (*)(const Constants&, const StepState&, double (&x)[state_size][lanes],
-                        double dt);
-void rk4_step_avx2(const Constants& k, const StepState& s, double (&x)[state_size][lanes],
+template <std::size_t lanes>
+using StepFnT = void (*)(const ConstantsT<lanes>&, const StepStateT<lanes>&,
+                         double (&x)[state_size][lanes], double dt);
+void rk4_step_avx512(const ConstantsT<8>& k, const StepStateT<8>& s, double (&x)[state_size][8],
+                     double dt);
+void rk4_step_avx2(const ConstantsT<4>& k, const StepStateT<4>& s, double (&x)[state_size][4],
                    double dt);
-void rk4_step_baseline(const Constants& k, const StepState& s, double (&x)[state_size][lanes],
+void rk4_step_baseline(const ConstantsT<4>& k, const StepStateT<4>& s, double (&x)[state_size][4],
                        double dt);
-// The fastest one this CPU runs.
-StepFn best_step();
+
+// The compilations of the kernel, and the lane count of each.
+enum class Variant { baseline, avx2, avx512 };
+constexpr std::size_t lane_count(Variant v) {
+  return v == Variant::avx512 ? 8 : 4;
+}
+const char* name(Variant v);
+// Whether this CPU runs the variant.
+bool supported(Variant v);
+// The fastest variant this CPU runs.
+Variant best_variant();
+// The variant the batch uses: the one forced by force_variant(), else the environment's
+// WAVEBUOY_SIMD (baseline, avx2 or avx512; std::runtime_error if unknown or not supported by this
+// CPU), else best_variant().
+Variant active_variant();
+// Tests and benchmarks: force a variant (std::runtime_error if not supported), or std::nullopt to
+// go back to the default.
+void force_variant(std::optional<Variant> v);
 
 }  // namespace wavebuoy::batch_kernel

@@ -1,6 +1,7 @@
-// The body of the batch kernel (batch_kernel.hpp), included by batch_kernel_avx2.cpp and
-// batch_kernel_baseline.cpp with WAVEBUOY_KERNEL_NAME set to the function's name. Everything
-// here has internal linkage, so the two compilations never mix.
+// The body of the batch kernel (batch_kernel.hpp), included by batch_kernel_avx512.cpp,
+// batch_kernel_avx2.cpp and batch_kernel_baseline.cpp with WAVEBUOY_KERNEL_NAME set to the
+// function's name and WAVEBUOY_KERNEL_LANES to its lane count. Everything here has internal
+// linkage, so the compilations never mix.
 //
 // It does, lane by lane, exactly the floating-point operations of BuoySystem's fast path
 // (buoy_system.hpp: net_force with hydro::submerged_volume, fk_antiderivative, psi_chi,
@@ -19,6 +20,10 @@
 namespace wavebuoy::batch_kernel {
 
 namespace {
+
+constexpr std::size_t lanes = WAVEBUOY_KERNEL_LANES;
+using Constants = ConstantsT<lanes>;
+using StepState = StepStateT<lanes>;
 
 using V = double __attribute__((vector_size(lanes * sizeof(double))));
 using M = std::int64_t __attribute__((vector_size(lanes * sizeof(double))));

@@ -1,16 +1,84 @@
-// The batch kernel for the baseline x86-64 (SSE2), and the choice between the two at run time.
+// The batch kernel for the baseline x86-64 (SSE2), four lanes, and the choice between the
+// compilations at run time.
 #define WAVEBUOY_KERNEL_NAME rk4_step_baseline
+#define WAVEBUOY_KERNEL_LANES 4
 #include "batch_kernel.inc"
+
+#include <atomic>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 namespace wavebuoy::batch_kernel {
 
-StepFn best_step() {
+namespace {
+
+std::atomic<int> forced{-1};  // a Variant, or -1
+
+Variant from_environment() {
+  const char* e = std::getenv("WAVEBUOY_SIMD");
+  if (e == nullptr || *e == '\0') return best_variant();
+  const std::string s(e);
+  for (Variant v : {Variant::baseline, Variant::avx2, Variant::avx512}) {
+    if (s != name(v)) continue;
+    if (!supported(v)) {
+      throw std::runtime_error("WAVEBUOY_SIMD=" + s + ": this CPU does not run that variant");
+    }
+    return v;
+  }
+  throw std::runtime_error("WAVEBUOY_SIMD=" + s + ": expected baseline, avx2 or avx512");
+}
+
+}  // namespace
+
+const char* name(Variant v) {
+  switch (v) {
+    case Variant::avx512:
+      return "avx512";
+    case Variant::avx2:
+      return "avx2";
+    case Variant::baseline:
+      break;
+  }
+  return "baseline";
+}
+
+bool supported(Variant v) {
 #if defined(__x86_64__) || defined(__i386__)
-  static const StepFn best = __builtin_cpu_supports("avx2") ? rk4_step_avx2 : rk4_step_baseline;
-  return best;
+  switch (v) {
+    case Variant::avx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512vl");
+    case Variant::avx2:
+      return __builtin_cpu_supports("avx2");
+    case Variant::baseline:
+      break;
+  }
+  return true;
 #else
-  return rk4_step_baseline;
+  return v == Variant::baseline;
 #endif
+}
+
+Variant best_variant() {
+  static const Variant best = supported(Variant::avx512) ? Variant::avx512
+                              : supported(Variant::avx2) ? Variant::avx2
+                                                         : Variant::baseline;
+  return best;
+}
+
+Variant active_variant() {
+  const int f = forced.load(std::memory_order_relaxed);
+  if (f >= 0) return static_cast<Variant>(f);
+  static const Variant env = from_environment();
+  return env;
+}
+
+void force_variant(std::optional<Variant> v) {
+  if (v && !supported(*v)) {
+    throw std::runtime_error(std::string("batch kernel: this CPU does not run ") + name(*v));
+  }
+  forced.store(v ? static_cast<int>(*v) : -1, std::memory_order_relaxed);
 }
 
 }  // namespace wavebuoy::batch_kernel

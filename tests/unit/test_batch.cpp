@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,12 +28,36 @@ std::string fingerprint(const Summary& s, const Config& c) {
   return summary_to_json(s, c).dump();
 }
 
+// The kernel variants this CPU runs (batch_kernel.hpp).
+std::vector<batch_kernel::Variant> variants() {
+  std::vector<batch_kernel::Variant> out;
+  for (auto v : {batch_kernel::Variant::baseline, batch_kernel::Variant::avx2,
+                 batch_kernel::Variant::avx512}) {
+    if (batch_kernel::supported(v)) out.push_back(v);
+  }
+  return out;
+}
+
+// Forces a kernel variant for the scope.
+struct ForceVariant {
+  explicit ForceVariant(batch_kernel::Variant v) { batch_kernel::force_variant(v); }
+  ~ForceVariant() { batch_kernel::force_variant(std::nullopt); }
+  ForceVariant(const ForceVariant&) = delete;
+  ForceVariant& operator=(const ForceVariant&) = delete;
+};
+
+// The batch with every kernel variant this CPU runs against simulate().
 void expect_same(const std::vector<Config>& cs) {
-  const std::vector<Summary> batch = simulate_summaries(cs);
-  ASSERT_EQ(batch.size(), cs.size());
-  for (std::size_t i = 0; i < cs.size(); ++i) {
-    const Summary one = simulate(cs[i]).summary;
-    EXPECT_EQ(fingerprint(batch[i], cs[i]), fingerprint(one, cs[i])) << "case " << i;
+  std::vector<std::string> one;
+  for (const Config& c : cs) one.push_back(fingerprint(simulate(c).summary, c));
+  for (batch_kernel::Variant v : variants()) {
+    const ForceVariant force(v);
+    const std::vector<Summary> batch = simulate_summaries(cs);
+    ASSERT_EQ(batch.size(), cs.size());
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      EXPECT_EQ(fingerprint(batch[i], cs[i]), one[i])
+          << "case " << i << ", kernel " << batch_kernel::name(v);
+    }
   }
 }
 
@@ -53,7 +79,45 @@ TEST(Batch, Table1AndThePapersGridCornersMatchSimulate) {
       }
     }
   }
-  expect_same(cs);  // 36 cases: nine full batches
+  expect_same(cs);  // 36 cases: nine full batches of four, four and a half of eight
+}
+
+// Every group size from 1 to 9, of mixed designs: full, partly empty and single-case groups of
+// four and eight lanes.
+TEST(Batch, EveryGroupSizeMatchesSimulate) {
+  for (std::size_t n = 1; n <= 9; ++n) {
+    std::vector<Config> cs;
+    for (std::size_t i = 0; i < n; ++i) {
+      cs.push_back(make({"pto.inertia=" + std::to_string(0.05 + 0.05 * static_cast<double>(i)),
+                         "pto.gear_ratio=" + std::to_string(1.0 + 0.4 * static_cast<double>(i)),
+                         "control.threshold_rpm=" + std::to_string(i % 3 == 0 ? 0.0 : 150.0),
+                         "hydro.froude_krylov=" + std::string(i % 4 == 3 ? "false" : "true"),
+                         "wave.amplitude=" + std::to_string(0.3 + 0.1 * static_cast<double>(i)),
+                         "sim.duration=8"}));
+    }
+    SCOPED_TRACE(n);
+    expect_same(cs);
+  }
+}
+
+TEST(BatchKernel, VariantsAndTheirLanes) {
+  namespace bk = batch_kernel;
+  EXPECT_TRUE(bk::supported(bk::Variant::baseline));
+  EXPECT_TRUE(bk::supported(bk::best_variant()));
+  EXPECT_EQ(bk::lane_count(bk::Variant::avx512), 8u);
+  EXPECT_EQ(bk::lane_count(bk::Variant::avx2), 4u);
+  EXPECT_EQ(bk::lane_count(bk::Variant::baseline), 4u);
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl")) {
+    EXPECT_EQ(bk::best_variant(), bk::Variant::avx512);
+  } else {
+    EXPECT_THROW(bk::force_variant(bk::Variant::avx512), std::runtime_error);
+  }
+  {
+    const ForceVariant force(bk::Variant::baseline);
+    EXPECT_EQ(bk::active_variant(), bk::Variant::baseline);
+  }
+  EXPECT_STREQ(bk::name(bk::Variant::avx512), "avx512");
 }
 
 TEST(Batch, RandomDesignsWavesAndWindowsMatchSimulate) {
@@ -62,7 +126,7 @@ TEST(Batch, RandomDesignsWavesAndWindowsMatchSimulate) {
     return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
   };
   std::vector<Config> cs;
-  for (int i = 0; i < 23; ++i) {  // not a multiple of four: a partly empty batch
+  for (int i = 0; i < 23; ++i) {  // not a multiple of four or eight: a partly empty batch
     std::vector<std::string> o = {
         "pto.inertia=" + std::to_string(u(0.05, 0.5)),
         "pto.gear_ratio=" + std::to_string(u(0.5, 5.0)),
@@ -92,56 +156,105 @@ TEST(Batch, RandomDesignsWavesAndWindowsMatchSimulate) {
 namespace wavebuoy {
 namespace {
 
-// Both compilations of the kernel (AVX2 and baseline) give the same bits, for random lanes in
-// every mode of the fixed-step scheme (the machine picks one at run time; the other must not
-// differ).
-TEST(BatchKernel, Avx2AndBaselineBuildsAgreeBitForBit) {
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU";
+// Random lanes in every mode of the fixed-step scheme.
+template <std::size_t lanes>
+struct KernelCase {
+  batch_kernel::ConstantsT<lanes> k{};
+  batch_kernel::StepStateT<lanes> s{};
+  double x[batch_kernel::state_size][lanes];
+};
+
+template <std::size_t lanes>
+KernelCase<lanes> random_kernel_case(std::mt19937_64& rng) {
   namespace bk = batch_kernel;
-  std::mt19937_64 rng(7);
   auto u = [&](double lo, double hi) {
     return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
   };
+  KernelCase<lanes> c;
+  auto& k = c.k;
+  auto& s = c.s;
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const double R = u(0.2, 1.0);
+    k.R[l] = R;
+    k.sphere[l] = 4.0 / 3.0 * 3.141592653589793 * R * R * R;
+    k.pi_rr[l] = 3.141592653589793 * R * R;
+    k.rho_g[l] = u(9000, 10100);
+    k.weight[l] = u(500, 3000);
+    k.fk_scale[l] = -u(5e4, 7e4);
+    k.drag_scale[l] = u(0, 500);
+    k.inv_m[l] = 1.0 / u(50, 400);
+    k.inv_inertia[l] = 1.0 / u(0.05, 0.5);
+    k.k[l] = u(0.01, 1.5);  // beyond |k u| = 1/4: the exact psi/chi
+    k.T0[l] = u(0, 200);
+    k.inv_coupled_mass[l] = 1.0 / u(50, 4000);
+    k.G[l] = u(5, 100);
+    k.inertia[l] = u(0.05, 0.5);
+    k.friction[l] = u(0, 1);
+    k.back[l] = u(1, 10);
+    k.start[l] = u(0, 10);
+    k.fk_on[l] = rng() % 4 ? -1 : 0;
+    const int mode = static_cast<int>(rng() % 3);  // the fixed-step scheme has no sliding
+    s.stuck[l] = mode == 0 ? -1 : 0;
+    s.free[l] = mode == 1 ? -1 : 0;
+    s.coupled[l] = mode == 2 ? -1 : 0;
+    s.spinning[l] = mode == 1 && rng() % 2 ? -1 : 0;
+    s.c[l] = rng() % 2 ? 1.0 : 0.0;
+    for (auto& e : s.stage_eta) e[l] = u(-1.2, 1.2);
+    s.start_force[l] = u(-3000, 3000);
+    for (std::size_t j = 0; j < bk::state_size; ++j) c.x[j][l] = u(-1.0, 1.0);
+  }
+  return c;
+}
+
+// The compilations of the kernel (AVX-512, AVX2 and baseline) give the same bits, for random lanes
+// in every mode of the fixed-step scheme (the machine picks one at run time; the others must not
+// differ): the four-lane ones lane for lane, and the eight-lane one against two four-lane calls.
+TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
+  namespace bk = batch_kernel;
+  if (!bk::supported(bk::Variant::avx2) && !bk::supported(bk::Variant::avx512)) {
+    GTEST_SKIP() << "neither AVX2 nor AVX-512 on this CPU";
+  }
+  std::mt19937_64 rng(7);
   for (int trial = 0; trial < 2000; ++trial) {
-    bk::Constants k{};
-    bk::StepState s{};
-    double x[bk::state_size][bk::lanes];
-    for (std::size_t l = 0; l < bk::lanes; ++l) {
-      const double R = u(0.2, 1.0);
-      k.R[l] = R;
-      k.sphere[l] = 4.0 / 3.0 * 3.141592653589793 * R * R * R;
-      k.pi_rr[l] = 3.141592653589793 * R * R;
-      k.rho_g[l] = u(9000, 10100);
-      k.weight[l] = u(500, 3000);
-      k.fk_scale[l] = -u(5e4, 7e4);
-      k.drag_scale[l] = u(0, 500);
-      k.inv_m[l] = 1.0 / u(50, 400);
-      k.inv_inertia[l] = 1.0 / u(0.05, 0.5);
-      k.k[l] = u(0.01, 1.5);  // beyond |k u| = 1/4: the exact psi/chi
-      k.T0[l] = u(0, 200);
-      k.inv_coupled_mass[l] = 1.0 / u(50, 4000);
-      k.G[l] = u(5, 100);
-      k.inertia[l] = u(0.05, 0.5);
-      k.friction[l] = u(0, 1);
-      k.back[l] = u(1, 10);
-      k.start[l] = u(0, 10);
-      k.fk_on[l] = rng() % 4 ? -1 : 0;
-      const int mode = static_cast<int>(rng() % 3);  // the fixed-step scheme has no sliding
-      s.stuck[l] = mode == 0 ? -1 : 0;
-      s.free[l] = mode == 1 ? -1 : 0;
-      s.coupled[l] = mode == 2 ? -1 : 0;
-      s.spinning[l] = mode == 1 && rng() % 2 ? -1 : 0;
-      s.c[l] = rng() % 2 ? 1.0 : 0.0;
-      for (auto& e : s.stage_eta) e[l] = u(-1.2, 1.2);
-      s.start_force[l] = u(-3000, 3000);
-      for (std::size_t j = 0; j < bk::state_size; ++j) x[j][l] = u(-1.0, 1.0);
+    KernelCase<8> c = random_kernel_case<8>(rng);
+    double ref[bk::state_size][8];
+    for (std::size_t half = 0; half < 2; ++half) {  // lanes 0-3 and 4-7 through the baseline
+      KernelCase<4> q;
+      auto take = [&](auto& dst, const auto& src) {
+        for (std::size_t l = 0; l < 4; ++l) dst[l] = src[4 * half + l];
+      };
+      auto& k = q.k;
+      take(k.R, c.k.R), take(k.sphere, c.k.sphere), take(k.pi_rr, c.k.pi_rr);
+      take(k.rho_g, c.k.rho_g), take(k.weight, c.k.weight), take(k.fk_scale, c.k.fk_scale);
+      take(k.drag_scale, c.k.drag_scale), take(k.inv_m, c.k.inv_m);
+      take(k.inv_inertia, c.k.inv_inertia), take(k.inv_coupled_mass, c.k.inv_coupled_mass);
+      take(k.k, c.k.k), take(k.T0, c.k.T0), take(k.G, c.k.G), take(k.inertia, c.k.inertia);
+      take(k.friction, c.k.friction), take(k.back, c.k.back), take(k.start, c.k.start);
+      take(k.fk_on, c.k.fk_on);
+      take(q.s.stuck, c.s.stuck), take(q.s.free, c.s.free), take(q.s.coupled, c.s.coupled);
+      take(q.s.spinning, c.s.spinning), take(q.s.c, c.s.c);
+      for (std::size_t e = 0; e < 3; ++e) take(q.s.stage_eta[e], c.s.stage_eta[e]);
+      take(q.s.start_force, c.s.start_force);
+      for (std::size_t j = 0; j < bk::state_size; ++j) take(q.x[j], c.x[j]);
+      double a[bk::state_size][4];
+      std::memcpy(a, q.x, sizeof a);
+      bk::rk4_step_baseline(q.k, q.s, a, 0.02);
+      if (bk::supported(bk::Variant::avx2)) {
+        double b[bk::state_size][4];
+        std::memcpy(b, q.x, sizeof b);
+        bk::rk4_step_avx2(q.k, q.s, b, 0.02);
+        ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << "avx2, trial " << trial;
+      }
+      for (std::size_t j = 0; j < bk::state_size; ++j) {
+        for (std::size_t l = 0; l < 4; ++l) ref[j][4 * half + l] = a[j][l];
+      }
     }
-    double a[bk::state_size][bk::lanes], b[bk::state_size][bk::lanes];
-    std::memcpy(a, x, sizeof x);
-    std::memcpy(b, x, sizeof x);
-    bk::rk4_step_avx2(k, s, a, 0.02);
-    bk::rk4_step_baseline(k, s, b, 0.02);
-    ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << "trial " << trial;
+    if (bk::supported(bk::Variant::avx512)) {
+      double b[bk::state_size][8];
+      std::memcpy(b, c.x, sizeof b);
+      bk::rk4_step_avx512(c.k, c.s, b, 0.02);
+      ASSERT_EQ(std::memcmp(ref, b, sizeof b), 0) << "avx512, trial " << trial;
+    }
   }
 }
 
