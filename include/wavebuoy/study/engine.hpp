@@ -1,7 +1,7 @@
 // The evaluation engine: the one place where the cases of a study (a sweep, a grid search, an
-// optimizer's batch, a power matrix) are spread over threads. Cases are taken in chunks (four
-// designs: one SIMD batch of fixed-step runs, run/batch.hpp), results are stored by index, so the
-// outcome is the same bytes for any thread count.
+// optimizer's batch, a power matrix) are spread over threads. Cases are taken in chunks (eight
+// designs: one SIMD batch of fixed-step runs of eight lanes, or two of four, run/batch.hpp),
+// results are stored by index, so the outcome is the same bytes for any thread count.
 #pragma once
 
 #include <chrono>
@@ -14,8 +14,9 @@ namespace wavebuoy {
 class SimulationProblem;
 struct Evaluation;
 
-// The designs of one SIMD batch.
-inline constexpr std::size_t engine_chunk = 4;
+// The designs of one SIMD batch of the widest kernel (AVX-512's eight lanes; two batches of the
+// four-lane kernels).
+inline constexpr std::size_t engine_chunk = 8;
 
 // The thread count the engine uses for `threads` (0 = all cores) and n tasks.
 unsigned effective_threads(unsigned threads, std::size_t n);
