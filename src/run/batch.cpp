@@ -171,12 +171,37 @@ bool fast_path(const Config& c) {
 
 namespace {
 
+// The cases order[k, end) (at most `lanes`, one step grid) as one group; empty lanes repeat the
+// group's first case, their results are dropped.
+template <std::size_t lanes>
+void run_group(std::span<const Config> configs, const std::vector<std::size_t>& order,
+               const std::vector<std::optional<BuoyParams>>& params, std::size_t k, std::size_t end,
+               batch_kernel::StepFnT<lanes> step, std::vector<Summary>& out) {
+  std::array<std::unique_ptr<Lane>, lanes> owned;
+  std::array<Lane*, lanes> ls{};
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const std::size_t i = order[k + l < end ? k + l : k];
+    owned[l] = std::make_unique<Lane>(configs[i], *params[i]);
+    ls[l] = owned[l].get();
+  }
+  integrate_lanes<lanes>(ls, step);
+  for (std::size_t l = 0; k + l < end; ++l) {
+    const Lane& lane = *ls[l];
+    Summary& s = out[order[k + l]];
+    detail::fill_window_summary<detail::BuoyIdx>(s, lane.obs, lane.sys.params().drive, *lane.config,
+                                                 lane.window.start, lane.window.end, lane.stats);
+    s.events = lane.sys.event_counts();
+    detail::finish_summary(*lane.config, lane.sys, lane.x, lane.obs.peak_speed(), s);
+  }
+}
+
 // The batchable cases (order, grouped by step grid) in groups of `lanes`, the last one of each grid
-// maybe partly empty.
+// maybe partly empty; a group of at most four cases goes through `step4` (four lanes) if given.
 template <std::size_t lanes>
 void run_groups(std::span<const Config> configs, const std::vector<std::size_t>& order,
                 const std::vector<std::optional<BuoyParams>>& params,
-                batch_kernel::StepFnT<lanes> step, std::vector<Summary>& out) {
+                batch_kernel::StepFnT<lanes> step, batch_kernel::StepFnT<4> step4,
+                std::vector<Summary>& out) {
   auto grid_key = [&](std::size_t i) {
     return std::pair{configs[i].sim.duration, configs[i].sim.dt};
   };
@@ -186,23 +211,10 @@ void run_groups(std::span<const Config> configs, const std::vector<std::size_t>&
     while (end < order.size() && end - k < lanes && grid_key(order[end]) == grid_key(order[k])) {
       ++end;
     }
-    // Empty lanes repeat the group's first case; their results are dropped.
-    std::array<std::unique_ptr<Lane>, lanes> owned;
-    std::array<Lane*, lanes> ls{};
-    for (std::size_t l = 0; l < lanes; ++l) {
-      const std::size_t i = order[k + l < end ? k + l : k];
-      owned[l] = std::make_unique<Lane>(configs[i], *params[i]);
-      ls[l] = owned[l].get();
-    }
-    integrate_lanes<lanes>(ls, step);
-    for (std::size_t l = 0; k + l < end; ++l) {
-      const Lane& lane = *ls[l];
-      Summary& s = out[order[k + l]];
-      detail::fill_window_summary<detail::BuoyIdx>(s, lane.obs, lane.sys.params().drive,
-                                                   *lane.config, lane.window.start, lane.window.end,
-                                                   lane.stats);
-      s.events = lane.sys.event_counts();
-      detail::finish_summary(*lane.config, lane.sys, lane.x, lane.obs.peak_speed(), s);
+    if (step4 != nullptr && end - k <= 4) {
+      run_group<4>(configs, order, params, k, end, step4, out);
+    } else {
+      run_group<lanes>(configs, order, params, k, end, step, out);
     }
     k = end;
   }
@@ -245,14 +257,19 @@ std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCach
                    [&](std::size_t a, std::size_t b) { return grid_key(a) < grid_key(b); });
   switch (const batch_kernel::Variant v = batch_kernel::active_variant()) {
     case batch_kernel::Variant::avx512:
-      run_groups<8>(configs, order, params, batch_kernel::rk4_step_avx512, out);
+      // A group of at most four cases: AVX2's four lanes (AVX-512 VL CPUs have AVX2).
+      run_groups<8>(configs, order, params, batch_kernel::rk4_step_avx512,
+                    batch_kernel::supported(batch_kernel::Variant::avx2)
+                        ? batch_kernel::rk4_step_avx2
+                        : nullptr,
+                    out);
       break;
     case batch_kernel::Variant::avx2:
     case batch_kernel::Variant::baseline:
       run_groups<4>(configs, order, params,
                     v == batch_kernel::Variant::avx2 ? batch_kernel::rk4_step_avx2
                                                      : batch_kernel::rk4_step_baseline,
-                    out);
+                    nullptr, out);
       break;
   }
   return out;
