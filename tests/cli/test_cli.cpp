@@ -519,11 +519,12 @@ TEST(CliReaders, InputsNameTheirOptionAndEmptySitesAreErrors) {
 }
 
 // Issue #11 §6: a matrix killed (SIGKILL) once its journal has rows, then resumed, writes the
-// same bytes in every file as an uninterrupted one: no run statistics in the result files. Two
-// seeds, so that the 8 runs make two chunks of four and the journal has rows before the end.
+// same bytes in every file as an uninterrupted one: no run statistics in the result files. Four
+// seeds, so that the 16 runs make two chunks of eight (engine_chunk) and the journal has rows
+// before the end.
 TEST(CliMatrix, KilledMatrixResumesToTheSameFiles) {
   const fs::path d = scratch("matrix_kill"), straight = scratch("matrix_straight");
-  const std::string args = "matrix --hs 0.75,1.25 --te 5.5,6.5 --seeds 2 --duration 1200 -o m.csv";
+  const std::string args = "matrix --hs 0.75,1.25 --te 5.5,6.5 --seeds 4 --duration 1200 -o m.csv";
   const std::string cmd = std::string("cd '") + d.string() + "' && ('" + WAVEBUOY_CLI + "' " +
                           args + " --threads 1 > /dev/null 2>&1 & echo $! > pid)";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
