@@ -126,8 +126,6 @@ else()
 endif()
 # docs/model.md §14: the Cummins runs instantiate the integrators four times in one translation
 # unit; a larger inlining budget there keeps the right-hand side and the forces inlined into the
-# stepping loops as they are for the paper's system (simulate.cpp): with GCC's default budget for
-# single functions and large functions the RK4 stages' lambda stayed a call, and the stage state
-# and its derivative went through memory (the Hulme rk4 run took 1.5x the paper's; 1.35x inlined).
+# stepping loops as they are for the paper's system (simulate.cpp).
 set_source_files_properties(run/simulate_cummins.cpp model/buoy_system_cummins.cpp PROPERTIES
-  COMPILE_OPTIONS "--param=inline-unit-growth=400;--param=large-function-growth=2000;--param=max-inline-insns-single=2000;--param=large-function-insns=20000")
+  COMPILE_OPTIONS "--param=inline-unit-growth=400;--param=large-function-growth=400")

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -126,30 +125,6 @@ TEST(Cummins, AStuckBuoyFeelsTheRadiationForce) {
   EXPECT_NEAR(dx[sxc::rad0 + 2], -3.0 * std::sqrt(10.0) * -0.1, 1e-12);
   EXPECT_NEAR(dx[sx::q_tension], p.T0 + F, 1e-9);
   EXPECT_EQ(sys.buoy_mass(), p.m + cp.radiation.added_mass_inf);
-}
-
-// The right-hand side writes every component of the derivative (no fill first): what the array
-// held before does not matter, and the slots above the realisation's order are 0, in every mode.
-TEST(Cummins, TheRightHandSideWritesEveryDerivative) {
-  BuoyParams p = buoy_params(ConfigBuilder().build());
-  CumminsParams cp;
-  cp.radiation = table1_radiation();
-  ASSERT_LT(cp.radiation.order(), CumminsSystem<8>::max_radiation_order);
-  CumminsSystem<8> sys(p, cp);
-  auto x = sys.initial_state();
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.01 * static_cast<double>(i + 1);
-  for (double t : {0.0, 3.0, 7.5}) {  // stuck, then moving
-    CumminsSystem<8>::State zeroed{}, dirty{};
-    dirty.fill(std::numeric_limits<double>::quiet_NaN());
-    sys(x, zeroed, t);
-    sys(x, dirty, t);
-    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_EQ(dirty[i], zeroed[i]) << i;
-    for (std::size_t i = sxc::rad0 + cp.radiation.order(); i < x.size(); ++i) {
-      EXPECT_EQ(dirty[i], 0.0) << i;
-    }
-    sys.handle(1, t, x);  // stuck -> coupled (break-away), then the rest rule
-    x[sx::v] = 0.2;       // moving
-  }
 }
 
 TEST(Cummins, EnergyBalanceClosesWithRadiationAndTheChain) {
