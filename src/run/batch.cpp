@@ -6,9 +6,11 @@
 #include "wavebuoy/run/batch.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -59,13 +61,43 @@ class BuoyLanes::Of {
     }
   }
 
-  // One step of every lane from t: the wave at the stage times, the discrete state, the start
-  // force (BuoySystem::net_force, usually its cached value from the switching rules), the kernel.
-  void step(double t, double h, double (&x)[batch_kernel::state_size][lanes]) {
+  // One step of every lane from t: BuoySystem::prepare_fixed_step's bookkeeping (its rotation
+  // and wave in the kernel), the discrete state, the start force (BuoySystem::net_force's cached
+  // value where its cache holds it, else the kernel's), the kernel; then what the systems would
+  // hold after the scalar step: the wave at the stage times, and for the lanes whose re-decision
+  // (after_fixed_step) asks for F at the new state, that F in the cache.
+  void step(double t, double h, double t_end, double (&x)[batch_kernel::state_size][lanes]) {
     batch_kernel::StepStateT<lanes> st;
+    // BuoySystem::prepare_fixed_step, the same decisions: the lanes share the step grid.
+    if (h != rotor_h_) {
+      for (std::size_t l = 0; l < lanes; ++l) {
+        const WaveComponent& c = sys_[l]->p_.sea.components[0];
+        rotor_cos_[l] = std::cos(c.omega * (0.5 * h));
+        rotor_sin_[l] = std::sin(c.omega * (0.5 * h));
+      }
+      rotor_h_ = h;
+    }
+    const std::array<double, 3> times{t, t + 0.5 * h, t + 1.0 * h};
+    const bool continue_rotation =
+        rotor_steps_ < 32 && h == rotor_h_ && std::abs(t - rotor_t_end_) <= 1e-15 * (1.0 + t);
+    rotor_steps_ = continue_rotation ? rotor_steps_ + 1 : 0;
     for (std::size_t l = 0; l < lanes; ++l) {
       BuoySystem& s = *sys_[l];
-      s.prepare_fixed_step(t, h);
+      const Sea& sea = s.p_.sea;
+      const WaveComponent& c = sea.components[0];
+      st.amplitude[l] = c.amplitude;
+      st.rotor_cos[l] = rotor_cos_[l];
+      st.rotor_sin[l] = rotor_sin_[l];
+      if (continue_rotation) {
+        st.s0[l] = s_end_[l];
+        st.c0[l] = c_end_[l];
+      } else {
+        const double ph = c.omega * t + c.phase;
+        st.s0[l] = std::sin(ph);
+        st.c0[l] = std::cos(ph);
+      }
+      const bool ramping = sea.ramp.duration > 0.0 && t < sea.ramp.duration;
+      for (std::size_t j = 0; j < 3; ++j) st.ramp[j][l] = ramping ? sea.ramp.value(times[j]) : 1.0;
       const Mode mode = s.mode_;
       if (mode == Mode::sliding) throw std::logic_error("batch: sliding in the fixed-step scheme");
       st.stuck[l] = mode == Mode::stuck ? -1 : 0;
@@ -73,16 +105,45 @@ class BuoyLanes::Of {
       st.coupled[l] = mode == Mode::coupled ? -1 : 0;
       st.spinning[l] = mode == Mode::free && !s.shaft_stopped_ ? -1 : 0;
       st.c[l] = s.load_ ? 1.0 : 0.0;
-      for (std::size_t k = 0; k < 3; ++k) st.stage_eta[k][l] = s.stage_eta_[k];
-      st.start_force[l] = s.net_force(t, x[sx::z][l], mode == Mode::stuck ? 0.0 : x[sx::v][l]);
+      const double z = x[sx::z][l], v = mode == Mode::stuck ? 0.0 : x[sx::v][l];
+      const bool cached = t == s.cache_t_ && z == s.cache_z_ && v == s.cache_v_;
+      st.cached[l] = cached ? -1 : 0;
+      st.cached_force[l] = cached ? s.cache_net_ : 0.0;
     }
-    step_(k_, st, x, h);
+    batch_kernel::StepOutT<lanes> out;
+    step_(k_, st, x, h, out);
+    rotor_t_end_ = times[2];
+    // The re-decision's wave_at(t_end) finds the last stage time (BuoySystem::wave_at).
+    const bool end_is_stage = std::abs(t_end - times[2]) <= 1e-15 * (1.0 + std::abs(t_end));
+    for (std::size_t l = 0; l < lanes; ++l) {
+      BuoySystem& s = *sys_[l];
+      s_end_[l] = out.s_end[l];
+      c_end_[l] = out.c_end[l];
+      s.stage_t_ = times;
+      s.stage_eta_ = {out.stage_eta[0][l], out.stage_eta[1][l], out.stage_eta[2][l]};
+      s.wave_t_ = std::numeric_limits<double>::quiet_NaN();
+      // after_fixed_step asks for F at the new state: coupled and moving (the clutch force), or
+      // stuck (the static-friction rule, z' = 0).
+      const double v = x[sx::v][l];
+      const bool asks = s.mode_ == Mode::stuck || (s.mode_ == Mode::coupled && v > 0.0);
+      if (end_is_stage && asks) {
+        s.cache_t_ = t_end;
+        s.cache_z_ = x[sx::z][l];
+        s.cache_v_ = s.mode_ == Mode::stuck ? 0.0 : v;
+        s.cache_net_ = out.end_force[l];
+      }
+    }
   }
 
  private:
   std::array<BuoySystem*, lanes> sys_;
   batch_kernel::ConstantsT<lanes> k_{};
   StepFn step_;
+  // BuoySystem::prepare_fixed_step's rotation state (rotor_*), for every lane.
+  double rotor_cos_[lanes]{}, rotor_sin_[lanes]{}, s_end_[lanes]{}, c_end_[lanes]{};
+  double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
+  double rotor_t_end_ = std::numeric_limits<double>::quiet_NaN();
+  int rotor_steps_ = 32;
 };
 
 namespace {
@@ -136,7 +197,7 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
     for (std::size_t l = 0; l < lanes; ++l) {
       for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = ls[l]->x[j];
     }
-    lanes_of.step(t_prev, h, x);
+    lanes_of.step(t_prev, h, t, x);
     for (std::size_t l = 0; l < lanes; ++l) {
       Lane& lane = *ls[l];
       for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];

@@ -22,26 +22,42 @@ struct ConstantsT {
   std::int64_t fk_on[lanes];  // -1: Froude-Krylov term on
 };
 
-// The lanes' discrete state during the step (docs/model.md §4) and the wave at the stage times. The
+// The lanes' discrete state during the step (docs/model.md §4) and the wave's inputs. The
 // fixed-step scheme has no sliding mode (its relay chatters instead; BuoySystem::after_fixed_step).
 template <std::size_t lanes>
 struct StepStateT {
   std::int64_t stuck[lanes], free[lanes], coupled[lanes], spinning[lanes];
-  double c[lanes];             // load fraction
-  double stage_eta[3][lanes];  // eta at t, t + h/2, t + h
-  double start_force[lanes];   // F at the step's start (BuoySystem::net_force, maybe cached)
+  double c[lanes];  // load fraction
+  // docs/model.md §2 (BuoySystem::prepare_fixed_step, one component): the amplitude, the sine and
+  // cosine of the phase at the step's start, the rotation by h/2, the ramp at the stage times.
+  double amplitude[lanes], s0[lanes], c0[lanes], rotor_cos[lanes], rotor_sin[lanes];
+  double ramp[3][lanes];
+  // The start force: the lanes marked `cached` take cached_force (BuoySystem::net_force's cache
+  // held it), the others F at eta(t), z and z' (0 when stuck).
+  std::int64_t cached[lanes];
+  double cached_force[lanes];
+};
+
+// What the step gives back besides the state: the wave at the stage times t, t + h/2, t + h, the
+// sine and cosine of the phase at t + h (the next step's rotation start), and F at t + h, the new
+// state and eta(t + h) (z' taken as 0 when stuck).
+template <std::size_t lanes>
+struct StepOutT {
+  double stage_eta[3][lanes];
+  double s_end[lanes], c_end[lanes];
+  double end_force[lanes];
 };
 
 // x[j][l]: component j (sx order) of lane l, advanced by one RK4 step of size dt.
 template <std::size_t lanes>
 using StepFnT = void (*)(const ConstantsT<lanes>&, const StepStateT<lanes>&,
-                         double (&x)[state_size][lanes], double dt);
+                         double (&x)[state_size][lanes], double dt, StepOutT<lanes>& out);
 void rk4_step_avx512(const ConstantsT<8>& k, const StepStateT<8>& s, double (&x)[state_size][8],
-                     double dt);
+                     double dt, StepOutT<8>& out);
 void rk4_step_avx2(const ConstantsT<4>& k, const StepStateT<4>& s, double (&x)[state_size][4],
-                   double dt);
+                   double dt, StepOutT<4>& out);
 void rk4_step_baseline(const ConstantsT<4>& k, const StepStateT<4>& s, double (&x)[state_size][4],
-                       double dt);
+                       double dt, StepOutT<4>& out);
 
 // The compilations of the kernel, and the lane count of each.
 enum class Variant { baseline, avx2, avx512 };

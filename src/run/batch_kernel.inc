@@ -147,7 +147,7 @@ inline V stage_force(const Lanes& p, const Vec9& x, V eta) {
 }  // namespace
 
 void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[state_size][lanes],
-                          double dt) {
+                          double dt, StepOutT<lanes>& out) {
   const Lanes p{load(k.R),
                 load(k.sphere),
                 load(k.pi_rr),
@@ -171,19 +171,41 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
                 load(s.coupled),
                 load(s.spinning),
                 load(s.c)};
+  // BuoySystem::prepare_fixed_step, one component: the rotation by h/2 from the phase at t.
+  const V amp = load(s.amplitude), s0 = load(s.s0), c0 = load(s.c0);
+  const V rc = load(s.rotor_cos), rs = load(s.rotor_sin);
+  const V s1 = s0 * rc + c0 * rs;
+  const V c1 = c0 * rc - s0 * rs;
+  const V s2 = s1 * rc + c1 * rs;
+  const V c2 = c1 * rc - s1 * rs;
+  const V eta0 = 0.0 + load(s.ramp[0]) * amp * s0;
+  const V eta1 = 0.0 + load(s.ramp[1]) * amp * s1;
+  const V eta2 = 0.0 + load(s.ramp[2]) * amp * s2;
   Vec9 x, xt, k1, k2, k3, k4;
   for (std::size_t j = 0; j < state_size; ++j) x[j] = load(xa[j]);
+  V f0 = load(s.cached_force);
+  const M fresh = ~load(s.cached);
+  if (any(fresh)) f0 = select(fresh, stage_force(p, x, eta0), f0);
   const double half = dt / 2.0, dt6 = dt / 6.0, dt3 = dt / 3.0;
-  rhs(p, x, load(s.start_force), k1);
+  rhs(p, x, f0, k1);
   for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + half * k1[j];
-  rhs(p, xt, stage_force(p, xt, load(s.stage_eta[1])), k2);
+  rhs(p, xt, stage_force(p, xt, eta1), k2);
   for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + half * k2[j];
-  rhs(p, xt, stage_force(p, xt, load(s.stage_eta[1])), k3);
+  rhs(p, xt, stage_force(p, xt, eta1), k3);
   for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + dt * k3[j];
-  rhs(p, xt, stage_force(p, xt, load(s.stage_eta[2])), k4);
+  rhs(p, xt, stage_force(p, xt, eta2), k4);
   for (std::size_t j = 0; j < state_size; ++j) {
-    const V r = 1.0 * x[j] + dt6 * k1[j] + dt3 * k2[j] + dt3 * k3[j] + dt6 * k4[j];
-    for (std::size_t l = 0; l < lanes; ++l) xa[j][l] = r[l];
+    x[j] = 1.0 * x[j] + dt6 * k1[j] + dt3 * k2[j] + dt3 * k3[j] + dt6 * k4[j];
+    for (std::size_t l = 0; l < lanes; ++l) xa[j][l] = x[j][l];
+  }
+  const V f_end = stage_force(p, x, eta2);
+  for (std::size_t l = 0; l < lanes; ++l) {
+    out.stage_eta[0][l] = eta0[l];
+    out.stage_eta[1][l] = eta1[l];
+    out.stage_eta[2][l] = eta2[l];
+    out.s_end[l] = s2[l];
+    out.c_end[l] = c2[l];
+    out.end_force[l] = f_end[l];
   }
 }
 

@@ -199,8 +199,15 @@ KernelCase<lanes> random_kernel_case(std::mt19937_64& rng) {
     s.coupled[l] = mode == 2 ? -1 : 0;
     s.spinning[l] = mode == 1 && rng() % 2 ? -1 : 0;
     s.c[l] = rng() % 2 ? 1.0 : 0.0;
-    for (auto& e : s.stage_eta) e[l] = u(-1.2, 1.2);
-    s.start_force[l] = u(-3000, 3000);
+    s.amplitude[l] = u(0, 1.2);
+    const double ph = u(-4, 4), rot = u(0, 0.3);
+    s.s0[l] = std::sin(ph);
+    s.c0[l] = std::cos(ph);
+    s.rotor_cos[l] = std::cos(rot);
+    s.rotor_sin[l] = std::sin(rot);
+    for (auto& r : s.ramp) r[l] = rng() % 3 ? 1.0 : u(0, 1);
+    s.cached[l] = rng() % 2 ? -1 : 0;
+    s.cached_force[l] = u(-3000, 3000);
     for (std::size_t j = 0; j < bk::state_size; ++j) c.x[j][l] = u(-1.0, 1.0);
   }
   return c;
@@ -218,6 +225,7 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
   for (int trial = 0; trial < 2000; ++trial) {
     KernelCase<8> c = random_kernel_case<8>(rng);
     double ref[bk::state_size][8];
+    bk::StepOutT<8> ref_out;
     for (std::size_t half = 0; half < 2; ++half) {  // lanes 0-3 and 4-7 through the baseline
       KernelCase<4> q;
       auto take = [&](auto& dst, const auto& src) {
@@ -233,27 +241,40 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
       take(k.fk_on, c.k.fk_on);
       take(q.s.stuck, c.s.stuck), take(q.s.free, c.s.free), take(q.s.coupled, c.s.coupled);
       take(q.s.spinning, c.s.spinning), take(q.s.c, c.s.c);
-      for (std::size_t e = 0; e < 3; ++e) take(q.s.stage_eta[e], c.s.stage_eta[e]);
-      take(q.s.start_force, c.s.start_force);
+      take(q.s.amplitude, c.s.amplitude), take(q.s.s0, c.s.s0), take(q.s.c0, c.s.c0);
+      take(q.s.rotor_cos, c.s.rotor_cos), take(q.s.rotor_sin, c.s.rotor_sin);
+      for (std::size_t e = 0; e < 3; ++e) take(q.s.ramp[e], c.s.ramp[e]);
+      take(q.s.cached, c.s.cached), take(q.s.cached_force, c.s.cached_force);
       for (std::size_t j = 0; j < bk::state_size; ++j) take(q.x[j], c.x[j]);
       double a[bk::state_size][4];
       std::memcpy(a, q.x, sizeof a);
-      bk::rk4_step_baseline(q.k, q.s, a, 0.02);
+      bk::StepOutT<4> ao;
+      bk::rk4_step_baseline(q.k, q.s, a, 0.02, ao);
       if (bk::supported(bk::Variant::avx2)) {
         double b[bk::state_size][4];
         std::memcpy(b, q.x, sizeof b);
-        bk::rk4_step_avx2(q.k, q.s, b, 0.02);
+        bk::StepOutT<4> bo;
+        bk::rk4_step_avx2(q.k, q.s, b, 0.02, bo);
         ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << "avx2, trial " << trial;
+        ASSERT_EQ(std::memcmp(&ao, &bo, sizeof ao), 0) << "avx2 outputs, trial " << trial;
       }
       for (std::size_t j = 0; j < bk::state_size; ++j) {
         for (std::size_t l = 0; l < 4; ++l) ref[j][4 * half + l] = a[j][l];
+      }
+      for (std::size_t l = 0; l < 4; ++l) {
+        for (std::size_t e = 0; e < 3; ++e) ref_out.stage_eta[e][4 * half + l] = ao.stage_eta[e][l];
+        ref_out.s_end[4 * half + l] = ao.s_end[l];
+        ref_out.c_end[4 * half + l] = ao.c_end[l];
+        ref_out.end_force[4 * half + l] = ao.end_force[l];
       }
     }
     if (bk::supported(bk::Variant::avx512)) {
       double b[bk::state_size][8];
       std::memcpy(b, c.x, sizeof b);
-      bk::rk4_step_avx512(c.k, c.s, b, 0.02);
+      bk::StepOutT<8> bo;
+      bk::rk4_step_avx512(c.k, c.s, b, 0.02, bo);
       ASSERT_EQ(std::memcmp(ref, b, sizeof b), 0) << "avx512, trial " << trial;
+      ASSERT_EQ(std::memcmp(&ref_out, &bo, sizeof bo), 0) << "avx512 outputs, trial " << trial;
     }
   }
 }
