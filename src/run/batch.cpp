@@ -58,6 +58,13 @@ class BuoyLanes::Of {
       k_.back[l] = d.back_torque;
       k_.start[l] = d.start_torque;
       k_.fk_on[l] = s.p_.froude_krylov ? -1 : 0;
+      k_.m[l] = s.p_.m;
+      k_.on_rpm[l] = s.p_.relay.on_rpm;
+      k_.off_rpm[l] = s.p_.relay.off_rpm;
+      k_.rest_tolerance[l] = s.rest_tolerance_;
+      k_.z_bound[l] = s.z_bound_;
+      k_.omega_L[l] = s.omega_L_;
+      k_.bare_threshold[l] = s.relay_active() && !s.p_.relay.has_hysteresis() ? -1 : 0;
     }
   }
 
@@ -66,7 +73,11 @@ class BuoyLanes::Of {
   // value where its cache holds it, else the kernel's), the kernel; then what the systems would
   // hold after the scalar step: the wave at the stage times, and for the lanes whose re-decision
   // (after_fixed_step) asks for F at the new state, that F in the cache.
-  void step(double t, double h, double t_end, double (&x)[batch_kernel::state_size][lanes]) {
+  // Returns the kernel's outputs; the `steady` lanes' relay and chatter flag are set, the others
+  // (`steady` cleared where the kernel's F cannot stand for the scalar one) take the scalar
+  // re-decision.
+  const batch_kernel::StepOutT<lanes>& step(double t, double h, double t_end,
+                                            double (&x)[batch_kernel::state_size][lanes]) {
     batch_kernel::StepStateT<lanes> st;
     // BuoySystem::prepare_fixed_step, the same decisions: the lanes share the step grid.
     if (h != rotor_h_) {
@@ -109,8 +120,9 @@ class BuoyLanes::Of {
       const bool cached = t == s.cache_t_ && z == s.cache_z_ && v == s.cache_v_;
       st.cached[l] = cached ? -1 : 0;
       st.cached_force[l] = cached ? s.cache_net_ : 0.0;
+      st.chattering[l] = s.chatter_ ? -1 : 0;
     }
-    batch_kernel::StepOutT<lanes> out;
+    batch_kernel::StepOutT<lanes>& out = out_;
     step_(k_, st, x, h, out);
     rotor_t_end_ = times[2];
     // The re-decision's wave_at(t_end) finds the last stage time (BuoySystem::wave_at).
@@ -132,13 +144,22 @@ class BuoyLanes::Of {
         s.cache_v_ = s.mode_ == Mode::stuck ? 0.0 : v;
         s.cache_net_ = out.end_force[l];
       }
+      if (asks && !end_is_stage) {
+        out.steady[l] = 0;  // the scalar re-decision evaluates F itself
+      } else if (out.steady[l]) {
+        // BuoySystem::after_fixed_step's relay and, coupled, its chatter rule (§5.1).
+        s.set_load(out.load_on[l] != 0);
+        if (s.mode_ == Mode::coupled) s.chatter_ = out.chattering[l] != 0;
+      }
     }
+    return out;
   }
 
  private:
   std::array<BuoySystem*, lanes> sys_;
   batch_kernel::ConstantsT<lanes> k_{};
   StepFn step_;
+  batch_kernel::StepOutT<lanes> out_;
   // BuoySystem::prepare_fixed_step's rotation state (rotor_*), for every lane.
   double rotor_cos_[lanes]{}, rotor_sin_[lanes]{}, s_end_[lanes]{}, c_end_[lanes]{};
   double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
@@ -191,17 +212,29 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
     ls[l]->obs.point(grid.t0, ls[l]->x);
     marks[l]->report(grid.t0, ls[l]->x, ls[l]->obs);
   }
+  // The lanes' states, structure of arrays; a lane's BuoyState is a copy, written back after a
+  // scalar re-decision.
   double x[batch_kernel::state_size][lanes];
+  for (std::size_t l = 0; l < lanes; ++l) {
+    for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = ls[l]->x[j];
+  }
   for (std::size_t i = 1; i <= grid.n; ++i) {
     const double t_prev = grid.t_prev(i), t = grid.t(i), h = grid.h(i);
-    for (std::size_t l = 0; l < lanes; ++l) {
-      for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = ls[l]->x[j];
-    }
-    lanes_of.step(t_prev, h, t, x);
+    const auto& out = lanes_of.step(t_prev, h, t, x);
     for (std::size_t l = 0; l < lanes; ++l) {
       Lane& lane = *ls[l];
       for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
+      if (out.steady[l]) {
+        // detail::after_fixed_step, the re-decision having changed nothing (but omega, in x).
+        ++stats[l].steps;
+        const Probe p{out.tension[l], lane.x[sx::w], lane.sys.load_on() ? 1.0 : 0.0};
+        lane.obs.point_probed(t, lane.x, [&] { return p; });
+        if (grid.every && i % grid.every == 0) lane.obs.sample(t, lane.x);
+        marks[l]->report(t, lane.x, lane.obs);
+        continue;
+      }
       detail::after_fixed_step(lane.sys, lane.x, grid, i, t, lane.obs, *marks[l], stats[l]);
+      for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = lane.x[j];
     }
   }
   for (std::size_t l = 0; l < lanes; ++l) {

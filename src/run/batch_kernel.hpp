@@ -20,6 +20,12 @@ struct ConstantsT {
       drag_scale[lanes], inv_m[lanes], inv_inertia[lanes], inv_coupled_mass[lanes], k[lanes],
       T0[lanes], G[lanes], inertia[lanes], friction[lanes], back[lanes], start[lanes];
   std::int64_t fk_on[lanes];  // -1: Froude-Krylov term on
+  // The re-decision after the step (BuoySystem::after_fixed_step, check): the buoy's mass, the
+  // relay's thresholds, the static-friction tolerance, the runaway bound on |z|, the threshold
+  // speed omega_L, whether the relay is a bare threshold (on, no hysteresis: it may chatter).
+  double m[lanes], on_rpm[lanes], off_rpm[lanes], rest_tolerance[lanes], z_bound[lanes],
+      omega_L[lanes];
+  std::int64_t bare_threshold[lanes];
 };
 
 // The lanes' discrete state during the step (docs/model.md §4) and the wave's inputs. The
@@ -36,16 +42,23 @@ struct StepStateT {
   // held it), the others F at eta(t), z and z' (0 when stuck).
   std::int64_t cached[lanes];
   double cached_force[lanes];
+  std::int64_t chattering[lanes];  // BuoySystem::chattering() (docs/model.md §5.1)
 };
 
 // What the step gives back besides the state: the wave at the stage times t, t + h/2, t + h, the
 // sine and cosine of the phase at t + h (the next step's rotation start), and F at t + h, the new
-// state and eta(t + h) (z' taken as 0 when stuck).
+// state and eta(t + h) (z' taken as 0 when stuck). Then the re-decision after the step
+// (BuoySystem::after_fixed_step) where the mode holds: `steady` lanes keep their mode (a coupled
+// lane's shaft speed is set in x) and pass the runaway check; their relay takes load_on, a coupled
+// lane's chatter flag `chattering`, and their observer sees `tension` and the shaft speed x[sx::w]
+// (BuoySystem::probe). The other lanes take the scalar re-decision.
 template <std::size_t lanes>
 struct StepOutT {
   double stage_eta[3][lanes];
   double s_end[lanes], c_end[lanes];
   double end_force[lanes];
+  std::int64_t steady[lanes], load_on[lanes], chattering[lanes];
+  double tension[lanes];
 };
 
 // x[j][l]: component j (sx order) of lane l, advanced by one RK4 step of size dt.

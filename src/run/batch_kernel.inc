@@ -52,6 +52,9 @@ inline V fabs_v(V a) {
 inline V select(M m, V a, V b) {
   return m ? a : b;
 }
+inline M select_m(M m, M a, M b) {
+  return (m & a) | (~m & b);
+}
 inline bool any(M m) {
   std::int64_t r = 0;
   for (std::size_t l = 0; l < lanes; ++l) r |= m[l];
@@ -65,6 +68,8 @@ struct Lanes {
   M stuck, free, coupled, spinning;
   V c;
 };
+
+constexpr double rpm_per_rad_s = 60.0 / (2.0 * pi);  // drivetrain.hpp
 
 // hydro::fk_antiderivative: the series of hydro::psi_chi for |x| < 1/4, its exact form otherwise.
 inline V fk_antiderivative(V zp, V z, V eta, V k) {
@@ -199,7 +204,50 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
     for (std::size_t l = 0; l < lanes; ++l) xa[j][l] = x[j][l];
   }
   const V f_end = stage_force(p, x, eta2);
+  // BuoySystem::after_fixed_step where the mode holds. Coupled: omega = G z', and the clutch still
+  // pulls (with the load before the relay's decision); free: the shaft keeps turning (or stays at
+  // rest) and the clutch stays open; stuck: the static-friction rule holds it. Then the relay
+  // (LoadRelay::next on the new RPM) and, coupled, the chatter rule of §5.1 (update_chatter) where
+  // the relay switched or chattered: a bare threshold and 0 < c* < 1 (sliding_load_fraction).
+  const V v = x[iv];
+  const V w_coupled = p.G * v;
+  const V m = load(k.m);
+  const V tau = (p.c * p.back + p.friction) * w_coupled + p.start;
+  const V pull = p.G * (p.inertia * p.G * f_end + m * tau) * p.inv_coupled_mass;
+  x[iw] = select(p.coupled, w_coupled, x[iw]);
+  const V w = x[iw];
+  const V rpm = w * rpm_per_rad_s;
+  const M on = p.c == 1.0;
+  const M on_next = (on & ~(rpm < load(k.off_rpm))) | (~on & (rpm >= load(k.on_rpm)));
+  const M stopped = p.free & ~p.spinning;
+  const M free_holds = (stopped | (w > 0.0)) & ~((v > 0.0) & (w_coupled >= w));
+  const M stuck_holds = ~(f_end > p.G * p.start) & ~(f_end < -load(k.rest_tolerance));
+  const M coupled_holds = (v > 0.0) & (pull > 0.0);
+  const M finite = (fabs_v(x[iz]) <= load(k.z_bound)) & (fabs_v(v) <= 1e3) & (fabs_v(w) <= 1e6) &
+                   (fabs_v(x[ie_abs]) <= 1e300) & (fabs_v(x[iq_tension]) <= 1e300);
+  const M steady =
+      finite & ((p.free & free_holds) | (p.stuck & stuck_holds) | (p.coupled & coupled_holds));
+  const V omega_L = load(k.omega_L);
+  const V cs = (f_end / p.G - p.friction * omega_L - p.start) / (p.back * omega_L);
+  const M was_chattering = load(s.chattering);
+  const M chatter = select_m(was_chattering | (on_next != on),
+                             load(k.bare_threshold) & (cs > 0.0) & (cs < 1.0), was_chattering);
+  // BuoySystem::probe with the new load: coupled, T0 + the clutch force, or the sliding
+  // solution's T0 + G tau(omega_L, c*) while the relay chatters; stuck T0 + F; free T0.
+  const V c_next = select(on_next, splat(1.0), splat(0.0));
+  const V pull_next =
+      p.G * (p.inertia * p.G * f_end + m * ((c_next * p.back + p.friction) * w + p.start)) *
+      p.inv_coupled_mass;
+  const V pull_sliding = p.G * ((cs * p.back + p.friction) * omega_L + p.start);
+  const V tension =
+      select(p.coupled, p.T0 + select(chatter, pull_sliding, pull_next),
+             select(p.stuck, p.T0 + f_end, p.T0));
   for (std::size_t l = 0; l < lanes; ++l) {
+    xa[iw][l] = x[iw][l];
+    out.steady[l] = steady[l];
+    out.load_on[l] = on_next[l];
+    out.chattering[l] = chatter[l] & p.coupled[l];
+    out.tension[l] = tension[l];
     out.stage_eta[0][l] = eta0[l];
     out.stage_eta[1][l] = eta1[l];
     out.stage_eta[2][l] = eta2[l];

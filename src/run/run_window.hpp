@@ -66,6 +66,11 @@ class WindowObserver {
       : sys_(sys), ws_(ws), we_(we), series_(series), speed_index_(speed_index) {}
 
   void point(double t, const State& x) {
+    point_probed(t, x, [&] { return sys_.probe(t, x); });
+  }
+  // point(), with the system's probe at (t, x) given by probe() (the SIMD batch computes it).
+  template <class ProbeFn>
+  void point_probed(double t, const State& x, ProbeFn&& probe) {
     // The interval since the last point was spent in the mode set after it.
     if (has_last_) {
       const double a = std::max(last_t_, ws_), b = std::min(t, we_);
@@ -79,7 +84,7 @@ class WindowObserver {
       rpm_.reset_history();
       return;
     }
-    const auto p = sys_.probe(t, x);
+    const auto p = probe();
     tension_.add(t, p.tension, tension_mode());
     rpm_.add(t, to_rpm(p.omega), interval_mode_);
     if (speed_index_ != npos) peak_speed_ = std::max(peak_speed_, std::abs(x[speed_index_]));

@@ -193,6 +193,13 @@ KernelCase<lanes> random_kernel_case(std::mt19937_64& rng) {
     k.back[l] = u(1, 10);
     k.start[l] = u(0, 10);
     k.fk_on[l] = rng() % 4 ? -1 : 0;
+    k.m[l] = u(50, 400);
+    k.on_rpm[l] = rng() % 3 ? u(0, 300) : 0.0;
+    k.off_rpm[l] = rng() % 2 ? k.on_rpm[l] : u(0, k.on_rpm[l]);
+    k.rest_tolerance[l] = u(0, 1e-6);
+    k.z_bound[l] = rng() % 8 ? 1e3 : 0.5;
+    k.omega_L[l] = k.on_rpm[l] * 3.141592653589793 / 30.0;
+    k.bare_threshold[l] = k.on_rpm[l] > 0.0 && !(k.off_rpm[l] < k.on_rpm[l]) ? -1 : 0;
     const int mode = static_cast<int>(rng() % 3);  // the fixed-step scheme has no sliding
     s.stuck[l] = mode == 0 ? -1 : 0;
     s.free[l] = mode == 1 ? -1 : 0;
@@ -208,6 +215,7 @@ KernelCase<lanes> random_kernel_case(std::mt19937_64& rng) {
     for (auto& r : s.ramp) r[l] = rng() % 3 ? 1.0 : u(0, 1);
     s.cached[l] = rng() % 2 ? -1 : 0;
     s.cached_force[l] = u(-3000, 3000);
+    s.chattering[l] = mode == 2 && k.bare_threshold[l] && rng() % 2 ? -1 : 0;
     for (std::size_t j = 0; j < bk::state_size; ++j) c.x[j][l] = u(-1.0, 1.0);
   }
   return c;
@@ -238,7 +246,10 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
       take(k.inv_inertia, c.k.inv_inertia), take(k.inv_coupled_mass, c.k.inv_coupled_mass);
       take(k.k, c.k.k), take(k.T0, c.k.T0), take(k.G, c.k.G), take(k.inertia, c.k.inertia);
       take(k.friction, c.k.friction), take(k.back, c.k.back), take(k.start, c.k.start);
-      take(k.fk_on, c.k.fk_on);
+      take(k.fk_on, c.k.fk_on), take(k.m, c.k.m), take(k.on_rpm, c.k.on_rpm);
+      take(k.off_rpm, c.k.off_rpm), take(k.rest_tolerance, c.k.rest_tolerance);
+      take(k.z_bound, c.k.z_bound), take(k.omega_L, c.k.omega_L);
+      take(k.bare_threshold, c.k.bare_threshold), take(q.s.chattering, c.s.chattering);
       take(q.s.stuck, c.s.stuck), take(q.s.free, c.s.free), take(q.s.coupled, c.s.coupled);
       take(q.s.spinning, c.s.spinning), take(q.s.c, c.s.c);
       take(q.s.amplitude, c.s.amplitude), take(q.s.s0, c.s.s0), take(q.s.c0, c.s.c0);
@@ -266,6 +277,10 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
         ref_out.s_end[4 * half + l] = ao.s_end[l];
         ref_out.c_end[4 * half + l] = ao.c_end[l];
         ref_out.end_force[4 * half + l] = ao.end_force[l];
+        ref_out.steady[4 * half + l] = ao.steady[l];
+        ref_out.tension[4 * half + l] = ao.tension[l];
+        ref_out.load_on[4 * half + l] = ao.load_on[l];
+        ref_out.chattering[4 * half + l] = ao.chattering[l];
       }
     }
     if (bk::supported(bk::Variant::avx512)) {
