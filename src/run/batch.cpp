@@ -65,103 +65,135 @@ class BuoyLanes::Of {
       k_.z_bound[l] = s.z_bound_;
       k_.omega_L[l] = s.omega_L_;
       k_.bare_threshold[l] = s.relay_active() && !s.p_.relay.has_hysteresis() ? -1 : 0;
+      st_.amplitude[l] = s.p_.sea.components[0].amplitude;
+      for (std::size_t j = 0; j < 3; ++j) st_.ramp[j][l] = 1.0;
+      resync_[l] = true;
+      resync(l);
     }
   }
 
-  // One step of every lane from t: BuoySystem::prepare_fixed_step's bookkeeping (its rotation
-  // and wave in the kernel), the discrete state, the start force (BuoySystem::net_force's cached
-  // value where its cache holds it, else the kernel's), the kernel; then what the systems would
-  // hold after the scalar step: the wave at the stage times, and for the lanes whose re-decision
-  // (after_fixed_step) asks for F at the new state, that F in the cache.
-  // Returns the kernel's outputs; the `steady` lanes' relay and chatter flag are set, the others
-  // (`steady` cleared where the kernel's F cannot stand for the scalar one) take the scalar
-  // re-decision.
+  // One step of every lane from t (BuoySystem::prepare_fixed_step's bookkeeping here, its rotation
+  // and wave in the kernel), and the re-decision after it where the mode holds. Returns the
+  // kernel's outputs: the `steady` lanes are done (their relay and chatter flag set; the caller
+  // gives their observer its point), the others must call settle() and then the scalar
+  // re-decision, after which resync() reads their discrete state back.
+  //
+  // The start force is the one the scalar step would use: BuoySystem::net_force's cache holds F at
+  // the last (t, z, z') asked, and the scalar re-decision of a coupled or stuck lane asks for F at
+  // the new state (the kernel's end_force), so the next step starts from it. A free lane starts
+  // from F at the new wave: the same F where the rotation continues and no ramp scales the wave.
   const batch_kernel::StepOutT<lanes>& step(double t, double h, double t_end,
                                             double (&x)[batch_kernel::state_size][lanes]) {
-    batch_kernel::StepStateT<lanes> st;
+    batch_kernel::StepStateT<lanes>& st = st_;
     // BuoySystem::prepare_fixed_step, the same decisions: the lanes share the step grid.
     if (h != rotor_h_) {
       for (std::size_t l = 0; l < lanes; ++l) {
         const WaveComponent& c = sys_[l]->p_.sea.components[0];
-        rotor_cos_[l] = std::cos(c.omega * (0.5 * h));
-        rotor_sin_[l] = std::sin(c.omega * (0.5 * h));
+        st.rotor_cos[l] = std::cos(c.omega * (0.5 * h));
+        st.rotor_sin[l] = std::sin(c.omega * (0.5 * h));
       }
       rotor_h_ = h;
     }
-    const std::array<double, 3> times{t, t + 0.5 * h, t + 1.0 * h};
+    times_ = {t, t + 0.5 * h, t + 1.0 * h};
     const bool continue_rotation =
         rotor_steps_ < 32 && h == rotor_h_ && std::abs(t - rotor_t_end_) <= 1e-15 * (1.0 + t);
     rotor_steps_ = continue_rotation ? rotor_steps_ + 1 : 0;
     for (std::size_t l = 0; l < lanes; ++l) {
-      BuoySystem& s = *sys_[l];
+      const BuoySystem& s = *sys_[l];
       const Sea& sea = s.p_.sea;
-      const WaveComponent& c = sea.components[0];
-      st.amplitude[l] = c.amplitude;
-      st.rotor_cos[l] = rotor_cos_[l];
-      st.rotor_sin[l] = rotor_sin_[l];
       if (continue_rotation) {
-        st.s0[l] = s_end_[l];
-        st.c0[l] = c_end_[l];
+        st.s0[l] = out_.s_end[l];
+        st.c0[l] = out_.c_end[l];
       } else {
+        const WaveComponent& c = sea.components[0];
         const double ph = c.omega * t + c.phase;
         st.s0[l] = std::sin(ph);
         st.c0[l] = std::cos(ph);
       }
+      const bool unscaled = st.ramp[2][l] == 1.0;  // the last step's wave at its end
       const bool ramping = sea.ramp.duration > 0.0 && t < sea.ramp.duration;
-      for (std::size_t j = 0; j < 3; ++j) st.ramp[j][l] = ramping ? sea.ramp.value(times[j]) : 1.0;
-      const Mode mode = s.mode_;
-      if (mode == Mode::sliding) throw std::logic_error("batch: sliding in the fixed-step scheme");
-      st.stuck[l] = mode == Mode::stuck ? -1 : 0;
-      st.free[l] = mode == Mode::free ? -1 : 0;
-      st.coupled[l] = mode == Mode::coupled ? -1 : 0;
-      st.spinning[l] = mode == Mode::free && !s.shaft_stopped_ ? -1 : 0;
-      st.c[l] = s.load_ ? 1.0 : 0.0;
-      const double z = x[sx::z][l], v = mode == Mode::stuck ? 0.0 : x[sx::v][l];
-      const bool cached = t == s.cache_t_ && z == s.cache_z_ && v == s.cache_v_;
-      st.cached[l] = cached ? -1 : 0;
-      st.cached_force[l] = cached ? s.cache_net_ : 0.0;
-      st.chattering[l] = s.chatter_ ? -1 : 0;
+      for (std::size_t j = 0; j < 3; ++j) {
+        st.ramp[j][l] = ramping ? sea.ramp.value(times_[j]) : 1.0;
+      }
+      if (resync_[l]) {
+        resync_[l] = false;
+        const Mode mode = s.mode_;
+        const double z = x[sx::z][l], v = mode == Mode::stuck ? 0.0 : x[sx::v][l];
+        const bool cached = t == s.cache_t_ && z == s.cache_z_ && v == s.cache_v_;
+        st.cached[l] = cached ? -1 : 0;
+        st.cached_force[l] = cached ? s.cache_net_ : 0.0;
+      } else if (st.free[l] && !(continue_rotation && unscaled && st.ramp[0][l] == 1.0)) {
+        st.cached[l] = 0;  // a free lane whose wave at t differs from the last step's end
+      }
     }
-    batch_kernel::StepOutT<lanes>& out = out_;
-    step_(k_, st, x, h, out);
-    rotor_t_end_ = times[2];
+    step_(k_, st, x, h, out_);
+    rotor_t_end_ = times_[2];
     // The re-decision's wave_at(t_end) finds the last stage time (BuoySystem::wave_at).
-    const bool end_is_stage = std::abs(t_end - times[2]) <= 1e-15 * (1.0 + std::abs(t_end));
+    end_is_stage_ = std::abs(t_end - times_[2]) <= 1e-15 * (1.0 + std::abs(t_end));
+    t_end_ = t_end;
     for (std::size_t l = 0; l < lanes; ++l) {
+      const bool asks = st.stuck[l] || (st.coupled[l] && x[sx::v][l] > 0.0);
+      if (!out_.steady[l] || (asks && !end_is_stage_)) {
+        out_.steady[l] = 0;
+        continue;
+      }
+      // BuoySystem::after_fixed_step's relay and, coupled, its chatter rule (§5.1).
       BuoySystem& s = *sys_[l];
-      s_end_[l] = out.s_end[l];
-      c_end_[l] = out.c_end[l];
-      s.stage_t_ = times;
-      s.stage_eta_ = {out.stage_eta[0][l], out.stage_eta[1][l], out.stage_eta[2][l]};
-      s.wave_t_ = std::numeric_limits<double>::quiet_NaN();
-      // after_fixed_step asks for F at the new state: coupled and moving (the clutch force), or
-      // stuck (the static-friction rule, z' = 0).
-      const double v = x[sx::v][l];
-      const bool asks = s.mode_ == Mode::stuck || (s.mode_ == Mode::coupled && v > 0.0);
-      if (end_is_stage && asks) {
-        s.cache_t_ = t_end;
-        s.cache_z_ = x[sx::z][l];
-        s.cache_v_ = s.mode_ == Mode::stuck ? 0.0 : v;
-        s.cache_net_ = out.end_force[l];
+      s.set_load(out_.load_on[l] != 0);
+      st.c[l] = s.load_ ? 1.0 : 0.0;
+      if (st.coupled[l]) {
+        s.chatter_ = out_.chattering[l] != 0;
+        st.chattering[l] = out_.chattering[l];
       }
-      if (asks && !end_is_stage) {
-        out.steady[l] = 0;  // the scalar re-decision evaluates F itself
-      } else if (out.steady[l]) {
-        // BuoySystem::after_fixed_step's relay and, coupled, its chatter rule (§5.1).
-        s.set_load(out.load_on[l] != 0);
-        if (s.mode_ == Mode::coupled) s.chatter_ = out.chattering[l] != 0;
-      }
+      // The next start force: F at the new state (a free lane's, if its wave is the same).
+      st.cached[l] = -1;
+      st.cached_force[l] = out_.end_force[l];
     }
-    return out;
+    return out_;
+  }
+
+  // Before the scalar re-decision of lane l (not steady) after step(): what the system would hold
+  // after the scalar step, the wave at the stage times and, where the re-decision asks for F at the
+  // new state, that F in BuoySystem::net_force's cache.
+  void settle(std::size_t l, const BuoyState& x) {
+    BuoySystem& s = *sys_[l];
+    s.stage_t_ = times_;
+    s.stage_eta_ = {out_.stage_eta[0][l], out_.stage_eta[1][l], out_.stage_eta[2][l]};
+    s.wave_t_ = std::numeric_limits<double>::quiet_NaN();
+    const double v = x[sx::v];
+    if (end_is_stage_ && (st_.stuck[l] || (st_.coupled[l] && v > 0.0))) {
+      s.cache_t_ = t_end_;
+      s.cache_z_ = x[sx::z];
+      s.cache_v_ = st_.stuck[l] ? 0.0 : v;
+      s.cache_net_ = out_.end_force[l];
+    }
+    resync_[l] = true;
+  }
+  // After the scalar re-decision of lane l: its discrete state for the kernel.
+  void resync(std::size_t l) {
+    const BuoySystem& s = *sys_[l];
+    const Mode mode = s.mode_;
+    if (mode == Mode::sliding) throw std::logic_error("batch: sliding in the fixed-step scheme");
+    st_.stuck[l] = mode == Mode::stuck ? -1 : 0;
+    st_.free[l] = mode == Mode::free ? -1 : 0;
+    st_.coupled[l] = mode == Mode::coupled ? -1 : 0;
+    st_.spinning[l] = mode == Mode::free && !s.shaft_stopped_ ? -1 : 0;
+    st_.c[l] = s.load_ ? 1.0 : 0.0;
+    st_.chattering[l] = s.chatter_ ? -1 : 0;
   }
 
  private:
   std::array<BuoySystem*, lanes> sys_;
   batch_kernel::ConstantsT<lanes> k_{};
   StepFn step_;
-  batch_kernel::StepOutT<lanes> out_;
-  // BuoySystem::prepare_fixed_step's rotation state (rotor_*), for every lane.
-  double rotor_cos_[lanes]{}, rotor_sin_[lanes]{}, s_end_[lanes]{}, c_end_[lanes]{};
+  batch_kernel::StepStateT<lanes> st_{};
+  batch_kernel::StepOutT<lanes> out_{};
+  std::array<bool, lanes> resync_{};
+  std::array<double, 3> times_{};
+  double t_end_ = 0.0;
+  bool end_is_stage_ = false;
+  // BuoySystem::prepare_fixed_step's rotation state (rotor_*), shared by the lanes (s_end, c_end
+  // in out_).
   double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
   double rotor_t_end_ = std::numeric_limits<double>::quiet_NaN();
   int rotor_steps_ = 32;
@@ -223,19 +255,27 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
     const auto& out = lanes_of.step(t_prev, h, t, x);
     for (std::size_t l = 0; l < lanes; ++l) {
       Lane& lane = *ls[l];
-      for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
       if (out.steady[l]) {
-        // detail::after_fixed_step, the re-decision having changed nothing (but omega, in x).
+        // detail::after_fixed_step, the re-decision having changed nothing but the relay, the
+        // chatter flag and a coupled shaft's omega (in x).
         ++stats[l].steps;
-        const Probe p{out.tension[l], lane.x[sx::w], lane.sys.load_on() ? 1.0 : 0.0};
-        lane.obs.point_probed(t, lane.x, [&] { return p; });
-        if (grid.every && i % grid.every == 0) lane.obs.sample(t, lane.x);
-        marks[l]->report(t, lane.x, lane.obs);
+        const Probe p{out.tension[l], x[sx::w][l], lane.sys.load_on() ? 1.0 : 0.0};
+        lane.obs.point_with(t, [&] { return p; }, [&] { return x[sx::v][l]; });
+        if (marks[l]->due(t)) {
+          for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
+          marks[l]->report(t, lane.x, lane.obs);
+        }
         continue;
       }
+      for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
+      lanes_of.settle(l, lane.x);
       detail::after_fixed_step(lane.sys, lane.x, grid, i, t, lane.obs, *marks[l], stats[l]);
+      lanes_of.resync(l);
       for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = lane.x[j];
     }
+  }
+  for (std::size_t l = 0; l < lanes; ++l) {
+    for (std::size_t j = 0; j < sx::count; ++j) ls[l]->x[j] = x[j][l];
   }
   for (std::size_t l = 0; l < lanes; ++l) {
     stats[l].rhs_evaluations = 4 * stats[l].steps;

@@ -186,21 +186,32 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
   const V eta0 = 0.0 + load(s.ramp[0]) * amp * s0;
   const V eta1 = 0.0 + load(s.ramp[1]) * amp * s1;
   const V eta2 = 0.0 + load(s.ramp[2]) * amp * s2;
-  Vec9 x, xt, k1, k2, k3, k4;
+  // The classic form's final sum x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4, left to right, is
+  // accumulated stage by stage (the same operations in the same order, fewer live vectors).
+  Vec9 x, xt, acc, kx;
   for (std::size_t j = 0; j < state_size; ++j) x[j] = load(xa[j]);
   V f0 = load(s.cached_force);
   const M fresh = ~load(s.cached);
   if (any(fresh)) f0 = select(fresh, stage_force(p, x, eta0), f0);
   const double half = dt / 2.0, dt6 = dt / 6.0, dt3 = dt / 3.0;
-  rhs(p, x, f0, k1);
-  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + half * k1[j];
-  rhs(p, xt, stage_force(p, xt, eta1), k2);
-  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + half * k2[j];
-  rhs(p, xt, stage_force(p, xt, eta1), k3);
-  for (std::size_t j = 0; j < state_size; ++j) xt[j] = 1.0 * x[j] + dt * k3[j];
-  rhs(p, xt, stage_force(p, xt, eta2), k4);
+  rhs(p, x, f0, kx);
   for (std::size_t j = 0; j < state_size; ++j) {
-    x[j] = 1.0 * x[j] + dt6 * k1[j] + dt3 * k2[j] + dt3 * k3[j] + dt6 * k4[j];
+    xt[j] = 1.0 * x[j] + half * kx[j];
+    acc[j] = 1.0 * x[j] + dt6 * kx[j];
+  }
+  rhs(p, xt, stage_force(p, xt, eta1), kx);
+  for (std::size_t j = 0; j < state_size; ++j) {
+    xt[j] = 1.0 * x[j] + half * kx[j];
+    acc[j] = acc[j] + dt3 * kx[j];
+  }
+  rhs(p, xt, stage_force(p, xt, eta1), kx);
+  for (std::size_t j = 0; j < state_size; ++j) {
+    xt[j] = 1.0 * x[j] + dt * kx[j];
+    acc[j] = acc[j] + dt3 * kx[j];
+  }
+  rhs(p, xt, stage_force(p, xt, eta2), kx);
+  for (std::size_t j = 0; j < state_size; ++j) {
+    x[j] = acc[j] + dt6 * kx[j];
     for (std::size_t l = 0; l < lanes; ++l) xa[j][l] = x[j][l];
   }
   const V f_end = stage_force(p, x, eta2);

@@ -66,11 +66,12 @@ class WindowObserver {
       : sys_(sys), ws_(ws), we_(we), series_(series), speed_index_(speed_index) {}
 
   void point(double t, const State& x) {
-    point_probed(t, x, [&] { return sys_.probe(t, x); });
+    point_with(t, [&] { return sys_.probe(t, x); }, [&] { return x[speed_index_]; });
   }
-  // point(), with the system's probe at (t, x) given by probe() (the SIMD batch computes it).
-  template <class ProbeFn>
-  void point_probed(double t, const State& x, ProbeFn&& probe) {
+  // point(), with the system's probe at the point and the tracked speed component given by
+  // probe() and speed() (the SIMD batch computes them).
+  template <class ProbeFn, class SpeedFn>
+  void point_with(double t, ProbeFn&& probe, SpeedFn&& speed) {
     // The interval since the last point was spent in the mode set after it.
     if (has_last_) {
       const double a = std::max(last_t_, ws_), b = std::min(t, we_);
@@ -87,7 +88,7 @@ class WindowObserver {
     const auto p = probe();
     tension_.add(t, p.tension, tension_mode());
     rpm_.add(t, to_rpm(p.omega), interval_mode_);
-    if (speed_index_ != npos) peak_speed_ = std::max(peak_speed_, std::abs(x[speed_index_]));
+    if (speed_index_ != npos) peak_speed_ = std::max(peak_speed_, std::abs(speed()));
   }
   void sample(double t, const State& x) {
     if (series_ != nullptr) series_->push(sys_.sample(t, x));

@@ -192,6 +192,10 @@ struct FixedGrid {
 class MarkCursor {
  public:
   explicit MarkCursor(const IntegrationOptions& o) : marks_(o.marks), slack_(1e-9 * o.dt) {}
+  // Whether report(t, ...) would report a mark.
+  [[nodiscard]] bool due(double t) const {
+    return next_ < marks_.size() && marks_[next_] <= t + slack_;
+  }
   template <class State, class Observer>
   void report(double t, const State& x, Observer& obs) {
     while (next_ < marks_.size() && marks_[next_] <= t + slack_) {
