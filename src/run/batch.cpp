@@ -24,6 +24,18 @@
 
 namespace wavebuoy {
 
+// PeakTracker::add's refinement where the kernel marked it due (batch_kernel::PeaksT::local).
+template <std::size_t lanes>
+void refine_peaks(batch_kernel::TrackT<lanes>& k) {
+  for (auto* q : {&k.tension, &k.rpm}) {
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (!q->local[l]) continue;
+      q->peak[l] = detail::PeakTracker::refined(q->t0[l], q->t1[l], q->t2[l], q->v0[l], q->v1[l],
+                                                q->v2[l], q->peak[l]);
+    }
+  }
+}
+
 // BuoySystem's constants and discrete state for the kernel (batch_kernel.hpp), read as its friend
 // (Of<lanes>, a member, shares the friendship).
 class BuoyLanes {
@@ -126,17 +138,16 @@ class BuoyLanes::Of {
         st.cached[l] = 0;  // a free lane whose wave at t differs from the last step's end
       }
     }
-    step_(k_, st, x, h, out_);
-    rotor_t_end_ = times_[2];
     // The re-decision's wave_at(t_end) finds the last stage time (BuoySystem::wave_at).
     end_is_stage_ = std::abs(t_end - times_[2]) <= 1e-15 * (1.0 + std::abs(t_end));
     t_end_ = t_end;
+    track_.t_end = t_end;
+    track_.end_is_stage = end_is_stage_;
+    step_(k_, st, x, h, out_, track_);
+    rotor_t_end_ = times_[2];
+    if (track_.any_local) refine_peaks(track_);
     for (std::size_t l = 0; l < lanes; ++l) {
-      const bool asks = st.stuck[l] || (st.coupled[l] && x[sx::v][l] > 0.0);
-      if (!out_.steady[l] || (asks && !end_is_stage_)) {
-        out_.steady[l] = 0;
-        continue;
-      }
+      if (!out_.steady[l]) continue;
       // BuoySystem::after_fixed_step's relay and, coupled, its chatter rule (§5.1).
       BuoySystem& s = *sys_[l];
       s.set_load(out_.load_on[l] != 0);
@@ -170,6 +181,7 @@ class BuoyLanes::Of {
     resync_[l] = true;
   }
   // After the scalar re-decision of lane l: its discrete state for the kernel.
+  batch_kernel::TrackT<lanes>& track() { return track_; }
   void resync(std::size_t l) {
     const BuoySystem& s = *sys_[l];
     const Mode mode = s.mode_;
@@ -188,6 +200,7 @@ class BuoyLanes::Of {
   StepFn step_;
   batch_kernel::StepStateT<lanes> st_{};
   batch_kernel::StepOutT<lanes> out_{};
+  batch_kernel::TrackT<lanes> track_{};
   std::array<bool, lanes> resync_{};
   std::array<double, 3> times_{};
   double t_end_ = 0.0;
@@ -202,6 +215,45 @@ class BuoyLanes::Of {
 namespace {
 
 using Observer = detail::WindowObserver<BuoySystem, BuoyState>;
+
+// A lane's PointTracking (WindowObserver::point's state) in the kernel's layout and back: the
+// kernel runs the observer's point of the steady lanes (batch_kernel::TrackT), a lane's own
+// WindowObserver holds it around the lane's scalar steps and at the end.
+template <std::size_t lanes>
+struct TrackingLanes {
+  static void load(batch_kernel::TrackT<lanes>& k, std::size_t l, const Observer& obs,
+                   const detail::PointTracking& p) {
+    k.ws[l] = obs.window_start();
+    k.we[l] = obs.window_end();
+    load(k.tension, l, p.tension);
+    load(k.rpm, l, p.rpm);
+    k.peak_speed[l] = p.peak_speed;
+    k.last_t[l] = p.last_t;
+    for (std::size_t m = 0; m < 3; ++m) k.mode_time[m][l] = p.mode_time[m];
+  }
+  static void store(const batch_kernel::TrackT<lanes>& k, std::size_t l, detail::PointTracking& p) {
+    store(k.tension, l, p.tension);
+    store(k.rpm, l, p.rpm);
+    p.peak_speed = k.peak_speed[l];
+    p.last_t = k.last_t[l];
+    for (std::size_t m = 0; m < 3; ++m) p.mode_time[m] = k.mode_time[m][l];
+  }
+ private:
+  static void load(batch_kernel::PeaksT<lanes>& q, std::size_t l, const detail::PeakTracker& p) {
+    q.t0[l] = p.t0_, q.t1[l] = p.t1_, q.t2[l] = p.t2_;
+    q.v0[l] = p.v0_, q.v1[l] = p.v1_, q.v2[l] = p.v2_;
+    q.peak[l] = p.peak_;
+    q.m2[l] = static_cast<std::int64_t>(p.m2_);
+    q.n[l] = p.n_;
+  }
+  static void store(const batch_kernel::PeaksT<lanes>& q, std::size_t l, detail::PeakTracker& p) {
+    p.t0_ = q.t0[l], p.t1_ = q.t1[l], p.t2_ = q.t2[l];
+    p.v0_ = q.v0[l], p.v1_ = q.v1[l], p.v2_ = q.v2[l];
+    p.peak_ = q.peak[l];
+    p.m2_ = static_cast<Mode>(q.m2[l]);
+    p.n_ = static_cast<int>(q.n[l]);
+  }
+};
 
 struct Lane {
   const Config* config;
@@ -250,17 +302,19 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
   for (std::size_t l = 0; l < lanes; ++l) {
     for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = ls[l]->x[j];
   }
+  using Tracking = TrackingLanes<lanes>;
+  batch_kernel::TrackT<lanes>& track = lanes_of.track();
+  for (std::size_t l = 0; l < lanes; ++l) Tracking::load(track, l, ls[l]->obs, ls[l]->obs.tracking());
   for (std::size_t i = 1; i <= grid.n; ++i) {
     const double t_prev = grid.t_prev(i), t = grid.t(i), h = grid.h(i);
+    // The step, and detail::after_fixed_step of the steady lanes (the re-decision having changed
+    // nothing but the relay, the chatter flag and a coupled shaft's omega, in x; the observer's
+    // point in the kernel).
     const auto& out = lanes_of.step(t_prev, h, t, x);
     for (std::size_t l = 0; l < lanes; ++l) {
       Lane& lane = *ls[l];
       if (out.steady[l]) {
-        // detail::after_fixed_step, the re-decision having changed nothing but the relay, the
-        // chatter flag and a coupled shaft's omega (in x).
         ++stats[l].steps;
-        const Probe p{out.tension[l], x[sx::w][l], lane.sys.load_on() ? 1.0 : 0.0};
-        lane.obs.point_with(t, [&] { return p; }, [&] { return x[sx::v][l]; });
         if (marks[l]->due(t)) {
           for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
           marks[l]->report(t, lane.x, lane.obs);
@@ -269,12 +323,15 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
       }
       for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
       lanes_of.settle(l, lane.x);
+      Tracking::store(track, l, lane.obs.tracking());
       detail::after_fixed_step(lane.sys, lane.x, grid, i, t, lane.obs, *marks[l], stats[l]);
+      Tracking::load(track, l, lane.obs, lane.obs.tracking());
       lanes_of.resync(l);
       for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = lane.x[j];
     }
   }
   for (std::size_t l = 0; l < lanes; ++l) {
+    Tracking::store(track, l, ls[l]->obs.tracking());
     for (std::size_t j = 0; j < sx::count; ++j) ls[l]->x[j] = x[j][l];
   }
   for (std::size_t l = 0; l < lanes; ++l) {

@@ -151,8 +151,40 @@ inline V stage_force(const Lanes& p, const Vec9& x, V eta) {
 
 }  // namespace
 
+inline M splat_m(std::int64_t a) {
+  return M{} + a;
+}
+inline void store(double (&a)[lanes], V v) {
+  for (std::size_t l = 0; l < lanes; ++l) a[l] = v[l];
+}
+inline void store(std::int64_t (&a)[lanes], M v) {
+  for (std::size_t l = 0; l < lanes; ++l) a[l] = v[l];
+}
+
+// PeakTracker::add at t where `in`, reset_history() where `out`, the others unchanged; `local`
+// marks where PeakTracker::refined is due.
+inline M track_peak(PeaksT<lanes>& q, M in, M out, V t, V value, M mode) {
+  const M n0 = load(q.n);
+  const V t1 = load(q.t1), t2 = load(q.t2), v1 = load(q.v1), v2 = load(q.v2);
+  const M n1 = select_m((n0 > 0) & ((t == t2) | (mode != load(q.m2))), splat_m(0), n0);
+  const M n2 = select_m(n1 < 3, n1 + 1, n1);
+  const M local = in & (n2 == 3) & (v2 >= v1) & (v2 >= value);
+  store(q.local, local);
+  store(q.n, select_m(in, n2, select_m(out, splat_m(0), n0)));
+  store(q.t0, select(in, t1, load(q.t0)));
+  store(q.v0, select(in, v1, load(q.v0)));
+  store(q.t1, select(in, t2, t1));
+  store(q.v1, select(in, v2, v1));
+  store(q.t2, select(in, t, t2));
+  store(q.v2, select(in, value, v2));
+  store(q.m2, select_m(in, mode, load(q.m2)));
+  const V peak = load(q.peak);
+  store(q.peak, select(in & (value > peak), value, peak));
+  return local;
+}
+
 void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[state_size][lanes],
-                          double dt, StepOutT<lanes>& out) {
+                          double dt, StepOutT<lanes>& out, TrackT<lanes>& tr) {
   const Lanes p{load(k.R),
                 load(k.sphere),
                 load(k.pi_rr),
@@ -236,8 +268,13 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
   const M coupled_holds = (v > 0.0) & (pull > 0.0);
   const M finite = (fabs_v(x[iz]) <= load(k.z_bound)) & (fabs_v(v) <= 1e3) & (fabs_v(w) <= 1e6) &
                    (fabs_v(x[ie_abs]) <= 1e300) & (fabs_v(x[iq_tension]) <= 1e300);
+  // The lanes that ask for F at the new state (coupled and moving, stuck) take the scalar
+  // re-decision unless the kernel's end_force is its F (TrackT::end_is_stage).
+  const M asks = p.stuck | (p.coupled & (v > 0.0));
+  const M end_ok = splat_m(tr.end_is_stage ? -1 : 0);
   const M steady =
-      finite & ((p.free & free_holds) | (p.stuck & stuck_holds) | (p.coupled & coupled_holds));
+      finite & ~(asks & ~end_ok) &
+      ((p.free & free_holds) | (p.stuck & stuck_holds) | (p.coupled & coupled_holds));
   const V omega_L = load(k.omega_L);
   const V cs = (f_end / p.G - p.friction * omega_L - p.start) / (p.back * omega_L);
   const M was_chattering = load(s.chattering);
@@ -253,6 +290,29 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
   const V tension =
       select(p.coupled, p.T0 + select(chatter, pull_sliding, pull_next),
              select(p.stuck, p.T0 + f_end, p.T0));
+  // WindowObserver::point of the steady lanes (their mode unchanged, so the interval's mode is it;
+  // a chattering relay's tension lies on the sliding solution's curve).
+  {
+    const V t = splat(tr.t_end);
+    const V ws = load(tr.ws), we = load(tr.we), last_t = load(tr.last_t);
+    const V a = select(last_t < ws, ws, last_t);  // std::max(last_t, ws)
+    const V b = select(we < t, we, t);            // std::min(t, we)
+    const V spent = select(steady & (b > a), b - a, splat(0.0));
+    const M mode = select_m(p.coupled, splat_m(2), select_m(p.free, splat_m(1), splat_m(0)));
+    for (std::size_t i = 0; i < 3; ++i) {
+      store(tr.mode_time[i],
+            load(tr.mode_time[i]) + select(mode == static_cast<std::int64_t>(i), spent, splat(0.0)));
+    }
+    store(tr.last_t, select(steady, t, last_t));
+    const M in = steady & ~((t < ws) | (t > we));
+    const M out_of_window = steady & ~in;
+    const M local = track_peak(tr.tension, in, out_of_window, t, tension,
+                               select_m(chatter & p.coupled, splat_m(3), mode)) |
+                    track_peak(tr.rpm, in, out_of_window, t, rpm, mode);
+    tr.any_local = any(local);
+    const V speed = fabs_v(v), peak_speed = load(tr.peak_speed);
+    store(tr.peak_speed, select(in & (peak_speed < speed), speed, peak_speed));
+  }
   for (std::size_t l = 0; l < lanes; ++l) {
     xa[iw][l] = x[iw][l];
     out.steady[l] = steady[l];

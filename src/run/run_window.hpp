@@ -19,9 +19,9 @@
 namespace wavebuoy::detail {
 
 // Running maximum over the solution points, refined by a parabola through three consecutive
-// points of one mode when the middle one is a local maximum (the solution is smooth there).
-class PeakTracker {
- public:
+// points of one mode when the middle one is a local maximum (the solution is smooth there). Its
+// data are public for the SIMD batch (batch.cpp), which runs the same rule on several lanes.
+struct PeakTracker {
   void add(double t, double value, Mode mode) {
     if (n_ > 0 && (t == t2_ || mode != m2_)) n_ = 0;  // an event: the solution may jump
     t0_ = t1_;
@@ -33,26 +33,40 @@ class PeakTracker {
     m2_ = mode;
     if (n_ < 3) ++n_;
     if (value > peak_) peak_ = value;
-    if (n_ == 3 && v1_ >= v0_ && v1_ >= v2_) refine();
+    if (n_ == 3 && v1_ >= v0_ && v1_ >= v2_) peak_ = refined(t0_, t1_, t2_, v0_, v1_, v2_, peak_);
   }
   void reset_history() { n_ = 0; }
   [[nodiscard]] double peak() const { return peak_; }
 
- private:
-  void refine() {
-    const double h1 = t1_ - t0_, h2 = t2_ - t1_;
-    if (!(h1 > 0.0 && h2 > 0.0)) return;
-    const double d1 = (v1_ - v0_) / h1, d2 = (v2_ - v1_) / h2;
+  // The peak after the refinement through (t0, v0), (t1, v1), (t2, v2), v1 the largest.
+  static double refined(double t0, double t1, double t2, double v0, double v1, double v2,
+                        double peak) {
+    const double h1 = t1 - t0, h2 = t2 - t1;
+    if (!(h1 > 0.0 && h2 > 0.0)) return peak;
+    const double d1 = (v1 - v0) / h1, d2 = (v2 - v1) / h2;
     const double a = (d2 - d1) / (h1 + h2);
-    if (!(a < 0.0)) return;
-    const double b = d1 - a * (t0_ + t1_);
+    if (!(a < 0.0)) return peak;
+    const double b = d1 - a * (t0 + t1);
     const double tv = -b / (2.0 * a);
-    if (tv > t0_ && tv < t2_) peak_ = std::max(peak_, v0_ + (tv - t0_) * (d1 + a * (tv - t1_)));
+    if (tv > t0 && tv < t2) return std::max(peak, v0 + (tv - t0) * (d1 + a * (tv - t1)));
+    return peak;
   }
+
   double t0_ = 0.0, t1_ = 0.0, t2_ = 0.0, v0_ = 0.0, v1_ = 0.0, v2_ = 0.0;
   Mode m2_ = Mode::stuck;
   int n_ = 0;
   double peak_ = -std::numeric_limits<double>::infinity();
+};
+
+// What WindowObserver::point updates (public for the SIMD batch, which keeps it for several lanes
+// and hands it back and forth around a lane's scalar step).
+struct PointTracking {
+  PeakTracker tension, rpm;
+  double peak_speed = 0.0;
+  bool has_last = false;
+  double last_t = 0.0;
+  Mode interval_mode = Mode::stuck;
+  std::array<double, 4> mode_time{};
 };
 
 // Peaks over the averaging window, the time per mode, the state at the window's ends, the time
@@ -73,22 +87,22 @@ class WindowObserver {
   template <class ProbeFn, class SpeedFn>
   void point_with(double t, ProbeFn&& probe, SpeedFn&& speed) {
     // The interval since the last point was spent in the mode set after it.
-    if (has_last_) {
-      const double a = std::max(last_t_, ws_), b = std::min(t, we_);
-      if (b > a) mode_time_[static_cast<std::size_t>(interval_mode_)] += b - a;
+    if (tr_.has_last) {
+      const double a = std::max(tr_.last_t, ws_), b = std::min(t, we_);
+      if (b > a) tr_.mode_time[static_cast<std::size_t>(tr_.interval_mode)] += b - a;
     }
-    has_last_ = true;
-    last_t_ = t;
-    interval_mode_ = sys_.mode();
+    tr_.has_last = true;
+    tr_.last_t = t;
+    tr_.interval_mode = sys_.mode();
     if (t < ws_ || t > we_) {
-      tension_.reset_history();
-      rpm_.reset_history();
+      tr_.tension.reset_history();
+      tr_.rpm.reset_history();
       return;
     }
     const auto p = probe();
-    tension_.add(t, p.tension, tension_mode());
-    rpm_.add(t, to_rpm(p.omega), interval_mode_);
-    if (speed_index_ != npos) peak_speed_ = std::max(peak_speed_, std::abs(speed()));
+    tr_.tension.add(t, p.tension, tension_mode());
+    tr_.rpm.add(t, to_rpm(p.omega), tr_.interval_mode);
+    if (speed_index_ != npos) tr_.peak_speed = std::max(tr_.peak_speed, std::abs(speed()));
   }
   void sample(double t, const State& x) {
     if (series_ != nullptr) series_->push(sys_.sample(t, x));
@@ -99,15 +113,21 @@ class WindowObserver {
     (i == 0 ? loss_start_ : loss_end_) = sys_.merge_loss();
   }
 
-  [[nodiscard]] double mode_time(Mode m) const { return mode_time_[static_cast<std::size_t>(m)]; }
+  [[nodiscard]] double mode_time(Mode m) const {
+    return tr_.mode_time[static_cast<std::size_t>(m)];
+  }
   [[nodiscard]] double merge_loss() const { return loss_end_ - loss_start_; }
   [[nodiscard]] double omega_start() const { return omega_start_; }
   [[nodiscard]] double omega_end() const { return omega_end_; }
   [[nodiscard]] const State& start() const { return start_; }
   [[nodiscard]] const State& end() const { return end_; }
-  [[nodiscard]] double peak_tension() const { return tension_.peak(); }
-  [[nodiscard]] double peak_rpm() const { return rpm_.peak(); }
-  [[nodiscard]] double peak_speed() const { return peak_speed_; }
+  [[nodiscard]] double peak_tension() const { return tr_.tension.peak(); }
+  [[nodiscard]] double peak_rpm() const { return tr_.rpm.peak(); }
+  [[nodiscard]] double peak_speed() const { return tr_.peak_speed; }
+  [[nodiscard]] double window_start() const { return ws_; }
+  [[nodiscard]] double window_end() const { return we_; }
+  // The state point() updates.
+  [[nodiscard]] PointTracking& tracking() { return tr_; }
 
  private:
   // The curve the tension's points lie on, for its peak's refinement: the mode, but a chattering
@@ -117,22 +137,17 @@ class WindowObserver {
     if constexpr (requires { sys_.chattering(); }) {
       if (sys_.chattering()) return Mode::sliding;
     }
-    return interval_mode_;
+    return tr_.interval_mode;
   }
 
   const System& sys_;
   double ws_, we_;
   TimeSeries* series_;
   std::size_t speed_index_;
-  PeakTracker tension_, rpm_;
-  double peak_speed_ = 0.0;
+  PointTracking tr_;
   State start_{}, end_{};
   double loss_start_ = 0.0, loss_end_ = 0.0;
   double omega_start_ = 0.0, omega_end_ = 0.0;
-  bool has_last_ = false;
-  double last_t_ = 0.0;
-  Mode interval_mode_ = Mode::stuck;
-  std::array<double, 4> mode_time_{};
 };
 
 // docs/model.md §6 over the window [ws, we]: means, peaks, fractions and the energy balance.

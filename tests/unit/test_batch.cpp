@@ -161,8 +161,20 @@ template <std::size_t lanes>
 struct KernelCase {
   batch_kernel::ConstantsT<lanes> k{};
   batch_kernel::StepStateT<lanes> s{};
+  batch_kernel::TrackT<lanes> tr{};
   double x[batch_kernel::state_size][lanes];
 };
+
+// Calls f(a, b) on every per-lane array of two TrackT (a of 8 lanes, b of 4).
+template <class A, class B, class F>
+void each_track_array(A& a, B& b, F f) {
+  for (auto [p, q] : {std::pair{&a.tension, &b.tension}, std::pair{&a.rpm, &b.rpm}}) {
+    f(p->t0, q->t0), f(p->t1, q->t1), f(p->t2, q->t2), f(p->v0, q->v0), f(p->v1, q->v1);
+    f(p->v2, q->v2), f(p->peak, q->peak), f(p->m2, q->m2), f(p->n, q->n), f(p->local, q->local);
+  }
+  f(a.peak_speed, b.peak_speed), f(a.last_t, b.last_t), f(a.ws, b.ws), f(a.we, b.we);
+  for (std::size_t m = 0; m < 3; ++m) f(a.mode_time[m], b.mode_time[m]);
+}
 
 template <std::size_t lanes>
 KernelCase<lanes> random_kernel_case(std::mt19937_64& rng) {
@@ -217,7 +229,22 @@ KernelCase<lanes> random_kernel_case(std::mt19937_64& rng) {
     s.cached_force[l] = u(-3000, 3000);
     s.chattering[l] = mode == 2 && k.bare_threshold[l] && rng() % 2 ? -1 : 0;
     for (std::size_t j = 0; j < bk::state_size; ++j) c.x[j][l] = u(-1.0, 1.0);
+    auto& tr = c.tr;
+    tr.ws[l] = rng() % 4 ? 0.0 : u(0, 2);
+    tr.we[l] = rng() % 4 ? 60.0 : u(0, 2);
+    tr.last_t[l] = u(0, 1);
+    for (auto& m : tr.mode_time) m[l] = u(0, 10);
+    tr.peak_speed[l] = u(0, 2);
+    for (auto* q : {&tr.tension, &tr.rpm}) {
+      q->t0[l] = u(0, 1), q->t1[l] = q->t0[l] + u(0, 0.1), q->t2[l] = q->t1[l] + u(0, 0.1);
+      q->v0[l] = u(0, 3000), q->v1[l] = u(0, 3000), q->v2[l] = u(0, 3000);
+      q->peak[l] = u(0, 3000);
+      q->m2[l] = static_cast<std::int64_t>(rng() % 4);
+      q->n[l] = static_cast<std::int64_t>(rng() % 4);
+    }
   }
+  c.tr.t_end = rng() % 2 ? c.tr.tension.t2[0] : 1.1;
+  c.tr.end_is_stage = rng() % 8 != 0;
   return c;
 }
 
@@ -234,6 +261,7 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
     KernelCase<8> c = random_kernel_case<8>(rng);
     double ref[bk::state_size][8];
     bk::StepOutT<8> ref_out;
+    bk::TrackT<8> ref_tr = c.tr;
     for (std::size_t half = 0; half < 2; ++half) {  // lanes 0-3 and 4-7 through the baseline
       KernelCase<4> q;
       auto take = [&](auto& dst, const auto& src) {
@@ -257,18 +285,30 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
       for (std::size_t e = 0; e < 3; ++e) take(q.s.ramp[e], c.s.ramp[e]);
       take(q.s.cached, c.s.cached), take(q.s.cached_force, c.s.cached_force);
       for (std::size_t j = 0; j < bk::state_size; ++j) take(q.x[j], c.x[j]);
+      each_track_array(c.tr, q.tr, [&](auto& all, auto& four) { take(four, all); });
+      q.tr.t_end = c.tr.t_end;
+      q.tr.end_is_stage = c.tr.end_is_stage;
       double a[bk::state_size][4];
       std::memcpy(a, q.x, sizeof a);
       bk::StepOutT<4> ao;
-      bk::rk4_step_baseline(q.k, q.s, a, 0.02, ao);
+      bk::TrackT<4> at = q.tr;
+      bk::rk4_step_baseline(q.k, q.s, a, 0.02, ao, at);
       if (bk::supported(bk::Variant::avx2)) {
         double b[bk::state_size][4];
         std::memcpy(b, q.x, sizeof b);
         bk::StepOutT<4> bo;
-        bk::rk4_step_avx2(q.k, q.s, b, 0.02, bo);
+        bk::TrackT<4> bt = q.tr;
+        bk::rk4_step_avx2(q.k, q.s, b, 0.02, bo, bt);
         ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << "avx2, trial " << trial;
         ASSERT_EQ(std::memcmp(&ao, &bo, sizeof ao), 0) << "avx2 outputs, trial " << trial;
+        ASSERT_EQ(at.any_local, bt.any_local);
+        each_track_array(at, bt, [&](auto& x4, auto& y4) {
+          ASSERT_EQ(std::memcmp(x4, y4, sizeof x4), 0) << "avx2 tracking, trial " << trial;
+        });
       }
+      each_track_array(ref_tr, at, [&](auto& all, auto& four) {
+        for (std::size_t l = 0; l < 4; ++l) all[4 * half + l] = four[l];
+      });
       for (std::size_t j = 0; j < bk::state_size; ++j) {
         for (std::size_t l = 0; l < 4; ++l) ref[j][4 * half + l] = a[j][l];
       }
@@ -287,7 +327,11 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
       double b[bk::state_size][8];
       std::memcpy(b, c.x, sizeof b);
       bk::StepOutT<8> bo;
-      bk::rk4_step_avx512(c.k, c.s, b, 0.02, bo);
+      bk::TrackT<8> bt = c.tr;
+      bk::rk4_step_avx512(c.k, c.s, b, 0.02, bo, bt);
+      each_track_array(bt, ref_tr, [&](auto& x8, auto& y8) {
+        ASSERT_EQ(std::memcmp(x8, y8, sizeof x8), 0) << "avx512 tracking, trial " << trial;
+      });
       ASSERT_EQ(std::memcmp(ref, b, sizeof b), 0) << "avx512, trial " << trial;
       ASSERT_EQ(std::memcmp(&ref_out, &bo, sizeof bo), 0) << "avx512 outputs, trial " << trial;
     }
