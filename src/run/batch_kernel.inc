@@ -226,21 +226,17 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
   const M fresh = ~load(s.cached);
   if (any(fresh)) f0 = select(fresh, stage_force(p, x, eta0), f0);
   const double half = dt / 2.0, dt6 = dt / 6.0, dt3 = dt / 3.0;
+  // The stage states of z, z' and omega only: the right-hand side reads no other component.
+  constexpr std::size_t motion = iw + 1;
   rhs(p, x, f0, kx);
-  for (std::size_t j = 0; j < state_size; ++j) {
-    xt[j] = 1.0 * x[j] + half * kx[j];
-    acc[j] = 1.0 * x[j] + dt6 * kx[j];
-  }
+  for (std::size_t j = 0; j < state_size; ++j) acc[j] = 1.0 * x[j] + dt6 * kx[j];
+  for (std::size_t j = 0; j < motion; ++j) xt[j] = 1.0 * x[j] + half * kx[j];
   rhs(p, xt, stage_force(p, xt, eta1), kx);
-  for (std::size_t j = 0; j < state_size; ++j) {
-    xt[j] = 1.0 * x[j] + half * kx[j];
-    acc[j] = acc[j] + dt3 * kx[j];
-  }
+  for (std::size_t j = 0; j < state_size; ++j) acc[j] = acc[j] + dt3 * kx[j];
+  for (std::size_t j = 0; j < motion; ++j) xt[j] = 1.0 * x[j] + half * kx[j];
   rhs(p, xt, stage_force(p, xt, eta1), kx);
-  for (std::size_t j = 0; j < state_size; ++j) {
-    xt[j] = 1.0 * x[j] + dt * kx[j];
-    acc[j] = acc[j] + dt3 * kx[j];
-  }
+  for (std::size_t j = 0; j < state_size; ++j) acc[j] = acc[j] + dt3 * kx[j];
+  for (std::size_t j = 0; j < motion; ++j) xt[j] = 1.0 * x[j] + dt * kx[j];
   rhs(p, xt, stage_force(p, xt, eta2), kx);
   for (std::size_t j = 0; j < state_size; ++j) {
     x[j] = acc[j] + dt6 * kx[j];
