@@ -6,8 +6,8 @@
 #include "wavebuoy/run/batch.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -238,6 +238,7 @@ struct TrackingLanes {
     p.last_t = k.last_t[l];
     for (std::size_t m = 0; m < 3; ++m) p.mode_time[m] = k.mode_time[m][l];
   }
+
  private:
   static void load(batch_kernel::PeaksT<lanes>& q, std::size_t l, const detail::PeakTracker& p) {
     q.t0[l] = p.t0_, q.t1[l] = p.t1_, q.t2[l] = p.t2_;
@@ -304,7 +305,8 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
   }
   using Tracking = TrackingLanes<lanes>;
   batch_kernel::TrackT<lanes>& track = lanes_of.track();
-  for (std::size_t l = 0; l < lanes; ++l) Tracking::load(track, l, ls[l]->obs, ls[l]->obs.tracking());
+  for (std::size_t l = 0; l < lanes; ++l)
+    Tracking::load(track, l, ls[l]->obs, ls[l]->obs.tracking());
   for (std::size_t i = 1; i <= grid.n; ++i) {
     const double t_prev = grid.t_prev(i), t = grid.t(i), h = grid.h(i);
     // The step, and detail::after_fixed_step of the steady lanes (the re-decision having changed

@@ -268,9 +268,8 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
   // re-decision unless the kernel's end_force is its F (TrackT::end_is_stage).
   const M asks = p.stuck | (p.coupled & (v > 0.0));
   const M end_ok = splat_m(tr.end_is_stage ? -1 : 0);
-  const M steady =
-      finite & ~(asks & ~end_ok) &
-      ((p.free & free_holds) | (p.stuck & stuck_holds) | (p.coupled & coupled_holds));
+  const M steady = finite & ~(asks & ~end_ok) &
+                   ((p.free & free_holds) | (p.stuck & stuck_holds) | (p.coupled & coupled_holds));
   const V omega_L = load(k.omega_L);
   const V cs = (f_end / p.G - p.friction * omega_L - p.start) / (p.back * omega_L);
   const M was_chattering = load(s.chattering);
@@ -283,9 +282,8 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
       p.G * (p.inertia * p.G * f_end + m * ((c_next * p.back + p.friction) * w + p.start)) *
       p.inv_coupled_mass;
   const V pull_sliding = p.G * ((cs * p.back + p.friction) * omega_L + p.start);
-  const V tension =
-      select(p.coupled, p.T0 + select(chatter, pull_sliding, pull_next),
-             select(p.stuck, p.T0 + f_end, p.T0));
+  const V tension = select(p.coupled, p.T0 + select(chatter, pull_sliding, pull_next),
+                           select(p.stuck, p.T0 + f_end, p.T0));
   // WindowObserver::point of the steady lanes (their mode unchanged, so the interval's mode is it;
   // a chattering relay's tension lies on the sliding solution's curve).
   {
@@ -296,8 +294,8 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
     const V spent = select(steady & (b > a), b - a, splat(0.0));
     const M mode = select_m(p.coupled, splat_m(2), select_m(p.free, splat_m(1), splat_m(0)));
     for (std::size_t i = 0; i < 3; ++i) {
-      store(tr.mode_time[i],
-            load(tr.mode_time[i]) + select(mode == static_cast<std::int64_t>(i), spent, splat(0.0)));
+      store(tr.mode_time[i], load(tr.mode_time[i]) +
+                                 select(mode == static_cast<std::int64_t>(i), spent, splat(0.0)));
     }
     store(tr.last_t, select(steady, t, last_t));
     const M in = steady & ~((t < ws) | (t > we));

@@ -80,7 +80,8 @@ class WindowObserver {
       : sys_(sys), ws_(ws), we_(we), series_(series), speed_index_(speed_index) {}
 
   void point(double t, const State& x) {
-    point_with(t, [&] { return sys_.probe(t, x); }, [&] { return x[speed_index_]; });
+    point_with(
+        t, [&] { return sys_.probe(t, x); }, [&] { return x[speed_index_]; });
   }
   // point(), with the system's probe at the point and the tracked speed component given by
   // probe() and speed() (the SIMD batch computes them).
