@@ -39,6 +39,10 @@ add_library(wavebuoy_model
   run/batch_kernel_baseline.cpp
   run/batch_kernel_avx2.cpp
   run/batch_kernel_avx512.cpp
+  run/batch_cummins.cpp
+  run/batch_cummins_kernel_baseline.cpp
+  run/batch_cummins_kernel_avx2.cpp
+  run/batch_cummins_kernel_avx512.cpp
   io/io.cpp
   bem/database.cpp
   bem/read_h5.cpp
@@ -108,6 +112,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(run/batch_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS
     "-mavx2;-mno-fma;-ffp-contract=off")
   set_source_files_properties(run/batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma;-ffp-contract=off")
+  # The Cummins batch kernel (batch_cummins_kernel.hpp), with the same flags.
+  set_source_files_properties(run/batch_cummins_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx2;-mno-fma;-ffp-contract=off")
+  set_source_files_properties(run/batch_cummins_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mavx512dq;-mavx512vl;-mno-fma;-ffp-contract=off")
 endif()
 # The sea kernels (model/sea_kernel.hpp), likewise: baseline, AVX2 and AVX-512, chosen at run time,

@@ -6,8 +6,8 @@
 #include "wavebuoy/run/batch.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -16,7 +16,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "batch_cummins.hpp"
 #include "batch_kernel.hpp"
+#include "batch_lanes.hpp"
 #include "run_window.hpp"
 #include "simulate_detail.hpp"
 #include "wavebuoy/model/integrate.hpp"
@@ -25,12 +27,7 @@
 namespace wavebuoy {
 
 // BuoySystem's constants and discrete state for the kernel (batch_kernel.hpp), read as its friend
-// (Of<lanes>, a member, shares the friendship).
-class BuoyLanes {
- public:
-  template <std::size_t lanes>
-  class Of;
-};
+// (Of<lanes>, a member of BuoyLanes (batch_lanes.hpp), shares the friendship).
 
 template <std::size_t lanes>
 class BuoyLanes::Of {
@@ -285,7 +282,10 @@ void run_groups(std::span<const Config> configs, const std::vector<std::size_t>&
 }  // namespace
 
 bool batchable(const Config& c) {
-  return fixed_step_threshold(c) && fast_path(c) && !cummins_active(c);  // §14: scalar path
+  // §14.7: the Cummins runs of the same case (Froude-Krylov, nonlinear hydrostatics, the chain)
+  // have a batch of their own (batch_cummins.cpp).
+  return fixed_step_threshold(c) && fast_path(c) &&
+         (!cummins_active(c) || detail::cummins_batchable(c));
 }
 
 std::vector<Summary> simulate_summaries(std::span<const Config> configs) {
@@ -296,17 +296,20 @@ std::vector<Summary> simulate_summaries(std::span<const Config> configs) {
 std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCache& seas) {
   std::vector<Summary> out(configs.size());
   std::vector<std::size_t> order;                                 // the batchable cases
+  std::vector<std::size_t> cummins;                               // those of §14.7's batch
   std::vector<std::optional<BuoyParams>> params(configs.size());  // derived once per case
   for (std::size_t i = 0; i < configs.size(); ++i) {
     detail::check_buoy_policy(configs[i]);
     BuoyParams p = buoy_params(configs[i], *seas.get(configs[i]));
-    if (!fixed_step_threshold(configs[i]) || cummins_active(configs[i])) {
+    const bool is_cummins = cummins_active(configs[i]);
+    if (!fixed_step_threshold(configs[i]) ||
+        (is_cummins && !detail::cummins_batchable(configs[i]))) {
       out[i] = detail::simulate_params(configs[i], std::move(p), {}).summary;
       continue;
     }
     if (p.has_fast_path()) {
       params[i] = std::move(p);
-      order.push_back(i);
+      (is_cummins ? cummins : order).push_back(i);
     } else {
       out[i] = detail::simulate_params(configs[i], std::move(p), {}).summary;
     }
@@ -334,6 +337,7 @@ std::vector<Summary> simulate_summaries(std::span<const Config> configs, SeaCach
                     nullptr, out);
       break;
   }
+  if (!cummins.empty()) detail::run_cummins_batch(configs, std::move(cummins), params, out);
   return out;
 }
 

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "cummins_summary.hpp"
 #include "run_window.hpp"
 #include "simulate_detail.hpp"
 #include "wavebuoy/model/integrate.hpp"
@@ -30,28 +31,7 @@ Result simulate_cummins(const Config& config, BuoyParams params, const CumminsPa
                                                          0.05 / config.wave.frequency,
                                                          options.record_timeseries, result, sx::v);
   Summary& s = result.summary;
-  const auto& a = obs.start();
-  const auto& b = obs.end();
-  const double span = w.end - w.start;
-  s.cummins = true;
-  s.radiated_energy_j = b[sxc::e_rad] - a[sxc::e_rad];
-  s.mean_radiated_power_w = s.radiated_energy_j / span;
-  s.pto_energy_j = b[sxc::e_pto] - a[sxc::e_pto];
-  s.mean_pto_power_w = s.pto_energy_j / span;
-  EnergyBalance& e = s.energy;
-  e.hydro_work_j = b[sxc::e_net] - a[sxc::e_net];
-  e.buoy_kinetic_delta_j = 0.5 * sys.buoy_mass() * (b[sx::v] * b[sx::v] - a[sx::v] * a[sx::v]);
-  e.radiated_j = s.radiated_energy_j;
-  e.pto_damper_j = s.pto_energy_j;
-  if (cp.pto == PtoKind::linear) {
-    const double za = a[sx::z] - sys.equilibrium_z(), zb = b[sx::z] - sys.equilibrium_z();
-    e.pto_spring_delta_j = 0.5 * cp.pto_stiffness * (zb * zb - za * za);
-  }
-  const double out = e.buoy_kinetic_delta_j + e.radiated_j + e.pto_damper_j + e.pto_spring_delta_j +
-                     e.flywheel_delta_j + e.generator_j + e.friction_j + e.start_torque_j +
-                     e.merge_loss_j;
-  const double scale = std::max(std::abs(e.hydro_work_j), std::abs(out));
-  e.residual = scale > 0.0 ? (e.hydro_work_j - out) / scale : 0.0;
+  detail::fill_cummins_summary(s, sys, cp, obs.start(), obs.end(), w.start, w.end);
   detail::finish_summary(config, sys, x, obs.peak_speed(), s);
   return result;
 }
