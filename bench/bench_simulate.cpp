@@ -153,6 +153,32 @@ void BM_Table1_RK4_Batch8(benchmark::State& state) {
 }
 BENCHMARK(BM_Table1_RK4_Batch8)->Unit(benchmark::kMicrosecond);
 
+// docs/model.md §14.7: four and eight Table 1 designs with Hulme's radiation (I 0.1 ... 0.8) per
+// iteration through the batch of fixed-step Cummins runs; per run = time / 4 or / 8, against
+// BM_Table1Hulme_RK4 (one at a time).
+void table1_hulme_batch(benchmark::State& state, std::size_t n) {
+  std::vector<wavebuoy::Config> cs;
+  for (std::size_t i = 1; i <= n; ++i) {
+    cs.push_back(with(table1(wavebuoy::Scheme::rk4), {"hydro.radiation=hulme"}));
+    cs.back().pto.inertia = 0.1 * static_cast<double>(i);
+  }
+  for (auto _ : state) {
+    const std::vector<wavebuoy::Summary> s = wavebuoy::simulate_summaries(cs);
+    benchmark::DoNotOptimize(s[0].mean_electrical_power_w);
+  }
+  state.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+void BM_Table1Hulme_RK4_Batch4(benchmark::State& state) {
+  table1_hulme_batch(state, 4);
+}
+void BM_Table1Hulme_RK4_Batch8(benchmark::State& state) {
+  table1_hulme_batch(state, 8);
+}
+BENCHMARK(BM_Table1Hulme_RK4_Batch4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Table1Hulme_RK4_Batch8)->Unit(benchmark::kMicrosecond);
+
 // Issue 5: a 20-minute irregular sea state (JONSWAP Hm0 = 2 m, Te = 7 s, 200 equal-energy
 // components), the paper's RK4 at dt = 0.02 s on one core; target <= 1 s per run (issue 5), <= 60
 // ms and <= 12 x BM_Regular1200_RK4 (issue 14).

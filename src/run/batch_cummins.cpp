@@ -1,10 +1,10 @@
 // docs/model.md §14.7: the batch of fixed-step Cummins runs, four or eight at once across SIMD
-// lanes. The host does, per lane, what the scalar step does before and around its stages
-// (BasicBuoySystem::prepare_fixed_step, the first stage's net_force with its one-entry cache, the
-// re-decision after_fixed_step and the observer); the kernel (batch_cummins_kernel.hpp) does the
-// last three stages and the update, the floating-point operations of rhs_cummins and of
-// Boost.Odeint's runge_kutta4_classic in the same order. Every lane's summary is bit for bit the
-// one simulate() gives.
+// lanes. The host does, per lane, what the scalar step does around its stages
+// (BasicBuoySystem::prepare_fixed_step, the lookup of net_force's one-entry cache for the first
+// stage, the re-decision after_fixed_step and the observer); the kernel
+// (batch_cummins_kernel.hpp) does the forces, the four stages and the update: the floating-point
+// operations of rhs_cummins and of Boost.Odeint's runge_kutta4_classic in the same order. Every
+// lane's summary is bit for bit the one simulate() gives.
 #include "batch_cummins.hpp"
 
 #include <algorithm>
@@ -82,11 +82,13 @@ class BuoyLanes::CumminsOf {
     }
   }
 
-  // One step of every lane from t of size h: prepare_fixed_step and the first stage's
-  // net_force(t, z, z') (0 when stuck; its cache decides, as in the scalar step) on the host, the
-  // rest in the kernel; then what the systems hold after the scalar step: the last stage's
-  // (t + h, z, z', F) in net_force's cache and its wave as the last one asked.
-  void step(double t, double h, double (&x)[ck::max_state][lanes]) {
+  // One step of every lane from t of size h (to t_end on the grid): prepare_fixed_step on the
+  // host, the first stage's net_force(t, z, z') (0 when stuck) from its cache where it holds it (as
+  // in the scalar step) and else in the kernel, the rest in the kernel; then what the systems hold
+  // after the scalar step: the last stage's (t + h, z, z', F) in net_force's cache and its wave as
+  // the last one asked, or, for the lanes whose re-decision (after_fixed_step) asks for F at the
+  // new state, that F in the cache (its first call computes it, from the wave at t + h).
+  void step(double t, double h, double t_end, double (&x)[ck::max_state][lanes]) {
     ck::StepStateT<lanes> st;
     for (std::size_t l = 0; l < lanes; ++l) {
       System& s = *sys_[l];
@@ -99,23 +101,35 @@ class BuoyLanes::CumminsOf {
       st.coupled[l] = mode == Mode::coupled ? -1 : 0;
       st.spinning[l] = mode == Mode::free && !s.shaft_stopped_ ? -1 : 0;
       st.c[l] = s.load_ ? 1.0 : 0.0;
-      st.f0[l] =
-          stuck ? s.net_force_at_rest(t, x[sx::z][l]) : s.net_force(t, x[sx::z][l], x[sx::v][l]);
+      const double z = x[sx::z][l], v = stuck ? 0.0 : x[sx::v][l];
+      const bool cached = t == s.cache_t_ && z == s.cache_z_ && v == s.cache_v_;
+      st.cached[l] = cached ? -1 : 0;
+      st.f0[l] = cached ? s.cache_net_ : 0.0;
+      st.eta0[l] = s.stage_eta_[0];
       st.eta_mid[l] = s.stage_eta_[1];
       st.eta_end[l] = s.stage_eta_[2];
     }
     ck::StepOutT<lanes> out;
     step_(k_, st, x, h, out);
     const double t4 = t + h;  // runge_kutta4_classic's last stage time
+    // The re-decision's wave_at(t_end) finds the last stage time (BasicBuoySystem::wave_at).
+    const bool end_is_stage = std::abs(t_end - t4) <= 1e-15 * (1.0 + std::abs(t_end));
     for (std::size_t l = 0; l < lanes; ++l) {
       System& s = *sys_[l];
-      s.cache_t_ = t4;
-      s.cache_z_ = out.z4[l];
-      s.cache_v_ = out.v4[l];
-      s.cache_net_ = out.f4[l];
       s.wave_t_ = t4;
       s.wave_eta_ = s.stage_eta_[2];
       s.wave_eta_row_ = 2;
+      if (end_is_stage && out.asks[l] != 0) {
+        s.cache_t_ = t_end;
+        s.cache_z_ = x[sx::z][l];
+        s.cache_v_ = s.mode_ == Mode::stuck ? 0.0 : x[sx::v][l];
+        s.cache_net_ = out.f_end[l];
+      } else {
+        s.cache_t_ = t4;
+        s.cache_z_ = out.z4[l];
+        s.cache_v_ = out.v4[l];
+        s.cache_net_ = out.f4[l];
+      }
     }
   }
 
@@ -182,7 +196,7 @@ void integrate_cummins_lanes(const std::array<CumminsLane<NX>*, lanes>& ls,
     for (std::size_t l = 0; l < lanes; ++l) {
       for (std::size_t j = 0; j < n; ++j) x[j][l] = ls[l]->x[j];
     }
-    lanes_of.step(t_prev, h, x);
+    lanes_of.step(t_prev, h, t, x);
     for (std::size_t l = 0; l < lanes; ++l) {
       CumminsLane<NX>& lane = *ls[l];
       for (std::size_t j = 0; j < n; ++j) lane.x[j] = x[j][l];

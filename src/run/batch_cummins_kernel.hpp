@@ -1,9 +1,9 @@
 // The vector kernel of the batch of fixed-step Cummins runs (batch_cummins.cpp, docs/model.md
-// §14): the last three stages and the update of one RK4 step of a few lanes of BasicBuoySystem<NX>
-// with the fast net force (one deep-water component, Froude-Krylov excitation, nonlinear
-// hydrostatics, drag on the buoy velocity) and the chain PTO. Plain data in and out, compiled
-// three times like the paper's kernel (batch_kernel.hpp: AVX-512 8 lanes, AVX2 and the baseline 4
-// lanes, no FMA), all with identical results.
+// §14): the forces, the four stages and the update of one RK4 step of a few lanes of
+// BasicBuoySystem<NX> with the fast net force (one deep-water component, Froude-Krylov excitation,
+// nonlinear hydrostatics, drag on the buoy velocity) and the chain PTO. Plain data in and out,
+// compiled three times like the paper's kernel (batch_kernel.hpp: AVX-512 8 lanes, AVX2 and the
+// baseline 4 lanes, no FMA), all with identical results.
 #pragma once
 
 #include <cstddef>
@@ -29,21 +29,27 @@ struct ConstantsT {
 };
 
 // The lanes' discrete state during the step (docs/model.md §4; no sliding in the fixed-step
-// scheme), the force F of §3 of the first stage (BuoySystem::net_force on the host, with its
-// cache) and the wave at t + h/2 and t + h (BuoySystem::prepare_fixed_step on the host).
+// scheme) and the wave at the stage times t, t + h/2, t + h (BuoySystem::prepare_fixed_step on the
+// host). The first stage's F of §3: the lanes marked `cached` take f0 (BuoySystem::net_force's
+// cache held it), the others F at eta(t), z and z' (0 when stuck).
 template <std::size_t lanes>
 struct StepStateT {
   std::int64_t stuck[lanes], free[lanes], coupled[lanes], spinning[lanes];
   double c[lanes];  // load fraction
+  std::int64_t cached[lanes];
   double f0[lanes];
-  double eta_mid[lanes], eta_end[lanes];
+  double eta0[lanes], eta_mid[lanes], eta_end[lanes];
 };
 
 // The last stage's F of §3 and the (z, z') it took (z' = 0 when stuck): what
-// BasicBuoySystem::net_force's cache holds after the scalar step.
+// BasicBuoySystem::net_force's cache holds after the scalar step; and F at t + h, the new state
+// and eta(t + h) for the lanes whose re-decision (after_fixed_step) asks for it (`asks`: stuck, or
+// coupled and moving up; 0 elsewhere).
 template <std::size_t lanes>
 struct StepOutT {
   double z4[lanes], v4[lanes], f4[lanes];
+  std::int64_t asks[lanes];
+  double f_end[lanes];
 };
 
 // x[j][l]: component j (sx, sxc order) of lane l, advanced by one RK4 step of size dt.

@@ -236,11 +236,14 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[m
     p.real_c1[i] = load(k.real_c1[i]);
   }
   const std::size_t n = p.n_state;
-  const V eta1 = load(s.eta_mid), eta2 = load(s.eta_end);
+  const V eta0 = load(s.eta0), eta1 = load(s.eta_mid), eta2 = load(s.eta_end);
   VecX x, xt, k1, k2, k3, k4;
   for (std::size_t j = 0; j < n; ++j) x[j] = load(xa[j]);
+  V f0 = load(s.f0);
+  const M fresh = ~load(s.cached);
+  if (any(fresh)) f0 = select(fresh, net_force(p, eta0, x[iz], force_v(p, x)), f0);
   const double half = dt / 2.0, dt6 = dt / 6.0, dt3 = dt / 3.0;
-  rhs(p, x, load(s.f0), k1);
+  rhs(p, x, f0, k1);
   for (std::size_t j = 0; j < n; ++j) xt[j] = 1.0 * x[j] + half * k1[j];
   rhs(p, xt, net_force(p, eta1, xt[iz], force_v(p, xt)), k2);
   for (std::size_t j = 0; j < n; ++j) xt[j] = 1.0 * x[j] + half * k2[j];
@@ -253,7 +256,14 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[m
     x[j] = 1.0 * x[j] + dt6 * k1[j] + dt3 * k2[j] + dt3 * k3[j] + dt6 * k4[j];
     for (std::size_t l = 0; l < lanes; ++l) xa[j][l] = x[j][l];
   }
+  // after_fixed_step asks for F at the new state: stuck (the static-friction rule, z' = 0), or
+  // coupled and moving up (the clutch force).
+  const M asks = p.stuck | (p.coupled & (x[iv] > 0.0));
+  V f_end = splat(0.0);
+  if (any(asks)) f_end = select(asks, net_force(p, eta2, x[iz], force_v(p, x)), f_end);
   for (std::size_t l = 0; l < lanes; ++l) {
+    out.asks[l] = asks[l];
+    out.f_end[l] = f_end[l];
     out.z4[l] = z4[l];
     out.v4[l] = v4[l];
     out.f4[l] = f4[l];

@@ -231,7 +231,9 @@ KernelCase<lanes> random_kernel_case(std::mt19937_64& rng, std::size_t n_osc, st
     s.coupled[l] = mode == 2 ? -1 : 0;
     s.spinning[l] = mode == 1 && rng() % 2 ? -1 : 0;
     s.c[l] = rng() % 2 ? 1.0 : 0.0;
+    s.cached[l] = rng() % 2 ? -1 : 0;
     s.f0[l] = u(-3000, 3000);
+    s.eta0[l] = u(-1.2, 1.2);
     s.eta_mid[l] = u(-1.2, 1.2);
     s.eta_end[l] = u(-1.2, 1.2);
     for (std::size_t j = 0; j < ck::max_state; ++j) c.x[j][l] = u(-1.0, 1.0);
@@ -281,6 +283,7 @@ TEST(BatchCumminsKernel, AllCompilationsAgreeBitForBit) {
         }
         split(q.s.stuck, c.s.stuck), split(q.s.free, c.s.free), split(q.s.coupled, c.s.coupled);
         split(q.s.spinning, c.s.spinning), split(q.s.c, c.s.c), split(q.s.f0, c.s.f0);
+        split(q.s.cached, c.s.cached), split(q.s.eta0, c.s.eta0);
         split(q.s.eta_mid, c.s.eta_mid), split(q.s.eta_end, c.s.eta_end);
         for (std::size_t j = 0; j < ck::max_state; ++j) split(q.x[j], c.x[j]);
         double a[ck::max_state][4], b[ck::max_state][4];
@@ -295,7 +298,8 @@ TEST(BatchCumminsKernel, AllCompilationsAgreeBitForBit) {
               EXPECT_TRUE(same_bits(a[j][l], b[j][l])) << "avx2, component " << j;
             }
             EXPECT_TRUE(same_bits(ao.f4[l], bo.f4[l]) && same_bits(ao.z4[l], bo.z4[l]) &&
-                        same_bits(ao.v4[l], bo.v4[l]));
+                        same_bits(ao.v4[l], bo.v4[l]) && same_bits(ao.f_end[l], bo.f_end[l]) &&
+                        ao.asks[l] == bo.asks[l]);
           }
         }
         for (std::size_t l = 0; l < 4; ++l) {
@@ -303,6 +307,8 @@ TEST(BatchCumminsKernel, AllCompilationsAgreeBitForBit) {
           ref_out.f4[4 * half + l] = ao.f4[l];
           ref_out.z4[4 * half + l] = ao.z4[l];
           ref_out.v4[4 * half + l] = ao.v4[l];
+          ref_out.f_end[4 * half + l] = ao.f_end[l];
+          ref_out.asks[4 * half + l] = ao.asks[l];
         }
       }
       if (avx512) {
@@ -315,7 +321,8 @@ TEST(BatchCumminsKernel, AllCompilationsAgreeBitForBit) {
             EXPECT_TRUE(same_bits(ref[j][l], b[j][l])) << "avx512, component " << j;
           }
           EXPECT_TRUE(same_bits(ref_out.f4[l], bo.f4[l]) && same_bits(ref_out.z4[l], bo.z4[l]) &&
-                      same_bits(ref_out.v4[l], bo.v4[l]));
+                      same_bits(ref_out.v4[l], bo.v4[l]) &&
+                      same_bits(ref_out.f_end[l], bo.f_end[l]) && ref_out.asks[l] == bo.asks[l]);
         }
       }
     }
