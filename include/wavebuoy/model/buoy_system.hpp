@@ -96,6 +96,9 @@ class BasicBuoySystem : public DiscreteState {
   static constexpr std::size_t max_radiation_order = cummins ? NX - sxc::integrals : 0;
   using State = std::conditional_t<cummins, std::array<double, sx::count + NX>, BuoyState>;
   static constexpr int max_guards = 3;
+  // docs/model.md §14: the fixed-step integrator keeps a Cummins system's RK4 stages in its own
+  // frame (integrate_fixed_rk4; the same bits as Odeint's stepper, which the paper's system keeps).
+  static constexpr bool local_rk4_stages = cummins;
   using Guards = std::array<double, max_guards>;
 
   // `options` are used (and their radiation order checked against max_radiation_order: throws
@@ -590,7 +593,7 @@ inline double BasicBuoySystem<NX>::memory_force(const State& x) const {
 }
 
 // F_mem and the radiation states' derivatives for the heave velocity u (RadiationModel::force and
-// ::derivative), in one pass.
+// ::derivative), in one pass; the slots above the realisation's order get 0.
 template <std::size_t NX>
 inline double BasicBuoySystem<NX>::memory_rhs(const State& x, double u, State& dx) const {
   if constexpr (max_radiation_order == 0) {
@@ -609,15 +612,40 @@ inline double BasicBuoySystem<NX>::memory_rhs(const State& x, double u, State& d
       d[2 * i] = s * a - w * b + u;
       d[2 * i + 1] = w * a + s * b;
     }
-    const double* q = r + 2 * ext_.n_osc;
-    double* e = d + 2 * ext_.n_osc;
+    const std::size_t n = 2 * ext_.n_osc;
     for (std::size_t i = 0; i < ext_.n_real; ++i) {
-      f += ext_.real_c1[i] * q[i];
-      e[i] = ext_.real_sigma[i] * q[i] + u;
+      f += ext_.real_c1[i] * r[n + i];
+      d[n + i] = ext_.real_sigma[i] * r[n + i] + u;
     }
+    for (std::size_t i = n + ext_.n_real; i < max_radiation_order; ++i) d[i] = 0.0;
     return f;
   }
 }
+
+// The derivatives of the components of sx and the energy integrals of sxc in a Cummins system,
+// each written once (a fill of the whole derivative first was a `rep stos` string store, a fifth
+// of the right-hand side's samples in `perf record`).
+namespace detail {
+template <std::size_t NX>
+struct CumminsRates {
+  double z = 0.0, v = 0.0, w = 0.0, e_abs = 0.0, q_cw2 = 0.0, q_w2 = 0.0, q_w = 0.0,
+         q_tension = 0.0, q_load = 0.0, e_net = 0.0, e_rad = 0.0, e_pto = 0.0;
+  void store(std::array<double, sx::count + NX>& dx) const {
+    dx[sx::z] = z;
+    dx[sx::v] = v;
+    dx[sx::w] = w;
+    dx[sx::e_abs] = e_abs;
+    dx[sx::q_cw2] = q_cw2;
+    dx[sx::q_w2] = q_w2;
+    dx[sx::q_w] = q_w;
+    dx[sx::q_tension] = q_tension;
+    dx[sx::q_load] = q_load;
+    dx[sxc::e_net] = e_net;
+    dx[sxc::e_rad] = e_rad;
+    dx[sxc::e_pto] = e_pto;
+  }
+};
+}  // namespace detail
 
 // docs/model.md §14: (m + A_inf) z'' = F(t, z, z') - F_mem - F_pto - (T - T0) with the modes of
 // §4; the radiation states follow z' (0 while stuck: they decay and still push); the energy
@@ -631,67 +659,69 @@ inline void BasicBuoySystem<NX>::rhs_cummins(const State& x, State& dx, double t
   } else {
     const Drivetrain& d = p_.drive;
     const double c = load_ ? 1.0 : 0.0;
-    dx.fill(0.0);
+    detail::CumminsRates<NX> r;
     const double z = x[sx::z];
     if (mode_ == Mode::stuck) {
       const double Fm = memory_rhs(x, 0.0, dx);
       const double F = net_force_at_rest(t, z) - Fm - pto_force(z, 0.0);
-      dx[sx::q_tension] = p_.T0 + F;
-      dx[sx::q_load] = c;
+      r.q_tension = p_.T0 + F;
+      r.q_load = c;
+      r.store(dx);
       return;
     }
     const double v = x[sx::v];
     const double Fm = memory_rhs(x, v, dx);
     const double Fn = net_force(t, z, v);
     const double F = Fn - Fm - pto_force(z, v);
-    dx[sx::z] = v;
-    dx[sxc::e_net] = Fn * v;
-    dx[sxc::e_rad] = Fm * v;
-    if (ext_.c.pto == PtoKind::linear) dx[sxc::e_pto] = ext_.c.pto_damping * v * v;
+    r.z = v;
+    r.e_net = Fn * v;
+    r.e_rad = Fm * v;
+    if (ext_.c.pto == PtoKind::linear) r.e_pto = ext_.c.pto_damping * v * v;
     switch (mode_) {
       case Mode::stuck:
-        return;
+        break;
       case Mode::free: {
-        dx[sx::v] = F * inv_m_;
+        r.v = F * inv_m_;
         if (!shaft_stopped_) {
           const double w = x[sx::w];
-          dx[sx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
-          dx[sx::q_cw2] = load_integrand(d, c, w);
-          dx[sx::q_w2] = w * w;
-          dx[sx::q_w] = w;
+          r.w = -shaft_torque(d, w, c, true) * inv_inertia_;
+          r.q_cw2 = load_integrand(d, c, w);
+          r.q_w2 = w * w;
+          r.q_w = w;
         }
-        dx[sx::q_tension] = p_.T0;
-        dx[sx::q_load] = c;
-        return;
+        r.q_tension = p_.T0;
+        r.q_load = c;
+        break;
       }
       case Mode::coupled: {
         const double w = d.G * v;
         const double tau = shaft_torque(d, w, c, true);
         const double a = coupled_acceleration(d, inv_coupled_mass_, F, tau);
         const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
-        dx[sx::v] = a;
-        dx[sx::w] = d.G * a;
-        dx[sx::e_abs] = pull * v;
-        dx[sx::q_cw2] = load_integrand(d, c, w);
-        dx[sx::q_w2] = w * w;
-        dx[sx::q_w] = w;
-        dx[sx::q_tension] = p_.T0 + pull;
-        dx[sx::q_load] = c;
-        return;
+        r.v = a;
+        r.w = d.G * a;
+        r.e_abs = pull * v;
+        r.q_cw2 = load_integrand(d, c, w);
+        r.q_w2 = w * w;
+        r.q_w = w;
+        r.q_tension = p_.T0 + pull;
+        r.q_load = c;
+        break;
       }
       case Mode::sliding: {
         const double w = omega_L_;
         const double cs = sliding_load_fraction(d, F, omega_L_);
         const double pull = d.G * shaft_torque(d, w, cs, true);
-        dx[sx::e_abs] = pull * v;
-        dx[sx::q_cw2] = load_integrand(d, cs, w);
-        dx[sx::q_w2] = w * w;
-        dx[sx::q_w] = w;
-        dx[sx::q_tension] = p_.T0 + pull;
-        dx[sx::q_load] = cs;
-        return;
+        r.e_abs = pull * v;
+        r.q_cw2 = load_integrand(d, cs, w);
+        r.q_w2 = w * w;
+        r.q_w = w;
+        r.q_tension = p_.T0 + pull;
+        r.q_load = cs;
+        break;
       }
     }
+    r.store(dx);
   }
 }
 

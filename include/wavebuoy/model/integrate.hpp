@@ -15,10 +15,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
@@ -219,11 +221,40 @@ void after_fixed_step(System& sys, State& x, const FixedGrid& grid, std::size_t 
   marks.report(t, x, obs);
 }
 
+// docs/model.md §5: one step of the classic RK4 on local arrays, with the operations of Odeint's
+// runge_kutta4_classic and its default algebra in the same order (so the same bits): k1 at (x, t),
+// k2 at x + (dt/2) k1, k3 at x + (dt/2) k2 (both at t + dt/2), k4 at x + dt k3 (t + dt), and
+// x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4. The stage states and derivatives live in this
+// function's frame, next to each other, instead of in a stepper object (for the systems that ask
+// for it: see integrate_fixed_rk4).
+template <class System, class State>
+[[gnu::always_inline]] inline void rk4_classic_step_local(const System& sys, State& x, double t,
+                                                          double dt) {
+  constexpr std::size_t n = std::tuple_size_v<State>;
+  alignas(64) State k1, k2, k3, k4, y;
+  sys(x, k1, t);
+  const double dh = dt / 2.0;
+  const double th = t + dh;
+  for (std::size_t i = 0; i < n; ++i) y[i] = 1.0 * x[i] + dh * k1[i];
+  sys(y, k2, th);
+  for (std::size_t i = 0; i < n; ++i) y[i] = 1.0 * x[i] + dh * k2[i];
+  sys(y, k3, th);
+  for (std::size_t i = 0; i < n; ++i) y[i] = 1.0 * x[i] + dt * k3[i];
+  sys(y, k4, t + dt);
+  const double dt6 = dt / 6.0;
+  const double dt3 = dt / 3.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = 1.0 * x[i] + dt6 * k1[i] + dt3 * k2[i] + dt3 * k3[i] + dt6 * k4[i];
+  }
+}
+
 }  // namespace detail
 
 // docs/model.md §5, the paper's scheme: explicit RK4 at fixed dt, discrete state held through the
 // four stages and re-decided after each step. Marks are reported at the first step point at or
-// after each mark time.
+// after each mark time. A System with `static constexpr bool local_rk4_stages = true` is stepped
+// by detail::rk4_classic_step_local (the same bits as Odeint's stepper); the others by Odeint's
+// runge_kutta4_classic.
 template <class System, class State, class Observer>
 IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOptions& opt,
                                      Observer& obs) {
@@ -233,6 +264,13 @@ IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOpt
   odeint::runge_kutta4_classic<State> stepper;
   IntegrationStats stats;
   const auto rhs = [&sys](const State& s, State& d, double t) { sys(s, d, t); };
+  constexpr bool local_stages = [] {
+    if constexpr (requires { System::local_rk4_stages; }) {
+      return static_cast<bool>(System::local_rk4_stages);
+    } else {
+      return false;
+    }
+  }();
   const detail::FixedGrid grid(opt);
   detail::MarkCursor marks(opt);
   obs.point(opt.t0, x);
@@ -243,7 +281,11 @@ IntegrationStats integrate_fixed_rk4(System& sys, State& x, const IntegrationOpt
     if constexpr (requires { sys.prepare_fixed_step(t_prev, h); }) {
       sys.prepare_fixed_step(t_prev, h);
     }
-    stepper.do_step(rhs, x, t_prev, h);
+    if constexpr (local_stages) {
+      detail::rk4_classic_step_local(sys, x, t_prev, h);
+    } else {
+      stepper.do_step(rhs, x, t_prev, h);
+    }
     detail::after_fixed_step(sys, x, grid, i, t, obs, marks, stats);
   }
   stats.rhs_evaluations = 4 * stats.steps;
