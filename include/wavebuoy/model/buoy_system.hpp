@@ -119,6 +119,16 @@ class BasicBuoySystem : public DiscreteState {
   // docs/model.md §4: right-hand side in the current discrete state (mode and load held fixed).
   void operator()(const State& x, State& dxdt, double t) const;
 
+  // docs/model.md §14: a Cummins system's right-hand side, forced inline (the fixed-step loop's
+  // stages call it: see integrate_fixed_rk4); the same as operator().
+  [[gnu::always_inline]] void rhs_inline(const State& x, State& dxdt, double t) const {
+    if constexpr (cummins) {
+      rhs_cummins(x, dxdt, t);
+    } else {
+      (*this)(x, dxdt, t);
+    }
+  }
+
   // Guard functions of the current mode: the mode stays valid while every g_i >= 0.
   // Returns how many are active.
   int guards(const State& x, double t, Guards& g) const;

@@ -227,20 +227,31 @@ void after_fixed_step(System& sys, State& x, const FixedGrid& grid, std::size_t 
 // x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4. The stage states and derivatives live in this
 // function's frame, next to each other, instead of in a stepper object (for the systems that ask
 // for it: see integrate_fixed_rk4).
+// A stage's right-hand side: the System's forced-inline variant if it has one (rhs_inline).
+template <class System, class State>
+[[gnu::always_inline]] inline void stage_rhs(const System& sys, const State& x, State& dxdt,
+                                             double t) {
+  if constexpr (requires { sys.rhs_inline(x, dxdt, t); }) {
+    sys.rhs_inline(x, dxdt, t);
+  } else {
+    sys(x, dxdt, t);
+  }
+}
+
 template <class System, class State>
 [[gnu::always_inline]] inline void rk4_classic_step_local(const System& sys, State& x, double t,
                                                           double dt) {
   constexpr std::size_t n = std::tuple_size_v<State>;
   alignas(64) State k1, k2, k3, k4, y;
-  sys(x, k1, t);
+  stage_rhs(sys, x, k1, t);
   const double dh = dt / 2.0;
   const double th = t + dh;
   for (std::size_t i = 0; i < n; ++i) y[i] = 1.0 * x[i] + dh * k1[i];
-  sys(y, k2, th);
+  stage_rhs(sys, y, k2, th);
   for (std::size_t i = 0; i < n; ++i) y[i] = 1.0 * x[i] + dh * k2[i];
-  sys(y, k3, th);
+  stage_rhs(sys, y, k3, th);
   for (std::size_t i = 0; i < n; ++i) y[i] = 1.0 * x[i] + dt * k3[i];
-  sys(y, k4, t + dt);
+  stage_rhs(sys, y, k4, t + dt);
   const double dt6 = dt / 6.0;
   const double dt3 = dt / 3.0;
   for (std::size_t i = 0; i < n; ++i) {
