@@ -226,6 +226,9 @@ class BasicBuoySystem : public DiscreteState {
   [[gnu::always_inline]] void rhs_cummins(const State& x, State& dx, double t) const;
   int guards_cummins(const State& x, double t, Guards& g) const;
   [[nodiscard]] double memory_rhs(const State& x, double u, State& dx) const;
+  // memory_rhs for n_osc oscillating and n_real real modes (constants where it is inlined).
+  [[gnu::always_inline]] double memory_rhs_modes(const State& x, double u, State& dx,
+                                                 std::size_t n_osc, std::size_t n_real) const;
   // docs/model.md §14: the linear excitation force sum ramp a_i |X_i| sin(omega_i t + phi_i + arg
   // X_i).
   [[nodiscard]] double linear_excitation(double t) const;
@@ -602,33 +605,49 @@ inline double BasicBuoySystem<NX>::memory_force(const State& x) const {
   }
 }
 
-// F_mem and the radiation states' derivatives for the heave velocity u (RadiationModel::force and
-// ::derivative), in one pass; the slots above the realisation's order get 0.
 template <std::size_t NX>
-inline double BasicBuoySystem<NX>::memory_rhs(const State& x, double u, State& dx) const {
+inline double BasicBuoySystem<NX>::memory_rhs_modes(const State& x, double u, State& dx,
+                                                    std::size_t n_osc, std::size_t n_real) const {
   if constexpr (max_radiation_order == 0) {
     (void)x;
     (void)u;
     (void)dx;
+    (void)n_osc;
+    (void)n_real;
     return 0.0;
   } else {
     const double* r = x.data() + sxc::rad0;
     double* d = dx.data() + sxc::rad0;
     double f = 0.0;
-    for (std::size_t i = 0; i < ext_.n_osc; ++i) {
+    for (std::size_t i = 0; i < n_osc; ++i) {
       const double a = r[2 * i], b = r[2 * i + 1];
       const double s = ext_.osc_sigma[i], w = ext_.osc_omega[i];
       f += ext_.osc_c1[i] * a + ext_.osc_c2[i] * b;
       d[2 * i] = s * a - w * b + u;
       d[2 * i + 1] = w * a + s * b;
     }
-    const std::size_t n = 2 * ext_.n_osc;
-    for (std::size_t i = 0; i < ext_.n_real; ++i) {
+    const std::size_t n = 2 * n_osc;
+    for (std::size_t i = 0; i < n_real; ++i) {
       f += ext_.real_c1[i] * r[n + i];
       d[n + i] = ext_.real_sigma[i] * r[n + i] + u;
     }
-    for (std::size_t i = n + ext_.n_real; i < max_radiation_order; ++i) d[i] = 0.0;
+    for (std::size_t i = n + n_real; i < max_radiation_order; ++i) d[i] = 0.0;
     return f;
+  }
+}
+
+// F_mem and the radiation states' derivatives for the heave velocity u (RadiationModel::force and
+// ::derivative), in one pass; the slots above the realisation's order get 0. Hulme's fit (two
+// oscillating modes, docs/model.md §14.5) gets the loops unrolled (the same operations).
+template <std::size_t NX>
+inline double BasicBuoySystem<NX>::memory_rhs(const State& x, double u, State& dx) const {
+  if constexpr (max_radiation_order == 0) {
+    return memory_rhs_modes(x, u, dx, 0, 0);
+  } else {
+    if constexpr (max_radiation_order >= 4) {
+      if (ext_.n_osc == 2 && ext_.n_real == 0) return memory_rhs_modes(x, u, dx, 2, 0);
+    }
+    return memory_rhs_modes(x, u, dx, ext_.n_osc, ext_.n_real);
   }
 }
 
