@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -125,6 +126,66 @@ TEST(Cummins, AStuckBuoyFeelsTheRadiationForce) {
   EXPECT_NEAR(dx[sxc::rad0 + 2], -3.0 * std::sqrt(10.0) * -0.1, 1e-12);
   EXPECT_NEAR(dx[sx::q_tension], p.T0 + F, 1e-9);
   EXPECT_EQ(sys.buoy_mass(), p.m + cp.radiation.added_mass_inf);
+}
+
+// The right-hand side writes every component of the derivative (no fill first): what the array
+// held before does not matter, the slots above the realisation's order are 0, in every mode, and
+// rhs_inline (the fixed-step loop's) gives operator()'s bits.
+TEST(Cummins, TheRightHandSideWritesEveryDerivative) {
+  BuoyParams p = buoy_params(ConfigBuilder().build());
+  CumminsParams cp;
+  cp.radiation = table1_radiation();
+  ASSERT_LT(cp.radiation.order(), CumminsSystem<8>::max_radiation_order);
+  CumminsSystem<8> sys(p, cp);
+  auto x = sys.initial_state();
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.01 * static_cast<double>(i + 1);
+  for (double t : {0.0, 3.0, 7.5}) {  // stuck, then moving
+    CumminsSystem<8>::State zeroed{}, dirty{}, inl{};
+    dirty.fill(std::numeric_limits<double>::quiet_NaN());
+    inl.fill(std::numeric_limits<double>::quiet_NaN());
+    sys(x, zeroed, t);
+    sys(x, dirty, t);
+    sys.rhs_inline(x, inl, t);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      EXPECT_EQ(dirty[i], zeroed[i]) << i;
+      EXPECT_EQ(inl[i], zeroed[i]) << i;
+    }
+    for (std::size_t i = sxc::rad0 + cp.radiation.order(); i < x.size(); ++i) {
+      EXPECT_EQ(dirty[i], 0.0) << i;
+    }
+    sys.handle(1, t, x);  // stuck -> coupled (break-away), then the rest rule
+    x[sx::v] = 0.2;       // moving
+  }
+}
+
+// docs/model.md §14: the radiation states' derivatives and F_mem of a fit of two oscillating modes
+// (Hulme's shape, whose loops are unrolled) are those of the realisation, x' = A x + B u and
+// F_mem = C x, term by term.
+TEST(Cummins, TwoOscillatingModesFollowTheRealisation) {
+  BuoyParams p = buoy_params(ConfigBuilder().build());
+  CumminsParams cp;
+  cp.radiation.added_mass_inf = 130.0;
+  cp.radiation.modes = {{-1.917813, 1.926049, -208.0182, -885.4313},
+                        {-3.488539, 4.848011, 1164.229, 1240.049}};
+  CumminsSystem<4> sys(p, cp);
+  auto x = sys.initial_state();
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.01 * static_cast<double>(i + 1);
+  sys.handle(1, 0.0, x);  // stuck -> coupled
+  const double u = 0.2;
+  x[sx::v] = u;
+  CumminsSystem<4>::State dx{};
+  sys(x, dx, 0.5);
+  ASSERT_NE(sys.mode(), Mode::stuck);
+  double f = 0.0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const RadiationMode& m = cp.radiation.modes[k];
+    const double a = x[sxc::rad0 + 2 * k], b = x[sxc::rad0 + 2 * k + 1];
+    f += m.c1 * a + m.c2 * b;
+    EXPECT_EQ(dx[sxc::rad0 + 2 * k], m.sigma * a - m.omega * b + u) << k;
+    EXPECT_EQ(dx[sxc::rad0 + 2 * k + 1], m.omega * a + m.sigma * b) << k;
+  }
+  EXPECT_EQ(sys.memory_force(x), f);
+  EXPECT_EQ(dx[sxc::e_rad], f * u);
 }
 
 TEST(Cummins, EnergyBalanceClosesWithRadiationAndTheChain) {

@@ -224,6 +224,50 @@ TEST(IntegratorRk4, FourthOrderConvergence) {
   EXPECT_NEAR(e3 / predicted, 1.0, 0.05);
 }
 
+// A nonlinear system of 16 components (x_i' = sin(x_{i+1} t) - x_i^2 / (1 + i)), stepped with the
+// local RK4 stages (local_rk4_stages) or with Odeint's runge_kutta4_classic.
+template <bool Local>
+struct Nonlinear16 {
+  using State = std::array<double, 16>;
+  using Guards = std::array<double, 1>;
+  static constexpr bool local_rk4_stages = Local;
+  void operator()(const State& x, State& d, double t) const {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      d[i] = std::sin(x[(i + 1) % x.size()] * t) - x[i] * x[i] / (1.0 + static_cast<double>(i));
+    }
+  }
+  int guards(const State& /*x*/, double /*t*/, Guards& /*g*/) const { return 0; }
+  void handle(int /*i*/, double /*t*/, State& /*x*/) {}
+  void after_fixed_step(double /*t*/, State& /*x*/) {}
+  void check(double /*t*/, const State& /*x*/) const {}
+};
+
+// docs/model.md §5: the local RK4 stages (the Cummins systems' fixed-step loop) give the bits of
+// Odeint's runge_kutta4_classic, on every point, with a last step shorter than dt.
+TEST(IntegratorRk4, LocalStagesGiveOdeintsBits) {
+  using State = Nonlinear16<true>::State;
+  State x0{};
+  for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = 0.1 + 0.37 * static_cast<double>(i);
+  IntegrationOptions opt;
+  opt.t1 = 3.01;
+  opt.dt = 0.02;
+  Nonlinear16<true> local;
+  Nonlinear16<false> odeint;
+  State xl = x0, xo = x0;
+  Recorder<State> rl, ro;
+  integrate_fixed_rk4(local, xl, opt, rl);
+  integrate_fixed_rk4(odeint, xo, opt, ro);
+  ASSERT_EQ(rl.points.size(), ro.points.size());
+  ASSERT_GT(rl.points.size(), 150U);
+  for (std::size_t k = 0; k < rl.points.size(); ++k) {
+    EXPECT_EQ(rl.points[k].first, ro.points[k].first) << k;
+    for (std::size_t i = 0; i < x0.size(); ++i) {
+      EXPECT_EQ(rl.points[k].second[i], ro.points[k].second[i]) << k << " " << i;
+    }
+  }
+  EXPECT_NE(xl, x0);
+}
+
 TEST(IntegratorRk4, StepCountSamplesAndMarks) {
   Oscillator sys;
   State2 x{1.0, 0.0};
