@@ -10,8 +10,9 @@
 //   void point(double t, const State& x);   // every accepted point, both sides of every event
 //   void sample(double t, const State& x);  // the uniform output grid (if output_dt > 0)
 //   void mark(std::size_t i, double t, const State& x);  // at each requested mark time
-// Both schemes use Boost.Odeint steppers: runge_kutta4_classic (the paper's) and the dense-output
-// Dormand-Prince 5(4) with switching instants located on the dense output.
+// Both schemes use Boost.Odeint steppers: runge_kutta4_classic (the paper's; or the same formula
+// on local arrays for a System with local_rk4_stages, see integrate_fixed_rk4) and the
+// dense-output Dormand-Prince 5(4) with switching instants located on the dense output.
 #pragma once
 
 #include <algorithm>
@@ -221,12 +222,6 @@ void after_fixed_step(System& sys, State& x, const FixedGrid& grid, std::size_t 
   marks.report(t, x, obs);
 }
 
-// docs/model.md §5: one step of the classic RK4 on local arrays, with the operations of Odeint's
-// runge_kutta4_classic and its default algebra in the same order (so the same bits): k1 at (x, t),
-// k2 at x + (dt/2) k1, k3 at x + (dt/2) k2 (both at t + dt/2), k4 at x + dt k3 (t + dt), and
-// x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4. The stage states and derivatives live in this
-// function's frame, next to each other, instead of in a stepper object (for the systems that ask
-// for it: see integrate_fixed_rk4).
 // A stage's right-hand side: the System's forced-inline variant if it has one (rhs_inline).
 template <class System, class State>
 [[gnu::always_inline]] inline void stage_rhs(const System& sys, const State& x, State& dxdt,
@@ -238,6 +233,12 @@ template <class System, class State>
   }
 }
 
+// docs/model.md §5: one step of the classic RK4 on local arrays, with the operations of Odeint's
+// runge_kutta4_classic and its default algebra in the same order (so the same bits): k1 at (x, t),
+// k2 at x + (dt/2) k1, k3 at x + (dt/2) k2 (both at t + dt/2), k4 at x + dt k3 (t + dt), and
+// x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4. The stage states and derivatives live in this
+// function's frame, next to each other, instead of in a stepper object (for the systems that ask
+// for it: see integrate_fixed_rk4).
 template <class System, class State>
 [[gnu::always_inline]] inline void rk4_classic_step_local(const System& sys, State& x, double t,
                                                           double dt) {
