@@ -96,6 +96,9 @@ class BasicBuoySystem : public DiscreteState {
   static constexpr std::size_t max_radiation_order = cummins ? NX - sxc::integrals : 0;
   using State = std::conditional_t<cummins, std::array<double, sx::count + NX>, BuoyState>;
   static constexpr int max_guards = 3;
+  // docs/model.md §14: the fixed-step integrator keeps a Cummins system's RK4 stages in its own
+  // frame (integrate_fixed_rk4; the same bits as Odeint's stepper, which the paper's system keeps).
+  static constexpr bool local_rk4_stages = cummins;
   using Guards = std::array<double, max_guards>;
 
   // `options` are used (and their radiation order checked against max_radiation_order: throws
@@ -115,6 +118,16 @@ class BasicBuoySystem : public DiscreteState {
 
   // docs/model.md §4: right-hand side in the current discrete state (mode and load held fixed).
   void operator()(const State& x, State& dxdt, double t) const;
+
+  // docs/model.md §14: a Cummins system's right-hand side, forced inline (the fixed-step loop's
+  // stages call it: see integrate_fixed_rk4); the same as operator().
+  [[gnu::always_inline]] void rhs_inline(const State& x, State& dxdt, double t) const {
+    if constexpr (cummins) {
+      rhs_cummins(x, dxdt, t);
+    } else {
+      (*this)(x, dxdt, t);
+    }
+  }
 
   // Guard functions of the current mode: the mode stays valid while every g_i >= 0.
   // Returns how many are active.
@@ -213,6 +226,9 @@ class BasicBuoySystem : public DiscreteState {
   [[gnu::always_inline]] void rhs_cummins(const State& x, State& dx, double t) const;
   int guards_cummins(const State& x, double t, Guards& g) const;
   [[nodiscard]] double memory_rhs(const State& x, double u, State& dx) const;
+  // memory_rhs for n_osc oscillating and n_real real modes (constants where it is inlined).
+  [[gnu::always_inline]] double memory_rhs_modes(const State& x, double u, State& dx,
+                                                 std::size_t n_osc, std::size_t n_real) const;
   // docs/model.md §14: the linear excitation force sum ramp a_i |X_i| sin(omega_i t + phi_i + arg
   // X_i).
   [[nodiscard]] double linear_excitation(double t) const;
@@ -589,35 +605,76 @@ inline double BasicBuoySystem<NX>::memory_force(const State& x) const {
   }
 }
 
-// F_mem and the radiation states' derivatives for the heave velocity u (RadiationModel::force and
-// ::derivative), in one pass.
 template <std::size_t NX>
-inline double BasicBuoySystem<NX>::memory_rhs(const State& x, double u, State& dx) const {
+inline double BasicBuoySystem<NX>::memory_rhs_modes(const State& x, double u, State& dx,
+                                                    std::size_t n_osc, std::size_t n_real) const {
   if constexpr (max_radiation_order == 0) {
     (void)x;
     (void)u;
     (void)dx;
+    (void)n_osc;
+    (void)n_real;
     return 0.0;
   } else {
     const double* r = x.data() + sxc::rad0;
     double* d = dx.data() + sxc::rad0;
     double f = 0.0;
-    for (std::size_t i = 0; i < ext_.n_osc; ++i) {
+    for (std::size_t i = 0; i < n_osc; ++i) {
       const double a = r[2 * i], b = r[2 * i + 1];
       const double s = ext_.osc_sigma[i], w = ext_.osc_omega[i];
       f += ext_.osc_c1[i] * a + ext_.osc_c2[i] * b;
       d[2 * i] = s * a - w * b + u;
       d[2 * i + 1] = w * a + s * b;
     }
-    const double* q = r + 2 * ext_.n_osc;
-    double* e = d + 2 * ext_.n_osc;
-    for (std::size_t i = 0; i < ext_.n_real; ++i) {
-      f += ext_.real_c1[i] * q[i];
-      e[i] = ext_.real_sigma[i] * q[i] + u;
+    const std::size_t n = 2 * n_osc;
+    for (std::size_t i = 0; i < n_real; ++i) {
+      f += ext_.real_c1[i] * r[n + i];
+      d[n + i] = ext_.real_sigma[i] * r[n + i] + u;
     }
+    for (std::size_t i = n + n_real; i < max_radiation_order; ++i) d[i] = 0.0;
     return f;
   }
 }
+
+// F_mem and the radiation states' derivatives for the heave velocity u (RadiationModel::force and
+// ::derivative), in one pass; the slots above the realisation's order get 0. Hulme's fit (two
+// oscillating modes, docs/model.md §14.5) gets the loops unrolled (the same operations).
+template <std::size_t NX>
+inline double BasicBuoySystem<NX>::memory_rhs(const State& x, double u, State& dx) const {
+  if constexpr (max_radiation_order == 0) {
+    return memory_rhs_modes(x, u, dx, 0, 0);
+  } else {
+    if constexpr (max_radiation_order >= 4) {
+      if (ext_.n_osc == 2 && ext_.n_real == 0) return memory_rhs_modes(x, u, dx, 2, 0);
+    }
+    return memory_rhs_modes(x, u, dx, ext_.n_osc, ext_.n_real);
+  }
+}
+
+// The derivatives of the components of sx and the energy integrals of sxc in a Cummins system,
+// each written once (a fill of the whole derivative first was a `rep stos` string store, a fifth
+// of the right-hand side's samples in `perf record`).
+namespace detail {
+template <std::size_t NX>
+struct CumminsRates {
+  double z = 0.0, v = 0.0, w = 0.0, e_abs = 0.0, q_cw2 = 0.0, q_w2 = 0.0, q_w = 0.0,
+         q_tension = 0.0, q_load = 0.0, e_net = 0.0, e_rad = 0.0, e_pto = 0.0;
+  void store(std::array<double, sx::count + NX>& dx) const {
+    dx[sx::z] = z;
+    dx[sx::v] = v;
+    dx[sx::w] = w;
+    dx[sx::e_abs] = e_abs;
+    dx[sx::q_cw2] = q_cw2;
+    dx[sx::q_w2] = q_w2;
+    dx[sx::q_w] = q_w;
+    dx[sx::q_tension] = q_tension;
+    dx[sx::q_load] = q_load;
+    dx[sxc::e_net] = e_net;
+    dx[sxc::e_rad] = e_rad;
+    dx[sxc::e_pto] = e_pto;
+  }
+};
+}  // namespace detail
 
 // docs/model.md §14: (m + A_inf) z'' = F(t, z, z') - F_mem - F_pto - (T - T0) with the modes of
 // §4; the radiation states follow z' (0 while stuck: they decay and still push); the energy
@@ -631,67 +688,69 @@ inline void BasicBuoySystem<NX>::rhs_cummins(const State& x, State& dx, double t
   } else {
     const Drivetrain& d = p_.drive;
     const double c = load_ ? 1.0 : 0.0;
-    dx.fill(0.0);
+    detail::CumminsRates<NX> r;
     const double z = x[sx::z];
     if (mode_ == Mode::stuck) {
       const double Fm = memory_rhs(x, 0.0, dx);
       const double F = net_force_at_rest(t, z) - Fm - pto_force(z, 0.0);
-      dx[sx::q_tension] = p_.T0 + F;
-      dx[sx::q_load] = c;
+      r.q_tension = p_.T0 + F;
+      r.q_load = c;
+      r.store(dx);
       return;
     }
     const double v = x[sx::v];
     const double Fm = memory_rhs(x, v, dx);
     const double Fn = net_force(t, z, v);
     const double F = Fn - Fm - pto_force(z, v);
-    dx[sx::z] = v;
-    dx[sxc::e_net] = Fn * v;
-    dx[sxc::e_rad] = Fm * v;
-    if (ext_.c.pto == PtoKind::linear) dx[sxc::e_pto] = ext_.c.pto_damping * v * v;
+    r.z = v;
+    r.e_net = Fn * v;
+    r.e_rad = Fm * v;
+    if (ext_.c.pto == PtoKind::linear) r.e_pto = ext_.c.pto_damping * v * v;
     switch (mode_) {
       case Mode::stuck:
-        return;
+        break;
       case Mode::free: {
-        dx[sx::v] = F * inv_m_;
+        r.v = F * inv_m_;
         if (!shaft_stopped_) {
           const double w = x[sx::w];
-          dx[sx::w] = -shaft_torque(d, w, c, true) * inv_inertia_;
-          dx[sx::q_cw2] = load_integrand(d, c, w);
-          dx[sx::q_w2] = w * w;
-          dx[sx::q_w] = w;
+          r.w = -shaft_torque(d, w, c, true) * inv_inertia_;
+          r.q_cw2 = load_integrand(d, c, w);
+          r.q_w2 = w * w;
+          r.q_w = w;
         }
-        dx[sx::q_tension] = p_.T0;
-        dx[sx::q_load] = c;
-        return;
+        r.q_tension = p_.T0;
+        r.q_load = c;
+        break;
       }
       case Mode::coupled: {
         const double w = d.G * v;
         const double tau = shaft_torque(d, w, c, true);
         const double a = coupled_acceleration(d, inv_coupled_mass_, F, tau);
         const double pull = d.G * (d.inertia * d.G * a + tau);  // T - T0
-        dx[sx::v] = a;
-        dx[sx::w] = d.G * a;
-        dx[sx::e_abs] = pull * v;
-        dx[sx::q_cw2] = load_integrand(d, c, w);
-        dx[sx::q_w2] = w * w;
-        dx[sx::q_w] = w;
-        dx[sx::q_tension] = p_.T0 + pull;
-        dx[sx::q_load] = c;
-        return;
+        r.v = a;
+        r.w = d.G * a;
+        r.e_abs = pull * v;
+        r.q_cw2 = load_integrand(d, c, w);
+        r.q_w2 = w * w;
+        r.q_w = w;
+        r.q_tension = p_.T0 + pull;
+        r.q_load = c;
+        break;
       }
       case Mode::sliding: {
         const double w = omega_L_;
         const double cs = sliding_load_fraction(d, F, omega_L_);
         const double pull = d.G * shaft_torque(d, w, cs, true);
-        dx[sx::e_abs] = pull * v;
-        dx[sx::q_cw2] = load_integrand(d, cs, w);
-        dx[sx::q_w2] = w * w;
-        dx[sx::q_w] = w;
-        dx[sx::q_tension] = p_.T0 + pull;
-        dx[sx::q_load] = cs;
-        return;
+        r.e_abs = pull * v;
+        r.q_cw2 = load_integrand(d, cs, w);
+        r.q_w2 = w * w;
+        r.q_w = w;
+        r.q_tension = p_.T0 + pull;
+        r.q_load = cs;
+        break;
       }
     }
+    r.store(dx);
   }
 }
 
