@@ -26,18 +26,6 @@
 
 namespace wavebuoy {
 
-// PeakTracker::add's refinement where the kernel marked it due (batch_kernel::PeaksT::local).
-template <std::size_t lanes>
-void refine_peaks(batch_kernel::TrackT<lanes>& k) {
-  for (auto* q : {&k.tension, &k.rpm}) {
-    for (std::size_t l = 0; l < lanes; ++l) {
-      if (!q->local[l]) continue;
-      q->peak[l] = detail::PeakTracker::refined(q->t0[l], q->t1[l], q->t2[l], q->v0[l], q->v1[l],
-                                                q->v2[l], q->peak[l]);
-    }
-  }
-}
-
 // BuoySystem's constants and discrete state for the kernel (batch_kernel.hpp), read as its friend
 // (Of<lanes>, a member of BuoyLanes (batch_lanes.hpp), shares the friendship).
 
@@ -142,7 +130,6 @@ class BuoyLanes::Of {
     track_.end_is_stage = end_is_stage_;
     step_(k_, st, x, h, out_, track_);
     rotor_t_end_ = times_[2];
-    if (track_.any_local) refine_peaks(track_);
     for (std::size_t l = 0; l < lanes; ++l) {
       if (!out_.steady[l]) continue;
       // BuoySystem::after_fixed_step's relay and, coupled, its chatter rule (§5.1).

@@ -63,15 +63,14 @@ struct StepOutT {
 
 // The observer's point after the step for the steady lanes (WindowObserver::point, its
 // PointTracking in run_window.hpp, structure of arrays): PeakTracker's data for the tension and the
-// RPM (`local` marks the lanes whose PeakTracker::refined is due, any_local whether any), the peak
-// speed, the last point's time, the time per mode (stuck, free, coupled), the averaging window.
-// `end_is_stage`: the step's end t_end is its last stage time to BuoySystem::wave_at, so that the
-// kernel's end_force is the one the scalar re-decision would compute (else the lanes that ask for
-// it are not steady).
+// RPM, the peak speed, the last point's time, the time per mode (stuck, free, coupled), the
+// averaging window. `end_is_stage`: the step's end t_end is its last stage time to
+// BuoySystem::wave_at, so that the kernel's end_force is the one the scalar re-decision would
+// compute (else the lanes that ask for it are not steady).
 template <std::size_t lanes>
 struct PeaksT {
   double t0[lanes], t1[lanes], t2[lanes], v0[lanes], v1[lanes], v2[lanes], peak[lanes];
-  std::int64_t m2[lanes], n[lanes], local[lanes];
+  std::int64_t m2[lanes], n[lanes];
 };
 template <std::size_t lanes>
 struct TrackT {
@@ -79,7 +78,6 @@ struct TrackT {
   double peak_speed[lanes], last_t[lanes], mode_time[3][lanes], ws[lanes], we[lanes];
   double t_end;
   bool end_is_stage;
-  bool any_local;  // out: whether any lane's `local` is set
 };
 
 // x[j][l]: component j (sx order) of lane l, advanced by one RK4 step of size dt.

@@ -161,26 +161,40 @@ inline void store(std::int64_t (&a)[lanes], M v) {
   for (std::size_t l = 0; l < lanes; ++l) a[l] = v[l];
 }
 
-// PeakTracker::add at t where `in`, reset_history() where `out`, the others unchanged; `local`
-// marks where PeakTracker::refined is due.
-inline M track_peak(PeaksT<lanes>& q, M in, M out, V t, V value, M mode) {
+// PeakTracker::add at t where `in` (with PeakTracker::refined, the same operations),
+// reset_history() where `out`, the others unchanged.
+inline void track_peak(PeaksT<lanes>& q, M in, M out, V t, V value, M mode) {
   const M n0 = load(q.n);
   const V t1 = load(q.t1), t2 = load(q.t2), v1 = load(q.v1), v2 = load(q.v2);
   const M n1 = select_m((n0 > 0) & ((t == t2) | (mode != load(q.m2))), splat_m(0), n0);
   const M n2 = select_m(n1 < 3, n1 + 1, n1);
   const M local = in & (n2 == 3) & (v2 >= v1) & (v2 >= value);
-  store(q.local, local);
   store(q.n, select_m(in, n2, select_m(out, splat_m(0), n0)));
-  store(q.t0, select(in, t1, load(q.t0)));
-  store(q.v0, select(in, v1, load(q.v0)));
-  store(q.t1, select(in, t2, t1));
-  store(q.v1, select(in, v2, v1));
-  store(q.t2, select(in, t, t2));
-  store(q.v2, select(in, value, v2));
+  const V T0 = select(in, t1, load(q.t0)), V0 = select(in, v1, load(q.v0));
+  const V T1 = select(in, t2, t1), V1 = select(in, v2, v1);
+  const V T2 = select(in, t, t2), V2 = select(in, value, v2);
+  store(q.t0, T0);
+  store(q.v0, V0);
+  store(q.t1, T1);
+  store(q.v1, V1);
+  store(q.t2, T2);
+  store(q.v2, V2);
   store(q.m2, select_m(in, mode, load(q.m2)));
   const V peak = load(q.peak);
-  store(q.peak, select(in & (value > peak), value, peak));
-  return local;
+  V P = select(in & (value > peak), value, peak);
+  if (any(local)) {
+    // PeakTracker::refined where the middle point is a local maximum.
+    const V h1 = T1 - T0, h2 = T2 - T1;
+    const V d1 = (V1 - V0) / h1, d2 = (V2 - V1) / h2;
+    const V a = (d2 - d1) / (h1 + h2);
+    const V b = d1 - a * (T0 + T1);
+    const V tv = -b / (2.0 * a);
+    const V cand = V0 + (tv - T0) * (d1 + a * (tv - T1));
+    const M refine =
+        local & (h1 > 0.0) & (h2 > 0.0) & (a < 0.0) & (tv > T0) & (tv < T2) & (P < cand);
+    P = select(refine, cand, P);
+  }
+  store(q.peak, P);
 }
 
 void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[state_size][lanes],
@@ -300,10 +314,9 @@ void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[s
     store(tr.last_t, select(steady, t, last_t));
     const M in = steady & ~((t < ws) | (t > we));
     const M out_of_window = steady & ~in;
-    const M local = track_peak(tr.tension, in, out_of_window, t, tension,
-                               select_m(chatter & p.coupled, splat_m(3), mode)) |
-                    track_peak(tr.rpm, in, out_of_window, t, rpm, mode);
-    tr.any_local = any(local);
+    track_peak(tr.tension, in, out_of_window, t, tension,
+               select_m(chatter & p.coupled, splat_m(3), mode));
+    track_peak(tr.rpm, in, out_of_window, t, rpm, mode);
     const V speed = fabs_v(v), peak_speed = load(tr.peak_speed);
     store(tr.peak_speed, select(in & (peak_speed < speed), speed, peak_speed));
   }

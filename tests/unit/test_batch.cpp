@@ -170,7 +170,7 @@ template <class A, class B, class F>
 void each_track_array(A& a, B& b, F f) {
   for (auto [p, q] : {std::pair{&a.tension, &b.tension}, std::pair{&a.rpm, &b.rpm}}) {
     f(p->t0, q->t0), f(p->t1, q->t1), f(p->t2, q->t2), f(p->v0, q->v0), f(p->v1, q->v1);
-    f(p->v2, q->v2), f(p->peak, q->peak), f(p->m2, q->m2), f(p->n, q->n), f(p->local, q->local);
+    f(p->v2, q->v2), f(p->peak, q->peak), f(p->m2, q->m2), f(p->n, q->n);
   }
   f(a.peak_speed, b.peak_speed), f(a.last_t, b.last_t), f(a.ws, b.ws), f(a.we, b.we);
   for (std::size_t m = 0; m < 3; ++m) f(a.mode_time[m], b.mode_time[m]);
@@ -301,7 +301,6 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
         bk::rk4_step_avx2(q.k, q.s, b, 0.02, bo, bt);
         ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << "avx2, trial " << trial;
         ASSERT_EQ(std::memcmp(&ao, &bo, sizeof ao), 0) << "avx2 outputs, trial " << trial;
-        ASSERT_EQ(at.any_local, bt.any_local);
         each_track_array(at, bt, [&](auto& x4, auto& y4) {
           ASSERT_EQ(std::memcmp(x4, y4, sizeof x4), 0) << "avx2 tracking, trial " << trial;
         });
