@@ -149,8 +149,6 @@ inline V stage_force(const Lanes& p, const Vec9& x, V eta) {
   return net_force(p, eta, x[iz], select(p.stuck, splat(0.0), x[iv]));
 }
 
-}  // namespace
-
 inline M splat_m(std::int64_t a) {
   return M{} + a;
 }
@@ -182,7 +180,10 @@ inline void track_peak(PeaksT<lanes>& q, M in, M out, V t, V value, M mode) {
   store(q.m2, select_m(in, mode, load(q.m2)));
   const V peak = load(q.peak);
   V P = select(in & (value > peak), value, peak);
-  if (any(local)) {
+  // Only where the three points are not level (else d1 = d2 = 0, a = 0: no refinement), so that a
+  // constant tension or RPM (free, stuck) costs no division.
+  const M candidates = local & ((V1 > V0) | (V2 < V1)) & (T1 - T0 > 0.0) & (T2 - T1 > 0.0);
+  if (any(candidates)) {
     // PeakTracker::refined where the middle point is a local maximum.
     const V h1 = T1 - T0, h2 = T2 - T1;
     const V d1 = (V1 - V0) / h1, d2 = (V2 - V1) / h2;
@@ -190,12 +191,13 @@ inline void track_peak(PeaksT<lanes>& q, M in, M out, V t, V value, M mode) {
     const V b = d1 - a * (T0 + T1);
     const V tv = -b / (2.0 * a);
     const V cand = V0 + (tv - T0) * (d1 + a * (tv - T1));
-    const M refine =
-        local & (h1 > 0.0) & (h2 > 0.0) & (a < 0.0) & (tv > T0) & (tv < T2) & (P < cand);
+    const M refine = candidates & (a < 0.0) & (tv > T0) & (tv < T2) & (P < cand);
     P = select(refine, cand, P);
   }
   store(q.peak, P);
 }
+
+}  // namespace
 
 void WAVEBUOY_KERNEL_NAME(const Constants& k, const StepState& s, double (&xa)[state_size][lanes],
                           double dt, StepOutT<lanes>& out, TrackT<lanes>& tr) {
