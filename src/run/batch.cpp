@@ -36,25 +36,7 @@ class BuoyLanes::Of {
   Of(const std::array<BuoySystem*, lanes>& sys, StepFn kernel) : sys_(sys), step_(kernel) {
     for (std::size_t l = 0; l < lanes; ++l) {
       const BuoySystem& s = *sys[l];
-      const Drivetrain& d = s.p_.drive;
-      k_.R[l] = s.p_.R;
-      k_.sphere[l] = hydro::sphere_volume(s.p_.R);
-      k_.pi_rr[l] = hydro::pi * s.p_.R * s.p_.R;
-      k_.rho_g[l] = s.rho_g_;
-      k_.weight[l] = s.weight_;
-      k_.fk_scale[l] = s.fk_scale_;
-      k_.drag_scale[l] = s.drag_scale_;
-      k_.inv_m[l] = s.inv_m_;
-      k_.inv_inertia[l] = s.inv_inertia_;
-      k_.inv_coupled_mass[l] = s.inv_coupled_mass_;
-      k_.k[l] = s.k0_;
-      k_.T0[l] = s.p_.T0;
-      k_.G[l] = d.G;
-      k_.inertia[l] = d.inertia;
-      k_.friction[l] = d.friction;
-      k_.back[l] = d.back_torque;
-      k_.start[l] = d.start_torque;
-      k_.fk_on[l] = s.p_.froude_krylov ? -1 : 0;
+      set_buoy_constants(k_, l, s);
       k_.m[l] = s.p_.m;
       k_.on_rpm[l] = s.p_.relay.on_rpm;
       k_.off_rpm[l] = s.p_.relay.off_rpm;

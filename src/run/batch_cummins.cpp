@@ -51,24 +51,7 @@ class BuoyLanes::CumminsOf {
           e.n_real != k_.n_real) {
         throw std::logic_error("batch: a Cummins lane off the batch's case or shape");
       }
-      k_.R[l] = s.p_.R;
-      k_.sphere[l] = hydro::sphere_volume(s.p_.R);
-      k_.pi_rr[l] = hydro::pi * s.p_.R * s.p_.R;
-      k_.rho_g[l] = s.rho_g_;
-      k_.weight[l] = s.weight_;
-      k_.fk_scale[l] = s.fk_scale_;
-      k_.drag_scale[l] = s.drag_scale_;
-      k_.inv_m[l] = s.inv_m_;
-      k_.inv_inertia[l] = s.inv_inertia_;
-      k_.inv_coupled_mass[l] = s.inv_coupled_mass_;
-      k_.k[l] = s.k0_;
-      k_.T0[l] = s.p_.T0;
-      k_.G[l] = d.G;
-      k_.inertia[l] = d.inertia;
-      k_.friction[l] = d.friction;
-      k_.back[l] = d.back_torque;
-      k_.start[l] = d.start_torque;
-      k_.fk_on[l] = s.p_.froude_krylov ? -1 : 0;
+      set_buoy_constants(k_, l, s);
       for (std::size_t i = 0; i < k_.n_osc; ++i) {
         k_.osc_sigma[i][l] = e.osc_sigma[i];
         k_.osc_omega[i][l] = e.osc_omega[i];
