@@ -107,7 +107,6 @@ class BuoyLanes::Of {
     }
     // The re-decision's wave_at(t_end) finds the last stage time (BuoySystem::wave_at).
     end_is_stage_ = std::abs(t_end - times_[2]) <= 1e-15 * (1.0 + std::abs(t_end));
-    t_end_ = t_end;
     track_.t_end = t_end;
     track_.end_is_stage = end_is_stage_;
     step_(k_, st, x, h, out_, track_);
@@ -139,7 +138,7 @@ class BuoyLanes::Of {
     s.wave_t_ = std::numeric_limits<double>::quiet_NaN();
     const double v = x[sx::v];
     if (end_is_stage_ && (st_.stuck[l] || (st_.coupled[l] && v > 0.0))) {
-      s.cache_t_ = t_end_;
+      s.cache_t_ = track_.t_end;
       s.cache_z_ = x[sx::z];
       s.cache_v_ = st_.stuck[l] ? 0.0 : v;
       s.cache_net_ = out_.end_force[l];
@@ -169,7 +168,6 @@ class BuoyLanes::Of {
   batch_kernel::TrackT<lanes> track_{};
   std::array<bool, lanes> resync_{};
   std::array<double, 3> times_{};
-  double t_end_ = 0.0;
   bool end_is_stage_ = false;
   // BuoySystem::prepare_fixed_step's rotation state (rotor_*), shared by the lanes (s_end, c_end
   // in out_).

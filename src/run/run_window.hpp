@@ -80,13 +80,6 @@ class WindowObserver {
       : sys_(sys), ws_(ws), we_(we), series_(series), speed_index_(speed_index) {}
 
   void point(double t, const State& x) {
-    point_with(
-        t, [&] { return sys_.probe(t, x); }, [&] { return x[speed_index_]; });
-  }
-  // point(), with the system's probe at the point and the tracked speed component given by
-  // probe() and speed() (the SIMD batch computes them).
-  template <class ProbeFn, class SpeedFn>
-  void point_with(double t, ProbeFn&& probe, SpeedFn&& speed) {
     // The interval since the last point was spent in the mode set after it.
     if (tr_.has_last) {
       const double a = std::max(tr_.last_t, ws_), b = std::min(t, we_);
@@ -100,10 +93,10 @@ class WindowObserver {
       tr_.rpm.reset_history();
       return;
     }
-    const auto p = probe();
+    const auto p = sys_.probe(t, x);
     tr_.tension.add(t, p.tension, tension_mode());
     tr_.rpm.add(t, to_rpm(p.omega), tr_.interval_mode);
-    if (speed_index_ != npos) tr_.peak_speed = std::max(tr_.peak_speed, std::abs(speed()));
+    if (speed_index_ != npos) tr_.peak_speed = std::max(tr_.peak_speed, std::abs(x[speed_index_]));
   }
   void sample(double t, const State& x) {
     if (series_ != nullptr) series_->push(sys_.sample(t, x));
