@@ -121,8 +121,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
 endif()
 # The sea kernels (model/sea_kernel.hpp), likewise: baseline, AVX2 and AVX-512, chosen at run time,
 # all without contraction (-ffp-contract=off everywhere, so that no target fuses a * b + c), the
-# same bits as the scalar reference in sea_kernel.cpp.
-set_source_files_properties(model/sea_kernel.cpp model/sea_kernel_baseline.cpp PROPERTIES
+# same bits as the scalar reference in sea_kernel.cpp; and hydro.cpp's hydro::expm1_large, whose
+# operations the batch kernels repeat (docs/model.md §3).
+set_source_files_properties(model/sea_kernel.cpp model/sea_kernel_baseline.cpp model/hydro.cpp
+  PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(model/sea_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS

@@ -5,7 +5,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sea_simd.hpp"
+
 namespace wavebuoy::hydro {
+
+double expm1_large(double x) {
+  return sea_simd::expm1(x);
+}
 
 namespace {
 // 16-point Gauss-Legendre nodes/weights on [-1, 1] (positive half; symmetric).

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "../model/sea_simd.hpp"
 #include "batch_kernel.hpp"
 
 #pragma GCC diagnostic ignored "-Wpsabi"  // vector arguments of internal functions only
@@ -33,32 +34,10 @@ enum : std::size_t { iz, iv, iw, ie_abs, iq_cw2, iq_w2, iq_w, iq_tension, iq_loa
 
 constexpr double pi = std::numbers::pi;
 
-inline V load(const double (&a)[lanes]) {
-  V v;
-  for (std::size_t l = 0; l < lanes; ++l) v[l] = a[l];
-  return v;
-}
-inline M load(const std::int64_t (&a)[lanes]) {
-  M v;
-  for (std::size_t l = 0; l < lanes; ++l) v[l] = a[l];
-  return v;
-}
-inline V splat(double a) {
-  return V{} + a;
-}
-inline V fabs_v(V a) {
-  return reinterpret_cast<V>(reinterpret_cast<M>(a) & INT64_MAX);
-}
-inline V select(M m, V a, V b) {
-  return m ? a : b;
-}
+#include "batch_forces.inc"
+
 inline M select_m(M m, M a, M b) {
   return (m & a) | (~m & b);
-}
-inline bool any(M m) {
-  std::int64_t r = 0;
-  for (std::size_t l = 0; l < lanes; ++l) r |= m[l];
-  return r != 0;
 }
 
 struct Lanes {
@@ -70,59 +49,6 @@ struct Lanes {
 };
 
 constexpr double rpm_per_rad_s = 60.0 / (2.0 * pi);  // drivetrain.hpp
-
-// hydro::fk_antiderivative: the series of hydro::psi_chi for |x| < 1/4, its exact form otherwise.
-inline V fk_antiderivative(V zp, V z, V eta, V k) {
-  const V u = zp - eta;
-  const V w = zp - z;
-  const V x = k * u;
-  constexpr double c0 = 1.0 / 6.0, c1 = 1.0 / 24.0, c2 = 1.0 / 120.0, c3 = 1.0 / 720.0,
-                   c4 = 1.0 / 5040.0, c5 = 1.0 / 40320.0, c6 = 1.0 / 362880.0, c7 = 1.0 / 3628800.0,
-                   c8 = 1.0 / 39916800.0, c9 = 1.0 / 479001600.0, c10 = 1.0 / 6227020800.0,
-                   c11 = 1.0 / 87178291200.0;
-  const V x2 = x * x;
-  const V x4 = x2 * x2;
-  const V x8 = x4 * x4;
-  V chi = ((c0 + c1 * x) + x2 * (c2 + c3 * x)) + x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x)) +
-          x8 * ((c8 + c9 * x) + x2 * (c10 + c11 * x));
-  V psi = 0.5 + x * chi;
-  const M exact = ~(fabs_v(x) < 0.25);
-  if (any(exact)) {
-    for (std::size_t l = 0; l < lanes; ++l) {
-      if (!exact[l]) continue;
-      const double xl = x[l];
-      const double e = std::expm1(xl) - xl;
-      const double inv = 1.0 / xl;
-      const double p = e * inv * inv;
-      psi[l] = p;
-      chi[l] = (p - 0.5) * inv;
-    }
-  }
-  return select(u == 0.0, splat(0.0), x * u * (w * psi - u * chi));
-}
-
-// BuoySystem::net_force, fast path (docs/model.md §3).
-inline V net_force(const Lanes& p, V eta, V z, V v) {
-  const V R = p.R;
-  const V lo = -R;
-  const V t = eta - z;
-  const V s = select(t < lo, lo, select(R < t, R, t));  // std::clamp(eta - z, -R, R)
-  constexpr double third = 1.0 / 3.0;
-  const V cap = pi * (R * R * (2.0 * third * R + s) - third * s * s * s);
-  const V volume = select(s <= lo, splat(0.0), select(s >= R, p.sphere, cap));
-  V net = p.rho_g * volume - p.weight;
-  const M fk = p.fk_on & (eta > z - R);
-  if (any(fk)) {
-    const V zr = z + R;
-    const V zt = select(zr < eta, zr, eta);  // std::min(eta, z + R)
-    const V top = fk_antiderivative(zt, z, eta, p.k);
-    const V bottom = fk_antiderivative(z - R, z, eta, p.k);
-    net = select(fk, net + p.fk_scale * eta * (top - bottom), net);
-  }
-  const V area = select(s <= lo, splat(0.0), select(s >= 0.0, p.pi_rr, pi * (R * R - s * s)));
-  net -= p.drag_scale * area * fabs_v(v) * v;
-  return net;
-}
 
 // BuoySystem::operator() for the modes of the fixed-step scheme; each lane takes its own.
 inline void rhs(const Lanes& p, const Vec9& x, V F, Vec9& dx) {

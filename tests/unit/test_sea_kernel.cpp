@@ -59,6 +59,31 @@ TEST(SeaKernel, Expm1WithinTwoUlpsOfTheLibrary) {
   RecordProperty("worst_ulps", static_cast<int>(worst));
 }
 
+// docs/model.md §3: the paper's path (hydro::psi_chi, one component) takes the same expm1 in its
+// exact branch, so that the batch kernels, which evaluate it across lanes, and the sea kernels give
+// its bits; the series branch below |x| = 1/4 is untouched.
+TEST(SeaKernel, PsiChiTakesTheSameExpm1) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> near(-3.0, 3.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double x = near(rng);
+    if (std::abs(x) < 0.25) {
+      const hydro::PsiChi a = hydro::psi_chi(x);
+      const sea_simd::PsiChi<double> b = sea_simd::psi_chi_series(x);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.psi), std::bit_cast<std::uint64_t>(b.psi)) << x;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.chi), std::bit_cast<std::uint64_t>(b.chi)) << x;
+      continue;
+    }
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(hydro::expm1_large(x)),
+              std::bit_cast<std::uint64_t>(sea_simd::expm1(x)))
+        << x;
+    const hydro::PsiChi a = hydro::psi_chi(x);
+    const sea_simd::PsiChi<double> b = sea_simd::psi_chi_exp(x, 1.0 / x);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.psi), std::bit_cast<std::uint64_t>(b.psi)) << x;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.chi), std::bit_cast<std::uint64_t>(b.chi)) << x;
+  }
+}
+
 // The phases' sine and cosine against libm's, over the phases of a 20-minute run and more.
 TEST(SeaKernel, SinCosWithinAnUlpOrTwoOfTheLibrary) {
   std::mt19937_64 rng(3);

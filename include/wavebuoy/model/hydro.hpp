@@ -41,6 +41,12 @@ inline double drag(double rho, double Cd, double area, double u) {
   return -0.5 * rho * Cd * area * std::abs(u) * u;
 }
 
+// docs/model.md §3: e^x - 1 for the large-argument branch of psi_chi (|x| >= 1/4), the project's
+// own (sea_simd::expm1, within two ulps): the same bits on every CPU, and the same operations as
+// the batch and sea kernels, which evaluate it across lanes (glibc's std::expm1 differs in its
+// last bit between its FMA and non-FMA variants).
+double expm1_large(double x);
+
 // psi(x) = (e^x - 1 - x) / x^2 and chi(x) = (e^x - 1 - x - x^2/2) / x^3, both without
 // cancellation (Taylor series for small |x|).
 struct PsiChi {
@@ -63,7 +69,7 @@ inline PsiChi psi_chi(double x) {
                        x8 * ((c8 + c9 * x) + x2 * (c10 + c11 * x));
     return {0.5 + x * chi, chi};
   }
-  const double e = std::expm1(x) - x;  // e^x - 1 - x
+  const double e = expm1_large(x) - x;  // e^x - 1 - x
   const double inv = 1.0 / x;
   const double psi = e * inv * inv;
   return {psi, (psi - 0.5) * inv};
