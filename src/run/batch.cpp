@@ -46,24 +46,33 @@ class BuoyLanes::Of {
       k_.bare_threshold[l] = s.relay_active() && !s.p_.relay.has_hysteresis() ? -1 : 0;
       st_.amplitude[l] = s.p_.sea.components[0].amplitude;
       for (std::size_t j = 0; j < 3; ++j) st_.ramp[j][l] = 1.0;
+      const double ramp = s.p_.sea.ramp.duration;
+      if (ramp > 0.0) ramp_until_ = std::max(ramp_until_, ramp);
       resync_[l] = true;
       resync(l);
     }
   }
 
-  // One step of every lane from t (BuoySystem::prepare_fixed_step's bookkeeping here, its rotation
-  // and wave in the kernel), and the re-decision after it where the mode holds. Returns the
-  // kernel's outputs: the `steady` lanes are done (their relay and chatter flag set; the caller
-  // gives their observer its point), the others must call settle() and then the scalar
-  // re-decision, after which resync() reads their discrete state back.
+  // Steps i, i + 1, ... of the grid, every lane at once: the first with
+  // BuoySystem::prepare_fixed_step's bookkeeping here (its rotation and wave in the kernel), the
+  // others, in the same kernel call while every lane stays steady, only where nothing but the
+  // kernel would act between them: the wave's rotation continues, no ramp scales it, the step
+  // size holds and no lane's mark is due (next_mark, slack: MarkCursor's) before their end.
+  // Returns the number of steps taken; out() has the last one's outputs, and its `steady` lanes
+  // are done (their relay, chatter flag and observer's point set; the caller reports their marks),
+  // the others must call settle() and then the scalar re-decision, after which resync() reads
+  // their discrete state back.
   //
   // The start force is the one the scalar step would use: BuoySystem::net_force's cache holds F at
   // the last (t, z, z') asked, and the scalar re-decision of a coupled or stuck lane asks for F at
-  // the new state (the kernel's end_force), so the next step starts from it. A free lane starts
+  // the new state (the kernel's end force), so the next step starts from it. A free lane starts
   // from F at the new wave: the same F where the rotation continues and no ramp scales the wave.
-  const batch_kernel::StepOutT<lanes>& step(double t, double h, double t_end,
-                                            double (&x)[batch_kernel::state_size][lanes]) {
+  std::size_t run(const detail::FixedGrid& grid, std::size_t i,
+                  const std::array<double, lanes>& next_mark,
+                  const std::array<double, lanes>& slack,
+                  double (&x)[batch_kernel::state_size][lanes]) {
     batch_kernel::StepStateT<lanes>& st = st_;
+    const double t = grid.t_prev(i), h = grid.h(i);
     // BuoySystem::prepare_fixed_step, the same decisions: the lanes share the step grid.
     if (h != rotor_h_) {
       for (std::size_t l = 0; l < lanes; ++l) {
@@ -73,10 +82,9 @@ class BuoyLanes::Of {
       }
       rotor_h_ = h;
     }
-    times_ = {t, t + 0.5 * h, t + 1.0 * h};
-    const bool continue_rotation =
-        rotor_steps_ < 32 && h == rotor_h_ && std::abs(t - rotor_t_end_) <= 1e-15 * (1.0 + t);
+    const bool continue_rotation = continues(t, h);
     rotor_steps_ = continue_rotation ? rotor_steps_ + 1 : 0;
+    const bool ramping = t < ramp_until_;
     for (std::size_t l = 0; l < lanes; ++l) {
       const BuoySystem& s = *sys_[l];
       const Sea& sea = s.p_.sea;
@@ -90,9 +98,12 @@ class BuoyLanes::Of {
         st.c0[l] = std::cos(ph);
       }
       const bool unscaled = st.ramp[2][l] == 1.0;  // the last step's wave at its end
-      const bool ramping = sea.ramp.duration > 0.0 && t < sea.ramp.duration;
-      for (std::size_t j = 0; j < 3; ++j) {
-        st.ramp[j][l] = ramping ? sea.ramp.value(times_[j]) : 1.0;
+      if (ramping || !unit_ramps_) {
+        const bool lane_ramping = sea.ramp.duration > 0.0 && t < sea.ramp.duration;
+        const std::array<double, 3> times{t, t + 0.5 * h, t + 1.0 * h};
+        for (std::size_t j = 0; j < 3; ++j) {
+          st.ramp[j][l] = lane_ramping ? sea.ramp.value(times[j]) : 1.0;
+        }
       }
       if (resync_[l]) {
         resync_[l] = false;
@@ -105,40 +116,61 @@ class BuoyLanes::Of {
         st.cached[l] = 0;  // a free lane whose wave at t differs from the last step's end
       }
     }
-    // The re-decision's wave_at(t_end) finds the last stage time (BuoySystem::wave_at).
-    end_is_stage_ = std::abs(t_end - times_[2]) <= 1e-15 * (1.0 + std::abs(t_end));
-    track_.t_end = t_end;
-    track_.end_is_stage = end_is_stage_;
-    step_(k_, st, x, h, out_, track_);
-    rotor_t_end_ = times_[2];
-    for (std::size_t l = 0; l < lanes; ++l) {
-      if (!out_.steady[l]) continue;
-      // BuoySystem::after_fixed_step's relay and, coupled, its chatter rule (§5.1).
-      BuoySystem& s = *sys_[l];
-      s.set_load(out_.load_on[l] != 0);
-      st.c[l] = s.load_ ? 1.0 : 0.0;
-      if (st.coupled[l]) {
-        s.chatter_ = out_.chattering[l] != 0;
-        st.chattering[l] = out_.chattering[l];
+    unit_ramps_ = !ramping;
+    // The run: the first step, then the ones after it that need nothing but the kernel.
+    run_.h = h;
+    run_.n = 0;
+    double tk = t;
+    for (std::size_t ik = i;; ++ik) {
+      const double t_end = grid.t(ik);
+      // The re-decision's wave_at(t_end) finds the last stage time (BuoySystem::wave_at).
+      run_.t_end[run_.n] = t_end;
+      run_.end_is_stage[run_.n] =
+          std::abs(t_end - (tk + 1.0 * h)) <= 1e-15 * (1.0 + std::abs(t_end));
+      t_prev_[run_.n] = tk;
+      ++run_.n;
+      // (Once a step from t does not ramp, no later one does.)
+      if (ramping || ik == grid.n || run_.n == batch_kernel::max_run) break;
+      bool due = false;
+      for (std::size_t l = 0; l < lanes; ++l) due |= next_mark[l] <= t_end + slack[l];
+      const double t_next = grid.t_prev(ik + 1);
+      if (due || grid.h(ik + 1) != h ||
+          !(rotor_steps_ + run_.n - 1 < 32 && rotation_continues(t_next, tk + 1.0 * h))) {
+        break;
       }
-      // The next start force: F at the new state (a free lane's, if its wave is the same).
-      st.cached[l] = -1;
-      st.cached_force[l] = out_.end_force[l];
+      tk = t_next;
     }
-    return out_;
+    const std::size_t taken = step_(k_, st, x, run_, out_, track_);
+    rotor_steps_ += static_cast<int>(taken - 1);
+    last_ = taken - 1;
+    rotor_t_end_ = t_prev_[last_] + 1.0 * h;
+    // DiscreteState::set_load of the steady lanes (BuoySystem::after_fixed_step's relay) and
+    // their chatter flag (§5.1), as the kernel left them.
+    for (std::size_t l = 0; l < lanes; ++l) {
+      BuoySystem& s = *sys_[l];
+      s.events_[static_cast<std::size_t>(EventKind::load_on)] +=
+          static_cast<std::uint64_t>(out_.switched_on[l]);
+      s.events_[static_cast<std::size_t>(EventKind::load_off)] +=
+          static_cast<std::uint64_t>(out_.switched_off[l]);
+      s.load_ = st.c[l] == 1.0;
+      s.chatter_ = st.chattering[l] != 0;
+    }
+    return taken;
   }
+  const batch_kernel::StepOutT<lanes>& out() const { return out_; }
 
   // Before the scalar re-decision of lane l (not steady) after step(): what the system would hold
   // after the scalar step, the wave at the stage times and, where the re-decision asks for F at the
   // new state, that F in BuoySystem::net_force's cache.
   void settle(std::size_t l, const BuoyState& x) {
     BuoySystem& s = *sys_[l];
-    s.stage_t_ = times_;
+    const double t = t_prev_[last_], h = run_.h;
+    s.stage_t_ = {t, t + 0.5 * h, t + 1.0 * h};
     s.stage_eta_ = {out_.stage_eta[0][l], out_.stage_eta[1][l], out_.stage_eta[2][l]};
     s.wave_t_ = std::numeric_limits<double>::quiet_NaN();
     const double v = x[sx::v];
-    if (end_is_stage_ && (st_.stuck[l] || (st_.coupled[l] && v > 0.0))) {
-      s.cache_t_ = track_.t_end;
+    if (run_.end_is_stage[last_] && (st_.stuck[l] || (st_.coupled[l] && v > 0.0))) {
+      s.cache_t_ = run_.t_end[last_];
       s.cache_z_ = x[sx::z];
       s.cache_v_ = st_.stuck[l] ? 0.0 : v;
       s.cache_net_ = out_.end_force[l];
@@ -160,15 +192,29 @@ class BuoyLanes::Of {
   }
 
  private:
+  // BuoySystem::prepare_fixed_step's test that the wave's rotation continues into a step from t
+  // (the last one ended at rotor_t_end), and the whole test for a step from t of size h.
+  static bool rotation_continues(double t, double rotor_t_end) {
+    return std::abs(t - rotor_t_end) <= 1e-15 * (1.0 + t);
+  }
+  [[nodiscard]] bool continues(double t, double h) const {
+    return rotor_steps_ < 32 && h == rotor_h_ && rotation_continues(t, rotor_t_end_);
+  }
+
   std::array<BuoySystem*, lanes> sys_;
   batch_kernel::ConstantsT<lanes> k_{};
   StepFn step_;
   batch_kernel::StepStateT<lanes> st_{};
   batch_kernel::StepOutT<lanes> out_{};
   batch_kernel::TrackT<lanes> track_{};
+  batch_kernel::RunT run_{};
+  std::array<double, batch_kernel::max_run> t_prev_{};  // the run's step starts
+  std::size_t last_ = 0;                                // the last step taken, in run_
   std::array<bool, lanes> resync_{};
-  std::array<double, 3> times_{};
-  bool end_is_stage_ = false;
+  // The latest ramp's end over the lanes (-infinity without one): a step from t ramps some lane's
+  // wave iff t < ramp_until_ (Ramp: duration > 0 and t < duration).
+  double ramp_until_ = -std::numeric_limits<double>::infinity();
+  bool unit_ramps_ = true;  // st_.ramp is 1 everywhere
   // BuoySystem::prepare_fixed_step's rotation state (rotor_*), shared by the lanes (s_end, c_end
   // in out_).
   double rotor_h_ = std::numeric_limits<double>::quiet_NaN();
@@ -271,14 +317,23 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
   batch_kernel::TrackT<lanes>& track = lanes_of.track();
   for (std::size_t l = 0; l < lanes; ++l)
     Tracking::load(track, l, ls[l]->obs, ls[l]->obs.tracking());
-  for (std::size_t i = 1; i <= grid.n; ++i) {
-    const double t_prev = grid.t_prev(i), t = grid.t(i), h = grid.h(i);
-    // The step, and detail::after_fixed_step of the steady lanes (the re-decision having changed
-    // nothing but the relay, the chatter flag and a coupled shaft's omega, in x; the observer's
-    // point in the kernel).
-    const auto& out = lanes_of.step(t_prev, h, t, x);
+  std::array<double, lanes> next_mark{}, slack{};
+  for (std::size_t i = 1; i <= grid.n;) {
+    for (std::size_t l = 0; l < lanes; ++l) {
+      next_mark[l] = marks[l]->next_mark();
+      slack[l] = marks[l]->slack();
+    }
+    // The steps i to i + taken - 1, and detail::after_fixed_step of the lanes that stayed steady
+    // (the re-decision having changed nothing but the relay, the chatter flag and a coupled shaft's
+    // omega, in x; the observer's point in the kernel; no mark due before the last step's end).
+    const std::size_t taken = lanes_of.run(grid, i, next_mark, slack, x);
+    i += taken;
+    const std::size_t last = i - 1;
+    const double t = grid.t(last);
+    const auto& out = lanes_of.out();
     for (std::size_t l = 0; l < lanes; ++l) {
       Lane& lane = *ls[l];
+      stats[l].steps += taken - 1;
       if (out.steady[l]) {
         ++stats[l].steps;
         if (marks[l]->due(t)) {
@@ -290,7 +345,7 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
       for (std::size_t j = 0; j < sx::count; ++j) lane.x[j] = x[j][l];
       lanes_of.settle(l, lane.x);
       Tracking::store(track, l, lane.obs.tracking());
-      detail::after_fixed_step(lane.sys, lane.x, grid, i, t, lane.obs, *marks[l], stats[l]);
+      detail::after_fixed_step(lane.sys, lane.x, grid, last, t, lane.obs, *marks[l], stats[l]);
       Tracking::load(track, l, lane.obs, lane.obs.tracking());
       lanes_of.resync(l);
       for (std::size_t j = 0; j < sx::count; ++j) x[j][l] = lane.x[j];

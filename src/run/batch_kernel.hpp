@@ -1,4 +1,4 @@
-// The vector kernel of the batch of fixed-step runs (batch.cpp): one RK4 step of a few lanes of
+// The vector kernel of the batch of fixed-step runs (batch.cpp): RK4 steps of a few lanes of
 // BuoySystem's fast path. Plain data in and out, so that it can be compiled three times, for
 // AVX-512 (8 lanes), AVX2 (4 lanes) and the baseline x86-64 (4 lanes), and chosen at run time (all
 // give identical results: none may contract a * b + c into an FMA).
@@ -28,14 +28,16 @@ struct ConstantsT {
   std::int64_t bare_threshold[lanes];
 };
 
-// The lanes' discrete state during the step (docs/model.md §4) and the wave's inputs. The
+// The lanes' discrete state during the run (docs/model.md §4) and the wave's inputs. The
 // fixed-step scheme has no sliding mode (its relay chatters instead; BuoySystem::after_fixed_step).
+// The kernel updates c, chattering, cached and cached_force of the lanes that stay steady.
 template <std::size_t lanes>
 struct StepStateT {
   std::int64_t stuck[lanes], free[lanes], coupled[lanes], spinning[lanes];
   double c[lanes];  // load fraction
   // docs/model.md §2 (BuoySystem::prepare_fixed_step, one component): the amplitude, the sine and
-  // cosine of the phase at the step's start, the rotation by h/2, the ramp at the stage times.
+  // cosine of the phase at the run's start, the rotation by h/2, the ramp at the first step's stage
+  // times (the run's later steps have none: RunT).
   double amplitude[lanes], s0[lanes], c0[lanes], rotor_cos[lanes], rotor_sin[lanes];
   double ramp[3][lanes];
   // The start force: the lanes marked `cached` take cached_force (BuoySystem::net_force's cache
@@ -45,28 +47,41 @@ struct StepStateT {
   std::int64_t chattering[lanes];  // BuoySystem::chattering() (docs/model.md §5.1)
 };
 
-// What the step gives back besides the state: the wave at the stage times t, t + h/2, t + h, the
-// sine and cosine of the phase at t + h (the next step's rotation start), and F at t + h, the new
-// state and eta(t + h) (z' taken as 0 when stuck). Then the re-decision after the step
-// (BuoySystem::after_fixed_step) where the mode holds: `steady` lanes keep their mode (a coupled
-// lane's shaft speed is set in x) and pass the runaway check; their relay takes load_on, a coupled
-// lane's chatter flag `chattering`, and their observer sees `tension` and the shaft speed x[sx::w]
-// (BuoySystem::probe). The other lanes take the scalar re-decision.
+// The steps the kernel may take in one call (BuoyLanes::Of::step plans them): n steps of size h on
+// the grid, the k-th ending at t_end[k]; end_is_stage[k]: that end is the step's last stage time
+// to BuoySystem::wave_at, so that the kernel's end force is the one the scalar re-decision would
+// compute (else the lanes that ask for it are not steady). After the first step the wave's rotation
+// continues (prepare_fixed_step's rotor) and no ramp scales it.
+inline constexpr std::size_t max_run = 64;
+struct RunT {
+  double h = 0.0;
+  std::size_t n = 0;
+  double t_end[max_run];
+  bool end_is_stage[max_run];
+};
+
+// What the last step taken gives back besides the state: the wave at its stage times t, t + h/2,
+// t + h, the sine and cosine of the phase at t + h (the next step's rotation start), and F at
+// t + h, the new state and eta(t + h) (z' taken as 0 when stuck). Then the re-decision after the
+// step (BuoySystem::after_fixed_step) where the mode holds: `steady` lanes keep their mode (a
+// coupled lane's shaft speed is set in x) and pass the runaway check; their relay and chatter flag
+// are set in StepStateT, and their observer saw `tension` and the shaft speed x[sx::w]
+// (BuoySystem::probe). The other lanes take the scalar re-decision. switched_on, switched_off: the
+// relay's switches of the steady lanes over the run (DiscreteState::set_load's events).
 template <std::size_t lanes>
 struct StepOutT {
   double stage_eta[3][lanes];
   double s_end[lanes], c_end[lanes];
   double end_force[lanes];
-  std::int64_t steady[lanes], load_on[lanes], chattering[lanes];
+  std::int64_t steady[lanes];
   double tension[lanes];
+  std::int64_t switched_on[lanes], switched_off[lanes];
 };
 
-// The observer's point after the step for the steady lanes (WindowObserver::point, its
+// The observer's point after each step for the steady lanes (WindowObserver::point, its
 // PointTracking in run_window.hpp, structure of arrays): PeakTracker's data for the tension and the
 // RPM, the peak speed, the last point's time, the time per mode (stuck, free, coupled), the
-// averaging window. `end_is_stage`: the step's end t_end is its last stage time to
-// BuoySystem::wave_at, so that the kernel's end_force is the one the scalar re-decision would
-// compute (else the lanes that ask for it are not steady).
+// averaging window.
 template <std::size_t lanes>
 struct PeaksT {
   double t0[lanes], t1[lanes], t2[lanes], v0[lanes], v1[lanes], v2[lanes], peak[lanes];
@@ -76,21 +91,21 @@ template <std::size_t lanes>
 struct TrackT {
   PeaksT<lanes> tension, rpm;
   double peak_speed[lanes], last_t[lanes], mode_time[3][lanes], ws[lanes], we[lanes];
-  double t_end;
-  bool end_is_stage;
 };
 
-// x[j][l]: component j (sx order) of lane l, advanced by one RK4 step of size dt.
+// x[j][l]: component j (sx order) of lane l. Takes the run's steps while every lane stays steady:
+// returns the number taken, k (1 <= k <= run.n); after the k-th, x, s, out and track hold what
+// follows it (out.steady: the lanes that stayed steady in it; all did in the steps before).
 template <std::size_t lanes>
-using StepFnT = void (*)(const ConstantsT<lanes>&, const StepStateT<lanes>&,
-                         double (&x)[state_size][lanes], double dt, StepOutT<lanes>& out,
-                         TrackT<lanes>& track);
-void rk4_step_avx512(const ConstantsT<8>& k, const StepStateT<8>& s, double (&x)[state_size][8],
-                     double dt, StepOutT<8>& out, TrackT<8>& track);
-void rk4_step_avx2(const ConstantsT<4>& k, const StepStateT<4>& s, double (&x)[state_size][4],
-                   double dt, StepOutT<4>& out, TrackT<4>& track);
-void rk4_step_baseline(const ConstantsT<4>& k, const StepStateT<4>& s, double (&x)[state_size][4],
-                       double dt, StepOutT<4>& out, TrackT<4>& track);
+using StepFnT = std::size_t (*)(const ConstantsT<lanes>&, StepStateT<lanes>&,
+                                double (&x)[state_size][lanes], const RunT& run,
+                                StepOutT<lanes>& out, TrackT<lanes>& track);
+std::size_t rk4_step_avx512(const ConstantsT<8>& k, StepStateT<8>& s, double (&x)[state_size][8],
+                            const RunT& run, StepOutT<8>& out, TrackT<8>& track);
+std::size_t rk4_step_avx2(const ConstantsT<4>& k, StepStateT<4>& s, double (&x)[state_size][4],
+                          const RunT& run, StepOutT<4>& out, TrackT<4>& track);
+std::size_t rk4_step_baseline(const ConstantsT<4>& k, StepStateT<4>& s, double (&x)[state_size][4],
+                              const RunT& run, StepOutT<4>& out, TrackT<4>& track);
 
 // The compilations of the kernel, and the lane count of each.
 enum class Variant { baseline, avx2, avx512 };

@@ -58,6 +58,30 @@ TEST(Batch, EveryGroupSizeMatchesSimulate) {
   }
 }
 
+// The kernel takes runs of up to batch_kernel::max_run steps, which stop wherever the scalar loop
+// would act between steps: a lane's mark (its averaging window's start and end, different in each
+// lane), a ramp (different lengths in one group), the wave's rotation restarting, a short last
+// step (durations that are no multiple of dt) and a lane leaving its mode.
+TEST(Batch, RunsOfStepsStopWhereTheScalarLoopWould) {
+  for (const char* grid : {"sim.duration=10.007;sim.dt=0.02", "sim.duration=7.3;sim.dt=0.013",
+                           "sim.duration=3;sim.dt=0.0005"}) {
+    const std::string g = grid;
+    const std::string duration = g.substr(0, g.find(';')), dt = g.substr(g.find(';') + 1);
+    std::vector<Config> cs;
+    for (std::size_t i = 0; i < 11; ++i) {
+      const double x = static_cast<double>(i);
+      cs.push_back(
+          make({duration, dt, "pto.inertia=" + std::to_string(0.05 + 0.04 * x),
+                "pto.gear_ratio=" + std::to_string(0.8 + 0.3 * x),
+                "control.threshold_rpm=" + std::to_string(i % 3 == 0 ? 0.0 : 90.0 + 9 * x),
+                "wave.ramp=" + std::string(i % 3 == 0 ? "0" : (i % 3 == 1 ? "1.01" : "2.3")),
+                "sim.average_start=" + std::to_string(0.013 * x * x)}));
+    }
+    SCOPED_TRACE(g);
+    expect_same(cs);
+  }
+}
+
 TEST(BatchKernel, VariantsAndTheirLanes) {
   namespace bk = batch_kernel;
   EXPECT_TRUE(bk::supported(bk::Variant::baseline));
@@ -120,6 +144,7 @@ struct KernelCase {
   batch_kernel::ConstantsT<lanes> k{};
   batch_kernel::StepStateT<lanes> s{};
   batch_kernel::TrackT<lanes> tr{};
+  batch_kernel::RunT run{};
   double x[batch_kernel::state_size][lanes];
 };
 
@@ -201,14 +226,20 @@ KernelCase<lanes> random_kernel_case(std::mt19937_64& rng) {
       q->n[l] = static_cast<std::int64_t>(rng() % 4);
     }
   }
-  c.tr.t_end = rng() % 2 ? c.tr.tension.t2[0] : 1.1;
-  c.tr.end_is_stage = rng() % 8 != 0;
+  // A run of up to six steps (the kernel stops after the first in which a lane is not steady).
+  c.run.h = 0.02;
+  c.run.n = 1 + rng() % 6;
+  for (std::size_t j = 0; j < c.run.n; ++j) {
+    c.run.t_end[j] = (rng() % 2 ? c.tr.tension.t2[0] : 1.1) + 0.02 * static_cast<double>(j);
+    c.run.end_is_stage[j] = rng() % 8 != 0;
+  }
   return c;
 }
 
 // The compilations of the kernel (AVX-512, AVX2 and baseline) give the same bits, for random lanes
 // in every mode of the fixed-step scheme (the machine picks one at run time; the others must not
-// differ): the four-lane ones lane for lane, and the eight-lane one against two four-lane calls.
+// differ): the four-lane ones lane for lane, and the eight-lane one against two four-lane calls
+// with the run cut to the steps it took (where all eight lanes stayed steady, so did each four).
 TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
   namespace bk = batch_kernel;
   if (!bk::supported(bk::Variant::avx2) && !bk::supported(bk::Variant::avx512)) {
@@ -217,7 +248,20 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 2000; ++trial) {
     KernelCase<8> c = random_kernel_case<8>(rng);
+    std::size_t taken8 = 0;
+    double b8[bk::state_size][8];
+    bk::StepOutT<8> bo8;
+    bk::TrackT<8> bt8 = c.tr;
+    bk::StepStateT<8> bs8 = c.s;
+    if (bk::supported(bk::Variant::avx512)) {
+      std::memcpy(b8, c.x, sizeof b8);
+      taken8 = bk::rk4_step_avx512(c.k, bs8, b8, c.run, bo8, bt8);
+      ASSERT_GE(taken8, 1U);
+      ASSERT_LE(taken8, c.run.n);
+      c.run.n = taken8;
+    }
     double ref[bk::state_size][8];
+    bk::StepStateT<8> ref_s = c.s;
     bk::StepOutT<8> ref_out;
     bk::TrackT<8> ref_tr = c.tr;
     for (std::size_t half = 0; half < 2; ++half) {  // lanes 0-3 and 4-7 through the baseline
@@ -244,21 +288,26 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
       take(q.s.cached, c.s.cached), take(q.s.cached_force, c.s.cached_force);
       for (std::size_t j = 0; j < bk::state_size; ++j) take(q.x[j], c.x[j]);
       each_track_array(c.tr, q.tr, [&](auto& all, auto& four) { take(four, all); });
-      q.tr.t_end = c.tr.t_end;
-      q.tr.end_is_stage = c.tr.end_is_stage;
+      q.run = c.run;
       double a[bk::state_size][4];
       std::memcpy(a, q.x, sizeof a);
       bk::StepOutT<4> ao;
       bk::TrackT<4> at = q.tr;
-      bk::rk4_step_baseline(q.k, q.s, a, 0.02, ao, at);
+      bk::StepStateT<4> as = q.s;
+      const std::size_t taken = bk::rk4_step_baseline(q.k, as, a, q.run, ao, at);
+      if (taken8 != 0) {
+        ASSERT_EQ(taken, taken8) << "trial " << trial;
+      }
       if (bk::supported(bk::Variant::avx2)) {
         double b[bk::state_size][4];
         std::memcpy(b, q.x, sizeof b);
         bk::StepOutT<4> bo;
         bk::TrackT<4> bt = q.tr;
-        bk::rk4_step_avx2(q.k, q.s, b, 0.02, bo, bt);
+        bk::StepStateT<4> bs = q.s;
+        ASSERT_EQ(bk::rk4_step_avx2(q.k, bs, b, q.run, bo, bt), taken) << "trial " << trial;
         ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << "avx2, trial " << trial;
         ASSERT_EQ(std::memcmp(&ao, &bo, sizeof ao), 0) << "avx2 outputs, trial " << trial;
+        ASSERT_EQ(std::memcmp(&as, &bs, sizeof as), 0) << "avx2 state, trial " << trial;
         each_track_array(at, bt, [&](auto& x4, auto& y4) {
           ASSERT_EQ(std::memcmp(x4, y4, sizeof x4), 0) << "avx2 tracking, trial " << trial;
         });
@@ -276,21 +325,21 @@ TEST(BatchKernel, AllCompilationsAgreeBitForBit) {
         ref_out.end_force[4 * half + l] = ao.end_force[l];
         ref_out.steady[4 * half + l] = ao.steady[l];
         ref_out.tension[4 * half + l] = ao.tension[l];
-        ref_out.load_on[4 * half + l] = ao.load_on[l];
-        ref_out.chattering[4 * half + l] = ao.chattering[l];
+        ref_out.switched_on[4 * half + l] = ao.switched_on[l];
+        ref_out.switched_off[4 * half + l] = ao.switched_off[l];
+        ref_s.c[4 * half + l] = as.c[l];
+        ref_s.chattering[4 * half + l] = as.chattering[l];
+        ref_s.cached[4 * half + l] = as.cached[l];
+        ref_s.cached_force[4 * half + l] = as.cached_force[l];
       }
     }
-    if (bk::supported(bk::Variant::avx512)) {
-      double b[bk::state_size][8];
-      std::memcpy(b, c.x, sizeof b);
-      bk::StepOutT<8> bo;
-      bk::TrackT<8> bt = c.tr;
-      bk::rk4_step_avx512(c.k, c.s, b, 0.02, bo, bt);
-      each_track_array(bt, ref_tr, [&](auto& x8, auto& y8) {
+    if (taken8 != 0) {
+      each_track_array(bt8, ref_tr, [&](auto& x8, auto& y8) {
         ASSERT_EQ(std::memcmp(x8, y8, sizeof x8), 0) << "avx512 tracking, trial " << trial;
       });
-      ASSERT_EQ(std::memcmp(ref, b, sizeof b), 0) << "avx512, trial " << trial;
-      ASSERT_EQ(std::memcmp(&ref_out, &bo, sizeof bo), 0) << "avx512 outputs, trial " << trial;
+      ASSERT_EQ(std::memcmp(ref, b8, sizeof b8), 0) << "avx512, trial " << trial;
+      ASSERT_EQ(std::memcmp(&ref_out, &bo8, sizeof bo8), 0) << "avx512 outputs, trial " << trial;
+      ASSERT_EQ(std::memcmp(&ref_s, &bs8, sizeof bs8), 0) << "avx512 state, trial " << trial;
     }
   }
 }

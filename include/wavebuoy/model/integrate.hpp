@@ -199,6 +199,12 @@ class MarkCursor {
   [[nodiscard]] bool due(double t) const {
     return next_ < marks_.size() && marks_[next_] <= t + slack_;
   }
+  // The next mark's time (+infinity when none is left) and the slack of due(t), which is
+  // next_mark() <= t + slack().
+  [[nodiscard]] double next_mark() const {
+    return next_ < marks_.size() ? marks_[next_] : std::numeric_limits<double>::infinity();
+  }
+  [[nodiscard]] double slack() const { return slack_; }
   template <class State, class Observer>
   void report(double t, const State& x, Observer& obs) {
     while (next_ < marks_.size() && marks_[next_] <= t + slack_) {
