@@ -49,10 +49,10 @@ import tempfile
 import time
 from pathlib import Path
 
-# NumPy's AVX-512 (SVML) expm1 differs from glibc's, which wavebuoy calls, in the last bit for
-# about one argument in eight. Dispatching np.expm1 to libm makes the NumPy rk4 bit-identical to
-# wavebuoy; --numpy-svml keeps NumPy's own kernels (then it agrees to ~1e-15). This has to be
-# decided before NumPy is imported.
+# wavebuoy's Froude-Krylov term takes its own e^x - 1 (hydro::expm1_large, ported below as
+# expm1_large), so no libm expm1 enters the comparison any more. NumPy's AVX-512 (SVML) kernels are
+# still switched off by default, so that no NumPy ufunc can differ from libm in the last bit;
+# --numpy-svml keeps them. This has to be decided before NumPy is imported.
 SVML_KEPT = "--numpy-svml" in sys.argv[1:] or "NPY_DISABLE_CPU_FEATURES" in os.environ
 if not SVML_KEPT and platform.machine() in ("x86_64", "AMD64"):
     os.environ["NPY_DISABLE_CPU_FEATURES"] = "AVX512_SKX"
@@ -106,7 +106,7 @@ TWO_THIRD_R = 2.0 * THIRD * RADIUS
 AREA_FULL = PI * RADIUS * RADIUS
 C_LOADED = 1.0 * C_GEN + BETA  # c C_gen + beta with c = 1
 C_UNLOADED = 0.0 * C_GEN + BETA
-# psi_chi(x): Taylor series of chi = sum x^n / (n+3)! for |x| < PSI_SERIES, expm1 beyond.
+# psi_chi(x): Taylor series of chi = sum x^n / (n+3)! for |x| < PSI_SERIES, expm1_large beyond.
 PSI_SERIES = 0.25
 PSI_C = [1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5040.0, 1.0 / 40320.0,
          1.0 / 362880.0, 1.0 / 3628800.0, 1.0 / 39916800.0, 1.0 / 479001600.0,
@@ -193,11 +193,43 @@ def chi_series(x):
             + x8 * ((c[8] + c[9] * x) + x2 * (c[10] + c[11] * x)))
 
 
+# hydro::expm1_large (src/model/sea_simd.hpp, sea_simd::expm1): e^x - 1 for |x| >= 1/4 by a
+# Cody-Waite reduction x = n ln 2 + r and the Taylor series of e^r - 1 to r^13 in Estrin's scheme,
+# the same IEEE operations in the same order (NumPy does each elementwise, without FMA); x a float
+# or a float64 array.
+EXPM1_SHIFTER = float.fromhex("0x1.8p52")
+EXPM1_D = [1.0 / 2.0, 1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5040.0,
+           1.0 / 40320.0, 1.0 / 362880.0, 1.0 / 3628800.0, 1.0 / 39916800.0, 1.0 / 479001600.0,
+           1.0 / 6227020800.0]
+
+
+def expm1_large(x):
+    scalar = np.ndim(x) == 0
+    x = np.clip(np.asarray(x, dtype=np.float64), -64.0, 64.0)
+    log2e, ln2_hi, ln2_lo = 1.4426950408889634074, 6.93147180369123816490e-01, \
+        1.90821492927058770002e-10
+    shifted = x * log2e + EXPM1_SHIFTER
+    n = shifted - EXPM1_SHIFTER
+    ni = shifted.view(np.int64) - np.float64(EXPM1_SHIFTER).view(np.int64)
+    two_n = ((ni + 1023) << 52).view(np.float64)
+    r = (x - n * ln2_hi) - n * ln2_lo
+    d = EXPM1_D
+    r2 = r * r
+    r4 = r2 * r2
+    r8 = r4 * r4
+    q = (((d[0] + d[1] * r) + r2 * (d[2] + d[3] * r))
+         + r4 * ((d[4] + d[5] * r) + r2 * (d[6] + d[7] * r))
+         + r8 * ((d[8] + d[9] * r) + r2 * (d[10] + d[11] * r)))
+    p = r + r2 * q
+    out = two_n * p + (two_n - 1.0)
+    return float(out) if scalar else out
+
+
 def psi_chi(x):
     if abs(x) < PSI_SERIES:
         chi = chi_series(x)
         return 0.5 + x * chi, chi
-    e = math.expm1(x) - x
+    e = expm1_large(x) - x
     inv = 1.0 / x
     psi = e * inv * inv
     return psi, (psi - 0.5) * inv
@@ -246,10 +278,10 @@ def np_fk_antiderivative(zp, z, eta):
     chi = chi_series(x)
     psi = 0.5 + x * chi
     large = np.flatnonzero(np.abs(x) >= PSI_SERIES)
-    if large.size:  # the expm1 branch, only where it is taken
+    if large.size:  # the exp branch, only where it is taken
         xl = x[large]
         inv = 1.0 / xl
-        psi_l = (np.expm1(xl) - xl) * inv * inv
+        psi_l = (expm1_large(xl) - xl) * inv * inv
         psi[large] = psi_l
         chi[large] = (psi_l - 0.5) * inv
     return np.where(u == 0.0, 0.0, x * u * (w * psi - u * chi))
@@ -713,7 +745,7 @@ def main():
     parser.add_argument("--chunk", type=int, default=8192, help="NumPy lanes per chunk")
     parser.add_argument("--json", type=Path, help="write the figures to this JSON file")
     parser.add_argument("--numpy-svml", action="store_true",
-                        help="keep NumPy's AVX-512 expm1 (not bit-identical to glibc's)")
+                        help="keep NumPy's AVX-512 (SVML) kernels (not libm's)")
     args = parser.parse_args()
 
     binary = args.wavebuoy.resolve()
@@ -730,7 +762,7 @@ def main():
 
     print(f"wavebuoy peers: {binary}")
     print(f"  {version}; Python {platform.python_version()}, NumPy {np.__version__} "
-          f"(expm1: {'NumPy SIMD' if SVML_KEPT else 'libm'}), SciPy {scipy.__version__}; "
+          f"(ufuncs: {'NumPy SIMD' if SVML_KEPT else 'libm'}), SciPy {scipy.__version__}; "
           f"{os.cpu_count()} cores; load average "
           + " ".join(f"{x:.2f}" for x in load_before))
     print(f"  grid: {' x '.join(str(len(axis_values(grid[k]))) for k in grid)} = {len(cases)} "
@@ -857,7 +889,7 @@ def main():
             "commands": {"rk4": wb_cmd, "adaptive": ad_cmd}, "quick": args.quick,
             "grid_cases": len(cases), "full_grid_cases": n_full, "cores": os.cpu_count(),
             "load_average_before": load_before, "load_average_after": load_after,
-            "numpy": np.__version__, "numpy_expm1": "simd" if SVML_KEPT else "libm",
+            "numpy": np.__version__, "numpy_ufuncs": "simd" if SVML_KEPT else "libm",
             "scipy": scipy.__version__, "python": platform.python_version(),
             "tight_tolerances": TIGHT, "table": table, "accuracy": acc, "sample": sample,
         }
