@@ -266,31 +266,7 @@ struct TrackingLanes {
   }
 };
 
-struct Lane {
-  const Config* config;
-  BuoySystem sys;
-  BuoyState x;
-  detail::RunWindow window;
-  std::array<double, 2> marks;
-  IntegrationOptions opt;
-  Observer obs;
-  IntegrationStats stats;
-
-  Lane(const Config& c, BuoyParams params)
-      : config(&c),
-        sys(std::move(params)),
-        x(sys.initial_state()),
-        window(detail::run_window(c)),
-        marks{window.start, window.end},
-        obs(sys, window.start, window.end, nullptr, sx::v) {
-    opt.t0 = 0.0;
-    opt.t1 = window.duration;
-    opt.dt = std::min(c.sim.dt, window.duration);
-    opt.marks = marks;
-  }
-  Lane(const Lane&) = delete;
-  Lane& operator=(const Lane&) = delete;
-};
+using Lane = LaneOf<BuoySystem>;
 
 // Four or eight runs of the same step grid through integrate_fixed_rk4's loop, the RK4 steps on
 // lanes.

@@ -126,36 +126,7 @@ namespace {
 
 // One Cummins run of the batch: the system, its state, window, observer (simulate_cummins's).
 template <std::size_t NX>
-struct CumminsLane {
-  using System = BasicBuoySystem<NX>;
-  using State = typename System::State;
-  using Observer = detail::WindowObserver<System, State>;
-  const Config* config;
-  CumminsParams cp;
-  System sys;
-  State x;
-  detail::RunWindow window;
-  std::array<double, 2> marks;
-  IntegrationOptions opt;
-  Observer obs;
-  IntegrationStats stats;
-
-  CumminsLane(const Config& c, BuoyParams params, CumminsParams cparams)
-      : config(&c),
-        cp(std::move(cparams)),
-        sys(std::move(params), cp),
-        x(sys.initial_state()),
-        window(detail::run_window(c)),
-        marks{window.start, window.end},
-        obs(sys, window.start, window.end, nullptr, sx::v) {
-    opt.t0 = 0.0;
-    opt.t1 = window.duration;
-    opt.dt = std::min(c.sim.dt, window.duration);
-    opt.marks = marks;
-  }
-  CumminsLane(const CumminsLane&) = delete;
-  CumminsLane& operator=(const CumminsLane&) = delete;
-};
+using CumminsLane = LaneOf<BasicBuoySystem<NX>>;
 
 // integrate_fixed_rk4's loop for `lanes` runs of one step grid, the steps on lanes.
 template <std::size_t lanes, std::size_t NX>
@@ -219,8 +190,8 @@ void run_group(std::span<const Config> configs, const std::vector<Prepared>& cas
     detail::fill_window_summary<detail::BuoyIdx>(s, lane.obs, lane.sys.params().drive, *lane.config,
                                                  lane.window.start, lane.window.end, lane.stats);
     s.events = lane.sys.event_counts();
-    detail::fill_cummins_summary(s, lane.sys, lane.cp, lane.obs.start(), lane.obs.end(),
-                                 lane.window.start, lane.window.end);
+    detail::fill_cummins_summary(s, lane.sys, *lane.sys.cummins_params(), lane.obs.start(),
+                                 lane.obs.end(), lane.window.start, lane.window.end);
     detail::finish_summary(*lane.config, lane.sys, lane.x, lane.obs.peak_speed(), s);
   }
 }

@@ -1,13 +1,20 @@
 // The SIMD batches' access to the systems (private header): BasicBuoySystem befriends BuoyLanes,
 // and its members share the friendship. Of<lanes> (batch.cpp) holds the paper's system
 // (BuoySystem) on lanes, CumminsOf<lanes, NX> (batch_cummins.cpp) the Cummins systems
-// (BasicBuoySystem<NX>, docs/model.md §14).
+// (BasicBuoySystem<NX>, docs/model.md §14); LaneOf<System> is one run of either batch.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
+#include <utility>
 
+#include "run_window.hpp"
+#include "simulate_detail.hpp"
+#include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
 #include "wavebuoy/model/hydro.hpp"
+#include "wavebuoy/model/integrate.hpp"
 
 namespace wavebuoy {
 
@@ -42,6 +49,39 @@ class BuoyLanes {
     k.start[l] = d.start_torque;
     k.fk_on[l] = s.p_.froude_krylov ? -1 : 0;
   }
+};
+
+// One run of a batch (batch.cpp: the paper's system; batch_cummins.cpp: BasicBuoySystem<NX>): its
+// case, system (built from `args`), state, averaging window, integration options with the window's
+// marks, observer and statistics, as simulate() sets them up for the fixed-step scheme.
+template <class System>
+struct LaneOf {
+  using State = typename System::State;
+  using Observer = detail::WindowObserver<System, State>;
+  const Config* config;
+  System sys;
+  State x;
+  detail::RunWindow window;
+  std::array<double, 2> marks;
+  IntegrationOptions opt;
+  Observer obs;
+  IntegrationStats stats;
+
+  template <class... Args>
+  explicit LaneOf(const Config& c, Args&&... args)
+      : config(&c),
+        sys(std::forward<Args>(args)...),
+        x(sys.initial_state()),
+        window(detail::run_window(c)),
+        marks{window.start, window.end},
+        obs(sys, window.start, window.end, nullptr, sx::v) {
+    opt.t0 = 0.0;
+    opt.t1 = window.duration;
+    opt.dt = std::min(c.sim.dt, window.duration);
+    opt.marks = marks;
+  }
+  LaneOf(const LaneOf&) = delete;
+  LaneOf& operator=(const LaneOf&) = delete;
 };
 
 }  // namespace wavebuoy
