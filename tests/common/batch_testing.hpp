@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,33 @@ struct ForceVariant {
   ForceVariant(const ForceVariant&) = delete;
   ForceVariant& operator=(const ForceVariant&) = delete;
 };
+
+// Lane l of either kernel's constants K (BuoyLanes::set_buoy_constants's: the forces and the
+// drivetrain) at random, with u(lo, hi) a uniform draw from rng; k up to 1.5 m^-1 reaches
+// |k u| >= 1/4, the Froude-Krylov exact branch.
+template <class K, class U, class Rng>
+void random_buoy_constants(K& k, std::size_t l, U& u, Rng& rng) {
+  constexpr double pi = 3.141592653589793;
+  const double R = u(0.2, 1.0);
+  k.R[l] = R;
+  k.sphere[l] = 4.0 / 3.0 * pi * R * R * R;
+  k.pi_rr[l] = pi * R * R;
+  k.rho_g[l] = u(9000, 10100);
+  k.weight[l] = u(500, 3000);
+  k.fk_scale[l] = -u(5e4, 7e4);
+  k.drag_scale[l] = u(0, 500);
+  k.inv_m[l] = 1.0 / u(50, 400);
+  k.inv_inertia[l] = 1.0 / u(0.05, 0.5);
+  k.k[l] = u(0.01, 1.5);
+  k.T0[l] = u(0, 200);
+  k.inv_coupled_mass[l] = 1.0 / u(50, 4000);
+  k.G[l] = u(5, 100);
+  k.inertia[l] = u(0.05, 0.5);
+  k.friction[l] = u(0, 1);
+  k.back[l] = u(1, 10);
+  k.start[l] = u(0, 10);
+  k.fk_on[l] = rng() % 4 ? -1 : 0;
+}
 
 // The batch with every kernel variant this CPU runs against simulate().
 inline void expect_same(const std::vector<Config>& cs) {

@@ -157,25 +157,7 @@ KernelCase<lanes> random_kernel_case(std::mt19937_64& rng, std::size_t n_osc, st
   k.n_real = n_real;
   k.n_state = 12 + nr;
   for (std::size_t l = 0; l < lanes; ++l) {
-    const double R = u(0.2, 1.0);
-    k.R[l] = R;
-    k.sphere[l] = 4.0 / 3.0 * 3.141592653589793 * R * R * R;
-    k.pi_rr[l] = 3.141592653589793 * R * R;
-    k.rho_g[l] = u(9000, 10100);
-    k.weight[l] = u(500, 3000);
-    k.fk_scale[l] = -u(5e4, 7e4);
-    k.drag_scale[l] = u(0, 500);
-    k.inv_m[l] = 1.0 / u(50, 400);
-    k.inv_inertia[l] = 1.0 / u(0.05, 0.5);
-    k.k[l] = u(0.01, 1.5);
-    k.T0[l] = u(0, 200);
-    k.inv_coupled_mass[l] = 1.0 / u(50, 4000);
-    k.G[l] = u(5, 100);
-    k.inertia[l] = u(0.05, 0.5);
-    k.friction[l] = u(0, 1);
-    k.back[l] = u(1, 10);
-    k.start[l] = u(0, 10);
-    k.fk_on[l] = rng() % 4 ? -1 : 0;
+    random_buoy_constants(k, l, u, rng);
     for (std::size_t i = 0; i < n_osc; ++i) {
       k.osc_sigma[i][l] = -u(0.1, 5);
       k.osc_omega[i][l] = u(0.1, 5);
