@@ -127,7 +127,6 @@ class BuoyLanes::Of {
       run_.t_end[run_.n] = t_end;
       run_.end_is_stage[run_.n] =
           std::abs(t_end - (tk + 1.0 * h)) <= 1e-15 * (1.0 + std::abs(t_end));
-      t_prev_[run_.n] = tk;
       ++run_.n;
       // (Once a step from t does not ramp, no later one does.)
       if (ramping || ik == grid.n || run_.n == batch_kernel::max_run) break;
@@ -143,7 +142,8 @@ class BuoyLanes::Of {
     const std::size_t taken = step_(k_, st, x, run_, out_, track_);
     rotor_steps_ += static_cast<int>(taken - 1);
     last_ = taken - 1;
-    rotor_t_end_ = t_prev_[last_] + 1.0 * h;
+    last_t_ = grid.t_prev(i + last_);
+    rotor_t_end_ = last_t_ + 1.0 * h;
     // DiscreteState::set_load of the steady lanes (BuoySystem::after_fixed_step's relay) and
     // their chatter flag (§5.1), as the kernel left them.
     for (std::size_t l = 0; l < lanes; ++l) {
@@ -159,12 +159,12 @@ class BuoyLanes::Of {
   }
   const batch_kernel::StepOutT<lanes>& out() const { return out_; }
 
-  // Before the scalar re-decision of lane l (not steady) after step(): what the system would hold
+  // Before the scalar re-decision of lane l (not steady) after run(): what the system would hold
   // after the scalar step, the wave at the stage times and, where the re-decision asks for F at the
   // new state, that F in BuoySystem::net_force's cache.
   void settle(std::size_t l, const BuoyState& x) {
     BuoySystem& s = *sys_[l];
-    const double t = t_prev_[last_], h = run_.h;
+    const double t = last_t_, h = run_.h;
     s.stage_t_ = {t, t + 0.5 * h, t + 1.0 * h};
     s.stage_eta_ = {out_.stage_eta[0][l], out_.stage_eta[1][l], out_.stage_eta[2][l]};
     s.wave_t_ = std::numeric_limits<double>::quiet_NaN();
@@ -208,8 +208,8 @@ class BuoyLanes::Of {
   batch_kernel::StepOutT<lanes> out_{};
   batch_kernel::TrackT<lanes> track_{};
   batch_kernel::RunT run_{};
-  std::array<double, batch_kernel::max_run> t_prev_{};  // the run's step starts
-  std::size_t last_ = 0;                                // the last step taken, in run_
+  std::size_t last_ = 0;  // the last step taken, in run_
+  double last_t_ = 0.0;   // its start
   std::array<bool, lanes> resync_{};
   // The latest ramp's end over the lanes (-infinity without one): a step from t ramps some lane's
   // wave iff t < ramp_until_ (Ramp: duration > 0 and t < duration).
@@ -293,6 +293,8 @@ void integrate_lanes(const std::array<Lane*, lanes>& ls, batch_kernel::StepFnT<l
   batch_kernel::TrackT<lanes>& track = lanes_of.track();
   for (std::size_t l = 0; l < lanes; ++l)
     Tracking::load(track, l, ls[l]->obs, ls[l]->obs.tracking());
+  // The lanes' next marks (MarkCursor::due(t) is next_mark <= t + slack), in arrays for run()'s
+  // planning, which tests them at every step it adds.
   std::array<double, lanes> next_mark{}, slack{};
   for (std::size_t i = 1; i <= grid.n;) {
     for (std::size_t l = 0; l < lanes; ++l) {
