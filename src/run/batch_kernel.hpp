@@ -47,7 +47,7 @@ struct StepStateT {
   std::int64_t chattering[lanes];  // BuoySystem::chattering() (docs/model.md §5.1)
 };
 
-// The steps the kernel may take in one call (BuoyLanes::Of::step plans them): n steps of size h on
+// The steps the kernel may take in one call (BuoyLanes::Of::run plans them): n steps of size h on
 // the grid, the k-th ending at t_end[k]; end_is_stage[k]: that end is the step's last stage time
 // to BuoySystem::wave_at, so that the kernel's end force is the one the scalar re-decision would
 // compute (else the lanes that ask for it are not steady). After the first step the wave's rotation
