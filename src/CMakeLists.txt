@@ -87,10 +87,37 @@ target_link_libraries(wavebuoy_design PUBLIC wavebuoy_model
   PRIVATE fmt::fmt NLopt::nlopt Eigen3::Eigen Pagmo::pagmo)
 target_compile_options(wavebuoy_design PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
 
+# HTML reports (report/, docs/guide/report.md): above the studies, knows only the documents the
+# commands write (JSON, CSV). Embeds plotly.js from Debian's python3-plotly (MIT licence) and the
+# page's own style and script, byte for byte (report/assets.cpp, .incbin).
+find_file(WAVEBUOY_PLOTLY_JS NAMES plotly.min.js plotly.js
+  PATHS /usr/share/python3-plotly /usr/share/javascript/plotly NO_DEFAULT_PATH
+  DOC "plotly.js embedded in wavebuoy's HTML reports (Debian: python3-plotly)")
+if(NOT WAVEBUOY_PLOTLY_JS)
+  message(FATAL_ERROR "wavebuoy's HTML reports embed plotly.js: apt-get install python3-plotly "
+                      "(or -DWAVEBUOY_PLOTLY_JS=/path/to/plotly.min.js)")
+endif()
+file(READ ${WAVEBUOY_PLOTLY_JS} WAVEBUOY_PLOTLY_HEAD LIMIT 200)
+string(REGEX MATCH "plotly\\.js v[0-9.]+" WAVEBUOY_PLOTLY_VERSION "${WAVEBUOY_PLOTLY_HEAD}")
+message(STATUS "wavebuoy reports embed ${WAVEBUOY_PLOTLY_VERSION} (${WAVEBUOY_PLOTLY_JS})")
+add_library(wavebuoy_report report/report.cpp report/builders.cpp report/assets.cpp)
+add_library(wavebuoy::report ALIAS wavebuoy_report)
+set_target_properties(wavebuoy_report PROPERTIES EXPORT_NAME report OUTPUT_NAME wavebuoy_report
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(wavebuoy_report PUBLIC nlohmann_json::nlohmann_json wavebuoy_model
+  PRIVATE fmt::fmt)
+target_compile_options(wavebuoy_report PRIVATE ${WAVEBUOY_WARNINGS})
+set(WAVEBUOY_REPORT_CSS ${CMAKE_CURRENT_SOURCE_DIR}/report/report.css)
+set(WAVEBUOY_REPORT_JS ${CMAKE_CURRENT_SOURCE_DIR}/report/report.js)
+set_source_files_properties(report/assets.cpp PROPERTIES
+  OBJECT_DEPENDS "${WAVEBUOY_PLOTLY_JS};${WAVEBUOY_REPORT_CSS};${WAVEBUOY_REPORT_JS}"
+  COMPILE_DEFINITIONS
+  "WAVEBUOY_REPORT_PLOTLY_JS=\"${WAVEBUOY_PLOTLY_JS}\";WAVEBUOY_REPORT_CSS=\"${WAVEBUOY_REPORT_CSS}\";WAVEBUOY_REPORT_JS=\"${WAVEBUOY_REPORT_JS}\"")
+
 add_library(wavebuoy_core INTERFACE)
 add_library(wavebuoy::core ALIAS wavebuoy_core)
 set_target_properties(wavebuoy_core PROPERTIES EXPORT_NAME core)
-target_link_libraries(wavebuoy_core INTERFACE wavebuoy_model wavebuoy_design)
+target_link_libraries(wavebuoy_core INTERFACE wavebuoy_model wavebuoy_design wavebuoy_report)
 
 # The paper's prototype measurements, compiled in (data/prototype_measurements.csv).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
@@ -101,7 +128,7 @@ target_include_directories(wavebuoy_design PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/g
 configure_file(${PROJECT_SOURCE_DIR}/include/wavebuoy/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wavebuoy)
-install(TARGETS wavebuoy_model wavebuoy_design wavebuoy_core EXPORT wavebuoyTargets
+install(TARGETS wavebuoy_model wavebuoy_design wavebuoy_report wavebuoy_core EXPORT wavebuoyTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

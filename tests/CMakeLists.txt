@@ -41,6 +41,7 @@ wavebuoy_test(test_engine unit unit/test_engine.cpp)
 wavebuoy_test(test_readers unit unit/test_readers.cpp)
 wavebuoy_test(test_cummins unit unit/test_cummins.cpp)
 target_include_directories(test_cummins PRIVATE ${PROJECT_SOURCE_DIR}/src/run)
+wavebuoy_test(test_report unit unit/test_report.cpp)
 wavebuoy_test(test_bem unit unit/test_bem.cpp)
 # The test writes small bad .h5 files with the HDF5 C API.
 target_include_directories(test_bem SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
@@ -48,6 +49,19 @@ target_link_libraries(test_bem PRIVATE ${HDF5_C_LIBRARIES})
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)
+  # The HTML reports opened offline in headless Chromium (label browser): no console error, every
+  # plot drawn with its traces, a screenshot that is not blank. Skipped (77) without Chromium,
+  # ChromeDriver or Selenium; scripts/deps.sh installs them. The screenshots stay in
+  # <build>/tests/report_screenshots/ to be looked at.
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND AND NOT WAVEBUOY_SANITIZE AND NOT WAVEBUOY_BUILD_FUZZ)
+    add_test(NAME browser_reports
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/browser/check_reports.py"
+              --wavebuoy $<TARGET_FILE:wavebuoy> --source-dir "${PROJECT_SOURCE_DIR}"
+              --shots "${CMAKE_CURRENT_BINARY_DIR}/report_screenshots")
+    set_tests_properties(browser_reports PROPERTIES LABELS browser TIMEOUT 900
+                         SKIP_RETURN_CODE 77)
+  endif()
 endif()
 # (infra) install / find_package consumer test goes below this line.
 # Installs this build into a scratch prefix, then builds and runs tests/install/ (a consumer

@@ -37,6 +37,7 @@ struct MatrixCommandOptions {
   std::string plot;
   unsigned threads = 0;
   bool resume = false;
+  std::string report;
 };
 
 std::vector<double> axis_values(const std::string& key, const std::string& spec,
@@ -122,6 +123,7 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
     check_output("--out", path, OutputKind::journaled);
   }
   check_output("--plot", o_in.plot, OutputKind::plot);
+  check_output("--report", o_in.report);
   const Config design = o_in.config.build();
   MatrixCommandOptions o = o_in;
   o.duration = design.sim.duration;
@@ -151,6 +153,7 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
   j["config"] = config_to_json(
       sea_state_config(design, m.hs.front(), m.te.front(), design.wave.seed, o.duration));
   write_file_atomic(json_path(o.out), j.dump(2) + "\n");
+  write_report(o.report, {report::Document{json_path(o.out), true, j, {}}});
   if (o.json) {
     std::cout << j.dump(2) << '\n';
     return;
@@ -175,9 +178,11 @@ struct AepCommandOptions {
   unsigned threads = 0;
   bool json = false;
   std::string schedule;  // candidate thresholds of the sea-state schedule
+  std::string report;
 };
 
 void run_aep_command(const AepCommandOptions& o) {
+  check_output("--report", o.report);
   const Config design = o.config.build();
   const double duration = design.sim.duration;
   const StdmetData data = read_stdmet(o.ndbc, "--ndbc");
@@ -236,6 +241,11 @@ void run_aep_command(const AepCommandOptions& o) {
                      {"scheduled_aep_kwh", sched->scheduled.aep_kwh},
                      {"scheduled_mean_power_w", sched->scheduled.mean_power_w},
                      {"gain_pct", 100.0 * (sched->scheduled.aep_kwh / sched->fixed.aep_kwh - 1.0)}};
+  }
+  if (!o.report.empty()) {
+    nlohmann::json doc = j;
+    doc["config"] = config_to_json(design);
+    write_report(o.report, {report::Document{"aep", true, doc, {}}});
   }
   if (o.json) {
     std::cout << j.dump(2) << '\n';
@@ -298,6 +308,8 @@ void add_matrix_commands(CLI::App& app) {
   sub->add_option("-j,--threads", o->threads, "Worker threads (0 = all cores)")
       ->capture_default_str();
   sub->add_flag("--resume", o->resume, "Continue an interrupted matrix from its journal");
+  sub->add_option("--report", o->report,
+                  "Write an HTML report (interactive heat maps, tables, configuration)");
   sub->callback([o] { run_matrix_command(*o); });
 
   auto a = std::make_shared<AepCommandOptions>();
@@ -322,6 +334,8 @@ void add_matrix_commands(CLI::App& app) {
                   "LO:HI:STEP or v1,v2,... (chosen per bin on other seeds, then compared with the "
                   "fixed control.threshold_rpm)");
   aep->add_flag("--json", a->json, "Print the result as JSON on stdout");
+  aep->add_option("--report", a->report,
+                  "Write an HTML report (scatter table, energy by sea state, configuration)");
   aep->callback([a] { run_aep_command(*a); });
 }
 

@@ -31,6 +31,7 @@ struct OptimizeCommandOptions {
   std::string period = "apd";
   int aep_seeds = 1;
   double aep_duration = 1200.0;
+  std::string report;
 };
 
 // Tunes the design to the site's climate, and reports the gain over the regular-wave optimum
@@ -55,6 +56,12 @@ void run_site_optimize(const OptimizeCommandOptions& o) {
   so.aep.duration = o.aep_duration;
   const SiteOptimizeResult r = optimize_site(base, site, params, constraints, so);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r.result, r.problem));
+  if (!o.report.empty()) {
+    write_report(o.report,
+                 {report::Document{"optimize", true, site_optimize_json(r, o.ndbc, period), {}},
+                  report::Document{o.history.empty() ? "history" : o.history, false, nullptr,
+                                   csv_rows(history_to_csv(r.result, r.problem))}});
+  }
   if (o.json) {
     std::cout << site_optimize_json(r, o.ndbc, period).dump(2) << '\n';
     return;
@@ -71,10 +78,12 @@ struct ParetoCommandOptions {
   std::string out;
   std::string plot;
   bool json = false;
+  std::string report;
 };
 
 void run_optimize_command(const OptimizeCommandOptions& o) {
   check_output("--history", o.history);
+  check_output("--report", o.report);
   if (o.objective == "aep") {
     run_site_optimize(o);
     return;
@@ -84,6 +93,11 @@ void run_optimize_command(const OptimizeCommandOptions& o) {
       {}, {}, kSpecLabels);
   const OptimizeResult r = optimize(problem, o.run);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
+  if (!o.report.empty()) {
+    write_report(o.report, {report::Document{"optimize", true, optimize_to_json(r, problem), {}},
+                            report::Document{o.history.empty() ? "history" : o.history, false,
+                                             nullptr, csv_rows(history_to_csv(r, problem))}});
+  }
   if (o.json) {
     std::cout << optimize_to_json(r, problem).dump(2) << '\n';
   } else {
@@ -133,6 +147,7 @@ void plot_pareto(const ParetoResult& r, const SimulationProblem& problem, const 
 void run_pareto_command(const ParetoCommandOptions& o) {
   check_output("--out", o.out);
   check_output("--plot", o.plot, OutputKind::plot);
+  check_output("--report", o.report);
   ParetoOptions run = o.run;
   for (const auto& spec : o.objectives) {
     run.objectives.push_back(parse_objective(spec, {}, "--objective"));
@@ -144,6 +159,11 @@ void run_pareto_command(const ParetoCommandOptions& o) {
   const ParetoResult r = pareto_front(problem, run);
   if (!o.out.empty()) write_file_atomic(o.out, pareto_to_csv(r, problem));
   if (!o.plot.empty()) plot_pareto(r, problem, run, o.plot);
+  if (!o.report.empty()) {
+    nlohmann::json doc = pareto_to_json(r, problem);
+    doc["config"] = config_to_json(problem.base());
+    write_report(o.report, {report::Document{"pareto", true, doc, {}}});
+  }
   if (o.json) {
     std::cout << pareto_to_json(r, problem).dump(2) << '\n';
     return;
@@ -219,6 +239,8 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--json", o->json,
                 "Print one JSON object: best, objective, summary, evaluations, wall_s, stages");
+  sub->add_option("--report", o->report,
+                  "Write an HTML report (best design, convergence plot, configuration)");
   sub->callback([o] { run_optimize_command(*o); });
 }
 
@@ -243,6 +265,8 @@ void add_pareto_command(CLI::App& app) {
   sub->add_option("-o,--out", o->out, "Write the front (designs and summaries) to this CSV");
   sub->add_option("--plot", o->plot, "Draw the front into FILE.png or FILE.svg");
   sub->add_flag("--json", o->json, "Print one JSON object");
+  sub->add_option("--report", o->report,
+                  "Write an HTML report (the interactive front with each design, configuration)");
   sub->callback([o] { run_pareto_command(*o); });
 }
 

@@ -20,16 +20,24 @@ struct SimulateOptions {
   bool json = false;
   std::string timeseries;
   std::string plot;
+  std::string report;
 };
 
 void run_simulate(const SimulateOptions& o) {
   check_output("--timeseries", o.timeseries);
   check_output("--plot", o.plot, OutputKind::plot);
+  check_output("--report", o.report);
   const Config cfg = o.config.build();
   RunOptions options;
-  options.record_timeseries = !o.timeseries.empty() || !o.plot.empty();
+  options.record_timeseries = !o.timeseries.empty() || !o.plot.empty() || !o.report.empty();
   const Result result = simulate(cfg, options);
   if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
+  if (!o.report.empty()) {
+    write_report(o.report,
+                 {report::Document{"simulate", true, summary_to_json(result.summary, cfg), {}},
+                  report::Document{o.timeseries.empty() ? "time series" : o.timeseries, false,
+                                   nullptr, csv_rows(timeseries_to_csv(result.series))}});
+  }
   if (!o.plot.empty()) {
     plot_simulation(
         result.series, o.plot,
@@ -75,6 +83,9 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--plot", o->plot,
                   "Draw the time series (eta and z, RPM, tension, power, mode) to FILE.png or .svg "
                   "(gnuplot)");
+  sub->add_option("--report", o->report,
+                  "Write an HTML report (summary, interactive time series, bounds, "
+                  "configuration) to this file");
   sub->callback([o] { run_simulate(*o); });
 }
 

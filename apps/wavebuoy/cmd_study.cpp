@@ -28,6 +28,7 @@ struct StudyCommandOptions {
   std::size_t evaluations = 500;
   bool no_joint = false;
   bool json = false;
+  std::string report;
 };
 
 // One 1-D curve: mean power (left axis) and peak tension (right axis) vs the varied key, with the
@@ -75,6 +76,7 @@ class StageProgress {
 
 void run_study_command(const StudyCommandOptions& o) {
   check_output("--out-dir", o.out_dir, OutputKind::folder);
+  check_output("--report", o.report);
   const Config base = o.config.build();
   PaperStudyOptions so;
   so.out_dir = o.out_dir;
@@ -102,6 +104,7 @@ void run_study_command(const StudyCommandOptions& o) {
   nlohmann::json results = paper_study_to_json(st, base, false);
   results["plots"] = plots;
   write_file_atomic((fs::path(o.out_dir) / "study.json").string(), results.dump(2) + "\n");
+  write_report(o.report, report::read_documents(o.out_dir));
   if (o.json) {
     nlohmann::json j = paper_study_to_json(st, base);
     j["plots"] = plots;
@@ -139,6 +142,9 @@ void add_study_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--no-joint", o->no_joint, "Skip the 86,756-case joint grid");
   sub->add_flag("--json", o->json, "Print the study as JSON (also written to study.json)");
+  sub->add_option("--report", o->report,
+                  "Write an HTML report (the table, the interactive curves and the joint grid's "
+                  "heat map, the configuration)");
   sub->callback([o] { run_study_command(*o); });
 }
 

@@ -32,6 +32,7 @@ struct SweepCommandOptions {
   std::string plot;
   std::vector<std::string> plot_y{"mean_electrical_power_w"};
   std::string plot_style = "auto";
+  std::string report;
 };
 
 // Labels and units of the sweep's summary columns (the scalar keys of `simulate --json`).
@@ -155,6 +156,7 @@ void run_sweep_command(const SweepCommandOptions& o) {
     check_output("--out", o.out + suffix, OutputKind::journaled);
   }
   check_plot_options(o, grid);
+  check_output("--report", o.report);
   const Config base = o.config.build();
   SweepOptions options;
   options.out = o.out;
@@ -176,6 +178,10 @@ void run_sweep_command(const SweepCommandOptions& o) {
   if (!o.plot.empty() && !r.interrupted) {
     plot_sweep_table(o, grid, base, r.table);
     fmt::print("{}: figure\n", o.plot);
+  }
+  if (!o.report.empty() && !r.interrupted) {
+    write_report(o.report, report::read_documents(o.out + ".json"));
+    fmt::print("{}: report\n", o.report);
   }
 }
 
@@ -205,6 +211,9 @@ void add_sweep_command(CLI::App& app) {
                   "when the second key has more than 10 values)")
       ->check(CLI::IsMember({"auto", "curves", "heatmap"}))
       ->capture_default_str();
+  sub->add_option("--report", o->report,
+                  "Write an HTML report (interactive curves or heat maps, the best cases, the "
+                  "base configuration)");
   sub->callback([o] { run_sweep_command(*o); });
 }
 

@@ -30,6 +30,7 @@
 #include "wavebuoy/config/layers.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/report/report.hpp"
 #include "wavebuoy/run/bench.hpp"
 #include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/study/calibrate.hpp"
@@ -104,6 +105,66 @@ nlohmann::json to_json(py::handle h) {
   throw py::type_error("cannot use a value of type " +
                        py::str(py::type::handle_of(h).attr("__name__")).cast<std::string>() +
                        " in a configuration");
+}
+
+// ---- reports (docs/guide/report.md) ----
+
+// A CSV document from columns of Python sequences (numbers, or str for names such as the mode),
+// numbers with 9 significant digits as the program writes its time series (io.cpp).
+report::Document table_document(const py::tuple& t) {
+  if (t.size() != 3)
+    throw py::value_error("a table item is (name, [column names], {name: column})");
+  report::Document doc;
+  doc.name = t[0].cast<std::string>();
+  const auto names = t[1].cast<std::vector<std::string>>();
+  const py::dict columns = t[2].cast<py::dict>();
+  std::vector<py::sequence> cols;
+  std::size_t rows = 0;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    if (!columns.contains(names[c])) throw py::key_error("no column '" + names[c] + "'");
+    py::object col = columns[py::str(names[c])];
+    if (py::hasattr(col, "tolist")) col = col.attr("tolist")();
+    cols.push_back(col.cast<py::sequence>());
+    if (c == 0) rows = py::len(cols.back());
+    if (py::len(cols.back()) != rows) {
+      throw py::value_error("column '" + names[c] + "' has another length than '" + names[0] + "'");
+    }
+  }
+  doc.rows.push_back(names);
+  for (std::size_t r = 0; r < rows; ++r) {
+    std::vector<std::string> row;
+    row.reserve(cols.size());
+    for (const py::sequence& col : cols) {
+      const py::handle v = col[r];
+      row.push_back(py::isinstance<py::str>(v) ? v.cast<std::string>()
+                                               : fmt::format("{:.9g}", v.cast<double>()));
+    }
+    doc.rows.push_back(std::move(row));
+  }
+  return doc;
+}
+
+std::string write_report_py(const std::string& out, const py::list& items,
+                            const std::string& title) {
+  std::vector<report::Document> docs;
+  for (const py::handle item : items) {
+    if (py::isinstance<py::str>(item)) {
+      for (report::Document& d : report::read_documents(item.cast<std::string>())) {
+        docs.push_back(std::move(d));
+      }
+    } else if (py::isinstance<py::dict>(item)) {
+      docs.push_back(report::Document{"python", true, to_json(item), {}});
+    } else if (py::isinstance<py::tuple>(item)) {
+      docs.push_back(table_document(item.cast<py::tuple>()));
+    } else {
+      throw py::type_error("a report item is a path, a dict or a (name, names, columns) tuple");
+    }
+  }
+  check_output_file(out);
+  report::Report r = report::build_report(docs);
+  if (!title.empty()) r.title = title;
+  write_file_atomic(out, report::to_html(r));
+  return r.kind;
 }
 
 // ---- configuration layers ----
@@ -682,6 +743,11 @@ void define_module(py::module_& m) {
         "The prototype set-up as --set assignments (the base of calibrate).");
   m.def("schema", &schema_py, "Every configuration key: key, kind, unit, doc, choices, range.");
   m.def("summary_columns", &sweep_summary_columns, "The summary columns of a sweep row.");
+  m.def("write_report", &write_report_py, py::arg("out"), py::arg("items"), py::arg("title") = "",
+        "Write the HTML report of `items` to `out` (atomically), as `wavebuoy report`: each item "
+        "is a path (read as `wavebuoy report` reads it), a dict (a JSON document: a summary, a "
+        "sweep manifest, a matrix's json, an optimize/pareto result) or a tuple (name, [column "
+        "names], {name: sequence}) (a CSV table). Returns the report's kind.");
   m.def(
       "mode_names",
       [] {

@@ -45,6 +45,7 @@ from ._core import ConfigError, NumericalError
 __version__ = _core.__version__
 
 __all__ = [
+    "report",
     "ConfigError",
     "NumericalError",
     "PowerMatrix",
@@ -439,6 +440,44 @@ def unit_of(key):
         if spec["key"] == key:
             return spec["unit"]
     return None
+
+
+def report(out, *results, title=None):
+    """Write one self-contained HTML report (interactive plots, tables, configuration; it opens
+    offline) of a run or a study, as ``wavebuoy report``; returns its kind.
+
+    ``results``: what :func:`simulate` (a :class:`Result`), :func:`sweep` (a
+    :class:`SweepResult`), :func:`matrix` (a :class:`PowerMatrix`), :func:`optimize` or
+    :func:`pareto` (their dicts) returned, or the paths of files a command wrote (as ``wavebuoy
+    report`` takes them: a summary JSON and its time-series CSV, a sweep's CSV, a `study paper`
+    folder, ...). ``title`` replaces the page's title. Example::
+
+        wavebuoy.report("table1.html", wavebuoy.simulate())
+    """
+    items = []
+    for r in results:
+        if isinstance(r, Result):
+            items.append(r.summary)
+            if r.timeseries is not None:
+                series = dict(r.timeseries)
+                series["p_e"] = series.pop("power")
+                names = [("p_e" if n == "power" else n) for n in TIMESERIES_COLUMNS]
+                items.append(("time series", names, series))
+        elif isinstance(r, SweepResult):
+            manifest = r.report.get("manifest")
+            if not manifest:
+                raise ValueError("this sweep has no manifest to report")
+            items.append(dict(manifest))
+            items.append(("sweep", list(r.names), r.columns))
+        elif isinstance(r, PowerMatrix):
+            items.append(dict(r.json))
+        elif isinstance(r, dict):
+            items.append(r)
+        elif isinstance(r, (str, os.PathLike)):
+            items.append(os.fspath(r))
+        else:
+            raise TypeError("cannot report a {}".format(type(r).__name__))
+    return _core.write_report(os.fspath(out), items, "" if title is None else str(title))
 
 
 from . import plot  # noqa: E402,F401  (wavebuoy.plot; it uses the names above)

@@ -20,3 +20,6 @@ endif()
 
 # wavebuoy hydro: BEM databases and the radiation fit.
 wavebuoy_cli_test(test_cli_hydro nlohmann_json::nlohmann_json)
+
+# wavebuoy report and the commands' --report.
+wavebuoy_cli_test(test_cli_report)
