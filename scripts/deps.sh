@@ -45,6 +45,13 @@ WAVEBUOY_APT_PACKAGES=(
   python3-pandas        # Result.to_pandas() and its test
   # --- figures (wavebuoy --plot) ---
   gnuplot-nox
+  # --- HTML reports (wavebuoy report): plotly.js embedded in every page, and the browser test
+  #     that opens them offline (tests/browser/check_reports.py) ---
+  python3-plotly        # /usr/share/python3-plotly/plotly.js (MIT), compiled into the reports
+  chromium
+  chromium-driver
+  python3-selenium
+  python3-pil
 )
 
 # Prints the packages of WAVEBUOY_APT_PACKAGES that are not installed, one a line.

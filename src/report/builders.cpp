@@ -323,7 +323,9 @@ Table rows_table(const Columns& cols, const std::vector<std::string>& show,
   return t;
 }
 
-std::string describe_case(const json& config) {
+// "regular wave A = 1 m, F = 0.2 Hz | buoy R = 0.5 m, m = 200 kg | I = 0.1 kg m², ..." (without
+// the sea when `with_sea` is false: a matrix's or a site's runs each have their own).
+std::string describe_case(const json& config, bool with_sea = true) {
   if (!config.is_object()) return "";
   const json& wave = config.value("wave", json::object());
   const json& buoy = config.value("buoy", json::object());
@@ -719,9 +721,10 @@ Report matrix_report(const Document& doc) {
     bins = j.at("bins");
     hs = numbers(j.value("hs_m", json()));
     te = numbers(j.value("te_s", json()));
-    r.subtitle = fmt::format("{} | {} seed(s) × {} s per bin | {}", j.value("sea", std::string()),
-                             cell_of(j.value("seeds", json())),
-                             cell_of(j.value("duration_s", json())), describe_case(r.config));
+    r.subtitle =
+        fmt::format("{} | {} seed(s) × {} s per bin | {}", j.value("sea", std::string()),
+                    cell_of(j.value("seeds", json())), cell_of(j.value("duration_s", json())),
+                    describe_case(r.config, false));
   } else {
     const Columns cols(doc);
     bins = json::array();

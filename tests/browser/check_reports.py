@@ -26,6 +26,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 SKIP = 77
 
@@ -182,7 +183,9 @@ def main():
     shots = args.shots or os.path.join(work, "screenshots")
     os.makedirs(shots, exist_ok=True)
     try:
+        start = time.monotonic()
         reports = make_reports(os.path.abspath(args.wavebuoy), os.path.abspath(args.source_dir), work)
+        print("wrote %d reports in %.1f s" % (len(reports), time.monotonic() - start))
         options = Options()
         options.binary_location = browser
         for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
@@ -197,15 +200,17 @@ def main():
         failures = 0
         try:
             for name, path in reports.items():
+                start = time.monotonic()
                 plots, problems = check(driver, name, path, shots)
                 size = os.path.getsize(path) / 1e6
+                line = "%-20s %d plots, %.1f MB, %.1f s" % (name, plots, size, time.monotonic() - start)
                 if problems:
                     failures += 1
-                    print("FAIL %-20s %d plots, %.1f MB" % (name, plots, size))
+                    print("FAIL " + line)
                     for p in problems:
                         print("     - " + p)
                 else:
-                    print("ok   %-20s %d plots, %.1f MB" % (name, plots, size))
+                    print("ok   " + line)
         finally:
             driver.quit()
         print("screenshots: %s" % shots)
