@@ -785,8 +785,12 @@ Report aep_report(const Document& doc) {
   if (!hs.empty() && !te.empty() && count.size() == hs.size() * te.size()) {
     const std::size_t nh = hs.size();
     const std::size_t nt = te.size();
+    // The share of all the record's sea states: those outside the matrix's bins count as 0 W,
+    // so that the bins' energies add up to the AEP.
     double total = 0;
     for (const double c : count) total += std::isfinite(c) ? c : 0.0;
+    if (const auto records = number(j, "sea_states"); records && *records >= total)
+      total = *records;
     std::vector<std::vector<double>> occurrence(nh, std::vector<double>(nt));
     std::vector<std::vector<double>> p(
         nh, std::vector<double>(nt, std::numeric_limits<double>::quiet_NaN()));
@@ -806,7 +810,8 @@ Report aep_report(const Document& doc) {
     s.title = "Scatter table and energy";
     s.paragraphs.push_back(
         "The site's sea states binned on the power matrix's (Hm0, Te) centres: how often each "
-        "occurs, the matrix's power there, and what it adds to the year.");
+        "occurs (a share of all the record's sea states; those outside the matrix count as 0 W), "
+        "the matrix's power there, and what it adds to the year (the bins add up to the AEP).");
     s.plots.push_back(grid_heatmap(hs, te, occurrence, "Occurrence of the sea states [-]", ""));
     if (power.size() == count.size()) {
       s.plots.push_back(grid_heatmap(hs, te, energy, "Annual energy by sea state [kWh]", "kWh"));

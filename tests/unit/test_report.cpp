@@ -154,6 +154,23 @@ TEST(Report, KindsFromTheirDocuments) {
   EXPECT_EQ(report::build_report({csv}).kind, "matrix");
 }
 
+TEST(Report, AepBinsAddUpToTheAep) {
+  // Two of three sea states fall in the bins; the third is outside the matrix (0 W).
+  const nlohmann::json aep = {{"aep_kwh", 8.766 * (100.0 * 1 + 300.0 * 1) / 3},
+                              {"sea_states", 3.0},
+                              {"hs_m", {1.0}},
+                              {"te_s", {6.0, 8.0}},
+                              {"count", {1.0, 1.0}},
+                              {"bin_power_w", {100.0, 300.0}}};
+  const report::Report r = report::build_report({Document{"aep.json", true, aep, {}}});
+  ASSERT_EQ(r.kind, "aep");
+  const auto figures = nlohmann::json::parse(figures_json(report::to_html(r)));
+  ASSERT_EQ(figures.size(), 2U);
+  const auto& energy = figures[1]["data"][0]["z"][0];
+  EXPECT_NEAR(energy[0].get<double>() + energy[1].get<double>(), aep["aep_kwh"].get<double>(),
+              1e-4);
+}
+
 TEST(Report, UnknownDocumentsAreBadInput) {
   EXPECT_THROW(report::build_report({}), ConfigError);
   EXPECT_THROW(report::build_report({Document{"x.json", true, {{"a", 1}}, {}}}), ConfigError);
