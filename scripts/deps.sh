@@ -45,6 +45,8 @@ WAVEBUOY_APT_PACKAGES=(
   python3-pandas        # Result.to_pandas() and its test
   # --- figures (wavebuoy --plot) ---
   gnuplot-nox
+  # --- the documentation site (mkdocs.yml, scripts/ci_docs.sh) ---
+  mkdocs
 )
 
 # Prints the packages of WAVEBUOY_APT_PACKAGES that are not installed, one a line.
