@@ -13,7 +13,7 @@ Markdown. Everything outside the markers is written by hand and left alone. The 
 
     /usr/bin/python3 scripts/gen_docs.py               # --full: every block and every figure
     /usr/bin/python3 scripts/gen_docs.py --quick       # the quick blocks only, no figures
-    /usr/bin/python3 scripts/gen_docs.py --check       # --quick into a temp copy; diff, exit 1
+    /usr/bin/python3 scripts/gen_docs.py --check       # --quick in memory; diff and exit 1 if stale
     /usr/bin/python3 scripts/gen_docs.py --wavebuoy build/apps/wavebuoy/wavebuoy --out docs/
 
 The generated text is deterministic: timings are elided ("in … s"), paths are relative to the
@@ -26,11 +26,9 @@ from __future__ import annotations
 import argparse
 import difflib
 import functools
-import io
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -1171,7 +1169,8 @@ def main() -> int:
     mode.add_argument("--quick", action="store_true",
                       help="the quick blocks only (no slow block, no figure)")
     mode.add_argument("--check", action="store_true",
-                      help="--quick into a temporary copy; fail with a diff if a page differs")
+                      help="regenerate the quick blocks in memory (nothing is written); "
+                           "fail with a diff if a committed page differs")
     ap.add_argument("--only", action="append", default=[],
                     help="regenerate only this figure (repeatable; implies no page update)")
     a = ap.parse_args()
