@@ -52,6 +52,8 @@ WAVEBUOY_APT_PACKAGES=(
   chromium-driver
   python3-selenium
   python3-pil
+  # --- the documentation site (mkdocs.yml, scripts/ci_docs.sh) ---
+  mkdocs
 )
 
 # Prints the packages of WAVEBUOY_APT_PACKAGES that are not installed, one a line.
