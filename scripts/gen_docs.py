@@ -1111,6 +1111,41 @@ def _fig_splits(path):
     _save(fig, path)
 
 
+@figure("report_simulate.png")
+def _fig_report(path):
+    """The top of `wavebuoy simulate --report`, as headless Chromium draws it (the browser test's
+    driver, tests/browser/check_reports.py)."""
+    sys.path.insert(0, str(ROOT / "tests" / "browser"))
+    import check_reports
+    from PIL import Image
+
+    page = R.file("table1_report.html")
+    R.run("simulate", "--report", str(page))
+    driver = check_reports.browser_driver(str(R.file("chromium-profile")))
+    try:
+        driver.set_window_size(1280, 1500)
+        driver.get(page.as_uri())
+        check_reports.wait_drawn(driver)
+        # The summary and the time series: from the top to the end of the first plot.
+        bottom = driver.execute_script(
+            "const r = document.getElementById('wb-plot-0').getBoundingClientRect();"
+            "return Math.ceil(r.bottom + window.scrollY) + 10;")
+        driver.set_window_size(1280, max(900, bottom + 80))
+        bottom = driver.execute_script(
+            "const r = document.getElementById('wb-plot-0').getBoundingClientRect();"
+            "return Math.ceil(r.bottom + window.scrollY) + 10;")
+        bottom += 60  # the time axis's labels hang below the plot's box
+        driver.set_window_size(1280, bottom + 80)
+        shot = R.file("report.png")
+        driver.save_screenshot(str(shot))
+    finally:
+        driver.quit()
+    with Image.open(shot) as im:
+        im = im.convert("RGB").crop((0, 0, 1280, min(bottom, im.height)))
+        im = im.resize((960, int(im.height * 960 / 1280)), Image.LANCZOS)
+        im.save(path, optimize=True)
+
+
 SLOW_FIGURES = {"prototype_splits.png"}
 
 # -------------------------------------------------------------------------------------------

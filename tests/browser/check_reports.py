@@ -46,6 +46,34 @@ def run(cmd, cwd):
     return proc.stdout
 
 
+def browser_driver(profile_dir):
+    """Headless Chromium through ChromeDriver, offline (every host name fails to resolve), with
+    the console and network logs kept (also used by scripts/gen_docs.py for its screenshots)."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.options import Options
+    from selenium.webdriver.chrome.service import Service
+
+    options = Options()
+    options.binary_location = find_browser()
+    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                 "--disable-quic", "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", "--window-size=1280,900",
+                 "--hide-scrollbars", "--user-data-dir=" + profile_dir,
+                 "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE localhost"):
+        options.add_argument(flag)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
+    return webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=options)
+
+
+def wait_drawn(driver, seconds=60):
+    """Waits until the report's script has drawn every plot (or failed)."""
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    WebDriverWait(driver, seconds).until(lambda d: d.execute_script(
+        "return document.body && (document.body.hasAttribute('data-wb-ready') || "
+        "document.body.hasAttribute('data-wb-error'))"))
+
+
 def make_reports(wavebuoy, source_dir, work):
     """Runs wavebuoy to write one report of each kind; returns {name: path}."""
     ndbc = os.path.join(source_dir, "tests", "data", "ndbc", "41009h2021.txt")
@@ -121,12 +149,8 @@ def check(driver, name, path, shots):
     problems = []
     driver.get_log("browser")  # drop what an earlier page left
     driver.get("file://" + os.path.abspath(path))
-    from selenium.webdriver.support.ui import WebDriverWait
-
     try:
-        WebDriverWait(driver, 60).until(lambda d: d.execute_script(
-            "return document.body && (document.body.hasAttribute('data-wb-ready') || "
-            "document.body.hasAttribute('data-wb-error'))"))
+        wait_drawn(driver)
     except Exception:  # a timeout: reported below with what the page says
         problems.append("the page's script did not finish within 60 s")
     state = driver.execute_script(PAGE_CHECK)
@@ -168,9 +192,7 @@ def main():
     browser = find_browser()
     driver_path = shutil.which("chromedriver")
     try:
-        from selenium import webdriver
-        from selenium.webdriver.chrome.options import Options
-        from selenium.webdriver.chrome.service import Service
+        import selenium  # noqa: F401
         import PIL  # noqa: F401
     except ImportError as e:
         print("SKIP: %s (apt-get install python3-selenium python3-pil)" % e)
@@ -186,17 +208,7 @@ def main():
         start = time.monotonic()
         reports = make_reports(os.path.abspath(args.wavebuoy), os.path.abspath(args.source_dir), work)
         print("wrote %d reports in %.1f s" % (len(reports), time.monotonic() - start))
-        options = Options()
-        options.binary_location = browser
-        for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                     "--disable-quic", "--no-first-run", "--disable-background-networking",
-                     "--disable-component-update", "--disable-sync", "--window-size=1280,900",
-                     "--user-data-dir=" + os.path.join(work, "profile"),
-                     # Offline: every host name fails to resolve.
-                     "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE localhost"):
-            options.add_argument(flag)
-        options.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
-        driver = webdriver.Chrome(service=Service(driver_path), options=options)
+        driver = browser_driver(os.path.join(work, "profile"))
         failures = 0
         try:
             for name, path in reports.items():
