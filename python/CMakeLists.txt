@@ -16,9 +16,14 @@ target_link_libraries(wavebuoy_python PRIVATE wavebuoy::core fmt::fmt)
 target_compile_options(wavebuoy_python PRIVATE ${WAVEBUOY_WARNINGS})
 set_target_properties(wavebuoy_python PROPERTIES
   OUTPUT_NAME _core
-  LIBRARY_OUTPUT_DIRECTORY "${WAVEBUOY_PYTHON_PACKAGE_DIR}"
-  # wavebuoy::core may be a shared library: find it in <prefix>/lib from <prefix>/lib/python3/...
-  INSTALL_RPATH "$ORIGIN/../../..")
+  LIBRARY_OUTPUT_DIRECTORY "${WAVEBUOY_PYTHON_PACKAGE_DIR}")
+# wavebuoy::core is static by default (BUILD_SHARED_LIBS off; setup.py sets it so for the wheel):
+# linked into the module, no run path. A shared build finds it in <prefix>/lib from
+# <prefix>/lib/python3/dist-packages/wavebuoy.
+get_target_property(WAVEBUOY_MODEL_TYPE wavebuoy_model TYPE)
+if(WAVEBUOY_MODEL_TYPE STREQUAL "SHARED_LIBRARY")
+  set_target_properties(wavebuoy_python PROPERTIES INSTALL_RPATH "$ORIGIN/../../..")
+endif()
 
 # The pure-Python modules, copied into the build-tree package (reconfigured when they change).
 set(WAVEBUOY_PYTHON_SOURCES wavebuoy/__init__.py wavebuoy/plot.py)

@@ -43,6 +43,12 @@ WAVEBUOY_APT_PACKAGES=(
   python3-pytest
   python3-scipy         # bench/peers.py: the solve_ivp peer
   python3-pandas        # Result.to_pandas() and its test
+  # --- the Python package (pip install ., python3 -m build: scripts/ci_python_package.sh) ---
+  python3-setuptools    # the PEP 517 backend of setup.py (its build_ext runs CMake)
+  python3-wheel
+  python3-pip
+  python3-venv
+  python3-build
   # --- figures (wavebuoy --plot) ---
   gnuplot-nox
 )

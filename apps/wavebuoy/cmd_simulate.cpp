@@ -48,12 +48,14 @@ void run_simulate(const SimulateOptions& o) {
 struct ConfigCommandOptions {
   ConfigOptions config;
   bool plain = false;
+  bool markdown = false;
   std::string out;
 };
 
 void run_config(const ConfigCommandOptions& o) {
   check_output("--out", o.out);
-  const std::string text = config_to_toml(o.config.build(), !o.plain);
+  const std::string text =
+      o.markdown ? config_reference_markdown() : config_to_toml(o.config.build(), !o.plain);
   if (o.out.empty()) {
     std::cout << text;
   } else {
@@ -83,9 +85,15 @@ void add_config_command(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "config",
       "Print the complete effective configuration as commented TOML (every key, unit and "
-      "meaning)");
+      "meaning), or with --markdown the configuration reference");
   o->config.add_to(*sub, false);
-  sub->add_flag("--plain", o->plain, "Without comments");
+  auto* plain = sub->add_flag("--plain", o->plain, "Without comments");
+  sub->add_flag("--markdown", o->markdown,
+                "Print the configuration reference (every key's type, default, unit, allowed "
+                "values and meaning) as Markdown instead, generated from the schema")
+      ->excludes(plain)
+      ->excludes(sub->get_option("--config"))
+      ->excludes(sub->get_option("--set"));
   sub->add_option("-o,--out", o->out, "Write to this file instead of stdout");
   sub->callback([o] { run_config(*o); });
 }

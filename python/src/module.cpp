@@ -514,14 +514,18 @@ py::list schema_py() {
   for (const KeySpec& k : config_schema()) {
     py::dict d;
     d["key"] = k.key;
-    d["kind"] = k.kind == KeySpec::Kind::real      ? "real"
-                : k.kind == KeySpec::Kind::boolean ? "boolean"
-                                                   : "choice";
+    d["kind"] = std::string(kind_name(k.kind));
     d["unit"] = k.unit;
     d["doc"] = k.doc;
     d["choices"] = k.choices;
-    d["min"] = k.has_min ? py::object(py::float_(k.min)) : py::object(py::none());
-    d["max"] = k.has_max ? py::object(py::float_(k.max)) : py::object(py::none());
+    // An integer key's bounds as Python ints, like its value in Config.to_dict().
+    const auto bound = [&](bool has, double v) {
+      if (!has) return py::object(py::none());
+      if (k.kind == KeySpec::Kind::integer) return py::object(py::int_(static_cast<long long>(v)));
+      return py::object(py::float_(v));
+    };
+    d["min"] = bound(k.has_min, k.min);
+    d["max"] = bound(k.has_max, k.max);
     d["min_inclusive"] = k.min_inclusive;
     d["max_inclusive"] = k.max_inclusive;
     out.append(d);

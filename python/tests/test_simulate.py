@@ -158,6 +158,22 @@ def test_validate_equals_the_cli(cli_json):
     assert [e["held_out"] for e in got["experiments"]] == [False, True, True]
 
 
+def test_integer_keys_are_python_ints():
+    """Issue #22: integer keys are ints in the configuration dict and in the schema."""
+    cfg = wavebuoy.configure(overrides={"wave.seed": 7}, wave__components=64.0)
+    for key, value in (("seed", 7), ("components", 64), ("spectrum_row", 0)):
+        assert type(cfg["wave"][key]) is int, key
+        assert cfg["wave"][key] == value
+    assert type(cfg["pto"]["inertia"]) is float
+    keys = {k["key"]: k for k in wavebuoy.schema()}
+    assert keys["wave.seed"]["kind"] == "integer"
+    assert keys["wave.components"]["min"] == 1 and keys["wave.components"]["max"] == 100000
+    assert keys["wave.spectrum_file"]["kind"] == "text"
+    assert keys["pto.inertia"]["kind"] == "real"
+    with pytest.raises(wavebuoy.ConfigError, match="wave.seed must be a whole number"):
+        wavebuoy.configure(wave__seed=2.5)
+
+
 def test_schema_and_units():
     keys = {k["key"]: k for k in wavebuoy.schema()}
     assert keys["pto.inertia"]["unit"] == "kg m^2"

@@ -32,6 +32,8 @@ struct Field {
   std::string unit;
   std::string doc;
   Range range = Range::any;
+  // Kind::integer: the largest value (a whole number; the smallest follows from the range).
+  double integer_max = 0.0;
   std::vector<std::string> choices;
   double& (*real_ref)(Config&) = nullptr;
   double (*real_get)(const Config&) = nullptr;
@@ -63,8 +65,14 @@ const Field* find_field(std::string_view key);
 
 // The rule of a range for messages ("> 0"), empty for Range::any.
 std::string range_rule(Range r);
-// The per-key range violation message for a real value, or empty if the value is valid.
+// The rule of a numeric field for messages: range_rule for a real key, "a whole number >= 1, at
+// most 100000" for an integer key.
+std::string value_rule(const Field& f);
+// The per-key range violation message for a real or integer value (an integer key: a whole
+// number in its range), or empty if the value is valid.
 std::string range_error(const Field& f, double v);
+// An integer key's value as text without a decimal point ("200"); other values as format_real.
+std::string integer_text(double v);
 
 // A location without line and column ("default", "--set ...", a dict's origin).
 SourceLocation plain_location(std::string origin);

@@ -54,6 +54,22 @@ void apply_value(Config& config, const Field& f, const Value& value, const Sourc
       f.real_ref(config) = value.number;
       return;
     }
+    case Kind::integer: {
+      // A TOML/JSON integer, or a float with a whole value (3.0: what `wavebuoy config` wrote
+      // before integer keys were typed); 3.5 is refused by range_error.
+      if (value.type != Value::Type::number) {
+        throw ConfigError(
+            where, f.key,
+            fmt::format("{} must be a whole number (got {})", f.key, value.description));
+      }
+      if (!range_error(f, value.number).empty()) {
+        throw ConfigError(
+            where, f.key,
+            fmt::format("{} must be {} (got {})", f.key, value_rule(f), value.description));
+      }
+      f.real_ref(config) = value.number;
+      return;
+    }
     case Kind::boolean: {
       if (value.type != Value::Type::boolean) {
         throw ConfigError(

@@ -1,6 +1,7 @@
 // The configuration schema: the table of every key with its accessors, the public schema
 // (config_schema, find_key), per-key ranges and numeric/text access by dotted key.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <utility>
@@ -30,6 +31,16 @@ Field real_field(const char* section, const char* name, const char* unit, Range 
                  const char* doc, double& (*ref)(Config&), double (*get)(const Config&)) {
   Field f = make_field(section, name, Kind::real, unit, doc);
   f.range = range;
+  f.real_ref = ref;
+  f.real_get = get;
+  return f;
+}
+
+Field integer_field(const char* section, const char* name, Range range, double max, const char* doc,
+                    double& (*ref)(Config&), double (*get)(const Config&)) {
+  Field f = make_field(section, name, Kind::integer, "-", doc);
+  f.range = range;
+  f.integer_max = max;
   f.real_ref = ref;
   f.real_get = get;
   return f;
@@ -75,6 +86,12 @@ Field text_field(const char* section, const char* name, const char* doc,
       #sec, #nm, unit, range, doc, [](Config& c) -> double& { return c.sec.nm; }, \
       [](const Config& c) -> double { return c.sec.nm; })
 
+// A whole-number key (Kind::integer), held as a double in Config; at most `max`.
+#define WB_INT(sec, nm, range, max, doc)                                         \
+  integer_field(                                                                 \
+      #sec, #nm, range, max, doc, [](Config& c) -> double& { return c.sec.nm; }, \
+      [](const Config& c) -> double { return c.sec.nm; })
+
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
     using R = Range;
@@ -102,10 +119,10 @@ const std::vector<Field>& fields() {
     v.push_back(
         WB_REAL(wave, gamma, "-", R::positive,
                 "JONSWAP peak enhancement factor gamma, in [1, 20] (1 = Pierson-Moskowitz)"));
-    v.push_back(WB_REAL(wave, seed, "-", R::non_negative,
-                        "Random-phase seed (a whole number): same seed, same sea"));
-    v.push_back(WB_REAL(wave, components, "-", R::positive,
-                        "Number of synthesised wave components (a whole number)"));
+    v.push_back(WB_INT(wave, seed, R::non_negative, 9007199254740992.0,  // 2^53: exact
+                       "Random-phase seed: same seed, same sea"));
+    v.push_back(
+        WB_INT(wave, components, R::positive, 100000.0, "Number of synthesised wave components"));
     v.push_back(WB_CHOICE(
         wave, frequency_grid, FrequencyGrid,
         "Synthesis frequency grid: fixed = equal spacing over [f_min, f_max] (the sea repeats "
@@ -121,8 +138,8 @@ const std::vector<Field>& fields() {
         "configuration file",
         [](Config& c) -> std::string& { return c.wave.spectrum_file; },
         [](const Config& c) -> const std::string& { return c.wave.spectrum_file; }));
-    v.push_back(WB_REAL(wave, spectrum_row, "-", R::non_negative,
-                        "Which spectrum of wave.spectrum_file (0-based data row, a whole number)"));
+    v.push_back(WB_INT(wave, spectrum_row, R::non_negative, 1e9,
+                       "Which spectrum of wave.spectrum_file (0-based data row)"));
     v.push_back(text_field(
         "wave", "record_file",
         "Measured surface elevation record, CSV columns t [s], eta [m], for wave.type = record; "
@@ -297,6 +314,7 @@ const std::vector<Field>& fields() {
 }
 
 #undef WB_REAL
+#undef WB_INT
 #undef WB_CHOICE
 
 const std::vector<std::string>& section_names() {
@@ -338,10 +356,35 @@ std::string range_rule(Range r) {
   return "";
 }
 
+std::string value_rule(const Field& f) {
+  if (f.kind != Kind::integer) return range_rule(f.range);
+  const char* lo = f.range == Range::positive ? "1" : f.range == Range::non_negative ? "0" : "";
+  const std::string hi = integer_text(f.integer_max);
+  return *lo == '\0' ? fmt::format("a whole number, at most {}", hi)
+                     : fmt::format("a whole number >= {}, at most {}", lo, hi);
+}
+
+std::string integer_text(double v) {
+  // Whole and within 2^63: an integer's text; anything else as a real (it fails range_error).
+  if (v == std::floor(v) && std::fabs(v) < 9.2e18) {
+    return fmt::format("{}", static_cast<long long>(v));
+  }
+  return format_real(v);
+}
+
 // The per-key range violation message for a real value, or empty if the value is valid.
 std::string range_error(const Field& f, double v) {
   if (f.range == Range::optional && std::isnan(v)) return {};  // unset
   if (!std::isfinite(v)) return fmt::format("{} must be finite (got {})", f.key, format_real(v));
+  if (f.kind == Kind::integer) {
+    const bool low = f.range == Range::positive       ? v < 1.0
+                     : f.range == Range::non_negative ? v < 0.0
+                                                      : false;
+    if (v != std::floor(v) || low || v > f.integer_max) {
+      return fmt::format("{} = {} must be {}", f.key, format_real(v), value_rule(f));
+    }
+    return {};
+  }
   bool ok = true;
   switch (f.range) {
     case Range::positive:
@@ -371,6 +414,8 @@ std::string value_text(const Config& config, const Field& f) {
   switch (f.kind) {
     case Kind::real:
       return toml_real(f.real_get(config));
+    case Kind::integer:
+      return integer_text(f.real_get(config));
     case Kind::boolean:
       return f.bool_get(config) ? "true" : "false";
     case Kind::choice:
@@ -392,6 +437,22 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // =============================================================================================
 // Schema
 
+std::string_view kind_name(KeySpec::Kind kind) {
+  switch (kind) {
+    case Kind::real:
+      return "real";
+    case Kind::integer:
+      return "integer";
+    case Kind::boolean:
+      return "boolean";
+    case Kind::choice:
+      return "choice";
+    case Kind::text:
+      return "text";
+  }
+  return "unknown";
+}
+
 const std::vector<KeySpec>& config_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> out;
@@ -405,7 +466,14 @@ const std::vector<KeySpec>& config_schema() {
       s.choices = f.choices;
       s.min = kNaN;
       s.max = kNaN;
-      if (f.kind == Kind::real) {
+      if (f.kind == Kind::integer) {
+        s.has_min = f.range == Range::positive || f.range == Range::non_negative;
+        s.min = f.range == Range::positive ? 1.0 : s.has_min ? 0.0 : kNaN;
+        s.min_inclusive = true;
+        s.has_max = true;
+        s.max = f.integer_max;
+        s.max_inclusive = true;
+      } else if (f.kind == Kind::real) {
         switch (f.range) {
           case Range::positive:
             s.has_min = true;
@@ -454,7 +522,7 @@ double get_number(const Config& config, std::string_view dotted_key) {
   if (f == nullptr) {
     throw ConfigError(loc, std::string(dotted_key), unknown_key_message(dotted_key));
   }
-  if (f->kind != Kind::real) {
+  if (!is_numeric(f->kind)) {
     throw ConfigError(loc, f->key, fmt::format("{} is not a numeric key", f->key));
   }
   return f->real_get(config);
@@ -466,7 +534,7 @@ void set_number(Config& config, std::string_view dotted_key, double value) {
   if (f == nullptr) {
     throw ConfigError(loc, std::string(dotted_key), unknown_key_message(dotted_key));
   }
-  if (f->kind != Kind::real) {
+  if (!is_numeric(f->kind)) {
     throw ConfigError(loc, f->key, fmt::format("{} is not a numeric key", f->key));
   }
   const std::string err = range_error(*f, value);

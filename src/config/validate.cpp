@@ -127,7 +127,7 @@ GeneratorCircuit generator_circuit(const Config& c) {
 void validate(const Config& c, const std::map<std::string, SourceLocation, std::less<>>& where) {
   // Per-key ranges (a Config may have been filled in code, not through the loaders).
   for (const Field& f : fields()) {
-    if (f.kind != Kind::real) continue;
+    if (!is_numeric(f.kind)) continue;
     const double v = f.real_get(c);
     std::string err = range_error(f, v);
     // A subnormal value (0 < |v| < 2.2e-308) is no physical quantity and overflows whatever
@@ -244,16 +244,8 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   }
 
   // 7. Irregular seas (docs/model.md §2, IEC TS 62600-2).
-  const auto whole = [&](std::string_view key, double v, double hi) {
-    if (v != std::floor(v) || v > hi) {
-      fail(where, {key},
-           fmt::format("{} = {} must be a whole number no larger than {}", key, format_real(v),
-                       format_real(hi)));
-    }
-  };
-  whole("wave.seed", c.wave.seed, 9007199254740992.0);  // 2^53: exact in a double
-  whole("wave.components", c.wave.components, 100000.0);
-  whole("wave.spectrum_row", c.wave.spectrum_row, 1e9);
+  // (wave.seed, wave.components and wave.spectrum_row are whole numbers: integer keys, checked
+  // with the per-key ranges above.)
   if (c.wave.gamma < 1.0 || c.wave.gamma > 20.0) {
     fail(where, {"wave.gamma"},
          fmt::format("wave.gamma = {} must be in [1, 20]", format_real(c.wave.gamma)));

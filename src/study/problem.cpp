@@ -106,6 +106,12 @@ DesignParameter parse_parameter(std::string_view spec, std::string_view label) {
   if (eq == std::string_view::npos) throw ConfigError(where, "", "expected KEY=LO:HI[:STEP]");
   p.key = std::string(trim(spec.substr(0, eq)));
   const KeySpec* k = find_key(p.key);
+  if (k != nullptr && k->kind == KeySpec::Kind::integer) {
+    throw ConfigError(where, p.key,
+                      fmt::format("cannot optimize '{}': an integer key (the optimizers vary real "
+                                  "keys; sweep it with wavebuoy sweep --vary {}=v1,v2,...)",
+                                  p.key, p.key));
+  }
   if (k == nullptr || k->kind != KeySpec::Kind::real) {
     throw ConfigError(where, p.key,
                       fmt::format("cannot optimize '{}': not a numeric key (did you mean '{}'?)",

@@ -54,6 +54,24 @@ Axis Axis::range(std::string key, double lo, double hi, double step, std::string
   return axis;
 }
 
+namespace {
+
+// An integer key's axis (wave.seed=0:9:1): every value a whole number in the key's range, checked
+// before anything runs.
+void check_integer_values(const Axis& axis, const KeySpec& k, const SourceLocation& where) {
+  if (k.kind != KeySpec::Kind::integer) return;
+  Config probe;
+  for (const double v : axis.values) {
+    try {
+      set_number(probe, axis.key, v);
+    } catch (const ConfigError& e) {
+      throw ConfigError(where, axis.key, e.message());
+    }
+  }
+}
+
+}  // namespace
+
 Axis parse_axis(std::string_view spec, std::string_view label) {
   const std::string text(spec);
   const SourceLocation where{fmt::format("{} {}", label, text)};
@@ -63,7 +81,7 @@ Axis parse_axis(std::string_view spec, std::string_view label) {
   }
   const std::string key(spec.substr(0, eq));
   const KeySpec* k = find_key(key);
-  if (k == nullptr || k->kind != KeySpec::Kind::real) {
+  if (k == nullptr || !is_numeric(k->kind)) {
     throw ConfigError(where, key,
                       fmt::format("cannot vary '{}': not a numeric key (did you mean '{}'?)", key,
                                   suggest_key(key)));
@@ -77,16 +95,20 @@ Axis parse_axis(std::string_view spec, std::string_view label) {
     const std::vector<std::string_view> parts = split_spec(rest, ':');
     if (parts.size() != 3) throw ConfigError(where, key, "expected LO:HI:STEP");
     const double lo = value(parts[0]), hi = value(parts[1]), step = value(parts[2]);
+    Axis axis;
     try {
-      return Axis::range(key, lo, hi, step, text);
+      axis = Axis::range(key, lo, hi, step, text);
     } catch (const ConfigError& e) {
       throw ConfigError(where, key, e.message());
     }
+    check_integer_values(axis, *k, where);
+    return axis;
   }
   Axis axis;
   axis.key = key;
   axis.spec = text;
   for (const std::string_view v : split_spec(rest, ',')) axis.values.push_back(value(v));
+  check_integer_values(axis, *k, where);
   return axis;
 }
 

@@ -141,6 +141,100 @@ TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
   EXPECT_EQ(a.out, b.out);
 }
 
+// Issue #22: integer keys printed as integers, and a written file reads back to the same bytes.
+TEST(Cli, ConfigWritesIntegerKeysAndReadsBackToTheSameBytes) {
+  const fs::path d = scratch("config_integers");
+  const std::vector<std::string> variants = {
+      "", "--plain",
+      "--set wave.type=jonswap --set wave.tp=8.5 --set wave.seed=42 --set wave.components=64 "
+      "--set pto.inertia=0.3 --set generator.model=circuit --set generator.ke=2.5 "
+      "--set pto.chain_stiffness=2e5"};
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const std::string a = "a" + std::to_string(i) + ".toml";
+    const std::string b = "b" + std::to_string(i) + ".toml";
+    CliRun r = wavebuoy_cli("config " + variants[i] + " -o " + a, d);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string plain = i == 1 ? " --plain" : "";
+    r = wavebuoy_cli("config --config " + a + plain + " -o " + b, d);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(d / b), slurp(d / a)) << variants[i];
+    EXPECT_FALSE(contains(slurp(d / a), "seed = 0.0"));
+  }
+  const std::string text = slurp(d / "a2.toml");
+  EXPECT_TRUE(contains(text, "\nseed = 42\n")) << text;
+  EXPECT_TRUE(contains(text, "\ncomponents = 64\n")) << text;
+  EXPECT_TRUE(contains(slurp(d / "a0.toml"), "\ncomponents = 200\n"));
+
+  // A file written before integer keys were typed (seed = 0.0) still reads; 3.5 does not.
+  std::ofstream(d / "old.toml") << "[wave]\nseed = 3.0\ncomponents = 200.0\n";
+  CliRun r = wavebuoy_cli("config --config old.toml", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "\nseed = 3\n")) << r.out;
+  std::ofstream(d / "half.toml") << "[wave]\nseed = 3.5\n";
+  r = wavebuoy_cli("config --config half.toml", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "half.toml:2:8: wave.seed must be a whole number")) << r.err;
+
+  // The JSON summary's configuration holds integers.
+  r = wavebuoy_cli("simulate --json --duration 5 --set wave.seed=7", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("config").at("wave").at("seed").is_number_integer()) << r.out;
+  EXPECT_EQ(j.at("config").at("wave").at("seed"), 7);
+  EXPECT_TRUE(j.at("config").at("wave").at("components").is_number_integer());
+  EXPECT_TRUE(j.at("config").at("pto").at("inertia").is_number_float());
+}
+
+// A sweep over an integer key: whole values only, written as integers in the CSV and manifest.
+TEST(Cli, SweepOverAnIntegerKey) {
+  const fs::path d = scratch("sweep_integer");
+  CliRun r = wavebuoy_cli(
+      "sweep --vary wave.seed=0:2:1 --set wave.type=jonswap --set wave.tp=6 --set wave.hs=0.5 "
+      "--set wave.components=20 --duration 10 --out s.csv",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(d / "s.csv");
+  EXPECT_TRUE(contains(csv, "\n0,") && contains(csv, "\n1,") && contains(csv, "\n2,")) << csv;
+  const nlohmann::json m = nlohmann::json::parse(slurp(d / "s.csv.json"));
+  EXPECT_TRUE(m.at("base_config").at("wave").at("components").is_number_integer());
+  EXPECT_EQ(m.at("base_config").at("wave").at("components"), 20);
+  r = wavebuoy_cli("sweep --vary wave.seed=0:1:0.5 --out bad.csv", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "wave.seed = 0.5 must be a whole number")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "bad.csv"));
+  r = wavebuoy_cli("optimize --param wave.seed=0:10", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, "cannot optimize 'wave.seed': an integer key")) << r.err;
+}
+
+// Issue #22: the configuration reference as Markdown, generated from the schema.
+TEST(Cli, ConfigMarkdownReference) {
+  const fs::path d = scratch("config_markdown");
+  const CliRun r = wavebuoy_cli("config --markdown", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("# Configuration reference\n", 0), 0u) << r.out;
+  for (const char* section :
+       {"wave", "buoy", "water", "hydro", "pto", "generator", "control", "sim", "bench"}) {
+    EXPECT_TRUE(contains(r.out, std::string("\n## [") + section + "]\n")) << section;
+  }
+  for (const auto& spec : wavebuoy::config_schema()) {
+    EXPECT_TRUE(contains(r.out, "\n| `" + spec.key + "` | ")) << spec.key;
+  }
+  EXPECT_TRUE(contains(r.out,
+                       "\n| `wave.components` | integer | `200` | - | a whole number >= 1, "
+                       "at most 100000 | "))
+      << r.out;
+  EXPECT_TRUE(contains(r.out, "\n| `pto.gear_ratio` | float | `1.0` | - | > 0 | "));
+  EXPECT_TRUE(contains(r.out, "\n| `wave.amplitude` | float | `1.0` | m | >= 0 | "));
+  EXPECT_EQ(wavebuoy_cli("config --markdown", d).out, r.out);  // deterministic
+  // The reference is of the schema: a configuration or --plain with it is refused.
+  EXPECT_NE(wavebuoy_cli("config --markdown --plain", d).code, 0);
+  EXPECT_NE(wavebuoy_cli("config --markdown --set wave.seed=2", d).code, 0);
+  const CliRun o = wavebuoy_cli("config --markdown -o ref.md", d);
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(slurp(d / "ref.md"), r.out);
+}
+
 TEST(Cli, ExamplesRun) {
   const fs::path d = scratch("examples");
   const fs::path examples = fs::path(WAVEBUOY_SOURCE_DIR) / "examples";

@@ -1,6 +1,7 @@
 // Unit tests of the configuration: schema, defaults (the paper's Table 1), TOML/JSON loading with
 // source locations, overrides, cross-key validation, TOML/JSON output and the layering.
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <string>
 #include <vector>
@@ -1070,6 +1071,168 @@ TEST(ConfigLayers, FailureThrownInItsTurn) {
   layers.shortcuts.clear();
   layers.config = ConfigSource::file(kDataDir + "/no_such_file.toml", "--config");
   EXPECT_THROW((void)layered_builder(layers), ConfigError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Integer keys (issue #22): typed as integers in the schema, written without a decimal point in
+// TOML and as JSON integers, read from an integer or a float with a whole value.
+
+TEST(ConfigIntegerKeys, SchemaTypesThemAsIntegers) {
+  for (const char* key : {"wave.seed", "wave.components", "wave.spectrum_row"}) {
+    const KeySpec* k = find_key(key);
+    ASSERT_NE(k, nullptr) << key;
+    EXPECT_EQ(k->kind, KeySpec::Kind::integer) << key;
+    EXPECT_EQ(kind_name(k->kind), "integer");
+    EXPECT_TRUE(is_numeric(k->kind));
+    EXPECT_TRUE(k->has_max) << key;
+  }
+  const KeySpec* components = find_key("wave.components");
+  EXPECT_TRUE(components->has_min);
+  EXPECT_EQ(components->min, 1.0);
+  EXPECT_TRUE(components->min_inclusive);
+  EXPECT_EQ(components->max, 100000.0);
+  EXPECT_EQ(find_key("wave.seed")->min, 0.0);
+  EXPECT_EQ(find_key("wave.seed")->max, 9007199254740992.0);  // 2^53
+  // The physical keys stay real.
+  EXPECT_EQ(find_key("wave.hs")->kind, KeySpec::Kind::real);
+  EXPECT_EQ(find_key("generator.pole_pairs")->kind, KeySpec::Kind::real);
+}
+
+TEST(ConfigIntegerKeys, WrittenAsIntegers) {
+  const Config defaults;
+  const std::string toml = config_to_toml(defaults);
+  EXPECT_TRUE(contains(toml, "\nseed = 0\n")) << toml;
+  EXPECT_TRUE(contains(toml, "\ncomponents = 200\n")) << toml;
+  EXPECT_TRUE(contains(toml, "\nspectrum_row = 0\n")) << toml;
+  EXPECT_FALSE(contains(toml, "seed = 0.0"));
+  EXPECT_TRUE(contains(toml, "\ngamma = 3.3\n"));  // a real key keeps its float text
+  EXPECT_TRUE(contains(toml, "\nradius = 0.5\n"));
+  EXPECT_TRUE(contains(toml, "\nmass = 200.0\n"));
+  EXPECT_TRUE(contains(toml, "(a whole number >= 1, at most 100000)")) << toml;
+
+  Config c;
+  c.wave.seed = 9007199254740992.0;
+  c.wave.components = 64;
+  const nlohmann::json j = config_to_json(c);
+  EXPECT_TRUE(j["wave"]["seed"].is_number_integer());
+  EXPECT_EQ(j["wave"]["seed"].get<std::int64_t>(), 9007199254740992LL);
+  EXPECT_TRUE(j["wave"]["components"].is_number_integer());
+  EXPECT_EQ(j["wave"]["components"].dump(), "64");
+  EXPECT_TRUE(j["wave"]["spectrum_row"].is_number_integer());
+  EXPECT_TRUE(j["buoy"]["mass"].is_number_float());
+  EXPECT_EQ(get_text(c, "wave.seed"), "9007199254740992");
+  EXPECT_EQ(get_text(c, "wave.components"), "64");
+}
+
+TEST(ConfigIntegerKeys, ReadFromIntegersAndWholeFloats) {
+  ConfigBuilder b;
+  b.load_string("[wave]\nseed = 3\ncomponents = 50.0\n", "case.toml");
+  EXPECT_EQ(b.current().wave.seed, 3.0);
+  EXPECT_EQ(b.current().wave.components, 50.0);
+  b.load_json(nlohmann::json{{"wave", {{"seed", 4.0}, {"spectrum_row", 2}}}}, "dict");
+  EXPECT_EQ(b.current().wave.seed, 4.0);
+  EXPECT_EQ(b.current().wave.spectrum_row, 2.0);
+  b.apply_override("wave.seed=5");
+  EXPECT_EQ(b.current().wave.seed, 5.0);
+  Config c;
+  set_number(c, "wave.seed", 6.0);
+  EXPECT_EQ(get_number(c, "wave.seed"), 6.0);
+}
+
+TEST(ConfigIntegerKeys, OtherValuesRefusedWithTheirLocation) {
+  ConfigError e = load_error("[wave]\nseed = 3.5\n");
+  EXPECT_EQ(std::string(e.what()),
+            "case.toml:2:8: wave.seed must be a whole number >= 0, at most 9007199254740992 "
+            "(got float 3.5)");
+  EXPECT_EQ(e.key(), "wave.seed");
+  e = load_error("[wave]\ntype = \"pm\"\ncomponents = 0\n");
+  EXPECT_EQ(std::string(e.what()),
+            "case.toml:3:14: wave.components must be a whole number >= 1, at most 100000 (got "
+            "integer 0)");
+  e = load_error("[wave]\ncomponents = 100001\n");
+  EXPECT_TRUE(contains(e.what(), "at most 100000 (got integer 100001)")) << e.what();
+  e = load_error("[wave]\nseed = -1\n");
+  EXPECT_TRUE(contains(e.what(), "wave.seed must be a whole number >= 0")) << e.what();
+  e = load_error("[wave]\nseed = \"7\"\n");
+  EXPECT_EQ(std::string(e.what()),
+            "case.toml:2:8: wave.seed must be a whole number (got string \"7\")");
+  e = load_error("[wave]\nseed = nan\n");
+  EXPECT_TRUE(contains(e.what(), "wave.seed must be a whole number")) << e.what();
+
+  ConfigBuilder b;
+  try {
+    b.load_json(nlohmann::json{{"wave", {{"spectrum_row", 1.25}}}}, "dict");
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& err) {
+    EXPECT_EQ(std::string(err.what()),
+              "dict: wave.spectrum_row must be a whole number >= 0, at most 1000000000 (got "
+              "number 1.25)");
+  }
+  Config c;
+  try {
+    set_number(c, "wave.seed", 1.5);
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& err) {
+    EXPECT_TRUE(contains(err.what(), "wave.seed = 1.5 must be a whole number")) << err.what();
+  }
+  // A Config filled in code is checked by validate() too.
+  c.wave.components = 2.5;
+  EXPECT_THROW(validate(c), ConfigError);
+}
+
+TEST(ConfigIntegerKeys, WrittenFileReadsBackToTheSameBytes) {
+  // The defaults, and a configuration that is not: an irregular sea with every integer key set,
+  // the circuit generator and the compliant chain (their keys are written only then).
+  std::vector<Config> configs(2);
+  Config& c = configs[1];
+  c.wave.type = WaveType::jonswap;
+  c.wave.tp = 8.25;
+  c.wave.hs = 2.0;
+  c.wave.seed = 123456789012.0;
+  c.wave.components = 64;
+  c.wave.spectrum_row = 3;
+  c.pto.inertia = 0.1 + 0.2;  // a real whose shortest text has 17 digits
+  c.pto.chain_stiffness = 1e6;
+  c.generator.model = GeneratorModel::circuit;
+  c.generator.ke = 2.0;
+  c.sim.initial_z = -0.125;
+  for (const Config& config : configs) {
+    for (const bool comments : {true, false}) {
+      const std::string a = config_to_toml(config, comments);
+      ConfigBuilder b;
+      b.load_string(a, "a.toml");
+      const std::string again = config_to_toml(b.current(), comments);
+      EXPECT_EQ(again, a);
+      expect_same(b.current(), config);
+      ConfigBuilder j;
+      j.load_json(config_to_json(config), "dict");
+      EXPECT_EQ(config_to_toml(j.current(), comments), a);
+    }
+  }
+  EXPECT_TRUE(contains(config_to_toml(c), "\nseed = 123456789012\n"));
+}
+
+TEST(ConfigReference, MarkdownHasEveryKeyWithTypeAndDefault) {
+  const std::string md = config_reference_markdown();
+  EXPECT_EQ(md, config_reference_markdown());  // deterministic
+  EXPECT_TRUE(contains(md, "\n## [wave]\n"));
+  EXPECT_TRUE(contains(md, "\n## [generator]\n"));
+  for (const KeySpec& spec : config_schema()) {
+    EXPECT_TRUE(contains(md, "\n| `" + spec.key + "` | ")) << spec.key;
+  }
+  EXPECT_TRUE(contains(md,
+                       "\n| `wave.seed` | integer | `0` | - | a whole number >= 0, at most "
+                       "9007199254740992 | Random-phase seed: same seed, same sea |\n"))
+      << md;
+  EXPECT_TRUE(contains(md, "\n| `pto.inertia` | float | `0.1` | kg m^2 | > 0 | "));
+  EXPECT_TRUE(contains(md,
+                       "\n| `sim.scheme` | string (choice) | `\"adaptive\"` | - | `rk4`, "
+                       "`adaptive` | "));
+  EXPECT_TRUE(
+      contains(md, "\n| `hydro.froude_krylov` | boolean | `true` | - | `true`, `false` | "));
+  // Markup in a description is escaped (C_gen, n*GR/r).
+  EXPECT_TRUE(contains(md, "C\\_gen")) << md;
+  EXPECT_TRUE(contains(md, "n\\*GR/r"));
 }
 
 }  // namespace

@@ -182,8 +182,8 @@ TEST(SpectraConfig, DefaultsStayRegularAndKeysValidate) {
   EXPECT_NE(error_of({"wave.type=jonswap", "wave.tp=8", "wave.gamma=30"}).find("[1, 20]"),
             std::string::npos);
   EXPECT_NE(error_of({"wave.seed=1.5"})
-                .find("set wave.seed=1.5: wave.seed = 1.5 must be a "
-                      "whole number"),
+                .find("set wave.seed=1.5: wave.seed must be a whole number >= 0, at most "
+                      "9007199254740992 (got float 1.5)"),
             std::string::npos);
   EXPECT_NE(error_of({"wave.type=spectrum"}).find("needs wave.spectrum_file"), std::string::npos);
   EXPECT_NE(error_of({"wave.type=record"}).find("needs wave.record_file"), std::string::npos);

@@ -39,17 +39,18 @@ struct WaveConfig {
   double ramp = 0.0;       // t_ramp [s]; 0 = no ramp
   // Irregular seas (wave.type != regular).
   WaveType type = WaveType::regular;
-  double hs = 1.0;          // Hm0 [m] (pm, jonswap)
-  double tp = 0.0;          // peak period [s]; 0 = from te
-  double te = 0.0;          // energy period m-1/m0 [s]; 0 = from tp
-  double gamma = 3.3;       // JONSWAP peak enhancement [-]
+  double hs = 1.0;     // Hm0 [m] (pm, jonswap)
+  double tp = 0.0;     // peak period [s]; 0 = from te
+  double te = 0.0;     // energy period m-1/m0 [s]; 0 = from tp
+  double gamma = 3.3;  // JONSWAP peak enhancement [-]
+  // Integer keys (KeySpec::Kind::integer), held as doubles: exact whole numbers up to 2^53.
   double seed = 0.0;        // random-phase seed (a whole number)
-  double components = 200;  // number of synthesised components
+  double components = 200;  // number of synthesised components (a whole number)
   FrequencyGrid frequency_grid = FrequencyGrid::equal_energy;
   double f_min = 0.0;         // [Hz]; 0 = automatic
   double f_max = 0.0;         // [Hz]; 0 = automatic
   std::string spectrum_file;  // NDBC swden file (type = spectrum)
-  double spectrum_row = 0.0;  // which spectrum of the file (0-based)
+  double spectrum_row = 0.0;  // which spectrum of the file (0-based, a whole number)
   std::string record_file;    // CSV t, eta (type = record)
 };
 
@@ -152,13 +153,16 @@ struct Config {
 
 // One configuration key of the schema.
 struct KeySpec {
-  enum class Kind { real, boolean, choice, text };  // text: a file path
-  std::string key;                                  // dotted, e.g. "pto.gear_ratio"
+  // integer: a whole number (wave.seed, wave.components, ...), held in Config as a double (exact
+  // up to 2^53), written without a decimal point (TOML integer, JSON integer, Python int); a
+  // float with a whole value (3.0) is accepted on input. text: a file path.
+  enum class Kind { real, integer, boolean, choice, text };
+  std::string key;  // dotted, e.g. "pto.gear_ratio"
   Kind kind = Kind::real;
   std::string unit;                  // "m", "kg m^2", "-" ...
   std::string doc;                   // one-line meaning
   std::vector<std::string> choices;  // for Kind::choice
-  // Range for Kind::real; NaN bound = unbounded.
+  // Range for Kind::real and Kind::integer; NaN bound = unbounded.
   double min = 0.0, max = 0.0;
   bool min_inclusive = true, max_inclusive = true;
   bool has_min = false, has_max = false;
@@ -171,8 +175,16 @@ const KeySpec* find_key(std::string_view dotted_key);
 // The nearest valid dotted key (edit distance), for "did you mean" messages.
 std::string suggest_key(std::string_view unknown_key);
 
+// The kind's name: "real", "integer", "boolean", "choice", "text".
+std::string_view kind_name(KeySpec::Kind kind);
+// Whether set_number/get_number take the key: Kind::real or Kind::integer.
+inline bool is_numeric(KeySpec::Kind kind) {
+  return kind == KeySpec::Kind::real || kind == KeySpec::Kind::integer;
+}
+
 // Numeric access by dotted key (sweeps and optimizers vary keys by name).
-// Throws ConfigError for unknown or non-real keys.
+// Throws ConfigError for unknown or non-numeric keys, and (set_number) for a value out of the
+// key's range (a whole number for an integer key).
 double get_number(const Config& config, std::string_view dotted_key);
 void set_number(Config& config, std::string_view dotted_key, double value);
 // Any key as its TOML text representation ("0.1", "true", "\"rk4\"").
@@ -217,8 +229,13 @@ void validate(const Config& config,
 // The complete configuration as TOML. With comments: every key with its unit and meaning, so the
 // output is a commented starting file that loads back to the same Config.
 std::string config_to_toml(const Config& config, bool with_comments = true);
-// Nested JSON object {section: {key: value}}, same structure as the TOML.
+// Nested JSON object {section: {key: value}}, same structure as the TOML; integer keys are JSON
+// integers.
 nlohmann::json config_to_json(const Config& config);
+// The configuration reference as Markdown, generated from the schema (`wavebuoy config
+// --markdown`): one section per table, each key with its type, default, unit, allowed values and
+// meaning, in the order `wavebuoy config` prints them.
+std::string config_reference_markdown();
 
 // docs/model.md §15: the circuit generator of a (validated) configuration with
 // generator.model = circuit, from its direct keys or its rated point.
