@@ -86,8 +86,10 @@ class CMakeBuild(build_ext):
             "-DWAVEBUOY_BUILD_BENCH=OFF",
             "-DWAVEBUOY_BUILD_FUZZ=OFF",
             "-DWAVEBUOY_WITH_MPI=OFF",
-            # wavebuoy::core static, inside the module: a self-contained extension.
+            # wavebuoy::core static, inside the module: a self-contained extension, and no run
+            # path of the build machine in it (CMake's build RPATH, e.g. HDF5's folder).
             "-DBUILD_SHARED_LIBS=OFF",
+            "-DCMAKE_SKIP_BUILD_RPATH=ON",
         ]
         args += shlex.split(os.environ.get("WAVEBUOY_CMAKE_ARGS", ""))
         subprocess.run([cmake, *args], check=True)

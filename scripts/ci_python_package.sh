@@ -44,6 +44,22 @@ venv_python="$tmp/venv/bin/python"
 step "2. pip install --no-build-isolation --no-index . (CMake, ${CMAKE_BUILD_PARALLEL_LEVEL} jobs)"
 (cd "$root" && "$venv_python" -m pip install --no-build-isolation --no-index "$root")
 
+step "2b. the installed extension: wavebuoy::core linked in, no run path, every library found"
+so=$(ls "$tmp"/venv/lib/python3*/site-packages/wavebuoy/_core*.so)
+echo "$so"
+if readelf -d "$so" | grep -E '\((RPATH|RUNPATH)\)'; then
+  echo "the extension carries a run path (the build machine's folders)" >&2
+  exit 1
+fi
+if readelf -d "$so" | grep -E 'NEEDED.*libwavebuoy'; then
+  echo "the extension needs a wavebuoy shared library: the wheel would not be self-contained" >&2
+  exit 1
+fi
+if ldd "$so" | grep 'not found'; then
+  echo "the extension needs libraries that are not installed" >&2
+  exit 1
+fi
+
 step "3. import wavebuoy from another folder, no PYTHONPATH"
 mkdir "$tmp/elsewhere"
 (cd "$tmp/elsewhere" && "$venv_python" - "$tmp/venv" <<'PY'
