@@ -150,8 +150,8 @@ TEST(Cli, ConfigWritesIntegerKeysAndReadsBackToTheSameBytes) {
       "--set pto.inertia=0.3 --set generator.model=circuit --set generator.ke=2.5 "
       "--set pto.chain_stiffness=2e5"};
   for (std::size_t i = 0; i < variants.size(); ++i) {
-    const std::string a = "a" + std::to_string(i) + ".toml";
-    const std::string b = "b" + std::to_string(i) + ".toml";
+    const std::string a = std::vector<std::string>{"a0.toml", "a1.toml", "a2.toml"}.at(i);
+    const std::string b = std::vector<std::string>{"b0.toml", "b1.toml", "b2.toml"}.at(i);
     CliRun r = wavebuoy_cli("config " + variants[i] + " -o " + a, d);
     ASSERT_EQ(r.code, 0) << r.err;
     const std::string plain = i == 1 ? " --plain" : "";
