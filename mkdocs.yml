@@ -42,7 +42,7 @@ nav:
       - "hydro": guide/hydro.md
       - "report": guide/report.md
       - "Python": guide/python.md
-      # - "Installing the Python package": guide/python-install.md   (written by another helper)
+      - "Installing the Python package": guide/python-install.md
       - "The C++ library": guide/library.md
   - Configuration reference: reference/config.md
   - The model: model.md
