@@ -118,7 +118,7 @@ def md_table(header: list[str], rows: list[list], align: str | None = None) -> s
 # --- help texts -----------------------------------------------------------------------------
 
 HELP_COMMANDS = ["simulate", "config", "bench", "calibrate", "validate", "sweep", "optimize",
-                 "pareto", "matrix", "aep", "hydro"]
+                 "pareto", "matrix", "aep", "hydro", "report"]
 
 
 @block("help-main")
