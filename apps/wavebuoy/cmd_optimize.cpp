@@ -53,6 +53,8 @@ void run_site_optimize(const OptimizeCommandOptions& o) {
   so.run = o.run;
   so.aep.seeds = o.aep_seeds;
   so.aep.duration = o.aep_duration;
+  so.aep.duration_label = fmt::format("--aep-duration {}", o.aep_duration);
+  so.aep.seeds_label = fmt::format("--aep-seeds {}", o.aep_seeds);
   const SiteOptimizeResult r = optimize_site(base, site, params, constraints, so);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r.result, r.problem));
   if (o.json) {
@@ -150,6 +152,10 @@ void run_pareto_command(const ParetoCommandOptions& o) {
   }
   fmt::print("wavebuoy pareto | NSGA-II | {} evaluations in {:.2f} s on {} threads\n",
              r.evaluations, r.wall_s, r.threads);
+  if (r.invalid > 0) {
+    fmt::print("{} invalid designs (infeasible, left off the front); the first: {}\n", r.invalid,
+               r.first_invalid);
+  }
   fmt::print("{} non-dominated designs ({} {}, {} {}):\n", r.front.size(),
              r.objectives[0].maximize ? "max" : "min", r.objectives[0].output,
              r.objectives[1].maximize ? "max" : "min", r.objectives[1].output);

@@ -11,9 +11,24 @@
 #include <thread>
 #include <utility>
 
+#include "wavebuoy/errors.hpp"
 #include "wavebuoy/study/problem.hpp"
 
 namespace wavebuoy {
+
+namespace {
+std::atomic<bool> g_stop{false};
+}  // namespace
+
+void request_stop() {
+  g_stop.store(true);
+}
+void clear_stop() {
+  g_stop.store(false);
+}
+bool stop_requested() {
+  return g_stop.load(std::memory_order_relaxed);
+}
 
 unsigned effective_threads(unsigned threads, std::size_t n) {
   unsigned t = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
@@ -36,7 +51,7 @@ bool run_chunks(std::size_t n, std::size_t chunk, unsigned threads,
   auto worker = [&] {
     for (;;) {
       const std::size_t c = next.fetch_add(1);
-      if (c >= chunks || stop.load()) break;
+      if (c >= chunks || stop.load() || stop_requested()) break;
       const std::size_t first = c * chunk;
       try {
         work(first, std::min(chunk, n - first));
@@ -68,6 +83,10 @@ bool run_chunks(std::size_t n, std::size_t chunk, unsigned threads,
         batch.swap(finished);
         if (failure) break;
       }
+      if (stop_requested()) {
+        completed = false;
+        break;
+      }
       for (const std::size_t first : batch) {
         ++finished_count;
         if (hooks.on_chunk && !hooks.on_chunk(first, std::min(chunk, n - first))) {
@@ -96,7 +115,10 @@ bool parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
                   const std::function<bool(std::size_t, std::size_t)>& progress) {
   const unsigned nt = effective_threads(threads, n);
   if (nt <= 1 && !progress) {  // in the calling thread (nested parallelism, one core)
-    for (std::size_t i = 0; i < n; ++i) f(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (stop_requested()) throw Interrupted("interrupted");
+      f(i);
+    }
     return true;
   }
   std::size_t done = 0, reported = 0;
@@ -115,6 +137,7 @@ bool parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
   }
   const bool completed = run_chunks(
       n, 1, nt, [&](std::size_t first, std::size_t) { f(first); }, hooks);
+  if (!completed && stop_requested()) throw Interrupted("interrupted");
   if (completed && progress) progress(n, n);
   return completed;
 }

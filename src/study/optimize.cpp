@@ -14,6 +14,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <map>
 #include <memory>
@@ -34,8 +35,10 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // Is a better than b? Feasible beats infeasible; among feasible the objective decides, among
-// infeasible the smaller violation. Ties keep the earlier design (strict comparison).
+// infeasible the smaller violation; an invalid design (its configuration refused) is worse than
+// every valid one. Ties keep the earlier design (strict comparison).
 bool better(const Evaluation& a, const Evaluation& b, bool maximize) {
+  if (a.valid != b.valid) return a.valid;
   if (a.feasible != b.feasible) return a.feasible;
   if (!a.feasible) return a.violation < b.violation;
   return maximize ? a.objective > b.objective : a.objective < b.objective;
@@ -51,8 +54,13 @@ OptimizeResult run_grid(const SimulationProblem& problem, const OptimizeOptions&
     grid.axes.push_back(Axis::range(p.key, p.lower, p.upper, p.step, p.spec));
   }
   const std::size_t n = grid.size();
-  // Every point must be a valid configuration before anything runs.
-  for (std::size_t i = 0; i < n; ++i) validate(problem.configure(grid.point(i)));
+  if (n > kMaxOptimizeEvaluations) {
+    throw ConfigError(SourceLocation{problem.parameters().front().origin}, "",
+                      fmt::format("the grid has {} points, above the limit of {} evaluations "
+                                  "(each keeps its figures in the history)",
+                                  n, kMaxOptimizeEvaluations));
+  }
+  // (A point whose configuration is refused is an invalid design: infeasible, counted.)
   OptimizeResult r;
   r.method = "grid";
   r.threads = effective_threads(opt.threads, n);
@@ -98,11 +106,17 @@ class NloptRun {
   }
   // The minimised value: the objective (negated when maximised), plus a penalty that makes any
   // infeasible design worse than the first design's |objective| scale.
+  // An invalid design has no objective: it gets a finite value behind every valid design seen
+  // so far (the worst penalised value plus the scale), so that the methods move away from it.
   double penalized(const std::vector<double>& x) {
     const Evaluation& e = at(x);
+    if (!e.valid) return worst_ + std::max(scale_, 10.0);
     const double f = maximize() ? -e.objective : e.objective;
     if (scale_ <= 0.0) scale_ = 10.0 * std::max(1.0, std::abs(e.objective));
-    return f + scale_ * e.violation;
+    const double p = f + scale_ * e.violation;
+    if (!seen_valid_ || p > worst_) worst_ = p;
+    seen_valid_ = true;
+    return p;
   }
   [[nodiscard]] bool maximize() const { return problem_.objective().maximize; }
   [[nodiscard]] std::size_t used() const { return history_.size(); }
@@ -118,6 +132,8 @@ class NloptRun {
   std::vector<Evaluation> history_;
   long best_ = -1;
   double scale_ = 0.0;
+  double worst_ = 0.0;  // the largest penalised value of a valid design
+  bool seen_valid_ = false;
 };
 
 struct StageData {
@@ -125,13 +141,30 @@ struct StageData {
   std::size_t limit;  // stop when run->used() reaches it
   nlopt::opt* opt;
   std::size_t constraint = 0;
+  // An exception of an evaluation (a numerical failure of a case, Interrupted): NLopt's C++
+  // wrapper would turn it into "nlopt failure", so it is kept here and rethrown after the stage.
+  std::exception_ptr failure;
 };
+
+// Runs f; an exception stops the stage and is kept (the value returned then is not used).
+template <class F>
+double guarded(StageData* d, F f) {
+  if (d->failure) return HUGE_VAL;
+  try {
+    if (stop_requested()) throw Interrupted("the optimization was interrupted");
+    return f();
+  } catch (...) {
+    d->failure = std::current_exception();
+    d->opt->force_stop();
+    return HUGE_VAL;
+  }
+}
 
 double objective_cb(const std::vector<double>& x, std::vector<double>& grad, void* data) {
   auto* d = static_cast<StageData*>(data);
   (void)grad;  // derivative-free algorithms only
   if (d->run->used() >= d->limit) d->opt->force_stop();
-  return d->run->penalized(x);
+  return guarded(d, [&] { return d->run->penalized(x); });
 }
 
 struct ConstraintData {
@@ -142,7 +175,7 @@ struct ConstraintData {
 double constraint_cb(const std::vector<double>& x, std::vector<double>& grad, void* data) {
   auto* c = static_cast<ConstraintData*>(data);
   (void)grad;
-  return c->stage->run->at(x).g[c->index];
+  return guarded(c->stage, [&] { return c->stage->run->at(x).g[c->index]; });
 }
 
 void run_stage(NloptRun& run, nlopt::algorithm algorithm, const std::string& name,
@@ -179,6 +212,7 @@ void run_stage(NloptRun& run, nlopt::algorithm algorithm, const std::string& nam
   } catch (const nlopt::roundoff_limited&) {
     // Converged as far as floating point allows.
   }
+  if (data.failure) std::rethrow_exception(data.failure);
   stages.push_back({name, run.used() - before, run.best().objective});
 }
 
@@ -187,6 +221,17 @@ OptimizeResult run_nlopt(const SimulationProblem& problem, const OptimizeOptions
   if (opt.max_evaluations < 2) {
     throw ConfigError(SourceLocation{"optimize"}, "",
                       "at least 2 evaluations are needed (max_evaluations)");
+  }
+  if (opt.max_evaluations > kMaxOptimizeEvaluations) {
+    throw ConfigError(SourceLocation{"optimize"}, "",
+                      fmt::format("max_evaluations {} is above the limit of {} simulations",
+                                  opt.max_evaluations, kMaxOptimizeEvaluations));
+  }
+  // The share is a fraction: NaN, infinities and values outside [0, 1] would give the global
+  // stage a budget that is not a number of simulations (the stage then never stops).
+  if (!(opt.global_share >= 0.0 && opt.global_share <= 1.0)) {
+    throw ConfigError(SourceLocation{"optimize"}, "",
+                      fmt::format("global_share {} is not a fraction in [0, 1]", opt.global_share));
   }
   const bool constrained = problem.nic() > 0;
   nlopt::algorithm global{};
@@ -242,8 +287,10 @@ OptimizeResult run_nlopt(const SimulationProblem& problem, const OptimizeOptions
   if (opt.global != "none") {
     // DIRECT and CRS take no constraints: they see the penalised objective.
     run_stage(run, global, global_name, global_limit, x, false, r.stages, opt.seed);
-    x = run.best().x;
+    // A share too small for one evaluation leaves the global stage empty: the local stage then
+    // starts from the centre of the box (or the best start design).
   }
+  if (run.used() > 0) x = run.best().x;
   if (local != "none") {
     // COBYLA takes the constraints as such; BOBYQA and Nelder-Mead see the penalised objective.
     run_stage(run, local_alg, local_name, opt.max_evaluations, x, local == "cobyla" && constrained,
@@ -293,6 +340,11 @@ struct ParetoUdp {
     pagmo::vector_double f;
     // Infeasible designs are pushed behind every feasible one (NSGA-II has no constraints).
     for (const auto& o : objectives) {
+      // An invalid design has no outputs: behind every valid one (finite, for NSGA-II).
+      if (!e.valid) {
+        f.push_back(1e12);
+        continue;
+      }
       const double v = e.figures.value(o.output);
       f.push_back((o.maximize ? -v : v) + 1e6 * e.violation);
     }
@@ -328,7 +380,9 @@ struct BatchEvaluator {
       return pagmo::vector_double(first, first + static_cast<std::ptrdiff_t>(dim));
     };
     std::vector<Evaluation> es;
-    evaluate_parallel(*udp->problem, n, design, threads, es);
+    if (!evaluate_parallel(*udp->problem, n, design, threads, es)) {
+      throw Interrupted("the Pareto front was interrupted");
+    }
     pagmo::vector_double out(n * nf);
     for (std::size_t i = 0; i < n; ++i) {
       const pagmo::vector_double f = udp->record(design(i), std::move(es[i]));
@@ -354,6 +408,12 @@ OptimizeResult optimize(const SimulationProblem& problem, const OptimizeOptions&
   } else {
     throw ConfigError(SourceLocation{"optimize"}, "",
                       fmt::format("unknown method '{}' (grid, nlopt)", options.method));
+  }
+  r.invalid = count_invalid(r.history, &r.first_invalid);
+  if (r.invalid == r.history.size()) {
+    throw ConfigError(SourceLocation{"optimize"}, "",
+                      fmt::format("every design evaluated ({}) is invalid; the first: {}",
+                                  r.invalid, r.first_invalid));
   }
   r.feasible = r.best.feasible;
   r.wall_s = seconds_since(t0);
@@ -384,6 +444,8 @@ nlohmann::json optimize_to_json(const OptimizeResult& r, const SimulationProblem
           {"constraints", constraints},
           {"summary", figures_json(r.best, problem)},
           {"evaluations", r.evaluations},
+          {"invalid_designs", r.invalid},
+          {"first_invalid_design", r.first_invalid},
           {"wall_s", r.wall_s},
           {"threads", r.threads},
           {"stages", stages}};
@@ -395,6 +457,10 @@ std::string optimize_to_text(const OptimizeResult& r, const SimulationProblem& p
   for (const auto& st : r.stages) {
     s += fmt::format("  stage {:12} {:6} evaluations, best {} = {:.6g}\n", st.name, st.evaluations,
                      problem.objective().output, st.best_objective);
+  }
+  if (r.invalid > 0) {
+    s += fmt::format("  {} of the {} designs evaluated are invalid (infeasible); the first: {}\n",
+                     r.invalid, r.evaluations, r.first_invalid);
   }
   s += r.feasible ? "best design:\n" : "no design satisfies the constraints; least violating:\n";
   for (std::size_t i = 0; i < problem.keys().size(); ++i) {
@@ -476,6 +542,17 @@ ParetoResult pareto_front(const SimulationProblem& problem, const ParetoOptions&
   pagmo::algorithm algo{nsga2};
   pop = algo.evolve(pop);
   r.evaluations = runs->load();
+  {
+    std::vector<Evaluation> all;
+    for (const auto& [x, e] : *seen) all.push_back(e);
+    // The first invalid design in the order of the design vectors (deterministic).
+    r.invalid = count_invalid(all, &r.first_invalid);
+    if (r.invalid == all.size()) {
+      throw ConfigError(SourceLocation{"pareto"}, "",
+                        fmt::format("every design evaluated ({}) is invalid; the first: {}",
+                                    r.invalid, r.first_invalid));
+    }
+  }
 
   const auto& xs = pop.get_x();
   const auto& fs = pop.get_f();
@@ -519,9 +596,14 @@ nlohmann::json pareto_to_json(const ParetoResult& r, const SimulationProblem& pr
   for (const auto& o : r.objectives) {
     objectives.push_back({{"output", o.output}, {"maximize", o.maximize}});
   }
-  return {{"method", "nsga2"},  {"objectives", objectives},
-          {"front", front},     {"evaluations", r.evaluations},
-          {"wall_s", r.wall_s}, {"threads", r.threads}};
+  return {{"method", "nsga2"},
+          {"objectives", objectives},
+          {"front", front},
+          {"evaluations", r.evaluations},
+          {"invalid_designs", r.invalid},
+          {"first_invalid_design", r.first_invalid},
+          {"wall_s", r.wall_s},
+          {"threads", r.threads}};
 }
 
 std::string pareto_to_csv(const ParetoResult& r, const SimulationProblem& problem) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/run/batch.hpp"
@@ -246,15 +247,48 @@ Evaluation SimulationProblem::evaluate_design(const std::vector<double>& x) cons
   }
 }
 
-Evaluation SimulationProblem::evaluate_one(const std::vector<double>& x) const {
-  Config c = configure(x);
-  validate(c);
-  if (simulates_) {
-    Figures f;
-    f.summary = simulate(c, *seas_->get(c)).summary;
-    return score(x, std::move(f));
+Evaluation SimulationProblem::invalid_design(const std::vector<double>& x,
+                                             const ConfigError& e) const {
+  Evaluation r;
+  r.x = x;
+  r.figures.has_summary = false;
+  r.objective = std::numeric_limits<double>::quiet_NaN();
+  r.g.assign(constraints_.size(), 1.0);
+  r.feasible = false;
+  r.violation = static_cast<double>(std::max<std::size_t>(1, constraints_.size()));
+  r.valid = false;
+  // The case, not the base configuration's "default:" location.
+  r.invalid = fmt::format("case {}: {}", describe(x), e.message());
+  return r;
+}
+
+std::size_t count_invalid(const std::vector<Evaluation>& history, std::string* first) {
+  std::size_t n = 0;
+  for (const auto& e : history) {
+    if (e.valid) continue;
+    if (n == 0 && first != nullptr) *first = e.invalid;
+    ++n;
   }
-  return score(x, evaluator_(c));
+  return n;
+}
+
+Evaluation SimulationProblem::evaluate_one(const std::vector<double>& x) const {
+  const Config c = configure(x);
+  Figures f;
+  // A design refused by validation or by its run is infeasible, not the end of the study. (The
+  // objective and constraints are scored outside: an output they name that the evaluator lacks
+  // is the study's error, not the design's.)
+  try {
+    validate(c);
+    if (simulates_) {
+      f.summary = simulate(c, *seas_->get(c)).summary;
+    } else {
+      f = evaluator_(c);
+    }
+  } catch (const ConfigError& e) {
+    return invalid_design(x, e);
+  }
+  return score(x, std::move(f));
 }
 
 std::vector<Evaluation> SimulationProblem::evaluate_designs(
@@ -265,24 +299,38 @@ std::vector<Evaluation> SimulationProblem::evaluate_designs(
     for (const auto& x : xs) out.push_back(evaluate_design(x));
     return out;
   }
+  // Invalid designs are set aside (infeasible); the valid ones run as one batch.
+  out.resize(xs.size());
   std::vector<Config> configs;
+  std::vector<std::size_t> at;
   configs.reserve(xs.size());
-  for (const auto& x : xs) {
-    configs.push_back(configure(x));
-    validate(configs.back());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    Config c = configure(xs[i]);
+    try {
+      validate(c);
+    } catch (const ConfigError& e) {
+      out[i] = invalid_design(xs[i], e);
+      continue;
+    }
+    configs.push_back(std::move(c));
+    at.push_back(i);
   }
   std::vector<Summary> summaries;
   try {
     summaries = simulate_summaries(configs, *seas_);
   } catch (const NumericalError&) {
     // Which of the cases failed: each on its own (with the batch's results), for the message.
-    for (const auto& x : xs) (void)evaluate_design(x);
+    for (std::size_t i : at) (void)evaluate_design(xs[i]);
     throw;
+  } catch (const ConfigError&) {
+    // A run refused one of the designs: each on its own, which sets it aside.
+    for (std::size_t i : at) out[i] = evaluate_design(xs[i]);
+    return out;
   }
-  for (std::size_t i = 0; i < xs.size(); ++i) {
+  for (std::size_t k = 0; k < at.size(); ++k) {
     Figures f;
-    f.summary = std::move(summaries[i]);
-    out.push_back(score(xs[i], std::move(f)));
+    f.summary = std::move(summaries[k]);
+    out[at[k]] = score(xs[at[k]], std::move(f));
   }
   return out;
 }

@@ -47,6 +47,8 @@ DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) 
     const auto& names = site_outputs();
     f.extra = {
         {names[0], r.aep_kwh}, {names[1], r.mean_power_w}, {names[2], r.capture_width_ratio}};
+    // The summary outputs at the site (peaks: the worst run), so that constraints on them work.
+    f.extra.insert(f.extra.end(), r.outputs.begin(), r.outputs.end());
     return f;
   };
 }
@@ -55,6 +57,9 @@ SiteOptimizeResult optimize_site(const Config& base, const ScatterTable& site,
                                  const std::vector<DesignParameter>& parameters,
                                  const std::vector<Constraint>& constraints,
                                  const SiteOptimizeOptions& options) {
+  // The site's runs as the options give them, checked once (errors of the options, not invalid
+  // designs).
+  check_aep_options(base, site, options.aep);
   SimulationProblem problem(base, parameters,
                             parse_objective("max:annual_energy_kwh", site_outputs()), constraints,
                             site_evaluator(site, options.aep));

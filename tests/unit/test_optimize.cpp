@@ -245,5 +245,114 @@ TEST(Pareto, FrontIsNonDominatedSortedAndThreadCountFree) {
   EXPECT_THROW((void)pareto_front(p, o), ConfigError);
 }
 
+// Issue #23 §2: a share that gives the global stage no evaluation runs the local stage alone (it
+// was a null dereference); a share that is not a fraction (NaN, inf, -1, 2) is refused at once
+// (it hung, its memory growing).
+TEST(Optimize, GlobalShareIsAFractionAndZeroRunsTheLocalStageAlone) {
+  const SimulationProblem p(short_rk4(), two_params(), parse_objective("max:score", {"score"}), {},
+                            bowl());
+  OptimizeOptions o;
+  o.max_evaluations = 40;
+  for (const double share : {0.0, 0.01, 1.0}) {
+    o.global_share = share;
+    const OptimizeResult r = optimize(p, o);
+    EXPECT_LE(r.evaluations, 40u) << share;
+    EXPECT_GT(r.best.objective, 9.0) << share;
+  }
+  for (const double share : {std::nan(""), HUGE_VAL, -HUGE_VAL, -1.0, 1.5}) {
+    o.global_share = share;
+    EXPECT_THROW((void)optimize(p, o), ConfigError) << share;
+  }
+  o.global_share = 0.8;
+  o.max_evaluations = kMaxOptimizeEvaluations + 1;
+  EXPECT_THROW((void)optimize(p, o), ConfigError);
+}
+
+// Issue #23 §2: a design whose configuration is refused (here a buoy too heavy to float) is
+// infeasible, counted and named by its case, on every route; the study goes on.
+TEST(Optimize, InvalidDesignsAreInfeasibleCountedAndNamed) {
+  const std::vector<DesignParameter> ps = {parse_parameter("buoy.mass=100:1000:300")};
+  const SimulationProblem p(short_rk4(5.0), ps);
+  OptimizeOptions o;
+  o.method = "grid";
+  const OptimizeResult g = optimize(p, o);
+  EXPECT_EQ(g.evaluations, 4u);  // 100, 400, 700, 1000: the last two sink
+  EXPECT_EQ(g.invalid, 2u);
+  EXPECT_TRUE(g.best.valid);
+  EXPECT_NE(g.first_invalid.find("case buoy.mass=700: "), std::string::npos) << g.first_invalid;
+  EXPECT_NE(g.first_invalid.find("too heavy to float"), std::string::npos) << g.first_invalid;
+  EXPECT_EQ(g.first_invalid.find("default"), std::string::npos) << g.first_invalid;
+  EXPECT_EQ(optimize_to_json(g, p)["invalid_designs"], 2);
+  EXPECT_NE(optimize_to_text(g, p).find("2 of the 4 designs evaluated are invalid"),
+            std::string::npos);
+
+  const SimulationProblem q(short_rk4(5.0), {parse_parameter("buoy.mass=100:1000")});
+  o.method = "nlopt";
+  o.max_evaluations = 12;
+  const OptimizeResult n = optimize(q, o);
+  EXPECT_GT(n.invalid, 0u);
+  EXPECT_TRUE(n.best.valid);
+  EXPECT_LT(n.best.x[0], 530.0);
+
+  ParetoOptions po;
+  po.population = 8;
+  po.generations = 2;
+  const ParetoResult f = pareto_front(q, po);
+  EXPECT_GT(f.invalid, 0u);
+  EXPECT_NE(f.first_invalid.find("case buoy.mass="), std::string::npos) << f.first_invalid;
+  for (const auto& e : f.front) EXPECT_TRUE(e.valid);
+
+  // Only invalid designs: the study's error, naming the first.
+  const SimulationProblem all(short_rk4(5.0), {parse_parameter("buoy.mass=900:1000:100")});
+  o.method = "grid";
+  try {
+    (void)optimize(all, o);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("case buoy.mass=900"), std::string::npos) << e.what();
+  }
+}
+
+// Issue #23 §2: request_stop() (the Python package's Ctrl-C) stops the grid, NLopt and NSGA-II
+// between evaluations with Interrupted.
+TEST(Optimize, RequestStopInterruptsEveryRoute) {
+  std::atomic<int> calls{0};
+  auto slow = [&](const Config& c) {
+    if (++calls == 3) request_stop();
+    return bowl()(c);
+  };
+  const SimulationProblem p(short_rk4(), two_params(), parse_objective("max:score", {"score"}), {},
+                            slow);
+  OptimizeOptions o;
+  o.max_evaluations = 1000;
+  EXPECT_THROW((void)optimize(p, o), Interrupted);
+  EXPECT_LT(calls.load(), 10);
+  clear_stop();
+  calls = 0;
+  const SimulationProblem gp(
+      short_rk4(),
+      {parse_parameter("pto.inertia=0.05:0.5:0.001"), parse_parameter("pto.gear_ratio=0.5:5:0.1")},
+      parse_objective("max:score", {"score"}), {}, slow);
+  o.method = "grid";
+  o.threads = 1;
+  EXPECT_THROW((void)optimize(gp, o), Interrupted);
+  EXPECT_LT(calls.load(), 100);
+  clear_stop();
+  calls = 0;
+  ParetoOptions po;
+  po.objectives = {parse_objective("max:score", {"score"}), parse_objective("min:cost", {"cost"})};
+  po.population = 16;
+  po.generations = 50;
+  po.threads = 1;
+  EXPECT_THROW((void)pareto_front(p, po), Interrupted);
+  EXPECT_LT(calls.load(), 40);
+  clear_stop();
+  // Cleared: the next study runs.
+  o.method = "nlopt";
+  o.max_evaluations = 10;
+  calls = 100;
+  EXPECT_NO_THROW((void)optimize(p, o));
+}
+
 }  // namespace
 }  // namespace wavebuoy

@@ -2,12 +2,14 @@
 // from it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
@@ -173,6 +175,36 @@ TEST(Site, PeriodSourceNamesAndErrorsWithoutCommandLineFlags) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
   }
+}
+
+// Issue #23 §2: constraints on summary outputs work with the annual-energy objective, as
+// documented: the site's value of a peak is the largest over its runs, any other output the
+// occurrence-weighted mean (it was "this evaluation has no output 'peak_tension_n'").
+TEST(Site, ConstraintsOnSummaryOutputsWorkWithTheAnnualEnergy) {
+  const ScatterTable site = small_site();
+  AepOptions ao;
+  ao.duration = 20.0;
+  ao.threads = 1;
+  const Figures f = site_evaluator(site, ao)(design());
+  double peak = 0.0;
+  for (std::size_t a = 0; a < site.hs.size(); ++a) {
+    for (std::size_t b = 0; b < site.te.size(); ++b) {
+      if (site.count[a * site.te.size() + b] <= 0.0) continue;
+      const Config c = sea_state_config(design(), site.hs[a], site.te[b], 0.0, 20.0);
+      peak = std::max(peak, simulate(c).summary.peak_tension_n);
+    }
+  }
+  EXPECT_DOUBLE_EQ(f.value("peak_tension_n"), peak);
+  EXPECT_GT(f.value("mean_rpm"), 0.0);
+  const SiteOptimizeOptions o = small_budget(1);
+  const std::vector<Constraint> cs = {parse_constraint("peak_tension<=1e9", site_outputs())};
+  const SiteOptimizeResult r = optimize_site(design(), site, parameters(), cs, o);
+  EXPECT_TRUE(r.result.feasible);
+  const nlohmann::json j = site_optimize_json(r, "x", PeriodSource::apd);
+  EXPECT_TRUE(j["constraints"][0]["satisfied"].get<bool>());
+  // A bound no design meets: reported infeasible, not an error.
+  const std::vector<Constraint> tight = {parse_constraint("peak_tension<=1", site_outputs())};
+  EXPECT_FALSE(optimize_site(design(), site, parameters(), tight, o).result.feasible);
 }
 
 }  // namespace

@@ -15,13 +15,18 @@
 
 namespace wavebuoy {
 
+// The largest simulation budget of the NLopt route (each evaluation keeps its figures in the
+// history: about 1 KiB each, so 1 GiB at the limit).
+inline constexpr std::size_t kMaxOptimizeEvaluations = 1000000;
+
 struct OptimizeOptions {
   std::string method = "nlopt";       // "grid" (every parameter needs a step) or "nlopt"
   std::string global = "direct-l";    // NLopt global stage: "direct-l", "crs2" or "none"
   std::string local = "auto";         // "bobyqa", "neldermead", "cobyla", "none"; auto: bobyqa, or
                                       // cobyla when there are constraints
   std::size_t max_evaluations = 500;  // simulations (nlopt); the grid runs all its points
-  double global_share = 0.8;          // of max_evaluations spent in the global stage
+  double global_share = 0.8;          // of max_evaluations spent in the global stage, in [0, 1]
+                                      // (ConfigError otherwise; NaN included)
   std::uint64_t seed = 1;             // crs2's random start (deterministic)
   unsigned threads = 0;               // grid: 0 = all cores
   // nlopt: designs evaluated first (part of the budget); the local stage starts from the best
@@ -46,6 +51,10 @@ struct OptimizeResult {
   unsigned threads = 1;
   std::vector<OptimizeStage> stages;
   std::vector<Evaluation> history;  // every evaluated design, in evaluation order
+  // Designs whose configuration or run was refused (Evaluation::valid false): infeasible,
+  // counted here, the first one's message kept. ConfigError if every design is invalid.
+  std::size_t invalid = 0;
+  std::string first_invalid;
 };
 
 // Throws ConfigError for bad options (a grid parameter without a step, an unknown method).
@@ -72,6 +81,8 @@ struct ParetoResult {
   std::vector<Evaluation> front;  // the non-dominated designs, by the first objective's value
   std::vector<double> second;     // the second objective's value of each front design
   std::size_t evaluations = 0;
+  std::size_t invalid = 0;  // distinct invalid designs met (kept off the front)
+  std::string first_invalid;
   double wall_s = 0.0;
   unsigned threads = 1;
 };

@@ -78,7 +78,14 @@ struct Evaluation {
   std::vector<double> g;   // one per constraint, <= 0 when satisfied
   bool feasible = true;
   double violation = 0.0;  // sum of max(0, g)
+  // An invalid design: its configuration is refused (a ConfigError: a buoy too heavy to float,
+  // say) or its run refuses it. It is infeasible (every g = 1, objective NaN), worse than every
+  // valid design, and counted by the optimizers; `invalid` is the message, naming the case.
+  bool valid = true;
+  std::string invalid;
 };
+// The number of invalid designs among `history`, and the first one's message ("" if none).
+std::size_t count_invalid(const std::vector<Evaluation>& history, std::string* first = nullptr);
 
 class SimulationProblem {
  public:
@@ -117,6 +124,8 @@ class SimulationProblem {
 
  private:
   [[nodiscard]] Evaluation evaluate_one(const std::vector<double>& x) const;
+  // The evaluation of a design whose configuration or run was refused with `e`.
+  [[nodiscard]] Evaluation invalid_design(const std::vector<double>& x, const ConfigError& e) const;
   // A NumericalError of case x, its message prefixed with "case <key values>: ".
   [[nodiscard]] NumericalError case_error(const std::vector<double>& x,
                                           const NumericalError& e) const;
