@@ -17,6 +17,7 @@
 #include "mpi_transport.hpp"
 #include "plot.hpp"
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/io/files.hpp"
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/study/matrix.hpp"
@@ -123,6 +124,7 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
   }
   check_output("--plot", o_in.plot, OutputKind::plot);
   const Config design = o_in.config.build();
+  check_matrix_sea(design, o_in.config.builder().location_of("wave.type"));
   MatrixCommandOptions o = o_in;
   o.duration = design.sim.duration;
   MatrixOptions mo;
@@ -135,6 +137,13 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
   mo.resume = o.resume;
   mo.runs_out = runs_path(o.out);
   mo.transport = mpi_transport();  // under mpirun: the ranks share the runs
+  // The matrix and its JSON are this process's for the whole run, as a sweep's output is: another
+  // sweep or matrix on the same --out stops at once (rank 0 writes them).
+  std::optional<OutputLock> out_lock, json_lock;
+  if (mo.transport == nullptr || mo.transport->rank() == 0) {
+    out_lock.emplace(o.out);
+    json_lock.emplace(json_path(o.out));
+  }
   const MatrixReport r = run_power_matrix(design, mo);
   if (!r.root) return;  // rank 0 writes and reports
   const PowerMatrix& m = r.matrix;
@@ -179,6 +188,7 @@ struct AepCommandOptions {
 
 void run_aep_command(const AepCommandOptions& o) {
   const Config design = o.config.build();
+  if (o.matrix.empty()) check_matrix_sea(design, o.config.builder().location_of("wave.type"));
   const double duration = design.sim.duration;
   const StdmetData data = read_stdmet(o.ndbc, "--ndbc");
   const ScatterOptions so =
@@ -196,6 +206,8 @@ void run_aep_command(const AepCommandOptions& o) {
     AepOptions ao;
     ao.seeds = o.seeds;
     ao.duration = duration;
+    ao.duration_label = "--duration";
+    ao.seeds_label = fmt::format("--seeds {}", o.seeds);
     ao.threads = o.threads;
     sched = scheduled_threshold_aep(design, site, candidates, ao);
     r = sched->fixed;
@@ -208,6 +220,8 @@ void run_aep_command(const AepCommandOptions& o) {
     AepOptions ao;
     ao.seeds = o.seeds;
     ao.duration = duration;
+    ao.duration_label = "--duration";
+    ao.seeds_label = fmt::format("--seeds {}", o.seeds);
     ao.threads = o.threads;
     r = annual_energy(design, site, ao);
   }

@@ -94,11 +94,45 @@ Config sea_state_config(const Config& design, double hs, double te, double seed,
   return c;
 }
 
+void check_matrix_sea(const Config& design, const SourceLocation& type_given) {
+  const bool regular = design.wave.type == WaveType::regular;
+  // The default regular wave is the design's: replaced by each bin's JONSWAP sea as documented.
+  if (regular && (type_given.origin.empty() || type_given.origin == "default")) return;
+  if (design.wave.type != WaveType::jonswap && design.wave.type != WaveType::pm) {
+    throw ConfigError(type_given.origin.empty() ? SourceLocation{"wave.type"} : type_given,
+                      "wave.type",
+                      fmt::format("a power matrix runs spectral seas given by Hm0 and Te: "
+                                  "wave.type must be jonswap or pm, not {}",
+                                  get_text(design, "wave.type")));
+  }
+}
+
 MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
   if (o.hs.empty() || o.te.empty()) {
     throw ConfigError(SourceLocation{"matrix"}, "", "the matrix needs Hm0 and Te bins");
   }
   if (o.seeds < 1) throw ConfigError(SourceLocation{"matrix"}, "", "the seeds must be >= 1");
+  // A bin given twice would be written twice, and a matrix file has one row per bin (its reader
+  // refuses the duplicate): refused here, so that every matrix written can be read back.
+  for (const auto& [name, axis] : {std::pair{"wave.hs", &o.hs}, std::pair{"wave.te", &o.te}}) {
+    for (std::size_t i = 0; i < axis->size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if ((*axis)[i] == (*axis)[j]) {
+          throw ConfigError(SourceLocation{"matrix"}, name,
+                            fmt::format("the {} bin centre {} is given twice", name, (*axis)[i]));
+        }
+      }
+    }
+  }
+  check_matrix_sea(design, {});
+  const double runs = static_cast<double>(o.hs.size()) * static_cast<double>(o.te.size()) *
+                      static_cast<double>(o.seeds);
+  if (runs > kMaxGridCases) {
+    throw ConfigError(SourceLocation{"matrix"}, "",
+                      fmt::format("{} x {} bins x {} seeds = {:.4g} runs exceed the limit of "
+                                  "{:.0e} runs of one study",
+                                  o.hs.size(), o.te.size(), o.seeds, runs, kMaxGridCases));
+  }
   const Config base =
       sea_state_config(design, o.hs.front(), o.te.front(), design.wave.seed, o.duration);
   Grid grid;
@@ -326,13 +360,17 @@ AepResult annual_energy(const PowerMatrix& m, const ScatterTable& site, const Co
   return finish_aep(site, design, std::move(power));
 }
 
-AepResult annual_energy(const Config& design, const ScatterTable& site, const AepOptions& o) {
-  if (o.seeds < 1) throw ConfigError(SourceLocation{"seeds"}, "", "seeds must be >= 1");
-  struct Job {
-    std::size_t bin;
-    double hs, te, seed;
-  };
-  std::vector<Job> jobs;
+namespace {
+
+struct AepJob {
+  std::size_t bin;
+  double hs, te, seed;
+};
+
+// The runs of annual_energy: every occupied bin of the site, `seeds` times.
+std::vector<AepJob> aep_jobs(const Config& design, const ScatterTable& site, const AepOptions& o) {
+  check_aep_options(design, site, o);
+  std::vector<AepJob> jobs;
   for (std::size_t a = 0; a < site.hs.size(); ++a) {
     for (std::size_t b = 0; b < site.te.size(); ++b) {
       if (site.count[a * site.te.size() + b] <= 0.0) continue;
@@ -341,17 +379,78 @@ AepResult annual_energy(const Config& design, const ScatterTable& site, const Ae
       }
     }
   }
-  for (const Job& j : jobs) validate(sea_state_config(design, j.hs, j.te, j.seed, o.duration));
-  std::vector<double> result(jobs.size(), 0.0);
+  return jobs;
+}
+
+}  // namespace
+
+void check_aep_options(const Config& design, const ScatterTable& site, const AepOptions& o) {
+  if (o.seeds < 1) {
+    throw ConfigError(SourceLocation{o.seeds_label}, "",
+                      fmt::format("the seeds per sea state must be >= 1 (got {})", o.seeds));
+  }
+  const double runs = static_cast<double>(site.hs.size()) * static_cast<double>(site.te.size()) *
+                      static_cast<double>(o.seeds);
+  if (runs > kMaxGridCases) {
+    throw ConfigError(SourceLocation{o.seeds_label}, "",
+                      fmt::format("{} seeds for each of up to {} bins exceed the limit of {:.0e} "
+                                  "runs of one study",
+                                  o.seeds, site.hs.size() * site.te.size(), kMaxGridCases));
+  }
+  // Each sea state's run, named by what the caller set (not the base configuration's
+  // "default:"): the duration's rules by the duration's option, any other by the sea state.
+  for (std::size_t a = 0; a < site.hs.size(); ++a) {
+    for (std::size_t b = 0; b < site.te.size(); ++b) {
+      if (site.count[a * site.te.size() + b] <= 0.0) continue;
+      try {
+        validate(sea_state_config(design, site.hs[a], site.te[b], design.wave.seed, o.duration));
+      } catch (const ConfigError& e) {
+        const bool timing = e.key().starts_with("sim.");
+        throw ConfigError(SourceLocation{fmt::format("{}{}sea state hs = {} m, te = {} s",
+                                                     timing ? o.duration_label : "",
+                                                     timing ? ", " : "", site.hs[a], site.te[b])},
+                          e.key(), e.message());
+      }
+    }
+  }
+}
+
+AepResult annual_energy(const Config& design, const ScatterTable& site, const AepOptions& o) {
+  const std::vector<AepJob> jobs = aep_jobs(design, site, o);
+  using Job = AepJob;
+  std::vector<Summary> result(jobs.size());
   parallel_for(jobs.size(), o.threads, [&](std::size_t k) {
     const Job& j = jobs[k];
     const Config c = sea_state_config(design, j.hs, j.te, j.seed, o.duration);
-    result[k] =
-        (o.seas ? simulate(c, *o.seas->get(c)) : simulate(c)).summary.mean_electrical_power_w;
+    result[k] = (o.seas ? simulate(c, *o.seas->get(c)) : simulate(c)).summary;
   });
   std::vector<double> power(site.hs.size() * site.te.size(), 0.0);
-  for (std::size_t k = 0; k < jobs.size(); ++k) power[jobs[k].bin] += result[k] / o.seeds;
-  return finish_aep(site, design, std::move(power));
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    power[jobs[k].bin] += result[k].mean_electrical_power_w / o.seeds;
+  }
+  AepResult r = finish_aep(site, design, std::move(power));
+  // The site's value of every summary output (for constraints): a peak is the largest of the
+  // runs', any other output the occurrence-weighted mean over the occupied bins (each bin's
+  // seeds averaged).
+  double weight = 0.0;
+  std::vector<double> w(jobs.size());
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    const std::size_t a = jobs[k].bin / site.te.size(), b = jobs[k].bin % site.te.size();
+    w[k] = site.frequency(a, b) / o.seeds;
+    weight += w[k];
+  }
+  for (const auto& out : summary_outputs()) {
+    const bool peak = std::string_view(out.name).substr(0, 5) == "peak_";
+    double v = peak ? -std::numeric_limits<double>::infinity() : 0.0;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const double x = out.get(result[k]);
+      v = peak ? std::max(v, x) : v + w[k] * x;
+    }
+    if (!peak) v = weight > 0.0 ? v / weight : 0.0;
+    if (jobs.empty()) v = 0.0;
+    r.outputs.emplace_back(out.name, v);
+  }
+  return r;
 }
 
 ScatterOptions site_scatter_options(const Config& design, PeriodSource period) {

@@ -46,7 +46,9 @@ Axis Axis::range(std::string key, double lo, double hi, double step, std::string
     throw ConfigError(where, axis.key,
                       fmt::format("HI - LO = {} is not a whole number of steps {}", hi - lo, step));
   }
-  if (n > 1e7) throw ConfigError(where, axis.key, "more than 10 million values on one axis");
+  if (n > kMaxGridCases) {
+    throw ConfigError(where, axis.key, "more than 10 million values on one axis");
+  }
   for (long i = 0; i <= static_cast<long>(n); ++i) {
     axis.values.push_back(i == static_cast<long>(n) ? hi
                                                     : tidy(lo + static_cast<double>(i) * step));
@@ -91,9 +93,20 @@ Axis parse_axis(std::string_view spec, std::string_view label) {
 }
 
 std::size_t Grid::size() const {
-  std::size_t n = axes.empty() ? 0 : 1;
-  for (const auto& a : axes) n *= a.values.size();
-  return n;
+  // Bounded memory: the cases' table (and an optimizer's history) is sized by this product,
+  // checked in floating point so that it cannot wrap around.
+  double cases = axes.empty() ? 0.0 : 1.0;
+  std::string shape;
+  for (const auto& a : axes) {
+    cases *= static_cast<double>(a.values.size());
+    shape += fmt::format("{}{}", shape.empty() ? "" : " x ", a.values.size());
+  }
+  if (cases > kMaxGridCases) {
+    throw ConfigError(SourceLocation{axes.front().spec}, axes.front().key,
+                      fmt::format("{:.4g} cases ({}) exceed the limit of {:.0e} cases of one study",
+                                  cases, shape, kMaxGridCases));
+  }
+  return static_cast<std::size_t>(cases);
 }
 
 std::vector<double> Grid::point(std::size_t index) const {
@@ -433,6 +446,8 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
     }
     std::rethrow_exception(failure);
   }
+  // Stopped by request_stop() (no hook said so): interrupted, the journal kept.
+  if (!completed) report.interrupted = true;
   if (!root) {
     net->send_done();
     report.computed = mine.size();

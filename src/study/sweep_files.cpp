@@ -120,6 +120,23 @@ void SweepFiles::close() {
   jf_ = nullptr;
 }
 
+namespace {
+
+// A journal or CSV as the sweep wrote it: a UTF-8 BOM dropped and CRLF line ends made LF (an
+// editor or a Windows copy adds them; the content is the same sweep's).
+std::string as_written(std::string text) {
+  text = std::string(without_bom(text));
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') continue;
+    out += text[i];
+  }
+  return out;
+}
+
+}  // namespace
+
 SweepFiles::Resumed SweepFiles::open(bool resume, SweepTable& table) {
   namespace fs = std::filesystem;
   if (!lock_) {
@@ -135,7 +152,7 @@ SweepFiles::Resumed SweepFiles::open(bool resume, SweepTable& table) {
     if (!fs::exists(journal_) && fs::exists(out_) && fs::exists(manifest_path_)) {
       const nlohmann::json m = nlohmann::json::parse(read_file(manifest_path_), nullptr, false);
       if (!m.is_discarded() && m.value("fingerprint", "") == print_) {
-        const std::string csv = read_file(out_);
+        const std::string csv = as_written(read_file(out_));
         if (csv.compare(0, header_.size(), header_) != 0) {
           throw ConfigError(SourceLocation{out_, 1, 1}, "",
                             "this CSV does not have the sweep's columns: delete it or run "
@@ -154,7 +171,7 @@ SweepFiles::Resumed SweepFiles::open(bool resume, SweepTable& table) {
       }
     }
     if (fs::exists(journal_)) {
-      const std::string text = read_file(journal_);
+      const std::string text = as_written(read_file(journal_));
       if (text.compare(0, magic_.size(), magic_) != 0 ||
           text.compare(magic_.size(), header_.size(), header_) != 0) {
         throw ConfigError(SourceLocation{journal_}, "",

@@ -166,4 +166,38 @@ TEST(Matrix, ReaderRefusesNonFiniteNegativeAndDuplicateBins) {
   EXPECT_EQ(error("0.75,5.5,100\n"), "m.csv:2:1: expected 8 numbers as in the header, got 3 cells");
 }
 
+// Issue #23 §3, §5: a matrix that its own reader would refuse (a bin given twice), a sea it would
+// silently replace (a given regular wave, a record) and more runs than a study may have are
+// refused before anything runs or is allocated (1e9 seeds took 5 GB).
+TEST(Matrix, BinsTwiceReplacedSeasAndTooManyRunsAreRefused) {
+  const fs::path d = scratch("refused");
+  MatrixOptions o = small(d, 1);
+  o.hs = {1.0, 1.0};
+  EXPECT_THROW((void)run_power_matrix(design(), o), ConfigError);
+  o = small(d, 1);
+  o.te = {5.5, 6.5, 5.5};
+  EXPECT_THROW((void)run_power_matrix(design(), o), ConfigError);
+  o = small(d, 1);
+  o.seeds = 1000000000;
+  try {
+    (void)run_power_matrix(design(), o);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("exceed the limit"), std::string::npos) << e.what();
+  }
+  Config rec = design();
+  rec.wave.type = WaveType::record;
+  EXPECT_THROW(check_matrix_sea(rec, {}), ConfigError);
+  Config reg = design();  // the default regular wave: each bin's JONSWAP, as documented
+  EXPECT_NO_THROW(check_matrix_sea(reg, {"default"}));
+  try {
+    check_matrix_sea(reg, {"--set wave.type=regular"});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set wave.type=regular"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "runs.csv"));
+  fs::remove_all(d);
+}
+
 }  // namespace

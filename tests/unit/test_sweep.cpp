@@ -285,4 +285,48 @@ TEST(Sweep, NumericalFailureNamesTheCase) {
 }
 
 }  // namespace
+// Issue #23 §3: the cases of a study are bounded before anything is allocated: three axes of
+// 1000 values each (1e9 cases) are refused, naming the limit.
+TEST(Sweep, TooManyCasesAreRefusedBeforeAllocating) {
+  Grid g;
+  for (const char* spec : {"pto.inertia=0.001:1:0.001", "pto.gear_ratio=0.001:1:0.001",
+                           "control.threshold_rpm=0.001:1:0.001"}) {
+    g.axes.push_back(parse_axis(spec));
+  }
+  try {
+    (void)g.size();
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("1000 x 1000 x 1000"), std::string::npos) << e.what();
+  }
+  g.axes.pop_back();
+  EXPECT_EQ(g.size(), 1000000u);
+}
+
+// Issue #23 §5: a journal that an editor or a Windows copy gave a BOM and CRLF line ends is the
+// same sweep's (it was refused as "another sweep"); the resumed CSV is the uninterrupted one.
+TEST(Sweep, CrlfOrBomJournalResumesAsTheSameSweep) {
+  const fs::path d = scratch("crlf");
+  const Grid g = small_grid();
+  SweepOptions full;
+  full.out = (d / "full.csv").string();
+  full.threads = 1;
+  (void)run_sweep(short_base(), g, full);
+  const std::string expected = read_file(full.out);
+  SweepOptions o;
+  o.out = (d / "cut.csv").string();
+  o.threads = 1;
+  o.progress = [](std::size_t done, std::size_t, std::size_t) { return done < 5; };
+  ASSERT_TRUE(run_sweep(short_base(), g, o).interrupted);
+  std::string journal = read_file(o.out + ".partial");
+  std::string crlf = "\xEF\xBB\xBF";
+  for (const char ch : journal) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+  write_file_atomic(o.out + ".partial", crlf);
+  o.progress = nullptr;
+  o.resume = true;
+  const SweepReport resumed = run_sweep(short_base(), g, o);
+  EXPECT_EQ(resumed.computed, 15u - 5u);
+  EXPECT_EQ(read_file(o.out), expected);
+}
+
 }  // namespace wavebuoy

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -60,7 +61,15 @@ struct MatrixReport {
   unsigned threads = 0;
 };
 
+// A matrix (and an `aep` that simulates) runs spectral seas, each bin's JONSWAP (or PM) sea:
+// ConfigError (at `type_given`) for a wave.type that would be replaced: spectrum or record, and
+// regular when it was given (`type_given`: where wave.type was set; empty or "default" for the
+// default regular wave, which is replaced by JONSWAP as documented).
+void check_matrix_sea(const Config& design, const SourceLocation& type_given);
+
 // Runs the matrix through run_sweep (threads, journal, resume) and aggregates the seeds.
+// ConfigError for a bin centre given twice, a wave.type check_matrix_sea refuses, or more than
+// kMaxGridCases runs.
 MatrixReport run_power_matrix(const Config& design, const MatrixOptions& options);
 
 // Long-format CSV: hs_m, te_s, mean_power_w, std_power_w, energy_flux_w_per_m, capture_width_m,
@@ -83,6 +92,10 @@ struct AepResult {
   double outside_share = 0.0;        // share of the sea states (hours) outside the matrix
   double records = 0.0;
   std::vector<double> bin_power;  // P per bin of the scatter table [W] (hs-major)
+  // From the runs of a design (annual_energy of a Config): every summary output at the site, by
+  // its summary name: a peak_* output is the largest over the runs, any other the
+  // occurrence-weighted mean over the occupied bins. Empty for the annual energy of a matrix.
+  std::vector<std::pair<std::string, double>> outputs;
 };
 inline constexpr double kHoursPerYear = 8766.0;
 
@@ -95,10 +108,15 @@ struct AepOptions {
   unsigned threads = 0;      // 0 = all cores; 1 = in the calling thread (for nested parallelism)
   // A study's seas (each sea state's synthesis done once over many designs); nullptr: none.
   SeaCache* seas = nullptr;
+  // How the caller names `duration` and `seeds` in messages (the program: "--aep-duration 60").
+  std::string duration_label = "aep duration", seeds_label = "aep seeds";
 };
 // The handover for `optimize --objective aep`: the annual energy of a design at a site, running
 // the occupied bins of the scatter table only (in parallel, deterministic for any thread count).
 AepResult annual_energy(const Config& design, const ScatterTable& site, const AepOptions& options);
+// What annual_energy checks before it runs (ConfigError): seeds >= 1, at most kMaxGridCases runs,
+// each sea state's run a valid configuration (named by options' labels and the sea state).
+void check_aep_options(const Config& design, const ScatterTable& site, const AepOptions& options);
 
 // How a site's records become the design's sea states: the period conversion of the spectral
 // shape the runs use (Pierson-Moskowitz for wave.type = pm, else JONSWAP wave.gamma).

@@ -32,8 +32,13 @@ struct Axis {
 Axis parse_axis(std::string_view spec, std::string_view label = "vary");
 
 // The full grid: row-major, the last axis varies fastest.
+// Bounded memory: the most cases of a sweep, a matrix's runs or a grid search (their table
+// holds about 30 numbers a case: at most 2.4 GB).
+inline constexpr double kMaxGridCases = 1e7;
+
 struct Grid {
   std::vector<Axis> axes;
+  // The number of cases; ConfigError above kMaxGridCases.
   [[nodiscard]] std::size_t size() const;
   [[nodiscard]] std::vector<double> point(std::size_t index) const;
   [[nodiscard]] std::vector<std::string> keys() const;
