@@ -52,7 +52,7 @@ void run_bench_command(const BenchCommandOptions& o) {
     options.tension_input = &record;
   }
   const Result result = run_bench(cfg, options);
-  if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
+  if (!o.timeseries.empty()) write_timeseries_csv(o.timeseries, result.series);
   if (!o.plot.empty()) {
     plot_bench(result.series, cfg.bench.frequency, o.plot_cycles, o.plot,
                fmt::format("wavebuoy bench: a = {:g} cm, f = {:g} Hz, I = {:g} kg m^2, "

@@ -29,7 +29,7 @@ void run_simulate(const SimulateOptions& o) {
   RunOptions options;
   options.record_timeseries = !o.timeseries.empty() || !o.plot.empty();
   const Result result = simulate(cfg, options);
-  if (!o.timeseries.empty()) write_file_atomic(o.timeseries, timeseries_to_csv(result.series));
+  if (!o.timeseries.empty()) write_timeseries_csv(o.timeseries, result.series);
   if (!o.plot.empty()) {
     plot_simulation(
         result.series, o.plot,

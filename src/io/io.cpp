@@ -15,7 +15,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
+#include <utility>
 
 #include "wavebuoy/errors.hpp"
 
@@ -35,6 +38,22 @@ struct OutputTarget {
   bool in_place = false;
 };
 
+// The file a missing `path` names: `path` itself, or, when it is a dangling symlink (a chain of
+// them), the file its last link points to, which is then created (as a symlink to an existing
+// file has that file replaced). Throws IoError for a loop of links.
+std::string dangling_target(const std::string& path) {
+  fs::path p = path;
+  for (int depth = 0; depth < 40; ++depth) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(p, ec);
+    if (ec || !fs::is_symlink(st)) return p.string();
+    const fs::path to = fs::read_symlink(p, ec);
+    if (ec) return p.string();
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  throw IoError(fmt::format("cannot write '{}': too many levels of symbolic links", path));
+}
+
 // A device, FIFO or socket, and anything under /dev or /proc (/dev/stdout is a symlink to the
 // process's own descriptor, which may be a regular file the shell opened), is written in place;
 // a directory is refused; a regular file is replaced through its symlinks, if any.
@@ -43,7 +62,7 @@ OutputTarget output_target(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     const int err = errno;
-    if (err == ENOENT) return {path, false};  // a new file (or a dangling symlink: replaced)
+    if (err == ENOENT) return {dangling_target(path), false};  // a new file
     throw IoError(fmt::format("cannot write '{}': {}", path, errno_text(err)));
   }
   if (S_ISDIR(st.st_mode)) throw IoError(fmt::format("cannot write '{}': it is a directory", path));
@@ -62,7 +81,7 @@ OutputTarget output_target(const std::string& path) {
 
 // Opens and writes (appending: a device or FIFO has no length, and a regular file reached
 // through /dev/stdout keeps what the shell put there); no temporary, no rename, no fsync.
-void write_in_place(const std::string& path, std::string_view content) {
+void write_in_place(const std::string& path, const ContentProducer& produce) {
   int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
   // The program's own standard output or error given as a file (/dev/stdout redirected to a
@@ -84,16 +103,23 @@ void write_in_place(const std::string& path, std::string_view content) {
       }
     }
   }
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = n < 0 ? errno_text() : std::string("nothing written");
-      ::close(fd);
-      throw IoError(fmt::format("cannot write '{}': {}", path, why));
+  auto sink = [&](std::string_view content) {
+    std::size_t done = 0;
+    while (done < content.size()) {
+      const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const std::string why = n < 0 ? errno_text() : std::string("nothing written");
+        throw IoError(fmt::format("cannot write '{}': {}", path, why));
+      }
+      done += static_cast<std::size_t>(n);
     }
-    done += static_cast<std::size_t>(n);
+  };
+  try {
+    produce(sink);
+  } catch (...) {
+    ::close(fd);
+    throw;
   }
   if (::close(fd) != 0 && errno != EINTR) {
     throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
@@ -104,6 +130,76 @@ void write_in_place(const std::string& path, std::string_view content) {
 fs::path folder_of(const std::string& file) {
   const fs::path folder = fs::path(file).parent_path();
   return folder.empty() ? fs::path(".") : folder;
+}
+
+}  // namespace
+
+namespace {
+
+// The lock files this process holds (OutputLock), so that its own writes of a locked output
+// need no second lock (flock locks of one process on two descriptors would exclude each other).
+// (By pid: a forked child inherits the set, not the locks' ownership.)
+std::mutex g_held_mu;
+std::multiset<std::pair<long, std::string>> g_held;
+
+std::pair<long, std::string> held_key(const std::string& lock_path) {
+  return {static_cast<long>(::getpid()), lock_path};
+}
+
+bool held_here(const std::string& lock_path) {
+  const std::lock_guard<std::mutex> lock(g_held_mu);
+  return g_held.count(held_key(lock_path)) > 0;
+}
+
+// The lock file of an output: beside the file written (a symlink's target), "<file>.lock".
+std::string lock_file_of(const std::string& path) {
+  return output_target(path).file + ".lock";
+}
+
+struct LockAttempt {
+  int fd = -1;        // >= 0: held
+  int err = 0;        // the errno of a failure (0 with holder: another process holds it)
+  bool busy = false;  // another process holds it
+  long holder = 0;    // its pid, if the lock file says
+};
+
+LockAttempt try_lock(const std::string& lock_path) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0) return {-1, errno, false, 0};
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      if (err == EWOULDBLOCK) {
+        char buf[32] = {};
+        const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+        ::close(fd);
+        return {-1, 0, true, n > 0 ? std::strtol(buf, nullptr, 10) : 0};
+      }
+      ::close(fd);
+      return {-1, err, false, 0};
+    }
+    // The previous owner may have removed the file between our open and our flock: then this
+    // lock is on a file nobody else sees, and we try again.
+    struct stat held {
+    }, named{};
+    if (::fstat(fd, &held) == 0 && ::stat(lock_path.c_str(), &named) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+      const std::string pid = fmt::format("{}\n", static_cast<long>(::getpid()));
+      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+        const int err = errno;
+        ::close(fd);
+        return {-1, err, false, 0};
+      }
+      return {fd, 0, false, 0};
+    }
+    ::close(fd);
+  }
+  return {-1, EAGAIN, false, 0};
+}
+
+std::string busy_message(const std::string& path, long pid) {
+  return fmt::format("'{}' is being written by another wavebuoy process{}", path,
+                     pid > 0 ? fmt::format(" (pid {})", pid) : std::string());
 }
 
 }  // namespace
@@ -171,16 +267,52 @@ void check_output_file(const std::string& path) {
 }
 
 void write_file_atomic(const std::string& path, std::string_view content) {
+  write_file_atomic(path, [content](const ContentSink& sink) { sink(content); });
+}
+
+void write_file_atomic(const std::string& path, const ContentProducer& produce) {
   const OutputTarget target = output_target(path);
   if (target.in_place) {
-    write_in_place(path, content);
+    write_in_place(path, produce);
     return;
+  }
+  // Another process's sweep or matrix writing this file holds its lock: refused (exit 4),
+  // whichever command this is. The write itself holds the lock for its duration.
+  struct WriteLock {
+    std::string lock_path;
+    int fd = -1;
+    ~WriteLock() {
+      if (fd < 0) return;
+      {
+        const std::lock_guard<std::mutex> lock(g_held_mu);
+        g_held.erase(g_held.find(held_key(lock_path)));
+      }
+      ::unlink(lock_path.c_str());
+      ::close(fd);
+    }
+  } guard{target.file + ".lock"};
+  if (!held_here(guard.lock_path)) {
+    const LockAttempt a = try_lock(guard.lock_path);
+    if (a.busy) throw IoError(busy_message(path, a.holder));
+    if (a.fd < 0) throw IoError(fmt::format("cannot write '{}': {}", path, errno_text(a.err)));
+    const std::lock_guard<std::mutex> lock(g_held_mu);
+    g_held.insert(held_key(guard.lock_path));
+    guard.fd = a.fd;
   }
   remove_stale_temporaries(target.file);
   const std::string tmp = temporary_name(target.file);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) throw IoError(fmt::format("cannot write '{}': {}", path, errno_text()));
-  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  bool ok = true;
+  try {
+    produce([&](std::string_view content) {
+      if (ok) ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+    });
+  } catch (...) {
+    std::fclose(f);
+    std::remove(tmp.c_str());
+    throw;
+  }
   ok = (std::fflush(f) == 0) && ok;
   ok = (::fsync(::fileno(f)) == 0) && ok;
   const std::string reason = ok ? std::string() : errno_text();
@@ -197,50 +329,26 @@ void write_file_atomic(const std::string& path, std::string_view content) {
   }
 }
 
-OutputLock::OutputLock(const std::string& path) : path_(path), lock_path_(path + ".lock") {
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
-    if (fd < 0) {
-      throw IoError(
-          fmt::format("cannot lock '{}' (lock file '{}'): {}", path_, lock_path_, errno_text()));
-    }
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      const int err = errno;
-      if (err == EWOULDBLOCK) {
-        char buf[32] = {};
-        const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
-        ::close(fd);
-        const long pid = n > 0 ? std::strtol(buf, nullptr, 10) : 0;
-        throw IoError(fmt::format("'{}' is being written by another wavebuoy process{}", path_,
-                                  pid > 0 ? fmt::format(" (pid {})", pid) : std::string()));
-      }
-      ::close(fd);
-      throw IoError(
-          fmt::format("cannot lock '{}' (lock file '{}'): {}", path_, lock_path_, errno_text(err)));
-    }
-    // The previous owner may have removed the file between our open and our flock: then this
-    // lock is on a file nobody else sees, and we try again.
-    struct stat held {
-    }, named{};
-    if (::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &named) == 0 &&
-        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
-      const std::string pid = fmt::format("{}\n", static_cast<long>(::getpid()));
-      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
-        const std::string why = errno_text();
-        ::close(fd);
-        throw IoError(fmt::format("cannot lock '{}' (lock file '{}'): {}", path_, lock_path_, why));
-      }
-      fd_ = fd;
-      return;
-    }
-    ::close(fd);
+OutputLock::OutputLock(const std::string& path) : path_(path), lock_path_(lock_file_of(path)) {
+  const LockAttempt a = try_lock(lock_path_);
+  if (a.busy) throw IoError(busy_message(path_, a.holder));
+  if (a.fd < 0) {
+    throw IoError(fmt::format(
+        "cannot lock '{}' (lock file '{}'): {}", path_, lock_path_,
+        a.err == EAGAIN ? std::string("its lock file keeps changing") : errno_text(a.err)));
   }
-  throw IoError(
-      fmt::format("cannot lock '{}': its lock file '{}' keeps changing", path_, lock_path_));
+  fd_ = a.fd;
+  const std::lock_guard<std::mutex> lock(g_held_mu);
+  g_held.insert(held_key(lock_path_));
 }
 
 OutputLock::~OutputLock() {
   if (fd_ < 0) return;
+  {
+    const std::lock_guard<std::mutex> lock(g_held_mu);
+    const auto it = g_held.find(held_key(lock_path_));
+    if (it != g_held.end()) g_held.erase(it);
+  }
   ::unlink(lock_path_.c_str());  // while still holding it: the next owner sees a new file
   ::close(fd_);
 }
@@ -265,15 +373,31 @@ std::string read_text_input(const std::string& path, const std::string& label) {
   if (std::filesystem::is_directory(path, ec)) throw ConfigError(where, "", "is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(where, "", fmt::format("cannot read: {}", errno_text()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw ConfigError(where, "", fmt::format("cannot read: {}", errno_text()));
-  std::string text = ss.str();
+  // Bounded memory: read in blocks, never more than the budget (a device like /dev/zero, a FIFO
+  // or a huge file is refused once the budget is passed, before the parser sees anything).
+  std::string text;
+  constexpr std::size_t kBlock = 1 << 20;
+  for (;;) {
+    const std::size_t at = text.size();
+    text.resize(at + kBlock);
+    in.read(text.data() + at, static_cast<std::streamsize>(kBlock));
+    text.resize(at + static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) throw ConfigError(where, "", fmt::format("cannot read: {}", errno_text()));
+    if (text.size() > kMaxTextInputBytes) {
+      throw ConfigError(where, "",
+                        fmt::format("the file is larger than the input budget of {} MiB",
+                                    kMaxTextInputBytes >> 20));
+    }
+    if (in.eof() || in.gcount() == 0) break;
+  }
   if (without_bom(text).size() != text.size()) text.erase(0, 3);
   return text;
 }
 
-std::string timeseries_to_csv(const TimeSeries& s) {
+namespace {
+
+// The CSV of timeseries_to_csv, handed to `sink` in blocks of about 1 MiB.
+void timeseries_csv_blocks(const TimeSeries& s, const ContentSink& sink) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "t,eta,z,zdot,omega,rpm,tension,p_e,mode,load{}\n",
                  s.cummins ? ",f_rad,f_pto" : "");
@@ -287,8 +411,24 @@ std::string timeseries_to_csv(const TimeSeries& s) {
                      s.pto_force[i]);
     }
     out.push_back('\n');
+    if (out.size() >= (1u << 20)) {
+      sink(std::string_view(out.data(), out.size()));
+      out.clear();
+    }
   }
-  return fmt::to_string(out);
+  sink(std::string_view(out.data(), out.size()));
+}
+
+}  // namespace
+
+std::string timeseries_to_csv(const TimeSeries& s) {
+  std::string csv;
+  timeseries_csv_blocks(s, [&](std::string_view block) { csv += block; });
+  return csv;
+}
+
+void write_timeseries_csv(const std::string& path, const TimeSeries& s) {
+  write_file_atomic(path, [&](const ContentSink& sink) { timeseries_csv_blocks(s, sink); });
 }
 
 std::vector<std::vector<std::string>> csv_rows(std::string_view csv) {

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -208,4 +209,77 @@ TEST(Io, OutputLockIsExclusiveNamesItsHolderAndLeavesNoFile) {
 }
 
 }  // namespace
+// Issue #23 §4: a dangling symlink keeps its promise, the file it points to is written (it was
+// replaced by a regular file); a chain of links too.
+TEST(Io, DanglingSymlinkWritesTheFileItPointsTo) {
+  const fs::path d = scratch_dir("dangling");
+  fs::create_directories(d / "data");
+  fs::create_symlink(d / "data" / "new.csv", d / "link.csv");
+  fs::create_symlink("link.csv", d / "link2.csv");
+  check_output_file((d / "link2.csv").string());
+  write_file_atomic((d / "link2.csv").string(), "x\n");
+  EXPECT_TRUE(fs::is_symlink(d / "link.csv"));
+  EXPECT_TRUE(fs::is_symlink(d / "link2.csv"));
+  EXPECT_EQ(read_file((d / "data" / "new.csv").string()), "x\n");
+  // A link into a missing folder names that folder.
+  fs::create_symlink(d / "nowhere" / "f.csv", d / "bad.csv");
+  EXPECT_THROW(check_output_file((d / "bad.csv").string()), IoError);
+  fs::remove_all(d);
+}
+
+// Issue #23 §4: the lock of a sweep or matrix holds across commands: any write of its output by
+// another process is refused while it runs (a matrix on a sweep's --out wrote over it).
+TEST(Io, AnotherProcessesLockRefusesEveryWriteOfTheFile) {
+  const fs::path d = scratch_dir("lock_writes");
+  const std::string out = (d / "s.csv").string();
+  const OutputLock mine(out);
+  write_file_atomic(out, "ours\n");  // this process holds it: written
+  EXPECT_EQ(read_file(out), "ours\n");
+  const pid_t child = ::fork();
+  if (child == 0) {
+    int code = 0;
+    try {
+      write_file_atomic(out, "theirs\n");
+      code = 1;
+    } catch (const IoError& e) {
+      code = std::string(e.what()).find("being written by another wavebuoy process") !=
+                     std::string::npos
+                 ? 0
+                 : 2;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  EXPECT_EQ(read_file(out), "ours\n");
+  fs::remove_all(d);
+}
+
+// Issue #23 §3: no text reader takes more than its budget (/dev/zero reached 1.4 GB).
+TEST(Io, TextInputsAreReadWithinTheirBudget) {
+  try {
+    (void)read_text_input("/dev/zero", "--tension-input");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--tension-input /dev/zero"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("256 MiB"), std::string::npos) << e.what();
+  }
+}
+
+// Issue #23 §3: the time series is written in blocks, the same bytes as timeseries_to_csv.
+TEST(Io, TimeSeriesWrittenInBlocksIsTheSameCsv) {
+  const fs::path d = scratch_dir("ts_blocks");
+  TimeSeries s;
+  for (int i = 0; i < 30000; ++i) {
+    Sample x{};
+    x.t = 0.01 * i;
+    x.z = std::sin(x.t);
+    s.push(x);
+  }
+  write_timeseries_csv((d / "ts.csv").string(), s);
+  EXPECT_EQ(read_file((d / "ts.csv").string()), timeseries_to_csv(s));
+  fs::remove_all(d);
+}
+
 }  // namespace wavebuoy

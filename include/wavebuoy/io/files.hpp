@@ -5,6 +5,8 @@
 // ever renames over something that is not a regular file.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +16,11 @@ namespace wavebuoy {
 // Writes `content` to `path` as above, first removing the temporaries of `path` left by
 // processes that no longer run. Throws IoError naming `path` (never a temporary) and the reason.
 void write_file_atomic(const std::string& path, std::string_view content);
+// The same for content made in blocks (bounded memory: a large CSV is never held whole):
+// `produce` calls its sink with each block in order.
+using ContentSink = std::function<void(std::string_view)>;
+using ContentProducer = std::function<void(const ContentSink&)>;
+void write_file_atomic(const std::string& path, const ContentProducer& produce);
 
 // Whether write_file_atomic(path, ...) can succeed, checked without writing anything: not a
 // directory, the folder exists and is writable (or the device/FIFO is writable). Throws IoError
@@ -55,10 +62,15 @@ std::vector<std::vector<std::string>> csv_rows(std::string_view csv);
 // Reads a whole text file. Throws IoError.
 std::string read_file(const std::string& path);
 
+// The largest data file a user may give (read_text_input): 256 MiB. (A day of a 100 Hz
+// elevation record is about 170 MB; the largest file in tests/data is a few MB.)
+inline constexpr std::size_t kMaxTextInputBytes = std::size_t{256} << 20;
+
 // Reads a whole input file given by the user (every reader of data files goes through it): a
 // leading UTF-8 byte-order mark is dropped; a path that is a directory, missing or unreadable is
 // bad input (ConfigError "LABEL PATH: is a directory" / "LABEL PATH: cannot read: REASON"), where
-// `label` names where the path was given (an option or a configuration key; may be empty).
+// `label` names where the path was given (an option or a configuration key; may be empty). A file
+// larger than kMaxTextInputBytes is bad input too (read up to the budget only).
 std::string read_text_input(const std::string& path, const std::string& label = "");
 
 // `text` without a leading UTF-8 byte-order mark.
