@@ -243,6 +243,20 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
                      format_real(c.sim.duration)));
   }
 
+  // 6b. Bounded time: the fewest steps the run takes (duration / dt at fixed steps, duration /
+  // max_step adaptive) within the step budget.
+  {
+    const bool fixed = c.sim.scheme == Scheme::rk4;
+    // (max_step = 0: a twentieth of the wave period, within the dt rule's bounds.)
+    const double h = fixed ? c.sim.dt : c.sim.max_step;
+    const double steps = c.sim.duration / h;
+    if ((fixed || h > 0.0) && !(steps <= kStepBudget)) {
+      fail(where, {fixed ? "sim.dt" : "sim.max_step", "sim.duration"},
+           fmt::format("sim.duration / {} = {:.3g} steps exceeds the step budget of {:.0e} steps",
+                       fixed ? "sim.dt" : "sim.max_step", steps, kStepBudget));
+    }
+  }
+
   // 7. Irregular seas (docs/model.md §2, IEC TS 62600-2).
   const auto whole = [&](std::string_view key, double v, double hi) {
     if (v != std::floor(v) || v > hi) {
@@ -316,10 +330,13 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   }
   if (c.hydro.excitation != ExcitationModel::froude_krylov && !has_bem_file) {
     fail(where, {"hydro.excitation", "hydro.bem_file"},
-         fmt::format("hydro.excitation = \"{}\" needs a BEM database with excitation "
-                     "coefficients in hydro.bem_file (hydro.radiation = \"hulme\" has none)",
-                     c.hydro.excitation == ExcitationModel::linear ? "linear"
-                                                                   : "froude_krylov_diffraction"));
+         fmt::format(
+             "hydro.excitation = \"{}\" needs a BEM database with excitation "
+             "coefficients in hydro.bem_file{}",
+             c.hydro.excitation == ExcitationModel::linear ? "linear" : "froude_krylov_diffraction",
+             // Only Hulme's radiation is a source of coefficients without a file.
+             c.hydro.radiation == Radiation::hulme ? " (hydro.radiation = \"hulme\" has none)"
+                                                   : ""));
   }
   if (c.hydro.excitation == ExcitationModel::linear && !c.hydro.froude_krylov) {
     fail(where, {"hydro.froude_krylov", "hydro.excitation"},

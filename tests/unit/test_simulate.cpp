@@ -13,6 +13,7 @@
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/model/integrate.hpp"
 #include "wavebuoy/run/batch.hpp"
 #include "wavebuoy/run/bench.hpp"
 #include "wavebuoy/run/inputs.hpp"
@@ -354,6 +355,23 @@ TEST(Reliability, AdaptiveSchemeGivesUpWithinItsBudget) {
     EXPECT_NE(what.find("the adaptive scheme gives up at t = "), std::string::npos) << o << what;
     EXPECT_NE(what.find("step size"), std::string::npos) << what;
   }
+}
+
+// Issue #23 §3: the step count of either scheme is bounded before the run: a fixed step of
+// 1e-300 s (it ran for ever: the step count overflowed) and a max_step of 1e-12 s (the adaptive
+// budget grew with 1/max_step) are refused, naming the key; the integrator itself refuses a
+// fixed grid beyond the budget.
+TEST(Reliability, StepCountIsBoundedForEitherScheme) {
+  EXPECT_EQ(config_error({"sim.scheme=rk4", "sim.dt=1e-300"}).key(), "sim.dt");
+  EXPECT_EQ(config_error({"sim.scheme=rk4", "sim.dt=1e-7", "sim.duration=60"}).key(), "sim.dt");
+  EXPECT_EQ(config_error({"sim.max_step=1e-12"}).key(), "sim.max_step");
+  EXPECT_NE(config_error({"sim.max_step=1e-12"}).message().find("step budget"), std::string::npos);
+  IntegrationOptions o;
+  o.t1 = 60.0;
+  o.dt = 1e-300;
+  EXPECT_THROW((void)detail::FixedGrid(o), ConfigError);
+  o.dt = 0.02;
+  EXPECT_EQ(detail::FixedGrid(o).n, 3000u);
 }
 
 // A time series above its memory budget is refused before the run, with the size it needs.

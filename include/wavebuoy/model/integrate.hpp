@@ -33,6 +33,7 @@
 #include <boost/numeric/odeint/util/odeint_error.hpp>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/model/types.hpp"
 
 namespace wavebuoy {
 
@@ -48,7 +49,8 @@ struct IntegrationOptions {
   std::size_t max_events = 10'000'000;
   // Adaptive: the step budget. 0 derives it from the run: the steps of an average step of a
   // thousandth of max_step over [t0, t1], plus a million (about 200 times what the runs of the
-  // test suite take); more steps, or a step below 64 ulp of the run's largest time, is a failure.
+  // test suite take), at most kStepBudget (types.hpp); more steps, or a step below 64 ulp of the
+  // run's largest time, is a failure.
   std::size_t max_steps = 0;
 };
 
@@ -174,13 +176,24 @@ namespace detail {
 // nominal step; the grid t0 + i dt only rounds differently).
 struct FixedGrid {
   explicit FixedGrid(const IntegrationOptions& o)
-      : n(static_cast<std::size_t>(std::llround((o.t1 - o.t0) / o.dt))),
+      : n(checked_steps(o)),
         t0(o.t0),
         t1(o.t1),
         dt(o.dt),
         every(o.output_dt > 0.0 ? std::max<std::size_t>(
                                       1, static_cast<std::size_t>(std::llround(o.output_dt / o.dt)))
                                 : 0) {}
+  // (t1 - t0) / dt, within the step budget (ConfigError naming sim.dt otherwise).
+  static std::size_t checked_steps(const IntegrationOptions& o) {
+    const double steps = (o.t1 - o.t0) / o.dt;
+    if (!(steps <= kStepBudget)) {
+      throw ConfigError(SourceLocation{"sim.dt"}, "sim.dt",
+                        fmt::format("{:.3g} steps ({} s at dt = {} s) exceed the step budget "
+                                    "of {:.0e} steps",
+                                    steps, o.t1 - o.t0, o.dt, kStepBudget));
+    }
+    return static_cast<std::size_t>(std::llround(steps));
+  }
   [[nodiscard]] double t_prev(std::size_t i) const { return t0 + static_cast<double>(i - 1) * dt; }
   [[nodiscard]] double t(std::size_t i) const {
     return (i == n) ? t1 : t0 + static_cast<double>(i) * dt;
@@ -391,10 +404,9 @@ IntegrationStats integrate_adaptive_events(System& sys, State& x, const Integrat
   // Bounded time: a step budget and a step-size floor (both checked once per step).
   const double span = t_end - opt.t0;
   const std::size_t max_steps =
-      opt.max_steps > 0
-          ? opt.max_steps
-          : 1'000'000 +
-                static_cast<std::size_t>(std::min(1e3 * span / std::min(opt.max_step, span), 1e15));
+      opt.max_steps > 0 ? opt.max_steps
+                        : static_cast<std::size_t>(std::min(
+                              1e6 + 1e3 * span / std::min(opt.max_step, span), kStepBudget));
   const double h_floor = 16.0 * time_tol;
 
   while (t < t_end) {

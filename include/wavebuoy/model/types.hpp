@@ -9,6 +9,12 @@
 
 namespace wavebuoy {
 
+// Bounded time (docs/reliability.md): the most steps a run may take, with either scheme. The
+// fixed-step scheme's duration / dt and the adaptive scheme's duration / max_step (the fewest
+// steps it can take) above it are refused before the run; the adaptive scheme's derived budget
+// (integrate.hpp) is capped by it.
+inline constexpr double kStepBudget = 1e8;
+
 // docs/model.md §4 modes.
 enum class Mode : std::uint8_t { stuck, free, coupled, sliding };
 const char* mode_name(Mode mode);
