@@ -57,7 +57,7 @@ double ChainBenchSystem::shaft_speed(const State& x) const {
 
 double ChainBenchSystem::stretch_rate(double t, const State& x) const {
   if (mode_ == Mode::free) {
-    return chain_.damping > 0.0 ? -chain_.stiffness * x[cbx::stretch] / chain_.damping : 0.0;
+    return !chain_.relaxes_at_once() ? -chain_.stiffness * x[cbx::stretch] / chain_.damping : 0.0;
   }
   return drive_travel_rate(t) - shaft_speed(x) * inv_G_;
 }
@@ -146,7 +146,7 @@ int ChainBenchSystem::guards(const State& x, double t, Guards& g) const {
       if (!drive_active()) {
         g[0] = 1.0;
       } else {
-        g[0] = chain_.damping > 0.0 ? -engaged_force(t, x, w) : w - d.G * drive_travel_rate(t);
+        g[0] = !chain_.relaxes_at_once() ? -engaged_force(t, x, w) : w - d.G * drive_travel_rate(t);
       }
       g[1] = stopped_ ? 1.0 : x[bx::w];
       if (!relay_dynamic() || stopped_) return 3;
@@ -171,9 +171,15 @@ int ChainBenchSystem::guards(const State& x, double t, Guards& g) const {
 }
 
 void ChainBenchSystem::release_chain(State& x) {
-  if (chain_.damping > 0.0 && stroke_ == direction_) return;  // relaxes through the damper
+  if (!chain_.relaxes_at_once() && stroke_ == direction_) return;  // relaxes through the damper
   const double s = x[cbx::stretch];
-  loss_ += 0.5 * chain_.stiffness * s * s;
+  const double stored = 0.5 * chain_.stiffness * s * s;
+  // A fast relaxation's energy is the damper's (see ChainBuoySystem::release_chain).
+  if (chain_.damping > 0.0 && stroke_ == direction_) {
+    x[cbx::e_damp] += stored;
+  } else {
+    loss_ += stored;
+  }
   x[cbx::stretch] = 0.0;
   stroke_ = direction_;
 }
@@ -295,8 +301,8 @@ void ChainBenchSystem::after_fixed_step(double t, State& x) {
       }
       const double w = stopped_ ? 0.0 : x[bx::w];
       const bool overrun =
-          drive_active() &&
-          (chain_.damping > 0.0 ? engaged_force(t, x, w) > 0.0 : d.G * drive_travel_rate(t) > w);
+          drive_active() && (!chain_.relaxes_at_once() ? engaged_force(t, x, w) > 0.0
+                                                       : d.G * drive_travel_rate(t) > w);
       if (overrun) {
         mode_ = stopped_ ? Mode::stuck : Mode::coupled;
         count(stopped_ ? EventKind::stick : EventKind::engage);

@@ -61,7 +61,7 @@ double ChainBuoySystem::shaft_speed(const State& x) const {
 // engaged (0 stuck, omega_L / G sliding); free, the force k_c delta + c_c delta' is zero.
 double ChainBuoySystem::stretch_rate(const State& x) const {
   if (mode_ == Mode::free) {
-    return chain_.damping > 0.0 ? -chain_.stiffness * x[scx::stretch] / chain_.damping : 0.0;
+    return !chain_.relaxes_at_once() ? -chain_.stiffness * x[scx::stretch] / chain_.damping : 0.0;
   }
   return x[sx::v] - shaft_speed(x) * inv_G_;
 }
@@ -134,7 +134,7 @@ int ChainBuoySystem::guards(const State& x, double /*t*/, Guards& g) const {
       const double w = shaft_stopped_ ? 0.0 : x[sx::w];
       // The sprocket, following the buoy less the relaxation, would overrun the shaft: the force
       // it would take to hold it to omega turns positive (without damping: G z' reaches omega).
-      g[0] = chain_.damping > 0.0 ? -engaged_force(x, w) : w - d_.G * x[sx::v];
+      g[0] = !chain_.relaxes_at_once() ? -engaged_force(x, w) : w - d_.G * x[sx::v];
       g[1] = shaft_stopped_ ? 1.0 : x[sx::w];  // the shaft spins down to rest
       if (!relay_active() || shaft_stopped_) return 2;
       g[2] = load_guard;
@@ -158,9 +158,16 @@ int ChainBuoySystem::guards(const State& x, double /*t*/, Guards& g) const {
 }
 
 void ChainBuoySystem::release_chain(State& x) {
-  if (chain_.damping > 0.0) return;  // the stretch relaxes through the damper (free mode's RHS)
+  if (!chain_.relaxes_at_once()) return;  // relaxes through the damper (free mode's RHS)
   const double s = x[scx::stretch];
-  loss_ += 0.5 * chain_.stiffness * s * s;  // k_c delta ~ 0 at a located release: ~ 0
+  const double stored = 0.5 * chain_.stiffness * s * s;
+  // With damping the stored energy is the damper's (all of it, as the relaxation would
+  // dissipate); without, a snap (k_c delta ~ 0 at a located release: ~ 0).
+  if (chain_.damping > 0.0) {
+    x[scx::e_damp] += stored;
+  } else {
+    loss_ += stored;
+  }
   x[scx::stretch] = 0.0;
 }
 
@@ -262,7 +269,8 @@ void ChainBuoySystem::after_fixed_step(double /*t*/, State& x) {
         count(EventKind::shaft_stop);
       }
       const double w = shaft_stopped_ ? 0.0 : x[sx::w];
-      const bool overrun = chain_.damping > 0.0 ? engaged_force(x, w) > 0.0 : d_.G * x[sx::v] > w;
+      const bool overrun =
+          !chain_.relaxes_at_once() ? engaged_force(x, w) > 0.0 : d_.G * x[sx::v] > w;
       if (overrun) {
         if (shaft_stopped_) {
           mode_ = Mode::stuck;

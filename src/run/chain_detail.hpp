@@ -20,7 +20,9 @@ namespace wavebuoy::detail {
 inline void check_chain_rk4(const Config& config, double inv_mass) {
   if (config.sim.scheme != Scheme::rk4) return;
   const double k = config.pto.chain_stiffness, c = config.pto.chain_damping;
-  const double rate = std::max(std::sqrt(k * inv_mass), c > 0.0 ? k / c : 0.0);
+  // (The free relaxation's rate k_c / c_c only when it is integrated, ChainParams.)
+  const ChainParams chain{k, c};
+  const double rate = std::max(std::sqrt(k * inv_mass), chain.relaxes_at_once() ? 0.0 : k / c);
   if (config.sim.dt * rate > 2.5) {
     throw ConfigError(SourceLocation{"sim.dt"}, "sim.dt",
                       fmt::format("sim.dt = {:g} s is too long for RK4 with the compliant chain "

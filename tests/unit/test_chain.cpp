@@ -273,4 +273,28 @@ TEST(Chain, RigidDefaultUnchanged) {
 }
 
 }  // namespace
+// Issue #23 §3: examples/table1_compliant_chain.toml with light chain damping (c_c <= 1 N s/m)
+// ran out of the adaptive scheme's step budget. The cause is not event chattering (the runs that
+// finished had a handful of events) but stiffness: while free the stretch relaxes with time
+// constant c_c / k_c (2 us at c_c = 1), and the explicit scheme's steps shrank to about 3 c_c /
+// k_c. A relaxation faster than kInstantRelaxationS is now taken as instantaneous (the stored
+// energy goes to the damper): the runs finish in about as many steps as the undamped chain and
+// agree with it and with a damping just above the threshold.
+TEST(Chain, LightChainDampingRunsWithinTheBudget) {
+  const auto run = [](double c) { return simulate(config(table1({kc(4.8e5), cc(c)}))).summary; };
+  const Summary undamped = run(0.0);
+  for (const double c : {1e-6, 0.01, 1.0, 10.0}) {
+    const Summary s = run(c);
+    EXPECT_LT(s.steps, 4 * undamped.steps + 1000) << c;
+    EXPECT_LT(rel(s.mean_electrical_power_w, undamped.mean_electrical_power_w), 1e-3) << c;
+    EXPECT_LT(std::abs(s.energy.residual), 1e-4) << c;
+  }
+  // Just above the threshold the relaxation is integrated: the same physics within 1e-3.
+  const Summary integrated = run(kInstantRelaxationS * 4.8e5 * 1.5);
+  EXPECT_LT(rel(integrated.mean_electrical_power_w, undamped.mean_electrical_power_w), 1e-3);
+  EXPECT_FALSE((ChainParams{4.8e5, 400.0}.relaxes_at_once()));
+  EXPECT_TRUE((ChainParams{4.8e5, 1.0}.relaxes_at_once()));
+  EXPECT_TRUE((ChainParams{4.8e5, 0.0}.relaxes_at_once()));
+}
+
 }  // namespace wavebuoy

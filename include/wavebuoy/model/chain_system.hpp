@@ -15,9 +15,21 @@
 namespace wavebuoy {
 
 // docs/model.md §16: the chain's constants (chain side; the shaft side is k_c / G^2, c_c / G^2).
+// docs/model.md §16: a free chain's stretch relaxes with time constant c_c / k_c. Below this one
+// the relaxation is taken as instantaneous (as without damping): an explicit scheme would need
+// steps of about c_c / k_c to follow it (light damping: c_c <= 1 N s/m on k_c = 4.8e5 N/m is
+// 2 us, and the adaptive scheme ran out of its step budget), while its effect on the run is of
+// the order of c_c / k_c against the wave's period.
+inline constexpr double kInstantRelaxationS = 1e-4;
+
 struct ChainParams {
   double stiffness = 0.0;  // k_c [N/m], > 0
   double damping = 0.0;    // c_c [N s/m], >= 0
+  // Whether the free chain gives its stretch up at once (c_c / k_c < kInstantRelaxationS, c_c = 0
+  // included); else it relaxes through the damper, integrated.
+  [[nodiscard]] bool relaxes_at_once() const {
+    return !(damping >= kInstantRelaxationS * stiffness);
+  }
 };
 
 // The state: the components of sx (so that the window summary reads them as for the rigid chain),
