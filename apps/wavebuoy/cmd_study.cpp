@@ -81,18 +81,39 @@ void run_study_command(const StudyCommandOptions& o) {
   so.threads = o.threads;
   so.nlopt_evaluations = o.evaluations;
   so.joint = !o.no_joint;
+  namespace fs = std::filesystem;
+  static const char* names[] = {"power_vs_inertia", "power_vs_gear_ratio", "power_vs_threshold"};
+  auto plot_path = [&](std::size_t i, const char* ext) {
+    return (fs::path(o.out_dir) / (std::string(names[i]) + ext)).string();
+  };
+  // Every file the study writes in the folder, checked before it runs (in a folder still to be
+  // made, there is none yet).
+  if (fs::is_directory(o.out_dir)) {
+    for (const std::string& csv : paper_study_sweeps(so)) {
+      for (const char* suffix : {"", ".partial", ".json"}) {
+        check_output("--out-dir", csv + suffix, OutputKind::journaled);
+      }
+    }
+    for (const char* file : {"table.md", "study.json"}) {
+      check_output("--out-dir", (fs::path(o.out_dir) / file).string());
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      for (const char* ext : {".png", ".svg"}) {
+        if (o.format != "both" && o.format != std::string(ext + 1)) continue;
+        check_output("--out-dir", plot_path(i, ext), OutputKind::plot);
+      }
+    }
+  }
   auto bar = std::make_shared<StageProgress>();
   so.progress = [bar](const std::string& s, std::size_t d, std::size_t t) {
     return (*bar)(s, d, t);
   };
   const PaperStudy st = run_paper_study(base, so);
-  namespace fs = std::filesystem;
-  static const char* names[] = {"power_vs_inertia", "power_vs_gear_ratio", "power_vs_threshold"};
   std::vector<std::string> plots;
   for (std::size_t i = 0; i < st.curves.size(); ++i) {
     for (const char* ext : {".png", ".svg"}) {
       if (o.format != "both" && o.format != std::string(ext + 1)) continue;
-      const std::string path = (fs::path(o.out_dir) / (std::string(names[i]) + ext)).string();
+      const std::string path = plot_path(i, ext);
       plot_curve(st.curves[i], base, path);
       plots.push_back(path);
     }

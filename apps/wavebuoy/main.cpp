@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "commands.hpp"
 #include "mpi_transport.hpp"
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/model/simd.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace {
@@ -61,6 +63,9 @@ void finish_stdout() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A closed pipe on standard output is a write error (EPIPE), reported as exit 4 by
+  // finish_stdout, not a death by SIGPIPE (rc 141) that says nothing.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{
       "wavebuoy: wave power buoy with a mechanical power take-off (clutch, flywheel, "
       "generator): simulation and design"};
@@ -78,6 +83,9 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_hydro_command(app);
   try {
     try {
+      // The environment's choices first: a bad WAVEBUOY_SIMD is refused before any command
+      // runs (it failed inside the first batch, with a sweep's journal half-written).
+      (void)wavebuoy::simd_from_environment();
       app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
       app.exit(e);

@@ -5,8 +5,14 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <utility>
 
 #include "sea_simd.hpp"
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/model/simd.hpp"
 
 namespace wavebuoy::sea_kernel {
 
@@ -129,10 +135,19 @@ bool supported(Isa isa) {
 
 const Kernels& active() {
   if (const Kernels* k = override_kernels.load(std::memory_order_acquire)) return *k;
-  static const Kernels& best = supported(Isa::avx512) ? avx512_kernels
-                               : supported(Isa::avx2) ? avx2_kernels
-                                                      : baseline_kernels;
-  return best;
+  // WAVEBUOY_SIMD (simd.hpp) chooses for these kernels too; unset, the fastest this CPU runs.
+  static const Kernels& chosen =
+      [] {
+        const std::string env = simd_from_environment();
+        if (env == "baseline") return std::cref(baseline_kernels);
+        if (env == "avx2") return std::cref(avx2_kernels);
+        if (env == "avx512") return std::cref(avx512_kernels);
+        return std::cref(supported(Isa::avx512) ? avx512_kernels
+                         : supported(Isa::avx2) ? avx2_kernels
+                                                : baseline_kernels);
+      }()
+          .get();
+  return chosen;
 }
 
 void set_override(const Kernels* k) {
@@ -140,3 +155,25 @@ void set_override(const Kernels* k) {
 }
 
 }  // namespace wavebuoy::sea_kernel
+
+namespace wavebuoy {
+
+std::string simd_from_environment() {
+  const char* e = std::getenv("WAVEBUOY_SIMD");
+  if (e == nullptr || *e == '\0') return "";
+  const std::string s(e);
+  using sea_kernel::Isa;
+  for (const auto& [name, isa] :
+       {std::pair{"baseline", Isa::baseline}, {"avx2", Isa::avx2}, {"avx512", Isa::avx512}}) {
+    if (s != name) continue;
+    if (!sea_kernel::supported(isa)) {
+      throw ConfigError(SourceLocation{"WAVEBUOY_SIMD=" + s}, "",
+                        "this CPU does not run that variant");
+    }
+    return s;
+  }
+  throw ConfigError(SourceLocation{"WAVEBUOY_SIMD=" + s}, "",
+                    "unknown variant (expected baseline, avx2 or avx512, or unset)");
+}
+
+}  // namespace wavebuoy

@@ -118,8 +118,8 @@ bool supported(Variant v);
 // The fastest variant this CPU runs.
 Variant best_variant();
 // The variant the batch uses: the one forced by force_variant(), else the environment's
-// WAVEBUOY_SIMD (baseline, avx2 or avx512; std::runtime_error if unknown or not supported by this
-// CPU), else best_variant().
+// WAVEBUOY_SIMD (baseline, avx2 or avx512; ConfigError if unknown or not supported by this
+// CPU, model/simd.hpp), else best_variant().
 Variant active_variant();
 // Tests and benchmarks: force a variant (std::runtime_error if not supported), or std::nullopt to
 // go back to the default.

@@ -9,24 +9,29 @@
 #include <stdexcept>
 #include <string>
 
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/model/simd.hpp"
+
 namespace wavebuoy::batch_kernel {
 
 namespace {
 
 std::atomic<int> forced{-1};  // a Variant, or -1
 
+// WAVEBUOY_SIMD (simd.hpp: a ConfigError for an unknown variant, the same choice as the sea's
+// kernels).
 Variant from_environment() {
-  const char* e = std::getenv("WAVEBUOY_SIMD");
-  if (e == nullptr || *e == '\0') return best_variant();
-  const std::string s(e);
+  const std::string s = simd_from_environment();
+  if (s.empty()) return best_variant();
   for (Variant v : {Variant::baseline, Variant::avx2, Variant::avx512}) {
     if (s != name(v)) continue;
     if (!supported(v)) {
-      throw std::runtime_error("WAVEBUOY_SIMD=" + s + ": this CPU does not run that variant");
+      throw ConfigError(SourceLocation{"WAVEBUOY_SIMD=" + s}, "",
+                        "this CPU does not run that variant of the batch kernel");
     }
     return v;
   }
-  throw std::runtime_error("WAVEBUOY_SIMD=" + s + ": expected baseline, avx2 or avx512");
+  return best_variant();
 }
 
 }  // namespace

@@ -45,6 +45,14 @@ const std::vector<std::string>& paper_axes() {
   return axes;
 }
 
+std::vector<std::string> paper_study_sweeps(const PaperStudyOptions& o) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const auto& spec : curve_specs) files.push_back((fs::path(o.out_dir) / spec.file).string());
+  if (o.joint) files.push_back((fs::path(o.out_dir) / "joint_grid.csv").string());
+  return files;
+}
+
 PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
   namespace fs = std::filesystem;
   if (o.out_dir.empty()) throw ConfigError(SourceLocation{"study paper"}, "", "no output folder");
@@ -77,7 +85,7 @@ PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
     c.symbol = spec.symbol;
     c.unit = spec.unit;
     c.spec = paper_axes()[i];
-    c.csv = (fs::path(o.out_dir) / spec.file).string();
+    c.csv = paper_study_sweeps(o)[i];
     c.paper_optimum = spec.paper;
     Grid grid;
     grid.axes.push_back(parse_axis(c.spec));
@@ -103,7 +111,7 @@ PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& o) {
   if (o.joint) {
     Grid grid;
     for (const auto& a : paper_axes()) grid.axes.push_back(parse_axis(a));
-    st.joint_csv = (fs::path(o.out_dir) / "joint_grid.csv").string();
+    st.joint_csv = paper_study_sweeps(o).back();
     const SweepReport r = sweep("joint grid", grid, st.joint_csv);
     if (stopped) throw Interrupted("the paper study was interrupted");
     st.joint_cases = r.cases;

@@ -57,6 +57,9 @@ struct PaperStudyOptions {
 const std::vector<std::string>& paper_axes();
 
 PaperStudy run_paper_study(const Config& base, const PaperStudyOptions& options);
+// The sweep CSVs run_paper_study writes in options.out_dir (each with its journal "<csv>.partial"
+// and manifest "<csv>.json"), for checking them before the study runs.
+std::vector<std::string> paper_study_sweeps(const PaperStudyOptions& options);
 // The study's results; with `run_statistics`, also the thread count and wall times (the
 // program's --json on stdout has them; the study.json file holds results only, so that a study
 // resumed writes the same bytes).
