@@ -241,8 +241,10 @@ void add_calibrate_commands(CLI::App& app) {
                 "one, predict it) for the paper and circuit generators and both downstroke modes "
                 "(docs/model.md §15)");
   val->add_option("--starts", v->starts, "--splits: optimizer starts per fit (1-5)")
+      ->check(CLI::Range(1, 5))
       ->capture_default_str();
-  val->add_option("--max-evals", v->evaluations, "--splits: model evaluations per start")
+  val->add_option("--max-evals", v->evaluations,
+                  "--splits: model evaluations per start (at least 2 d + 2 for d parameters)")
       ->capture_default_str();
   val->callback([v] { run_validate(*v); });
 }

@@ -96,13 +96,15 @@ TensionRecord parse_tension_csv(std::string_view text, const std::string& origin
                                         "(missing '{}')",
                                         col_t == cells.size() ? "t" : "tension"));
       }
-      needed = std::max(col_t, col_T) + 1;
+      needed = cells.size();
       have_header = true;
       continue;
     }
-    if (cells.size() < needed) {
-      throw fail(line_no,
-                 fmt::format("expected at least {} columns, got {}", needed, cells.size()));
+    // Every row has the header's cells: a row with more is a shifted or merged row, not data.
+    if (cells.size() != needed) {
+      throw fail(
+          line_no, fmt::format("expected {} cells as in the header, got {}", needed, cells.size()),
+          cells.size() > needed ? static_cast<int>(cells[needed].data() - raw.data()) + 1 : 1);
     }
     const auto column_of = [&](std::size_t col) {
       return static_cast<int>(cells[col].data() - raw.data()) + 1;

@@ -330,11 +330,21 @@ ScatterTable scatter_table(const StdmetData& data, std::vector<double> hs, std::
     states.emplace_back(r.wvht, p * factor);
   }
   if (states.empty()) {
+    // The other period, when the record has it with WVHT: name the option that uses it.
+    const bool apd = opt.period == PeriodSource::apd;
+    std::size_t other = 0;
+    for (const auto& r : data.records) {
+      if (std::isfinite(r.wvht) && std::isfinite(apd ? r.dpd : r.apd)) ++other;
+    }
     throw ConfigError(
         SourceLocation{data.origin}, "",
-        fmt::format("no valid sea state: none of the {} data rows has both WVHT and "
-                    "{}",
-                    data.records.size(), opt.period == PeriodSource::apd ? "APD" : "DPD"));
+        fmt::format("no valid sea state: none of the {} data rows has both WVHT and {}{}",
+                    data.records.size(), apd ? "APD" : "DPD",
+                    other == 0 ? std::string()
+                               : fmt::format(" ({} have WVHT and {}: use that period, --period "
+                                             "{} or period='{}')",
+                                             other, apd ? "DPD" : "APD", apd ? "dpd" : "apd",
+                                             apd ? "dpd" : "apd")));
   }
   if (hs.empty() || te.empty()) {
     double hmax = 0.0, tmin = 1e300, tmax = 0.0;

@@ -223,6 +223,14 @@ ElevationRecord parse_elevation_record(const std::string& input, const std::stri
                         fmt::format("expected two numbers 't,eta' (got '{}')", std::string(line)));
     }
     header_allowed = false;
+    // An elevation beyond any sea's (a kilometre) is not a measurement: refused here, naming the
+    // file, rather than failing the run as a numerical error (1e308 overflowed the synthesis).
+    if (!(std::abs(eta) <= kMaxRecordElevationM)) {
+      throw ConfigError(SourceLocation{origin, line_no, static_cast<int>(sep) + 2},
+                        "wave.record_file",
+                        fmt::format("eta = {} m is beyond {} m: not a sea surface elevation", eta,
+                                    kMaxRecordElevationM));
+    }
     r.t.push_back(t);
     r.eta.push_back(eta);
     lines.push_back(line_no);

@@ -162,6 +162,12 @@ std::vector<Experiment> parse_experiments(std::string_view input, const std::str
       if (!(v > 0.0)) {
         throw ConfigError(where(name), name, fmt::format("{} must be > 0 (got {})", name, v));
       }
+      // A subnormal value is no measurement (a relative error against it is infinite), as the
+      // configuration's keys refuse it.
+      if (v < std::numeric_limits<double>::min()) {
+        throw ConfigError(where(name), name,
+                          fmt::format("{} = {} is too small to be a measured value", name, v));
+      }
       return v;
     };
     Experiment e;
@@ -178,6 +184,15 @@ std::vector<Experiment> parse_experiments(std::string_view input, const std::str
     if (!e.mean_power_w && !e.mean_rpm) {
       throw ConfigError(SourceLocation{origin, line_no, 1}, "",
                         fmt::format("experiment '{}' has no measured value", e.name));
+    }
+    // An experiment is named once: a second row of the same name (whatever its values) would be
+    // fitted twice, or pick one of two measurements.
+    for (const Experiment& first : out) {
+      if (first.name == e.name) {
+        throw ConfigError(
+            where("name"), "name",
+            fmt::format("experiment '{}' is given twice (first at line {})", e.name, first.line));
+      }
     }
     out.push_back(e);
   }
@@ -409,6 +424,19 @@ CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& e
                             const CalibrationBudget& budget) {
   const CalibrationProblem problem(base, experiments, parameters);
   const std::size_t d = parameters.size();
+  // A budget that cannot move from the start point would report the start as "fitted": BOBYQA's
+  // first model takes 2d + 1 evaluations, so a start needs at least 2d + 2.
+  if (budget.starts < 1 || budget.starts > 5) {
+    throw ConfigError(SourceLocation{"calibration budget"}, "starts",
+                      fmt::format("starts = {}: the fit takes 1 to 5 starts", budget.starts));
+  }
+  const int needed = 2 * static_cast<int>(d) + 2;
+  if (budget.evaluations_per_start < needed) {
+    throw ConfigError(SourceLocation{"calibration budget"}, "evaluations_per_start",
+                      fmt::format("{} evaluations per start cannot move from the start point: "
+                                  "fitting {} parameters takes at least {}",
+                                  budget.evaluations_per_start, d, needed));
+  }
   std::size_t evaluations = 0;
   auto objective = [&](const std::vector<double>& x) {
     ++evaluations;
@@ -438,7 +466,7 @@ CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& e
   }
   std::vector<double> best_x = starts[0];
   double best_f = std::numeric_limits<double>::infinity();
-  starts.resize(static_cast<std::size_t>(std::clamp(budget.starts, 1, 5)));
+  starts.resize(static_cast<std::size_t>(budget.starts));
   for (const auto& s : starts) {
     nlopt::opt opt(d == 1 ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(d));
     opt.set_lower_bounds(lo);
@@ -448,7 +476,7 @@ CalibrationResult calibrate(const Config& base, const std::vector<Experiment>& e
                           &ctx);
     opt.set_xtol_abs(1e-9);
     opt.set_ftol_abs(1e-16);
-    opt.set_maxeval(std::max(1, budget.evaluations_per_start));
+    opt.set_maxeval(budget.evaluations_per_start);
     opt.set_initial_step(0.1);
     std::vector<double> x = s;
     double f = 0.0;

@@ -179,6 +179,21 @@ TEST(Ndbc, BadTimesDuplicatesAndNegativeValuesAreLocatedErrors) {
     EXPECT_EQ(std::string(e.what()),
               "calm.txt: no valid sea state: none of the 2 data rows has both WVHT and APD");
   }
+  // Issue #23 §5: a record without APD but with DPD names the option that uses DPD.
+  const StdmetData dpd_only = parse_stdmet(
+      "#YY MM DD hh mm WVHT DPD APD\n2021 1 1 0 0 1.2 8.0 MM\n2021 1 1 1 0 1.3 9.0 MM\n",
+      "dpd.txt");
+  try {
+    (void)scatter_table(dpd_only, {}, {});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 have WVHT and DPD: use that period, --period dpd"),
+              std::string::npos)
+        << e.what();
+  }
+  ScatterOptions so;
+  so.period = PeriodSource::dpd;
+  EXPECT_NO_THROW((void)scatter_table(dpd_only, {}, {}, so));
 }
 
 }  // namespace

@@ -145,5 +145,33 @@ TEST(Readers, EveryReaderNamesTheColumnOfTheOffendingCell) {
       "f:2:10");
 }
 
+// Issue #23 §5: a tension row with more cells than the header was read; an experiment named
+// twice (with other values) was accepted; a subnormal measurement gave "+inf %".
+TEST(Readers, RowsMatchTheirHeaderNamesAreUniqueAndValuesNormal) {
+  const auto error = [](const std::function<void()>& f) -> std::string {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  std::string e = error([] { (void)parse_tension_csv("t,tension\n0,1\n0.5,2,9\n1,3\n", "f"); });
+  EXPECT_NE(e.find("f:3:7: expected 2 cells as in the header, got 3"), std::string::npos) << e;
+  const std::string head = "name,amplitude_m,frequency_hz,inertia_kgm2,mean_power_w,mean_rpm\n";
+  e = error([&] { (void)parse_experiments(head + "A,0.1,0.3,0.1,2,\nA,0.1,0.3,0.1,3,\n", "f"); });
+  EXPECT_NE(e.find("f:3:1: experiment 'A' is given twice (first at line 2)"), std::string::npos)
+      << e;
+  // A record value beyond any sea is bad input naming the file (it was a numerical failure).
+  std::string rec = "t,eta\n";
+  for (int i = 0; i < 10; ++i) rec += std::to_string(0.1 * i) + (i == 4 ? ",1e308\n" : ",0.5\n");
+  e = error([&] { (void)parse_elevation_record(rec, "f"); });
+  EXPECT_NE(e.find("f:6:"), std::string::npos) << e;
+  EXPECT_NE(e.find("not a sea surface elevation"), std::string::npos) << e;
+  e = error([&] { (void)parse_experiments(head + "A,0.1,0.3,0.1,,1e-310\n", "f"); });
+  EXPECT_NE(e.find("f:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("mean_rpm"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace wavebuoy

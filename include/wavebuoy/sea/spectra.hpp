@@ -75,6 +75,9 @@ inline double uniform01(std::mt19937_64& rng) {
 std::vector<WaveComponent> random_phase_components(const DiscreteSpectrum& spectrum,
                                                    std::uint64_t seed, double g, double depth);
 
+// The largest |eta| an elevation record may hold [m] (parse_elevation_record refuses more).
+inline constexpr double kMaxRecordElevationM = 1000.0;
+
 // A measured surface-elevation record on a uniform time grid.
 struct ElevationRecord {
   std::vector<double> t, eta;
