@@ -17,9 +17,11 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <future>
 #include <optional>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -33,6 +35,7 @@
 #include "wavebuoy/run/bench.hpp"
 #include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/study/calibrate.hpp"
+#include "wavebuoy/study/engine.hpp"
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
 #include "wavebuoy/study/site.hpp"
@@ -81,7 +84,20 @@ py::object to_python(const nlohmann::json& j) {
 nlohmann::json to_json(py::handle h) {
   if (h.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(h)) return h.cast<bool>();
-  if (py::isinstance<py::int_>(h)) return h.cast<std::int64_t>();
+  if (py::isinstance<py::int_>(h)) {
+    // An int beyond 64 bits (10**400) is a number like any other for the configuration, whose
+    // range checks then refuse it as a ConfigError (it was a pybind11 cast error): the nearest
+    // double, infinite beyond the doubles' range.
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(h.ptr(), &overflow);
+    if (overflow == 0) return static_cast<std::int64_t>(v);
+    const double d = PyLong_AsDouble(h.ptr());
+    if (d == -1.0 && PyErr_Occurred() != nullptr) {
+      PyErr_Clear();
+      return overflow > 0 ? HUGE_VAL : -HUGE_VAL;
+    }
+    return d;
+  }
   if (py::isinstance<py::float_>(h)) return h.cast<double>();
   if (py::isinstance<py::str>(h)) return h.cast<std::string>();
   if (py::isinstance<py::dict>(h)) {
@@ -391,19 +407,52 @@ py::object validate_py(const Config& base, const std::optional<std::string>& exp
 
 // ---- design optimization and power matrices ----
 
+// Runs f (which must not touch Python objects) on a worker thread with the GIL released, while
+// the calling thread checks for signals every 50 ms: Ctrl-C asks the library to stop
+// (engine.hpp's request_stop, polled between cases and NLopt evaluations), waits for the worker
+// and raises KeyboardInterrupt. The computation's own exceptions are rethrown as they are.
+template <class F>
+auto run_interruptible(F f) -> decltype(f()) {
+  using R = decltype(f());
+  std::packaged_task<R()> task(std::move(f));
+  std::future<R> result = task.get_future();
+  bool signalled = false;
+  {
+    py::gil_scoped_release release;
+    std::thread worker(std::move(task));
+    while (result.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (signalled) continue;
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        signalled = true;
+        request_stop();
+      }
+    }
+    worker.join();
+    if (signalled) clear_stop();
+  }
+  if (signalled) {
+    try {
+      (void)result.get();
+    } catch (...) {
+      // The computation's Interrupted (or what it was doing): the signal's exception wins.
+    }
+    throw py::error_already_set();
+  }
+  return result.get();
+}
+
 // As `wavebuoy optimize --json` (and --history FILE).
 py::object optimize_py(const Config& base, const std::vector<std::string>& params,
                        const std::string& objective, const std::vector<std::string>& constraints,
                        const OptimizeOptions& options, const std::optional<std::string>& history) {
   const SimulationProblem problem =
       make_design_problem(base, params, parse_objective(objective), constraints);
-  nlohmann::json j;
-  {
-    py::gil_scoped_release release;
+  const nlohmann::json j = run_interruptible([&] {
     const OptimizeResult r = optimize(problem, options);
     if (history) write_file_atomic(*history, history_to_csv(r, problem));
-    j = optimize_to_json(r, problem);
-  }
+    return optimize_to_json(r, problem);
+  });
   return to_python(j);
 }
 
@@ -427,14 +476,14 @@ py::object optimize_site_py(const Config& base, const std::vector<std::string>& 
   so.run = options;
   so.aep.seeds = aep_seeds;
   so.aep.duration = aep_duration;
-  nlohmann::json j;
-  {
-    py::gil_scoped_release release;
+  so.aep.duration_label = fmt::format("aep_duration={}", aep_duration);
+  so.aep.seeds_label = fmt::format("aep_seeds={}", aep_seeds);
+  const nlohmann::json j = run_interruptible([&] {
     const ScatterTable site = read_site(*ndbc, base, source);
     const SiteOptimizeResult r = optimize_site(base, site, ps, cs, so);
     if (history) write_file_atomic(*history, history_to_csv(r.result, r.problem));
-    j = site_optimize_json(r, *ndbc, source);
-  }
+    return site_optimize_json(r, *ndbc, source);
+  });
   return to_python(j);
 }
 
@@ -446,13 +495,11 @@ py::object pareto_py(const Config& base, const std::vector<std::string>& params,
   for (const auto& spec : objectives) options.objectives.push_back(parse_objective(spec));
   const SimulationProblem problem = make_design_problem(
       base, params, options.objectives.empty() ? Objective{} : options.objectives[0], constraints);
-  nlohmann::json j;
-  {
-    py::gil_scoped_release release;
+  const nlohmann::json j = run_interruptible([&] {
     const ParetoResult r = pareto_front(problem, options);
     if (out) write_file_atomic(*out, pareto_to_csv(r, problem));
-    j = pareto_to_json(r, problem);
-  }
+    return pareto_to_json(r, problem);
+  });
   return to_python(j);
 }
 
@@ -483,11 +530,11 @@ py::dict matrix_py(const Config& design, const std::string& hs, const std::strin
   }
   MatrixReport r;
   nlohmann::json j;
-  {
-    py::gil_scoped_release release;
-    r = run_power_matrix(design, mo);
-    j = power_matrix_json(r.matrix);
-  }
+  std::tie(r, j) = run_interruptible([&] {
+    MatrixReport m = run_power_matrix(design, mo);
+    nlohmann::json mj = power_matrix_json(m.matrix);
+    return std::make_pair(std::move(m), std::move(mj));
+  });
   const PowerMatrix& m = r.matrix;
   py::dict d;
   d["json"] = to_python(j);
@@ -675,6 +722,11 @@ void define_module(py::module_& m) {
         py::arg("resume") = false,
         "Power matrix over Hm0 x Te (run_power_matrix, GIL released): json (power_matrix_json), "
         "hs, te, power/spread/flux/capture as (hs, te) arrays, csv, runs, computed, wall_s.");
+  m.def(
+      "check_matrix_sea",
+      [](const Config& c, const std::string& where) { check_matrix_sea(c, SourceLocation{where}); },
+      py::arg("config"), py::arg("type_location"),
+      "ConfigError for a wave.type a power matrix would replace (matrix.hpp).");
   m.def("validate", &validate_py, py::arg("config"), py::arg("experiments") = py::none(),
         "Calibrate on the first experiment, predict the others (GIL released); the dict of "
         "`validate --json`.");

@@ -258,7 +258,8 @@ def sweep(vary, config=None, overrides=None, *, threads=0, out=None, resume=Fals
     elif isinstance(vary, dict):
         vary = [_axis_spec(k, v) for k, v in vary.items()]
     cfg = _build(config, overrides, kwargs)
-    raw = _core.sweep(cfg, list(vary), int(threads), None if out is None else os.fspath(out),
+    raw = _core.sweep(cfg, list(vary), _whole("threads", threads, 0, _U32),
+                      None if out is None else os.fspath(out),
                       bool(resume))
     return SweepResult(raw)
 
@@ -291,6 +292,27 @@ def validate(config=None, overrides=None, *, experiments=None, **kwargs):
     """
     cfg = _build(config, overrides, kwargs, _core.prototype_overrides())
     return _core.validate(cfg, None if experiments is None else os.fspath(experiments))
+
+
+def _whole(name, value, low, high):
+    """``value`` as an int in [low, high] for an option of the C++ core; a ConfigError naming the
+    option otherwise (an int like 10**400 was a pybind11 cast error)."""
+    try:
+        number = int(value)
+        whole = number == value
+    except (TypeError, ValueError, OverflowError):
+        whole = False
+    if not whole or not low <= number <= high:
+        error = ConfigError("{}={!r}: expected a whole number in [{}, {}]".format(
+            name, value, low, high))
+        error.key, error.location, error.message = name, "{}={!r}".format(name, value), str(error)
+        raise error
+    return number
+
+
+_U32 = 2**32 - 1
+_I32 = 2**31 - 1
+_U64 = 2**64 - 1
 
 
 def _list(value):
@@ -329,10 +351,10 @@ def optimize(params, config=None, overrides=None, *, objective="mean_power", con
     options.method = method
     options.global_method = global_method
     options.local_method = local_method
-    options.max_evaluations = int(max_evaluations)
+    options.max_evaluations = _whole("max_evaluations", max_evaluations, 0, _U64)
     options.global_share = float(global_share)
-    options.seed = int(seed)
-    options.threads = int(threads)
+    options.seed = _whole("seed", seed, 0, _U64)
+    options.threads = _whole("threads", threads, 0, _U32)
     history = None if history is None else os.fspath(history)
     site = {"ndbc": ndbc, "period": period, "aep_seeds": aep_seeds, "aep_duration": aep_duration}
     if objective == "aep":
@@ -340,7 +362,7 @@ def optimize(params, config=None, overrides=None, *, objective="mean_power", con
             cfg, _list(params), _list(constraints), options,
             None if ndbc is None else os.fspath(ndbc),
             "apd" if period is None else period,
-            1 if aep_seeds is None else int(aep_seeds),
+            1 if aep_seeds is None else _whole("aep_seeds", aep_seeds, -_I32, _I32),
             1200.0 if aep_duration is None else float(aep_duration), history)
     given = [name for name, value in site.items() if value is not None]
     if given:
@@ -358,10 +380,10 @@ def pareto(params, config=None, overrides=None, *, objectives=None, constraints=
     """
     cfg = _build(config, overrides, kwargs)
     options = _core.ParetoOptions()
-    options.population = int(population)
-    options.generations = int(generations)
-    options.seed = int(seed)
-    options.threads = int(threads)
+    options.population = _whole("population", population, 0, _U64)
+    options.generations = _whole("generations", generations, 0, _U64)
+    options.seed = _whole("seed", seed, 0, _U64)
+    options.threads = _whole("threads", threads, 0, _U32)
     return _core.pareto(cfg, _list(params), _list(objectives), _list(constraints), options,
                         None if out is None else os.fspath(out))
 
@@ -415,7 +437,10 @@ def matrix(config=None, overrides=None, *, hs="0.25:3.75:0.5", te="3.5:12.5:1", 
     ``config`` and the overrides. The runs go through the library's sweep (all cores;
     ``runs_out`` keeps the per-run CSV, resumable with ``resume=True``). GIL released.
     """
-    cfg = _build(config, overrides, kwargs, _MATRIX_BASE)
+    builder = _builder(config, overrides, kwargs, _MATRIX_BASE)
+    cfg = builder.build()
+    # A wave.type the matrix would replace (a given regular wave, a spectrum, a record) is refused.
+    _core.check_matrix_sea(cfg, builder.location_of("wave.type"))
     if duration is None:
         duration = cfg.to_dict()["sim"]["duration"]
 
@@ -423,7 +448,8 @@ def matrix(config=None, overrides=None, *, hs="0.25:3.75:0.5", te="3.5:12.5:1", 
         """A bin list as --hs/--te text."""
         return values if isinstance(values, str) else ",".join(repr(float(v)) for v in values)
 
-    raw = _core.matrix(cfg, spec(hs), spec(te), int(seeds), float(duration), int(threads),
+    raw = _core.matrix(cfg, spec(hs), spec(te), _whole("seeds", seeds, -_I32, _I32),
+                       float(duration), _whole("threads", threads, 0, _U32),
                        None if runs_out is None else os.fspath(runs_out), bool(resume))
     return PowerMatrix(raw)
 

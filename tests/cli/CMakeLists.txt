@@ -20,3 +20,6 @@ endif()
 
 # wavebuoy hydro: BEM databases and the radiation fit.
 wavebuoy_cli_test(test_cli_hydro nlohmann_json::nlohmann_json)
+
+# Issue #23: the optimizer's crashes and hangs, bounded time, locks across commands, SIGPIPE.
+wavebuoy_cli_test(test_cli_round2)
