@@ -115,6 +115,7 @@ std::vector<Experiment> parse_experiments(std::string_view input, const std::str
   std::vector<Experiment> out;
   std::map<std::string, std::size_t> column;
   bool have_header = false;
+  std::map<std::string, int> first_line;  // each experiment name, at its line
   int line_no = 0;
   std::size_t pos = 0;
   while (pos <= csv.size()) {
@@ -187,12 +188,10 @@ std::vector<Experiment> parse_experiments(std::string_view input, const std::str
     }
     // An experiment is named once: a second row of the same name (whatever its values) would be
     // fitted twice, or pick one of two measurements.
-    for (const Experiment& first : out) {
-      if (first.name == e.name) {
-        throw ConfigError(
-            where("name"), "name",
-            fmt::format("experiment '{}' is given twice (first at line {})", e.name, first.line));
-      }
+    if (const auto [it, fresh] = first_line.emplace(e.name, line_no); !fresh) {
+      throw ConfigError(
+          where("name"), "name",
+          fmt::format("experiment '{}' is given twice (first at line {})", e.name, it->second));
     }
     out.push_back(e);
   }

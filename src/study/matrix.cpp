@@ -112,19 +112,6 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
     throw ConfigError(SourceLocation{"matrix"}, "", "the matrix needs Hm0 and Te bins");
   }
   if (o.seeds < 1) throw ConfigError(SourceLocation{"matrix"}, "", "the seeds must be >= 1");
-  // A bin given twice would be written twice, and a matrix file has one row per bin (its reader
-  // refuses the duplicate): refused here, so that every matrix written can be read back.
-  for (const auto& [name, axis] : {std::pair{"wave.hs", &o.hs}, std::pair{"wave.te", &o.te}}) {
-    for (std::size_t i = 0; i < axis->size(); ++i) {
-      for (std::size_t j = 0; j < i; ++j) {
-        if ((*axis)[i] == (*axis)[j]) {
-          throw ConfigError(SourceLocation{"matrix"}, name,
-                            fmt::format("the {} bin centre {} is given twice", name, (*axis)[i]));
-        }
-      }
-    }
-  }
-  check_matrix_sea(design, {});
   const double runs = static_cast<double>(o.hs.size()) * static_cast<double>(o.te.size()) *
                       static_cast<double>(o.seeds);
   if (runs > kMaxGridCases) {
@@ -133,6 +120,18 @@ MatrixReport run_power_matrix(const Config& design, const MatrixOptions& o) {
                                   "{:.0e} runs of one study",
                                   o.hs.size(), o.te.size(), o.seeds, runs, kMaxGridCases));
   }
+  // A bin given twice would be written twice, and a matrix file has one row per bin (its reader
+  // refuses the duplicate): refused here, so that every matrix written can be read back.
+  for (const auto& [name, axis] : {std::pair{"wave.hs", &o.hs}, std::pair{"wave.te", &o.te}}) {
+    std::vector<double> sorted = *axis;
+    std::sort(sorted.begin(), sorted.end());
+    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+    if (twice != sorted.end()) {
+      throw ConfigError(SourceLocation{"matrix"}, name,
+                        fmt::format("the {} bin centre {} is given twice", name, *twice));
+    }
+  }
+  check_matrix_sea(design, {});
   const Config base =
       sea_state_config(design, o.hs.front(), o.te.front(), design.wave.seed, o.duration);
   Grid grid;

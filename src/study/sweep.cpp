@@ -96,12 +96,12 @@ std::size_t Grid::size() const {
   // Bounded memory: the cases' table (and an optimizer's history) is sized by this product,
   // checked in floating point so that it cannot wrap around.
   double cases = axes.empty() ? 0.0 : 1.0;
-  std::string shape;
-  for (const auto& a : axes) {
-    cases *= static_cast<double>(a.values.size());
-    shape += fmt::format("{}{}", shape.empty() ? "" : " x ", a.values.size());
-  }
+  for (const auto& a : axes) cases *= static_cast<double>(a.values.size());
   if (cases > kMaxGridCases) {
+    std::string shape;
+    for (const auto& a : axes) {
+      shape += fmt::format("{}{}", shape.empty() ? "" : " x ", a.values.size());
+    }
     throw ConfigError(SourceLocation{axes.front().spec}, axes.front().key,
                       fmt::format("{:.4g} cases ({}) exceed the limit of {:.0e} cases of one study",
                                   cases, shape, kMaxGridCases));
