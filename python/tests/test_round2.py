@@ -53,7 +53,8 @@ def test_invalid_designs_are_counted_not_fatal():
     assert "case buoy.mass=" in r["first_invalid_design"]
 
 
-LONG = dict(sim__scheme="rk4", sim__duration=600)
+LONG = dict(sim__scheme="rk4", sim__duration=1200)
+THREE = ["pto.inertia=0.05:0.5", "pto.gear_ratio=0.5:5", "control.threshold_rpm=0:200"]
 
 
 @pytest.mark.parametrize("name", ["matrix", "pareto", "grid", "nlopt", "aep"])
@@ -62,20 +63,21 @@ def test_ctrl_c_stops_every_long_call_within_a_second(name, source_dir, tmp_path
     calls = {
         "matrix": lambda: wavebuoy.matrix(hs="0.5:3.5:0.5", te="4:12:1", seeds=2, threads=1,
                                           **LONG),
-        "pareto": lambda: wavebuoy.pareto("pto.inertia=0.05:0.5", population=64, generations=50,
-                                          threads=1, **LONG),
-        "grid": lambda: wavebuoy.optimize("pto.inertia=0.05:0.5:0.001", method="grid", threads=1,
+        # (each runs 15-20 s uninterrupted on the 2-core VM)
+        "pareto": lambda: wavebuoy.pareto(THREE, population=128, generations=100, threads=1,
                                           **LONG),
-        "nlopt": lambda: wavebuoy.optimize("pto.inertia=0.05:0.5", max_evaluations=500, **LONG),
+        "grid": lambda: wavebuoy.optimize(["pto.inertia=0.05:0.5:0.001", "pto.gear_ratio=1:3:0.01"],
+                                          method="grid", threads=1, **LONG),
+        "nlopt": lambda: wavebuoy.optimize(THREE, max_evaluations=3000, **LONG),
         "aep": lambda: wavebuoy.optimize("pto.inertia=0.05:0.5", objective="aep", ndbc=site,
                                          aep_duration=600, max_evaluations=100, threads=1,
                                          sim__scheme="rk4"),
     }
     assert interrupted_within(calls[name]) < 1.5
-    # The next call runs (the stop was cleared).
-    r = wavebuoy.optimize("pto.inertia=0.05:0.5", max_evaluations=4, sim__scheme="rk4",
+    # The next call runs to its end (the stop was cleared).
+    r = wavebuoy.optimize("pto.inertia=0.05:0.5:0.05", method="grid", sim__scheme="rk4",
                           sim__duration=5)
-    assert r["evaluations"] == 4
+    assert r["evaluations"] == 10
 
 
 def test_aep_takes_constraints_on_summary_outputs(source_dir):
