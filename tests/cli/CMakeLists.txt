@@ -23,3 +23,6 @@ wavebuoy_cli_test(test_cli_hydro nlohmann_json::nlohmann_json)
 
 # wavebuoy report and the commands' --report.
 wavebuoy_cli_test(test_cli_report)
+
+# Issue #23: the optimizer's crashes and hangs, bounded time, locks across commands, SIGPIPE.
+wavebuoy_cli_test(test_cli_round2)
