@@ -17,7 +17,8 @@ The screenshots are kept in --shots (default: a temporary folder) to be looked a
   python3 tests/browser/check_reports.py --wavebuoy build/apps/wavebuoy/wavebuoy [--shots DIR]
 
 Exit 0 when every report passes, 1 otherwise (each failure printed), 77 when Chromium,
-ChromeDriver or Selenium is missing (ctest's SKIP_RETURN_CODE; CI installs them).
+ChromeDriver or Selenium is missing (ctest's SKIP_RETURN_CODE), except under CI=true, where a
+missing browser is a failure (CI installs them: scripts/deps.sh).
 """
 import argparse
 import json
@@ -189,6 +190,7 @@ def main():
     parser.add_argument("--shots", default="")
     args = parser.parse_args()
 
+    missing = 1 if os.environ.get("CI") == "true" else SKIP
     browser = find_browser()
     driver_path = shutil.which("chromedriver")
     try:
@@ -196,10 +198,10 @@ def main():
         import PIL  # noqa: F401
     except ImportError as e:
         print("SKIP: %s (apt-get install python3-selenium python3-pil)" % e)
-        return SKIP
+        return missing
     if not browser or not driver_path:
         print("SKIP: no chromium/chromedriver (apt-get install chromium chromium-driver)")
-        return SKIP
+        return missing
 
     work = tempfile.mkdtemp(prefix="wavebuoy-report-")
     shots = args.shots or os.path.join(work, "screenshots")
