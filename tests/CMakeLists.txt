@@ -44,7 +44,7 @@ target_include_directories(test_cummins PRIVATE ${PROJECT_SOURCE_DIR}/src/run)
 wavebuoy_test(test_bem unit unit/test_bem.cpp)
 # The test writes small bad .h5 files with the HDF5 C API.
 target_include_directories(test_bem SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(test_bem PRIVATE ${HDF5_C_LIBRARIES})
+target_link_libraries(test_bem PRIVATE ${HDF5_C_LIBRARIES} netCDF::netcdf)
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)

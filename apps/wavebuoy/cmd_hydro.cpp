@@ -61,6 +61,7 @@ std::string text_summary(const HeaveDatabase& db, const RadiationFit& fit,
                    db.excitation.empty() ? "no" : "yes", db.froude_krylov.empty() ? "no" : "yes",
                    db.diffraction.empty() ? "no" : "yes");
   if (!db.note.empty()) s += fmt::format("  note: {}\n", db.note);
+  for (const std::string& w : db.warnings) s += fmt::format("  warning: {}\n", w);
   s += fmt::format("\n  radiation fit: {}\n", fit.method);
   s += fmt::format("  criteria: max|K_fit - K| / max|K| <= {:g} and R^2 >= {:g}\n",
                    fo.max_kernel_error, fo.min_r2);
@@ -71,9 +72,9 @@ std::string text_summary(const HeaveDatabase& db, const RadiationFit& fit,
         c.order == fit.order ? (fit.met ? "  <- chosen" : "  <- best (criteria not met)") : "");
   s += fmt::format(
       "  chosen order {}{}: R^2 {:.6f}, max|dK|/max|K| {:.3e}; max|B_fit - B|/max B {:.3e}, "
-      "max|A_fit - A|/A_inf {:.3e}\n",
+      "max|A_fit - A|/A_inf {:.3e}; min B_fit / max B {:.3e}\n",
       fit.order, fit.met ? "" : " (CRITERIA NOT MET)", fit.r2, fit.max_kernel_relative,
-      fit.damping_error, fit.added_mass_error);
+      fit.damping_error, fit.added_mass_error, fit.min_damping_relative);
   s += "  modes:      sigma [1/s]    omega [rad/s]       c1              c2\n";
   for (const RadiationMode& m : fit.model.modes)
     s +=
@@ -104,6 +105,7 @@ nlohmann::json json_summary(const HeaveDatabase& db, const RadiationFit& fit,
                      {"froude_krylov", !db.froude_krylov.empty()},
                      {"scattering", !db.diffraction.empty()}};
   j["note"] = db.note;
+  j["warnings"] = db.warnings;
   nlohmann::json f;
   f["method"] = fit.method;
   f["criteria"] = {{"max_kernel_error", fo.max_kernel_error},
@@ -116,6 +118,7 @@ nlohmann::json json_summary(const HeaveDatabase& db, const RadiationFit& fit,
   f["max_kernel_relative"] = fit.max_kernel_relative;
   f["damping_error"] = fit.damping_error;
   f["added_mass_error"] = fit.added_mass_error;
+  f["min_damping_relative"] = fit.min_damping_relative;
   f["added_mass_inf"] = fit.model.added_mass_inf;
   nlohmann::json cands = nlohmann::json::array();
   for (const RadiationFitCandidate& c : fit.candidates)

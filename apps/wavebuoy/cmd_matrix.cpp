@@ -18,6 +18,7 @@
 #include "plot.hpp"
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/sweep.hpp"
@@ -150,6 +151,7 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
   j["runs"] = r.runs;  // run statistics (computed now, wall time, threads) are printed, not kept
   j["config"] = config_to_json(
       sea_state_config(design, m.hs.front(), m.te.front(), design.wave.seed, o.duration));
+  if (design.hydro.radiation != Radiation::none) j["radiation_fit"] = radiation_fit_json(design);
   write_file_atomic(json_path(o.out), j.dump(2) + "\n");
   if (o.json) {
     std::cout << j.dump(2) << '\n';

@@ -14,6 +14,12 @@ namespace wavebuoy::bem_detail {
 // The readers' common last step: sort by omega, drop omega <= 0 or non-finite entries, and
 // compute K(t) (from B) and A_inf (BEMIO's way) where the source has none.
 void finish(HeaveDatabase& db);
+// docs/model.md §14.2, "Checks on reading": the checks of check_database on a finished database;
+// the accepted oddities go to *warnings (when not null).
+void check_arrays(const HeaveDatabase& db, std::vector<std::string>* warnings);
+// Refuses a frequency grid whose K(t) from B (default_irf_grid) would exceed
+// BemLimits::max_kernel_work.
+void check_kernel_work(const HeaveDatabase& db);
 // K(t) = 2/pi int B cos(omega t) d omega over [omega.front(), omega.back()], B linear between
 // the samples, integrated exactly (the limit of BEMIO's trapezoid on a fine omega grid).
 std::vector<double> kernel_from_damping(const std::vector<double>& omega,

@@ -3,6 +3,7 @@
 // rescaling.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <numeric>
@@ -73,15 +74,166 @@ std::vector<double> default_irf_grid(const std::vector<double>& omega,
   return t;
 }
 
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+bool finite_c(const std::complex<double>& x) {
+  return std::isfinite(x.real()) && std::isfinite(x.imag());
+}
+
+}  // namespace
+
+// docs/model.md §14.2, "Checks on reading". `warnings` (if not null) receives the oddities that
+// are accepted.
+void check_arrays(const HeaveDatabase& db, std::vector<std::string>* warnings) {
+  const std::string& f = db.source;
+  if (!(std::isfinite(db.rho) && db.rho > 0.0) || !(std::isfinite(db.g) && db.g > 0.0))
+    fail(f, "rho = " + num(db.rho) + " kg/m^3, g = " + num(db.g) +
+                " m/s^2: both must be positive (a truncated or damaged file?)");
+  const std::size_t n = db.omega.size();
+  if (db.added_mass.size() != n || db.damping.size() != n)
+    fail(f, "omega, A(omega) and B(omega) have different lengths (" + std::to_string(n) + ", " +
+                std::to_string(db.added_mass.size()) + ", " + std::to_string(db.damping.size()) +
+                ")");
+  if (n < BemLimits::min_frequencies)
+    fail(f, std::to_string(n) + " frequencies: at least " +
+                std::to_string(BemLimits::min_frequencies) +
+                " are needed to resolve B(omega) and K(t) (a truncated file?)");
+  if (n > BemLimits::max_frequencies)
+    fail(f, std::to_string(n) + " frequencies: more than the " +
+                std::to_string(BemLimits::max_frequencies) + " accepted");
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = db.omega[i];
+    if (!(std::isfinite(w) && w > 0.0))
+      fail(f,
+           "omega[" + std::to_string(i) + "] = " + num(w) + " rad/s: must be finite and positive");
+    if (w > BemLimits::max_omega)
+      fail(f, "omega = " + num(w) + " rad/s (period " + num(2.0 * std::numbers::pi / w) +
+                  " s) is above " + num(BemLimits::max_omega) + " rad/s: not a wave frequency");
+    if (i > 0 && !(w > db.omega[i - 1]))
+      fail(f, "omega is not increasing: " + num(db.omega[i - 1]) + " then " + num(w) + " rad/s");
+    if (!std::isfinite(db.added_mass[i]) || !std::isfinite(db.damping[i]))
+      fail(f, "A = " + num(db.added_mass[i]) + " kg, B = " + num(db.damping[i]) +
+                  " kg/s at omega = " + num(w) + " rad/s: must be finite");
+  }
+  // B: dissipative (B >= 0), up to the irregular-frequency wiggles of a panel method.
+  double bmax = 0.0, bmin = 0.0, w_bmin = 0.0, amax = 0.0;
+  std::size_t negatives = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    bmax = std::max(bmax, db.damping[i]);
+    amax = std::max(amax, std::abs(db.added_mass[i]));
+    if (db.damping[i] < 0.0) ++negatives;
+    if (db.damping[i] < bmin) {
+      bmin = db.damping[i];
+      w_bmin = db.omega[i];
+    }
+  }
+  if (!(bmax > 0.0)) fail(f, "B(omega) is nowhere positive: no radiation damping");
+  if (bmin < -BemLimits::negative_damping * bmax)
+    fail(f, "B(omega) = " + num(bmin) + " kg/s at omega = " + num(w_bmin) + " rad/s is " +
+                num(-100.0 * bmin / bmax) + " % of max B = " + num(bmax) +
+                " kg/s below zero (accepted: " + num(100.0 * BemLimits::negative_damping) +
+                " %): a negative radiation damping feeds energy into the body");
+  if (negatives > 0 && warnings)
+    warnings->push_back("B(omega) < 0 at " + std::to_string(negatives) + " frequencies (min " +
+                        num(bmin) + " kg/s = " + num(100.0 * bmin / bmax) +
+                        " % of max B, at omega = " + num(w_bmin) +
+                        " rad/s): irregular frequencies of the BEM run?");
+  if (db.damping.back() > BemLimits::damping_at_omega_max * bmax)
+    fail(f, "B(omega_max = " + num(db.omega.back()) + " rad/s) = " + num(db.damping.back()) +
+                " kg/s is still " + num(100.0 * db.damping.back() / bmax) +
+                " % of max B: the frequency range stops before B has decayed past its peak "
+                "(more than " +
+                num(100.0 * BemLimits::damping_at_omega_max) + " % is refused; a truncated file?)");
+  // K(t).
+  if (db.irf_t.size() != db.irf_k.size())
+    fail(f, "K(t): " + std::to_string(db.irf_t.size()) + " times but " +
+                std::to_string(db.irf_k.size()) + " values");
+  if (db.irf_t.size() > BemLimits::max_values / 8)
+    fail(f, "K(t): " + std::to_string(db.irf_t.size()) + " samples, more than the " +
+                std::to_string(BemLimits::max_values / 8) + " accepted");
+  for (std::size_t i = 0; i < db.irf_t.size(); ++i) {
+    if (!std::isfinite(db.irf_t[i]) || !std::isfinite(db.irf_k[i]))
+      fail(f, "K(t = " + num(db.irf_t[i]) + " s) = " + num(db.irf_k[i]) +
+                  " N/m: times and values must be finite");
+    if (i == 0 && db.irf_t[0] < 0.0) fail(f, "K(t): t starts below 0 (" + num(db.irf_t[0]) + " s)");
+    if (i > 0 && !(db.irf_t[i] > db.irf_t[i - 1]))
+      fail(f, "K(t): t is not increasing (" + num(db.irf_t[i - 1]) + " then " + num(db.irf_t[i]) +
+                  " s)");
+  }
+  if (!db.irf_k.empty() && !(db.irf_k.front() > 0.0))
+    fail(f, "K(0) = " + num(db.irf_k.front()) +
+                " N/m: must be positive (K(0) = 2/pi int B d omega of a dissipative body)");
+  // A_inf: the kinetic energy of the fluid, positive; of the order of A(omega).
+  {
+    const double ai = db.added_mass_inf;
+    if (!(std::isfinite(ai) && ai > 0.0))
+      fail(f, "A_inf = " + num(ai) + " kg: must be finite and positive");
+    if (ai > BemLimits::added_mass_inf_factor * amax)
+      fail(f, "A_inf = " + num(ai) + " kg is more than " + num(BemLimits::added_mass_inf_factor) +
+                  " times max |A(omega)| = " + num(amax) + " kg");
+  }
+  if (!std::isnan(db.stiffness) && !(std::isfinite(db.stiffness) && db.stiffness > 0.0))
+    fail(f, "C33 = " + num(db.stiffness) +
+                " N/m: the heave stiffness rho g A_wp of a floating body must be positive");
+  if (!std::isnan(db.volume) && !(std::isfinite(db.volume) && db.volume > 0.0))
+    fail(f, "displaced volume = " + num(db.volume) + " m^3: must be positive");
+  for (const auto* x : {&db.excitation, &db.froude_krylov, &db.diffraction}) {
+    const char* name = x == &db.excitation      ? "excitation"
+                       : x == &db.froude_krylov ? "Froude-Krylov excitation"
+                                                : "scattering excitation";
+    for (const auto& row : *x) {
+      if (row.size() != n) fail(f, std::string(name) + ": not one value per frequency");
+      for (std::size_t i = 0; i < n; ++i)
+        if (!finite_c(row[i]))
+          fail(f, std::string(name) + " at omega = " + num(db.omega[i]) + " rad/s is not finite");
+    }
+  }
+  if (!db.excitation.empty() && db.headings.size() != db.excitation.size())
+    fail(f, "excitation: " + std::to_string(db.excitation.size()) + " headings but " +
+                std::to_string(db.headings.size()) + " heading values");
+  for (double h : db.headings)
+    if (!std::isfinite(h)) fail(f, "a wave heading is not finite");
+}
+
+void check_kernel_work(const HeaveDatabase& db) {
+  const std::size_t m = db.omega.size();
+  if (m < 2) return;
+  double dw_max = 0.0;
+  for (std::size_t i = 0; i + 1 < m; ++i) dw_max = std::max(dw_max, db.omega[i + 1] - db.omega[i]);
+  const double dt = std::numbers::pi / (8.0 * db.omega.back());
+  const double t_alias = std::min(100.0, std::numbers::pi / dw_max);
+  const double work = (t_alias / dt + 1.0) * static_cast<double>(m);
+  if (!(work <= BemLimits::max_kernel_work))
+    fail(db.source, "K(t) from B(omega) on this frequency grid (" + std::to_string(m) +
+                        " frequencies up to " + num(db.omega.back()) + " rad/s) needs " +
+                        num(work) + " operations, above the budget of " +
+                        num(BemLimits::max_kernel_work));
+}
+
 void finish(HeaveDatabase& db) {
   const std::size_t n = db.omega.size();
+  if (!(std::isfinite(db.rho) && db.rho > 0.0) || !(std::isfinite(db.g) && db.g > 0.0))
+    fail(db.source, "rho = " + num(db.rho) + " kg/m^3, g = " + num(db.g) +
+                        " m/s^2: both must be positive (a truncated or damaged file?)");
   std::vector<std::size_t> idx;
-  // Entries without finite A and B are dropped (Capytaine writes NaN where a frequency failed).
+  // omega = 0 and omega = inf are the limits (A(0), A_inf), not kept in the arrays; a NaN or
+  // negative frequency is an error. A frequency where both A and B are NaN is one where the BEM
+  // solve failed (Capytaine writes NaN there): dropped, with a note. Any other non-finite value
+  // is refused by check_arrays.
   std::size_t dropped = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!(std::isfinite(db.omega[i]) && db.omega[i] > 0.0)) continue;
-    if (i < db.added_mass.size() && i < db.damping.size() &&
-        !(std::isfinite(db.added_mass[i]) && std::isfinite(db.damping[i]))) {
+    const double w = db.omega[i];
+    if (std::isnan(w) || w < 0.0)
+      fail(db.source, "frequency " + num(w) + " rad/s: must be a positive number");
+    if (w == 0.0 || std::isinf(w)) continue;
+    if (i < db.added_mass.size() && i < db.damping.size() && std::isnan(db.added_mass[i]) &&
+        std::isnan(db.damping[i])) {
       ++dropped;
       continue;
     }
@@ -89,9 +241,12 @@ void finish(HeaveDatabase& db) {
   }
   if (dropped > 0)
     db.note += (db.note.empty() ? "" : "; ") + std::to_string(dropped) +
-               " frequencies without finite A, B dropped";
+               " frequencies without A, B (NaN: failed BEM solves) dropped";
   std::stable_sort(idx.begin(), idx.end(),
                    [&](std::size_t a, std::size_t b) { return db.omega[a] < db.omega[b]; });
+  for (std::size_t i = 0; i + 1 < idx.size(); ++i)
+    if (db.omega[idx[i + 1]] == db.omega[idx[i]])
+      fail(db.source, "frequency " + num(db.omega[idx[i]]) + " rad/s appears twice");
   auto pick = [&](std::vector<double>& v) {
     if (v.size() != n) return;
     std::vector<double> out;
@@ -114,22 +269,38 @@ void finish(HeaveDatabase& db) {
   pick_c(db.froude_krylov);
   pick_c(db.diffraction);
   pick(db.omega);
-  if (db.omega.size() < 2) fail(db.source, "fewer than 2 finite positive frequencies");
-  for (std::size_t i = 0; i + 1 < db.omega.size(); ++i)
-    if (db.omega[i + 1] == db.omega[i])
-      fail(db.source, "frequency " + std::to_string(db.omega[i]) + " rad/s appears twice");
+  // The checks that K(t) and A_inf need before they are computed.
+  const std::size_t m = db.omega.size();
+  if (m < BemLimits::min_frequencies || m > BemLimits::max_frequencies ||
+      db.added_mass.size() != m || db.damping.size() != m || db.omega.back() > BemLimits::max_omega)
+    check_arrays(db, nullptr);  // throws the message
+  for (std::size_t i = 0; i < m; ++i)
+    if (!std::isfinite(db.added_mass[i]) || !std::isfinite(db.damping[i]))
+      check_arrays(db, nullptr);
   if (db.irf_k.empty()) {
+    check_kernel_work(db);
     db.irf_t = default_irf_grid(db.omega, db.damping);
     db.irf_k = kernel_from_damping(db.omega, db.damping, db.irf_t);
     db.irf_computed = true;
   }
   if (!std::isfinite(db.added_mass_inf)) {
+    if (!std::isnan(db.added_mass_inf))
+      fail(db.source, "A_inf = " + num(db.added_mass_inf) + " kg: must be finite and positive");
     db.added_mass_inf = infinite_frequency_added_mass(db);
     db.added_mass_inf_computed = true;
   }
+  check_arrays(db, &db.warnings);
 }
 
 }  // namespace bem_detail
+
+void check_database(HeaveDatabase& db) {
+  std::vector<std::string> w;
+  bem_detail::check_arrays(db, &w);
+  for (auto& x : w)
+    if (std::find(db.warnings.begin(), db.warnings.end(), x) == db.warnings.end())
+      db.warnings.push_back(std::move(x));
+}
 
 HeaveDatabase read_bem_file(const std::string& path) {
   namespace fs = std::filesystem;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 
 #include "bem_detail.hpp"
@@ -93,9 +94,42 @@ void frequency_errors(const HeaveDatabase& db, const RadiationModel& model, doub
   added_mass_error = std::abs(db.added_mass_inf) > 0.0 ? ea / std::abs(db.added_mass_inf) : ea;
 }
 
+namespace {
+
+// min over omega of B_fit(omega) / max B on [0, 4 omega_max] (2001 points) and the database's
+// grid: B_fit < 0 somewhere means the realisation feeds energy into the body.
+double min_damping_relative(const HeaveDatabase& db, const RadiationModel& model) {
+  double bmax = 0.0;
+  for (double b : db.damping) bmax = std::max(bmax, b);
+  double lo = std::numeric_limits<double>::infinity();
+  const double top = 4.0 * db.omega.back();
+  for (int i = 0; i <= 2000; ++i) lo = std::min(lo, model.damping(top * i / 2000.0));
+  for (double w : db.omega) lo = std::min(lo, model.damping(w));
+  return bmax > 0.0 ? lo / bmax : lo;
+}
+
+bool finite_model(const RadiationModel& m) {
+  for (const RadiationMode& x : m.modes)
+    if (!std::isfinite(x.sigma) || !std::isfinite(x.omega) || !std::isfinite(x.c1) ||
+        !std::isfinite(x.c2))
+      return false;
+  return std::isfinite(m.added_mass_inf);
+}
+
+}  // namespace
+
 RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& options) {
+  // docs/model.md §14.5: the input is checked as a database is on reading (a hand-built one
+  // too); then K(t) from B is bounded in work.
+  bem_detail::check_arrays(db, nullptr);
+  if (db.irf_k.empty()) bem_detail::check_kernel_work(db);
+  if (!(options.max_kernel_error >= 0.0) || !(options.min_r2 <= 1.0) || options.max_order == 0)
+    bem_detail::fail(db.source, "radiation fit: criteria out of range");
   std::vector<double> t, k;
   uniform_kernel(db, t, k);
+  for (double v : k)
+    if (!std::isfinite(v))
+      bem_detail::fail(db.source, "radiation impulse response K(t): not finite");
   const std::size_t n = t.size();
   const double dt = t[1] - t[0];
   // Decimate to at most 400 samples for the Hankel matrix (its SVD is O(n^3)); the residues use
@@ -162,9 +196,15 @@ RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& o
     f.r2 = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : 1.0;
     f.max_kernel_error = emax;
     f.max_kernel_relative = kmax > 0.0 ? emax / kmax : emax;
-    f.met = f.max_kernel_relative <= options.max_kernel_error && f.r2 >= options.min_r2;
+    // A realisation that is not finite or not dissipative is never chosen.
+    if (!finite_model(f.model) || !std::isfinite(f.r2) || !std::isfinite(emax)) continue;
+    f.min_damping_relative = min_damping_relative(db, f.model);
+    const bool passive = f.min_damping_relative >= -BemLimits::negative_damping;
+    f.met = passive && f.max_kernel_relative <= options.max_kernel_error && f.r2 >= options.min_r2;
     RadiationFitCandidate c{f.order, f.r2, f.max_kernel_relative, f.met};
+    c.min_damping_relative = f.min_damping_relative;
     best.candidates.push_back(c);
+    if (!passive) continue;
     if (f.met && !have_met) {
       chosen = f;
       have_met = true;
@@ -176,13 +216,21 @@ RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& o
       have_best = true;
     }
   }
-  if (!have_best) bem_detail::fail(db.source, "radiation fit: no stable realisation found");
+  if (!have_best)
+    bem_detail::fail(db.source,
+                     "radiation fit: no finite, stable and dissipative realisation of K(t) up to "
+                     "order " +
+                         std::to_string(max_r) + " (B_fit(omega) >= -" +
+                         std::to_string(BemLimits::negative_damping) +
+                         " max B): the database's K(t) is not that of a radiating body");
   RadiationFit out = have_met ? chosen : best;
   out.candidates = std::move(best.candidates);
   out.method = "Hankel-SVD realisation (Kung / ERA) of K(kdt), dt = " + std::to_string(dth) +
                " s, " + std::to_string(m) + " samples; residues by least squares on " +
                std::to_string(n) + " samples";
   frequency_errors(db, out.model, out.damping_error, out.added_mass_error);
+  if (!std::isfinite(out.damping_error) || !std::isfinite(out.added_mass_error))
+    bem_detail::fail(db.source, "radiation fit: the fitted A(omega), B(omega) are not finite");
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "bem_detail.hpp"
@@ -67,6 +68,10 @@ class H5File {
     if (rank > 0) H5Sget_simple_extent_dims(s.id, a.dims.data(), nullptr);
     const hssize_t n = H5Sget_simple_extent_npoints(s.id);
     if (n < 0) fail(path_, "dataset " + name + ": unreadable dataspace");
+    // Checked before the allocation: a damaged header cannot ask for more than the budget.
+    if (static_cast<std::uint64_t>(n) > BemLimits::max_values)
+      fail(path_, "dataset " + name + ": " + std::to_string(n) + " values, more than the " +
+                      std::to_string(BemLimits::max_values) + " accepted (a damaged header?)");
     a.data.resize(static_cast<std::size_t>(n));
     if (n > 0 && H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.data.data()) < 0)
       fail(path_, "dataset " + name + ": read error (truncated file?)");
@@ -160,6 +165,8 @@ HeaveDatabase read_h5(const std::string& path) {
     if (a.dims.size() != 2 || a.dims[0] < 3 || a.dims[1] < 3)
       fail(path, "dataset " + hc + "added_mass/inf_freq: expected a (6, 6) matrix");
     db.added_mass_inf = a.data[2 * a.dims[1] + 2] * db.rho;
+    if (!std::isfinite(db.added_mass_inf))
+      fail(path, "dataset " + hc + "added_mass/inf_freq: the heave entry is not finite");
   }
   if (f.has(hc + "radiation_damping/impulse_response_fun/K")) {
     db.irf_t = f.read(hc + "radiation_damping/impulse_response_fun/t").data;
@@ -180,8 +187,16 @@ HeaveDatabase read_h5(const std::string& path) {
     if (c.dims.size() != 2 || c.dims[0] < 3 || c.dims[1] < 3)
       fail(path, "dataset " + hc + "linear_restoring_stiffness: expected a (6, 6) matrix");
     db.stiffness = c.data[2 * c.dims[1] + 2] * db.rho * db.g;
+    if (!std::isfinite(db.stiffness))
+      fail(path, "dataset " + hc + "linear_restoring_stiffness: the heave entry is not finite");
   }
-  if (f.has("body1/properties/disp_vol")) db.volume = f.scalar("body1/properties/disp_vol");
+  if (f.has("body1/properties/disp_vol")) {
+    db.volume = f.scalar("body1/properties/disp_vol");
+    if (!std::isfinite(db.volume)) fail(path, "dataset body1/properties/disp_vol: not finite");
+  }
+  if (f.has("body2"))
+    db.note += (db.note.empty() ? "" : "; ") +
+               std::string("multi-body file: body1 used (its coefficients, volume and C33)");
   if (f.has("simulation_parameters/wave_dir")) {
     db.headings = f.read("simulation_parameters/wave_dir").data;
     for (double& h : db.headings) h *= std::numbers::pi / 180.0;

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 
 #include "bem_detail.hpp"
 
@@ -18,6 +20,15 @@ class NcFile {
     const int rc = nc_open(path.c_str(), NC_NOWRITE, &id_);
     if (rc != NC_NOERR)
       fail(path, std::string("not a readable NetCDF file (") + nc_strerror(rc) + ")");
+    int format = 0;
+    nc_inq_format(id_, &format);
+    // The classic formats store every value uncompressed: a variable cannot hold more bytes than
+    // the file has. (NetCDF-4 may compress: there only the budget holds.)
+    classic_ =
+        format == NC_FORMAT_CLASSIC || format == NC_FORMAT_64BIT_OFFSET || format == NC_FORMAT_CDF5;
+    std::error_code ec;
+    file_size_ = std::filesystem::file_size(path, ec);
+    if (ec) file_size_ = 0;
   }
   NcFile(const NcFile&) = delete;
   NcFile& operator=(const NcFile&) = delete;
@@ -50,10 +61,33 @@ class NcFile {
     }
     return out;
   }
+  // The number of values of a variable from its dimensions, checked against the budget
+  // (BemLimits::max_values) and, in the classic formats, the file's size before anything is
+  // allocated: a damaged header cannot ask for more memory than that.
+  [[nodiscard]] std::size_t checked_size(const std::string& name, std::size_t value_bytes) const {
+    std::size_t n = 1;
+    for (const auto& d : dims(name)) {
+      if (d.second != 0 && n > BemLimits::max_values / d.second)
+        fail(path_, "variable " + name + ": its dimensions hold more than " +
+                        std::to_string(BemLimits::max_values) + " values (a damaged header?)");
+      n *= d.second;
+    }
+    if (n > BemLimits::max_values)
+      fail(path_, "variable " + name + ": " + std::to_string(n) + " values, more than the " +
+                      std::to_string(BemLimits::max_values) + " accepted (a damaged header?)");
+    if (classic_ && file_size_ > 0 && n * value_bytes > file_size_)
+      fail(path_, "variable " + name + ": its dimensions give " + std::to_string(n) +
+                      " values, more than the file's " + std::to_string(file_size_) +
+                      " bytes can hold (a damaged header or a truncated file)");
+    return n;
+  }
   [[nodiscard]] std::vector<double> doubles(const std::string& name) const {
     const int v = var(name);
-    std::size_t n = 1;
-    for (const auto& d : dims(name)) n *= d.second;
+    nc_type type = 0;
+    nc_inq_vartype(id_, v, &type);
+    std::size_t type_size = 8;
+    if (nc_inq_type(id_, type, nullptr, &type_size) != NC_NOERR || type_size == 0) type_size = 1;
+    const std::size_t n = checked_size(name, type_size);
     std::vector<double> out(n);
     const int rc = nc_get_var_double(id_, v, out.data());
     if (rc != NC_NOERR)
@@ -73,7 +107,7 @@ class NcFile {
     nc_inq_vartype(id_, v, &type);
     if (type != NC_CHAR || d.size() != 2)
       fail(path_, "variable " + name + ": expected a (label, string) character array");
-    std::vector<char> buf(d[0].second * d[1].second);
+    std::vector<char> buf(checked_size(name, 1));
     if (nc_get_var_text(id_, v, buf.data()) != NC_NOERR)
       fail(path_, "variable " + name + ": unreadable");
     std::vector<std::string> out;
@@ -90,13 +124,33 @@ class NcFile {
  private:
   std::string path_;
   int id_ = -1;
+  bool classic_ = false;
+  std::uintmax_t file_size_ = 0;
 };
 
-std::size_t heave_index(const NcFile& f, const std::string& coord) {
+// The heave dof: "Heave", or in a multi-body file the first body's "BODY__Heave". `body` is
+// set by the first call (empty for "Heave") and required by the second, so that the
+// coefficients, C33 and the excitation are all the same body's.
+std::size_t heave_index(const NcFile& f, const std::string& coord, std::string& body, bool first) {
   const std::vector<std::string> l = f.labels(coord);
-  for (std::size_t i = 0; i < l.size(); ++i)
-    if (l[i] == "Heave") return i;
-  fail(f.path(), "variable " + coord + ": no 'Heave' dof");
+  const std::string suffix = "__Heave";
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    std::string name;
+    if (l[i] == "Heave") {
+      name.clear();
+    } else if (l[i].size() > suffix.size() && l[i].ends_with(suffix)) {
+      name = l[i].substr(0, l[i].size() - suffix.size());
+    } else {
+      continue;
+    }
+    if (first) {
+      body = name;
+      return i;
+    }
+    if (name == body) return i;
+  }
+  fail(f.path(), "variable " + coord + ": no 'Heave' dof" +
+                     (first || body.empty() ? std::string() : " of body '" + body + "'"));
 }
 
 void expect_dims(const NcFile& f, const std::string& name,
@@ -123,13 +177,21 @@ HeaveDatabase read_nc(const std::string& path) {
   db.format = "capytaine-nc";
   db.rho = f.has("rho") ? f.scalar("rho") : 1000.0;
   db.g = f.has("g") ? f.scalar("g") : 9.81;
+  if (!(std::isfinite(db.rho) && db.rho > 0.0) || !(std::isfinite(db.g) && db.g > 0.0))
+    fail(path, "variables rho = " + std::to_string(db.rho) + ", g = " + std::to_string(db.g) +
+                   ": must be positive (a truncated or damaged file?)");
   if (f.has("water_depth")) {
     db.depth = f.scalar("water_depth");
     if (!std::isfinite(db.depth)) db.depth = 0.0;  // Capytaine writes inf for deep water
   }
   db.omega = f.doubles("omega");
   const std::size_t nw = db.omega.size();
-  const std::size_t ir = heave_index(f, "radiating_dof"), ii = heave_index(f, "influenced_dof");
+  std::string body;
+  const std::size_t ir = heave_index(f, "radiating_dof", body, true);
+  const std::size_t ii = heave_index(f, "influenced_dof", body, false);
+  if (!body.empty())
+    db.note += (db.note.empty() ? "" : "; ") + std::string("multi-body file: body '") + body +
+               "' used (its coefficients, C33 and excitation)";
   for (const char* name : {"added_mass", "radiation_damping"}) {
     expect_dims(f, name, {"omega", "radiating_dof", "influenced_dof"});
     const auto d = f.dims(name);
@@ -142,8 +204,13 @@ HeaveDatabase read_nc(const std::string& path) {
     expect_dims(f, "hydrostatic_stiffness", {"influenced_dof", "radiating_dof"});
     const auto d = f.dims("hydrostatic_stiffness");
     db.stiffness = f.doubles("hydrostatic_stiffness")[ii * d[1].second + ir];
+    if (!std::isfinite(db.stiffness))
+      fail(path, "variable hydrostatic_stiffness: the heave entry is not finite");
   }
-  if (f.has("disp_vol")) db.volume = f.scalar("disp_vol");
+  if (f.has("disp_vol")) {
+    db.volume = f.scalar("disp_vol");
+    if (!std::isfinite(db.volume)) fail(path, "variable disp_vol: not finite");
+  }
   if (f.has("wave_direction")) db.headings = f.doubles("wave_direction");  // radians
   auto forces = [&](const char* name) {
     std::vector<std::vector<std::complex<double>>> x;

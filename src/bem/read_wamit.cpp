@@ -69,11 +69,33 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
     other
   } table = Table::none;
   std::size_t cur_heading = 0;
+  // The header's table of the periods run ("Period  Time  RAD  DIFF"): how many blocks the report
+  // must hold. -1 is the infinite period, 0 the zero period.
+  enum class Header { before, listing, after } header = Header::before;
+  std::size_t listed_periods = 0;
+  // Multi-body runs print the hydrostatics of every body: those of the first are kept, the body
+  // whose modes 1-6 (heave: 3) are read.
+  std::size_t bodies = 0, stiffness_bodies = 0;
   std::string line;
   int no = 0;
   while (std::getline(in, line)) {
     ++no;
     const std::string where = path + ":" + std::to_string(no);
+    if (header == Header::listing) {
+      std::istringstream s(line);
+      double t = 0.0;
+      std::string time;
+      if (s >> t >> time && time.find(':') != std::string::npos) {
+        if (t > 0.0) ++listed_periods;
+        continue;
+      }
+      header = Header::after;
+    }
+    if (header == Header::before && contains(line, "Period") && contains(line, "Time") &&
+        contains(line, "RAD")) {
+      header = Header::listing;
+      continue;
+    }
     if (contains(line, "Gravity:")) {
       db.g = number_after(path, no, line, "Gravity:");
       have_gravity = true;
@@ -100,11 +122,12 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
       std::istringstream s(line.substr(line.find(':') + 1));
       double vx = 0, vy = 0, vz = 0;
       if (!(s >> vx >> vy >> vz)) fail(where, "expected three volumes");
-      vol = vz;
+      if (bodies++ == 0) vol = vz;
       continue;
     }
     if (contains(line, "C(3,3),C(3,4),C(3,5):")) {
-      c33 = number_after(path, no, line, "C(3,3),C(3,4),C(3,5):");
+      const double c = number_after(path, no, line, "C(3,3),C(3,4),C(3,5):");
+      if (stiffness_bodies++ == 0) c33 = c;
       continue;
     }
     if (contains(line, "Wave period = infinite")) {
@@ -119,7 +142,12 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
     }
     if (contains(line, "Wave period (sec) =")) {
       const double t = number_after(path, no, line, "Wave period (sec) =");
-      if (!(t > 0.0)) fail(where, "wave period must be positive");
+      if (!(t > 0.0) || !std::isfinite(t)) fail(where, "wave period must be positive");
+      if (t < 2.0 * std::numbers::pi / BemLimits::max_omega)
+        fail(where, "wave period " + std::to_string(t) + " s: below the " +
+                        std::to_string(2.0 * std::numbers::pi / BemLimits::max_omega) +
+                        " s accepted (omega above " + std::to_string(BemLimits::max_omega) +
+                        " rad/s)");
       block = Block::period;
       table = Table::none;
       w.push_back(2.0 * std::numbers::pi / t);
@@ -186,6 +214,13 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
     }
   }
   if (w.empty()) fail(path, "no 'Wave period (sec) =' block: not a WAMIT .out report");
+  if (listed_periods > 0 && w.size() < listed_periods)
+    fail(path, "the header lists " + std::to_string(listed_periods) +
+                   " wave periods, but the report holds " + std::to_string(w.size()) +
+                   " 'Wave period (sec) =' blocks: a truncated file");
+  if (bodies > 1)
+    db.note += (db.note.empty() ? "" : "; ") + std::to_string(bodies) +
+               " bodies in the run: body 1 used (its modes 1-6, volume and C33)";
   if (!have_gravity || !have_length)
     fail(path, "no 'Gravity: ... Length scale: ...' line in the header");
   if (!(std::isfinite(db.g) && db.g > 0.0 && std::isfinite(len) && len > 0.0))
@@ -203,6 +238,8 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
   if (std::isfinite(a_inf)) db.added_mass_inf = a_inf * rho * l3;
   db.stiffness = c33 * rho * g * l2;
   db.volume = vol * l3;
+  if (std::isinf(db.stiffness) || std::isinf(db.volume) || std::isinf(db.added_mass_inf))
+    fail(path, "C33, the volume or A_inf overflows");
   for (double& h : headings) h *= std::numbers::pi / 180.0;
   auto gather = [&](const std::vector<std::map<std::size_t, std::complex<double>>>& src) {
     std::vector<std::vector<std::complex<double>>> x;

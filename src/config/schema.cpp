@@ -157,6 +157,13 @@ const std::vector<Field>& fields() {
         "hydro.radiation = bem and the linear excitation; relative to the configuration file",
         [](Config& c) -> std::string& { return c.hydro.bem_file; },
         [](const Config& c) -> const std::string& { return c.hydro.bem_file; }));
+    v.push_back(bool_field(
+        "hydro", "accept_poor_fit",
+        "Use a radiation fit (docs/model.md §14.5) that misses its criteria (max|K_fit - K| / "
+        "max|K| <= 0.01 and R^2 >= 0.999, as `wavebuoy hydro` reports them): without it such a "
+        "fit is refused; the --json outputs carry the fit's figures either way",
+        [](Config& c) -> bool& { return c.hydro.accept_poor_fit; },
+        [](const Config& c) -> bool { return c.hydro.accept_poor_fit; }));
     v.push_back(WB_CHOICE(
         hydro, excitation, ExcitationModel,
         "Wave force (docs/model.md §14): froude_krylov = nonlinear Froude-Krylov on the "

@@ -5,11 +5,17 @@
 
 #include <fmt/format.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <vector>
 
 #include "wavebuoy/bem/database.hpp"
 #include "wavebuoy/errors.hpp"
@@ -90,7 +96,8 @@ bool cummins_active(const Config& c) {
 namespace {
 
 // docs/model.md §14: a configuration's hydrodynamic database (rescaled to its rho, g) and the
-// state-space fit of its radiation, read and fitted once per (source, R, rho, g) and shared.
+// state-space fit of its radiation, read and fitted once per (file contents, R, rho, g) and
+// shared.
 struct CumminsHydro {
   HeaveDatabase db;
   bool has_db = false;
@@ -98,14 +105,80 @@ struct CumminsHydro {
   bool has_fit = false;
 };
 
+// A file's identity for the cache: its canonical path, and a hash of its contents. Hashing reads
+// the file; the hash of an unchanged file (same device, inode, size, modification and change
+// times in ns) is reused, but only when the file was last modified more than 2 s before it was
+// hashed (a file rewritten within the file system's timestamp granularity could otherwise keep
+// its times: Git's "racily clean" rule).
+struct FileStamp {
+  std::uint64_t dev = 0, ino = 0, size = 0;
+  std::int64_t mtime_ns = 0, ctime_ns = 0;
+  bool operator==(const FileStamp&) const = default;
+};
+
+std::string file_key(const std::string& path) {
+  namespace fs = std::filesystem;
+  struct ::stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return {};  // read_bem_file says why
+  std::error_code ec;
+  fs::path canon = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  if (ec) canon = fs::absolute(path);
+  FileStamp stamp;
+  stamp.dev = static_cast<std::uint64_t>(st.st_dev);
+  stamp.ino = static_cast<std::uint64_t>(st.st_ino);
+  stamp.size = static_cast<std::uint64_t>(st.st_size);
+  stamp.mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  stamp.ctime_ns = static_cast<std::int64_t>(st.st_ctim.tv_sec) * 1000000000 + st.st_ctim.tv_nsec;
+  struct Hashed {
+    FileStamp stamp;
+    std::uint64_t hash = 0;
+    std::int64_t hashed_at_ns = 0;
+  };
+  static std::mutex mu;
+  static std::map<std::string, Hashed, std::less<>> hashes;
+  const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
+  {
+    const std::lock_guard<std::mutex> lock(mu);
+    if (const auto it = hashes.find(canon.string());
+        it != hashes.end() && it->second.stamp == stamp &&
+        it->second.hashed_at_ns - stamp.mtime_ns > 2'000'000'000 &&
+        it->second.hashed_at_ns - stamp.ctime_ns > 2'000'000'000)
+      return fmt::format("{}|{}|{:016x}", canon.string(), stamp.size, it->second.hash);
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bits
+  std::vector<char> buf(1 << 16);
+  std::uint64_t bytes = 0;
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    for (std::size_t i = 0; i < got; ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ull;
+    }
+    bytes += got;
+  }
+  const std::lock_guard<std::mutex> lock(mu);
+  if (hashes.size() >= 256) hashes.clear();
+  hashes[canon.string()] = {stamp, h, now_ns};
+  return fmt::format("{}|{}|{:016x}", canon.string(), bytes, h);
+}
+
 std::shared_ptr<const CumminsHydro> cummins_hydro(const Config& c) {
   static std::mutex mu;
   static std::map<std::string, std::shared_ptr<const CumminsHydro>, std::less<>> cache;
   const bool use_file = !c.hydro.bem_file.empty();
+  // A file is keyed on its canonical path and contents, never on the path as written: a replaced
+  // or deleted file, or a relative path after a change of directory, is read again.
+  const std::string file = use_file ? file_key(c.hydro.bem_file) : std::string();
+  const bool cacheable = !use_file || !file.empty();
   const std::string key =
-      fmt::format("{}|{}|{}|{}|{}|{}", static_cast<int>(c.hydro.radiation), use_file,
-                  c.hydro.bem_file, c.buoy.radius, c.water.density, c.water.gravity);
-  {
+      fmt::format("{}|{}|{}|{}|{}|{}", static_cast<int>(c.hydro.radiation), use_file, file,
+                  c.buoy.radius, c.water.density, c.water.gravity);
+  if (cacheable) {
     const std::lock_guard<std::mutex> lock(mu);
     if (const auto it = cache.find(key); it != cache.end()) return it->second;
   }
@@ -114,16 +187,6 @@ std::shared_ptr<const CumminsHydro> cummins_hydro(const Config& c) {
   if (use_file) {
     h->db = read_bem_file(c.hydro.bem_file).rescaled(c.water.density, c.water.gravity);
     h->has_db = true;
-    // The body must be this buoy: its displaced volume that of the half-submerged sphere.
-    const double hemisphere = 2.0 / 3.0 * std::numbers::pi * R * R * R;
-    if (std::isfinite(h->db.volume) && std::abs(h->db.volume - hemisphere) > 0.03 * hemisphere) {
-      throw ConfigError(
-          SourceLocation{"hydro.bem_file"}, "hydro.bem_file",
-          fmt::format("hydro.bem_file {}: the BEM body displaces {:.6g} m^3, but the buoy's "
-                      "hemisphere (2/3) pi R^3 at buoy.radius = {:g} m is {:.6g} m^3 (more than "
-                      "3 % apart): the database is of another body",
-                      c.hydro.bem_file, h->db.volume, R, hemisphere));
-    }
   } else if (c.hydro.radiation == Radiation::hulme) {
     h->db = hulme_hemisphere(R, c.water.density, c.water.gravity);
     h->has_db = true;
@@ -133,16 +196,121 @@ std::shared_ptr<const CumminsHydro> cummins_hydro(const Config& c) {
     h->has_fit = true;
   }
   const std::lock_guard<std::mutex> lock(mu);
+  if (!cacheable) return h;
   if (cache.size() >= 64) cache.clear();
   return cache.emplace(key, std::move(h)).first->second;
 }
 
+[[noreturn]] void body_error(const Config& c, const std::string& what) {
+  throw ConfigError(SourceLocation{"hydro.bem_file"}, "hydro.bem_file",
+                    fmt::format("hydro.bem_file {}: {}: the database is of another body than the "
+                                "buoy (docs/model.md §14.2, \"The body check\")",
+                                c.hydro.bem_file, what));
+}
+
+// docs/model.md §14.2, "The body check": the database must describe the buoy, the sphere of
+// radius R floating between its design draft (z_eq) and the hemisphere (§14.4). Every quantity
+// the file has is compared with the buoy's (the database is at the configuration's rho, g).
+void check_body(const Config& c, const HeaveDatabase& db) {
+  const double R = c.buoy.radius, rho = c.water.density, g = c.water.gravity;
+  const double pi = std::numbers::pi;
+  const double hemisphere = 2.0 / 3.0 * pi * R * R * R;
+  if (std::isfinite(db.volume) &&
+      std::abs(db.volume - hemisphere) > BodyCheck::volume * hemisphere) {
+    body_error(c, fmt::format("the BEM body displaces {:.6g} m^3, but the buoy's hemisphere "
+                              "(2/3) pi R^3 at buoy.radius = {:g} m is {:.6g} m^3 (more than "
+                              "{:g} % apart)",
+                              db.volume, R, hemisphere, 100.0 * BodyCheck::volume));
+  }
+  const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
+  double z_eq = 0.0;
+  try {
+    z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, T0);
+  } catch (const std::exception&) {
+    z_eq = 0.0;  // a buoy that cannot float is refused by the configuration's own checks
+  }
+  if (!std::isfinite(z_eq) || std::abs(z_eq) >= R) z_eq = 0.0;
+  const double c_hi = rho * g * pi * R * R, c_lo = rho * g * pi * (R * R - z_eq * z_eq);
+  if (std::isfinite(db.stiffness) && (db.stiffness < (1.0 - BodyCheck::stiffness) * c_lo ||
+                                      db.stiffness > (1.0 + BodyCheck::stiffness) * c_hi)) {
+    body_error(c, fmt::format("C33 = {:.6g} N/m, but the buoy's waterplane gives rho g pi R^2 = "
+                              "{:.6g} N/m at buoy.radius = {:g} m (hemisphere) and rho g pi (R^2 - "
+                              "z_eq^2) = {:.6g} N/m at its design draft (z_eq = {:.4g} m); "
+                              "accepted: {:g} % below the second to {:g} % above the first",
+                              db.stiffness, c_hi, R, c_lo, z_eq, 100.0 * BodyCheck::stiffness,
+                              100.0 * BodyCheck::stiffness));
+  }
+  const double a_hat = db.added_mass_inf / (rho * hemisphere);
+  if (!(a_hat >= BodyCheck::added_mass_inf_lo && a_hat <= BodyCheck::added_mass_inf_hi)) {
+    body_error(c, fmt::format("A_inf = {:.6g} kg is {:.4g} rho (2/3) pi R^3 at buoy.radius = {:g} "
+                              "m (rho V = {:.6g} kg; the hemisphere's is 0.5, accepted {:g} to "
+                              "{:g})",
+                              db.added_mass_inf, a_hat, R, rho * hemisphere,
+                              BodyCheck::added_mass_inf_lo, BodyCheck::added_mass_inf_hi));
+  }
+  for (const auto& row : db.excitation) {
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      const double x = std::abs(row[i]);
+      if (x > (1.0 + BodyCheck::excitation) * c_hi) {
+        body_error(c, fmt::format("|X(omega = {:.4g} rad/s)| = {:.6g} N/m, but the buoy's "
+                                  "hydrostatic force per metre of wave, rho g pi R^2 = {:.6g} N/m "
+                                  "at buoy.radius = {:g} m, bounds it (accepted: {:g} % above)",
+                                  db.omega[i], x, c_hi, R, 100.0 * BodyCheck::excitation));
+      }
+    }
+  }
+}
+
+// The database and fit a configuration uses, checked for the buoy and for the fit's criteria.
+std::shared_ptr<const CumminsHydro> checked_hydro(const Config& c) {
+  std::shared_ptr<const CumminsHydro> h = cummins_hydro(c);
+  if (!c.hydro.bem_file.empty() && h->has_db) check_body(c, h->db);
+  if (h->has_fit && !h->fit.met && !c.hydro.accept_poor_fit) {
+    const RadiationFitOptions fo;
+    throw ConfigError(
+        SourceLocation{c.hydro.bem_file.empty() ? std::string("hydro.radiation")
+                                                : std::string("hydro.bem_file")},
+        "hydro.accept_poor_fit",
+        fmt::format("the radiation fit of {} misses its criteria (CRITERIA NOT MET: best order "
+                    "{}, R^2 {:.6f} (>= {:g} wanted), max|K_fit - K| / max|K| {:.3e} (<= {:g} "
+                    "wanted), max|B_fit - B| / max B {:.3e}): see `wavebuoy hydro`; set "
+                    "hydro.accept_poor_fit = true to use it anyway",
+                    c.hydro.bem_file.empty() ? std::string("hulme") : c.hydro.bem_file,
+                    h->fit.order, h->fit.r2, fo.min_r2, h->fit.max_kernel_relative,
+                    fo.max_kernel_error, h->fit.damping_error));
+  }
+  return h;
+}
+
 }  // namespace
+
+void check_hydro_inputs(const Config& c) {
+  if (c.hydro.radiation != Radiation::none || !c.hydro.bem_file.empty()) checked_hydro(c);
+}
+
+nlohmann::json radiation_fit_json(const Config& c) {
+  if (c.hydro.radiation == Radiation::none) return nullptr;
+  const std::shared_ptr<const CumminsHydro> h = checked_hydro(c);
+  const RadiationFit& f = h->fit;
+  nlohmann::json j;
+  j["source"] = c.hydro.bem_file.empty() ? std::string("hulme") : c.hydro.bem_file;
+  j["order"] = f.order;
+  j["r2"] = f.r2;
+  j["max_kernel_relative"] = f.max_kernel_relative;
+  j["max_kernel_error"] = f.max_kernel_error;
+  j["damping_error"] = f.damping_error;
+  j["added_mass_error"] = f.added_mass_error;
+  j["min_damping_relative"] = f.min_damping_relative;
+  j["met"] = f.met;
+  j["accepted_poor_fit"] = !f.met;
+  j["warnings"] = h->db.warnings;
+  return j;
+}
 
 CumminsParams cummins_params(const Config& c, const Sea& sea) {
   CumminsParams p;
   std::shared_ptr<const CumminsHydro> h;
-  if (c.hydro.radiation != Radiation::none || !c.hydro.bem_file.empty()) h = cummins_hydro(c);
+  if (c.hydro.radiation != Radiation::none || !c.hydro.bem_file.empty()) h = checked_hydro(c);
   if (h && h->has_fit) p.radiation = h->fit.model;
   const double R = c.buoy.radius, rho = c.water.density, g = c.water.gravity;
   const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;

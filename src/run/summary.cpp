@@ -10,6 +10,7 @@
 #include "run_window.hpp"
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/version.hpp"
 
 namespace wavebuoy {
@@ -216,6 +217,9 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   nlohmann::json j = run_summary_json(s, config);
   put_fields(j, s, Json::buoy);
   if (s.cummins) put_fields(j, s, Json::cummins);
+  // docs/model.md §14.5: the radiation fit the run used (order, R^2, errors, met).
+  if (s.cummins && config.hydro.radiation != Radiation::none)
+    j["radiation_fit"] = radiation_fit_json(config);
   return j;
 }
 

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/study/engine.hpp"
 #include "wavebuoy/study/problem.hpp"
 #include "wavebuoy/study/sweep_files.hpp"
@@ -190,14 +191,27 @@ std::string sweep_csv(const SweepTable& table) {
 
 namespace {
 
+// docs/model.md §14.5: the base configuration's radiation fit for the metadata (null when the
+// base itself is no case and its radius does not fit the database: the cases were checked).
+nlohmann::json base_radiation_fit(const Config& base) {
+  try {
+    return radiation_fit_json(base);
+  } catch (const ConfigError&) {
+    return nullptr;
+  }
+}
+
 // Validation: every case must be a valid configuration before anything runs (on every rank
-// alike); the message names the case's key values.
+// alike), its BEM database one of the buoy with an accepted fit (check_hydro_inputs: read and
+// fitted once per file and radius); the message names the case's key values.
 void validate_cases(const SimulationProblem& problem, const Grid& grid) {
   const std::vector<std::string> keys = grid.keys();
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const std::vector<double> x = grid.point(i);
     try {
-      validate(problem.configure(x));
+      const Config c = problem.configure(x);
+      validate(c);
+      check_hydro_inputs(c);
     } catch (const ConfigError& e) {
       std::string where = "sweep case";
       for (std::size_t k = 0; k < keys.size(); ++k) where += fmt::format(" {}={}", keys[k], x[k]);
@@ -289,6 +303,7 @@ nlohmann::json sweep_manifest(const Grid& grid, const Config& base, const SweepT
           {"cases", table.rows},
           {"grid", grid_json},
           {"base_config", config_to_json(base)},
+          {"radiation_fit", base_radiation_fit(base)},
           {"columns", cols}};
 }
 

@@ -2,12 +2,16 @@
 // K(t), A_inf and the radiation fit, against the values the data's READMEs name and each other.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <netcdf.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -306,6 +310,212 @@ TEST(BemErrors, MissingGarbageTruncatedAndBadDatasets) {
   EXPECT_EQ(message_of([&] { (void)read_bem_file(bad); }),
             bad + ": dataset body1/hydro_coeffs/added_mass/all: expected 3 dimensions, found 2");
   fs::remove_all(scratch("x").parent_path());
+}
+
+// ---- issue #23: a database must be physical (docs/model.md §14.2, "Checks on reading") ----
+
+std::string slurp_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// sphere.out up to (not including) its `keep + 1`-th "Wave period (sec) =" block.
+std::string wamit_cut_after(std::size_t keep) {
+  const std::string text = slurp_file(kOut);
+  std::size_t at = 0;
+  for (std::size_t i = 0; i <= keep; ++i) at = text.find("Wave period (sec) =", at + 1);
+  return text.substr(0, text.rfind('\n', at) + 1);
+}
+
+// sphere.out with the heave line "3 3 A B" of the `block`-th period block replaced.
+std::string wamit_with_heave(std::size_t block, const std::string& a, const std::string& b) {
+  std::string text = slurp_file(kOut);
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < block; ++i) at = text.find("Wave period (sec) =", at + 1);
+  const std::size_t line = text.find("\n     3     3 ", at) + 1;
+  const std::size_t end = text.find('\n', line);
+  text.replace(line, end - line, "     3     3   " + a + "   " + b);
+  return text;
+}
+
+std::string replace_first(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(BemChecks, WamitReportCutAfterSixOfItsPeriodsIsRefused) {
+  const std::string cut = wamit_cut_after(6);
+  const std::string m = message_of([&] { (void)parse_wamit_out(cut, "cut.out"); });
+  EXPECT_NE(m.find("cut.out: the header lists 240 wave periods, but the report holds 6"),
+            std::string::npos)
+      << m;
+  // Without the header's table, the same cut is refused by the frequency count; a longer cut
+  // (30 periods: omega <= 1.5 rad/s, B still near its peak) by B's decay.
+  std::string no_table = cut;
+  no_table = replace_first(no_table, "Period       Time           RAD", "Periods not listed here");
+  EXPECT_NE(message_of([&] {
+              (void)parse_wamit_out(no_table, "cut.out");
+            }).find("6 frequencies: at least 10"),
+            std::string::npos);
+  std::string thirty = replace_first(wamit_cut_after(30), "Period       Time           RAD",
+                                     "Periods not listed here");
+  EXPECT_NE(message_of([&] { (void)parse_wamit_out(thirty, "cut.out"); }).find("has decayed"),
+            std::string::npos)
+      << message_of([&] { (void)parse_wamit_out(thirty, "cut.out"); });
+}
+
+TEST(BemChecks, NegativeDampingIsRefusedBeyondFivePercentAndFlaggedBelow) {
+  // sphere.out's own irregular-frequency wiggles (B < 0 above 11.5 rad/s) are flagged.
+  ASSERT_FALSE(out().warnings.empty());
+  EXPECT_NE(out().warnings.front().find("B(omega) < 0 at"), std::string::npos)
+      << out().warnings.front();
+  // Block 60 (omega = 3 rad/s): B = -0.2 max B (max Bbar 2e2 -> -4e1 / omega).
+  const std::string text = wamit_with_heave(60, "1.0E+02", "-1.5E+01");
+  const std::string m = message_of([&] { (void)parse_wamit_out(text, "neg.out"); });
+  EXPECT_NE(m.find("neg.out: B(omega) = "), std::string::npos) << m;
+  EXPECT_NE(m.find("below zero"), std::string::npos) << m;
+  // A small one (0.5 % of max B) is accepted with a warning.
+  const HeaveDatabase small = parse_wamit_out(wamit_with_heave(60, "1.0E+02", "-3.0E-01"), "s.out");
+  ASSERT_FALSE(small.warnings.empty());
+  EXPECT_NE(small.warnings.front().find("B(omega) < 0"), std::string::npos);
+}
+
+TEST(BemChecks, NanInfAndAbsurdValuesAreRefusedNamingTheFile) {
+  const auto refused = [](const std::string& text, const std::string& what) {
+    const std::string m = message_of([&] { (void)parse_wamit_out(text, "bad.out"); });
+    EXPECT_EQ(m.rfind("bad.out", 0), 0u) << m;
+    EXPECT_NE(m.find(what), std::string::npos) << m;
+  };
+  refused(replace_first(slurp_file(kOut), "Wave period (sec) =  6.283186E+01",
+                        "Wave period (sec) =  1.000000E-300"),
+          "wave period");
+  // A_inf of 1e303 (the "Wave period = zero" block's A(3,3)).
+  refused(replace_first(slurp_file(kOut), "     3     3   1.308768E+02",
+                        "     3     3   1.000000E+303"),
+          "A_inf = ");
+  refused(wamit_with_heave(5, "1.0E+308", "1.0E+00"), "must be finite");
+  refused(replace_first(slurp_file(kOut), "C(3,3),C(3,4),C(3,5):   78.531",
+                        "C(3,3),C(3,4),C(3,5):   -78.531"),
+          "C33 = ");
+  // The fit on a database with NaN, inf or disordered values: refused, never "R^2 1".
+  const auto fit_refused = [](const std::function<void(HeaveDatabase&)>& spoil,
+                              const std::string& what) {
+    HeaveDatabase db = h5();
+    spoil(db);
+    const std::string m = message_of([&] { (void)fit_radiation(db); });
+    EXPECT_NE(m.find(kH5), std::string::npos) << m;
+    EXPECT_NE(m.find(what), std::string::npos) << m;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  fit_refused([&](HeaveDatabase& d) { d.irf_k[5] = nan; }, "must be finite");
+  fit_refused([&](HeaveDatabase& d) { d.irf_k[5] = inf; }, "must be finite");
+  fit_refused([&](HeaveDatabase& d) { d.irf_t[5] = nan; }, "must be finite");
+  fit_refused([&](HeaveDatabase& d) { std::reverse(d.irf_t.begin(), d.irf_t.end()); }, "K(t)");
+  fit_refused([&](HeaveDatabase& d) { std::swap(d.irf_t[3], d.irf_t[4]); }, "not increasing");
+  fit_refused([&](HeaveDatabase& d) { d.omega[7] = nan; }, "omega");
+  fit_refused([&](HeaveDatabase& d) { std::swap(d.omega[3], d.omega[4]); }, "not increasing");
+  fit_refused([&](HeaveDatabase& d) { d.added_mass[3] = nan; }, "must be finite");
+  fit_refused([&](HeaveDatabase& d) { d.damping[3] = inf; }, "must be finite");
+  fit_refused([&](HeaveDatabase& d) { d.added_mass_inf = 1e303; }, "A_inf = ");
+  fit_refused([&](HeaveDatabase& d) { d.added_mass_inf = nan; }, "A_inf = ");
+  fit_refused(
+      [&](HeaveDatabase& d) { d.omega.resize(2), d.added_mass.resize(2), d.damping.resize(2); },
+      "2 frequencies");
+  fit_refused([&](HeaveDatabase& d) { d.excitation[0][4] = {nan, 0.0}; }, "excitation");
+}
+
+TEST(BemChecks, NonDissipativeRealisationIsNeverChosen) {
+  // Every order of the real files is dissipative to the tolerance, and the figure is reported.
+  for (const HeaveDatabase* db : {&h5(), &out(), &nc()}) {
+    const RadiationFit f = fit_radiation(*db);
+    EXPECT_GE(f.min_damping_relative, -BemLimits::negative_damping) << db->source;
+  }
+  // A kernel with a negative part (K(t) of B minus a ringing term whose B is negative near
+  // 2 rad/s): whatever the order, a chosen fit has B_fit >= -5 % of max B.
+  HeaveDatabase db = h5();
+  for (std::size_t i = 0; i < db.irf_t.size(); ++i)
+    db.irf_k[i] -= 0.6 * db.irf_k[0] * std::exp(-0.05 * db.irf_t[i]) * std::cos(2.0 * db.irf_t[i]);
+  try {
+    const RadiationFit f = fit_radiation(db);
+    EXPECT_GE(f.min_damping_relative, -BemLimits::negative_damping);
+    std::size_t active = 0;
+    for (const RadiationFitCandidate& c : f.candidates) {
+      if (c.min_damping_relative < -BemLimits::negative_damping) {
+        EXPECT_FALSE(c.met);
+        ++active;
+      }
+    }
+    EXPECT_GT(active, 0u);
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dissipative"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BemChecks, MultiBodyWamitReportUsesTheFirstBodysVolumeAndStiffness) {
+  // A second body's hydrostatics after the first's (WAMIT prints one block per body).
+  const std::string text =
+      replace_first(slurp_file(kOut), " Center of Gravity  (Xg,Yg,Zg):",
+                    " Volumes (VOLX,VOLY,VOLZ):           1.00000      1.00000      1.00000\n"
+                    " C(3,3),C(3,4),C(3,5):   3.1416       0.0000       0.0000\n"
+                    " Center of Gravity  (Xg,Yg,Zg):");
+  const HeaveDatabase db = parse_wamit_out(text, "two.out");
+  EXPECT_NEAR(db.volume, 261.724, 1e-9);
+  EXPECT_NEAR(db.stiffness, 78.531 * 1000 * 9.81, 1e-6);
+  EXPECT_NE(db.note.find("2 bodies in the run: body 1 used"), std::string::npos) << db.note;
+}
+
+TEST(BemChecks, NetcdfRhoGAndDamagedHeaderAreRefusedBeforeAllocating) {
+  const std::string copy = scratch("rho0.nc").string();
+  fs::copy_file(kNc, copy, fs::copy_options::overwrite_existing);
+  {
+    int id = 0;
+    ASSERT_EQ(nc_open(copy.c_str(), NC_WRITE, &id), NC_NOERR);
+    int v = 0;
+    ASSERT_EQ(nc_inq_varid(id, "rho", &v), NC_NOERR);
+    const double zero = 0.0;
+    ASSERT_EQ(nc_put_var_double(id, v, &zero), NC_NOERR);
+    nc_close(id);
+  }
+  std::string m = message_of([&] { (void)read_bem_file(copy); });
+  EXPECT_NE(m.find("rho0.nc: variables rho = 0"), std::string::npos) << m;
+  // Truncated to half: refused, the file named (it read as rho 0, g 0 before).
+  const std::string cut = scratch("half.nc").string();
+  {
+    const std::string bytes = slurp_file(kNc);
+    std::ofstream(cut, std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  }
+  m = message_of([&] { (void)read_bem_file(cut); });
+  EXPECT_EQ(m.rfind(cut, 0), 0u) << m;
+  // One header byte: the omega dimension's length (classic format, big-endian) raised by 2^20,
+  // which the netCDF library accepts (every variable stays below its 2 GiB limit): the reader
+  // refuses the sizes before it allocates them.
+  std::string bytes = slurp_file(kNc);
+  const std::size_t name = bytes.find(std::string("\0\0\0\5omega\0\0\0", 12));
+  ASSERT_NE(name, std::string::npos);
+  bytes[name + 13] = static_cast<char>(0x10);
+  const std::string flipped = scratch("flipped.nc").string();
+  std::ofstream(flipped, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  m = message_of([&] { (void)read_bem_file(flipped); });
+  EXPECT_EQ(m.rfind(flipped, 0), 0u) << m;
+  EXPECT_TRUE(m.find("the file's") != std::string::npos || m.find("accepted") != std::string::npos)
+      << m;
+}
+
+TEST(BemChecks, RealFilesPassWithTheirFigures) {
+  // The real databases pass every check; measured figures (docs/model.md §14.2).
+  for (const HeaveDatabase* db : {&h5(), &out(), &nc()}) {
+    SCOPED_TRACE(db->source);
+    HeaveDatabase copy = *db;
+    EXPECT_NO_THROW(check_database(copy));
+    double bmax = 0.0;
+    for (double b : db->damping) bmax = std::max(bmax, b);
+    EXPECT_LT(db->damping.back(), BemLimits::damping_at_omega_max * bmax);
+  }
 }
 
 }  // namespace

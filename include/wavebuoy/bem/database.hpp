@@ -35,6 +35,9 @@ struct HeaveDatabase {
   // [heading][omega], [N/m]; empty when the source has none.
   std::vector<std::vector<std::complex<double>>> excitation, froude_krylov, diffraction;
   std::string note;  // how A_inf / K(t) were obtained when not read (e.g. Hulme's tail), or empty
+  // Physical oddities that were accepted (docs/model.md §14.2, "Checks on reading"): e.g. small
+  // negative B(omega) at irregular frequencies. Printed by `hydro` and in every --json using it.
+  std::vector<std::string> warnings;
 
   enum class Excitation { total, froude_krylov, diffraction };
   [[nodiscard]] bool has_excitation() const { return !excitation.empty(); }
@@ -45,6 +48,28 @@ struct HeaveDatabase {
   // The same body at another rho, g (A, B, K scale with rho; C33 and X with rho g).
   [[nodiscard]] HeaveDatabase rescaled(double rho, double g) const;
 };
+
+// docs/model.md §14.2, "Checks on reading": the limits every database is held to (each reader
+// ends with them, and fit_radiation checks its input against them). Each is justified there.
+struct BemLimits {
+  static constexpr std::size_t min_frequencies = 10;  // distinct finite positive omega
+  static constexpr std::size_t max_frequencies = 20000;
+  static constexpr double max_omega = 1000.0;  // rad/s (period 6.3 ms)
+  // B(omega) >= -negative_damping * max B; a smaller negative is accepted with a warning.
+  static constexpr double negative_damping = 0.05;
+  // B at the highest frequency at most this fraction of max B: the range has passed B's peak.
+  static constexpr double damping_at_omega_max = 0.5;
+  // 0 < A_inf <= added_mass_inf_factor * max |A(omega)|.
+  static constexpr double added_mass_inf_factor = 10.0;
+  // K(t) computed from B: (time samples) x (frequencies) at most this (about a second of work).
+  static constexpr double max_kernel_work = 2e8;
+  // Values read from a file's header-sized arrays: at most this many (8 bytes each: 256 MiB).
+  static constexpr std::size_t max_values = std::size_t{1} << 25;
+};
+
+// Checks a database against BemLimits (ConfigError naming db.source and the quantity); appends
+// the accepted oddities to db.warnings. The readers call it; call it on a database built by hand.
+void check_database(HeaveDatabase& db);
 
 // Reads a BEM database; the format follows from the extension (.h5, .nc, .out). Errors are
 // ConfigError naming the file and the dataset.
@@ -68,8 +93,9 @@ struct RadiationFitOptions {
 struct RadiationFitCandidate {
   std::size_t order = 0;  // states of the realisation (after unphysical poles are dropped)
   double r2 = 0.0;
-  double max_kernel_relative = 0.0;  // max |K_fit - K| / max |K|
-  bool met = false;                  // meets both criteria
+  double max_kernel_relative = 0.0;   // max |K_fit - K| / max |K|
+  bool met = false;                   // meets both criteria and is dissipative
+  double min_damping_relative = 0.0;  // min B_fit / max B (RadiationFit::min_damping_relative)
 };
 struct RadiationFit {
   RadiationModel model;
@@ -85,8 +111,14 @@ struct RadiationFit {
   // max |B_fit - B| / max B and max |A_fit - A| / A_inf.
   double damping_error = 0.0;
   double added_mass_error = 0.0;
+  // min over omega in [0, 4 omega_max] of B_fit(omega) / max B: the realisation is dissipative
+  // (passive) when it is >= -BemLimits::negative_damping; fit_radiation refuses one that is not.
+  double min_damping_relative = 0.0;
 };
-// Identifies the state space of db's K(t) (the smallest order meeting `options`).
+// Identifies the state space of db's K(t) (the smallest order meeting `options` whose B_fit stays
+// dissipative). Refuses (ConfigError naming db.source) a database that fails check_database's
+// array checks (sizes, finite values, increasing omega and t, A_inf) and a result that is not
+// finite or not dissipative.
 RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& options = {});
 // Added: max |B_m - B| / max B and max |A_m - A| / A_inf of a realisation m on db's omega grid.
 void frequency_errors(const HeaveDatabase& db, const RadiationModel& model, double& damping_error,

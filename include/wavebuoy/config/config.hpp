@@ -71,6 +71,8 @@ struct HydroConfig {
   // docs/model.md §14.
   Radiation radiation = Radiation::none;
   std::string bem_file;  // BEM database (.h5, .nc, .out)
+  // docs/model.md §14.5: use a radiation fit that misses its criteria (else refused).
+  bool accept_poor_fit = false;
   ExcitationModel excitation = ExcitationModel::froude_krylov;
   Hydrostatics hydrostatics = Hydrostatics::nonlinear;
 };

@@ -9,6 +9,8 @@
 #include <mutex>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/bench_system.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
@@ -33,6 +35,22 @@ bool cummins_active(const Config& config);
 // radiation realisation (fitted once per database and shared: cummins_hydro), C33, the linear
 // excitation per component, the PTO, the initial state. Throws ConfigError naming the keys.
 CumminsParams cummins_params(const Config& config, const Sea& sea);
+// docs/model.md §14.2, "The body check": the tolerances by which a BEM database must describe
+// the buoy (the sphere of radius R between its design draft and the hemisphere).
+struct BodyCheck {
+  static constexpr double volume = 0.03;     // |V - (2/3) pi R^3| <= 3 % of it
+  static constexpr double stiffness = 0.05;  // C33 within 5 % of the waterplane's range
+  static constexpr double added_mass_inf_lo = 0.25, added_mass_inf_hi = 1.0;  // A_inf / rho V
+  static constexpr double excitation = 0.25;  // |X| <= 1.25 rho g pi R^2
+};
+// docs/model.md §14: reads, checks (BodyCheck; the fit's criteria unless hydro.accept_poor_fit)
+// and fits the configuration's database or Hulme's table, as cummins_params does; a ConfigError
+// names hydro.bem_file. Nothing to do without radiation or a database. Studies call it for every
+// case before they run one.
+void check_hydro_inputs(const Config& config);
+// docs/model.md §14.5: the radiation fit a configuration uses, for the --json outputs: source,
+// order, r2, the errors, met, accepted_poor_fit, warnings; null without radiation.
+nlohmann::json radiation_fit_json(const Config& config);
 // docs/model.md §7: the bench's parameters.
 BenchParams bench_params(const Config& config);
 
