@@ -8,15 +8,125 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <vector>
 
 #include "bem_detail.hpp"
 
 namespace wavebuoy::bem_detail {
 namespace {
 
+// docs/model.md §14.2, "Bounded by the file": the header of a classic-format file (CDF-1, -2,
+// -5: the netCDF specification's "classic format") is walked before the netCDF library opens it,
+// and every size it states (names, attribute values, dimensions, each variable's extent) must fit
+// in the file: the library allocates from the header at open, so a damaged header could
+// otherwise ask for gigabytes (or hang) before any error. NetCDF-4 (HDF5) files are not walked.
+void check_classic_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // nc_open reports it
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::uint64_t>(std::max<std::streamoff>(0, in.tellg()));
+  in.seekg(0);
+  const std::uint64_t head_max = std::min<std::uint64_t>(file_size, std::uint64_t{16} << 20);
+  std::vector<unsigned char> h(static_cast<std::size_t>(head_max));
+  in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+  if (h.size() < 4 || h[0] != 'C' || h[1] != 'D' || h[2] != 'F') return;  // not classic
+  const int version = h[3];
+  if (version != 1 && version != 2 && version != 5) return;  // nc_open refuses it
+  std::size_t at = 4;
+  auto damaged = [&](const std::string& what) {
+    fail(path, "damaged NetCDF header: " + what + " (byte " + std::to_string(at) + " of " +
+                   std::to_string(file_size) + ")");
+  };
+  auto uint = [&](std::size_t bytes) {
+    if (at + bytes > h.size()) damaged("it ends early");
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < bytes; ++i) v = (v << 8) | h[at + i];
+    at += bytes;
+    return v;
+  };
+  const std::size_t count_bytes = version == 5 ? 8 : 4;
+  auto skip = [&](std::uint64_t bytes, const char* what) {
+    const std::uint64_t padded = (bytes + 3) / 4 * 4;
+    if (bytes > h.size() || padded > h.size() - at)
+      damaged(std::string(what) + " of " + std::to_string(bytes) + " bytes");
+    at += static_cast<std::size_t>(padded);
+  };
+  auto type_size = [&](std::uint64_t type) -> std::uint64_t {
+    switch (type) {
+      case 1: case 2: case 7: return 1;
+      case 3: case 8: return 2;
+      case 4: case 5: case 9: return 4;
+      case 6: case 10: case 11: return 8;
+      default: damaged("unknown value type " + std::to_string(type));
+    }
+    return 0;
+  };
+  auto attributes = [&] {
+    const std::uint64_t tag = uint(4), n = uint(count_bytes);
+    if (tag == 0 && n == 0) return;
+    if (tag != 0x0C) damaged("expected an attribute list");
+    if (n > h.size()) damaged(std::to_string(n) + " attributes");
+    for (std::uint64_t i = 0; i < n; ++i) {
+      skip(uint(count_bytes), "a name");
+      const std::uint64_t size = type_size(uint(4)), values = uint(count_bytes);
+      if (values > h.size()) damaged("an attribute of " + std::to_string(values) + " values");
+      skip(values * size, "an attribute");
+    }
+  };
+  const std::uint64_t numrecs = uint(count_bytes);
+  std::vector<std::uint64_t> dims;
+  {
+    const std::uint64_t tag = uint(4), n = uint(count_bytes);
+    if (!(tag == 0 && n == 0)) {
+      if (tag != 0x0A) damaged("expected the dimension list");
+      if (n > h.size()) damaged(std::to_string(n) + " dimensions");
+      for (std::uint64_t i = 0; i < n; ++i) {
+        skip(uint(count_bytes), "a name");
+        dims.push_back(uint(count_bytes));
+      }
+    }
+  }
+  attributes();
+  const std::uint64_t tag = uint(4), nvars = uint(count_bytes);
+  if (tag == 0 && nvars == 0) return;
+  if (tag != 0x0B) damaged("expected the variable list");
+  if (nvars > h.size()) damaged(std::to_string(nvars) + " variables");
+  const std::uint64_t record_count = numrecs == 0xFFFFFFFFull ? 0 : numrecs;
+  for (std::uint64_t i = 0; i < nvars; ++i) {
+    skip(uint(count_bytes), "a name");
+    const std::uint64_t nd = uint(count_bytes);
+    if (nd > 1024) damaged(std::to_string(nd) + " dimensions of a variable");
+    std::uint64_t values = 1;
+    bool record = false;
+    for (std::uint64_t k = 0; k < nd; ++k) {
+      const std::uint64_t id = uint(count_bytes);
+      if (id >= dims.size()) damaged("a variable's dimension " + std::to_string(id));
+      const std::uint64_t len = dims[static_cast<std::size_t>(id)] == 0
+                                    ? (record = true, record_count)
+                                    : dims[static_cast<std::size_t>(id)];
+      if (len != 0 && values > BemLimits::max_values / len)
+        damaged("a variable of more than " + std::to_string(BemLimits::max_values) + " values");
+      values *= len;
+    }
+    attributes();
+    const std::uint64_t size = type_size(uint(4));
+    (void)uint(count_bytes);  // vsize
+    const std::uint64_t begin = uint(version == 1 ? 4 : 8);
+    if (values > BemLimits::max_values)
+      damaged("a variable of " + std::to_string(values) + " values, more than the " +
+              std::to_string(BemLimits::max_values) + " accepted");
+    if (!record && (begin > file_size || values * size > file_size - begin))
+      damaged("a variable of " + std::to_string(values * size) + " bytes at byte " +
+              std::to_string(begin) + ", beyond the end of the file");
+  }
+  if (record_count > BemLimits::max_values) damaged(std::to_string(record_count) + " records");
+}
+
 class NcFile {
  public:
   explicit NcFile(const std::string& path) : path_(path) {
+    check_classic_header(path);
     const int rc = nc_open(path.c_str(), NC_NOWRITE, &id_);
     if (rc != NC_NOERR)
       fail(path, std::string("not a readable NetCDF file (") + nc_strerror(rc) + ")");

@@ -490,20 +490,18 @@ TEST(BemChecks, NetcdfRhoGAndDamagedHeaderAreRefusedBeforeAllocating) {
   }
   m = message_of([&] { (void)read_bem_file(cut); });
   EXPECT_EQ(m.rfind(cut, 0), 0u) << m;
-  // One header byte: the omega dimension's length (classic format, big-endian) raised by 2^20,
-  // which the netCDF library accepts (every variable stays below its 2 GiB limit): the reader
-  // refuses the sizes before it allocates them.
+  // One header byte: the omega dimension's length (classic format, big-endian) raised to
+  // 0x00ff01a4: the netCDF library allocated 0.9 GB at open for it; the header is walked first.
   std::string bytes = slurp_file(kNc);
   const std::size_t name = bytes.find(std::string("\0\0\0\5omega\0\0\0", 12));
   ASSERT_NE(name, std::string::npos);
-  bytes[name + 13] = static_cast<char>(0x10);
+  bytes[name + 13] = static_cast<char>(0xff);
   const std::string flipped = scratch("flipped.nc").string();
   std::ofstream(flipped, std::ios::binary)
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   m = message_of([&] { (void)read_bem_file(flipped); });
   EXPECT_EQ(m.rfind(flipped, 0), 0u) << m;
-  EXPECT_TRUE(m.find("the file's") != std::string::npos || m.find("accepted") != std::string::npos)
-      << m;
+  EXPECT_NE(m.find("damaged NetCDF header: a variable of more than"), std::string::npos) << m;
 }
 
 TEST(BemChecks, RealFilesPassWithTheirFigures) {
