@@ -10,6 +10,11 @@
 // The fit must either refuse the input with a ConfigError naming it ("fuzz") or return what it
 // promises: a finite, stable realisation whose B_fit stays dissipative, R^2 <= 1, finite errors,
 // `met` consistent with the criteria.
+//
+// Seeds (fuzz/corpus/radiation_fit/, made on 2026-12-21): `wavebuoy hydro hulme --json -` (the
+// R = 0.5 m hemisphere: 25 frequencies, 200 samples of K), `wavebuoy hydro
+// tests/data/bem/sphere.h5 --json -` (60 of its 240 frequencies with 255 samples of the file's K,
+// without K, and with one K sample NaN), and a Gaussian B(omega) in the mapped encoding.
 #include <cmath>
 #include <cstring>
 

@@ -54,11 +54,23 @@ void check_classic_header(const std::string& path) {
   };
   auto type_size = [&](std::uint64_t type) -> std::uint64_t {
     switch (type) {
-      case 1: case 2: case 7: return 1;
-      case 3: case 8: return 2;
-      case 4: case 5: case 9: return 4;
-      case 6: case 10: case 11: return 8;
-      default: damaged("unknown value type " + std::to_string(type));
+      case 1:
+      case 2:
+      case 7:
+        return 1;
+      case 3:
+      case 8:
+        return 2;
+      case 4:
+      case 5:
+      case 9:
+        return 4;
+      case 6:
+      case 10:
+      case 11:
+        return 8;
+      default:
+        damaged("unknown value type " + std::to_string(type));
     }
     return 0;
   };

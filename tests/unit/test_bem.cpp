@@ -513,6 +513,18 @@ TEST(BemChecks, RealFilesPassWithTheirFigures) {
     double bmax = 0.0;
     for (double b : db->damping) bmax = std::max(bmax, b);
     EXPECT_LT(db->damping.back(), BemLimits::damping_at_omega_max * bmax);
+    // The body check's figures for the 5 m sphere (docs/model.md §14.2, "The body check"):
+    // measured C33 / rho g pi R^2 = 0.99989, 0.99989, 0.99934; A_inf / rho V = 0.49991, 0.49991,
+    // 0.50561; max |X| / rho g pi R^2 = 0.99833, 0.99833, 0.99522 (.h5, .out, .nc).
+    const double waterplane = db->rho * db->g * std::numbers::pi * 25.0;
+    double xmax = 0.0;
+    for (const auto& row : db->excitation)
+      for (const auto& x : row) xmax = std::max(xmax, std::abs(x));
+    const double a_hat = db->added_mass_inf / (db->rho * 2.0 / 3.0 * std::numbers::pi * 125.0);
+    EXPECT_NEAR(db->stiffness / waterplane, 1.0, 0.002);
+    EXPECT_NEAR(a_hat, 0.5, 0.01);
+    EXPECT_LT(xmax / waterplane, 1.01);
+    EXPECT_GT(xmax / waterplane, 0.95);
   }
 }
 

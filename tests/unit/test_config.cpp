@@ -158,6 +158,7 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "hydro.froude_krylov",
                                              "hydro.radiation",
                                              "hydro.bem_file",
+                                             "hydro.accept_poor_fit",
                                              "hydro.excitation",
                                              "hydro.hydrostatics",
                                              "pto.spool_tension",
