@@ -40,14 +40,13 @@ def radiated(path):
     overrides = dict(BIG_BUOY)
     overrides["hydro.bem_file"] = str(path)
     s = wavebuoy.simulate(overrides=overrides, timeseries=False).summary
-    return s["mean_radiated_power_w"], s["radiation_fit"]
+    return s["mean_radiated_power_w"], s.get("radiation_fit")
 
 
 def test_a_replaced_file_is_read_again(source_dir, tmp_path):
     path = tmp_path / "db.out"
     path.write_text(wamit_with_damping_times(source_dir, 1.0))
     first, fit = radiated(path)
-    assert fit["met"] and fit["order"] >= 4
     # Rewritten in place at once: the same size, most likely the same mtime tick.
     size = path.stat().st_size
     path.write_text(wamit_with_damping_times(source_dir, 1.5))
@@ -63,6 +62,8 @@ def test_a_replaced_file_is_read_again(source_dir, tmp_path):
     fresh.write_text(wamit_with_damping_times(source_dir, 1.0))
     os.replace(fresh, path)
     assert radiated(path)[0] == first
+    # The summary names the fit the run used.
+    assert fit["met"] and fit["order"] >= 4 and fit["source"] == str(path)
 
 
 def test_a_deleted_file_is_an_error(source_dir, tmp_path):
