@@ -154,9 +154,9 @@ void check_arrays(const HeaveDatabase& db, std::vector<std::string>* warnings) {
   if (db.irf_t.size() != db.irf_k.size())
     fail(f, "K(t): " + std::to_string(db.irf_t.size()) + " times but " +
                 std::to_string(db.irf_k.size()) + " values");
-  if (db.irf_t.size() > BemLimits::max_values / 8)
+  if (db.irf_t.size() > BemLimits::max_kernel_samples)
     fail(f, "K(t): " + std::to_string(db.irf_t.size()) + " samples, more than the " +
-                std::to_string(BemLimits::max_values / 8) + " accepted");
+                std::to_string(BemLimits::max_kernel_samples) + " accepted");
   for (std::size_t i = 0; i < db.irf_t.size(); ++i) {
     if (!std::isfinite(db.irf_t[i]) || !std::isfinite(db.irf_k[i]))
       fail(f, "K(t = " + num(db.irf_t[i]) + " s) = " + num(db.irf_k[i]) +
@@ -208,7 +208,13 @@ void check_kernel_work(const HeaveDatabase& db) {
   for (std::size_t i = 0; i + 1 < m; ++i) dw_max = std::max(dw_max, db.omega[i + 1] - db.omega[i]);
   const double dt = std::numbers::pi / (8.0 * db.omega.back());
   const double t_alias = std::min(100.0, std::numbers::pi / dw_max);
-  const double work = (t_alias / dt + 1.0) * static_cast<double>(m);
+  const double samples = t_alias / dt + 1.0, work = samples * static_cast<double>(m);
+  if (!(samples <= static_cast<double>(BemLimits::max_kernel_samples)))
+    fail(db.source, "K(t) from B(omega) on this frequency grid (" + std::to_string(m) +
+                        " frequencies up to " + num(db.omega.back()) + " rad/s, spaced up to " +
+                        num(dw_max) + " rad/s) needs up to " + num(samples) +
+                        " time samples, more than the " +
+                        std::to_string(BemLimits::max_kernel_samples) + " accepted");
   if (!(work <= BemLimits::max_kernel_work))
     fail(db.source, "K(t) from B(omega) on this frequency grid (" + std::to_string(m) +
                         " frequencies up to " + num(db.omega.back()) + " rad/s) needs " +

@@ -155,6 +155,14 @@ RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& o
   double ss_tot = 0.0;
   for (double v : k) ss_tot += (v - kmean) * (v - kmean);
 
+  // The residues' least squares on at most BemLimits::fit_samples samples (every sample of the
+  // real files: 479 to 1001); the errors and R^2 below use every sample.
+  std::vector<double> t_res, k_res;
+  const std::size_t res_stride = (n + BemLimits::fit_samples - 1) / BemLimits::fit_samples;
+  for (std::size_t i = 0; i < n; i += res_stride) {
+    t_res.push_back(t[i]);
+    k_res.push_back(k[i]);
+  }
   RadiationFit best;
   bool have_best = false, have_met = false;
   RadiationFit chosen;
@@ -184,7 +192,7 @@ RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& o
     });
     if (poles.empty()) continue;
     RadiationFit f;
-    f.model = residues(poles, t, k);
+    f.model = residues(poles, t_res, k_res);
     f.model.added_mass_inf = db.added_mass_inf;
     double ss_res = 0.0, emax = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -227,7 +235,7 @@ RadiationFit fit_radiation(const HeaveDatabase& db, const RadiationFitOptions& o
   out.candidates = std::move(best.candidates);
   out.method = "Hankel-SVD realisation (Kung / ERA) of K(kdt), dt = " + std::to_string(dth) +
                " s, " + std::to_string(m) + " samples; residues by least squares on " +
-               std::to_string(n) + " samples";
+               std::to_string(t_res.size()) + " samples";
   frequency_errors(db, out.model, out.damping_error, out.added_mass_error);
   if (!std::isfinite(out.damping_error) || !std::isfinite(out.added_mass_error))
     bem_detail::fail(db.source, "radiation fit: the fitted A(omega), B(omega) are not finite");

@@ -63,6 +63,10 @@ struct BemLimits {
   static constexpr double added_mass_inf_factor = 10.0;
   // K(t) computed from B: (time samples) x (frequencies) at most this (about a second of work).
   static constexpr double max_kernel_work = 2e8;
+  // K(t) samples, read or computed (BEMIO: 10^4 for 100 s at 0.01 s); the fit's residues use at
+  // most fit_samples of them (every k-th).
+  static constexpr std::size_t max_kernel_samples = 300000;
+  static constexpr std::size_t fit_samples = 4000;
   // Values read from a file's header-sized arrays: at most this many (8 bytes each: 256 MiB).
   static constexpr std::size_t max_values = std::size_t{1} << 25;
 };
