@@ -166,9 +166,26 @@ void check_arrays(const HeaveDatabase& db, std::vector<std::string>* warnings) {
       fail(f, "K(t): t is not increasing (" + num(db.irf_t[i - 1]) + " then " + num(db.irf_t[i]) +
                   " s)");
   }
-  if (!db.irf_k.empty() && !(db.irf_k.front() > 0.0))
-    fail(f, "K(0) = " + num(db.irf_k.front()) +
-                " N/m: must be positive (K(0) = 2/pi int B d omega of a dissipative body)");
+  if (!db.irf_k.empty()) {
+    // K(t) = 2/pi int B cos(omega t) d omega: K(0) = 2/pi int B d omega, and |K(t)| <= 2/pi int
+    // |B| d omega, which the tolerated negative B keeps below 2 K(0). K(0) of the file against
+    // the B of the file (trapezoid; K from B agrees exactly, BEMIO's K(0) of sphere.h5 to 2e-6,
+    // Hulme's with its tail to 1.1 %).
+    double integral = 0.0, kmax = 0.0;
+    for (std::size_t i = 0; i + 1 < n; ++i)
+      integral += 0.5 * (db.omega[i + 1] - db.omega[i]) * (db.damping[i] + db.damping[i + 1]);
+    const double k_b = 2.0 / std::numbers::pi * integral, k0 = db.irf_k.front();
+    for (double k : db.irf_k) kmax = std::max(kmax, std::abs(k));
+    if (!(k0 > 0.0))
+      fail(f, "K(0) = " + num(k0) +
+                  " N/m: must be positive (K(0) = 2/pi int B d omega of a dissipative body)");
+    if (!(k0 >= 0.5 * k_b && k0 <= 2.0 * k_b))
+      fail(f, "K(0) = " + num(k0) + " N/m, but 2/pi int B d omega = " + num(k_b) +
+                  " N/m: K(t) and B(omega) are not one body's (accepted: a factor 2)");
+    if (kmax > 2.0 * k0)
+      fail(f, "max |K(t)| = " + num(kmax) + " N/m is more than twice K(0) = " + num(k0) +
+                  " N/m: not the impulse response of a radiating body");
+  }
   // A_inf: the kinetic energy of the fluid, positive; of the order of A(omega).
   {
     const double ai = db.added_mass_inf;

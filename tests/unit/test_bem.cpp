@@ -420,6 +420,13 @@ TEST(BemChecks, NanInfAndAbsurdValuesAreRefusedNamingTheFile) {
   fit_refused([&](HeaveDatabase& d) { d.added_mass[3] = nan; }, "must be finite");
   fit_refused([&](HeaveDatabase& d) { d.damping[3] = inf; }, "must be finite");
   fit_refused([&](HeaveDatabase& d) { d.added_mass_inf = 1e303; }, "A_inf = ");
+  // K(t) out of scale with B: 1e305 (crashed Eigen's SVD, fuzz_radiation_fit), another body's.
+  fit_refused([&](HeaveDatabase& d) { d.irf_k[10] = 1.4e305; }, "more than twice K(0)");
+  fit_refused(
+      [&](HeaveDatabase& d) {
+        for (double& k : d.irf_k) k *= 10.0;
+      },
+      "are not one body's");
   fit_refused([&](HeaveDatabase& d) { d.added_mass_inf = nan; }, "A_inf = ");
   fit_refused(
       [&](HeaveDatabase& d) { d.omega.resize(2), d.added_mass.resize(2), d.damping.resize(2); },
@@ -433,11 +440,12 @@ TEST(BemChecks, NonDissipativeRealisationIsNeverChosen) {
     const RadiationFit f = fit_radiation(*db);
     EXPECT_GE(f.min_damping_relative, -BemLimits::negative_damping) << db->source;
   }
-  // A kernel with a negative part (K(t) of B minus a ringing term whose B is negative near
-  // 2 rad/s): whatever the order, a chosen fit has B_fit >= -5 % of max B.
+  // A kernel with a non-dissipative part (K(t) of B plus a ringing term, sin(2t) so that K(0) is
+  // kept, whose transform is negative on one side of 2 rad/s): whatever the order, a chosen fit
+  // has B_fit >= -5 % of max B.
   HeaveDatabase db = h5();
   for (std::size_t i = 0; i < db.irf_t.size(); ++i)
-    db.irf_k[i] -= 0.6 * db.irf_k[0] * std::exp(-0.05 * db.irf_t[i]) * std::cos(2.0 * db.irf_t[i]);
+    db.irf_k[i] += 0.6 * db.irf_k[0] * std::exp(-0.05 * db.irf_t[i]) * std::sin(2.0 * db.irf_t[i]);
   try {
     const RadiationFit f = fit_radiation(db);
     EXPECT_GE(f.min_damping_relative, -BemLimits::negative_damping);
