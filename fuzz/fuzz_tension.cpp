@@ -10,7 +10,9 @@ namespace {
 
 // The comma count of every non-blank line (a BOM and a trailing CR aside), -1 if they differ:
 // issue #23's promise, every row has the header's cells.
-int common_comma_count(const std::string& text) {
+int common_comma_count(const std::string& input) {
+  // The reader drops a leading BOM (files.hpp's without_bom): the line it began is then blank.
+  const std::string text = input.rfind("\xEF\xBB\xBF", 0) == 0 ? input.substr(3) : input;
   int common = -2;
   std::size_t pos = 0;
   while (pos <= text.size()) {
