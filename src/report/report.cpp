@@ -191,6 +191,14 @@ std::vector<Document> read_documents(const std::string& path) {
           path, fmt::format("the sweep's CSV '{}' is not beside its manifest", csv.string()));
     }
     docs.push_back(parse_document(csv.string(), read_text_input(csv.string(), "report")));
+  } else if (!doc.is_json && doc.rows.front().size() >= 2 && doc.rows.front()[0] == "hs_m" &&
+             doc.rows.front()[1] == "te_s") {
+    // A matrix CSV: its JSON (FILE.json for FILE.csv, with the configuration) when beside it.
+    const fs::path json = fs::path(path).replace_extension(".json");
+    if (fs::exists(json, ec)) {
+      Document matrix = parse_document(json.string(), read_text_input(json.string()));
+      if (matrix.is_json && matrix.json.contains("bins")) docs.front() = std::move(matrix);
+    }
   } else if (!doc.is_json && fs::exists(path + ".json", ec)) {
     Document manifest = parse_document(path + ".json", read_text_input(path + ".json"));
     if (manifest.is_json && manifest.json.contains("grid")) {

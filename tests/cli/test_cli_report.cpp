@@ -50,6 +50,10 @@ TEST(CliReport, SweepAndMatrixReports) {
       wavebuoy_cli("matrix --hs 1,2 --te 6,8 --seeds 1 --duration 120 -o m.csv --report m.html", d);
   ASSERT_EQ(m.code, 0) << m.err;
   EXPECT_TRUE(contains(figures(slurp(d / "m.html")), "heatmap"));
+  // From the matrix's CSV: its JSON beside it brings the configuration, the same page.
+  ASSERT_EQ(wavebuoy_cli("report m.csv -o m2.html", d).code, 0);
+  EXPECT_EQ(figures(slurp(d / "m2.html")), figures(slurp(d / "m.html")));
+  EXPECT_TRUE(contains(slurp(d / "m2.html"), "id=\"configuration\""));
 }
 
 TEST(CliReport, BadInputsAndOutputs) {
