@@ -145,22 +145,7 @@ void run_hydro(const HydroOptions& o) {
   if (o.gravity && !(*o.gravity > 0.0))
     throw ConfigError({"--gravity", 0, 0}, "", "--gravity must be positive");
   if (!(o.radius > 0.0)) throw ConfigError({"--radius", 0, 0}, "", "--radius must be positive");
-  // The hemisphere's mass rho (2/3) pi R^3 and its stiffness rho g pi R^2 must be normal numbers:
-  // a radius whose cube underflows (1e-300, 1e-310) made the fit loop on zeros for ever, and
-  // one whose cube overflows gives no finite coefficient.
-  if (o.source == "hulme") {
-    const double rho = o.density.value_or(1000.0), g = o.gravity.value_or(9.81);
-    const double mass = rho * 2.0 / 3.0 * std::numbers::pi * o.radius * o.radius * o.radius;
-    const double stiffness = rho * g * std::numbers::pi * o.radius * o.radius;
-    for (const double v : {mass, stiffness, mass * g}) {
-      if (!(v >= std::numeric_limits<double>::min() && std::isfinite(v))) {
-        throw ConfigError({fmt::format("--radius {}", o.radius), 0, 0}, "",
-                          fmt::format("the hemisphere's mass ({} kg) and stiffness ({} N/m) are "
-                                      "not normal finite numbers at this radius",
-                                      mass, stiffness));
-      }
-    }
-  }
+  // The hemisphere's mass and stiffness are checked by hulme_hemisphere (a tiny or huge radius).
   HeaveDatabase db;
   if (o.source == "hulme") {
     db = hulme_hemisphere(o.radius, o.density.value_or(1000.0), o.gravity.value_or(9.81));

@@ -1,6 +1,9 @@
 // docs/model.md §14.4: Hulme's floating hemisphere in heave, deep water, from his table.
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "bem_detail.hpp"
@@ -71,6 +74,17 @@ HeaveDatabase hulme_hemisphere(double radius, double rho, double g) {
   db.depth = 0.0;
   const double vol = 2.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   const double m0 = rho * vol;
+  // The hemisphere's mass rho (2/3) pi R^3 and stiffness rho g pi R^2 must be normal finite
+  // numbers: a radius whose cube underflows (1e-300, 1e-310) made the fit loop on zeros for ever
+  // (and took 9.6 GB), one whose cube overflows gives no finite coefficient.
+  const double stiffness = rho * g * std::numbers::pi * radius * radius;
+  for (const double v : {m0, stiffness, m0 * g}) {
+    if (!(v >= std::numeric_limits<double>::min() && std::isfinite(v))) {
+      bem_detail::fail("hulme", fmt::format("the hemisphere's mass ({} kg) and stiffness ({} N/m) "
+                                            "are not normal finite numbers at radius {} m",
+                                            m0, stiffness, radius));
+    }
+  }
   auto omega_of = [&](double ka) { return std::sqrt(ka * g / radius); };
   for (const Row& r : kHulme) {
     if (r.ka <= 0.0) continue;
@@ -80,7 +94,7 @@ HeaveDatabase hulme_hemisphere(double radius, double rho, double g) {
     db.damping.push_back(r.b * m0 * w);
   }
   db.volume = vol;
-  db.stiffness = rho * g * std::numbers::pi * radius * radius;
+  db.stiffness = stiffness;
   // A_inf: the table stops at kA = 10 (A = 0.4771, rising like 0.5 - 0.23/kA); the
   // infinite-frequency limit of the floating hemisphere is A = 1/2 (WAMIT's sphere.out gives
   // 130.8768 / (2/3 pi 5^3) = 0.49991).

@@ -538,3 +538,13 @@ TEST(BemChecks, RealFilesPassWithTheirFigures) {
 
 }  // namespace
 }  // namespace wavebuoy
+
+// Issue #23 §3: a radius whose cube underflows or overflows is refused by the library itself (the
+// fit looped on zeros for ever at 1e-300 and took 9.6 GB at 1e-310), wherever it is called from.
+TEST(BemHulme, RadiusWithoutNormalCoefficientsIsRefused) {
+  for (const double radius : {1e-310, 1e-300, 1e-120, 1e120}) {
+    EXPECT_THROW((void)wavebuoy::hulme_hemisphere(radius, 1000.0, 9.81), wavebuoy::ConfigError)
+        << radius;
+  }
+  EXPECT_NO_THROW((void)wavebuoy::hulme_hemisphere(0.5, 1000.0, 9.81));
+}
