@@ -9,7 +9,6 @@
 
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/config/layers.hpp"
-#include "wavebuoy/report/report.hpp"
 #include "wavebuoy/study/problem.hpp"
 
 namespace wavebuoy::cli {
@@ -51,11 +50,6 @@ enum class OutputKind {
 // with each file derived from it (a sweep's journal and manifest). Nothing when `path` is empty.
 void check_output(const std::string& flag, const std::string& path,
                   OutputKind kind = OutputKind::file);
-
-// Writes the HTML report of `docs` (report::build_report) to `path` atomically, with `title` when
-// it is not empty; nothing when `path` is empty. The commands' --report FILE and `wavebuoy report`.
-void write_report(const std::string& path, const std::vector<report::Document>& docs,
-                  const std::string& title = "");
 
 // A shortcut flag as a layer setting: `key` set from the flag's value, located at "FLAG VALUE"
 // (e.g. "--dt 0.01"); nothing when the flag was not given.

@@ -19,6 +19,7 @@
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/files.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/report/report.hpp"
 #include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/study/matrix.hpp"
@@ -164,7 +165,9 @@ void run_matrix_command(const MatrixCommandOptions& o_in) {
       sea_state_config(design, m.hs.front(), m.te.front(), design.wave.seed, o.duration));
   if (design.hydro.radiation != Radiation::none) j["radiation_fit"] = radiation_fit_json(design);
   write_file_atomic(json_path(o.out), j.dump(2) + "\n");
-  write_report(o.report, {report::Document{json_path(o.out), true, j, {}}});
+  if (!o.report.empty()) {
+    (void)report::write_report(o.report, {report::Document{json_path(o.out), true, j, {}}});
+  }
   if (o.json) {
     std::cout << j.dump(2) << '\n';
     return;
@@ -261,7 +264,7 @@ void run_aep_command(const AepCommandOptions& o) {
   if (!o.report.empty()) {
     nlohmann::json doc = j;
     doc["config"] = config_to_json(design);
-    write_report(o.report, {report::Document{"aep", true, doc, {}}});
+    report::write_report(o.report, {report::Document{"aep", true, doc, {}}});
   }
   if (o.json) {
     std::cout << j.dump(2) << '\n';

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "plot.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/report/report.hpp"
 #include "wavebuoy/study/optimize.hpp"
 #include "wavebuoy/study/site.hpp"
 
@@ -59,10 +60,10 @@ void run_site_optimize(const OptimizeCommandOptions& o) {
   const SiteOptimizeResult r = optimize_site(base, site, params, constraints, so);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r.result, r.problem));
   if (!o.report.empty()) {
-    write_report(o.report,
-                 {report::Document{"optimize", true, site_optimize_json(r, o.ndbc, period), {}},
-                  report::Document{o.history.empty() ? "history" : o.history, false, nullptr,
-                                   csv_rows(history_to_csv(r.result, r.problem))}});
+    report::write_report(
+        o.report, {report::Document{"optimize", true, site_optimize_json(r, o.ndbc, period), {}},
+                   report::Document{o.history.empty() ? "history" : o.history, false, nullptr,
+                                    csv_rows(history_to_csv(r.result, r.problem))}});
   }
   if (o.json) {
     std::cout << site_optimize_json(r, o.ndbc, period).dump(2) << '\n';
@@ -96,9 +97,10 @@ void run_optimize_command(const OptimizeCommandOptions& o) {
   const OptimizeResult r = optimize(problem, o.run);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
   if (!o.report.empty()) {
-    write_report(o.report, {report::Document{"optimize", true, optimize_to_json(r, problem), {}},
-                            report::Document{o.history.empty() ? "history" : o.history, false,
-                                             nullptr, csv_rows(history_to_csv(r, problem))}});
+    report::write_report(
+        o.report, {report::Document{"optimize", true, optimize_to_json(r, problem), {}},
+                   report::Document{o.history.empty() ? "history" : o.history, false, nullptr,
+                                    csv_rows(history_to_csv(r, problem))}});
   }
   if (o.json) {
     std::cout << optimize_to_json(r, problem).dump(2) << '\n';
@@ -164,7 +166,7 @@ void run_pareto_command(const ParetoCommandOptions& o) {
   if (!o.report.empty()) {
     nlohmann::json doc = pareto_to_json(r, problem);
     doc["config"] = config_to_json(problem.base());
-    write_report(o.report, {report::Document{"pareto", true, doc, {}}});
+    report::write_report(o.report, {report::Document{"pareto", true, doc, {}}});
   }
   if (o.json) {
     std::cout << pareto_to_json(r, problem).dump(2) << '\n';

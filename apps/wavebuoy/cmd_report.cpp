@@ -1,23 +1,14 @@
 // `wavebuoy report`: one self-contained HTML page of a run or a study, from the files the command
-// wrote (docs/guide/report.md). The commands' own --report FILE call write_report too.
+// wrote (docs/guide/report.md). The commands' own --report FILE call report::write_report too.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "wavebuoy/io/files.hpp"
 #include "wavebuoy/report/report.hpp"
 
 namespace wavebuoy::cli {
-
-void write_report(const std::string& path, const std::vector<report::Document>& docs,
-                  const std::string& title) {
-  if (path.empty()) return;
-  report::Report r = report::build_report(docs);
-  if (!title.empty()) r.title = title;
-  write_file_atomic(path, report::to_html(r));
-}
 
 namespace {
 
@@ -33,7 +24,7 @@ void run_report(const ReportOptions& o) {
   for (const std::string& input : o.inputs) {
     for (report::Document& d : report::read_documents(input)) docs.push_back(std::move(d));
   }
-  write_report(o.out, docs, o.title);
+  (void)report::write_report(o.out, docs, o.title);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "plot.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/report/report.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace wavebuoy::cli {
@@ -33,10 +34,10 @@ void run_simulate(const SimulateOptions& o) {
   const Result result = simulate(cfg, options);
   if (!o.timeseries.empty()) write_timeseries_csv(o.timeseries, result.series);
   if (!o.report.empty()) {
-    write_report(o.report,
-                 {report::Document{"simulate", true, summary_to_json(result.summary, cfg), {}},
-                  report::Document{o.timeseries.empty() ? "time series" : o.timeseries, false,
-                                   nullptr, csv_rows(timeseries_to_csv(result.series))}});
+    report::write_report(
+        o.report, {report::Document{"simulate", true, summary_to_json(result.summary, cfg), {}},
+                   report::Document{o.timeseries.empty() ? "time series" : o.timeseries, false,
+                                    nullptr, csv_rows(timeseries_to_csv(result.series))}});
   }
   if (!o.plot.empty()) {
     plot_simulation(

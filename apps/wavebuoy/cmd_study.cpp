@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "plot.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/report/report.hpp"
 #include "wavebuoy/study/study.hpp"
 
 namespace wavebuoy::cli {
@@ -125,7 +126,7 @@ void run_study_command(const StudyCommandOptions& o) {
   nlohmann::json results = paper_study_to_json(st, base, false);
   results["plots"] = plots;
   write_file_atomic((fs::path(o.out_dir) / "study.json").string(), results.dump(2) + "\n");
-  write_report(o.report, report::read_documents(o.out_dir));
+  if (!o.report.empty()) (void)report::write_report(o.report, report::read_documents(o.out_dir));
   if (o.json) {
     nlohmann::json j = paper_study_to_json(st, base);
     j["plots"] = plots;

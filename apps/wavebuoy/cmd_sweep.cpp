@@ -17,6 +17,7 @@
 #include "mpi_transport.hpp"
 #include "plot.hpp"
 #include "wavebuoy/io/io.hpp"
+#include "wavebuoy/report/report.hpp"
 #include "wavebuoy/study/sweep.hpp"
 
 namespace wavebuoy::cli {
@@ -180,7 +181,7 @@ void run_sweep_command(const SweepCommandOptions& o) {
     fmt::print("{}: figure\n", o.plot);
   }
   if (!o.report.empty() && !r.interrupted) {
-    write_report(o.report, report::read_documents(o.out + ".json"));
+    report::write_report(o.report, report::read_documents(o.out + ".json"));
     fmt::print("{}: report\n", o.report);
   }
 }

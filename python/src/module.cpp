@@ -177,10 +177,7 @@ std::string write_report_py(const std::string& out, const py::list& items,
     }
   }
   check_output_file(out);
-  report::Report r = report::build_report(docs);
-  if (!title.empty()) r.title = title;
-  write_file_atomic(out, report::to_html(r));
-  return r.kind;
+  return report::write_report(out, docs, title);
 }
 
 // ---- configuration layers ----

@@ -292,7 +292,6 @@ Table rows_table(const Columns& cols, const std::vector<std::string>& show,
   for (const std::string& name : show) {
     if (const auto c = cols.find(name)) {
       columns.push_back(*c);
-      const Label l = label_of(name);
       t.columns.push_back(cols.names[*c].find('.') != std::string::npos ? key_title(name)
                                                                         : axis_title(name));
     }
@@ -348,9 +347,10 @@ std::string describe_case(const json& config, bool with_sea = true) {
   } else {
     drive = fmt::format("linear PTO, damping {} N s/m", cell_of(pto.value("damping", json())));
   }
-  return fmt::format("{} | buoy R = {} m, m = {} kg | {}", sea,
-                     cell_of(buoy.value("radius", json())), cell_of(buoy.value("mass", json())),
-                     drive);
+  const std::string body =
+      fmt::format("buoy R = {} m, m = {} kg | {}", cell_of(buoy.value("radius", json())),
+                  cell_of(buoy.value("mass", json())), drive);
+  return with_sea ? sea + " | " + body : body;
 }
 
 // ---- simulate ----------------------------------------------------------------------------------

@@ -172,8 +172,17 @@ std::vector<Document> read_documents(const std::string& path) {
       throw document_error(path, "a folder that is not a `study paper` output (no study.json)");
     }
     docs.push_back(parse_document("study.json", read_text_input(study.string(), "report")));
-    for (const char* csv :
-         {"sweep_inertia.csv", "sweep_gear_ratio.csv", "sweep_threshold.csv", "joint_grid.csv"}) {
+    // The curves' CSVs that study.json names, and the joint grid's when it was run.
+    std::vector<std::string> csvs;
+    if (docs.front().is_json && docs.front().json.contains("curves")) {
+      for (const nlohmann::json& c : docs.front().json["curves"]) {
+        if (c.is_object() && c.contains("csv") && c["csv"].is_string()) {
+          csvs.push_back(fs::path(c["csv"].get<std::string>()).filename().string());
+        }
+      }
+    }
+    csvs.emplace_back("joint_grid.csv");
+    for (const std::string& csv : csvs) {
       const fs::path p = dir / csv;
       if (fs::exists(p, ec)) docs.push_back(parse_document(csv, read_text_input(p.string())));
     }
@@ -206,6 +215,14 @@ std::vector<Document> read_documents(const std::string& path) {
     }
   }
   return docs;
+}
+
+std::string write_report(const std::string& path, const std::vector<Document>& docs,
+                         const std::string& title) {
+  Report r = build_report(docs);
+  if (!title.empty()) r.title = title;
+  write_file_atomic(path, to_html(r));
+  return r.kind;
 }
 
 std::string config_json_to_toml(const nlohmann::json& config) {

@@ -140,8 +140,12 @@ TEST(Report, KindsFromTheirDocuments) {
                                 {"capture_width_ratio", 0.02}});
     }
   }
+  matrix["config"] = config_to_json(ConfigBuilder().build());
   const report::Report m = report::build_report({Document{"m.json", true, matrix, {}}});
   EXPECT_EQ(m.kind, "matrix");
+  // Each bin has its own sea: the subtitle names the buoy, not the configuration's first sea.
+  EXPECT_EQ(m.subtitle.find("wave A ="), std::string::npos) << m.subtitle;
+  EXPECT_NE(m.subtitle.find("buoy R = 0.5 m"), std::string::npos) << m.subtitle;
   const auto figures = nlohmann::json::parse(figures_json(report::to_html(m)));
   ASSERT_EQ(figures.size(), 2U);
   EXPECT_EQ(figures[0]["data"][0]["type"], "heatmap");

@@ -73,6 +73,12 @@ Report build_report(const std::vector<Document>& docs);
 // access when opened. Deterministic: the same report gives the same bytes.
 std::string to_html(const Report& report);
 
+// Builds the report of `docs` (with `title` when not empty) and writes its page to `path` with
+// write_file_atomic; returns the report's kind. What `wavebuoy report`, the commands' --report and
+// Python's wavebuoy.report call.
+std::string write_report(const std::string& path, const std::vector<Document>& docs,
+                         const std::string& title = "");
+
 // The configuration as TOML text ([section] key = value), for the report's configuration panel.
 std::string config_json_to_toml(const nlohmann::json& config);
 
