@@ -82,7 +82,8 @@ TensionRecord parse_tension_csv(std::string_view text, const std::string& origin
     const std::string_view raw = rest.substr(0, nl);
     rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
     ++line_no;
-    if (trim_view(raw).empty()) continue;
+    // A blank line is whitespace only: a line '""' is a row with one (empty) cell, not blank.
+    if (raw.find_first_not_of(" \t\r") == std::string_view::npos) continue;
     const std::vector<std::string_view> cells = split_csv(raw);
     if (!have_header) {
       const auto find = [&](std::string_view name) {

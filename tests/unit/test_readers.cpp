@@ -158,6 +158,9 @@ TEST(Readers, RowsMatchTheirHeaderNamesAreUniqueAndValuesNormal) {
   };
   std::string e = error([] { (void)parse_tension_csv("t,tension\n0,1\n0.5,2,9\n1,3\n", "f"); });
   EXPECT_NE(e.find("f:3:7: expected 2 cells as in the header, got 3"), std::string::npos) << e;
+  // A line '""' is one empty cell, not a blank line (fuzz_tension found it skipped as blank).
+  e = error([] { (void)parse_tension_csv("tension,t\n\"\"\r\n9,0\n10,0.2\n", "f"); });
+  EXPECT_NE(e.find("f:2:1: expected 2 cells as in the header, got 1"), std::string::npos) << e;
   const std::string head = "name,amplitude_m,frequency_hz,inertia_kgm2,mean_power_w,mean_rpm\n";
   e = error([&] { (void)parse_experiments(head + "A,0.1,0.3,0.1,2,\nA,0.1,0.3,0.1,3,\n", "f"); });
   EXPECT_NE(e.find("f:3:1: experiment 'A' is given twice (first at line 2)"), std::string::npos)
