@@ -50,6 +50,8 @@ struct Field {
   // Likewise the compliant chain's keys (docs/model.md §16): written only when
   // pto.chain_stiffness > 0 or the value is not the default.
   bool chain_only = false;
+  // docs/model.md §17: written only when control.policy is one of §17's (or not the default).
+  bool control_only = false;
 };
 
 // Whether config_to_toml / config_to_json write the field.

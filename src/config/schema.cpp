@@ -217,8 +217,9 @@ const std::vector<Field>& fields() {
         {"chain", "linear", "none"}));
     v.push_back(WB_REAL(pto, damping, "N s/m", R::non_negative,
                         "Damping c of the linear PTO (pto.type = linear): force c z'"));
-    v.push_back(WB_REAL(pto, stiffness, "N/m", R::non_negative,
-                        "Stiffness k of the linear PTO (pto.type = linear): force k (z - z_eq)"));
+    v.push_back(WB_REAL(pto, stiffness, "N/m", R::any,
+                        "Stiffness k of the linear PTO (pto.type = linear): force k (z - z_eq); "
+                        "k < 0 is reactive control (C33 + k must stay > 0)"));
     {
       // docs/model.md §16: the compliant chain (written only when pto.chain_stiffness > 0).
       const std::size_t first = v.size();
@@ -279,10 +280,59 @@ const std::vector<Field>& fields() {
                 "Load-control hysteresis: once on, the load goes off below L - hysteresis"));
     v.push_back(WB_CHOICE(
         control, policy, LoadPolicy,
-        "Load relay policy: threshold = load on iff RPM >= L; threshold_upstroke = RPM >= L and "
-        "the platform moving up (the prototype's relay; bench only); always = load always on "
-        "(bench only)",
-        {"threshold", "threshold_upstroke", "always"}));
+        "Control policy (docs/model.md §17). The load relay: threshold = load on iff RPM >= L "
+        "(with pto.type = linear: passive); threshold_upstroke = RPM >= L and the platform moving "
+        "up (the prototype's relay; bench only); always = load always on (bench only). The buoy: "
+        "passive = the linear PTO's spring-damper (pto.stiffness < 0 is reactive control); latch "
+        "= hold the buoy for control.latch_time at each reversal; declutch = no PTO force for "
+        "control.declutch_time after each reversal; mpc = model-predictive control of the linear "
+        "PTO's force (control.horizon, control.mpc_dt, control.max_*); table = the chain drive's "
+        "load fraction c(RPM) from control.load_table; mppt = the chain drive's threshold found "
+        "online by perturb-and-observe (control.mppt_step, control.mppt_period)",
+        {"threshold", "threshold_upstroke", "always", "passive", "latch", "declutch", "mpc",
+         "table", "mppt"}));
+    {
+      // docs/model.md §17 (written only when control.policy is one of §17's).
+      const std::size_t first = v.size();
+      v.push_back(WB_REAL(control, latch_time, "s", R::non_negative,
+                          "Latching (control.policy = latch): T_L, how long the buoy is held at "
+                          "each reversal of its velocity"));
+      v.push_back(WB_REAL(control, declutch_time, "s", R::non_negative,
+                          "Declutching (control.policy = declutch): T_D, how long the PTO is "
+                          "idle after each reversal of the buoy's velocity"));
+      v.push_back(WB_REAL(control, dt, "s", R::non_negative,
+                          "Tick of the discrete-time controllers (mpc, user-defined): the command "
+                          "is held between ticks; 0 = control.mpc_dt for mpc, sim.dt for a user "
+                          "controller"));
+      v.push_back(WB_REAL(control, horizon, "s", R::positive, "MPC: prediction horizon"));
+      v.push_back(WB_REAL(control, mpc_dt, "s", R::positive,
+                          "MPC: prediction step (the force is held over each step)"));
+      v.push_back(
+          WB_REAL(control, max_force, "N", R::non_negative, "MPC: bound on |PTO force|; 0 = none"));
+      v.push_back(WB_REAL(control, max_force_rate, "N/s", R::non_negative,
+                          "MPC: bound on the PTO force's rate of change; 0 = none"));
+      v.push_back(WB_REAL(control, max_position, "m", R::non_negative,
+                          "MPC: bound on |z - z_eq|; 0 = none"));
+      v.push_back(
+          WB_REAL(control, max_velocity, "m/s", R::non_negative, "MPC: bound on |z'|; 0 = none"));
+      v.push_back(WB_REAL(control, efficiency, "-", R::positive,
+                          "Linear PTO: conversion efficiency eta in (0, 1], both ways: electrical "
+                          "power = eta P+ - P-/eta (P+ absorbed, P- sent back into the sea)"));
+      v.push_back(text_field(
+          "control", "load_table",
+          "Chain drive (control.policy = table): CSV with columns rpm, load of the load fraction "
+          "c in [0, 1] as a function of the shaft speed (linear between rows, constant beyond); "
+          "relative to the configuration file",
+          [](Config& c) -> std::string& { return c.control.load_table; },
+          [](const Config& c) -> const std::string& { return c.control.load_table; }));
+      v.push_back(WB_REAL(control, mppt_step, "RPM", R::positive,
+                          "Chain drive (control.policy = mppt): the perturb-and-observe step of "
+                          "the threshold"));
+      v.push_back(WB_REAL(control, mppt_period, "s", R::positive,
+                          "Chain drive (control.policy = mppt): the period over which each "
+                          "threshold's mean power is observed"));
+      for (std::size_t i = first; i < v.size(); ++i) v[i].control_only = true;
+    }
     v.push_back(WB_REAL(sim, duration, "s", R::positive, "Simulated duration T_end"));
     v.push_back(WB_REAL(sim, dt, "s", R::positive,
                         "Fixed step of the rk4 scheme (at most a tenth of the wave period)"));

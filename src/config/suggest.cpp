@@ -45,13 +45,18 @@ std::pair<std::string, std::size_t> nearest_key(std::string_view unknown) {
   const std::string in_field = dot == std::string::npos ? in : in.substr(dot + 1);
   std::string best;
   std::size_t best_score = std::numeric_limits<std::size_t>::max();
+  // On a tie, a key every run uses beats one of a special case (the circuit generator, the
+  // compliant chain, a §17 control policy): "dt" is sim.dt rather than control.dt.
+  bool best_special = false;
   for (const Field& f : fields()) {
     std::size_t score = edit_distance(in, f.key);
     const std::size_t penalty = (in_section.empty() || lower(in_section) == f.section) ? 0 : 1;
     score = std::min(score, edit_distance(in_field, f.name) + penalty);
-    if (score < best_score) {
+    const bool special = f.circuit_only || f.chain_only || f.control_only;
+    if (score < best_score || (score == best_score && best_special && !special)) {
       best_score = score;
       best = f.key;
+      best_special = special;
     }
   }
   return {best, best_score};

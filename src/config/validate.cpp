@@ -110,6 +110,110 @@ void validate_generator_circuit(const Config& c, const WhereMap& where) {
   }
 }
 
+const char* policy_text(LoadPolicy p) {
+  switch (p) {
+    case LoadPolicy::threshold:
+      return "threshold";
+    case LoadPolicy::threshold_upstroke:
+      return "threshold_upstroke";
+    case LoadPolicy::always:
+      return "always";
+    case LoadPolicy::passive:
+      return "passive";
+    case LoadPolicy::latch:
+      return "latch";
+    case LoadPolicy::declutch:
+      return "declutch";
+    case LoadPolicy::mpc:
+      return "mpc";
+    case LoadPolicy::table:
+      return "table";
+    case LoadPolicy::mppt:
+      return "mppt";
+  }
+  return "threshold";
+}
+
+// 10. Control (docs/model.md §17): the policy fits the PTO, and each policy's keys are given
+// only with it.
+void validate_control(const Config& c, const WhereMap& where) {
+  const ControlConfig& k = c.control;
+  const LoadPolicy p = k.policy;
+  const bool linear = c.pto.type == PtoKind::linear;
+  const char* pto_name = linear ? "linear" : c.pto.type == PtoKind::none ? "none" : "chain";
+  const auto refuse_policy = [&](const char* why) {
+    fail(where, {"control.policy", "pto.type"},
+         fmt::format("control.policy = \"{}\" {} (pto.type = \"{}\")", policy_text(p), why,
+                     pto_name));
+  };
+  if (c.pto.type == PtoKind::none && p != LoadPolicy::threshold && p != LoadPolicy::passive) {
+    refuse_policy("needs a PTO to control");
+  }
+  if (linear && (p == LoadPolicy::table || p == LoadPolicy::mppt ||
+                 p == LoadPolicy::threshold_upstroke || p == LoadPolicy::always)) {
+    refuse_policy("is a policy of the chain drive's generator load");
+  }
+  if (c.pto.type == PtoKind::chain && (p == LoadPolicy::passive || p == LoadPolicy::mpc)) {
+    refuse_policy("is a policy of the linear PTO (set pto.type = \"linear\")");
+  }
+  // Each policy's own keys.
+  struct Own {
+    const char* key;
+    bool given;
+    bool used;
+  };
+  const bool mpc = p == LoadPolicy::mpc;
+  const Own own[] = {
+      {"control.latch_time", k.latch_time != 0.0, p == LoadPolicy::latch},
+      {"control.declutch_time", k.declutch_time != 0.0, p == LoadPolicy::declutch},
+      {"control.max_force", k.max_force != 0.0, mpc},
+      {"control.max_force_rate", k.max_force_rate != 0.0, mpc},
+      {"control.max_position", k.max_position != 0.0, mpc},
+      {"control.max_velocity", k.max_velocity != 0.0, mpc},
+      {"control.efficiency", k.efficiency != 1.0, linear},
+      {"control.load_table", !k.load_table.empty(), p == LoadPolicy::table},
+  };
+  for (const Own& o : own) {
+    if (o.given && !o.used) {
+      fail(where, {o.key, "control.policy"},
+           fmt::format("{} is not used by control.policy = \"{}\" with pto.type = \"{}\"", o.key,
+                       policy_text(p), pto_name));
+    }
+  }
+  if (p == LoadPolicy::table && k.load_table.empty()) {
+    fail(where, {"control.load_table", "control.policy"},
+         "control.policy = \"table\" needs control.load_table (a CSV with columns rpm, load)");
+  }
+  if (k.efficiency > 1.0) {
+    fail(where, {"control.efficiency"},
+         fmt::format("control.efficiency = {} must be in (0, 1]", format_real(k.efficiency)));
+  }
+  if (mpc) {
+    if (c.hydro.excitation != ExcitationModel::linear) {
+      fail(where, {"control.policy", "hydro.excitation"},
+           "control.policy = \"mpc\" predicts the excitation force: it needs hydro.excitation "
+           "= \"linear\" (the BEM database's |X|)");
+    }
+    if (c.pto.damping != 0.0 || c.pto.stiffness != 0.0) {
+      fail(where, {c.pto.damping != 0.0 ? "pto.damping" : "pto.stiffness", "control.policy"},
+           "control.policy = \"mpc\" sets the PTO force itself: leave pto.damping and "
+           "pto.stiffness at 0");
+    }
+    if (k.horizon < k.mpc_dt) {
+      fail(where, {"control.horizon", "control.mpc_dt"},
+           fmt::format("control.horizon = {} s is shorter than one prediction step "
+                       "(control.mpc_dt = {} s)",
+                       format_real(k.horizon), format_real(k.mpc_dt)));
+    }
+  }
+  if (c.pto.stiffness < 0.0 && p != LoadPolicy::passive && p != LoadPolicy::threshold) {
+    fail(where, {"pto.stiffness", "control.policy"},
+         fmt::format("pto.stiffness = {} N/m < 0 is reactive control: it needs control.policy = "
+                     "\"passive\"",
+                     format_real(c.pto.stiffness)));
+  }
+}
+
 }  // namespace
 
 GeneratorCircuit generator_circuit(const Config& c) {
@@ -362,6 +466,7 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
                      "> 0; 0 is the rigid chain, which has no stretch to damp)",
                      format_real(c.pto.chain_damping)));
   }
+  validate_control(c, where);
   if (!std::isnan(c.sim.initial_z) && std::abs(c.sim.initial_z) > 100.0 * c.buoy.radius) {
     fail(where, {"sim.initial_z"},
          fmt::format("sim.initial_z = {} m is more than 100 radii from the still water",

@@ -111,6 +111,12 @@ namespace config_detail {
 bool written(const Config& config, const Field& f) {
   if (f.chain_only) {
     if (config.pto.chain_stiffness > 0.0) return true;
+  } else if (f.control_only) {
+    const LoadPolicy p = config.control.policy;
+    if (p != LoadPolicy::threshold && p != LoadPolicy::threshold_upstroke &&
+        p != LoadPolicy::always) {
+      return true;
+    }
   } else if (!f.circuit_only || config.generator.model == GeneratorModel::circuit) {
     return true;
   }

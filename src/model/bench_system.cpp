@@ -147,6 +147,8 @@ bool BenchSystem::relay_next(double rpm) const {
       return upstroke() && p_.relay.next(load_, rpm);
     case LoadPolicy::always:
       break;
+    default:  // docs/model.md §17's policies are refused on the bench (validate_bench)
+      break;
   }
   return true;
 }

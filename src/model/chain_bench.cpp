@@ -74,6 +74,8 @@ bool ChainBenchSystem::relay_dynamic() const {
       return p_.relay.on_rpm > 0.0 && direction_ > 0.0;
     case LoadPolicy::always:
       break;
+    default:  // docs/model.md §17's policies are refused on the bench (validate_bench)
+      break;
   }
   return false;
 }
@@ -85,6 +87,8 @@ bool ChainBenchSystem::relay_next(double rpm) const {
     case LoadPolicy::threshold_upstroke:
       return direction_ > 0.0 && p_.relay.next(load_, rpm);
     case LoadPolicy::always:
+      break;
+    default:  // docs/model.md §17's policies are refused on the bench (validate_bench)
       break;
   }
   return true;

@@ -60,7 +60,19 @@ const char* policy_name(LoadPolicy p) {
     case LoadPolicy::threshold_upstroke:
       return "threshold_upstroke";
     case LoadPolicy::always:
-      break;
+      return "always";
+    case LoadPolicy::passive:
+      return "passive";
+    case LoadPolicy::latch:
+      return "latch";
+    case LoadPolicy::declutch:
+      return "declutch";
+    case LoadPolicy::mpc:
+      return "mpc";
+    case LoadPolicy::table:
+      return "table";
+    case LoadPolicy::mppt:
+      return "mppt";
   }
   return "always";
 }
@@ -150,6 +162,16 @@ TensionRecord read_tension_csv(const std::string& path, const std::string& label
 }
 
 void validate_bench(const Config& config, const SourceLocation& dt_where) {
+  // docs/model.md §17's policies act on the buoy: the bench's platform motion is prescribed.
+  const LoadPolicy p = config.control.policy;
+  if (p != LoadPolicy::threshold && p != LoadPolicy::threshold_upstroke &&
+      p != LoadPolicy::always) {
+    throw ConfigError(SourceLocation{"control.policy"}, "control.policy",
+                      fmt::format("control.policy = \"{}\" acts on the buoy's motion, which the "
+                                  "bench prescribes (bench policies: threshold, "
+                                  "threshold_upstroke, always)",
+                                  policy_name(p)));
+  }
   const double tenth = 0.1 / config.bench.frequency;
   if (config.sim.dt > tenth * (1.0 + 1e-12)) {
     throw ConfigError(dt_where, "sim.dt",

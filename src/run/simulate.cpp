@@ -67,12 +67,12 @@ namespace detail {
 
 void check_buoy_policy(const Config& config) {
   // The relay policies of the prototype (docs/model.md §7) are only modelled on the bench.
-  if (config.control.policy != LoadPolicy::threshold) {
-    throw ConfigError(
-        SourceLocation{"control.policy"}, "control.policy",
-        std::string("control.policy = \"") +
-            (config.control.policy == LoadPolicy::always ? "always" : "threshold_upstroke") +
-            "\" is only available in bench mode (wavebuoy bench)");
+  const LoadPolicy p = config.control.policy;
+  if (p == LoadPolicy::threshold_upstroke || p == LoadPolicy::always) {
+    throw ConfigError(SourceLocation{"control.policy"}, "control.policy",
+                      std::string("control.policy = \"") +
+                          (p == LoadPolicy::always ? "always" : "threshold_upstroke") +
+                          "\" is only available in bench mode (wavebuoy bench)");
   }
 }
 

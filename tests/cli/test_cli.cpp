@@ -124,15 +124,25 @@ TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
   // Likewise the compliant chain's (docs/model.md §16), written only for pto.chain_stiffness > 0.
   const CliRun rk = wavebuoy_cli("config --set pto.chain_stiffness=1000", d);
   ASSERT_EQ(rk.code, 0) << rk.err;
+  // And the keys of docs/model.md §17's control policies, written only for such a policy.
+  const CliRun rl = wavebuoy_cli("config --set control.policy=latch", d);
+  ASSERT_EQ(rl.code, 0) << rl.err;
   for (const auto& spec : wavebuoy::config_schema()) {
     const std::string field = spec.key.substr(spec.key.find('.') + 1);
     const bool circuit_key =
         spec.key.rfind("generator.", 0) == 0 && spec.key != "generator.back_torque" &&
         spec.key != "generator.start_torque" && spec.key != "generator.power_constant";
     const bool chain_key = spec.key == "pto.chain_stiffness" || spec.key == "pto.chain_damping";
-    EXPECT_EQ(contains(r.out, "\n" + field + " = "), !circuit_key && !chain_key) << spec.key;
-    EXPECT_EQ(contains(rc.out, "\n" + field + " = "), !chain_key) << spec.key;
-    EXPECT_EQ(contains(rk.out, "\n" + field + " = "), !circuit_key) << spec.key;
+    const bool control_key = spec.key.rfind("control.", 0) == 0 &&
+                             spec.key != "control.threshold_rpm" &&
+                             spec.key != "control.hysteresis_rpm" && spec.key != "control.policy";
+    // control.dt's name is sim.dt's too: this check by name cannot tell them apart.
+    if (spec.key == "control.dt") continue;
+    const bool special = circuit_key || chain_key || control_key;
+    EXPECT_EQ(contains(r.out, "\n" + field + " = "), !special) << spec.key;
+    EXPECT_EQ(contains(rc.out, "\n" + field + " = "), !chain_key && !control_key) << spec.key;
+    EXPECT_EQ(contains(rk.out, "\n" + field + " = "), !circuit_key && !control_key) << spec.key;
+    EXPECT_EQ(contains(rl.out, "\n" + field + " = "), !circuit_key && !chain_key) << spec.key;
   }
   std::ofstream(d / "start.toml") << r.out;
   const CliRun a = wavebuoy_cli("simulate --json --config start.toml", d);

@@ -189,6 +189,19 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "control.threshold_rpm",
                                              "control.hysteresis_rpm",
                                              "control.policy",
+                                             "control.latch_time",
+                                             "control.declutch_time",
+                                             "control.dt",
+                                             "control.horizon",
+                                             "control.mpc_dt",
+                                             "control.max_force",
+                                             "control.max_force_rate",
+                                             "control.max_position",
+                                             "control.max_velocity",
+                                             "control.efficiency",
+                                             "control.load_table",
+                                             "control.mppt_step",
+                                             "control.mppt_period",
                                              "sim.duration",
                                              "sim.dt",
                                              "sim.scheme",
@@ -840,8 +853,9 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
     keys += values.size();
   }
   // The circuit generator's 10 keys (docs/model.md §15) are written only for generator.model =
-  // circuit (or when set), the compliant chain's 2 (§16) only for pto.chain_stiffness > 0.
-  EXPECT_EQ(keys, config_schema().size() - 12);
+  // circuit (or when set), the compliant chain's 2 (§16) only for pto.chain_stiffness > 0, the
+  // control policies' 13 (§17) only for one of §17's policies.
+  EXPECT_EQ(keys, config_schema().size() - 25);
   EXPECT_FALSE(j["generator"].contains("model"));
   {
     Config circuit;
@@ -849,11 +863,16 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
     std::size_t all = 0;
     const nlohmann::json jc = config_to_json(circuit);
     for (const auto& [section, values] : jc.items()) all += values.size();
-    EXPECT_EQ(all, config_schema().size() - 2);
+    EXPECT_EQ(all, config_schema().size() - 15);
     circuit.pto.chain_stiffness = 1e5;
     all = 0;
     const nlohmann::json jk = config_to_json(circuit);
     for (const auto& [section, values] : jk.items()) all += values.size();
+    EXPECT_EQ(all, config_schema().size() - 13);
+    circuit.control.policy = LoadPolicy::latch;
+    all = 0;
+    const nlohmann::json jl = config_to_json(circuit);
+    for (const auto& [section, values] : jl.items()) all += values.size();
     EXPECT_EQ(all, config_schema().size());
   }
   EXPECT_TRUE(j["pto"]["inertia"].is_number_float());

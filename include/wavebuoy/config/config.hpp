@@ -117,6 +117,21 @@ struct ControlConfig {
   double threshold_rpm = 0.0;   // L [RPM]; load on iff RPM >= L
   double hysteresis_rpm = 0.0;  // load goes off below L - hysteresis
   LoadPolicy policy = LoadPolicy::threshold;
+  // docs/model.md §17 (written by `wavebuoy config` only when control.policy is one of §17's
+  // or the value is not the default).
+  double latch_time = 0.0;      // T_L [s]
+  double declutch_time = 0.0;   // T_D [s]
+  double dt = 0.0;              // tick of the discrete-time controllers [s]; 0 = their default
+  double horizon = 15.0;        // MPC horizon [s]
+  double mpc_dt = 0.5;          // MPC prediction step [s]
+  double max_force = 0.0;       // [N]; 0 = no bound
+  double max_force_rate = 0.0;  // [N/s]; 0 = no bound
+  double max_position = 0.0;    // [m]; 0 = no bound
+  double max_velocity = 0.0;    // [m/s]; 0 = no bound
+  double efficiency = 1.0;      // linear PTO's conversion efficiency, both ways [-]
+  std::string load_table;       // chain drive: CSV rpm,load of c(RPM) (policy table)
+  double mppt_step = 10.0;      // chain drive: perturb-and-observe step of the threshold [RPM]
+  double mppt_period = 60.0;    // chain drive: its observation period [s]
 };
 
 struct SimConfig {

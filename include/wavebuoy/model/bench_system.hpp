@@ -124,6 +124,8 @@ class BenchSystem : public DiscreteState {
         return p_.relay.on_rpm > 0.0 && upstroke();
       case LoadPolicy::always:
         break;
+      default:  // docs/model.md §17's policies are refused on the bench (validate_bench)
+        break;
     }
     return false;
   }

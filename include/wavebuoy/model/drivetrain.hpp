@@ -10,9 +10,25 @@
 
 namespace wavebuoy {
 
-// Load relay policy (docs/model.md §4, §7): threshold = RPM >= L; threshold_upstroke = RPM >= L
-// while the platform moves up (the prototype's relay, bench mode only); always = load always on.
-enum class LoadPolicy { threshold, threshold_upstroke, always };
+// The control policy (docs/model.md §4, §7, §17). The load relay's: threshold = RPM >= L;
+// threshold_upstroke = RPM >= L while the platform moves up (the prototype's relay, bench mode
+// only); always = load always on (bench only). §17, the buoy's: passive = the linear PTO's
+// spring-damper (reactive with pto.stiffness < 0); latch = hold the buoy for control.latch_time
+// at each reversal; declutch = no PTO force for control.declutch_time after each reversal; mpc =
+// model-predictive control of the linear PTO's force; table = the chain drive's load fraction
+// c(RPM) from control.load_table; mppt = the chain drive's threshold found online by
+// perturb-and-observe.
+enum class LoadPolicy {
+  threshold,
+  threshold_upstroke,
+  always,
+  passive,
+  latch,
+  declutch,
+  mpc,
+  table,
+  mppt
+};
 
 // Shaft-side constants of the power take-off.
 struct Drivetrain {
