@@ -107,6 +107,16 @@ const std::vector<SummaryOutput>& summary_fields() {
       field("mean_radiated_power_w", "W", [](const Summary& s) { return s.mean_radiated_power_w; }, Json::cummins, false),
       field("pto_energy_j", "J", [](const Summary& s) { return s.pto_energy_j; }, Json::cummins, false),
       field("mean_pto_power_w", "W", [](const Summary& s) { return s.mean_pto_power_w; }, Json::cummins, false),
+      // docs/model.md §17: sweep columns (at the end, so that the others keep their places).
+      field("mean_pto_absorbed_power_w", "W", [](const Summary& s) { return s.mean_pto_absorbed_power_w; }, Json::control),
+      field("mean_pto_returned_power_w", "W", [](const Summary& s) { return s.mean_pto_returned_power_w; }, Json::control),
+      field("peak_pto_force_n", "N", [](const Summary& s) { return s.peak_pto_force_n; }, Json::control),
+      field("peak_pto_force_rate_n_per_s", "N/s", [](const Summary& s) { return s.peak_pto_force_rate_n_per_s; }, Json::control),
+      field("peak_excursion_m", "m", [](const Summary& s) { return s.peak_excursion_m; }, Json::control),
+      field("peak_speed_m_per_s", "m/s", [](const Summary& s) { return s.peak_speed_m_per_s; }, Json::control),
+      field("latched_fraction", "-", [](const Summary& s) { return s.latched_fraction; }, Json::control),
+      field("declutched_fraction", "-", [](const Summary& s) { return s.declutched_fraction; }, Json::control),
+      field("constraint_violation", "-", [](const Summary& s) { return s.constraint_violation; }, Json::control),
   };
   // clang-format on
   return fields;
@@ -217,6 +227,24 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   nlohmann::json j = run_summary_json(s, config);
   put_fields(j, s, Json::buoy);
   if (s.cummins) put_fields(j, s, Json::cummins);
+  if (s.control) {  // docs/model.md §17
+    put_fields(j, s, Json::control);
+    const ControlDetails& d = s.control_details;
+    j["control"] = {{"policy", d.policy},
+                    {"reversals", d.reversals},
+                    {"ticks", d.ticks},
+                    {"mpc_solves", d.mpc_solves},
+                    {"mpc_failures", d.mpc_failures},
+                    {"mpc_solve_mean_s", d.mpc_solve_mean_s},
+                    {"mpc_solve_max_s", d.mpc_solve_max_s},
+                    {"violation_force_n", d.violation_force_n},
+                    {"violation_force_rate_n_per_s", d.violation_force_rate_n_per_s},
+                    {"violation_position_m", d.violation_position_m},
+                    {"violation_velocity_m_per_s", d.violation_velocity_m_per_s},
+                    {"latch_failures", d.latch_failures},
+                    {"unheld_fraction", d.unheld_fraction},
+                    {"final_threshold_rpm", d.final_threshold_rpm}};
+  }
   // docs/model.md §14.5: the radiation fit the run used (order, R^2, errors, met).
   if (s.cummins && config.hydro.radiation != Radiation::none)
     j["radiation_fit"] = radiation_fit_json(config);
@@ -258,6 +286,30 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                    "{:.6g} J (mean {:.6g} W)\n",
                    s.radiated_energy_j, s.mean_radiated_power_w, s.pto_energy_j,
                    s.mean_pto_power_w);
+  }
+  if (s.control) {  // docs/model.md §17
+    const ControlDetails& d = s.control_details;
+    fmt::format_to(out,
+                   "\n  control (docs/model.md §17): {} | PTO absorbed {:.6g} W, returned {:.6g} W "
+                   "| peaks: force {:.6g} N, rate {:.6g} N/s, |z - z_eq| {:.4g} m, |z'| {:.4g} "
+                   "m/s\n",
+                   d.policy, s.mean_pto_absorbed_power_w, s.mean_pto_returned_power_w,
+                   s.peak_pto_force_n, s.peak_pto_force_rate_n_per_s, s.peak_excursion_m,
+                   s.peak_speed_m_per_s);
+    if (s.latched_fraction > 0.0 || s.declutched_fraction > 0.0 || d.latch_failures > 0) {
+      fmt::format_to(out,
+                     "  time latched / declutched  {:9.1f} % / {:.1f} % ({} reversals, {} "
+                     "latches not held)\n",
+                     100.0 * s.latched_fraction, 100.0 * s.declutched_fraction, d.reversals,
+                     d.latch_failures);
+    }
+    if (d.mpc_solves > 0) {
+      fmt::format_to(out,
+                     "  MPC: {} solves ({} not optimal), {:.3g} ms mean, {:.3g} ms max; largest "
+                     "bound excess {:.3g} (relative)\n",
+                     d.mpc_solves, d.mpc_failures, 1e3 * d.mpc_solve_mean_s,
+                     1e3 * d.mpc_solve_max_s, s.constraint_violation);
+    }
   }
   detail::append_run_events(o, s);
   return fmt::to_string(o);

@@ -87,6 +87,13 @@ TEST(Problem, SummaryOutputsMatchTheJsonSummary) {
   const nlohmann::json j = summary_to_json(s, c);
   ASSERT_EQ(summary_outputs().size(), sweep_summary_columns().size());
   for (const auto& o : summary_outputs()) {
+    // docs/model.md §17's outputs are in the JSON of a controlled run only (0 here).
+    if (o.json == SummaryOutput::Json::control) {
+      EXPECT_FALSE(j.contains(o.name)) << o.name;
+      EXPECT_EQ(o.get(s), 0.0) << o.name;
+      EXPECT_EQ(find_summary_output(o.name), &o);
+      continue;
+    }
     ASSERT_TRUE(j.contains(o.name)) << o.name;
     EXPECT_EQ(o.get(s), j[o.name].get<double>()) << o.name;
     EXPECT_EQ(find_summary_output(o.name), &o);

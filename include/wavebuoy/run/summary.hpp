@@ -54,6 +54,24 @@ struct EnergyBalance {
   double chain_damping_j = 0.0;        // int c_c delta'^2 dt
 };
 
+// docs/model.md §17: what a controlled run reports besides the columns of Summary (JSON: the
+// "control" object, only for a run with Summary::control).
+struct ControlDetails {
+  std::string policy;           // control.policy as run ("passive" for a linear PTO's default)
+  std::uint64_t reversals = 0;  // sign changes of z' that started a latch or a declutch
+  std::uint64_t ticks = 0;      // discrete-time controller updates
+  std::uint64_t mpc_solves = 0, mpc_failures = 0;  // MPC: QP solves, and those not optimal
+  double mpc_solve_mean_s = 0.0, mpc_solve_max_s = 0.0;
+  // MPC: the largest excess over each bound in the window (0: held).
+  double violation_force_n = 0.0, violation_force_rate_n_per_s = 0.0;
+  double violation_position_m = 0.0, violation_velocity_m_per_s = 0.0;
+  // docs/model.md §17.5, the chain drive: latches the brake could not hold (the chain went slack
+  // and the buoy fell free), the time it was not held, the mppt's last threshold.
+  std::uint64_t latch_failures = 0;
+  double unheld_fraction = 0.0;
+  double final_threshold_rpm = 0.0;
+};
+
 struct Summary {
   std::string scheme;
   double window_start_s = 0.0, window_end_s = 0.0;
@@ -94,6 +112,19 @@ struct Summary {
   bool chain = false;
   double chain_stiffness_n_per_m = 0.0, chain_damping_n_s_per_m = 0.0;
   double chain_shaft_stiffness_n_m_per_rad = 0.0, chain_shaft_damping_n_m_s_per_rad = 0.0;
+  // docs/model.md §17: a run of the linear PTO or of one of §17's policies (its fields written to
+  // JSON only then). The linear PTO's power splits into P+ (absorbed) and P- (sent back into the
+  // sea, >= 0); its mean_electrical_power_w is eta P+ - P-/eta (control.efficiency).
+  bool control = false;
+  double mean_pto_absorbed_power_w = 0.0, mean_pto_returned_power_w = 0.0;
+  double peak_pto_force_n = 0.0;             // |F_pto| (linear PTO)
+  double peak_pto_force_rate_n_per_s = 0.0;  // |dF_pto/dt| (linear PTO)
+  double peak_excursion_m = 0.0;             // |z - z_eq|
+  double peak_speed_m_per_s = 0.0;           // |z'|
+  double latched_fraction = 0.0;             // time held by a latch
+  double declutched_fraction = 0.0;          // time declutched
+  double constraint_violation = 0.0;         // MPC: the largest excess over a bound, relative to it
+  ControlDetails control_details;
 };
 
 // A scalar output of a run's summary.
@@ -105,7 +136,8 @@ struct SummaryOutput {
   // buoy's only (simulate --json: the wave bounds, equilibrium, stuck and sliding time).
   // cummins: the buoy's, only for a run of the Cummins dynamics (Summary::cummins; docs/model.md
   // §14), so that the paper's runs keep their bytes.
-  enum class Json : std::uint8_t { run, buoy, cummins } json = Json::run;
+  // control: only for a controlled run (Summary::control; docs/model.md §17).
+  enum class Json : std::uint8_t { run, buoy, cummins, control } json = Json::run;
   bool integer = false;  // written to JSON as a whole number (steps, counts)
   bool column = true;    // a column of a sweep's CSV (and an objective or constraint)
 };
