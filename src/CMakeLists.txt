@@ -33,6 +33,7 @@ add_library(wavebuoy_model
   run/simulate.cpp
   run/simulate_cummins.cpp
   run/simulate_chain.cpp
+  run/simulate_control.cpp
   run/summary.cpp
   run/bench.cpp
   run/batch.cpp

@@ -351,6 +351,22 @@ CumminsParams cummins_params(const Config& c, const Sea& sea) {
   p.pto = c.pto.type;
   p.pto_damping = c.pto.damping;
   p.pto_stiffness = c.pto.stiffness;
+  p.pto_efficiency = c.control.efficiency;
+  if (c.pto.type == PtoKind::linear && c.pto.stiffness < 0.0) {
+    // docs/model.md §17.1: reactive control may soften the buoy, not make it statically unstable.
+    double c33 = p.stiffness;
+    if (c.hydro.hydrostatics == Hydrostatics::nonlinear) {
+      const double z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, 0.0);
+      c33 = rho * g * std::numbers::pi * (R * R - z_eq * z_eq);
+    }
+    if (!(c33 + c.pto.stiffness > 0.0)) {
+      throw ConfigError(SourceLocation{"pto.stiffness"}, "pto.stiffness",
+                        fmt::format("pto.stiffness = {:g} N/m with the hydrostatic stiffness C33 = "
+                                    "{:g} N/m leaves C33 + k = {:g} N/m <= 0: the buoy would be "
+                                    "statically unstable (reactive control needs C33 + k > 0)",
+                                    c.pto.stiffness, c33, c33 + c.pto.stiffness));
+    }
+  }
   p.has_initial_z = !std::isnan(c.sim.initial_z);
   p.initial_z = p.has_initial_z ? c.sim.initial_z : 0.0;
   p.initial_zdot = c.sim.initial_zdot;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -69,15 +70,22 @@ struct PointTracking {
   std::array<double, 4> mode_time{};
 };
 
+// An observer's extra work at each point of the averaging window (none).
+struct NoPointHook {
+  template <class State>
+  void operator()(double, const State&) {}
+};
+
 // Peaks over the averaging window, the time per mode, the state at the window's ends, the time
-// series. `speed_index` names the state component whose peak |value| is tracked (or npos).
-template <class System, class State>
+// series. `speed_index` names the state component whose peak |value| is tracked (or npos); `hook`
+// is called at every point in the window (docs/model.md §17: the control outputs' peaks).
+template <class System, class State, class Hook = NoPointHook>
 class WindowObserver {
  public:
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
   WindowObserver(const System& sys, double ws, double we, TimeSeries* series,
-                 std::size_t speed_index = npos)
-      : sys_(sys), ws_(ws), we_(we), series_(series), speed_index_(speed_index) {}
+                 std::size_t speed_index = npos, Hook hook = {})
+      : sys_(sys), ws_(ws), we_(we), series_(series), speed_index_(speed_index), hook_(hook) {}
 
   void point(double t, const State& x) {
     // The interval since the last point was spent in the mode set after it.
@@ -93,6 +101,7 @@ class WindowObserver {
       tr_.rpm.reset_history();
       return;
     }
+    hook_(t, x);
     const auto p = sys_.probe(t, x);
     tr_.tension.add(t, p.tension, tension_mode());
     tr_.rpm.add(t, to_rpm(p.omega), tr_.interval_mode);
@@ -122,6 +131,7 @@ class WindowObserver {
   [[nodiscard]] double window_end() const { return we_; }
   // The state point() updates.
   [[nodiscard]] PointTracking& tracking() { return tr_; }
+  [[nodiscard]] const Hook& hook() const { return hook_; }
 
  private:
   // The curve the tension's points lie on, for its peak's refinement: the mode, but a chattering
@@ -138,6 +148,7 @@ class WindowObserver {
   double ws_, we_;
   TimeSeries* series_;
   std::size_t speed_index_;
+  [[no_unique_address]] Hook hook_;
   PointTracking tr_;
   State start_{}, end_{};
   double loss_start_ = 0.0, loss_end_ = 0.0;
@@ -145,8 +156,9 @@ class WindowObserver {
 };
 
 // docs/model.md §6 over the window [ws, we]: means, peaks, fractions and the energy balance.
-template <class Idx, class System, class State>
-void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, const Drivetrain& d,
+template <class Idx, class System, class State, class Hook>
+void fill_window_summary(Summary& s, const WindowObserver<System, State, Hook>& obs,
+                         const Drivetrain& d,
                          const Config& config, double ws, double we,
                          const IntegrationStats& stats) {
   const State& a = obs.start();
@@ -206,11 +218,11 @@ void fill_window_summary(Summary& s, const WindowObserver<System, State>& obs, c
 // docs/model.md §5: runs `sys` from x over [0, duration] with the configured scheme, observed over
 // the averaging window [ws, we] (the time series in result.series if `record`), and fills the
 // window summary of result. Returns the observer for what a caller adds to the summary.
-template <class Idx, class System, class State>
-WindowObserver<System, State> run_observed(
+template <class Idx, class System, class State, class Hook = NoPointHook>
+WindowObserver<System, State, Hook> run_observed(
     System& sys, State& x, const Config& config, double duration, double ws, double we,
     double default_max_step, bool record, Result& result,
-    std::size_t speed_index = WindowObserver<System, State>::npos) {
+    std::size_t speed_index = WindowObserver<System, State>::npos, Hook hook = {}) {
   const std::array<double, 2> marks{ws, we};
   IntegrationOptions opt;
   opt.t0 = 0.0;
@@ -236,7 +248,7 @@ WindowObserver<System, State> run_observed(
     result.series.reserve(static_cast<std::size_t>(samples));
     series = &result.series;
   }
-  WindowObserver<System, State> obs(sys, ws, we, series, speed_index);
+  WindowObserver<System, State, Hook> obs(sys, ws, we, series, speed_index, std::move(hook));
   IntegrationStats stats;
   try {
     stats = config.sim.scheme == Scheme::rk4 ? integrate_fixed_rk4(sys, x, opt, obs)

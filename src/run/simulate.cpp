@@ -88,6 +88,21 @@ RunWindow run_window(const Config& config) {
 
 Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {
   check_buoy_policy(config);
+  if (options.controller != nullptr) {  // docs/model.md §17.3
+    const auto refuse = [](const char* key, const std::string& why) {
+      throw ConfigError(SourceLocation{key}, key,
+                        "a user-defined controller drives the linear PTO's force: " + why);
+    };
+    if (config.pto.type != PtoKind::linear) refuse("pto.type", "set pto.type = \"linear\"");
+    if (config.control.policy != LoadPolicy::threshold &&
+        config.control.policy != LoadPolicy::passive) {
+      refuse("control.policy", "it replaces control.policy (leave it at its default)");
+    }
+    if (config.pto.damping != 0.0 || config.pto.stiffness != 0.0) {
+      refuse(config.pto.damping != 0.0 ? "pto.damping" : "pto.stiffness",
+             "leave pto.damping and pto.stiffness at 0");
+    }
+  }
   if (config.pto.chain_stiffness > 0.0)
     return simulate_chain_params(config, std::move(params), options);
   if (cummins_active(config)) {

@@ -9,6 +9,7 @@
 
 #include "cummins_summary.hpp"
 #include "run_window.hpp"
+#include "simulate_control.hpp"
 #include "simulate_detail.hpp"
 #include "wavebuoy/model/integrate.hpp"
 #include "wavebuoy/run/inputs.hpp"
@@ -22,6 +23,8 @@ namespace {
 template <std::size_t NX>
 Result simulate_cummins(const Config& config, BuoyParams params, const CumminsParams& cp,
                         const RunOptions& options) {
+  // docs/model.md §17: the linear PTO under its control policy.
+  if (cp.pto == PtoKind::linear) return detail::simulate_linear_pto<NX>(config, std::move(params), cp, options);
   BasicBuoySystem<NX> sys(std::move(params), cp);
   auto x = sys.initial_state();
   const detail::RunWindow w = detail::run_window(config);

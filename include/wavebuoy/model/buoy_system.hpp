@@ -44,6 +44,17 @@ enum : std::size_t {
 }  // namespace sx
 using BuoyState = std::array<double, sx::count>;
 
+// docs/model.md §17.1: a linear PTO has no chain, shaft or relay; its integrals take the chain's
+// slots of sx (a Cummins system with pto = linear).
+namespace sxl {
+enum : std::size_t {
+  p_plus = sx::q_cw2,  // int max(F_pto z', 0) dt: absorbed by the PTO [J]
+  p_minus = sx::q_w2,  // int max(-F_pto z', 0) dt: sent back into the sea [J]
+  t_off = sx::q_w,     // time with the PTO off (declutched) [s]
+  t_hold = sx::q_load  // time held (latched) [s]
+};
+}  // namespace sxl
+
 // docs/model.md §14: the components the Cummins systems (BasicBuoySystem<NX>, NX > 0) add after
 // those of sx: three energy integrals, then the radiation states.
 namespace sxc {
@@ -176,15 +187,60 @@ class BasicBuoySystem : public DiscreteState {
     }
   }
   [[nodiscard]] double memory_force(const State& x) const;
+  // The linear PTO's force on its command (docs/model.md §17.1): the law c z' + k (z - z_eq), the
+  // commanded force, or 0 (off; and hold, whose force is hold_force()).
   [[nodiscard]] double pto_force(double z, double v) const {
     if constexpr (cummins) {
-      return ext_.c.pto == PtoKind::linear
-                 ? ext_.c.pto_damping * v + ext_.c.pto_stiffness * (z - z_eq_)
-                 : 0.0;
+      if (ext_.c.pto != PtoKind::linear) return 0.0;
+      if (ext_.command == PtoCommand::law) [[likely]] {
+        return ext_.c.pto_damping * v + ext_.c.pto_stiffness * (z - z_eq_);
+      }
+      return ext_.command == PtoCommand::force ? ext_.command_force : 0.0;
     } else {
       return 0.0;
     }
   }
+  // docs/model.md §17.1: the linear PTO's actuator (Cummins systems with a linear PTO; a no-op
+  // otherwise). Set by a controller between steps, at an event or a tick.
+  void set_pto_command(PtoCommand command, double force = 0.0) {
+    if constexpr (cummins) {
+      ext_.command = command;
+      ext_.command_force = force;
+      cache_t_ = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      (void)command;
+      (void)force;
+    }
+  }
+  [[nodiscard]] PtoCommand pto_command() const {
+    if constexpr (cummins) {
+      return ext_.command;
+    } else {
+      return PtoCommand::law;
+    }
+  }
+  [[nodiscard]] double pto_command_force() const {
+    if constexpr (cummins) {
+      return ext_.command_force;
+    } else {
+      return 0.0;
+    }
+  }
+  [[nodiscard]] bool held() const { return cummins && pto_command() == PtoCommand::hold; }
+  // The force on the buoy at rest at x but the PTO's: what a hold must resist (the PTO force of a
+  // held buoy: hold_force()).
+  [[nodiscard]] double hold_force(double t, const State& x) const {
+    if constexpr (cummins) {
+      return net_force_at_rest(t, x[sx::z]) - memory_force(x);
+    } else {
+      (void)t;
+      (void)x;
+      return 0.0;
+    }
+  }
+  // docs/model.md §14: the linear excitation force at t (hydro.excitation = linear; what the MPC
+  // of §17.4 predicts with).
+  [[nodiscard]] double excitation_force(double t) const { return linear_excitation(t); }
   [[nodiscard]] bool has_chain() const {
     if constexpr (cummins) {
       return ext_.c.pto == PtoKind::chain;
@@ -224,6 +280,7 @@ class BasicBuoySystem : public DiscreteState {
   // docs/model.md §14: the right-hand side, guards, probe and fixed-step re-decision of a Cummins
   // system (the same rules as the paper's system with m + A_inf and the total force).
   [[gnu::always_inline]] void rhs_cummins(const State& x, State& dx, double t) const;
+  void rhs_linear_pto(const State& x, State& dx, double t) const;
   int guards_cummins(const State& x, double t, Guards& g) const;
   [[nodiscard]] double memory_rhs(const State& x, double u, State& dx) const;
   // memory_rhs for n_osc oscillating and n_real real modes (constants where it is inlined).
@@ -330,6 +387,9 @@ class BasicBuoySystem : public DiscreteState {
   struct Ext {
     CumminsParams c;
     double mass = 0.0;  // m + A_inf
+    // docs/model.md §17.1: the linear PTO's command and commanded force.
+    PtoCommand command = PtoCommand::law;
+    double command_force = 0.0;
     // The realisation's modes (structure of arrays): oscillating, then real.
     std::size_t n_osc = 0, n_real = 0;
     std::array<double, max_radiation_order> osc_sigma{}, osc_omega{}, osc_c1{}, osc_c2{};
@@ -686,6 +746,10 @@ inline void BasicBuoySystem<NX>::rhs_cummins(const State& x, State& dx, double t
     (void)dx;
     (void)t;
   } else {
+    if (ext_.c.pto == PtoKind::linear) {
+      rhs_linear_pto(x, dx, t);
+      return;
+    }
     const Drivetrain& d = p_.drive;
     const double c = load_ ? 1.0 : 0.0;
     detail::CumminsRates<NX> r;
@@ -751,6 +815,43 @@ inline void BasicBuoySystem<NX>::rhs_cummins(const State& x, State& dx, double t
       }
     }
     r.store(dx);
+  }
+}
+
+// docs/model.md §17.1: the right-hand side with a linear PTO on its command: (m + A_inf) z'' = F -
+// F_mem - F_pto, or z' = z'' = 0 while held (the radiation states decay); e_pto = int F_pto z' dt
+// and, in the chain's slots (sxl), P+ = int max(F_pto z', 0) dt, P- = int max(-F_pto z', 0) dt
+// and the time held and off.
+template <std::size_t NX>
+inline void BasicBuoySystem<NX>::rhs_linear_pto(const State& x, State& dx, double t) const {
+  if constexpr (cummins) {
+    detail::CumminsRates<NX> r;
+    r.q_tension = p_.T0;
+    if (ext_.command == PtoCommand::hold) {
+      (void)memory_rhs(x, 0.0, dx);
+      r.q_load = 1.0;  // sxl::t_hold
+      r.store(dx);
+      return;
+    }
+    const double z = x[sx::z];
+    const double v = x[sx::v];
+    const double Fm = memory_rhs(x, v, dx);
+    const double Fn = net_force(t, z, v);
+    const double Fp = pto_force(z, v);
+    const double P = Fp * v;
+    r.z = v;
+    r.v = (Fn - Fm - Fp) * inv_m_;
+    r.e_net = Fn * v;
+    r.e_rad = Fm * v;
+    r.e_pto = P;
+    r.q_cw2 = std::max(P, 0.0);                                // sxl::p_plus
+    r.q_w2 = std::max(-P, 0.0);                                // sxl::p_minus
+    r.q_w = ext_.command == PtoCommand::off ? 1.0 : 0.0;       // sxl::t_off
+    r.store(dx);
+  } else {
+    (void)x;
+    (void)dx;
+    (void)t;
   }
 }
 

@@ -24,6 +24,12 @@ enum class ExcitationModel : std::uint8_t { froude_krylov, froude_krylov_diffrac
 // chain: no T0, no clutch, no shaft.
 enum class PtoKind : std::uint8_t { chain, linear, none };
 
+// docs/model.md §17.1: the linear PTO's actuator, set by a controller (control/): law = the
+// spring-damper of pto.damping and pto.stiffness; force = a commanded force, held until the next
+// command; off = no force (declutched); hold = the buoy held at rest (latched: z' = 0, the PTO
+// takes whatever force holds it).
+enum class PtoCommand : std::uint8_t { law, force, off, hold };
+
 struct CumminsParams {
   RadiationModel radiation;  // empty: no radiation (A_inf = 0, no memory states)
   Hydrostatics hydrostatics = Hydrostatics::nonlinear;
@@ -35,7 +41,10 @@ struct CumminsParams {
   std::vector<double> excitation_modulus, excitation_phase;
   PtoKind pto = PtoKind::chain;
   double pto_damping = 0.0;    // c [N s/m]
-  double pto_stiffness = 0.0;  // k [N/m], about the static equilibrium
+  double pto_stiffness = 0.0;  // k [N/m], about the static equilibrium (< 0: reactive)
+  // docs/model.md §17.1: the linear PTO's conversion efficiency eta, both ways (electrical power
+  // eta P+ - P- / eta).
+  double pto_efficiency = 1.0;
   bool has_initial_z = false;  // false: start at the static equilibrium
   double initial_z = 0.0;      // [m]
   double initial_zdot = 0.0;   // [m/s]

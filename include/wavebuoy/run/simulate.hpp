@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/control/controller.hpp"
 #include "wavebuoy/model/types.hpp"
 #include "wavebuoy/model/waves.hpp"
 #include "wavebuoy/run/summary.hpp"
@@ -38,6 +39,10 @@ struct TimeSeries {
 
 struct RunOptions {
   bool record_timeseries = false;
+  // docs/model.md §17.3: a user-defined controller of the linear PTO (not owned; nullptr: the
+  // configuration's control.policy). It runs every control.dt (0: sim.dt) and needs pto.type =
+  // "linear" with control.policy at its default and pto.damping = pto.stiffness = 0.
+  control::Controller* controller = nullptr;
 };
 
 struct Result {
