@@ -61,6 +61,11 @@ find_package(Pagmo 2.18 REQUIRED)          # NSGA-II Pareto fronts
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(netCDF REQUIRED)              # Capytaine NetCDF hydrodynamic databases (C API)
+# The MPC's QP solver (control/mpc.cpp, docs/dependencies.md): COIN-OR Clp, by its pkg-config
+# file. wavebuoy::model links the library files it names (absolute paths, as for HDF5: consumers
+# of an installed static wavebuoy::model need no pkg-config).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED clp)
 
 add_subdirectory(src)
 if(WAVEBUOY_BUILD_APPS)

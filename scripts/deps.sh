@@ -22,6 +22,7 @@ WAVEBUOY_APT_PACKAGES=(
   libcli11-dev          # command-line parsing of apps/wavebuoy
   libhdf5-dev           # BEM databases: WEC-Sim BEMIO .h5 (HDF5 C API)
   libnetcdf-dev         # BEM databases: Capytaine NetCDF (netCDF C API)
+  coinor-libclp-dev     # the MPC's QP solver (COIN-OR Clp, control/mpc.cpp)
   # --- tests and benchmarks ---
   libgtest-dev
   libbenchmark-dev

@@ -50,6 +50,7 @@ add_library(wavebuoy_model
   bem/read_wamit.cpp
   bem/hulme.cpp
   bem/fit.cpp
+  control/mpc.cpp
 )
 add_library(wavebuoy::model ALIAS wavebuoy_model)
 set_target_properties(wavebuoy_model PROPERTIES EXPORT_NAME model OUTPUT_NAME wavebuoy_model
@@ -61,12 +62,14 @@ target_include_directories(wavebuoy_model PUBLIC
 target_compile_features(wavebuoy_model PUBLIC cxx_std_20)
 target_link_libraries(wavebuoy_model
   PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt ${HDF5_C_LIBRARIES} netCDF::netcdf)
-# Eigen (header-only) for the radiation fit's SVD and eigenvalues (bem/fit.cpp): its include
-# directory only, so that nothing of it appears in the model's link interface (no optimizer
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt ${HDF5_C_LIBRARIES} netCDF::netcdf
+          ${CLP_LINK_LIBRARIES})
+# Eigen (header-only) for the radiation fit's SVD and eigenvalues (bem/fit.cpp) and the MPC's
+# matrix exponential (control/mpc.cpp): its include directory only, so that nothing of it appears in the model's link interface (no optimizer
 # stack; tests/install checks it).
-target_include_directories(wavebuoy_model SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS}
+target_include_directories(wavebuoy_model SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CLP_INCLUDE_DIRS}
   $<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_options(wavebuoy_model PRIVATE ${CLP_CFLAGS_OTHER})
 target_compile_options(wavebuoy_model PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
 
 add_library(wavebuoy_design

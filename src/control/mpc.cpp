@@ -1,0 +1,504 @@
+// docs/model.md §17.4: the MPC of the linear PTO force. The discrete model is the exact ZOH (force)
+// / first-order-hold (excitation) discretisation of the continuous linear model, from one matrix
+// exponential of an augmented matrix that also integrates the state over the step (for the
+// energy); the QP is solved by Clp's quadratic primal simplex, warm-started from its last basis.
+#include "wavebuoy/control/mpc.hpp"
+
+#include <ClpSimplex.hpp>
+#include <CoinPackedMatrix.hpp>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "wavebuoy/errors.hpp"
+
+namespace wavebuoy::control {
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+[[noreturn]] void bad_option(const std::string& key, const std::string& message) {
+  throw ConfigError(SourceLocation{"MPC options", 0, 0}, key, key + " " + message);
+}
+
+// A bound: > 0, possibly infinite; NaN and <= 0 refused.
+void check_bound(double value, const std::string& key) {
+  if (std::isnan(value) || value <= 0.0) {
+    bad_option(key, "must be > 0 (infinite for no bound), got " + std::to_string(value));
+  }
+}
+
+Index ix(std::size_t i) {
+  return static_cast<Index>(i);
+}
+
+}  // namespace
+
+struct MpcController::Impl {
+  MpcModel model;
+  MpcOptions opt;
+  std::size_t n = 0;  // state size
+  std::size_t steps = 0;
+  // x_{k+1} = phi x_k + gu u_k + gf0 F_k + gf1 F_{k+1};
+  // energy of step k = u_k (hx . x_k + hu u_k + hf0 F_k + hf1 F_{k+1}).
+  MatrixXd phi;
+  VectorXd gu, gf0, gf1, hx;
+  double hu = 0.0, hf0 = 0.0, hf1 = 0.0;
+  std::vector<VectorXd> impulse;  // impulse[d] = phi^(d-1) gu, d = 1..N (impulse[0] unused)
+  MatrixXd w;                     // energy = g^T u + u^T w u, w lower triangular
+  MatrixXd hessian;               // of 1/2 u^T H u - g^T u, regularised
+  double min_eig_relative = 0.0;
+  double z_ref = 0.0;
+  // Clp's scaling: u = force_scale * y, objective / objective_scale; rows / their bound.
+  double force_scale = 1.0, objective_scale = 1.0;
+  std::size_t rate_rows = 0, position_rows = 0, velocity_rows = 0;
+  std::vector<double> row_scale;
+  ClpSimplex clp;
+  bool clp_loaded = false;
+  MpcSolution solution;
+
+  void discretise();
+  void build_clp();
+  [[nodiscard]] VectorXd free_response(const VectorXd& x0, std::span<const double> f,
+                                       std::vector<VectorXd>& a) const;
+  void check_inputs(std::span<const double> state, std::span<const double> excitation,
+                    double previous_force) const;
+  void fill_violations(std::span<const double> state, std::span<const double> excitation,
+                       double previous_force, MpcSolution& s) const;
+};
+
+void MpcController::Impl::discretise() {
+  const std::size_t nr = model.radiation.order();
+  n = 2 + nr;
+  const double m = model.mass;
+  MatrixXd a = MatrixXd::Zero(ix(n), ix(n));
+  VectorXd bu = VectorXd::Zero(ix(n)), bf = VectorXd::Zero(ix(n));
+  a(0, 1) = 1.0;
+  a(1, 0) = -model.stiffness / m;
+  bu(1) = -1.0 / m;
+  bf(1) = 1.0 / m;
+  Index o = 2;
+  for (const RadiationMode& md : model.radiation.modes) {
+    a(1, o) = -md.c1 / m;
+    a(o, o) = md.sigma;
+    a(o, 1) = 1.0;
+    if (md.omega > 0.0) {
+      a(1, o + 1) = -md.c2 / m;
+      a(o, o + 1) = -md.omega;
+      a(o + 1, o) = md.omega;
+      a(o + 1, o + 1) = md.sigma;
+      o += 2;
+    } else {
+      o += 1;
+    }
+  }
+  // Augmented state (x, u, p, q, I): x' = A x + bu u + bf p, p' = q / dt (p(0) = F_k,
+  // q = F_{k+1} - F_k: the first-order hold), u' = q' = 0, I' = x.
+  const Index nn = ix(n), mm = 2 * nn + 3;
+  const double dt = opt.dt;
+  MatrixXd aug = MatrixXd::Zero(mm, mm);
+  aug.topLeftCorner(nn, nn) = a;
+  aug.block(0, nn, nn, 1) = bu;
+  aug.block(0, nn + 1, nn, 1) = bf;
+  aug(nn + 1, nn + 2) = 1.0 / dt;
+  aug.block(nn + 3, 0, nn, nn) = MatrixXd::Identity(nn, nn);
+  const MatrixXd e = (aug * dt).exp();
+  phi = e.topLeftCorner(nn, nn);
+  gu = e.block(0, nn, nn, 1);
+  const VectorXd gp = e.block(0, nn + 1, nn, 1), gq = e.block(0, nn + 2, nn, 1);
+  gf0 = gp - gq;
+  gf1 = gq;
+  // The integral of zeta' over the step: row 1 of the I block.
+  hx = e.block(nn + 4, 0, 1, nn).transpose();
+  hu = e(nn + 4, nn);
+  const double hp = e(nn + 4, nn + 1), hq = e(nn + 4, nn + 2);
+  hf0 = hp - hq;
+  hf1 = hq;
+
+  impulse.assign(steps + 1, VectorXd::Zero(nn));
+  if (steps >= 1) impulse[1] = gu;
+  for (std::size_t d = 2; d <= steps; ++d) impulse[d] = phi * impulse[d - 1];
+  const Index nu = ix(steps);
+  w = MatrixXd::Zero(nu, nu);
+  for (std::size_t k = 0; k < steps; ++k) {
+    w(ix(k), ix(k)) = hu;
+    for (std::size_t j = 0; j < k; ++j) w(ix(k), ix(j)) = hx.dot(impulse[k - j]);
+  }
+  const MatrixXd raw = -(w + w.transpose());
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(raw, Eigen::EigenvaluesOnly);
+  const double lmax = eig.eigenvalues().cwiseAbs().maxCoeff();
+  min_eig_relative = lmax > 0.0 ? eig.eigenvalues().minCoeff() / lmax : 0.0;
+  z_ref = std::sqrt(model.mass * model.stiffness);
+  hessian = raw + MatrixXd::Identity(nu, nu) * (2.0 * opt.regularisation * dt / z_ref);
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig2(hessian, Eigen::EigenvaluesOnly);
+  if (!(eig2.eigenvalues().minCoeff() > 0.0)) {
+    bad_option("control.mpc_regularisation",
+               "is too small to make the MPC's QP convex: the Hessian's smallest eigenvalue is " +
+                   std::to_string(eig.eigenvalues().minCoeff()) + " against the penalty's " +
+                   std::to_string(2.0 * opt.regularisation * dt / z_ref));
+  }
+}
+
+VectorXd MpcController::Impl::free_response(const VectorXd& x0, std::span<const double> f,
+                                            std::vector<VectorXd>& a) const {
+  a.resize(steps + 1);
+  a[0] = x0;
+  VectorXd g(ix(steps));
+  for (std::size_t k = 0; k < steps; ++k) {
+    g(ix(k)) = hx.dot(a[k]) + hf0 * f[k] + hf1 * f[k + 1];
+    a[k + 1] = phi * a[k] + gf0 * f[k] + gf1 * f[k + 1];
+  }
+  return g;
+}
+
+MpcController::MpcController(const MpcModel& model, const MpcOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.model = model;
+  s.opt = options;
+  const MpcOptions& o = options;
+  if (!(std::isfinite(o.dt) && o.dt > 0.0)) {
+    bad_option("control.mpc_dt", "must be a finite number > 0 [s], got " + std::to_string(o.dt));
+  }
+  if (!(std::isfinite(o.horizon) && o.horizon >= o.dt)) {
+    bad_option("control.horizon", "must be finite and >= control.mpc_dt (" + std::to_string(o.dt) +
+                                      " s), got " + std::to_string(o.horizon));
+  }
+  const double nsteps = std::round(o.horizon / o.dt);
+  if (nsteps > 2000.0) {
+    bad_option("control.horizon",
+               "/ control.mpc_dt gives " + std::to_string(nsteps) + " steps: at most 2000");
+  }
+  check_bound(o.max_force, "control.max_force");
+  check_bound(o.max_force_rate, "control.max_force_rate");
+  check_bound(o.max_position, "control.max_position");
+  check_bound(o.max_velocity, "control.max_velocity");
+  if (!(std::isfinite(o.regularisation) && o.regularisation > 0.0)) {
+    bad_option("control.mpc_regularisation",
+               "must be a finite number > 0, got " + std::to_string(o.regularisation));
+  }
+  if (o.max_iterations < 1) {
+    bad_option("control.mpc_max_iterations",
+               "must be >= 1, got " + std::to_string(o.max_iterations));
+  }
+  if (!(std::isfinite(model.mass) && model.mass > 0.0)) {
+    throw ConfigError(
+        SourceLocation{"MPC model", 0, 0}, "body.mass",
+        "the MPC model's mass m + A_inf must be > 0, got " + std::to_string(model.mass));
+  }
+  if (!(std::isfinite(model.stiffness) && model.stiffness > 0.0)) {
+    throw ConfigError(SourceLocation{"MPC model", 0, 0}, "pto.stiffness",
+                      "the MPC model's stiffness C33 + pto.stiffness must be > 0 (a statically "
+                      "stable body), got " +
+                          std::to_string(model.stiffness));
+  }
+  s.steps = static_cast<std::size_t>(nsteps);
+  s.discretise();
+  s.build_clp();
+}
+
+MpcController::~MpcController() = default;
+MpcController::MpcController(MpcController&&) noexcept = default;
+MpcController& MpcController::operator=(MpcController&&) noexcept = default;
+
+std::size_t MpcController::steps() const {
+  return impl_->steps;
+}
+std::size_t MpcController::state_size() const {
+  return impl_->n;
+}
+const MpcOptions& MpcController::options() const {
+  return impl_->opt;
+}
+double MpcController::hessian_min_eigenvalue_relative() const {
+  return impl_->min_eig_relative;
+}
+
+std::vector<double> MpcController::step(std::span<const double> state, double u, double f0,
+                                        double f1) const {
+  const Impl& s = *impl_;
+  if (state.size() != s.n) throw std::invalid_argument("MpcController::step: wrong state size");
+  const Eigen::Map<const VectorXd> x(state.data(), ix(s.n));
+  const VectorXd y = s.phi * x + s.gu * u + s.gf0 * f0 + s.gf1 * f1;
+  return {y.data(), y.data() + y.size()};
+}
+
+double MpcController::step_energy(std::span<const double> state, double u, double f0,
+                                  double f1) const {
+  const Impl& s = *impl_;
+  if (state.size() != s.n) {
+    throw std::invalid_argument("MpcController::step_energy: wrong state size");
+  }
+  const Eigen::Map<const VectorXd> x(state.data(), ix(s.n));
+  return u * (s.hx.dot(x) + s.hu * u + s.hf0 * f0 + s.hf1 * f1);
+}
+
+void MpcController::Impl::check_inputs(std::span<const double> state,
+                                       std::span<const double> excitation,
+                                       double previous_force) const {
+  if (state.size() != n) {
+    throw std::invalid_argument("MPC: the state has " + std::to_string(state.size()) +
+                                " values, the model " + std::to_string(n));
+  }
+  if (excitation.size() != steps + 1) {
+    throw std::invalid_argument("MPC: the excitation has " + std::to_string(excitation.size()) +
+                                " values, the horizon needs N + 1 = " + std::to_string(steps + 1));
+  }
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (!std::all_of(state.begin(), state.end(), finite) ||
+      !std::all_of(excitation.begin(), excitation.end(), finite) ||
+      !std::isfinite(previous_force)) {
+    throw std::invalid_argument("MPC: a state, excitation or previous force is not finite");
+  }
+}
+
+MpcQp MpcController::build_qp(std::span<const double> state, std::span<const double> excitation,
+                              double previous_force) const {
+  const Impl& s = *impl_;
+  s.check_inputs(state, excitation, previous_force);
+  const std::size_t nu = s.steps;
+  MpcQp qp;
+  qp.n = nu;
+  std::vector<VectorXd> a;
+  const VectorXd g =
+      s.free_response(Eigen::Map<const VectorXd>(state.data(), ix(s.n)), excitation, a);
+  qp.hessian.resize(nu * nu);
+  qp.energy_quadratic.resize(nu * nu);
+  for (std::size_t i = 0; i < nu; ++i) {
+    for (std::size_t j = 0; j < nu; ++j) {
+      qp.hessian[i * nu + j] = s.hessian(ix(i), ix(j));
+      qp.energy_quadratic[i * nu + j] = s.w(ix(i), ix(j));
+    }
+  }
+  qp.linear.resize(nu);
+  qp.energy_linear.resize(nu);
+  for (std::size_t i = 0; i < nu; ++i) {
+    qp.linear[i] = -g(ix(i));
+    qp.energy_linear[i] = g(ix(i));
+  }
+  const MpcOptions& o = s.opt;
+  qp.u_lower.assign(nu, -o.max_force);
+  qp.u_upper.assign(nu, o.max_force);
+  const double dr = o.max_force_rate * o.dt;
+  if (std::isfinite(dr)) {
+    qp.u_lower[0] = std::max(qp.u_lower[0], previous_force - dr);
+    qp.u_upper[0] = std::min(qp.u_upper[0], previous_force + dr);
+  }
+  const auto add_row = [&](const std::vector<double>& coef, double lo, double hi) {
+    qp.a.insert(qp.a.end(), coef.begin(), coef.end());
+    qp.row_lower.push_back(lo);
+    qp.row_upper.push_back(hi);
+    ++qp.rows;
+  };
+  std::vector<double> coef(nu);
+  if (std::isfinite(dr)) {
+    for (std::size_t k = 1; k < nu; ++k) {
+      std::fill(coef.begin(), coef.end(), 0.0);
+      coef[k] = 1.0;
+      coef[k - 1] = -1.0;
+      add_row(coef, -dr, dr);
+    }
+  }
+  for (const int comp : {0, 1}) {
+    const double bound = comp == 0 ? o.max_position : o.max_velocity;
+    if (!std::isfinite(bound)) continue;
+    for (std::size_t k = 1; k <= nu; ++k) {
+      std::fill(coef.begin(), coef.end(), 0.0);
+      for (std::size_t j = 0; j < k; ++j) coef[j] = s.impulse[k - j](comp);
+      const double free = a[k](comp);
+      add_row(coef, -bound - free, bound - free);
+    }
+  }
+  return qp;
+}
+
+void MpcController::Impl::build_clp() {
+  const MpcOptions& o = opt;
+  const std::size_t nu = steps;
+  force_scale = std::isfinite(o.max_force) ? o.max_force : z_ref * 1.0;  // 1 m/s
+  objective_scale = hessian.diagonal().cwiseAbs().maxCoeff() * force_scale * force_scale;
+  // The constraint matrix (the same at every solve; the bounds change): rows scaled by 1 / bound.
+  const double dr = o.max_force_rate * o.dt;
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  std::size_t r = 0;
+  const auto push = [&](std::size_t row, std::size_t col, double v) {
+    if (v == 0.0) return;
+    rows.push_back(static_cast<int>(row));
+    cols.push_back(static_cast<int>(col));
+    vals.push_back(v);
+  };
+  row_scale.clear();
+  if (std::isfinite(dr)) {
+    for (std::size_t k = 1; k < nu; ++k, ++r) {
+      const double sc = force_scale / dr;
+      push(r, k, sc);
+      push(r, k - 1, -sc);
+      row_scale.push_back(1.0 / dr);
+    }
+  }
+  rate_rows = r;
+  for (const int comp : {0, 1}) {
+    const double bound = comp == 0 ? o.max_position : o.max_velocity;
+    if (!std::isfinite(bound)) continue;
+    for (std::size_t k = 1; k <= nu; ++k, ++r) {
+      for (std::size_t j = 0; j < k; ++j) push(r, j, impulse[k - j](comp) * force_scale / bound);
+      row_scale.push_back(1.0 / bound);
+    }
+    (comp == 0 ? position_rows : velocity_rows) = nu;
+  }
+  const std::size_t nrows = r;
+  CoinPackedMatrix matrix(true, rows.data(), cols.data(), vals.data(),
+                          static_cast<CoinBigIndex>(vals.size()));
+  matrix.setDimensions(static_cast<int>(nrows), static_cast<int>(nu));
+  const std::vector<double> col_lo(nu, -COIN_DBL_MAX), col_hi(nu, COIN_DBL_MAX), obj(nu, 0.0);
+  const std::vector<double> row_lo(nrows, -1.0), row_hi(nrows, 1.0);
+  clp.setLogLevel(0);
+  clp.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), row_lo.data(), row_hi.data());
+  // The Hessian in Clp's convention 1/2 y^T Q y, upper triangle (column-ordered; Clp treats a
+  // half-stored Q as symmetric).
+  std::vector<CoinBigIndex> start(nu + 1, 0);
+  std::vector<int> qcol;
+  std::vector<double> qval;
+  const double qs = force_scale * force_scale / objective_scale;
+  for (std::size_t j = 0; j < nu; ++j) {
+    for (std::size_t i = j; i < nu; ++i) {
+      const double v = hessian(ix(j), ix(i)) * qs;
+      if (v != 0.0) {
+        qcol.push_back(static_cast<int>(i));
+        qval.push_back(v);
+      }
+    }
+    start[j + 1] = static_cast<CoinBigIndex>(qcol.size());
+  }
+  clp.loadQuadraticObjective(static_cast<int>(nu), start.data(), qcol.data(), qval.data());
+  clp.setMaximumIterations(o.max_iterations);
+  clp.scaling(0);
+  clp.setOptimizationDirection(1.0);
+  clp_loaded = true;
+}
+
+void MpcController::Impl::fill_violations(std::span<const double> state,
+                                          std::span<const double> excitation, double previous_force,
+                                          MpcSolution& sol) const {
+  std::vector<VectorXd> a;
+  (void)free_response(Eigen::Map<const VectorXd>(state.data(), ix(n)), excitation, a);
+  MpcViolations v;
+  double rel = 0.0;
+  const MpcOptions& o = opt;
+  const auto over = [](double value, double bound) {
+    return std::isfinite(bound) ? std::max(0.0, std::abs(value) - bound) : 0.0;
+  };
+  double prev = previous_force;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const double u = sol.force[k];
+    v.force = std::max(v.force, over(u, o.max_force));
+    v.force_rate = std::max(v.force_rate, over((u - prev) / o.dt, o.max_force_rate));
+    prev = u;
+  }
+  // x_k = a_k + sum_j impulse[k - j] u_j
+  for (std::size_t k = 1; k <= steps; ++k) {
+    VectorXd x = a[k];
+    for (std::size_t j = 0; j < k; ++j) x += impulse[k - j] * sol.force[j];
+    v.position = std::max(v.position, over(x(0), o.max_position));
+    v.velocity = std::max(v.velocity, over(x(1), o.max_velocity));
+  }
+  if (std::isfinite(o.max_force)) rel = std::max(rel, v.force / o.max_force);
+  if (std::isfinite(o.max_force_rate)) rel = std::max(rel, v.force_rate / o.max_force_rate);
+  if (std::isfinite(o.max_position)) rel = std::max(rel, v.position / o.max_position);
+  if (std::isfinite(o.max_velocity)) rel = std::max(rel, v.velocity / o.max_velocity);
+  sol.violations = v;
+  sol.max_violation = rel;
+}
+
+const MpcSolution& MpcController::solve(std::span<const double> state,
+                                        std::span<const double> excitation, double previous_force) {
+  Impl& s = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const MpcQp qp = build_qp(state, excitation, previous_force);
+  const std::size_t nu = s.steps;
+  // Objective (scaled): 1/2 y^T Q y + (force_scale / objective_scale) c^T y.
+  double* obj = s.clp.objective();
+  double* col_lo = s.clp.columnLower();
+  double* col_hi = s.clp.columnUpper();
+  for (std::size_t j = 0; j < nu; ++j) {
+    obj[j] = qp.linear[j] * s.force_scale / s.objective_scale;
+    col_lo[j] = std::isfinite(qp.u_lower[j]) ? qp.u_lower[j] / s.force_scale : -COIN_DBL_MAX;
+    col_hi[j] = std::isfinite(qp.u_upper[j]) ? qp.u_upper[j] / s.force_scale : COIN_DBL_MAX;
+  }
+  double* row_lo = s.clp.rowLower();
+  double* row_hi = s.clp.rowUpper();
+  for (std::size_t r = 0; r < qp.rows; ++r) {
+    row_lo[r] = qp.row_lower[r] * s.row_scale[r];
+    row_hi[r] = qp.row_upper[r] * s.row_scale[r];
+  }
+  // The arrays were changed in place: tell Clp that bounds and objective are new.
+  s.clp.setWhatsChanged(0);
+  if (s.opt.algorithm == MpcAlgorithm::barrier) {
+    s.clp.barrier(false);  // no crossover: the interior solution, to the barrier's tolerance
+  } else {
+    s.clp.primal();  // from the basis of the previous solve
+  }
+  MpcSolution& sol = s.solution;
+  sol.iterations = s.clp.numberIterations();
+  const int st = s.clp.status();
+  sol.optimal = s.clp.isProvenOptimal();
+  switch (st) {
+    case 0:
+      sol.status = sol.optimal ? "optimal" : "not proven optimal";
+      break;
+    case 1:
+      sol.status = "primal infeasible";
+      break;
+    case 2:
+      sol.status = "dual infeasible (unbounded)";
+      break;
+    case 3:
+      sol.status = "iteration limit";
+      break;
+    default:
+      sol.status = "Clp error (status " + std::to_string(st) + ", secondary " +
+                   std::to_string(s.clp.secondaryStatus()) + ")";
+      break;
+  }
+  const double* y = s.clp.primalColumnSolution();
+  sol.force.resize(nu);
+  for (std::size_t j = 0; j < nu; ++j) sol.force[j] = y[j] * s.force_scale;
+  // After a failure the primal simplex starts afresh (not from a basis that failed).
+  if (!sol.optimal && s.opt.algorithm == MpcAlgorithm::primal_simplex) s.clp.allSlackBasis(true);
+  double e = 0.0;
+  for (std::size_t i = 0; i < nu; ++i) {
+    e += qp.energy_linear[i] * sol.force[i];
+    for (std::size_t j = 0; j <= i; ++j) {
+      e += sol.force[i] * qp.energy_quadratic[i * nu + j] * sol.force[j];
+    }
+  }
+  sol.predicted_energy = e;
+  s.fill_violations(state, excitation, previous_force, sol);
+  sol.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sol;
+}
+
+std::vector<double> MpcController::predict(std::span<const double> state,
+                                           std::span<const double> excitation,
+                                           std::span<const double> force) const {
+  const Impl& s = *impl_;
+  s.check_inputs(state, excitation, 0.0);
+  if (force.size() != s.steps) throw std::invalid_argument("MPC predict: force needs N values");
+  std::vector<double> out;
+  out.reserve((s.steps + 1) * s.n);
+  VectorXd x = Eigen::Map<const VectorXd>(state.data(), ix(s.n));
+  out.insert(out.end(), x.data(), x.data() + x.size());
+  for (std::size_t k = 0; k < s.steps; ++k) {
+    x = s.phi * x + s.gu * force[k] + s.gf0 * excitation[k] + s.gf1 * excitation[k + 1];
+    out.insert(out.end(), x.data(), x.data() + x.size());
+  }
+  return out;
+}
+
+}  // namespace wavebuoy::control
