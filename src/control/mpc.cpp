@@ -439,15 +439,18 @@ const MpcSolution& MpcController::solve(std::span<const double> state,
   }
   // The arrays were changed in place: tell Clp that bounds and objective are new.
   s.clp.setWhatsChanged(0);
-  if (s.opt.algorithm == MpcAlgorithm::barrier) {
-    s.clp.barrier(false);  // no crossover: the interior solution, to the barrier's tolerance
-  } else {
-    s.clp.primal();  // from the basis of the previous solve
-  }
   MpcSolution& sol = s.solution;
+  bool reset_basis = false;
+  if (s.opt.algorithm == MpcAlgorithm::primal_simplex) {
+    s.clp.primal();  // from the basis of the previous solve
+    // After a failure the next solve starts afresh (not from a basis that failed).
+    reset_basis = !s.clp.isProvenOptimal();
+  } else {
+    s.clp.barrier(false);  // no crossover: the interior solution, to the barrier's tolerance
+  }
   sol.iterations = s.clp.numberIterations();
-  const int st = s.clp.status();
   sol.optimal = s.clp.isProvenOptimal();
+  const int st = s.clp.status();
   switch (st) {
     case 0:
       sol.status = sol.optimal ? "optimal" : "not proven optimal";
@@ -469,8 +472,7 @@ const MpcSolution& MpcController::solve(std::span<const double> state,
   const double* y = s.clp.primalColumnSolution();
   sol.force.resize(nu);
   for (std::size_t j = 0; j < nu; ++j) sol.force[j] = y[j] * s.force_scale;
-  // After a failure the primal simplex starts afresh (not from a basis that failed).
-  if (!sol.optimal && s.opt.algorithm == MpcAlgorithm::primal_simplex) s.clp.allSlackBasis(true);
+  if (reset_basis) s.clp.allSlackBasis(true);  // after the solution is read: it resets it
   double e = 0.0;
   for (std::size_t i = 0; i < nu; ++i) {
     e += qp.energy_linear[i] * sol.force[i];

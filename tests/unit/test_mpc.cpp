@@ -329,6 +329,33 @@ TEST(Mpc, InfeasibleSolveIsReportedNotThrown) {
   EXPECT_TRUE(s2.optimal) << s2.status;
 }
 
+// Clp's barrier and its warm-started primal simplex agree, on a first solve and on the next one
+// (the primal simplex from the previous basis).
+TEST(Mpc, BarrierAndPrimalSimplexAgree) {
+  const auto& c = sphere();
+  const auto sea = testing::jonswap_excitation(c.db, 2.5, 8.0, 60, 9);
+  MpcOptions o = testing::wecsim_mpc_options();
+  o.max_force = 5e5;
+  std::vector<double> x(2 + c.model.radiation.order(), 0.0);
+  x[0] = 0.4;
+  x[1] = -0.6;
+  std::vector<std::vector<double>> forces;
+  for (const auto algo : {control::MpcAlgorithm::barrier, control::MpcAlgorithm::primal_simplex}) {
+    o.algorithm = algo;
+    MpcController mpc(c.model, o);
+    for (const double t0 : {10.0, 10.5}) {
+      const std::vector<double> f = samples(sea, t0, o.dt, mpc.steps() + 1);
+      const auto& s = mpc.solve(x, f, 1e5);
+      ASSERT_TRUE(s.optimal) << s.status;
+      forces.push_back(s.force);
+    }
+  }
+  for (std::size_t k = 0; k < forces[0].size(); ++k) {
+    EXPECT_NEAR(forces[2][k], forces[0][k], 1e-4 * o.max_force) << k;
+    EXPECT_NEAR(forces[3][k], forces[1][k], 1e-4 * o.max_force) << k;
+  }
+}
+
 TEST(Mpc, BadOptionsNameTheirKey) {
   const auto& c = sphere();
   const auto key_of = [&](const MpcOptions& o, const MpcModel& m) -> std::string {

@@ -30,11 +30,12 @@ struct MpcModel {
 };
 
 // How Clp solves the QP (docs/dependencies.md, "The MPC's QP solver", for the measurements):
-//   barrier         its primal-dual interior point (ClpSimplex::barrier without crossover):
-//                   cold-started at every solve, robust; the default.
-//   primal_simplex  its quadratic primal simplex (reduced gradient), warm-started from the basis
-//                   of the previous solve: as fast on the WEC-Sim case, but it can stall (status
-//                   "iteration limit") on long horizons with many active bounds.
+//   barrier         Clp's primal-dual interior point (ClpSimplex::barrier, no crossover),
+//                   cold-started at every solve: robust; the default.
+//   primal_simplex  Clp's quadratic primal simplex (reduced gradient), warm-started from the
+//                   basis of the previous solve: 30 % faster on the WEC-Sim case, but it can stall
+//                   (status "iteration limit") on long horizons with many active bounds, and it
+//                   once stopped 0.2 % short of the optimum in 800 solves of the WEC-Sim case.
 enum class MpcAlgorithm { barrier, primal_simplex };
 
 struct MpcOptions {
@@ -49,8 +50,9 @@ struct MpcOptions {
   // maximises  E(u) - regularisation * dt * sum_k u_k^2 / Z_ref,  Z_ref = sqrt(mass * stiffness)
   // [N s/m] (the body's characteristic impedance); the reported energy is E(u) itself.
   double regularisation = 1e-3;
-  // control.mpc_max_iterations: Clp's iteration limit per solve (status "iteration limit").
-  int max_iterations = 1000;
+  // control.mpc_max_iterations: the primal simplex's iteration limit per solve (status
+  // "iteration limit"). The WEC-Sim case takes 16 on average. (The barrier has Clp's own, 200.)
+  int max_iterations = 200;
   MpcAlgorithm algorithm = MpcAlgorithm::barrier;  // control.mpc_algorithm
 };
 
