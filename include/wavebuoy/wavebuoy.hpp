@@ -16,6 +16,9 @@
 #include "wavebuoy/model/types.hpp"
 #include "wavebuoy/model/waves.hpp"
 
+// Control of the model's actuators (docs/model.md §17): the MPC of the linear PTO force.
+#include "wavebuoy/control/mpc.hpp"
+
 // Seas and site data.
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/sea/spectra.hpp"
