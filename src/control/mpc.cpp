@@ -56,10 +56,8 @@ struct MpcController::Impl {
   double z_ref = 0.0;
   // Clp's scaling: u = force_scale * y, objective / objective_scale; rows / their bound.
   double force_scale = 1.0, objective_scale = 1.0;
-  std::size_t rate_rows = 0, position_rows = 0, velocity_rows = 0;
   std::vector<double> row_scale;
   ClpSimplex clp;
-  bool clp_loaded = false;
   MpcSolution solution;
 
   void discretise();
@@ -342,7 +340,6 @@ void MpcController::Impl::build_clp() {
       row_scale.push_back(1.0 / dr);
     }
   }
-  rate_rows = r;
   for (const int comp : {0, 1}) {
     const double bound = comp == 0 ? o.max_position : o.max_velocity;
     if (!std::isfinite(bound)) continue;
@@ -350,7 +347,6 @@ void MpcController::Impl::build_clp() {
       for (std::size_t j = 0; j < k; ++j) push(r, j, impulse[k - j](comp) * force_scale / bound);
       row_scale.push_back(1.0 / bound);
     }
-    (comp == 0 ? position_rows : velocity_rows) = nu;
   }
   const std::size_t nrows = r;
   CoinPackedMatrix matrix(true, rows.data(), cols.data(), vals.data(),
@@ -380,7 +376,6 @@ void MpcController::Impl::build_clp() {
   clp.setMaximumIterations(o.max_iterations);
   clp.scaling(0);
   clp.setOptimizationDirection(1.0);
-  clp_loaded = true;
 }
 
 void MpcController::Impl::fill_violations(std::span<const double> state,
