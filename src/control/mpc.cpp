@@ -68,6 +68,7 @@ struct MpcController::Impl {
                     double previous_force) const;
   void fill_violations(std::span<const double> state, std::span<const double> excitation,
                        double previous_force, MpcSolution& s) const;
+  void solve_clp(const MpcQp& qp);  // into `solution`
 };
 
 void MpcController::Impl::discretise() {
@@ -417,6 +418,42 @@ const MpcSolution& MpcController::solve(std::span<const double> state,
   const auto t0 = std::chrono::steady_clock::now();
   const MpcQp qp = build_qp(state, excitation, previous_force);
   const std::size_t nu = s.steps;
+  MpcSolution& sol = s.solution;
+  if (qp.u_lower[0] > qp.u_upper[0]) {
+    // previous_force is further outside +-max_force than one step of max_force_rate: no u_0
+    // meets both. Not given to Clp; the plan is the rate-limited path back into the bound.
+    const double dr = s.opt.max_force_rate * s.opt.dt;
+    double u = previous_force;
+    sol.force.resize(nu);
+    for (std::size_t k = 0; k < nu; ++k) {
+      u += std::clamp(std::clamp(u, -s.opt.max_force, s.opt.max_force) - u, -dr, dr);
+      sol.force[k] = u;
+    }
+    sol.iterations = 0;
+    sol.optimal = false;
+    sol.status =
+        "primal infeasible (previous_force out of reach of control.max_force at "
+        "control.max_force_rate)";
+  } else {
+    s.solve_clp(qp);
+  }
+  double e = 0.0;
+  for (std::size_t i = 0; i < nu; ++i) {
+    e += qp.energy_linear[i] * sol.force[i];
+    for (std::size_t j = 0; j <= i; ++j) {
+      e += sol.force[i] * qp.energy_quadratic[i * nu + j] * sol.force[j];
+    }
+  }
+  sol.predicted_energy = e;
+  s.fill_violations(state, excitation, previous_force, sol);
+  sol.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sol;
+}
+
+void MpcController::Impl::solve_clp(const MpcQp& qp) {
+  Impl& s = *this;
+  const std::size_t nu = s.steps;
+  MpcSolution& sol = s.solution;
   // Objective (scaled): 1/2 y^T Q y + (force_scale / objective_scale) c^T y.
   double* obj = s.clp.objective();
   double* col_lo = s.clp.columnLower();
@@ -434,7 +471,6 @@ const MpcSolution& MpcController::solve(std::span<const double> state,
   }
   // The arrays were changed in place: tell Clp that bounds and objective are new.
   s.clp.setWhatsChanged(0);
-  MpcSolution& sol = s.solution;
   bool reset_basis = false;
   if (s.opt.algorithm == MpcAlgorithm::primal_simplex) {
     s.clp.primal();  // from the basis of the previous solve
@@ -468,17 +504,6 @@ const MpcSolution& MpcController::solve(std::span<const double> state,
   sol.force.resize(nu);
   for (std::size_t j = 0; j < nu; ++j) sol.force[j] = y[j] * s.force_scale;
   if (reset_basis) s.clp.allSlackBasis(true);  // after the solution is read: it resets it
-  double e = 0.0;
-  for (std::size_t i = 0; i < nu; ++i) {
-    e += qp.energy_linear[i] * sol.force[i];
-    for (std::size_t j = 0; j <= i; ++j) {
-      e += sol.force[i] * qp.energy_quadratic[i * nu + j] * sol.force[j];
-    }
-  }
-  sol.predicted_energy = e;
-  s.fill_violations(state, excitation, previous_force, sol);
-  sol.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return sol;
 }
 
 std::vector<double> MpcController::predict(std::span<const double> state,

@@ -327,6 +327,17 @@ TEST(Mpc, InfeasibleSolveIsReportedNotThrown) {
   x[1] = 0.0;
   const auto& s2 = mpc.solve(x, f, 0.0);
   EXPECT_TRUE(s2.optimal) << s2.status;
+  // A previous force beyond max_force by more than one step of the rate: no u_0 exists; the plan
+  // is the rate-limited path back into the bound.
+  const auto& s3 = mpc.solve(x, f, 5e6);
+  EXPECT_FALSE(s3.optimal);
+  EXPECT_EQ(s3.status.rfind("primal infeasible", 0), 0u) << s3.status;
+  EXPECT_DOUBLE_EQ(s3.force[0], 5e6 - 1.5e6 * 0.5);
+  EXPECT_DOUBLE_EQ(s3.force[1], 5e6 - 2 * 1.5e6 * 0.5);
+  EXPECT_DOUBLE_EQ(s3.force[4], 2e6);
+  EXPECT_DOUBLE_EQ(s3.violations.force, 5e6 - 7.5e5 - 2e6);
+  // Within reach (2.5e6 N - 7.5e5 N < 2e6 N), the problem goes to Clp.
+  EXPECT_EQ(mpc.solve(x, f, 2.5e6).status.find("out of reach"), std::string::npos);
 }
 
 // Clp's barrier and its warm-started primal simplex agree, on a first solve and on the next one
