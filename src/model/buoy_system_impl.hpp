@@ -538,8 +538,8 @@ Sample BasicBuoySystem<NX>::sample(double t, const State& x) const {
   s.power = electrical_power(p_.drive, s.load, s.omega);
   if constexpr (cummins) {
     s.radiation_force = memory_force(x);
-    s.pto_force = held() ? hold_force(t, x)
-                         : pto_force(x[sx::z], mode_ == Mode::stuck ? 0.0 : x[sx::v]);
+    s.pto_force =
+        held() ? hold_force(t, x) : pto_force(x[sx::z], mode_ == Mode::stuck ? 0.0 : x[sx::v]);
   }
   return s;
 }

@@ -307,6 +307,14 @@ nlohmann::json radiation_fit_json(const Config& c) {
   return j;
 }
 
+double hydrostatic_stiffness(const Config& c, const CumminsParams& p) {
+  if (p.hydrostatics == Hydrostatics::linear) return p.stiffness;
+  const double R = c.buoy.radius, rho = c.water.density, g = c.water.gravity;
+  const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
+  const double z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, T0);
+  return rho * g * std::numbers::pi * (R * R - z_eq * z_eq);
+}
+
 CumminsParams cummins_params(const Config& c, const Sea& sea) {
   CumminsParams p;
   std::shared_ptr<const CumminsHydro> h;
@@ -354,11 +362,7 @@ CumminsParams cummins_params(const Config& c, const Sea& sea) {
   p.pto_efficiency = c.control.efficiency;
   if (c.pto.type == PtoKind::linear && c.pto.stiffness < 0.0) {
     // docs/model.md §17.1: reactive control may soften the buoy, not make it statically unstable.
-    double c33 = p.stiffness;
-    if (c.hydro.hydrostatics == Hydrostatics::nonlinear) {
-      const double z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, 0.0);
-      c33 = rho * g * std::numbers::pi * (R * R - z_eq * z_eq);
-    }
+    const double c33 = hydrostatic_stiffness(c, p);
     if (!(c33 + c.pto.stiffness > 0.0)) {
       throw ConfigError(SourceLocation{"pto.stiffness"}, "pto.stiffness",
                         fmt::format("pto.stiffness = {:g} N/m with the hydrostatic stiffness C33 = "

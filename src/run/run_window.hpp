@@ -158,8 +158,7 @@ class WindowObserver {
 // docs/model.md §6 over the window [ws, we]: means, peaks, fractions and the energy balance.
 template <class Idx, class System, class State, class Hook>
 void fill_window_summary(Summary& s, const WindowObserver<System, State, Hook>& obs,
-                         const Drivetrain& d,
-                         const Config& config, double ws, double we,
+                         const Drivetrain& d, const Config& config, double ws, double we,
                          const IntegrationStats& stats) {
   const State& a = obs.start();
   const State& b = obs.end();

@@ -16,11 +16,9 @@
 #include "simulate_detail.hpp"
 #include "wavebuoy/control/controlled.hpp"
 #include "wavebuoy/control/linear.hpp"
-#if __has_include("wavebuoy/control/mpc_law.hpp")
 #include "wavebuoy/control/mpc_law.hpp"
-#define WAVEBUOY_HAS_MPC 1
-#endif
 #include "wavebuoy/model/integrate.hpp"
+#include "wavebuoy/run/inputs.hpp"
 
 namespace wavebuoy::detail {
 
@@ -124,9 +122,9 @@ Result run_linear(const Config& config, System& sys, const CumminsParams& cp,
   const RunWindow w = run_window(config);
   Result result;
   result.series.cummins = true;
-  const auto obs = run_observed<BuoyIdx>(
-      sys, x, config, w.duration, w.start, w.end, 0.05 / config.wave.frequency,
-      options.record_timeseries, result, sx::v, ControlPeaks<System>(&sys, tick_dt));
+  const auto obs = run_observed<BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
+                                         0.05 / config.wave.frequency, options.record_timeseries,
+                                         result, sx::v, ControlPeaks<System>(&sys, tick_dt));
   Summary& s = result.summary;
   fill_cummins_summary(s, sys, cp, obs.start(), obs.end(), w.start, w.end, spring_law);
   obs.hook().fill(s);
@@ -160,10 +158,33 @@ void fill_violations(Summary& s, const ControlConfig& k) {
   d.violation_velocity_m_per_s = excess(s.peak_speed_m_per_s, k.max_velocity);
   double rel = 0.0;
   if (k.max_force > 0.0) rel = std::max(rel, d.violation_force_n / k.max_force);
-  if (k.max_force_rate > 0.0) rel = std::max(rel, d.violation_force_rate_n_per_s / k.max_force_rate);
+  if (k.max_force_rate > 0.0)
+    rel = std::max(rel, d.violation_force_rate_n_per_s / k.max_force_rate);
   if (k.max_position > 0.0) rel = std::max(rel, d.violation_position_m / k.max_position);
   if (k.max_velocity > 0.0) rel = std::max(rel, d.violation_velocity_m_per_s / k.max_velocity);
   s.constraint_violation = rel;
+}
+
+// docs/model.md §17.4: the MPC's model of the run (its mass m + A_inf, C33, the radiation fit in
+// the system's state order) and its options (0 = no bound).
+control::MpcModel mpc_model(const Config& config, const CumminsParams& cp, double mass) {
+  control::MpcModel m;
+  m.mass = mass;
+  m.stiffness = hydrostatic_stiffness(config, cp) + cp.pto_stiffness;
+  m.radiation = control::in_system_order(cp.radiation);
+  return m;
+}
+
+control::MpcOptions mpc_options(const ControlConfig& k) {
+  control::MpcOptions o;
+  const auto bound = [](double b) { return b > 0.0 ? b : control::MpcOptions::inf; };
+  o.dt = k.mpc_dt;
+  o.horizon = k.horizon;
+  o.max_force = bound(k.max_force);
+  o.max_force_rate = bound(k.max_force_rate);
+  o.max_position = bound(k.max_position);
+  o.max_velocity = bound(k.max_velocity);
+  return o;
 }
 
 }  // namespace
@@ -190,13 +211,9 @@ Result simulate_linear_pto(const Config& config, BuoyParams params, const Cummin
                                 latch ? config.control.latch_time : config.control.declutch_time));
     result = run_linear(config, sys, cp, options, 0.0, false);
     result.summary.control_details.reversals = sys.policy().reversals();
-#ifndef WAVEBUOY_HAS_MPC
-  } else if (policy == LoadPolicy::mpc) {
-    throw ConfigError(SourceLocation{"control.policy"}, "control.policy", "mpc: not yet built");
-#else
   } else if (policy == LoadPolicy::mpc) {
     const double dt = tick_of(config, config.control.mpc_dt);
-    control::MpcLaw law(config, base);
+    control::MpcLaw law(mpc_model(config, cp, base.buoy_mass()), mpc_options(config.control), dt);
     control::Controlled sys(std::move(base), control::TickedPolicy(std::move(law), dt));
     result = run_linear(config, sys, cp, options, dt, false);
     ControlDetails& d = result.summary.control_details;
@@ -206,7 +223,6 @@ Result simulate_linear_pto(const Config& config, BuoyParams params, const Cummin
     d.mpc_failures = l.failures();
     d.mpc_solve_mean_s = l.solves() > 0 ? l.solve_seconds() / static_cast<double>(l.solves()) : 0.0;
     d.mpc_solve_max_s = l.max_solve_seconds();
-#endif
   } else {  // passive (reactive with pto.stiffness < 0)
     result = run_linear(config, base, cp, options, 0.0, true);
   }

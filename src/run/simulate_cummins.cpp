@@ -24,7 +24,8 @@ template <std::size_t NX>
 Result simulate_cummins(const Config& config, BuoyParams params, const CumminsParams& cp,
                         const RunOptions& options) {
   // docs/model.md §17: the linear PTO under its control policy.
-  if (cp.pto == PtoKind::linear) return detail::simulate_linear_pto<NX>(config, std::move(params), cp, options);
+  if (cp.pto == PtoKind::linear)
+    return detail::simulate_linear_pto<NX>(config, std::move(params), cp, options);
   BasicBuoySystem<NX> sys(std::move(params), cp);
   auto x = sys.initial_state();
   const detail::RunWindow w = detail::run_window(config);

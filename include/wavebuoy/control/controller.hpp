@@ -11,10 +11,10 @@ namespace wavebuoy::control {
 // What a controller measures at a tick (SI units; z up).
 struct Measurement {
   double t = 0.0;
-  double z = 0.0;       // buoy centre above still water [m]
-  double z_eq = 0.0;    // its static equilibrium [m]: z - z_eq is the excursion
-  double zdot = 0.0;    // [m/s]
-  double eta = 0.0;     // wave elevation at the buoy [m]
+  double z = 0.0;                 // buoy centre above still water [m]
+  double z_eq = 0.0;              // its static equilibrium [m]: z - z_eq is the excursion
+  double zdot = 0.0;              // [m/s]
+  double eta = 0.0;               // wave elevation at the buoy [m]
   double excitation_force = 0.0;  // the linear excitation force (hydro.excitation = linear) [N]
   double radiation_force = 0.0;   // the memory force F_mem [N]
   double pto_force = 0.0;         // the force held since the last tick [N]

@@ -844,9 +844,9 @@ inline void BasicBuoySystem<NX>::rhs_linear_pto(const State& x, State& dx, doubl
     r.e_net = Fn * v;
     r.e_rad = Fm * v;
     r.e_pto = P;
-    r.q_cw2 = std::max(P, 0.0);                                // sxl::p_plus
-    r.q_w2 = std::max(-P, 0.0);                                // sxl::p_minus
-    r.q_w = ext_.command == PtoCommand::off ? 1.0 : 0.0;       // sxl::t_off
+    r.q_cw2 = std::max(P, 0.0);                           // sxl::p_plus
+    r.q_w2 = std::max(-P, 0.0);                           // sxl::p_minus
+    r.q_w = ext_.command == PtoCommand::off ? 1.0 : 0.0;  // sxl::t_off
     r.store(dx);
   } else {
     (void)x;

@@ -35,6 +35,10 @@ bool cummins_active(const Config& config);
 // radiation realisation (fitted once per database and shared: cummins_hydro), C33, the linear
 // excitation per component, the PTO, the initial state. Throws ConfigError naming the keys.
 CumminsParams cummins_params(const Config& config, const Sea& sea);
+// docs/model.md §14, §17: the hydrostatic stiffness C33 [N/m] of the run: the linear
+// hydrostatics' (p.stiffness), else the sphere's waterplane rho g pi (R^2 - z_eq^2) at the static
+// equilibrium.
+double hydrostatic_stiffness(const Config& config, const CumminsParams& p);
 // docs/model.md §14.2, "The body check": the tolerances by which a BEM database must describe
 // the buoy (the sphere of radius R between its design draft and the hemisphere).
 struct BodyCheck {
