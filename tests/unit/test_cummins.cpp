@@ -222,7 +222,12 @@ TEST(Cummins, EnergyBalanceClosesWithALinearPtoInAnIrregularSea) {
   cp.radiation = table1_radiation();
   const Summary s = detail::simulate_cummins_params(c, buoy_params(c), cp, {}).summary;
   EXPECT_GT(s.mean_pto_power_w, 1.0);
-  EXPECT_EQ(s.mean_electrical_power_w, 0.0);
+  // docs/model.md §17.1: a linear PTO's electrical power is eta P+ - P-/eta (eta = 1 here), the
+  // PTO's work, spring included; the spring makes it send power back (P- > 0).
+  EXPECT_GT(s.mean_pto_returned_power_w, 0.0);
+  EXPECT_NEAR(s.mean_electrical_power_w, s.mean_pto_absorbed_power_w - s.mean_pto_returned_power_w,
+              1e-12 * s.mean_pto_absorbed_power_w);
+  EXPECT_NEAR(s.mean_electrical_power_w, s.mean_pto_power_w, 1e-9 * s.mean_pto_absorbed_power_w);
   EXPECT_EQ(s.peak_tension_n, 0.0);
   EXPECT_LT(std::abs(s.energy.residual), 1e-8) << s.energy.residual;
   // The same through the fixed-step scheme: second- to fourth-order close.
