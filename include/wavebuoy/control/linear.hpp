@@ -7,10 +7,12 @@
 //     every control.dt and held in between (zero-order hold).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "wavebuoy/model/buoy_system.hpp"
 
@@ -34,6 +36,8 @@ class ReversalPolicy {
     sys.set_pto_command(PtoCommand::law);
     phase_ = Phase::free;
     dir_ = direction(sys, t, x);
+    last_t_ = t;
+    last_v_ = x[sx::v];
   }
 
   template <class System, class State>
@@ -61,19 +65,32 @@ class ReversalPolicy {
     }
   }
 
-  // The fixed-step scheme: the same rules at the step's end (first order in dt).
+  // The fixed-step scheme: the same rules at the step's end, the reversal's time interpolated
+  // linearly in z' over the step and the release at the step end nearest its time (so that the
+  // step's delay does not accumulate from one latch to the next: first order in dt).
   template <class System, class State>
   void after_fixed_step(System& sys, double t, State& x) {
+    const double v = x[sx::v];
+    const double h = t - last_t_;
     if (phase_ != Phase::free) {
-      if (t >= release_t_ - 1e-9 * step_slack(t)) release(sys, t, x);
+      if (t >= release_t_ - 0.5 * h - 1e-9 * step_slack(t)) release(sys, t, x);
     } else if (dir_ != 0.0) {
-      if (dir_ * x[sx::v] < 0.0) reverse(sys, t, x);
-    } else if (std::abs(x[sx::v]) > arm_speed) {
-      dir_ = x[sx::v] > 0.0 ? 1.0 : -1.0;
+      if (dir_ * v < 0.0) {
+        const double tc = last_v_ != v ? t - h * v / (v - last_v_) : t;
+        reverse(sys, std::clamp(tc, last_t_, t), x);
+      }
+    } else if (std::abs(v) > arm_speed) {
+      dir_ = v > 0.0 ? 1.0 : -1.0;
     }
+    last_t_ = t;
+    last_v_ = x[sx::v];
   }
 
   [[nodiscard]] std::uint64_t reversals() const { return reversals_; }
+  // The times of the first max_recorded switchings (reversal, then release), for the tests of
+  // their convergence.
+  static constexpr std::size_t max_recorded = 4096;
+  [[nodiscard]] const std::vector<double>& switch_times() const { return switch_times_; }
   [[nodiscard]] Kind kind() const { return kind_; }
 
  private:
@@ -90,9 +107,14 @@ class ReversalPolicy {
     return f > 0.0 ? 1.0 : f < 0.0 ? -1.0 : 0.0;
   }
 
+  void record(double t) {
+    if (switch_times_.size() < max_recorded) switch_times_.push_back(t);
+  }
+
   template <class System, class State>
   void reverse(System& sys, double t, State& x) {
     ++reversals_;
+    record(t);
     if (!(duration_ > 0.0)) {  // T = 0: the passive law throughout
       dir_ = -dir_;
       return;
@@ -110,6 +132,7 @@ class ReversalPolicy {
 
   template <class System, class State>
   void release(System& sys, double t, State& x) {
+    record(t);
     sys.set_pto_command(PtoCommand::law);
     phase_ = Phase::free;
     dir_ = direction(sys, t, x);
@@ -120,7 +143,9 @@ class ReversalPolicy {
   Phase phase_ = Phase::free;
   double dir_ = 0.0;
   double release_t_ = 0.0;
+  double last_t_ = 0.0, last_v_ = 0.0;  // the fixed-step scheme's last step end
   std::uint64_t reversals_ = 0;
+  std::vector<double> switch_times_;
 };
 
 // docs/model.md §17.3: a discrete-time controller. Law provides
