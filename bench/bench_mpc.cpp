@@ -4,7 +4,9 @@
 // JONSWAP Hs 2.5 m Tp 8 s (seeded phases). 400 s of control = 800 solves in closed loop, the
 // plant being the MPC's own discrete model.
 //   BM_MpcRun/<algorithm>        the 800 solves of 400 s of control (Time: per 800 solves;
-//                                 time_per_solve), by Clp (the library's MpcController)
+//                                 time_per_solve), by Clp (the library's MpcController), with the
+//                                 lazy state rows (the default) or _all_rows (every row, every
+//                                 solve); tight_*: position 0.8 m, velocity 0.6 m/s
 //   BM_MpcQp/<solver>            the same 800 QPs (from the Clp barrier run) solved by another
 //                                 solver, warm-started from the previous solution shifted by one
 //                                 step: NLopt SLSQP, Ipopt and ALGLIB (when built with them)
@@ -46,6 +48,9 @@ struct LoopStats {
   std::size_t failures = 0;
   double energy = 0.0;  // absorbed over the 400 s [J]
   int iterations = 0;
+  int rounds = 0, max_rounds = 0;
+  std::size_t state_rows = 0, fallbacks = 0;
+  double max_solve_seconds = 0.0;
 };
 
 // 400 s of receding-horizon control; `qps` collects the QPs when given.
@@ -63,6 +68,11 @@ LoopStats control_loop(MpcController& mpc, std::vector<MpcQp>* qps = nullptr) {
     const auto& s = mpc.solve(x, f, prev);
     st.failures += s.optimal ? 0 : 1;
     st.iterations += s.iterations;
+    st.rounds += s.rounds;
+    st.max_rounds = std::max(st.max_rounds, s.rounds);
+    st.max_solve_seconds = std::max(st.max_solve_seconds, s.solve_seconds);
+    st.state_rows += s.state_rows;
+    st.fallbacks += s.fallback ? 1 : 0;
     st.energy += mpc.step_energy(x, s.force[0], f[0], f[1]);
     x = mpc.step(x, s.force[0], f[0], f[1]);
     prev = s.force[0];
@@ -70,23 +80,35 @@ LoopStats control_loop(MpcController& mpc, std::vector<MpcQp>* qps = nullptr) {
   return st;
 }
 
-MpcController controller(MpcAlgorithm algorithm) {
+// WEC-Sim's bounds, or with `tight` position 0.8 m and velocity 0.6 m/s (state rows active in
+// every solve).
+MpcController controller(MpcAlgorithm algorithm, bool lazy = true, bool tight = false) {
   auto o = wavebuoy::testing::wecsim_mpc_options();
   o.algorithm = algorithm;
+  o.lazy_state_rows = lazy;
+  if (tight) {
+    o.max_position = 0.8;
+    o.max_velocity = 0.6;
+  }
   return {sphere().model, o};
 }
 
 void report(benchmark::State& state, const LoopStats& st) {
   state.counters["failures"] = static_cast<double>(st.failures);
   state.counters["iterations_per_solve"] = st.iterations / static_cast<double>(kSolves);
+  state.counters["rounds_per_solve"] = st.rounds / static_cast<double>(kSolves);
+  state.counters["state_rows_per_solve"] = static_cast<double>(st.state_rows) / kSolves;
+  state.counters["max_rounds"] = st.max_rounds;
+  state.counters["max_solve_ms"] = 1e3 * st.max_solve_seconds;
+  state.counters["fallbacks"] = static_cast<double>(st.fallbacks);
   state.counters["mean_power_kW"] = st.energy / 400.0 / 1e3;
   state.counters["time_per_solve"] = benchmark::Counter(
       static_cast<double>(kSolves),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_MpcRun(benchmark::State& state, MpcAlgorithm algorithm) {
-  MpcController mpc = controller(algorithm);
+void BM_MpcRun(benchmark::State& state, MpcAlgorithm algorithm, bool lazy, bool tight = false) {
+  MpcController mpc = controller(algorithm, lazy, tight);
   LoopStats st;
   for (auto _ : state) {
     st = control_loop(mpc);
@@ -96,16 +118,29 @@ void BM_MpcRun(benchmark::State& state, MpcAlgorithm algorithm) {
   report(state, st);
 }
 
-BENCHMARK_CAPTURE(BM_MpcRun, clp_primal_simplex, MpcAlgorithm::primal_simplex)
+BENCHMARK_CAPTURE(BM_MpcRun, clp_primal_simplex, MpcAlgorithm::primal_simplex, true)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_MpcRun, clp_barrier, MpcAlgorithm::barrier)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MpcRun, clp_barrier, MpcAlgorithm::barrier, true)
+    ->Unit(benchmark::kMillisecond);
+// Every state row at every solve (MpcOptions::lazy_state_rows = false): the formulation before.
+BENCHMARK_CAPTURE(BM_MpcRun, clp_primal_simplex_all_rows, MpcAlgorithm::primal_simplex, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MpcRun, clp_barrier_all_rows, MpcAlgorithm::barrier, false)
+    ->Unit(benchmark::kMillisecond);
+// Position 0.8 m and velocity 0.6 m/s: many state rows active, many re-solves.
+BENCHMARK_CAPTURE(BM_MpcRun, tight_clp_barrier, MpcAlgorithm::barrier, true, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MpcRun, tight_clp_primal_simplex, MpcAlgorithm::primal_simplex, true, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MpcRun, tight_clp_barrier_all_rows, MpcAlgorithm::barrier, false, true)
+    ->Unit(benchmark::kMillisecond);
 
 // ---- the same QPs, other solvers ------------------------------------------------------------
 
 const std::vector<MpcQp>& recorded_qps() {
   static const std::vector<MpcQp> qps = [] {
     std::vector<MpcQp> q;
-    MpcController mpc = controller(MpcAlgorithm::barrier);
+    MpcController mpc = controller(MpcAlgorithm::barrier, false);
     control_loop(mpc, &q);
     return q;
   }();

@@ -1,7 +1,9 @@
 // docs/model.md §17.4: the MPC of the linear PTO force. The discrete model is the exact ZOH (force)
 // / first-order-hold (excitation) discretisation of the continuous linear model, from one matrix
 // exponential of an augmented matrix that also integrates the state over the step (for the
-// energy); the QP is solved by Clp's quadratic primal simplex, warm-started from its last basis.
+// energy); the QP is solved by Clp (its barrier by default), with the position and velocity rows
+// as an active set ("lazy state rows"): only those active or nearly active along the previous
+// plan are given to Clp, and those the solution violates are added and the QP re-solved.
 #include "wavebuoy/control/mpc.hpp"
 
 #include <ClpSimplex.hpp>
@@ -25,6 +27,18 @@ using Eigen::VectorXd;
 [[noreturn]] void bad_option(const std::string& key, const std::string& message) {
   throw ConfigError(SourceLocation{"MPC options", 0, 0}, key, key + " " + message);
 }
+
+// A library option with no configuration key (MpcOptions::regularisation, ...).
+[[noreturn]] void bad_library_option(const std::string& field, const std::string& message) {
+  throw std::invalid_argument("MpcOptions::" + field + " " + message);
+}
+
+// Lazy state rows (docs/model.md §17.4): a row of the previous plan within this fraction of its
+// bound starts in the working set; a row outside it is added when its bound is exceeded by more
+// than kRowTolerance (relative); after kMaxLazyRounds rounds the next one has every row.
+constexpr double kNearlyActive = 0.05;
+constexpr double kRowTolerance = 1e-9;
+constexpr int kMaxLazyRounds = 8;
 
 // A bound: > 0, possibly infinite; NaN and <= 0 refused.
 void check_bound(double value, const std::string& key) {
@@ -56,7 +70,21 @@ struct MpcController::Impl {
   double z_ref = 0.0;
   // Clp's scaling: u = force_scale * y, objective / objective_scale; rows / their bound.
   double force_scale = 1.0, objective_scale = 1.0;
-  std::vector<double> row_scale;
+  // The force-rate rows (Clp's rows 0 .. rate_rows - 1, bounds -1, 1 once for all).
+  std::size_t rate_rows = 0;
+  // The position/velocity rows, one per finite bound and step k = 1..N (contiguous in k for each
+  // component): state row i bounds x_{k}(comp) by bound, scaled: coef.row(i) . y + free / bound.
+  std::vector<int> srow_comp;
+  std::vector<std::size_t> srow_step;
+  std::vector<double> srow_bound;
+  MatrixXd srow_coef;  // rows x N
+  // The working set: the state rows in the Clp model (added and deleted with addRows /
+  // deleteRows: measured faster than keeping every row with infinite bounds on those outside,
+  // docs/performance.md); Clp row rate_rows + r is state row model_rows[r].
+  std::vector<char> in_model;
+  std::vector<int> model_rows;
+  std::vector<double> last_ratio;  // |x_k(comp)| / bound along the previous solve's plan
+  bool reset_basis = false;
   ClpSimplex clp;
   MpcSolution solution;
 
@@ -66,9 +94,13 @@ struct MpcController::Impl {
                                        std::vector<VectorXd>& a) const;
   void check_inputs(std::span<const double> state, std::span<const double> excitation,
                     double previous_force) const;
-  void fill_violations(std::span<const double> state, std::span<const double> excitation,
-                       double previous_force, MpcSolution& s) const;
-  void solve_clp(const MpcQp& qp);  // into `solution`
+  void fill_violations(const std::vector<VectorXd>& a, double previous_force, MpcSolution& s) const;
+  // Puts the state rows `want` in the Clp model with the bounds of this solve.
+  void set_state_rows(const std::vector<char>& want, const VectorXd& free_scaled);
+  // One Clp solve of the model as it stands (primal simplex falling back to the barrier);
+  // the scaled solution into y; true when optimal.
+  bool run_clp(MpcSolution& sol, VectorXd& y);
+  void solve_lazy(const VectorXd& free_scaled);  // into `solution`
 };
 
 void MpcController::Impl::discretise() {
@@ -136,10 +168,11 @@ void MpcController::Impl::discretise() {
   hessian = raw + MatrixXd::Identity(nu, nu) * (2.0 * opt.regularisation * dt / z_ref);
   Eigen::SelfAdjointEigenSolver<MatrixXd> eig2(hessian, Eigen::EigenvaluesOnly);
   if (!(eig2.eigenvalues().minCoeff() > 0.0)) {
-    bad_option("control.mpc_regularisation",
-               "is too small to make the MPC's QP convex: the Hessian's smallest eigenvalue is " +
-                   std::to_string(eig.eigenvalues().minCoeff()) + " against the penalty's " +
-                   std::to_string(2.0 * opt.regularisation * dt / z_ref));
+    bad_library_option(
+        "regularisation",
+        "is too small to make the MPC's QP convex: the Hessian's smallest eigenvalue is " +
+            std::to_string(eig.eigenvalues().minCoeff()) + " against the penalty's " +
+            std::to_string(2.0 * opt.regularisation * dt / z_ref));
   }
 }
 
@@ -178,16 +211,19 @@ MpcController::MpcController(const MpcModel& model, const MpcOptions& options)
   check_bound(o.max_position, "control.max_position");
   check_bound(o.max_velocity, "control.max_velocity");
   if (!(std::isfinite(o.regularisation) && o.regularisation > 0.0)) {
-    bad_option("control.mpc_regularisation",
-               "must be a finite number > 0, got " + std::to_string(o.regularisation));
+    bad_library_option("regularisation",
+                       "must be a finite number > 0, got " + std::to_string(o.regularisation));
   }
   if (o.max_iterations < 1) {
-    bad_option("control.mpc_max_iterations",
-               "must be >= 1, got " + std::to_string(o.max_iterations));
+    bad_library_option("max_iterations", "must be >= 1, got " + std::to_string(o.max_iterations));
+  }
+  if (o.algorithm != MpcAlgorithm::barrier && o.algorithm != MpcAlgorithm::primal_simplex) {
+    bad_library_option("algorithm", "is not an MpcAlgorithm (" +
+                                        std::to_string(static_cast<int>(o.algorithm)) + ")");
   }
   if (!(std::isfinite(model.mass) && model.mass > 0.0)) {
     throw ConfigError(
-        SourceLocation{"MPC model", 0, 0}, "body.mass",
+        SourceLocation{"MPC model", 0, 0}, "buoy.mass",
         "the MPC model's mass m + A_inf must be > 0, got " + std::to_string(model.mass));
   }
   if (!(std::isfinite(model.stiffness) && model.stiffness > 0.0)) {
@@ -321,7 +357,28 @@ void MpcController::Impl::build_clp() {
   const std::size_t nu = steps;
   force_scale = std::isfinite(o.max_force) ? o.max_force : z_ref * 1.0;  // 1 m/s
   objective_scale = hessian.diagonal().cwiseAbs().maxCoeff() * force_scale * force_scale;
-  // The constraint matrix (the same at every solve; the bounds change): rows scaled by 1 / bound.
+  // The state rows, scaled by 1 / bound (the same at every solve; their bounds change).
+  for (const int comp : {0, 1}) {
+    const double bound = comp == 0 ? o.max_position : o.max_velocity;
+    if (!std::isfinite(bound)) continue;
+    for (std::size_t k = 1; k <= nu; ++k) {
+      srow_comp.push_back(comp);
+      srow_step.push_back(k);
+      srow_bound.push_back(bound);
+    }
+  }
+  const std::size_t ns = srow_comp.size();
+  srow_coef = MatrixXd::Zero(ix(ns), ix(nu));
+  for (std::size_t i = 0; i < ns; ++i) {
+    for (std::size_t j = 0; j < srow_step[i]; ++j) {
+      srow_coef(ix(i), ix(j)) =
+          impulse[srow_step[i] - j](srow_comp[i]) * force_scale / srow_bound[i];
+    }
+  }
+  last_ratio.assign(ns, 0.0);
+  in_model.assign(ns, 0);
+  model_rows.clear();
+  // The rate rows; the state rows come and go at each solve (set_state_rows).
   const double dr = o.max_force_rate * o.dt;
   std::vector<int> rows, cols;
   std::vector<double> vals;
@@ -332,22 +389,14 @@ void MpcController::Impl::build_clp() {
     cols.push_back(static_cast<int>(col));
     vals.push_back(v);
   };
-  row_scale.clear();
+  rate_rows = 0;
   if (std::isfinite(dr)) {
     for (std::size_t k = 1; k < nu; ++k, ++r) {
       const double sc = force_scale / dr;
       push(r, k, sc);
       push(r, k - 1, -sc);
-      row_scale.push_back(1.0 / dr);
     }
-  }
-  for (const int comp : {0, 1}) {
-    const double bound = comp == 0 ? o.max_position : o.max_velocity;
-    if (!std::isfinite(bound)) continue;
-    for (std::size_t k = 1; k <= nu; ++k, ++r) {
-      for (std::size_t j = 0; j < k; ++j) push(r, j, impulse[k - j](comp) * force_scale / bound);
-      row_scale.push_back(1.0 / bound);
-    }
+    rate_rows = r;
   }
   const std::size_t nrows = r;
   CoinPackedMatrix matrix(true, rows.data(), cols.data(), vals.data(),
@@ -379,11 +428,57 @@ void MpcController::Impl::build_clp() {
   clp.setOptimizationDirection(1.0);
 }
 
-void MpcController::Impl::fill_violations(std::span<const double> state,
-                                          std::span<const double> excitation, double previous_force,
+void MpcController::Impl::set_state_rows(const std::vector<char>& want,
+                                         const VectorXd& free_scaled) {
+  const std::size_t ns = want.size();
+  // Drop the rows no longer wanted, then add the new ones at the end.
+  std::vector<int> drop;
+  std::vector<int> kept;
+  for (std::size_t r = 0; r < model_rows.size(); ++r) {
+    const auto i = static_cast<std::size_t>(model_rows[r]);
+    if (want[i] == 0) {
+      drop.push_back(static_cast<int>(rate_rows + r));
+      in_model[i] = 0;
+    } else {
+      kept.push_back(model_rows[r]);
+    }
+  }
+  if (!drop.empty()) {
+    clp.deleteRows(static_cast<int>(drop.size()), drop.data());
+    model_rows = kept;
+  }
+  double* row_lo = clp.rowLower();
+  double* row_hi = clp.rowUpper();
+  for (std::size_t r = 0; r < model_rows.size(); ++r) {
+    const auto i = static_cast<Index>(model_rows[r]);
+    row_lo[rate_rows + r] = -1.0 - free_scaled(i);
+    row_hi[rate_rows + r] = 1.0 - free_scaled(i);
+  }
+  std::vector<double> lo, hi, el;
+  std::vector<CoinBigIndex> start{0};
+  std::vector<int> col;
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (want[i] == 0 || in_model[i] != 0) continue;
+    for (std::size_t j = 0; j < srow_step[i]; ++j) {
+      const double v = srow_coef(ix(i), ix(j));
+      if (v == 0.0) continue;
+      col.push_back(static_cast<int>(j));
+      el.push_back(v);
+    }
+    start.push_back(static_cast<CoinBigIndex>(el.size()));
+    lo.push_back(-1.0 - free_scaled(ix(i)));
+    hi.push_back(1.0 - free_scaled(ix(i)));
+    in_model[i] = 1;
+    model_rows.push_back(static_cast<int>(i));
+  }
+  if (!lo.empty()) {
+    clp.addRows(static_cast<int>(lo.size()), lo.data(), hi.data(), start.data(), col.data(),
+                el.data());
+  }
+}
+
+void MpcController::Impl::fill_violations(const std::vector<VectorXd>& a, double previous_force,
                                           MpcSolution& sol) const {
-  std::vector<VectorXd> a;
-  (void)free_response(Eigen::Map<const VectorXd>(state.data(), ix(n)), excitation, a);
   MpcViolations v;
   double rel = 0.0;
   const MpcOptions& o = opt;
@@ -416,75 +511,127 @@ const MpcSolution& MpcController::solve(std::span<const double> state,
                                         std::span<const double> excitation, double previous_force) {
   Impl& s = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
-  const MpcQp qp = build_qp(state, excitation, previous_force);
+  s.check_inputs(state, excitation, previous_force);
   const std::size_t nu = s.steps;
+  const MpcOptions& o = s.opt;
+  std::vector<VectorXd> a;
+  const VectorXd g =
+      s.free_response(Eigen::Map<const VectorXd>(state.data(), ix(s.n)), excitation, a);
+  // u_0's rate bound is a column bound.
+  double lo0 = -o.max_force, hi0 = o.max_force;
+  const double dr = o.max_force_rate * o.dt;
+  if (std::isfinite(dr)) {
+    lo0 = std::max(lo0, previous_force - dr);
+    hi0 = std::min(hi0, previous_force + dr);
+  }
   MpcSolution& sol = s.solution;
-  if (qp.u_lower[0] > qp.u_upper[0]) {
+  sol.iterations = 0;
+  sol.rounds = 0;
+  sol.state_rows = 0;
+  sol.fallback = false;
+  if (lo0 > hi0) {
     // previous_force is further outside +-max_force than one step of max_force_rate: no u_0
     // meets both. Not given to Clp; the plan is the rate-limited path back into the bound.
-    const double dr = s.opt.max_force_rate * s.opt.dt;
     double u = previous_force;
     sol.force.resize(nu);
     for (std::size_t k = 0; k < nu; ++k) {
-      u += std::clamp(std::clamp(u, -s.opt.max_force, s.opt.max_force) - u, -dr, dr);
+      u += std::clamp(std::clamp(u, -o.max_force, o.max_force) - u, -dr, dr);
       sol.force[k] = u;
     }
-    sol.iterations = 0;
     sol.optimal = false;
     sol.status =
         "primal infeasible (previous_force out of reach of control.max_force at "
         "control.max_force_rate)";
+    std::fill(s.last_ratio.begin(), s.last_ratio.end(), 0.0);
   } else {
-    s.solve_clp(qp);
-  }
-  double e = 0.0;
-  for (std::size_t i = 0; i < nu; ++i) {
-    e += qp.energy_linear[i] * sol.force[i];
-    for (std::size_t j = 0; j <= i; ++j) {
-      e += sol.force[i] * qp.energy_quadratic[i * nu + j] * sol.force[j];
+    // Objective (scaled): 1/2 y^T Q y - (force_scale / objective_scale) g^T y.
+    double* obj = s.clp.objective();
+    double* col_lo = s.clp.columnLower();
+    double* col_hi = s.clp.columnUpper();
+    const auto scaled = [&](double v, double inf) {
+      return std::isfinite(v) ? v / s.force_scale : inf;
+    };
+    for (std::size_t j = 0; j < nu; ++j) {
+      obj[j] = -g(ix(j)) * s.force_scale / s.objective_scale;
+      col_lo[j] = scaled(j == 0 ? lo0 : -o.max_force, -COIN_DBL_MAX);
+      col_hi[j] = scaled(j == 0 ? hi0 : o.max_force, COIN_DBL_MAX);
     }
+    const std::size_t ns = s.srow_comp.size();
+    VectorXd free_scaled(ix(ns));
+    for (std::size_t i = 0; i < ns; ++i) {
+      free_scaled(ix(i)) = a[s.srow_step[i]](s.srow_comp[i]) / s.srow_bound[i];
+    }
+    s.solve_lazy(free_scaled);
   }
-  sol.predicted_energy = e;
-  s.fill_violations(state, excitation, previous_force, sol);
+  const Eigen::Map<const VectorXd> u(sol.force.data(), ix(nu));
+  sol.predicted_energy = g.dot(u) + u.dot(s.w.triangularView<Eigen::Lower>() * u);
+  s.fill_violations(a, previous_force, sol);
   sol.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sol;
 }
 
-void MpcController::Impl::solve_clp(const MpcQp& qp) {
-  Impl& s = *this;
-  const std::size_t nu = s.steps;
-  MpcSolution& sol = s.solution;
-  // Objective (scaled): 1/2 y^T Q y + (force_scale / objective_scale) c^T y.
-  double* obj = s.clp.objective();
-  double* col_lo = s.clp.columnLower();
-  double* col_hi = s.clp.columnUpper();
-  for (std::size_t j = 0; j < nu; ++j) {
-    obj[j] = qp.linear[j] * s.force_scale / s.objective_scale;
-    col_lo[j] = std::isfinite(qp.u_lower[j]) ? qp.u_lower[j] / s.force_scale : -COIN_DBL_MAX;
-    col_hi[j] = std::isfinite(qp.u_upper[j]) ? qp.u_upper[j] / s.force_scale : COIN_DBL_MAX;
-  }
-  double* row_lo = s.clp.rowLower();
-  double* row_hi = s.clp.rowUpper();
-  for (std::size_t r = 0; r < qp.rows; ++r) {
-    row_lo[r] = qp.row_lower[r] * s.row_scale[r];
-    row_hi[r] = qp.row_upper[r] * s.row_scale[r];
-  }
+bool MpcController::Impl::run_clp(MpcSolution& sol, VectorXd& y) {
   // The arrays were changed in place: tell Clp that bounds and objective are new.
-  s.clp.setWhatsChanged(0);
-  bool reset_basis = false;
-  if (s.opt.algorithm == MpcAlgorithm::primal_simplex) {
-    s.clp.primal();  // from the basis of the previous solve
-    // After a failure the next solve starts afresh (not from a basis that failed).
-    reset_basis = !s.clp.isProvenOptimal();
+  clp.setWhatsChanged(0);
+  if (opt.algorithm == MpcAlgorithm::primal_simplex) {
+    if (reset_basis) clp.allSlackBasis(true);
+    reset_basis = false;
+    clp.primal();  // from the basis of the previous solve
+    sol.iterations += clp.numberIterations();
+    if (!clp.isProvenOptimal()) {
+      // The primal simplex stalled (or stopped short): the barrier solves the same model, and
+      // the next primal solve starts afresh (not from a basis that failed).
+      sol.fallback = true;
+      reset_basis = true;
+      clp.setWhatsChanged(0);
+      clp.barrier(false);
+      sol.iterations += clp.numberIterations();
+    }
   } else {
-    s.clp.barrier(false);  // no crossover: the interior solution, to the barrier's tolerance
+    clp.barrier(false);  // no crossover: the interior solution, to the barrier's tolerance
+    sol.iterations += clp.numberIterations();
   }
-  sol.iterations = s.clp.numberIterations();
-  sol.optimal = s.clp.isProvenOptimal();
-  const int st = s.clp.status();
+  ++sol.rounds;
+  const double* yy = clp.primalColumnSolution();
+  y = Eigen::Map<const VectorXd>(yy, ix(steps));
+  return clp.isProvenOptimal();
+}
+
+void MpcController::Impl::solve_lazy(const VectorXd& free_scaled) {
+  MpcSolution& sol = solution;
+  const std::size_t ns = srow_comp.size();
+  // The working set: every row (lazy_state_rows off), or the rows that were active or nearly
+  // active along the previous plan, shifted by one step (row k now is row k + 1 then).
+  std::vector<char> want(ns, opt.lazy_state_rows ? 0 : 1);
+  if (opt.lazy_state_rows) {
+    for (std::size_t i = 0; i < ns; ++i) {
+      if (srow_step[i] < steps && last_ratio[i + 1] >= 1.0 - kNearlyActive) want[i] = 1;
+    }
+  }
+  VectorXd y, ratio;
+  bool optimal = false;
+  for (;;) {
+    set_state_rows(want, free_scaled);
+    optimal = run_clp(sol, y);
+    ratio = (free_scaled + srow_coef * y).cwiseAbs();
+    if (!optimal) break;
+    bool added = false;
+    for (std::size_t i = 0; i < ns; ++i) {
+      if (want[i] == 0 && ratio(ix(i)) > 1.0 + kRowTolerance) {
+        want[i] = 1;
+        added = true;
+      }
+    }
+    if (!added) break;
+    if (sol.rounds >= kMaxLazyRounds) std::fill(want.begin(), want.end(), 1);
+  }
+  for (std::size_t i = 0; i < ns; ++i) last_ratio[i] = ratio(ix(i));
+  sol.state_rows = static_cast<std::size_t>(std::count(want.begin(), want.end(), 1));
+  sol.optimal = optimal;
+  const int st = clp.status();
   switch (st) {
     case 0:
-      sol.status = sol.optimal ? "optimal" : "not proven optimal";
+      sol.status = optimal ? "optimal" : "not proven optimal";
       break;
     case 1:
       sol.status = "primal infeasible";
@@ -497,13 +644,12 @@ void MpcController::Impl::solve_clp(const MpcQp& qp) {
       break;
     default:
       sol.status = "Clp error (status " + std::to_string(st) + ", secondary " +
-                   std::to_string(s.clp.secondaryStatus()) + ")";
+                   std::to_string(clp.secondaryStatus()) + ")";
       break;
   }
-  const double* y = s.clp.primalColumnSolution();
-  sol.force.resize(nu);
-  for (std::size_t j = 0; j < nu; ++j) sol.force[j] = y[j] * s.force_scale;
-  if (reset_basis) s.clp.allSlackBasis(true);  // after the solution is read: it resets it
+  sol.force.resize(steps);
+  for (std::size_t j = 0; j < steps; ++j) sol.force[j] = y(ix(j)) * force_scale;
+  if (!optimal && opt.algorithm == MpcAlgorithm::primal_simplex) reset_basis = true;
 }
 
 std::vector<double> MpcController::predict(std::span<const double> state,

@@ -367,6 +367,145 @@ TEST(Mpc, BarrierAndPrimalSimplexAgree) {
   }
 }
 
+// The lazy state rows (MpcOptions::lazy_state_rows, docs/model.md §17.4) against the full QP
+// (every row at every solve) at the same states, along a closed loop on the discrete model driven
+// by the full QP's barrier plan, in cases where the position and velocity bounds are active.
+// The full QP's own solver tolerance is the difference between its barrier and primal simplex
+// solutions (measured: objective 1.3e-6 relative, force 1.2e-2 of max_force: the QP is flat along
+// some force patterns). The lazy plan's objective is within 2e-6 of the better of the two by the
+// barrier, 2e-5 by the primal simplex (which stops up to 1e-5 short after some warm starts, as
+// it does on the full QP), and every row of the full QP holds.
+TEST(Mpc, LazyStateRowsGiveTheFullQpsOptimum) {
+  const auto& c = sphere();
+  const auto sea = testing::jonswap_excitation(c.db, 2.5, 8.0, 80, 3);
+  struct Case {
+    const char* name;
+    MpcOptions o;
+  };
+  std::vector<Case> cases;
+  const MpcOptions base = testing::wecsim_mpc_options();
+  cases.push_back({"WEC-Sim", base});
+  MpcOptions o = base;
+  o.max_position = 0.5;
+  cases.push_back({"position 0.5 m", o});
+  o = base;
+  o.max_velocity = 0.4;
+  cases.push_back({"velocity 0.4 m/s", o});
+  o = base;
+  o.max_position = 0.8;
+  o.max_velocity = 0.6;
+  cases.push_back({"position 0.8, velocity 0.6", o});
+  using control::MpcAlgorithm;
+  for (const Case& cs : cases) {
+    for (const auto algo : {MpcAlgorithm::barrier, MpcAlgorithm::primal_simplex}) {
+      MpcOptions full_b = cs.o, full_p = cs.o, lazy_o = cs.o;
+      full_b.lazy_state_rows = full_p.lazy_state_rows = false;
+      full_b.algorithm = MpcAlgorithm::barrier;
+      full_p.algorithm = MpcAlgorithm::primal_simplex;
+      lazy_o.algorithm = algo;
+      MpcController fb(c.model, full_b), fp(c.model, full_p), lazy(c.model, lazy_o);
+      std::vector<double> x(fb.state_size(), 0.0), f(fb.steps() + 1);
+      double prev = 0.0, max_du = 0.0, max_dj = 0.0, ref_du = 0.0, ref_dj = 0.0, max_viol = 0.0;
+      std::size_t resolved = 0, with_rows = 0, state_rows = 0, fallbacks = 0, failures = 0;
+      const std::size_t ticks = 200;
+      for (std::size_t i = 0; i < ticks; ++i) {
+        const double t = static_cast<double>(i) * cs.o.dt;
+        for (std::size_t k = 0; k < f.size(); ++k) f[k] = sea(t + static_cast<double>(k) * cs.o.dt);
+        const control::MpcSolution sb = fb.solve(x, f, prev);
+        const control::MpcSolution sp = fp.solve(x, f, prev);
+        const control::MpcSolution& sl = lazy.solve(x, f, prev);
+        failures += (sb.optimal && sp.optimal && sl.optimal) ? 0 : 1;
+        EXPECT_EQ(sb.state_rows, 2 * fb.steps());
+        resolved += sl.rounds > 1 ? 1 : 0;
+        with_rows += sl.state_rows > 0 ? 1 : 0;
+        state_rows += sl.state_rows;
+        fallbacks += sl.fallback ? 1 : 0;
+        // The full QP's objective 1/2 u^T H u + c^T u at the three plans.
+        const control::MpcQp qp = fb.build_qp(x, f, prev);
+        const auto objective = [&](const std::vector<double>& u) {
+          double v = 0.0;
+          for (std::size_t a = 0; a < qp.n; ++a) {
+            double hu = 0.0;
+            for (std::size_t b = 0; b < qp.n; ++b) hu += qp.hessian[a * qp.n + b] * u[b];
+            v += 0.5 * u[a] * hu + qp.linear[a] * u[a];
+          }
+          return v;
+        };
+        const double jb = objective(sb.force), jp = objective(sp.force), jl = objective(sl.force);
+        const double best = std::min(jb, jp);
+        ref_dj = std::max(ref_dj, std::abs(jp - jb) / std::abs(best));
+        max_dj = std::max(max_dj, std::abs(jl - best) / std::abs(best));
+        const auto& near = jb <= jp ? sb.force : sp.force;
+        for (std::size_t k = 0; k < near.size(); ++k) {
+          ref_du = std::max(ref_du, std::abs(sp.force[k] - sb.force[k]) / cs.o.max_force);
+          max_du = std::max(max_du, std::abs(sl.force[k] - near[k]) / cs.o.max_force);
+        }
+        max_viol = std::max(max_viol, sl.max_violation);
+        x = fb.step(x, sb.force[0], f[0], f[1]);
+        prev = sb.force[0];
+      }
+      const bool barrier = algo == MpcAlgorithm::barrier;
+      std::printf(
+          "%-26s %-7s lazy: |dJ|/|J| %.1e, |du| %.1e of max_force (full QP, barrier vs primal: "
+          "%.1e, %.1e); max violation %.1e; state rows in %zu of %zu solves (mean %.1f of %zu), "
+          "%zu re-solved, %zu fallbacks\n",
+          cs.name, barrier ? "barrier" : "primal", max_dj, max_du, ref_dj, ref_du, max_viol,
+          with_rows, ticks, static_cast<double>(state_rows) / static_cast<double>(ticks),
+          2 * fb.steps(), resolved, fallbacks);
+      EXPECT_EQ(failures, 0u) << cs.name;
+      EXPECT_LE(max_dj, barrier ? 2e-6 : 2e-5) << cs.name;
+      EXPECT_LE(max_du, 2e-2) << cs.name;
+      EXPECT_LE(max_viol, 1e-6) << cs.name;
+      EXPECT_GT(with_rows, 0u) << cs.name;
+      EXPECT_LT(state_rows, ticks * fb.steps()) << cs.name;  // fewer than half the rows
+      if (cs.o.max_position < 4.0 || cs.o.max_velocity < 3.0) {
+        EXPECT_GT(resolved, 0u) << cs.name;
+      }
+    }
+  }
+}
+
+// The primal simplex stalls on a 120-step horizon with a force bound active over much of it (the
+// tight case of RegularWavePowerAgainstOptimalAndPassiveControl, where it stopped at its
+// iteration limit in 302 of 800 solves before the fallback): the barrier takes over, and every
+// solve ends optimal with the barrier controller's plan.
+TEST(Mpc, PrimalSimplexFallsBackToTheBarrier) {
+  const auto& c = sphere();
+  const double period = 8.0, w = 2.0 * std::numbers::pi / period;
+  const std::complex<double> xw = c.db.excitation_at(HeaveDatabase::Excitation::total, w);
+  const double fa = std::abs(xw), ph = std::arg(xw);
+  MpcOptions o;
+  o.dt = 0.25;
+  o.horizon = 30.0;
+  o.max_force = 3.452e5;
+  MpcOptions p = o;
+  p.algorithm = control::MpcAlgorithm::primal_simplex;
+  MpcController barrier(c.model, o), primal(c.model, p);
+  std::vector<double> x(barrier.state_size(), 0.0), f(barrier.steps() + 1);
+  double prev = 0.0, max_du = 0.0;
+  std::size_t fallbacks = 0, failures = 0;
+  for (std::size_t i = 0; i < 160; ++i) {
+    const double t = static_cast<double>(i) * o.dt;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      f[k] = fa * std::cos(w * (t + static_cast<double>(k) * o.dt) + ph);
+    }
+    const control::MpcSolution sb = barrier.solve(x, f, prev);
+    const control::MpcSolution& sp = primal.solve(x, f, prev);
+    failures += (sb.optimal && sp.optimal) ? 0 : 1;
+    fallbacks += sp.fallback ? 1 : 0;
+    for (std::size_t k = 0; k < sb.force.size(); ++k) {
+      max_du = std::max(max_du, std::abs(sp.force[k] - sb.force[k]) / o.max_force);
+    }
+    x = barrier.step(x, sb.force[0], f[0], f[1]);
+    prev = sb.force[0];
+  }
+  std::printf("120 steps, max_force 3.452e5 N: %zu of 160 primal solves fell back, max |du| %.2e\n",
+              fallbacks, max_du);
+  EXPECT_EQ(failures, 0u);
+  EXPECT_GT(fallbacks, 0u);  // the case still makes the primal simplex stall
+  EXPECT_LE(max_du, 1e-3);   // measured 1.9e-4
+}
+
 TEST(Mpc, BadOptionsNameTheirKey) {
   const auto& c = sphere();
   const auto key_of = [&](const MpcOptions& o, const MpcModel& m) -> std::string {
@@ -391,8 +530,30 @@ TEST(Mpc, BadOptionsNameTheirKey) {
   EXPECT_EQ(with([](MpcOptions& o) { o.max_force_rate = -1.0; }), "control.max_force_rate");
   EXPECT_EQ(with([](MpcOptions& o) { o.max_position = -1.0; }), "control.max_position");
   EXPECT_EQ(with([](MpcOptions& o) { o.max_velocity = 0.0; }), "control.max_velocity");
-  EXPECT_EQ(with([](MpcOptions& o) { o.regularisation = 0.0; }), "control.mpc_regularisation");
   EXPECT_EQ(with([](MpcOptions& o) { o.max_force = 1e6; }), "");
+  // The library options have no configuration key: std::invalid_argument naming the field.
+  const auto library_error = [&](auto set) -> std::string {
+    MpcOptions o = ok;
+    set(o);
+    try {
+      MpcController mpc(c.model, o);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(library_error([](MpcOptions& o) {
+              o.regularisation = 0.0;
+            }).rfind("MpcOptions::regularisation must be", 0),
+            0u);
+  EXPECT_EQ(library_error([](MpcOptions& o) {
+              o.max_iterations = 0;
+            }).rfind("MpcOptions::max_iterations must be", 0),
+            0u);
+  EXPECT_EQ(library_error([](MpcOptions& o) {
+              o.algorithm = static_cast<control::MpcAlgorithm>(7);
+            }).rfind("MpcOptions::algorithm", 0),
+            0u);
   MpcModel m = c.model;
   m.stiffness = -1.0;
   EXPECT_EQ(key_of(ok, m), "pto.stiffness");

@@ -29,13 +29,13 @@ struct MpcModel {
   RadiationModel radiation;  // its added_mass_inf is NOT added again: `mass` already holds it
 };
 
-// How Clp solves the QP (docs/dependencies.md, "The MPC's QP solver", for the measurements):
+// How Clp solves each QP (docs/dependencies.md, "The MPC's QP solver", for the measurements):
 //   barrier         Clp's primal-dual interior point (ClpSimplex::barrier, no crossover),
-//                   cold-started at every solve: robust; the default.
+//                   cold-started at every solve: robust.
 //   primal_simplex  Clp's quadratic primal simplex (reduced gradient), warm-started from the
-//                   basis of the previous solve: 30 % faster on the WEC-Sim case, but it can stall
-//                   (status "iteration limit") on long horizons with many active bounds, and it
-//                   once stopped 0.2 % short of the optimum in 800 solves of the WEC-Sim case.
+//                   basis of the previous solve; when it ends without proving optimality (it can
+//                   stall at its iteration limit on long horizons with many active bounds), the
+//                   barrier re-solves the same QP (MpcSolution::fallback).
 enum class MpcAlgorithm { barrier, primal_simplex };
 
 struct MpcOptions {
@@ -46,14 +46,21 @@ struct MpcOptions {
   double max_force_rate = inf;  // control.max_force_rate [N/s]: |u_k - u_{k-1}| <= rate dt
   double max_position = inf;    // control.max_position [m]: |zeta_k| <= max_position, k = 1..N
   double max_velocity = inf;    // control.max_velocity [m/s]: |zeta'_k| <= max_velocity
-  // control.mpc_regularisation [-]: the convexifying force penalty (docs/model.md §17.4). The QP
+  // The library options below have no configuration key (invalid values throw
+  // std::invalid_argument naming the field).
+  // regularisation [-]: the convexifying force penalty (docs/model.md §17.4). The QP
   // maximises  E(u) - regularisation * dt * sum_k u_k^2 / Z_ref,  Z_ref = sqrt(mass * stiffness)
   // [N s/m] (the body's characteristic impedance); the reported energy is E(u) itself.
   double regularisation = 1e-3;
-  // control.mpc_max_iterations: the primal simplex's iteration limit per solve (status
-  // "iteration limit"). The WEC-Sim case takes 16 on average. (The barrier has Clp's own, 200.)
+  // max_iterations: the primal simplex's iteration limit per Clp solve (then the barrier takes
+  // over). (The barrier has Clp's own, 200.)
   int max_iterations = 200;
-  MpcAlgorithm algorithm = MpcAlgorithm::barrier;  // control.mpc_algorithm
+  MpcAlgorithm algorithm = MpcAlgorithm::barrier;
+  // lazy_state_rows: the position/velocity rows as an active set (docs/model.md §17.4): Clp
+  // gets the force and rate bounds and only the state rows active or nearly active along the
+  // previous plan; rows the solution violates are added and the QP re-solved until every state
+  // bound holds (the same optimum as the full QP). false: every row at every solve.
+  bool lazy_state_rows = true;
 };
 
 // The size of each kind of constraint violation in a predicted trajectory, in the bound's unit
@@ -68,7 +75,10 @@ struct MpcViolations {
 struct MpcSolution {
   std::vector<double> force;      // u_0 .. u_{N-1} [N]
   double predicted_energy = 0.0;  // absorbed energy sum_k int u_k zeta' dt over the horizon [J]
-  int iterations = 0;             // Clp's
+  int iterations = 0;             // Clp's, over all rounds
+  int rounds = 0;                 // Clp solves (lazy state rows: 1 + the re-solves; 0 if none)
+  std::size_t state_rows = 0;     // position/velocity rows in the last QP solved (of 2N)
+  bool fallback = false;          // primal_simplex did not prove optimality; the barrier took over
   double solve_seconds = 0.0;     // wall time of solve() (building the QP and Clp)
   bool optimal = false;           // Clp proved optimality; else `status` says why
   std::string status;             // "optimal", "primal infeasible", "iteration limit", ...
@@ -97,9 +107,10 @@ struct MpcQp {
 class MpcController {
  public:
   // Throws wavebuoy::ConfigError naming the control.* key on bad options (dt <= 0, horizon < dt,
-  // a negative or NaN bound, regularisation <= 0 or a Hessian it does not make positive
-  // definite) and naming pto.stiffness on a model that is not a stable mass-spring (mass <= 0,
-  // stiffness <= 0).
+  // a negative or NaN bound), naming buoy.mass / pto.stiffness on a model that is not a stable
+  // mass-spring (mass <= 0, stiffness <= 0), and std::invalid_argument naming the MpcOptions
+  // field for the library options (regularisation <= 0 or too small to make the Hessian positive
+  // definite, max_iterations < 1, an algorithm out of range).
   MpcController(const MpcModel& model, const MpcOptions& options);
   ~MpcController();
   MpcController(MpcController&&) noexcept;
@@ -125,7 +136,8 @@ class MpcController {
   // state = (zeta, zeta', r...) (state_size() values), excitation = F_e at t_0 + k dt for
   // k = 0..N (N + 1 values: perfect prediction), previous_force = the force applied over the
   // previous step (u_{-1} of the rate constraint on u_0). The Clp model is kept between solves
-  // (only the linear term and the bounds change); primal_simplex starts from the last basis.
+  // (the linear term, the bounds and the lazy state rows change); primal_simplex starts from the
+  // last basis.
   // Never throws on a failed solve: optimal = false and the status (the caller decides); throws
   // std::invalid_argument on spans of the wrong size or non-finite inputs.
   const MpcSolution& solve(std::span<const double> state, std::span<const double> excitation,
