@@ -31,7 +31,8 @@ struct MpcModel {
 
 // How Clp solves each QP (docs/dependencies.md, "The MPC's QP solver", for the measurements):
 //   barrier         Clp's primal-dual interior point (ClpSimplex::barrier, no crossover),
-//                   cold-started at every solve: robust.
+//                   cold-started at every solve: robust, and with the lazy state rows the faster
+//                   (0.56 ms against 0.97 ms per solve on the WEC-Sim case); the default.
 //   primal_simplex  Clp's quadratic primal simplex (reduced gradient), warm-started from the
 //                   basis of the previous solve; when it ends without proving optimality (it can
 //                   stall at its iteration limit on long horizons with many active bounds), the
