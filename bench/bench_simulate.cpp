@@ -91,6 +91,32 @@ void BM_OesDecay(benchmark::State& state) {
             "hydro.hydrostatics=linear", "sim.initial_z=1"});
   run(state, c);
 }
+// docs/model.md §17 (issue #24's speed targets): 400 s of WEC-Sim's sphere (sphere.out, H 2.5 m,
+// T 9.6664 s) with latching (adaptive; target <= 5 ms), and of the MPC in JONSWAP Hs 2.5 m Tp 8 s
+// with its bounds, a 15 s horizon and 0.5 s steps (target <= 1 s).
+wavebuoy::Config controlled_sphere(std::initializer_list<std::string> extra) {
+  wavebuoy::Config c =
+      with(table1(wavebuoy::Scheme::adaptive),
+           {"buoy.radius=5", "buoy.mass=261800", "water.density=1000", "hydro.drag_coefficient=0",
+            "hydro.radiation=bem", "hydro.bem_file=\"" WAVEBUOY_TEST_DATA_DIR "/bem/sphere.out\"",
+            "hydro.hydrostatics=linear", "hydro.excitation=linear", "pto.type=linear",
+            "sim.duration=400"});
+  return with(c, extra);
+}
+void BM_SphereLatch400s(benchmark::State& state) {
+  run(state, controlled_sphere({"wave.amplitude=1.25", "wave.frequency=0.10345",
+                                "sim.average_start=303.336", "pto.damping=4.9181e4",
+                                "control.policy=latch", "control.latch_time=2.5666"}));
+}
+void BM_SphereMpc400s(benchmark::State& state) {
+  run(state, controlled_sphere({"wave.type=jonswap", "wave.hs=2.5", "wave.tp=8",
+                                "sim.average_start=100", "control.policy=mpc",
+                                "control.max_force=2e6", "control.max_force_rate=1.5e6",
+                                "control.max_position=4", "control.max_velocity=3"}));
+}
+BENCHMARK(BM_SphereLatch400s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SphereMpc400s)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_Table1Hulme_RK4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Table1Hulme_Adaptive)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OesDecay)->Unit(benchmark::kMicrosecond);

@@ -16,8 +16,13 @@
 #include "wavebuoy/model/types.hpp"
 #include "wavebuoy/model/waves.hpp"
 
-// Control of the model's actuators (docs/model.md §17): the MPC of the linear PTO force.
+// Control of the model's actuators (docs/model.md §17): the policies of the linear PTO (as a
+// wrapper of a hybrid system), a user-defined controller's interface, the MPC.
+#include "wavebuoy/control/controlled.hpp"
+#include "wavebuoy/control/controller.hpp"
+#include "wavebuoy/control/linear.hpp"
 #include "wavebuoy/control/mpc.hpp"
+#include "wavebuoy/control/mpc_law.hpp"
 
 // Seas and site data.
 #include "wavebuoy/sea/ndbc.hpp"

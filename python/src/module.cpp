@@ -287,9 +287,32 @@ py::tuple run_result(const nlohmann::json& summary, Series&& series, bool timese
   return py::make_tuple(to_python(summary), out);
 }
 
-py::tuple simulate_py(const Config& config, bool timeseries) {
+// docs/model.md §17.3: a Python callable controller(m) -> PTO force [N], called every control.dt
+// with a wavebuoy._core.Measurement (the GIL taken for the call; an exception it raises ends the
+// run and reaches the caller).
+class PyController final : public control::Controller {
+ public:
+  explicit PyController(py::object fn) : fn_(std::move(fn)) {}
+  double pto_force(const control::Measurement& m) override {
+    py::gil_scoped_acquire acquire;
+    return fn_(m).cast<double>();
+  }
+
+ private:
+  py::object fn_;
+};
+
+py::tuple simulate_py(const Config& config, bool timeseries, const py::object& controller) {
   RunOptions options;
   options.record_timeseries = timeseries;
+  std::optional<PyController> user;
+  if (!controller.is_none()) {
+    if (!PyCallable_Check(controller.ptr())) {
+      throw py::type_error("controller must be a callable: controller(measurement) -> force [N]");
+    }
+    user.emplace(controller);
+    options.controller = &*user;
+  }
   Series series;
   nlohmann::json summary;
   {
@@ -739,7 +762,20 @@ void define_module(py::module_& m) {
         "The library's layering: base (assignment, label) pairs, then config (None or (form "
         "'file' | 'toml' | 'dict', value, origin)), then overrides ((key, value, label), or an "
         "exception raised in its turn). Returns the ConfigBuilder (not yet validated).");
+  py::class_<control::Measurement>(m, "Measurement",
+                                   "What a user-defined controller measures at a tick "
+                                   "(docs/model.md §17.3; SI units, z up)")
+      .def_readonly("t", &control::Measurement::t)
+      .def_readonly("z", &control::Measurement::z)
+      .def_readonly("z_eq", &control::Measurement::z_eq)
+      .def_readonly("zdot", &control::Measurement::zdot)
+      .def_readonly("eta", &control::Measurement::eta)
+      .def_readonly("excitation_force", &control::Measurement::excitation_force)
+      .def_readonly("radiation_force", &control::Measurement::radiation_force)
+      .def_readonly("pto_force", &control::Measurement::pto_force)
+      .def_readonly("tick", &control::Measurement::tick);
   m.def("simulate", &simulate_py, py::arg("config"), py::arg("timeseries") = true,
+        py::arg("controller") = py::none(),
         "Run one case (GIL released). Returns (summary dict as `simulate --json`, time-series "
         "dict of arrays or None).");
   m.def("bench", &bench_py, py::arg("builder"), py::arg("timeseries") = true,

@@ -40,13 +40,14 @@ import os
 import numpy as np
 
 from . import _core
-from ._core import ConfigError, NumericalError
+from ._core import ConfigError, Measurement, NumericalError
 
 __version__ = _core.__version__
 
 __all__ = [
     "report",
     "ConfigError",
+    "Measurement",
     "NumericalError",
     "PowerMatrix",
     "Result",
@@ -206,12 +207,20 @@ def configure(config=None, overrides=None, **kwargs):
     return _build(config, overrides, kwargs).to_dict()
 
 
-def simulate(config=None, overrides=None, *, timeseries=True, **kwargs):
+def simulate(config=None, overrides=None, *, timeseries=True, controller=None, **kwargs):
     """Run one case, as ``wavebuoy simulate``; returns a :class:`Result`.
 
     ``config``: None (Table 1), a TOML path, TOML text or a nested dict; ``overrides``: a dict
     with dotted keys; keyword arguments ``section__key=value`` override single keys (see the
     package docstring). ``timeseries=False`` skips recording the time series.
+
+    ``controller``: a user-defined controller of the linear PTO (docs/model.md §17.3), a callable
+    ``controller(m) -> force`` called every ``control.dt`` (0: ``sim.dt``) with a
+    :class:`Measurement` (``m.t``, ``m.z``, ``m.z_eq``, ``m.zdot``, ``m.eta``,
+    ``m.excitation_force``, ``m.radiation_force``, ``m.pto_force``, ``m.tick``); the PTO force it
+    returns [N] is held until the next call (the force on the buoy is minus it). Needs
+    ``pto.type = "linear"`` with ``pto.damping = pto.stiffness = 0``. An exception it raises ends
+    the run and is raised here.
 
     The GIL is released during the run. Raises :class:`ConfigError` (a ValueError) for bad
     input, :class:`NumericalError` if the integration fails, OSError for unreadable files.
@@ -219,7 +228,7 @@ def simulate(config=None, overrides=None, *, timeseries=True, **kwargs):
     >>> wavebuoy.simulate(pto__inertia=0.2, sim__scheme="rk4").summary["mean_rpm"]
     """
     cfg = _build(config, overrides, kwargs)
-    summary, series = _core.simulate(cfg, timeseries)
+    summary, series = _core.simulate(cfg, timeseries, controller)
     return Result(summary, _timeseries(series), "simulate")
 
 

@@ -198,8 +198,8 @@ Result simulate_linear_pto(const Config& config, BuoyParams params, const Cummin
   const LoadPolicy policy = config.control.policy;
   if (options.controller != nullptr) {
     const double dt = tick_of(config, config.sim.dt);
-    control::Controlled sys(std::move(base),
-                            control::TickedPolicy(UserLaw{options.controller}, dt));
+    control::Controlled sys(std::move(base), control::TickedPolicy(UserLaw{options.controller}, dt,
+                                                                   config.sim.duration));
     result = run_linear(config, sys, cp, options, dt, false);
     result.summary.control_details.ticks = sys.policy().ticks();
   } else if (policy == LoadPolicy::latch || policy == LoadPolicy::declutch) {
@@ -214,7 +214,8 @@ Result simulate_linear_pto(const Config& config, BuoyParams params, const Cummin
   } else if (policy == LoadPolicy::mpc) {
     const double dt = tick_of(config, config.control.mpc_dt);
     control::MpcLaw law(mpc_model(config, cp, base.buoy_mass()), mpc_options(config.control), dt);
-    control::Controlled sys(std::move(base), control::TickedPolicy(std::move(law), dt));
+    control::Controlled sys(std::move(base),
+                            control::TickedPolicy(std::move(law), dt, config.sim.duration));
     result = run_linear(config, sys, cp, options, dt, false);
     ControlDetails& d = result.summary.control_details;
     const control::MpcLaw& l = sys.policy().law();

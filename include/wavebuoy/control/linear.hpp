@@ -158,7 +158,9 @@ class TickedPolicy {
  public:
   static constexpr int max_guards = 1;
 
-  TickedPolicy(Law law, double dt) : law_(std::move(law)), dt_(dt) {}
+  // `t_end`: the run's end, where no tick is due (the adaptive scheme stops there first).
+  TickedPolicy(Law law, double dt, double t_end = std::numeric_limits<double>::infinity())
+      : law_(std::move(law)), dt_(dt), t_end_(t_end) {}
 
   template <class System, class State>
   void start(System& sys, double t, State& x) {
@@ -175,7 +177,7 @@ class TickedPolicy {
   }
   template <class System, class State>
   void after_fixed_step(System& sys, double t, State& x) {
-    if (t >= next_t_ - 1e-9 * dt_) tick(sys, t, x);
+    if (t >= next_t_ - 1e-9 * dt_ && t < t_end_ - 1e-9 * dt_) tick(sys, t, x);
   }
 
   [[nodiscard]] std::uint64_t ticks() const { return ticks_; }
@@ -194,6 +196,7 @@ class TickedPolicy {
 
   Law law_;
   double dt_;
+  double t_end_;
   double next_t_ = 0.0;
   std::uint64_t ticks_ = 0;
 };
