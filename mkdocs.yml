@@ -40,6 +40,7 @@ nav:
       - "study paper": guide/study.md
       - "matrix and aep": guide/matrix.md
       - "hydro": guide/hydro.md
+      - "Control": guide/control.md
       - "report": guide/report.md
       - "Python": guide/python.md
       - "Installing the Python package": guide/python-install.md

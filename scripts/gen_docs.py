@@ -214,6 +214,26 @@ def _oes_decay_example():
                            str(f), "--output-dt", "0.01"))
 
 
+@block("control-reactive-run")
+def _control_reactive_run():
+    return cmd_fence("wavebuoy simulate --config examples/sphere_reactive.toml",
+                     R.out("simulate", "--config", "examples/sphere_reactive.toml"))
+
+
+@block("control-latch-run")
+def _control_latch_run():
+    return cmd_fence("wavebuoy simulate --config examples/sphere_latching.toml",
+                     R.out("simulate", "--config", "examples/sphere_latching.toml"))
+
+
+@block("control-mpc-run")
+def _control_mpc_run():
+    # The solve times vary from run to run: elided like the other timings.
+    text = re.sub(r"[0-9.]+ ms mean, [0-9.]+ ms max", "… ms mean, … ms max",
+                  R.out("simulate", "--config", "examples/sphere_mpc.toml"))
+    return cmd_fence("wavebuoy simulate --config examples/sphere_mpc.toml", text)
+
+
 def _example_file(path: Path):
     return lambda: fence(path.read_text(), "toml")
 
