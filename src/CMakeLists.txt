@@ -80,6 +80,7 @@ add_library(wavebuoy_design
   study/sweep_files.cpp
   study/optimize.cpp
   study/study.cpp
+  study/controls.cpp
   study/matrix.cpp
   study/site.cpp
   study/calibrate.cpp
@@ -128,6 +129,10 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/data/prototype_measurements.csv)
 file(READ ${PROJECT_SOURCE_DIR}/data/prototype_measurements.csv WAVEBUOY_PROTOTYPE_CSV)
 configure_file(study/prototype_data.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/prototype_data.inc @ONLY)
+# The OES Task 10 sphere's WAMIT report, compiled in for `study controls` (data/README.md).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/sphere.out)
+file(READ ${PROJECT_SOURCE_DIR}/data/sphere.out WAVEBUOY_SPHERE_OUT)
+configure_file(study/sphere_out.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sphere_out.inc @ONLY)
 target_include_directories(wavebuoy_design PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 configure_file(${PROJECT_SOURCE_DIR}/include/wavebuoy/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/wavebuoy/version.hpp @ONLY)

@@ -42,6 +42,7 @@ wavebuoy_test(test_readers unit unit/test_readers.cpp)
 wavebuoy_test(test_cummins unit unit/test_cummins.cpp)
 target_include_directories(test_cummins PRIVATE ${PROJECT_SOURCE_DIR}/src/run)
 wavebuoy_test(test_report unit unit/test_report.cpp)
+wavebuoy_test(test_controls_study unit unit/test_controls_study.cpp)
 wavebuoy_test(test_mpc unit unit/test_mpc.cpp)
 wavebuoy_test(test_bem unit unit/test_bem.cpp)
 # The test writes small bad .h5 files with the HDF5 C API.

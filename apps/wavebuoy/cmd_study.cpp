@@ -4,9 +4,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -15,6 +17,7 @@
 #include "plot.hpp"
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/report/report.hpp"
+#include "wavebuoy/study/controls.hpp"
 #include "wavebuoy/study/study.hpp"
 
 namespace wavebuoy::cli {
@@ -140,6 +143,111 @@ void run_study_command(const StudyCommandOptions& o) {
   std::cout << '\n';
 }
 
+struct ControlsCommandOptions {
+  ConfigOptions config;
+  std::string out_dir;
+  std::string bem;
+  unsigned threads = 0;
+  bool quick = false;
+  bool json = false;
+  std::string report;
+};
+
+// The figures of `study controls`: each case's sweep but the seed-only ones (their runs are in
+// the table and the CSV), drawn by plot_sweep.
+std::vector<std::string> controls_plot_names() {
+  return {"passive", "reactive", "latch", "declutch", "passive_irregular"};
+}
+
+void plot_controls_case(const ControlCaseResult& r, const std::string& path) {
+  SweepPlot p;
+  static const std::map<std::string, std::string> labels = {
+      {"pto.damping", "PTO damping Kp [N s/m]"},
+      {"pto.stiffness", "PTO stiffness Ki [N/m]"},
+      {"control.latch_time", "latch time T_L [s]"},
+      {"control.declutch_time", "declutch time T_D [s]"},
+      {"wave.seed", "wave.seed"}};
+  for (const Axis& a : r.spec.axes) {
+    p.axes.push_back(a.key);
+    p.axis_labels.push_back(labels.count(a.key) ? labels.at(a.key) : a.key);
+  }
+  p.heatmap = r.spec.name == "reactive";
+  if (p.heatmap) {
+    p.y = {"mean_electrical_power_w"};
+    p.y_labels = {"mean electrical power [W]"};
+  } else {
+    p.y = {"mean_electrical_power_w", "peak_pto_force_n", "peak_excursion_m"};
+    p.y_labels = {"mean electrical power [W]", "peak PTO force [N]", "peak excursion |z| [m]"};
+  }
+  p.title = fmt::format("wavebuoy study controls: {}\n{}, averaged over {}", r.spec.title,
+                        r.spec.sea, r.spec.window);
+  plot_sweep(r.table, p, path);
+}
+
+void run_controls_command(ControlsCommandOptions o) {
+  namespace fs = std::filesystem;
+  check_output("--out-dir", o.out_dir, OutputKind::folder);
+  check_output("--report", o.report);
+  const bool builtin_bem = o.bem.empty();
+  const std::string bem = builtin_bem ? (fs::path(o.out_dir) / "sphere.out").string() : o.bem;
+  ControlsStudyOptions so;
+  so.out_dir = o.out_dir;
+  so.threads = o.threads;
+  so.quick = o.quick;
+  auto plot_path = [&](const std::string& name) {
+    return (fs::path(o.out_dir) / (name + ".png")).string();
+  };
+  // Every file the study writes in the folder, checked before it runs.
+  if (fs::is_directory(o.out_dir)) {
+    for (const std::string& csv : controls_study_sweeps(so)) {
+      for (const char* suffix : {"", ".partial", ".json"}) {
+        check_output("--out-dir", csv + suffix, OutputKind::journaled);
+      }
+    }
+    for (const char* file : {"table.md", "study.json"}) {
+      check_output("--out-dir", (fs::path(o.out_dir) / file).string());
+    }
+    if (builtin_bem) check_output("--out-dir", bem);
+    for (const std::string& name : controls_plot_names()) {
+      check_output("--out-dir", plot_path(name), OutputKind::plot);
+    }
+  }
+  // The sphere's case, then --config and --set (validated before anything is written).
+  o.config.base_overrides = controls_base_settings(bem);
+  const Config base = o.config.build();  // validated without reading the database
+  // The compiled-in sphere.out (data/README.md), written once: a rerun finds the same bytes.
+  if (builtin_bem) (void)write_controls_sphere(o.out_dir);
+  auto bar = std::make_shared<StageProgress>();
+  so.progress = [bar](const std::string& s, std::size_t d, std::size_t t) {
+    return (*bar)(s, d, t);
+  };
+  const ControlsStudy st = run_controls_study(base, so);
+  std::vector<std::string> plots;
+  for (const ControlCaseResult& r : st.cases) {
+    const auto names = controls_plot_names();
+    if (std::find(names.begin(), names.end(), r.spec.name) == names.end()) continue;
+    const std::string path = plot_path(r.spec.name);
+    plot_controls_case(r, path);
+    plots.push_back(path);
+  }
+  write_controls_study_files(st, base, o.out_dir, plots);
+  if (!o.report.empty()) (void)report::write_report(o.report, report::read_documents(o.out_dir));
+  const std::string table = controls_study_table(st);
+  if (o.json) {
+    nlohmann::json j = controls_study_to_json(st, base);
+    j["plots"] = plots;
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::cout << "wavebuoy study controls: WEC-Sim's Controls suite on the OES Task 10 sphere\n\n"
+            << table << "\nfiles in " << o.out_dir << ":";
+  for (const std::string& f : controls_case_files()) std::cout << ' ' << f;
+  std::cout << " table.md study.json";
+  if (builtin_bem) std::cout << " sphere.out";
+  for (const auto& p : plots) std::cout << ' ' << fs::path(p).filename().string();
+  std::cout << '\n';
+}
+
 }  // namespace
 
 void add_study_command(CLI::App& app) {
@@ -168,6 +276,26 @@ void add_study_command(CLI::App& app) {
                   "Write an HTML report (the table, the interactive curves and the joint grid's "
                   "heat map, the configuration)");
   sub->callback([o] { run_study_command(*o); });
+
+  auto c = std::make_shared<ControlsCommandOptions>();
+  auto* ctl = study->add_subcommand(
+      "controls",
+      "WEC-Sim's Controls suite on the OES Task 10 sphere: passive, reactive, latching, "
+      "declutching and MPC, the table of the best settings, CSVs and plots");
+  c->config.add_to(*ctl);
+  ctl->add_option("--out-dir", c->out_dir, "Folder for the CSVs, table, JSON and plots")
+      ->required();
+  ctl->add_option("--bem", c->bem,
+                  "BEM database of the sphere (.out, .h5, .nc; default: the built-in WAMIT "
+                  "sphere.out, written into --out-dir)");
+  ctl->add_option("-j,--threads", c->threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  ctl->add_flag("--quick", c->quick, "Fewer points and shorter runs (a check, not the suite)");
+  ctl->add_flag("--json", c->json, "Print the study as JSON (also written to study.json)");
+  ctl->add_option("--report", c->report,
+                  "Write an HTML report (the table, each case's curves or heat map, the "
+                  "configuration)");
+  ctl->callback([c] { run_controls_command(*c); });
 }
 
 }  // namespace wavebuoy::cli

@@ -36,6 +36,7 @@
 #include "wavebuoy/run/bench.hpp"
 #include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/study/calibrate.hpp"
+#include "wavebuoy/study/controls.hpp"
 #include "wavebuoy/study/engine.hpp"
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
@@ -413,6 +414,51 @@ py::dict sweep_py(const Config& base, const std::vector<std::string>& vary, unsi
   return d;
 }
 
+// ---- study controls ----
+
+// run_controls_study into `out_dir` (the CSVs, table.md, study.json; the built-in sphere.out
+// when `builtin_bem`), as `wavebuoy study controls` without its figures. Ctrl-C stops between
+// cases (KeyboardInterrupt; the sweeps' journals are kept and a rerun resumes).
+py::dict study_controls_py(const Config& base, const std::string& out_dir, bool builtin_bem,
+                           unsigned threads, bool quick) {
+  ControlsStudyOptions options;
+  options.out_dir = out_dir;
+  options.threads = threads;
+  options.quick = quick;
+  bool signalled = false;
+  auto last_check = std::chrono::steady_clock::now();
+  options.progress = [&signalled, &last_check](const std::string&, std::size_t, std::size_t) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check < std::chrono::milliseconds(50)) return true;
+    last_check = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      signalled = true;
+      return false;
+    }
+    return true;
+  };
+  nlohmann::json j;
+  std::string table;
+  {
+    py::gil_scoped_release release;
+    try {
+      if (builtin_bem) (void)write_controls_sphere(out_dir);
+      const ControlsStudy st = run_controls_study(base, options);
+      write_controls_study_files(st, base, out_dir, {});
+      j = controls_study_to_json(st, base);
+      table = controls_study_table(st);
+    } catch (const Interrupted&) {
+      if (!signalled) throw;
+    }
+  }
+  if (signalled) throw py::error_already_set();
+  py::dict d = to_python(j);
+  d["table"] = table;
+  d["out_dir"] = out_dir;
+  return d;
+}
+
 // ---- calibration ----
 
 py::object calibrate_py(const Config& base, const std::optional<std::string>& experiments,
@@ -750,6 +796,12 @@ void define_module(py::module_& m) {
         py::arg("out") = py::none(), py::arg("resume") = false,
         "Run an N-D grid with the library's run_sweep (GIL released). Returns a dict: keys, "
         "names, columns (arrays), cases, computed, wall_s, already_complete, manifest, out.");
+  m.def("controls_base_settings", &controls_base_settings, py::arg("bem_file"),
+        "The sphere's case of `study controls` as key=value settings (its base layer).");
+  m.def("study_controls", &study_controls_py, py::arg("config"), py::arg("out_dir"),
+        py::arg("builtin_bem"), py::arg("threads") = 0, py::arg("quick") = false,
+        "Run `study controls` into out_dir (GIL released); the study's dict (study.json with "
+        "threads and wall times) and its Markdown table.");
   m.def("calibrate", &calibrate_py, py::arg("config"), py::arg("experiments") = py::none(),
         py::arg("fit") = "transmission,generator.power_constant", py::arg("use") = py::none(),
         "Fit parameters to bench measurements (GIL released); the dict of `calibrate --json`.");

@@ -59,6 +59,7 @@ __all__ = [
     "pareto",
     "plot",
     "schema",
+    "study_controls",
     "simulate",
     "sweep",
     "unit_of",
@@ -263,6 +264,28 @@ def sweep(vary, config=None, overrides=None, *, threads=0, out=None, resume=Fals
                       None if out is None else os.fspath(out),
                       bool(resume))
     return SweepResult(raw)
+
+
+def study_controls(out_dir, config=None, overrides=None, *, bem=None, threads=0, quick=False,
+                   **kwargs):
+    """WEC-Sim's Controls suite on the OES Task 10 sphere, as ``wavebuoy study controls``.
+
+    Runs the passive sweep, the reactive grid, latching, declutching, and in a JONSWAP sea
+    (Hs 2.5 m, Tp 8 s) passive, reactive and MPC, each case a sweep whose CSV is kept in
+    ``out_dir`` (resumable: a rerun continues or does nothing), with ``table.md`` and
+    ``study.json``. ``bem``: the sphere's BEM database (default: the built-in WAMIT
+    ``sphere.out``, written into ``out_dir``). ``config``, ``overrides`` and keywords change the
+    sphere's case as ``--config`` / ``--set`` do. ``quick``: fewer points, shorter runs (a check,
+    not the suite). Returns the study as a dict (``cases``, ``conjugate_gains_*``, ``threads``,
+    ...) with its Markdown ``table``. The figures are the command's (gnuplot) or
+    :mod:`wavebuoy.plot`'s business.
+    """
+    out_dir = os.fspath(out_dir)
+    builtin = bem is None
+    path = os.path.join(out_dir, "sphere.out") if builtin else os.fspath(bem)
+    cfg = _build(config, overrides, kwargs, _core.controls_base_settings(path))
+    return _core.study_controls(cfg, out_dir, builtin, _whole("threads", threads, 0, _U32),
+                                bool(quick))
 
 
 def calibrate(config=None, overrides=None, *, experiments=None,

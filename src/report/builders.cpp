@@ -1068,6 +1068,142 @@ Report study_paper_report(const Document& study, const std::vector<Document>& cs
   return r;
 }
 
+// ---- study controls ----------------------------------------------------------------------------
+
+Report study_controls_report(const Document& study, const std::vector<Document>& csvs) {
+  const json& j = study.json;
+  Report r;
+  r.kind = "study-controls";
+  r.title = "wavebuoy study controls: WEC-Sim's Controls suite on the OES Task 10 sphere";
+  r.config = j.value("base_config", json());
+  r.subtitle = describe_case(r.config, false);
+  if (j.value("quick", false)) r.subtitle += " | quick mode: fewer points, shorter runs";
+  auto find_csv = [&](const std::string& name) -> const Document* {
+    for (const Document& d : csvs) {
+      const std::string& n = d.name;
+      if (d.is_json || n.size() < name.size()) continue;
+      if (n.compare(n.size() - name.size(), name.size(), name) == 0 &&
+          (n.size() == name.size() || n[n.size() - name.size() - 1] == '/'))
+        return &d;
+    }
+    return nullptr;
+  };
+  Section table;
+  table.title = "The best setting of each case";
+  Table t;
+  t.caption =
+      "Per case: the best setting by mean electrical power (averaged over the seeds in "
+      "the irregular sea), its powers and peaks";
+  t.columns = {"case",
+               "sea",
+               "window",
+               "runs",
+               "best setting",
+               "mean electrical power [W]",
+               "mean mechanical power [W]",
+               "returned to the sea [W]",
+               "peak PTO force [N]",
+               "peak force rate [N/s]",
+               "peak |z| [m]",
+               "peak |ż| [m/s]",
+               "latched",
+               "declutched",
+               "constraint violation"};
+  Section curves;
+  curves.title = "Cases";
+  curves.paragraphs.push_back(
+      "Mean electrical power of each case against its setting (the reactive grid as a heat "
+      "map); in the irregular sea, one value per seed.");
+  Plot irregular;
+  irregular.title = "The irregular sea: mean electrical power per seed";
+  for (const json& c : j.value("cases", json::array())) {
+    const std::string name = c.value("name", std::string());
+    t.rows.push_back({name, c.value("sea", std::string()), c.value("window", std::string()),
+                      cell_of(c.value("runs", json())), c.value("best_setting", std::string()),
+                      cell_of(c.value(kPowerKey, json())),
+                      cell_of(c.value("mean_mechanical_power_w", json())),
+                      cell_of(c.value("mean_pto_returned_power_w", json())),
+                      cell_of(c.value("peak_pto_force_n", json())),
+                      cell_of(c.value("peak_pto_force_rate_n_per_s", json())),
+                      cell_of(c.value("peak_excursion_m", json())),
+                      cell_of(c.value("peak_speed_m_per_s", json())),
+                      cell_of(c.value("latched_fraction", json())),
+                      cell_of(c.value("declutched_fraction", json())),
+                      cell_of(c.value("constraint_violation", json()))});
+    const Document* d = find_csv(c.value("csv", std::string()));
+    if (d == nullptr) continue;
+    const Columns cols(*d);
+    std::vector<std::string> keys;
+    for (const json& a : c.value("axes", json::array())) keys.push_back(a.value("key", ""));
+    if (keys.empty()) continue;
+    const auto& p = cols.at(kPowerKey, d->name);
+    if (keys.back() == "wave.seed") {
+      // The irregular sea: each seed's power, one trace per case (per Kp for the passive sweep,
+      // its best Kp only).
+      const auto& seed = cols.at("wave.seed", d->name);
+      std::vector<double> x, y;
+      const json best = c.value("best", json::object());
+      for (std::size_t i = 0; i < cols.rows(); ++i) {
+        bool keep = true;
+        for (const std::string& k : keys) {
+          if (k == "wave.seed") continue;
+          const auto v = number(best, k.c_str());
+          if (v && cols.at(k, d->name)[i] != *v) keep = false;
+        }
+        if (!keep) continue;
+        x.push_back(seed[i]);
+        y.push_back(p[i]);
+      }
+      json tr = trace(x, y, fmt::format("{} ({})", name, c.value("best_setting", "")), "markers");
+      tr["marker"] = {{"size", 10}};
+      irregular.data.push_back(tr);
+      continue;
+    }
+    Plot plot;
+    plot.title = c.value("title", name);
+    if (keys.size() == 2) {
+      const auto& x = cols.at(keys[0], d->name);
+      const auto& y = cols.at(keys[1], d->name);
+      const auto xs = sorted_unique(x);
+      const auto ys = sorted_unique(y);
+      plot.data.push_back(
+          heatmap(xs, ys, max_grid(xs, ys, x, y, p), "W",
+                  fmt::format("{} = %{{x}}<br>{} = %{{y}}<br>%{{z:.4g}} W", keys[0], keys[1])));
+      plot.layout = {{"xaxis", axis(key_title(keys[0]))},
+                     {"yaxis", axis(key_title(keys[1]))},
+                     {"height", 480}};
+    } else {
+      const auto& x = cols.at(keys[0], d->name);
+      plot.data.push_back(trace(x, p, "mean electrical power", "lines+markers"));
+      if (const auto f = cols.find("peak_pto_force_n")) {
+        json tr = trace(x, cols.values[*f], "peak PTO force", "lines+markers");
+        tr["yaxis"] = "y2";
+        tr["line"] = {{"dash", "dot"}};
+        plot.data.push_back(tr);
+      }
+      json y2 = axis("peak PTO force [N]");
+      y2["overlaying"] = "y";
+      y2["side"] = "right";
+      plot.layout = {{"xaxis", axis(key_title(keys[0]))},
+                     {"yaxis", axis("mean electrical power [W]")},
+                     {"yaxis2", y2},
+                     {"legend", {{"orientation", "h"}, {"y", -0.2}}},
+                     {"height", 400}};
+    }
+    curves.plots.push_back(plot);
+  }
+  table.tables.push_back(t);
+  r.sections.push_back(std::move(table));
+  if (!irregular.data.empty()) {
+    irregular.layout = {{"xaxis", axis("wave.seed")},
+                        {"yaxis", axis("mean electrical power [W]")},
+                        {"height", 400}};
+    curves.plots.push_back(irregular);
+  }
+  r.sections.push_back(std::move(curves));
+  return r;
+}
+
 bool is_timeseries(const Document& d) {
   return !d.is_json && d.rows.front().size() >= 2 && d.rows.front()[0] == "t" &&
          d.rows.front()[1] == "eta";
@@ -1093,12 +1229,15 @@ Report build_report(const std::vector<Document>& docs) {
   const Document* pareto = nullptr;
   const Document* optimize = nullptr;
   const Document* study = nullptr;
+  const Document* controls = nullptr;
   std::vector<const Document*> tables;
   for (const Document& d : docs) {
     if (d.is_json) {
       const json& j = d.json;
       if (!j.is_object()) throw report_error(d.name, "a JSON document that is not an object");
-      if (j.contains("curves") && j.contains("paper_joint")) {
+      if (j.value("study", std::string()) == "controls" && j.contains("cases")) {
+        controls = &d;
+      } else if (j.contains("curves") && j.contains("paper_joint")) {
         study = &d;
       } else if (j.contains("grid") && j.contains("columns")) {
         manifest = &d;
@@ -1116,7 +1255,7 @@ Report build_report(const std::vector<Document>& docs) {
         throw report_error(d.name,
                            "a JSON document that is not the output of a wavebuoy "
                            "command that reports (simulate --json, a sweep's manifest, "
-                           "matrix/aep/pareto/optimize --json, study.json)");
+                           "matrix/aep/pareto/optimize --json, a study's study.json)");
       }
     } else if (is_timeseries(d)) {
       series = &d;
@@ -1128,7 +1267,9 @@ Report build_report(const std::vector<Document>& docs) {
     }
   }
   Report r;
-  if (study != nullptr) {
+  if (controls != nullptr) {
+    r = study_controls_report(*controls, docs);
+  } else if (study != nullptr) {
     r = study_paper_report(*study, docs);
   } else if (manifest != nullptr) {
     if (tables.size() != 1) {

@@ -165,17 +165,20 @@ std::vector<Document> read_documents(const std::string& path) {
   std::error_code ec;
   std::vector<Document> docs;
   if (fs::is_directory(path, ec)) {
-    // A `study paper` folder: study.json and the CSVs it names.
+    // A study's folder (`study paper`, `study controls`): study.json and the CSVs it names.
     const fs::path dir(path);
     const fs::path study = dir / "study.json";
     if (!fs::exists(study, ec)) {
-      throw document_error(path, "a folder that is not a `study paper` output (no study.json)");
+      throw document_error(path, "a folder that is not a study's output (no study.json)");
     }
     docs.push_back(parse_document("study.json", read_text_input(study.string(), "report")));
     // The curves' CSVs that study.json names, and the joint grid's when it was run.
     std::vector<std::string> csvs;
-    if (docs.front().is_json && docs.front().json.contains("curves")) {
-      for (const nlohmann::json& c : docs.front().json["curves"]) {
+    const char* list = docs.front().is_json && docs.front().json.contains("curves")  ? "curves"
+                       : docs.front().is_json && docs.front().json.contains("cases") ? "cases"
+                                                                                     : nullptr;
+    if (list != nullptr && docs.front().json[list].is_array()) {
+      for (const nlohmann::json& c : docs.front().json[list]) {
         if (c.is_object() && c.contains("csv") && c["csv"].is_string()) {
           csvs.push_back(fs::path(c["csv"].get<std::string>()).filename().string());
         }

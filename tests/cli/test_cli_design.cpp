@@ -1,5 +1,5 @@
-// The design-study commands as a user runs them: optimize, pareto, study paper, and sweeps shared
-// between MPI ranks.
+// The design-study commands as a user runs them: optimize, pareto, study paper, study controls,
+// and sweeps shared between MPI ranks.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -167,6 +167,69 @@ TEST(CliStudy, PaperStudyWritesTablesCurvesAndPlots) {
       wavebuoy_cli("study paper --out-dir out --no-joint --duration 10 --max-evals 60", d);
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(slurp(d / "out" / "study.json"), first);
+}
+
+TEST(CliStudy, ControlsStudyQuickWritesEveryCaseTheTableAndPlots) {
+  const fs::path d = scratch("study_controls");
+  const CliRun r = wavebuoy_cli("study controls --quick --out-dir out --threads 2", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The table: one row per case, with its best setting and powers.
+  EXPECT_TRUE(contains(r.out, "| case | sea | runs | best setting | P electrical [kW]")) << r.out;
+  for (const char* row : {"| passive |", "| reactive |", "| latch |", "| declutch |",
+                          "| passive_irregular |", "| reactive_irregular |", "| mpc |"}) {
+    EXPECT_TRUE(contains(r.out, row)) << row << "\n" << r.out;
+  }
+  EXPECT_TRUE(contains(r.out, "Quick mode")) << r.out;
+  for (const char* f : {"passive.csv", "reactive.csv", "latch.csv", "declutch.csv",
+                        "passive_irregular.csv", "reactive_irregular.csv", "mpc.csv",
+                        "passive.csv.json", "table.md", "study.json", "sphere.out"}) {
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  }
+  for (const char* f : {"passive", "reactive", "latch", "declutch", "passive_irregular"}) {
+    EXPECT_TRUE(png_of_size(d / "out" / (std::string(f) + ".png"), 1200, 900)) << f;
+  }
+  // The reactive grid in quick mode: 3 x 3 cases (a header and 9 rows).
+  std::size_t lines = 0;
+  for (char c : slurp(d / "out" / "reactive.csv")) lines += c == '\n';
+  EXPECT_EQ(lines, 10u);
+  const auto j = nlohmann::json::parse(slurp(d / "out" / "study.json"));
+  ASSERT_EQ(j["cases"].size(), 7u);
+  EXPECT_EQ(j["study"], "controls");
+  EXPECT_TRUE(j["quick"].get<bool>());
+  for (const auto& c : j["cases"]) {
+    EXPECT_GT(c["mean_electrical_power_w"].get<double>(), 0.0) << c["name"];
+    EXPECT_GT(c["peak_pto_force_n"].get<double>(), 0.0) << c["name"];
+  }
+  EXPECT_EQ(j["cases"][6]["name"], "mpc");
+  EXPECT_LE(j["cases"][6]["peak_excursion_m"].get<double>(), 4.0 * 1.01);
+  // A rerun resumes every sweep from its files and writes the same study.json.
+  const std::string first = slurp(d / "out" / "study.json");
+  EXPECT_FALSE(contains(first, "wall_s")) << first;
+  const CliRun again = wavebuoy_cli("study controls --quick --out-dir out --threads 1", d);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(slurp(d / "out" / "study.json"), first);
+}
+
+TEST(CliStudy, ControlsStudyBadInputIsExitTwoAndWritesNothing) {
+  const fs::path d = scratch("study_controls_bad");
+  // A key that does not exist, a value out of range, a policy the linear PTO has not.
+  for (const char* bad :
+       {"--set pto.dampingg=1", "--set buoy.radius=-1", "--set control.policy=mppt"}) {
+    const CliRun r = wavebuoy_cli(std::string("study controls --quick --out-dir out ") + bad, d);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(d / "out")) << bad;
+  }
+  // A BEM file that is not there: bad input, nothing written in the (new) folder.
+  const CliRun m = wavebuoy_cli("study controls --quick --out-dir out2 --bem missing.out", d);
+  EXPECT_EQ(m.code, 2) << m.err;
+  EXPECT_TRUE(contains(m.err, "missing.out")) << m.err;
+  EXPECT_TRUE(!fs::exists(d / "out2") || file_count(d / "out2") == 0u);
+  // A folder where a file goes: exit 4 before anything runs.
+  fs::create_directories(d / "out3" / "study.json");
+  const CliRun f = wavebuoy_cli("study controls --quick --out-dir out3", d);
+  EXPECT_EQ(f.code, 4) << f.err;
+  EXPECT_TRUE(contains(f.err, "study.json")) << f.err;
+  EXPECT_EQ(file_count(d / "out3"), 1u);
 }
 
 #ifdef WAVEBUOY_TEST_MPIRUN

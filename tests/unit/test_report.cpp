@@ -175,6 +175,52 @@ TEST(Report, AepBinsAddUpToTheAep) {
               1e-4);
 }
 
+TEST(Report, StudyControlsHasItsTableCurvesHeatMapAndSeeds) {
+  // A study.json of `study controls` (two regular cases, one irregular) and the CSVs it names.
+  nlohmann::json study = {
+      {"study", "controls"}, {"quick", true}, {"cases", nlohmann::json::array()}};
+  auto add_case = [&](const std::string& name, const nlohmann::json& axes,
+                      const nlohmann::json& best, double power) {
+    study["cases"].push_back({{"name", name},
+                              {"title", name + " title"},
+                              {"csv", name + ".csv"},
+                              {"sea", "regular H 2.5 m, T 9.6664 s"},
+                              {"window", "last 10 periods"},
+                              {"axes", axes},
+                              {"runs", 4},
+                              {"best", best},
+                              {"best_setting", "Kp = 2"},
+                              {"mean_electrical_power_w", power},
+                              {"peak_pto_force_n", 1e6}});
+  };
+  add_case("passive", {{{"key", "pto.damping"}}}, {{"pto.damping", 2.0}}, 141600.0);
+  add_case("reactive", {{{"key", "pto.damping"}}, {{"key", "pto.stiffness"}}},
+           {{"pto.damping", 2.0}, {"pto.stiffness", -4.0}}, 654321.0);
+  add_case("mpc", {{{"key", "wave.seed"}}}, nlohmann::json::object(), 99000.0);
+  study["base_config"] = config_to_json(ConfigBuilder().build());
+  const std::vector<Document> docs = {
+      Document{"study.json", true, study, {}},
+      report::parse_document("passive.csv",
+                             "pto.damping,mean_electrical_power_w,peak_pto_force_n\n"
+                             "1,100000,5e5\n2,141600,1e6\n3,120000,1.2e6\n"),
+      report::parse_document("reactive.csv",
+                             "pto.damping,pto.stiffness,mean_electrical_power_w\n"
+                             "1,-4,500000\n1,-3,400000\n2,-4,654321\n2,-3,600000\n"),
+      report::parse_document("mpc.csv", "wave.seed,mean_electrical_power_w\n1,98000\n2,100000\n")};
+  const report::Report r = report::build_report(docs);
+  EXPECT_EQ(r.kind, "study-controls");
+  const std::string html = report::to_html(r);
+  EXPECT_NE(html.find("654321"), std::string::npos);  // the reactive row of the table
+  EXPECT_NE(html.find("quick mode"), std::string::npos);
+  const auto figures = nlohmann::json::parse(figures_json(html));
+  ASSERT_EQ(figures.size(), 3U);  // passive curve, reactive heat map, the irregular sea's seeds
+  EXPECT_EQ(figures[0]["data"][0]["y"][1], 141600.0);
+  EXPECT_EQ(figures[1]["data"][0]["type"], "heatmap");
+  EXPECT_EQ(figures[1]["data"][0]["z"][0][1], 654321.0);  // Ki = -4 (row 0), Kp = 2 (column 1)
+  EXPECT_EQ(figures[2]["data"][0]["x"].size(), 2U);
+  EXPECT_EQ(figures[2]["data"][0]["y"][1], 100000.0);
+}
+
 TEST(Report, UnknownDocumentsAreBadInput) {
   EXPECT_THROW(report::build_report({}), ConfigError);
   EXPECT_THROW(report::build_report({Document{"x.json", true, {{"a", 1}}, {}}}), ConfigError);
