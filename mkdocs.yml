@@ -31,13 +31,14 @@ nav:
       - "Table 1 and the paper's study": tutorials/table1.md
       - "A site's annual energy (NDBC 41009)": tutorials/site-aep.md
       - "BEM import and the OES sphere": tutorials/bem-oes-sphere.md
+      - "WEC-Sim's Controls suite on the sphere": tutorials/controls.md
   - "User's guide":
       - "simulate": guide/simulate.md
       - "config and the configuration": guide/config.md
       - "bench, calibrate, validate": guide/bench.md
       - "sweep": guide/sweep.md
       - "optimize and pareto": guide/optimize.md
-      - "study paper": guide/study.md
+      - "study paper, study controls": guide/study.md
       - "matrix and aep": guide/matrix.md
       - "hydro": guide/hydro.md
       - "report": guide/report.md

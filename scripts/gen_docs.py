@@ -118,7 +118,7 @@ def md_table(header: list[str], rows: list[list], align: str | None = None) -> s
 # --- help texts -----------------------------------------------------------------------------
 
 HELP_COMMANDS = ["simulate", "config", "bench", "calibrate", "validate", "sweep", "optimize",
-                 "pareto", "matrix", "aep", "hydro", "report"]
+                 "pareto", "matrix", "aep", "hydro", "report", "study controls"]
 
 
 @block("help-main")
@@ -397,6 +397,19 @@ def _study_paper_hulme():
                  "--set", "hydro.radiation=hulme", cwd=R.work / "study_hulme_cwd")
     return cmd_fence("wavebuoy study paper --out-dir study --threads 2 "
                      "--set hydro.radiation=hulme", text)
+
+
+def _controls_run():
+    R.work.joinpath("controls_cwd").mkdir(exist_ok=True)
+    text = R.out("study", "controls", "--out-dir", "controls", "--threads", THREADS,
+                 cwd=R.work / "controls_cwd")
+    return text, R.work / "controls_cwd" / "controls"
+
+
+@block("study-controls")
+def _study_controls():
+    text, _ = _controls_run()
+    return cmd_fence("wavebuoy study controls --out-dir controls --threads 2", text)
 
 
 # --- matrix / aep ---------------------------------------------------------------------------
@@ -823,6 +836,50 @@ def _fig_study(path):
         a.set_ylabel("mean electrical power [W]")
         a.legend(loc="lower left" if key != "pto.inertia" else "lower right")
     fig.suptitle("wavebuoy study paper: the paper's 1-D sweeps around Table 1")
+    _save(fig, path)
+
+
+@figure("study_controls.png")
+def _fig_controls(path):
+    import numpy as np
+    plt = _plt()
+    _, d = _controls_run()
+    fig, ax = plt.subplots(2, 3, figsize=(13, 7.5))
+    spec = [("passive.csv", "pto.damping", "passive: PTO damping Kp [N s/m]"),
+            ("latch.csv", "control.latch_time", "latching: T_L [s] (Kp 4.9181e4)"),
+            ("declutch.csv", "control.declutch_time", "declutching: T_D [s] (H 1 m, T 3.5 s)")]
+    for a, (fn, key, label) in zip(ax[0], spec):
+        c = np.genfromtxt(d / fn, delimiter=",", names=True, deletechars="")
+        a.plot(c[key], c["mean_electrical_power_w"] / 1e3, "o-", ms=3)
+        a.set_xlabel(label)
+        a.set_ylabel("mean power [kW]")
+    c = np.genfromtxt(d / "reactive.csv", delimiter=",", names=True, deletechars="")
+    kp, ki = np.unique(c["pto.damping"]), np.unique(c["pto.stiffness"])
+    z = np.full((len(ki), len(kp)), np.nan)
+    for x, y, p in zip(c["pto.damping"], c["pto.stiffness"], c["mean_electrical_power_w"]):
+        z[np.searchsorted(ki, y), np.searchsorted(kp, x)] = p / 1e3
+    m = ax[1][0].pcolormesh(kp, ki, z, shading="nearest")
+    fig.colorbar(m, ax=ax[1][0], label="mean power [kW]")
+    ax[1][0].set_xlabel("reactive: Kp [N s/m]")
+    ax[1][0].set_ylabel("Ki [N/m]")
+    ax[1][0].grid(False)
+    c = np.genfromtxt(d / "passive_irregular.csv", delimiter=",", names=True, deletechars="")
+    for seed in np.unique(c["wave.seed"]):
+        k = c["wave.seed"] == seed
+        ax[1][1].plot(c["pto.damping"][k], c["mean_electrical_power_w"][k] / 1e3, "o-", ms=3,
+                      label=f"seed {int(seed)}")
+    ax[1][1].set_xlabel("passive in JONSWAP Hs 2.5 m, Tp 8 s: Kp [N s/m]")
+    ax[1][1].set_ylabel("mean power [kW]")
+    ax[1][1].legend()
+    s = json.loads((d / "study.json").read_text())
+    cases = {c["name"]: c for c in s["cases"]}
+    names = ["passive_irregular", "reactive_irregular", "mpc"]
+    ax[1][2].bar(["best passive", "reactive (conjugate at Tp)", "MPC"],
+                 [cases[n]["mean_electrical_power_w"] / 1e3 for n in names],
+                 color=["C0", "C1", "C2"])
+    ax[1][2].set_ylabel("mean power over 3 seeds [kW]")
+    ax[1][2].tick_params(axis="x", labelsize=8)
+    fig.suptitle("wavebuoy study controls: WEC-Sim's Controls suite on the OES Task 10 sphere")
     _save(fig, path)
 
 

@@ -2,8 +2,8 @@
 """Opens wavebuoy's HTML reports in a real browser, offline, and checks them (docs/guide/report.md).
 
 For every kind of report (simulate, sweep 1-D and 2-D, matrix, aep, pareto, optimize, study
-paper) it runs the real program to write the report, opens the file in headless Chromium
-(Debian's chromium + chromium-driver, driven by Debian's python3-selenium) with the network
+paper, study controls) it runs the real program to write the report, opens the file in headless
+Chromium (Debian's chromium + chromium-driver, driven by Debian's python3-selenium) with the network
 unreachable, and checks:
   - no console message of level SEVERE (a JavaScript error, a failed load);
   - no request to the network (an http, https, ws or ftp URL);
@@ -107,6 +107,8 @@ def make_reports(wavebuoy, source_dir, work):
          "pto.inertia=0.1:0.5:0.2", "--method", "grid", "--report", out("optimize")], work)
     run([wavebuoy, "study", "paper", "--no-joint", "--max-evals", "60", "--out-dir", "study",
          "--report", out("study_paper")], work)
+    run([wavebuoy, "study", "controls", "--quick", "--out-dir", "controls",
+         "--report", out("study_controls")], work)
     return reports
 
 

@@ -201,7 +201,14 @@ TEST(CliStudy, ControlsStudyQuickWritesEveryCaseTheTableAndPlots) {
     EXPECT_GT(c["peak_pto_force_n"].get<double>(), 0.0) << c["name"];
   }
   EXPECT_EQ(j["cases"][6]["name"], "mpc");
-  EXPECT_LE(j["cases"][6]["peak_excursion_m"].get<double>(), 4.0 * 1.01);
+  // The MPC's bounds hold at its steps; what slips between them is its reported violation (the
+  // largest relative excess of a bound).
+  const auto& mpc = j["cases"][6];
+  const double v = mpc["constraint_violation"].get<double>();
+  EXPECT_LT(v, 0.25);
+  EXPECT_LE(mpc["peak_excursion_m"].get<double>(), 4.0 * (1 + v) * (1 + 1e-9));
+  EXPECT_LE(mpc["peak_speed_m_per_s"].get<double>(), 3.0 * (1 + v) * (1 + 1e-9));
+  EXPECT_LE(mpc["peak_pto_force_n"].get<double>(), 2e6 * (1 + v) * (1 + 1e-9));
   // A rerun resumes every sweep from its files and writes the same study.json.
   const std::string first = slurp(d / "out" / "study.json");
   EXPECT_FALSE(contains(first, "wall_s")) << first;
