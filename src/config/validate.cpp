@@ -110,30 +110,6 @@ void validate_generator_circuit(const Config& c, const WhereMap& where) {
   }
 }
 
-const char* policy_text(LoadPolicy p) {
-  switch (p) {
-    case LoadPolicy::threshold:
-      return "threshold";
-    case LoadPolicy::threshold_upstroke:
-      return "threshold_upstroke";
-    case LoadPolicy::always:
-      return "always";
-    case LoadPolicy::passive:
-      return "passive";
-    case LoadPolicy::latch:
-      return "latch";
-    case LoadPolicy::declutch:
-      return "declutch";
-    case LoadPolicy::mpc:
-      return "mpc";
-    case LoadPolicy::table:
-      return "table";
-    case LoadPolicy::mppt:
-      return "mppt";
-  }
-  return "threshold";
-}
-
 // 10. Control (docs/model.md §17): the policy fits the PTO, and each policy's keys are given
 // only with it.
 void validate_control(const Config& c, const WhereMap& where) {
@@ -143,7 +119,7 @@ void validate_control(const Config& c, const WhereMap& where) {
   const char* pto_name = linear ? "linear" : c.pto.type == PtoKind::none ? "none" : "chain";
   const auto refuse_policy = [&](const char* why) {
     fail(where, {"control.policy", "pto.type"},
-         fmt::format("control.policy = \"{}\" {} (pto.type = \"{}\")", policy_text(p), why,
+         fmt::format("control.policy = \"{}\" {} (pto.type = \"{}\")", policy_name(p), why,
                      pto_name));
   };
   if (c.pto.type == PtoKind::none && p != LoadPolicy::threshold && p != LoadPolicy::passive) {
@@ -177,7 +153,7 @@ void validate_control(const Config& c, const WhereMap& where) {
     if (o.given && !o.used) {
       fail(where, {o.key, "control.policy"},
            fmt::format("{} is not used by control.policy = \"{}\" with pto.type = \"{}\"", o.key,
-                       policy_text(p), pto_name));
+                       policy_name(p), pto_name));
     }
   }
   if (p == LoadPolicy::table && k.load_table.empty()) {

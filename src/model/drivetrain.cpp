@@ -27,3 +27,31 @@ double circuit_load_integrand(const Drivetrain& d, double c, double omega) {
 }
 
 }  // namespace wavebuoy::detail
+
+namespace wavebuoy {
+
+const char* policy_name(LoadPolicy policy) {
+  switch (policy) {
+    case LoadPolicy::threshold:
+      return "threshold";
+    case LoadPolicy::threshold_upstroke:
+      return "threshold_upstroke";
+    case LoadPolicy::always:
+      return "always";
+    case LoadPolicy::passive:
+      return "passive";
+    case LoadPolicy::latch:
+      return "latch";
+    case LoadPolicy::declutch:
+      return "declutch";
+    case LoadPolicy::mpc:
+      return "mpc";
+    case LoadPolicy::table:
+      return "table";
+    case LoadPolicy::mppt:
+      return "mppt";
+  }
+  return "threshold";
+}
+
+}  // namespace wavebuoy

@@ -53,30 +53,6 @@ const char* rectifier_name(Rectifier r) {
   return r == Rectifier::both ? "both" : "single";
 }
 
-const char* policy_name(LoadPolicy p) {
-  switch (p) {
-    case LoadPolicy::threshold:
-      return "threshold";
-    case LoadPolicy::threshold_upstroke:
-      return "threshold_upstroke";
-    case LoadPolicy::always:
-      return "always";
-    case LoadPolicy::passive:
-      return "passive";
-    case LoadPolicy::latch:
-      return "latch";
-    case LoadPolicy::declutch:
-      return "declutch";
-    case LoadPolicy::mpc:
-      return "mpc";
-    case LoadPolicy::table:
-      return "table";
-    case LoadPolicy::mppt:
-      return "mppt";
-  }
-  return "always";
-}
-
 }  // namespace
 
 TensionRecord parse_tension_csv(std::string_view text, const std::string& origin) {

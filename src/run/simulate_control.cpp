@@ -134,16 +134,8 @@ Result run_linear(const Config& config, System& sys, const CumminsParams& cp,
 
 const char* policy_label(const Config& config, const RunOptions& options) {
   if (options.controller != nullptr) return "user";
-  switch (config.control.policy) {
-    case LoadPolicy::latch:
-      return "latch";
-    case LoadPolicy::declutch:
-      return "declutch";
-    case LoadPolicy::mpc:
-      return "mpc";
-    default:
-      return "passive";
-  }
+  const LoadPolicy p = config.control.policy;
+  return p == LoadPolicy::threshold ? "passive" : policy_name(p);
 }
 
 // The largest excess of each MPC bound (0 = no bound) over the run's peaks, and the relative one.

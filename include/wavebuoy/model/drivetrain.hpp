@@ -29,6 +29,8 @@ enum class LoadPolicy {
   table,
   mppt
 };
+// The policy's name as control.policy spells it ("threshold", ..., "mppt").
+const char* policy_name(LoadPolicy policy);
 
 // Shaft-side constants of the power take-off.
 struct Drivetrain {
