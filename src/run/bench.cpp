@@ -24,25 +24,6 @@ namespace wavebuoy {
 
 namespace {
 
-std::string_view trim_view(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
-  return s;
-}
-
-std::vector<std::string_view> split_csv(std::string_view line) {
-  std::vector<std::string_view> cells;
-  for (;;) {
-    const auto comma = line.find(',');
-    cells.push_back(trim_view(line.substr(0, comma)));
-    if (comma == std::string_view::npos) break;
-    line.remove_prefix(comma + 1);
-  }
-  return cells;
-}
-
 // The state layout for the shared window summary.
 struct BenchIdx {
   static constexpr std::size_t e_abs = bx::e_abs, q_cw2 = bx::q_cw2, q_w2 = bx::q_w2, q_w = bx::q_w,
@@ -96,7 +77,7 @@ TensionRecord parse_tension_csv(std::string_view text, const std::string& origin
     ++line_no;
     // A blank line is whitespace only: a line '""' is a row with one (empty) cell, not blank.
     if (raw.find_first_not_of(" \t\r") == std::string_view::npos) continue;
-    const std::vector<std::string_view> cells = split_csv(raw);
+    const std::vector<std::string_view> cells = split_csv_cells(raw);
     if (!have_header) {
       const auto find = [&](std::string_view name) {
         return static_cast<std::size_t>(std::find(cells.begin(), cells.end(), name) -

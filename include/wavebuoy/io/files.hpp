@@ -73,6 +73,11 @@ inline constexpr std::size_t kMaxTextInputBytes = std::size_t{256} << 20;
 // larger than kMaxTextInputBytes is bad input too (read up to the budget only).
 std::string read_text_input(const std::string& path, const std::string& label = "");
 
+// The cells of one line of a data CSV (the bench's tension record, the chain drive's load table):
+// split at every comma, each trimmed of blanks and of one pair of enclosing double quotes. The
+// views point into `line` (a cell's column is its data() - line.data() + 1).
+std::vector<std::string_view> split_csv_cells(std::string_view line);
+
 // `text` without a leading UTF-8 byte-order mark.
 std::string_view without_bom(std::string_view text);
 
