@@ -20,6 +20,7 @@ add_library(wavebuoy_model
   model/bench_system.cpp
   model/chain_system.cpp
   model/chain_bench.cpp
+  model/chain_actuated.cpp
   sea/spectra.cpp
   sea/ndbc.cpp
   config/schema.cpp
@@ -29,10 +30,12 @@ add_library(wavebuoy_model
   config/layers.cpp
   config/validate.cpp
   config/write.cpp
+  control/chain_policy.cpp
   run/inputs.cpp
   run/simulate.cpp
   run/simulate_cummins.cpp
   run/simulate_chain.cpp
+  run/simulate_chain_control.cpp
   run/summary.cpp
   run/bench.cpp
   run/batch.cpp

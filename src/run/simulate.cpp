@@ -9,6 +9,7 @@
 
 #include "run_window.hpp"
 #include "simulate_detail.hpp"
+#include "wavebuoy/control/chain_policy.hpp"
 #include "wavebuoy/model/integrate.hpp"
 #include "wavebuoy/run/inputs.hpp"
 
@@ -88,6 +89,8 @@ RunWindow run_window(const Config& config) {
 
 Result detail::simulate_params(const Config& config, BuoyParams params, const RunOptions& options) {
   check_buoy_policy(config);
+  if (is_chain_policy(config.control.policy) && config.pto.type == PtoKind::chain)
+    return simulate_chain_control_params(config, std::move(params), options);
   if (config.pto.chain_stiffness > 0.0)
     return simulate_chain_params(config, std::move(params), options);
   if (cummins_active(config)) {

@@ -37,6 +37,11 @@ Result simulate_cummins_params(const Config& config, BuoyParams params, const Cu
 // docs/model.md §16: simulate_params with a compliant chain (pto.chain_stiffness > 0;
 // simulate_chain.cpp). Throws ConfigError for the Cummins dynamics, which it does not combine with.
 Result simulate_chain_params(const Config& config, BuoyParams params, const RunOptions& options);
+// docs/model.md §17.5: simulate_params for the chain drive's policies latch, declutch, table and
+// mppt (simulate_chain_control.cpp), on the paper's system or a Cummins system with a chain.
+// Throws ConfigError with the compliant chain (naming control.policy and pto.chain_stiffness).
+Result simulate_chain_control_params(const Config& config, BuoyParams params,
+                                     const RunOptions& options);
 
 // The outputs simulate() adds to the window summary: Reynolds number, equilibrium, bounds; then
 // check_summary_finite() with the state x at the end of the run (t = sim.duration).

@@ -243,7 +243,8 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
                     {"violation_velocity_m_per_s", d.violation_velocity_m_per_s},
                     {"latch_failures", d.latch_failures},
                     {"unheld_fraction", d.unheld_fraction},
-                    {"final_threshold_rpm", d.final_threshold_rpm}};
+                    {"final_threshold_rpm", d.final_threshold_rpm},
+                    {"mean_threshold_rpm", d.mean_threshold_rpm}};
   }
   // docs/model.md §14.5: the radiation fit the run used (order, R^2, errors, met).
   if (s.cummins && config.hydro.radiation != Radiation::none)

@@ -200,7 +200,7 @@ class BasicBuoySystem : public DiscreteState {
     }
   }
 
- private:
+ protected:  // docs/model.md §17.5: ChainActuatedSystem (chain_actuated.hpp) builds on them
   friend class BuoyLanes;  // the SIMD batch of fixed-step runs (src/run/batch.cpp) reads the
                            // constants
   [[nodiscard]] double net_force_at_rest(double t, double z) const { return net_force(t, z, 0.0); }

@@ -70,6 +70,8 @@ struct ControlDetails {
   std::uint64_t latch_failures = 0;
   double unheld_fraction = 0.0;
   double final_threshold_rpm = 0.0;
+  // mppt: the time average of the threshold over the window (the threshold for the others).
+  double mean_threshold_rpm = 0.0;
 };
 
 struct Summary {
