@@ -107,9 +107,30 @@ double PerturbObserve::tick(const ChainMeasurement& m) {
   const double power = span > 0.0 ? (m.electrical_energy_j - last_energy_) / span : 0.0;
   last_t_ = m.t;
   last_energy_ = m.electrical_energy_j;
-  if (have_previous_ && power < previous_power_) direction_ = -direction_;
+  history_.emplace_back(threshold_, power);
+  if (history_.size() > memory_) history_.erase(history_.begin());
+  // The slope of the power against the threshold over the last periods (least squares): its sign
+  // is the direction; the classic rule (reverse when the power fell) until there are three.
+  if (history_.size() >= 3) {
+    double lm = 0.0, pm = 0.0;
+    for (const auto& [l, p] : history_) {
+      lm += l;
+      pm += p;
+    }
+    lm /= static_cast<double>(history_.size());
+    pm /= static_cast<double>(history_.size());
+    double cov = 0.0, var = 0.0;
+    for (const auto& [l, p] : history_) {
+      cov += (l - lm) * (p - pm);
+      var += (l - lm) * (l - lm);
+    }
+    if (var > 0.0 && cov != 0.0) direction_ = cov > 0.0 ? 1.0 : -1.0;
+  } else if (have_previous_ && power < previous_power_) {
+    direction_ = -direction_;
+  }
   previous_power_ = power;
   have_previous_ = true;
+  if (threshold_ + direction_ * step_ < 0.0) direction_ = 1.0;  // keep perturbing at L = 0
   threshold_ = std::max(0.0, threshold_ + direction_ * step_);
   return threshold_;
 }

@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/chain_actuated.hpp"
@@ -39,6 +41,8 @@ class PerturbObserve final : public ChainTickController {
   double last_t_ = 0.0, last_energy_ = 0.0;
   double previous_power_ = 0.0;
   bool have_previous_ = false;
+  std::size_t memory_ = 8;
+  std::vector<std::pair<double, double>> history_;  // (L, mean power) of the last periods
 };
 
 // The actuators of a configuration's chain policy and the controller they point to (so neither
