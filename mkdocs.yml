@@ -39,6 +39,7 @@ nav:
       - "optimize and pareto": guide/optimize.md
       - "study paper": guide/study.md
       - "matrix and aep": guide/matrix.md
+      - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
       - "report": guide/report.md
       - "Python": guide/python.md
