@@ -447,6 +447,136 @@ def _aep_schedule():
     return cmd_fence("wavebuoy " + " ".join(args), R.out(*args))
 
 
+# --- the chain drive's control policies (docs/guide/control-chain.md) ---------------------------
+
+CC_DESIGNS = [("Table 1 (defaults)", []),
+              ("the paper's joint optimum", ["--config", "examples/paper_joint_optimum.toml"])]
+# Each controller's own parameter(s), swept (with the threshold L where the policy keeps the
+# relay): LO:HI:STEP grids of `wavebuoy sweep`.
+CC_SWEEPS = {
+    "threshold": [["control.threshold_rpm=0:300:10"]],
+    "latch": [["control.latch_time=0.05:1.5:0.05", "control.threshold_rpm=0:300:20"]],
+    "declutch": [["control.declutch_time=0.05:1.0:0.05", "control.threshold_rpm=0:300:20"]],
+}
+# The table's family: c = CMIN below R0 RPM, linear up to 1 at R0 + WIDTH, 1 above.
+CC_TABLES = [(r0, w, cmin) for r0 in range(0, 301, 25) for w in (10, 50, 100, 200)
+             for cmin in (0.0, 0.5)]
+
+
+def _cc_sweep(design: list[str], policy: str):
+    import numpy as np
+    best = None
+    for varies in CC_SWEEPS[policy]:
+        f = R.file(f"cc_{policy}_{len(design)}.csv")
+        args = ["sweep", *design, "--threads", THREADS, "-o", str(f)]
+        if policy != "threshold":
+            args += ["--set", f"control.policy={policy}"]
+        for v in varies:
+            args += ["--vary", v]
+        R.run(*args)
+        c = np.genfromtxt(f, delimiter=",", names=True)
+        i = int(np.argmax(c["mean_electrical_power_w"]))
+        keys = [v.split("=")[0] for v in varies]
+        setting = ", ".join(f"{k.split('.')[1]} {c[k.replace('.', '')][i]:g}" for k in keys)
+        p = float(c["mean_electrical_power_w"][i])
+        if best is None or p > best[0]:
+            best = (p, setting, " ".join(f"--vary {v}" for v in varies))
+    return best
+
+
+def _cc_table(design: list[str]):
+    best = None
+    for r0, w, cmin in CC_TABLES:
+        f = R.file(f"cc_table_{r0}_{w}_{cmin}.csv")
+        f.write_text(f"rpm,load\n{r0},{cmin}\n{r0 + w},1\n")
+        s = R.json("simulate", *design, "--json", "--set", "control.policy=table", "--set",
+                   f"control.load_table={f}")
+        p = s["mean_electrical_power_w"]
+        if best is None or p > best[0]:
+            best = (p, f"c = {cmin:g} below {r0} RPM, 1 above {r0 + w} RPM")
+    return best
+
+
+@block("control-chain-regular", slow=True)
+def _control_chain_regular():
+    rows = []
+    for name, design in CC_DESIGNS:
+        base = _cc_sweep(design, "threshold")
+        cfg = (" " + " ".join(design)) if design else ""
+        rows.append([name, "threshold", base[1], f"{base[0]:.1f}", "",
+                     f"`wavebuoy sweep{cfg} {base[2]}`"])
+        for policy in ("latch", "declutch"):
+            b = _cc_sweep(design, policy)
+            rows.append([name, policy, b[1], f"{b[0]:.1f}", f"{100 * (b[0] / base[0] - 1):+.1f} %",
+                         f"`wavebuoy sweep{cfg} --set control.policy={policy} {b[2]}`"])
+        t = _cc_table(design)
+        rows.append([name, "table", t[1], f"{t[0]:.1f}", f"{100 * (t[0] / base[0] - 1):+.1f} %",
+                     f"`wavebuoy simulate{cfg} --set control.policy=table "
+                     "--set control.load_table=T.csv` over the family below"])
+    return md_table(["design", "controller", "best setting", "mean P_e [W]",
+                     "vs the threshold's best", "command"], rows)
+
+
+CC_AEP = ["aep", "--ndbc", "tests/data/ndbc/41009h2021.txt", "--config",
+          "examples/paper_joint_optimum.toml", "--duration", "600", "--schedule-threshold",
+          "0:200:20", "--threads", THREADS]
+
+
+def _aep_lines(text: str) -> tuple[float, float]:
+    fixed = float(re.search(r"fixed L = \S+ RPM\s+([\d.]+) kWh", text).group(1))
+    sched = float(re.search(r"scheduled L\s+([\d.]+) kWh", text).group(1))
+    return fixed, sched
+
+
+@block("control-chain-aep", slow=True)
+def _control_chain_aep():
+    rows = []
+    base_fixed, base_sched = _aep_lines(R.out(*CC_AEP))
+    rows.append(["threshold", "", f"{base_fixed:.1f}", f"{base_sched:.1f}", ""])
+    for tl in ("0.3", "0.5", "0.7", "1.0", "1.3", "1.6", "2.0"):
+        fixed, sched = _aep_lines(R.out(*CC_AEP, "--set", "control.policy=latch", "--set",
+                                        f"control.latch_time={tl}"))
+        rows.append(["latch", f"T_L = {tl} s", f"{fixed:.1f}", f"{sched:.1f}",
+                     f"{100 * (sched / base_sched - 1):+.1f} %"])
+    for td in ("0.05", "0.2"):
+        fixed, sched = _aep_lines(R.out(*CC_AEP, "--set", "control.policy=declutch", "--set",
+                                        f"control.declutch_time={td}"))
+        rows.append(["declutch", f"T_D = {td} s", f"{fixed:.1f}", f"{sched:.1f}",
+                     f"{100 * (sched / base_sched - 1):+.1f} %"])
+    return ("`wavebuoy " + " ".join(CC_AEP) + " [--set control.policy=P --set KEY=VALUE]`:\n\n" +
+            md_table(["controller", "setting", "AEP, fixed L = 190 RPM [kWh]",
+                      "AEP, L scheduled [kWh]", "vs the scheduled threshold"], rows))
+
+
+CC_AEP_LONG = ["aep", "--ndbc", "tests/data/ndbc/41009h2021.txt", "--config",
+               "examples/paper_joint_optimum.toml", "--duration", "3600", "--threads", THREADS]
+
+
+@block("control-chain-mppt-aep", slow=True)
+def _control_chain_mppt_aep():
+    def energy(text: str) -> float:
+        return float(re.search(r"annual energy \(8766 h\)\s+([\d.]+) kWh", text).group(1))
+    sched = R.out(*CC_AEP_LONG, "--schedule-threshold", "0:200:20")
+    fixed, scheduled = _aep_lines(sched)
+    rows = [["threshold, fixed L = 190 RPM", "", f"{fixed:.1f}"],
+            ["threshold, L scheduled on the sea state", "`--schedule-threshold 0:200:20`",
+             f"{scheduled:.1f}"]]
+    for start in ("190", "0"):
+        over = ["--set", "control.policy=mppt", "--set", "control.mppt_period=60", "--set",
+                "control.mppt_step=10", "--set", f"control.threshold_rpm={start}"]
+        rows.append([f"mppt from L = {start} RPM", "`" + " ".join(over) + "`",
+                     f"{energy(R.out(*CC_AEP_LONG, *over)):.1f}"])
+    return ("`wavebuoy " + " ".join(CC_AEP_LONG) + " [options]` (3600 s per sea state, so that "
+            "mppt has 59 ticks in each):\n\n" +
+            md_table(["controller", "options", "AEP [kWh]"], rows))
+
+
+@block("control-chain-latch-run")
+def _control_chain_latch_run():
+    args = ["simulate", "--set", "control.policy=latch", "--set", "control.latch_time=0.75"]
+    return cmd_fence("wavebuoy " + " ".join(args), R.out(*args))
+
+
 # --- hydro / OES sphere -----------------------------------------------------------------------
 
 BEM = {"sphere.h5": "tests/data/bem/sphere.h5", "sphere.out": "tests/data/bem/sphere.out",
