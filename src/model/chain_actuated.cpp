@@ -173,6 +173,10 @@ void ChainActuatedSystem<NX>::reversal(double t, State& x) {
   if (act_.latch_time > 0.0) {
     held_ = true;
     this->mode_ = Mode::stuck;
+    // The fixed-step scheme finds the buoy a little past ż = 0: the brake takes its kinetic
+    // energy, a loss of the buoy's balance (§14; the paper's drivetrain balance does not hold the
+    // buoy's kinetic energy).
+    if constexpr (Base::cummins) this->loss_ += 0.5 * this->buoy_mass() * x[sx::v] * x[sx::v];
     x[sx::v] = 0.0;
     release_t_ = t + act_.latch_time;
     rec_.held.emplace_back(t, release_t_);
