@@ -40,6 +40,7 @@ nav:
       - "optimize and pareto": guide/optimize.md
       - "study paper, study controls": guide/study.md
       - "matrix and aep": guide/matrix.md
+      - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
       - "Control": guide/control.md
       - "report": guide/report.md

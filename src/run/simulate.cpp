@@ -9,6 +9,7 @@
 
 #include "run_window.hpp"
 #include "simulate_detail.hpp"
+#include "wavebuoy/control/chain_policy.hpp"
 #include "wavebuoy/model/integrate.hpp"
 #include "wavebuoy/run/inputs.hpp"
 
@@ -103,6 +104,8 @@ Result detail::simulate_params(const Config& config, BuoyParams params, const Ru
              "leave pto.damping and pto.stiffness at 0");
     }
   }
+  if (is_chain_policy(config.control.policy) && config.pto.type == PtoKind::chain)
+    return simulate_chain_control_params(config, std::move(params), options);
   if (config.pto.chain_stiffness > 0.0)
     return simulate_chain_params(config, std::move(params), options);
   if (cummins_active(config)) {

@@ -243,7 +243,8 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
                     {"violation_velocity_m_per_s", d.violation_velocity_m_per_s},
                     {"latch_failures", d.latch_failures},
                     {"unheld_fraction", d.unheld_fraction},
-                    {"final_threshold_rpm", d.final_threshold_rpm}};
+                    {"final_threshold_rpm", d.final_threshold_rpm},
+                    {"mean_threshold_rpm", d.mean_threshold_rpm}};
   }
   // docs/model.md §14.5: the radiation fit the run used (order, R^2, errors, met).
   if (s.cummins && config.hydro.radiation != Radiation::none)
@@ -289,13 +290,20 @@ std::string summary_to_text(const Summary& s, const Config& c) {
   }
   if (s.control) {  // docs/model.md §17
     const ControlDetails& d = s.control_details;
-    fmt::format_to(out,
-                   "\n  control (docs/model.md §17): {} | PTO absorbed {:.6g} W, returned {:.6g} W "
-                   "| peaks: force {:.6g} N, rate {:.6g} N/s, |z - z_eq| {:.4g} m, |z'| {:.4g} "
-                   "m/s\n",
-                   d.policy, s.mean_pto_absorbed_power_w, s.mean_pto_returned_power_w,
-                   s.peak_pto_force_n, s.peak_pto_force_rate_n_per_s, s.peak_excursion_m,
-                   s.peak_speed_m_per_s);
+    if (c.pto.type == PtoKind::linear) {
+      fmt::format_to(out,
+                     "\n  control (docs/model.md §17): {} | PTO absorbed {:.6g} W, returned {:.6g} "
+                     "W | peaks: force {:.6g} N, rate {:.6g} N/s, |z - z_eq| {:.4g} m, |z'| {:.4g} "
+                     "m/s\n",
+                     d.policy, s.mean_pto_absorbed_power_w, s.mean_pto_returned_power_w,
+                     s.peak_pto_force_n, s.peak_pto_force_rate_n_per_s, s.peak_excursion_m,
+                     s.peak_speed_m_per_s);
+    } else {  // the chain drive (§17.5): the chain only pulls; its force is the tension
+      fmt::format_to(out,
+                     "\n  control (docs/model.md §17.5): {} | peaks: |z - z_eq| {:.4g} m, |z'| "
+                     "{:.4g} m/s\n",
+                     d.policy, s.peak_excursion_m, s.peak_speed_m_per_s);
+    }
     if (s.latched_fraction > 0.0 || s.declutched_fraction > 0.0 || d.latch_failures > 0) {
       fmt::format_to(out,
                      "  time latched / declutched  {:9.1f} % / {:.1f} % ({} reversals, {} "
