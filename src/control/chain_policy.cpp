@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <vector>
 
@@ -21,77 +20,20 @@ bool is_chain_policy(LoadPolicy p) {
 
 LoadTable parse_load_table(std::string_view text, const std::string& origin) {
   LoadTable table;
-  const auto fail = [&](int line, const std::string& msg, int column = 1) -> ConfigError {
-    return ConfigError(SourceLocation{origin, line, column}, "control.load_table", msg);
-  };
-  std::size_t col_rpm = 0, col_load = 0, needed = 0;
-  bool have_header = false;
-  int line_no = 0;
-  std::string_view rest = without_bom(text);
-  while (!rest.empty()) {
-    const auto nl = rest.find('\n');
-    const std::string_view raw = rest.substr(0, nl);
-    rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
-    ++line_no;
-    // A blank line is whitespace only (a line '""' is a row of one empty cell).
-    if (raw.find_first_not_of(" \t\r") == std::string_view::npos) continue;
-    const std::vector<std::string_view> cells = split_csv_cells(raw);
-    if (!have_header) {
-      const auto find = [&](std::string_view name) {
-        return static_cast<std::size_t>(std::find(cells.begin(), cells.end(), name) -
-                                        cells.begin());
-      };
-      col_rpm = find("rpm");
-      col_load = find("load");
-      if (col_rpm == cells.size() || col_load == cells.size()) {
-        throw fail(line_no, fmt::format("the header must name the columns 'rpm' and 'load' "
-                                        "(missing '{}')",
-                                        col_rpm == cells.size() ? "rpm" : "load"));
-      }
-      needed = cells.size();
-      have_header = true;
-      continue;
-    }
-    if (cells.size() != needed) {
-      throw fail(
-          line_no, fmt::format("expected {} cells as in the header, got {}", needed, cells.size()),
-          cells.size() > needed ? static_cast<int>(cells[needed].data() - raw.data()) + 1 : 1);
-    }
-    const auto column_of = [&](std::size_t col) {
-      return static_cast<int>(cells[col].data() - raw.data()) + 1;
-    };
-    const auto number = [&](std::size_t col, const char* name) {
-      const std::string_view cell = cells[col];
-      double v = 0.0;
-      const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-      if (res.ec != std::errc() || res.ptr != cell.data() + cell.size()) {
-        throw fail(line_no, fmt::format("column '{}': '{}' is not a number", name, cell),
-                   column_of(col));
-      }
-      if (!std::isfinite(v)) {
-        throw fail(line_no, fmt::format("column '{}': value '{}' is not finite", name, cell),
-                   column_of(col));
-      }
-      return v;
-    };
-    const double rpm = number(col_rpm, "rpm");
-    const double load = number(col_load, "load");
-    if (!table.rpm.empty() && !(rpm > table.rpm.back())) {
-      throw fail(line_no,
-                 fmt::format("rpm = {} is not above the previous row's (rpm = {}): rpm must be "
-                             "strictly increasing",
-                             rpm, table.rpm.back()),
-                 column_of(col_rpm));
-    }
-    if (!(load >= 0.0 && load <= 1.0)) {
-      throw fail(line_no, fmt::format("load = {} is not a load fraction in [0, 1]", load),
-                 column_of(col_load));
-    }
-    table.rpm.push_back(rpm);
-    table.load.push_back(load);
+  const CsvPairEnd end = read_csv_column_pair(
+      text, origin, "control.load_table", "rpm", "load", "above the previous row's",
+      [&](const CsvPairRow& r) {
+        if (!(r.y >= 0.0 && r.y <= 1.0)) {
+          throw ConfigError(SourceLocation{origin, r.line, r.column_y}, "control.load_table",
+                            fmt::format("load = {} is not a load fraction in [0, 1]", r.y));
+        }
+        table.rpm.push_back(r.x);
+        table.load.push_back(r.y);
+      });
+  if (table.rpm.empty()) {
+    throw ConfigError(SourceLocation{origin, end.line, 1}, "control.load_table",
+                      "a load table needs at least one row");
   }
-  if (!have_header) throw fail(std::max(line_no, 1), "empty file: expected a header 'rpm,load'");
-  if (table.rpm.empty()) throw fail(line_no, "a load table needs at least one row");
   return table;
 }
 

@@ -8,8 +8,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -389,6 +392,88 @@ std::vector<std::string_view> split_csv_cells(std::string_view line) {
 std::string_view without_bom(std::string_view text) {
   if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   return text;
+}
+
+CsvPairEnd read_csv_column_pair(std::string_view text, const std::string& origin,
+                                const std::string& key, const char* x, const char* y,
+                                const char* x_order,
+                                const std::function<void(const CsvPairRow&)>& row) {
+  const auto fail = [&](int line, const std::string& msg, int column = 1) -> ConfigError {
+    return ConfigError(SourceLocation{origin, line, column}, key, msg);
+  };
+  std::size_t col_x = 0, col_y = 0, needed = 0;
+  bool have_header = false, have_row = false;
+  double last_x = 0.0;
+  CsvPairEnd end;
+  std::string_view rest = without_bom(text);
+  while (!rest.empty()) {
+    const auto nl = rest.find('\n');
+    const std::string_view raw = rest.substr(0, nl);
+    rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
+    ++end.line;
+    // A blank line is whitespace only: a line '""' is a row of one (empty) cell, not blank.
+    if (raw.find_first_not_of(" \t\r") == std::string_view::npos) continue;
+    const std::vector<std::string_view> cells = split_csv_cells(raw);
+    if (!have_header) {
+      const auto find = [&](std::string_view name) {
+        return static_cast<std::size_t>(std::find(cells.begin(), cells.end(), name) -
+                                        cells.begin());
+      };
+      col_x = find(x);
+      col_y = find(y);
+      if (col_x == cells.size() || col_y == cells.size()) {
+        throw fail(end.line, fmt::format("the header must name the columns '{}' and '{}' "
+                                         "(missing '{}')",
+                                         x, y, col_x == cells.size() ? x : y));
+      }
+      needed = cells.size();
+      have_header = true;
+      continue;
+    }
+    // Every row has the header's cells: a row with more is a shifted or merged row, not data.
+    if (cells.size() != needed) {
+      throw fail(
+          end.line, fmt::format("expected {} cells as in the header, got {}", needed, cells.size()),
+          cells.size() > needed ? static_cast<int>(cells[needed].data() - raw.data()) + 1 : 1);
+    }
+    const auto column_of = [&](std::size_t col) {
+      return static_cast<int>(cells[col].data() - raw.data()) + 1;
+    };
+    const auto number = [&](std::size_t col, const char* name) {
+      const std::string_view cell = cells[col];
+      double v = 0.0;
+      const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+      if (res.ec != std::errc() || res.ptr != cell.data() + cell.size()) {
+        throw fail(end.line, fmt::format("column '{}': '{}' is not a number", name, cell),
+                   column_of(col));
+      }
+      if (!std::isfinite(v)) {
+        throw fail(end.line, fmt::format("column '{}': value '{}' is not finite", name, cell),
+                   column_of(col));
+      }
+      return v;
+    };
+    CsvPairRow r;
+    r.line = end.line;
+    r.x = number(col_x, x);
+    r.y = number(col_y, y);
+    r.column_x = column_of(col_x);
+    r.column_y = column_of(col_y);
+    if (have_row && !(r.x > last_x)) {
+      throw fail(end.line,
+                 fmt::format("{} = {} is not {} ({} = {}): {} must be strictly increasing", x, r.x,
+                             x_order, x, last_x, x),
+                 r.column_x);
+    }
+    row(r);
+    have_row = true;
+    last_x = r.x;
+    end.last_row_line = end.line;
+  }
+  if (!have_header) {
+    throw fail(std::max(end.line, 1), fmt::format("empty file: expected a header '{},{}'", x, y));
+  }
+  return end;
 }
 
 std::string read_text_input(const std::string& path, const std::string& label) {

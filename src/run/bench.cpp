@@ -38,78 +38,15 @@ const char* rectifier_name(Rectifier r) {
 
 TensionRecord parse_tension_csv(std::string_view text, const std::string& origin) {
   TensionRecord rec;
-  const auto fail = [&](int line, const std::string& msg, int column = 1) -> ConfigError {
-    return ConfigError(SourceLocation{origin, line, column}, "", msg);
-  };
-  std::size_t col_t = 0, col_T = 0, needed = 0;
-  bool have_header = false;
-  int line_no = 0;
-  int last_line = 0;
-  std::string_view rest = without_bom(text);
-  while (!rest.empty()) {
-    const auto nl = rest.find('\n');
-    const std::string_view raw = rest.substr(0, nl);
-    rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
-    ++line_no;
-    // A blank line is whitespace only: a line '""' is a row with one (empty) cell, not blank.
-    if (raw.find_first_not_of(" \t\r") == std::string_view::npos) continue;
-    const std::vector<std::string_view> cells = split_csv_cells(raw);
-    if (!have_header) {
-      const auto find = [&](std::string_view name) {
-        return static_cast<std::size_t>(std::find(cells.begin(), cells.end(), name) -
-                                        cells.begin());
-      };
-      col_t = find("t");
-      col_T = find("tension");
-      if (col_t == cells.size() || col_T == cells.size()) {
-        throw fail(line_no, fmt::format("the header must name the columns 't' and 'tension' "
-                                        "(missing '{}')",
-                                        col_t == cells.size() ? "t" : "tension"));
-      }
-      needed = cells.size();
-      have_header = true;
-      continue;
-    }
-    // Every row has the header's cells: a row with more is a shifted or merged row, not data.
-    if (cells.size() != needed) {
-      throw fail(
-          line_no, fmt::format("expected {} cells as in the header, got {}", needed, cells.size()),
-          cells.size() > needed ? static_cast<int>(cells[needed].data() - raw.data()) + 1 : 1);
-    }
-    const auto column_of = [&](std::size_t col) {
-      return static_cast<int>(cells[col].data() - raw.data()) + 1;
-    };
-    const auto number = [&](std::size_t col, const char* name) {
-      const std::string_view cell = cells[col];
-      double v = 0.0;
-      const auto res = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-      if (res.ec != std::errc() || res.ptr != cell.data() + cell.size()) {
-        throw fail(line_no, fmt::format("column '{}': '{}' is not a number", name, cell),
-                   column_of(col));
-      }
-      if (!std::isfinite(v)) {
-        throw fail(line_no, fmt::format("column '{}': value '{}' is not finite", name, cell),
-                   column_of(col));
-      }
-      return v;
-    };
-    const double t = number(col_t, "t");
-    const double T = number(col_T, "tension");
-    if (!rec.t.empty() && !(t > rec.t.back())) {
-      throw fail(line_no,
-                 fmt::format("t = {} is not after the previous sample (t = {}): t must be "
-                             "strictly increasing",
-                             t, rec.t.back()),
-                 column_of(col_t));
-    }
-    rec.t.push_back(t);
-    rec.tension.push_back(T);
-    last_line = line_no;
-  }
-  if (!have_header) throw fail(std::max(line_no, 1), "empty file: expected a header 't,tension'");
+  const CsvPairEnd end = read_csv_column_pair(
+      text, origin, "", "t", "tension", "after the previous sample", [&](const CsvPairRow& r) {
+        rec.t.push_back(r.x);
+        rec.tension.push_back(r.y);
+      });
   if (rec.t.size() < 2) {
-    throw fail(std::max(last_line, line_no),
-               fmt::format("a tension record needs at least 2 samples (got {})", rec.t.size()));
+    throw ConfigError(
+        SourceLocation{origin, std::max(end.last_row_line, end.line), 1}, "",
+        fmt::format("a tension record needs at least 2 samples (got {})", rec.t.size()));
   }
   return rec;
 }

@@ -81,4 +81,26 @@ std::vector<std::string_view> split_csv_cells(std::string_view line);
 // `text` without a leading UTF-8 byte-order mark.
 std::string_view without_bom(std::string_view text);
 
+// One data row of a two-column data CSV (read_csv_column_pair): its line, the two values and
+// their columns (1-based, for the caller's own checks).
+struct CsvPairRow {
+  int line = 0;
+  double x = 0.0, y = 0.0;
+  int column_x = 1, column_y = 1;
+};
+// Where read_csv_column_pair stopped: the last line read and the last data row's line.
+struct CsvPairEnd {
+  int line = 0, last_row_line = 0;
+};
+// A data CSV (the bench's tension record, the chain drive's load table) with a header naming the
+// columns `x` and `y` among others; blank (whitespace-only) lines skipped; every row with the
+// header's cells; both values finite numbers; x strictly increasing (`x_order`: the message's
+// words after "x = V is not ", e.g. "after the previous sample"). Calls `row` for every data row
+// (which may throw its own checks). Bad input is ConfigError(origin:line:column, key, ...),
+// including an empty file ("empty file: expected a header 'x,y'").
+CsvPairEnd read_csv_column_pair(std::string_view text, const std::string& origin,
+                                const std::string& key, const char* x, const char* y,
+                                const char* x_order,
+                                const std::function<void(const CsvPairRow&)>& row);
+
 }  // namespace wavebuoy
