@@ -352,6 +352,25 @@ py::tuple bench_py(const ConfigBuilder& builder, bool timeseries,
 
 // ---- sweeps ----
 
+// A study's progress callback (GIL released): checks Python's signals at most every 50 ms, so
+// that other Python threads holding the GIL do not slow the study down; false (stop) once one
+// is pending, and `signalled` says so (raise it with py::error_already_set).
+struct SignalPoll {
+  bool signalled = false;
+  std::chrono::steady_clock::time_point last_check = std::chrono::steady_clock::now();
+  bool operator()() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check < std::chrono::milliseconds(50)) return true;
+    last_check = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) {
+      signalled = true;
+      return false;
+    }
+    return true;
+  }
+};
+
 // A scratch folder removed with everything in it when the sweep is done.
 struct ScratchDir {
   std::filesystem::path path;
@@ -399,27 +418,14 @@ py::dict sweep_py(const Config& base, const std::vector<std::string>& vary, unsi
   options.threads = threads;
   options.resume = resume;
   if (out) options.out = *out;
-  // Signals are checked at most every 50 ms, so that other Python threads holding the GIL do not
-  // slow the sweep down.
-  bool signalled = false;
-  auto last_check = std::chrono::steady_clock::now();
-  options.progress = [&signalled, &last_check](std::size_t, std::size_t, std::size_t) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_check < std::chrono::milliseconds(50)) return true;
-    last_check = now;
-    py::gil_scoped_acquire acquire;
-    if (PyErr_CheckSignals() != 0) {
-      signalled = true;
-      return false;
-    }
-    return true;
-  };
+  SignalPoll poll;
+  options.progress = [&poll](std::size_t, std::size_t, std::size_t) { return poll(); };
   SweepReport report;
   {
     py::gil_scoped_release release;
     report = run_sweep(base, grid, options);
   }
-  if (signalled) throw py::error_already_set();
+  if (poll.signalled) throw py::error_already_set();
   std::vector<std::string> names;
   py::dict columns = sweep_columns(report.table, names);
   py::list keys;
@@ -448,19 +454,8 @@ py::dict study_controls_py(const Config& base, const std::string& out_dir, bool 
   options.out_dir = out_dir;
   options.threads = threads;
   options.quick = quick;
-  bool signalled = false;
-  auto last_check = std::chrono::steady_clock::now();
-  options.progress = [&signalled, &last_check](const std::string&, std::size_t, std::size_t) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_check < std::chrono::milliseconds(50)) return true;
-    last_check = now;
-    py::gil_scoped_acquire acquire;
-    if (PyErr_CheckSignals() != 0) {
-      signalled = true;
-      return false;
-    }
-    return true;
-  };
+  SignalPoll poll;
+  options.progress = [&poll](const std::string&, std::size_t, std::size_t) { return poll(); };
   nlohmann::json j;
   std::string table;
   {
@@ -472,10 +467,10 @@ py::dict study_controls_py(const Config& base, const std::string& out_dir, bool 
       j = controls_study_to_json(st, base);
       table = controls_study_table(st);
     } catch (const Interrupted&) {
-      if (!signalled) throw;
+      if (!poll.signalled) throw;
     }
   }
-  if (signalled) throw py::error_already_set();
+  if (poll.signalled) throw py::error_already_set();
   py::dict d = to_python(j);
   d["table"] = table;
   d["out_dir"] = out_dir;
