@@ -60,6 +60,9 @@ find_package(Pagmo 2.18 REQUIRED)          # NSGA-II Pareto fronts
 # static wavebuoy::model need no FindHDF5, which needs C too).
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# gzip-compressed data inputs (io/csv_columns.cpp: `wavebuoy contour --input FILE.csv.gz`); linked
+# by its library file (absolute path, as HDF5).
+find_package(ZLIB REQUIRED)
 find_package(netCDF REQUIRED)              # Capytaine NetCDF hydrodynamic databases (C API)
 # The MPC's QP solver (control/mpc.cpp, docs/dependencies.md): COIN-OR Clp, by its pkg-config
 # file. wavebuoy::model links the library files it names (absolute paths, as for HDF5: consumers

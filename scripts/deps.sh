@@ -23,6 +23,7 @@ WAVEBUOY_APT_PACKAGES=(
   libhdf5-dev           # BEM databases: WEC-Sim BEMIO .h5 (HDF5 C API)
   libnetcdf-dev         # BEM databases: Capytaine NetCDF (netCDF C API)
   coinor-libclp-dev     # the MPC's QP solver (COIN-OR Clp, control/mpc.cpp)
+  zlib1g-dev            # gzip-compressed data inputs (io/csv_columns.cpp: contour --input X.csv.gz)
   # --- tests and benchmarks ---
   libgtest-dev
   libbenchmark-dev

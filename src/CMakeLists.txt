@@ -3,7 +3,9 @@
 #                     (spectra, records, NDBC), config/ (schema, TOML/JSON, validation), run/
 #                     (simulate, summary, bench, SIMD batch) and io/. Links no optimizer.
 #   wavebuoy::design  studies above it: study/ (evaluation engine, problem, sweep, optimize,
-#                     pareto, matrix and AEP, calibrate, study paper); links NLopt, pagmo, Eigen.
+#                     pareto, matrix and AEP, calibrate, study paper) and stats/ (the loads
+#                     statistics: contours, extremes, rainflow; knows no model); links NLopt,
+#                     pagmo, Eigen.
 #   wavebuoy::core    both (what the program, the Python package and most users link).
 add_library(wavebuoy_model
   model/types.cpp
@@ -48,6 +50,7 @@ add_library(wavebuoy_model
   run/batch_cummins_kernel_avx2.cpp
   run/batch_cummins_kernel_avx512.cpp
   io/io.cpp
+  io/csv_columns.cpp
   bem/database.cpp
   bem/read_h5.cpp
   bem/read_nc.cpp
@@ -67,11 +70,11 @@ target_compile_features(wavebuoy_model PUBLIC cxx_std_20)
 target_link_libraries(wavebuoy_model
   PUBLIC nlohmann_json::nlohmann_json Boost::headers Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt ${HDF5_C_LIBRARIES} netCDF::netcdf
-          ${CLP_LINK_LIBRARIES})
+          ${CLP_LINK_LIBRARIES} ${ZLIB_LIBRARIES})
 # Eigen (header-only) for the radiation fit's SVD and eigenvalues (bem/fit.cpp) and the MPC's
 # matrix exponential (control/mpc.cpp): its include directory only, so that nothing of it appears in the model's link interface (no optimizer
 # stack; tests/install checks it).
-target_include_directories(wavebuoy_model SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CLP_INCLUDE_DIRS}
+target_include_directories(wavebuoy_model SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CLP_INCLUDE_DIRS} ${ZLIB_INCLUDE_DIRS}
   $<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_options(wavebuoy_model PRIVATE ${CLP_CFLAGS_OTHER})
 target_compile_options(wavebuoy_model PRIVATE ${WAVEBUOY_WARNINGS} -fno-math-errno)
@@ -87,6 +90,10 @@ add_library(wavebuoy_design
   study/matrix.cpp
   study/site.cpp
   study/calibrate.cpp
+  stats/detail.cpp
+  stats/fatigue.cpp
+  stats/extremes.cpp
+  stats/contour.cpp
 )
 add_library(wavebuoy::design ALIAS wavebuoy_design)
 set_target_properties(wavebuoy_design PROPERTIES EXPORT_NAME design OUTPUT_NAME wavebuoy_design
