@@ -49,6 +49,7 @@ wavebuoy_test(test_controls_study unit unit/test_controls_study.cpp)
 wavebuoy_test(test_mpc unit unit/test_mpc.cpp)
 wavebuoy_test(test_stats_fatigue unit unit/test_stats_fatigue.cpp)
 wavebuoy_test(test_stats_extremes unit unit/test_stats_extremes.cpp)
+wavebuoy_test(test_stats_contour unit unit/test_stats_contour.cpp)
 wavebuoy_test(test_bem unit unit/test_bem.cpp)
 # The test writes small bad .h5 files with the HDF5 C API.
 target_include_directories(test_bem SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})

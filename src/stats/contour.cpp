@@ -4,13 +4,13 @@
 #include "wavebuoy/stats/contour.hpp"
 
 #include <fmt/format.h>
-#include <nlopt.hpp>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <boost/math/distributions/inverse_gaussian.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/weibull.hpp>
+#include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -49,92 +49,91 @@ IsoProbability iso_probability(const ContourOptions& o) {
 
 // The sigma polynomial of the PCA (step 5): minimise the mean squared error of
 // sig[0] x^2 + sig[1] x + sig[2] against the bins' standard deviations subject to sig[2] >= 0 and
-// sig[2] - sig[1]^2 / (4 sig[0]) >= 0 (MHKiT: scipy's SLSQP from 0.1, 0.1, 0.1).
+// sig[2] - sig[1]^2 / (4 sig[0]) >= 0 (MHKiT: scipy's SLSQP from 0.1, 0.1, 0.1). The problem is
+// a convex quadratic on a small feasible set, solved exactly by its active sets: (A) the
+// unconstrained least squares; (B) sig[2] = 0 with sig[0] < 0; (C) a double root,
+// sig = a (x - x0)^2 with a > 0 (the second constraint active: for each x0 the best a is linear,
+// x0 by a grid over 5 spans of the bins and Brent's method around the best node). The feasible
+// candidate of least error wins.
 std::vector<double> fit_sigma_polynomial(const std::vector<double>& x,
                                          const std::vector<double>& s) {
-  const auto m = static_cast<double>(x.size());
+  const auto mse = [&](const std::vector<double>& p) {
+    double e = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double r = (p[0] * x[i] + p[1]) * x[i] + p[2] - s[i];
+      e += r * r;
+    }
+    return e / static_cast<double>(x.size());
+  };
   const auto feasible = [](const std::vector<double>& p) {
-    return p[2] >= 0.0 && p[0] != 0.0 && p[2] - p[1] * p[1] / (4.0 * p[0]) >= 0.0;
+    if (!(p[2] >= 0.0) || p[0] == 0.0) return false;
+    return p[0] < 0.0 || p[2] - p[1] * p[1] / (4.0 * p[0]) >= -1e-15 * std::max(1.0, p[2]);
   };
-  // The unconstrained least squares first: when it meets the constraints it is the optimum.
-  Eigen::MatrixXd a(x.size(), 3);
-  Eigen::VectorXd b(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    a(static_cast<Eigen::Index>(i), 0) = x[i] * x[i];
-    a(static_cast<Eigen::Index>(i), 1) = x[i];
-    a(static_cast<Eigen::Index>(i), 2) = 1.0;
-    b(static_cast<Eigen::Index>(i)) = s[i];
-  }
-  const Eigen::VectorXd ls = a.colPivHouseholderQr().solve(b);
-  std::vector<double> p{ls(0), ls(1), ls(2)};
-  if (feasible(p)) return p;
-  struct Data {
-    const std::vector<double>* x;
-    const std::vector<double>* s;
-    double m;
-  } data{&x, &s, m};
-  const auto objective = [](unsigned /*n*/, const double* q, double* grad, void* d) -> double {
-    const auto* dd = static_cast<const Data*>(d);
-    double f = 0.0, g0 = 0.0, g1 = 0.0, g2 = 0.0;
-    for (std::size_t i = 0; i < dd->x->size(); ++i) {
-      const double xi = (*dd->x)[i];
-      const double r = q[0] * xi * xi + q[1] * xi + q[2] - (*dd->s)[i];
-      f += r * r;
-      g0 += 2.0 * r * xi * xi;
-      g1 += 2.0 * r * xi;
-      g2 += 2.0 * r;
+  const auto least_squares = [&](int columns) {
+    Eigen::MatrixXd a(static_cast<Eigen::Index>(x.size()), columns);
+    Eigen::VectorXd b(static_cast<Eigen::Index>(x.size()));
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const auto r = static_cast<Eigen::Index>(i);
+      a(r, 0) = x[i] * x[i];
+      a(r, 1) = x[i];
+      if (columns == 3) a(r, 2) = 1.0;
+      b(r) = s[i];
     }
-    if (grad != nullptr) {
-      grad[0] = g0 / dd->m;
-      grad[1] = g1 / dd->m;
-      grad[2] = g2 / dd->m;
-    }
-    return f / dd->m;
+    const Eigen::VectorXd p = a.colPivHouseholderQr().solve(b);
+    return std::vector<double>{p(0), p(1), columns == 3 ? p(2) : 0.0};
   };
-  // NLopt's constraints are h(q) <= 0.
-  const auto intercept = [](unsigned, const double* q, double* grad, void*) -> double {
-    if (grad != nullptr) {
-      grad[0] = 0.0;
-      grad[1] = 0.0;
-      grad[2] = -1.0;
+  std::vector<std::vector<double>> candidates{least_squares(3), least_squares(2)};
+  // (C) the double root
+  const auto best_a = [&](double x0) {
+    double su = 0.0, uu = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double u = (x[i] - x0) * (x[i] - x0);
+      su += s[i] * u;
+      uu += u * u;
     }
-    return -q[2];
+    return uu > 0.0 ? std::max(0.0, su / uu) : 0.0;
   };
-  const auto minimum = [](unsigned, const double* q, double* grad, void*) -> double {
-    if (grad != nullptr) {
-      grad[0] = -q[1] * q[1] / (4.0 * q[0] * q[0]);
-      grad[1] = q[1] / (2.0 * q[0]);
-      grad[2] = -1.0;
-    }
-    return q[1] * q[1] / (4.0 * q[0]) - q[2];
+  const auto error_at = [&](double x0) {
+    const double a = best_a(x0);
+    return mse({a, -2.0 * a * x0, a * x0 * x0});
   };
-  nlopt::opt opt(nlopt::LD_SLSQP, 3);
-  opt.set_min_objective(objective, &data);
-  opt.add_inequality_constraint(intercept, nullptr, 0.0);
-  opt.add_inequality_constraint(minimum, nullptr, 0.0);
-  opt.set_xtol_rel(1e-14);
-  opt.set_ftol_rel(1e-15);
-  opt.set_maxeval(10000);
-  std::vector<double> q{0.1, 0.1, 0.1};
-  double value = 0.0;
-  try {
-    opt.optimize(q, value);
-  } catch (const nlopt::roundoff_limited&) {
-  } catch (const std::exception& e) {
-    detail::fit_failed(kWhat, fmt::format("the PCA's standard-deviation polynomial (SLSQP) "
-                                          "failed: {}",
-                                          e.what()));
-  }
-  for (const double v : q) {
-    if (!std::isfinite(v)) {
-      detail::fit_failed(kWhat, "the PCA's standard-deviation polynomial is not finite");
+  const auto [lo_it, hi_it] = std::minmax_element(x.begin(), x.end());
+  const double span = std::max(*hi_it - *lo_it, 1e-12);
+  const double g_lo = *lo_it - 5.0 * span, g_hi = *hi_it + 5.0 * span;
+  constexpr int nodes = 2200;
+  const double h = (g_hi - g_lo) / nodes;
+  int best_k = 0;
+  double best_e = HUGE_VAL;
+  for (int k = 0; k <= nodes; ++k) {
+    const double e = error_at(g_lo + h * k);
+    if (e < best_e) {
+      best_e = e;
+      best_k = k;
     }
   }
-  return q;
+  std::uintmax_t iters = 200;
+  const auto r = boost::math::tools::brent_find_minima(
+      error_at, g_lo + h * (best_k - 1), g_lo + h * (best_k + 1),
+      std::numeric_limits<double>::digits / 2, iters);
+  const double x0 = r.first, a = best_a(x0);
+  if (a > 0.0) candidates.push_back({a, -2.0 * a * x0, a * x0 * x0});
+  std::vector<double> best;
+  double best_value = HUGE_VAL;
+  for (const auto& c : candidates) {
+    if (!feasible(c)) continue;
+    const double v = mse(c);
+    if (v < best_value) {
+      best_value = v;
+      best = c;
+    }
+  }
+  if (best.empty()) {
+    detail::fit_failed(kWhat, "no standard-deviation polynomial of the PCA meets its constraints");
+  }
+  return best;
 }
 
-Contour pca_contour(std::span<const double> hm0, std::span<const double> te,
-                    const ContourOptions& o, const IsoProbability& iso) {
+PcaFit pca_fit(std::span<const double> hm0, std::span<const double> te, std::size_t bin_size_in) {
   const std::size_t n = hm0.size();
   // Step 0: the principal axes of the centred data (sklearn's PCA components_, rows ordered by
   // decreasing variance), then abs() and the sign of [1][1] flipped (MHKiT's convention).
@@ -189,7 +188,7 @@ Contour pca_contour(std::span<const double> hm0, std::span<const double> te,
   }
   // Step 3: bins of bin_size sorted points (at most N / 4 each: at least 4 bins), the remainder
   // as a last bin (dropped when empty); the means of both components and the std of the second.
-  std::size_t bin_size = o.bin_size;
+  std::size_t bin_size = bin_size_in;
   const auto min4 = static_cast<std::size_t>(std::floor(static_cast<double>(n) * 0.25));
   if (bin_size > min4) bin_size = min4;
   if (bin_size == 0) bad_input(kWhat, "too few points for 4 PCA bins");
@@ -212,6 +211,30 @@ Contour pca_contour(std::span<const double> hm0, std::span<const double> te,
   const double slope = sxy / sxx, intercept = my - slope * mx;
   // Step 5: the quadratic standard deviation.
   const std::vector<double> sig = fit_sigma_polynomial(x1_means, x2_sigmas);
+  PcaFit fit;
+  fit.principal_axes = {{{pa[0][0], pa[0][1]}, {pa[1][0], pa[1][1]}}};
+  fit.shift = shift;
+  fit.invgauss_mu = ig_mu;
+  fit.invgauss_scale = ig_scale;
+  fit.bin_size = bin_size;
+  fit.bin_x1_mean = std::move(x1_means);
+  fit.bin_x2_mean = std::move(x2_means);
+  fit.bin_x2_std = std::move(x2_sigmas);
+  fit.mu_slope = slope;
+  fit.mu_intercept = intercept;
+  fit.sigma = {sig[0], sig[1], sig[2]};
+  return fit;
+}
+
+Contour pca_contour(std::span<const double> hm0, std::span<const double> te,
+                    const ContourOptions& o, const IsoProbability& iso) {
+  const PcaFit f = pca_fit(hm0, te, o.bin_size);
+  const auto& pa = f.principal_axes;
+  const double shift = f.shift, ig_mu = f.invgauss_mu, ig_scale = f.invgauss_scale;
+  const double slope = f.mu_slope, intercept = f.mu_intercept;
+  const auto& sig = f.sigma;
+  const std::size_t bin_size = f.bin_size;
+  const std::vector<double>& x1_means = f.bin_x1_mean;
   // The contour: component 1 from the inverse Gaussian's quantiles, component 2 from the normal
   // of the fitted mean and std at that component 1, rotated back; Hm0 clipped at 0.
   const boost::math::inverse_gaussian_distribution<double> ig(ig_mu * ig_scale, ig_scale);
@@ -361,27 +384,8 @@ Contour iform_contour(std::span<const double> hm0, std::span<const double> te,
   return out;
 }
 
-}  // namespace
-
-std::string_view contour_method_name(ContourMethod method) {
-  return method == ContourMethod::pca ? "pca" : "iform";
-}
-
-ContourMethod parse_contour_method(std::string_view name) {
-  if (name == "pca") return ContourMethod::pca;
-  if (name == "iform") return ContourMethod::iform;
-  bad_input("contour", fmt::format("unknown method '{}': expected pca or iform", name));
-}
-
-double Contour::parameter(std::string_view name) const {
-  for (const auto& [k, v] : parameters) {
-    if (k == name) return v;
-  }
-  bad_input("Contour", fmt::format("no parameter '{}'", name));
-}
-
-Contour environmental_contour(std::span<const double> hm0, std::span<const double> te,
-                              const ContourOptions& o) {
+void check_record(std::span<const double> hm0, std::span<const double> te,
+                  const ContourOptions& o) {
   if (hm0.size() != te.size()) {
     bad_input(kWhat, fmt::format("Hm0 has {} values and Te {}", hm0.size(), te.size()));
   }
@@ -405,9 +409,41 @@ Contour environmental_contour(std::span<const double> hm0, std::span<const doubl
   }
   if (o.points < 2) bad_input(kWhat, fmt::format("{} contour point(s): at least 2", o.points));
   if (o.bin_size == 0) bad_input(kWhat, "the PCA bin size must be at least 1");
+}
+
+}  // namespace
+
+std::string_view contour_method_name(ContourMethod method) {
+  return method == ContourMethod::pca ? "pca" : "iform";
+}
+
+ContourMethod parse_contour_method(std::string_view name) {
+  if (name == "pca") return ContourMethod::pca;
+  if (name == "iform") return ContourMethod::iform;
+  bad_input("contour", fmt::format("unknown method '{}': expected pca or iform", name));
+}
+
+double Contour::parameter(std::string_view name) const {
+  for (const auto& [k, v] : parameters) {
+    if (k == name) return v;
+  }
+  bad_input("Contour", fmt::format("no parameter '{}'", name));
+}
+
+Contour environmental_contour(std::span<const double> hm0, std::span<const double> te,
+                              const ContourOptions& o) {
+  check_record(hm0, te, o);
   const IsoProbability iso = iso_probability(o);
   return o.method == ContourMethod::pca ? pca_contour(hm0, te, o, iso)
                                         : iform_contour(hm0, te, iso);
+}
+
+PcaFit principal_component_analysis(std::span<const double> hm0, std::span<const double> te,
+                                    std::size_t bin_size) {
+  ContourOptions o;
+  o.bin_size = bin_size;
+  check_record(hm0, te, o);
+  return pca_fit(hm0, te, bin_size);
 }
 
 std::vector<SeaState> sample_contour(const Contour& contour, std::size_t n) {

@@ -4,6 +4,7 @@
 // Hm0, lognormal Te | Hm0). Sampling sea states along a contour. Knows no model.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -38,6 +39,23 @@ struct Contour {
 // fewer than 2 points, bin size 0. A fit that fails is a NumericalError.
 Contour environmental_contour(std::span<const double> hm0, std::span<const double> te,
                               const ContourOptions& options = {});
+
+// MHKiT's _principal_component_analysis (docs/model.md §19.1 steps 0-5): the sign-corrected
+// principal axes (rows: components), the shift of component 2, the inverse Gaussian of
+// component 1 (scipy invgauss: mu, loc = 0, scale), the bins of the sorted component 1 (their
+// means and component 2's mean and std), the linear fit of the means and the quadratic of the
+// std (sigma: np.polyval order, x^2 first).
+struct PcaFit {
+  std::array<std::array<double, 2>, 2> principal_axes{};
+  double shift = 0.0;
+  double invgauss_mu = 0.0, invgauss_loc = 0.0, invgauss_scale = 0.0;
+  std::size_t bin_size = 0;
+  std::vector<double> bin_x1_mean, bin_x2_mean, bin_x2_std;
+  double mu_slope = 0.0, mu_intercept = 0.0;
+  std::array<double, 3> sigma{};
+};
+PcaFit principal_component_analysis(std::span<const double> hm0, std::span<const double> te,
+                                    std::size_t bin_size = 250);
 
 struct SeaState {
   double hm0_m = 0.0, te_s = 0.0;
