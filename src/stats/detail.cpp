@@ -94,6 +94,113 @@ std::vector<double> minimize_nelder_mead(const std::function<double(const std::v
   return x0;
 }
 
+std::vector<double> scipy_fmin(const std::function<double(const std::vector<double>&)>& f,
+                               std::vector<double> x0, const char* what) {
+  const std::size_t n = x0.size();
+  constexpr double rho = 1.0, chi = 2.0, psi = 0.5, sigma = 0.5, tol = 1e-4;
+  const std::size_t maxfun = 200 * n, maxiter = 200 * n;
+  std::size_t calls = 0;
+  bool exhausted = false;
+  const auto call = [&](const std::vector<double>& x) {
+    if (calls >= maxfun) {
+      exhausted = true;
+      return HUGE_VAL;
+    }
+    ++calls;
+    const double v = f(x);
+    return std::isnan(v) ? HUGE_VAL : v;
+  };
+  std::vector<std::vector<double>> sim(n + 1, x0);
+  for (std::size_t k = 0; k < n; ++k) {
+    sim[k + 1][k] = x0[k] != 0.0 ? (1.0 + 0.05) * x0[k] : 0.00025;
+  }
+  std::vector<double> fsim(n + 1);
+  for (std::size_t k = 0; k <= n; ++k) fsim[k] = call(sim[k]);
+  const auto sort = [&] {
+    std::vector<std::size_t> ind(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) ind[i] = i;
+    std::stable_sort(ind.begin(), ind.end(),
+                     [&](std::size_t a, std::size_t b) { return fsim[a] < fsim[b]; });
+    std::vector<std::vector<double>> s2(n + 1);
+    std::vector<double> f2(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) {
+      s2[i] = sim[ind[i]];
+      f2[i] = fsim[ind[i]];
+    }
+    sim = std::move(s2);
+    fsim = std::move(f2);
+  };
+  sort();
+  const auto combine = [&](const std::vector<double>& xbar, double a, const std::vector<double>& w,
+                           double b) {
+    std::vector<double> out(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = a * xbar[i] + b * w[i];
+    return out;
+  };
+  std::size_t iterations = 1;
+  while (calls < maxfun && iterations < maxiter && !exhausted) {
+    double dx = 0.0, df = 0.0;
+    for (std::size_t j = 1; j <= n; ++j) {
+      for (std::size_t i = 0; i < n; ++i) dx = std::max(dx, std::abs(sim[j][i] - sim[0][i]));
+      df = std::max(df, std::abs(fsim[0] - fsim[j]));
+    }
+    if (dx <= tol && df <= tol) break;
+    std::vector<double> xbar(n, 0.0);
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t i = 0; i < n; ++i) xbar[i] += sim[j][i];
+    }
+    for (double& v : xbar) v /= static_cast<double>(n);
+    const std::vector<double> xr = combine(xbar, 1.0 + rho, sim[n], -rho);
+    const double fxr = call(xr);
+    bool shrink = false;
+    if (fxr < fsim[0]) {
+      const std::vector<double> xe = combine(xbar, 1.0 + rho * chi, sim[n], -rho * chi);
+      const double fxe = call(xe);
+      if (fxe < fxr) {
+        sim[n] = xe;
+        fsim[n] = fxe;
+      } else {
+        sim[n] = xr;
+        fsim[n] = fxr;
+      }
+    } else if (fxr < fsim[n - 1]) {
+      sim[n] = xr;
+      fsim[n] = fxr;
+    } else if (fxr < fsim[n]) {
+      const std::vector<double> xc = combine(xbar, 1.0 + psi * rho, sim[n], -psi * rho);
+      const double fxc = call(xc);
+      if (fxc <= fxr) {
+        sim[n] = xc;
+        fsim[n] = fxc;
+      } else {
+        shrink = true;
+      }
+    } else {
+      const std::vector<double> xcc = combine(xbar, 1.0 - psi, sim[n], psi);
+      const double fxcc = call(xcc);
+      if (fxcc < fsim[n]) {
+        sim[n] = xcc;
+        fsim[n] = fxcc;
+      } else {
+        shrink = true;
+      }
+    }
+    if (shrink) {
+      for (std::size_t j = 1; j <= n; ++j) {
+        for (std::size_t i = 0; i < n; ++i) sim[j][i] = sim[0][i] + sigma * (sim[j][i] - sim[0][i]);
+        fsim[j] = call(sim[j]);
+      }
+    }
+    ++iterations;
+    sort();
+  }
+  for (const double v : sim[0]) {
+    if (!std::isfinite(v)) fit_failed(what, "a fitted parameter is not finite");
+  }
+  if (!std::isfinite(fsim[0])) fit_failed(what, "the minimised likelihood is not finite");
+  return sim[0];
+}
+
 std::vector<double> linspace(double start, double stop, std::size_t num) {
   std::vector<double> y(num);
   if (num == 0) return y;

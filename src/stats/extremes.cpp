@@ -59,7 +59,9 @@ double weibull_nll(std::span<const double> x, double c, double scale) {
       ++bad;
       continue;
     }
-    const double lp = logc + (c - 1.0) * std::log(y) - std::pow(y, c);
+    // scipy exponweib(a = 1): log c - y^c + xlogy(c - 1, y)
+    const double xlogy = c == 1.0 ? 0.0 : (c - 1.0) * std::log(y);
+    const double lp = logc + -std::pow(y, c) + xlogy;
     if (!std::isfinite(lp)) {
       ++bad;
       continue;
@@ -85,8 +87,8 @@ double gev_nll(std::span<const double> x, double c, double loc, double scale) {
         ++bad;
         continue;
       }
-      const double logt = std::log1p(-cy);
-      lp = (1.0 / c - 1.0) * logt - std::exp(logt / c);
+      const double logt = std::log1p(-cy);  // scipy: -exp(logt / c) + logt / c - logt
+      lp = -std::exp(logt / c) + logt / c - logt;
     }
     if (!std::isfinite(lp)) {
       ++bad;
@@ -104,11 +106,12 @@ double genpareto_nll(std::span<const double> x, double c, double scale) {
   std::size_t bad = 0;
   for (const double v : x) {
     const double y = v / scale;
-    if (y < 0.0 || (c < 0.0 && y > -1.0 / c)) {
+    if (y < 0.0 || (c < 0.0 && y > 1.0 / std::abs(c))) {
       ++bad;
       continue;
     }
-    const double lp = c == 0.0 ? -y : -(1.0 / c + 1.0) * std::log1p(c * y);
+    // scipy: -xlog1py(c + 1, c y) / c
+    const double lp = c == 0.0 ? -y : (c == -1.0 ? 0.0 : -((c + 1.0) * std::log1p(c * y)) / c);
     if (!std::isfinite(lp)) {
       ++bad;
       continue;
@@ -361,6 +364,28 @@ double correlation(const std::vector<double>& x, const std::vector<double>& y) {
   return std::clamp(sxy / std::sqrt(sxx * syy), -1.0, 1.0);
 }
 
+// scipy's _fit_loc_scale_support: the moment estimates of loc and scale for a standard
+// distribution of mean mu, variance var and support [a, b] at the start shape, replaced by ones
+// that hold the data when they do not.
+std::pair<double, double> fit_loc_scale_support(std::span<const double> data, double mu, double var,
+                                                double a, double b) {
+  const double muhat = detail::mean(data), sd = detail::std_dev(data);
+  double shat = std::sqrt(sd * sd / var);
+  double lhat = muhat - shat * mu;
+  if (!std::isfinite(lhat)) lhat = 0.0;
+  if (!(std::isfinite(shat) && shat > 0.0)) shat = 1.0;
+  const double width = b - a;
+  if (!(width > 0.0)) return {lhat, shat};
+  const double a_hat = lhat + a * shat, b_hat = lhat + b * shat;
+  const auto [lo_it, hi_it] = std::minmax_element(data.begin(), data.end());
+  const double lo = *lo_it, hi = *hi_it;
+  if (a_hat < lo && hi < b_hat) return {lhat, shat};
+  const double margin = (hi - lo) * 0.1;
+  if (std::isfinite(width)) return {(lo - a) - margin, (hi - lo + 2.0 * margin) / width};
+  if (std::isfinite(a)) return {(lo - a) - margin, 1.0};
+  return {(hi - b) + margin, 1.0};
+}
+
 }  // namespace
 
 std::string_view method_name(ExtremeMethod method) {
@@ -459,10 +484,11 @@ WeibullFit fit_weibull(std::span<const double> peaks) {
     bad_input(what, fmt::format("{} peak(s): at least 2 needed for a Weibull fit", peaks.size()));
   }
   detail::check_finite(what, "peaks", peaks);
-  // scipy's start: the shape 1 and the moment scale of an exponential, sqrt(var)
-  const double s0 = detail::std_dev(peaks);
-  if (!(s0 > 0.0)) bad_input(what, "the peaks are all equal: no Weibull fit");
-  const auto x = detail::minimize_nelder_mead(
+  if (!(detail::std_dev(peaks) > 0.0)) bad_input(what, "the peaks are all equal: no Weibull fit");
+  // scipy's exponweib.fit(f0=1, floc=0): the start c = 1 (an exponential: mean 1, variance 1,
+  // support [0, inf)), its moment scale, then fmin
+  const double s0 = fit_loc_scale_support(peaks, 1.0, 1.0, 0.0, HUGE_VAL).second;
+  const auto x = detail::scipy_fmin(
       [&](const std::vector<double>& p) { return weibull_nll(peaks, p[0], p[1]); }, {1.0, s0},
       what);
   return {x[0], x[1]};
@@ -552,40 +578,25 @@ GevFit fit_gev(std::span<const double> maxima) {
   if (maxima.size() < 3) {
     bad_input(what, fmt::format("{} maxima: at least 3 needed for a GEV fit", maxima.size()));
   }
-  const GevFit gum = fit_gumbel(maxima);
-  const auto nll = [&](const std::vector<double>& p) { return gev_nll(maxima, p[0], p[1], p[2]); };
-  // Starts: scipy's (shape +-0.5 by the sign of the skewness, moment location and scale), the
-  // Gumbel fit with a small shape either way; the best minimum wins.
+  detail::check_finite(what, "maxima", maxima);
   const double m = detail::mean(maxima), sd = detail::std_dev(maxima);
+  if (!(sd > 0.0)) bad_input(what, "the maxima are all equal: no GEV fit");
+  // scipy's genextreme._fitstart: c = 0.5 if the skewness is negative, else -0.5, and the moment
+  // loc and scale of that shape (mean -expm1(lgamma(c + 1)) / c, variance
+  // gamma(c + 1)^2 expm1(lgamma(2 c + 1) - 2 lgamma(c + 1)) / c^2, support beyond 1 / c)
   double m3 = 0.0;
   for (const double v : maxima) m3 += (v - m) * (v - m) * (v - m);
-  const double skew = m3 / static_cast<double>(maxima.size()) / (sd * sd * sd);
-  std::vector<std::vector<double>> starts;
-  {
-    const double c = skew < 0.0 ? 0.5 : -0.5;
-    const double g1 = std::tgamma(1.0 + c), g2 = std::tgamma(1.0 + 2.0 * c);
-    const double mu = (1.0 - g1) / c, var = (g2 - g1 * g1) / (c * c);
-    double shat = std::sqrt(sd * sd / var);
-    if (!std::isfinite(shat) || !(shat > 0.0)) shat = 1.0;
-    double lhat = m - shat * mu;
-    if (!std::isfinite(lhat)) lhat = 0.0;
-    starts.push_back({c, lhat, shat});
-  }
-  starts.push_back({0.1, gum.loc, gum.scale});
-  starts.push_back({-0.1, gum.loc, gum.scale});
-  std::vector<double> best;
-  double best_value = HUGE_VAL;
-  for (const auto& s0 : starts) {
-    if (!std::isfinite(nll(s0))) continue;
-    const auto x = detail::minimize_nelder_mead(nll, s0, what);
-    const double v = nll(x);
-    if (v < best_value) {
-      best_value = v;
-      best = x;
-    }
-  }
-  if (best.empty()) detail::fit_failed(what, "no starting point with a finite likelihood");
-  return {best[0], best[1], best[2]};
+  const double c = m3 < 0.0 ? 0.5 : -0.5;
+  const double mu = -std::expm1(std::lgamma(c + 1.0)) / c;
+  const double g1 = std::tgamma(c + 1.0);
+  const double var =
+      g1 * g1 * std::expm1(std::lgamma(2.0 * c + 1.0) - 2.0 * std::lgamma(c + 1.0)) / (c * c);
+  const double a = c < 0.0 ? 1.0 / c : -HUGE_VAL, b = c > 0.0 ? 1.0 / c : HUGE_VAL;
+  const auto [l0, s0] = fit_loc_scale_support(maxima, mu, std::isnan(var) ? HUGE_VAL : var, a, b);
+  const auto x = detail::scipy_fmin(
+      [&](const std::vector<double>& p) { return gev_nll(maxima, p[0], p[1], p[2]); }, {c, l0, s0},
+      what);
+  return {x[0], x[1], x[2]};
 }
 
 ParetoFit fit_genpareto(std::span<const double> excesses) {
@@ -596,25 +607,16 @@ ParetoFit fit_genpareto(std::span<const double> excesses) {
                                 excesses.size()));
   }
   detail::check_finite(what, "excesses", excesses);
-  const double m = detail::mean(excesses);
-  if (!(m > 0.0)) bad_input(what, "the excesses over the threshold are all zero");
-  const auto nll = [&](const std::vector<double>& p) {
-    return genpareto_nll(excesses, p[0], p[1]);
-  };
-  std::vector<double> best;
-  double best_value = HUGE_VAL;
-  for (const std::vector<double>& s0 :
-       {std::vector<double>{1.0, 1.0}, std::vector<double>{0.1, m}, std::vector<double>{-0.1, m}}) {
-    if (!std::isfinite(nll(s0))) continue;
-    const auto x = detail::minimize_nelder_mead(nll, s0, what);
-    const double v = nll(x);
-    if (v < best_value) {
-      best_value = v;
-      best = x;
-    }
+  if (!(detail::mean(excesses) > 0.0)) {
+    bad_input(what, "the excesses over the threshold are all zero");
   }
-  if (best.empty()) detail::fit_failed(what, "no starting point with a finite likelihood");
-  return {best[0], best[1]};
+  // scipy's genpareto.fit(floc=0): the generic start c = 1 (infinite mean and variance, support
+  // [0, inf)), then fmin
+  const double s0 = fit_loc_scale_support(excesses, HUGE_VAL, HUGE_VAL, 0.0, HUGE_VAL).second;
+  const auto x = detail::scipy_fmin(
+      [&](const std::vector<double>& p) { return genpareto_nll(excesses, p[0], p[1]); }, {1.0, s0},
+      what);
+  return {x[0], x[1]};
 }
 
 double ExtremeDistribution::parameter(std::string_view name) const {

@@ -29,6 +29,14 @@ double std_dev(std::span<const double> x);
 std::vector<double> minimize_nelder_mead(const std::function<double(const std::vector<double>&)>& f,
                                          std::vector<double> x0, const char* what);
 
+// The Nelder-Mead of scipy.optimize.fmin, as scipy.stats' fit calls it (xtol = ftol = 1e-4
+// absolute, at most 200 n evaluations and iterations, the initial simplex 5 % along each non-zero
+// coordinate or 0.00025, reflection 1, expansion 2, contraction 0.5, shrink 0.5, a stable sort
+// of the vertices after each step): the same path and so the same estimates as scipy, including
+// where the likelihood has no regular maximum. Throws fit_failed if the result is not finite.
+std::vector<double> scipy_fmin(const std::function<double(const std::vector<double>&)>& f,
+                               std::vector<double> x0, const char* what);
+
 // scipy's _penalized_nnlf penalty for a point outside the support or of non-finite logpdf:
 // 100 log(DBL_MAX) each.
 double bad_point_penalty();

@@ -93,8 +93,9 @@ TEST(Contour, PcaStepsOn46022) {
   for (const double s : f.bin_x2_std) EXPECT_GT(s, 0.0);
   // the sigma polynomial meets MHKiT's constraints: positive intercept and minimum
   EXPECT_GE(f.sigma[2], 0.0);
-  if (f.sigma[0] > 0.0)
+  if (f.sigma[0] > 0.0) {
     EXPECT_GE(f.sigma[2] - f.sigma[1] * f.sigma[1] / (4.0 * f.sigma[0]), -1e-12);
+  }
   // and is the constrained least-squares optimum: no feasible perturbation lowers the error
   // (here the minimum constraint is active: a double root, sig = a (x - x0)^2)
   const auto mse = [&](std::array<double, 3> p) {

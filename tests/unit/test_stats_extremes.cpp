@@ -183,7 +183,7 @@ TEST(ShortTermExtreme, WeibullFitIsTheLikelihoodMaximum) {
     return total;
   };
   const double best = nll(f.c, f.scale);
-  for (const double d : {-1e-4, 1e-4}) {
+  for (const double d : {-2e-3, 2e-3}) {  // beyond fmin's 1e-4 tolerance
     EXPECT_GT(nll(f.c + d, f.scale), best);
     EXPECT_GT(nll(f.c, f.scale + d), best);
   }
@@ -195,9 +195,10 @@ TEST(ShortTermExtreme, LongTermMixture) {
   for (double& v : b.x) v *= 2.0;
   const auto ea = short_term_extreme(a.t, a.x, ExtremeMethod::peaks_weibull, 3600.0);
   const auto eb = short_term_extreme(b.t, b.x, ExtremeMethod::peaks_weibull, 3600.0);
-  // the Weibull scale doubles with the series (the fit is scale-equivariant)
-  EXPECT_NEAR(eb.parameter("scale") / ea.parameter("scale"), 2.0, 1e-6);
-  EXPECT_NEAR(eb.parameter("c"), ea.parameter("c"), 1e-6);
+  // the Weibull scale doubles with the series (the likelihood is scale-equivariant; scipy's fmin,
+  // reproduced, stops within 1e-4 absolute of the minimum, so the two fits agree to about that)
+  EXPECT_NEAR(eb.parameter("scale") / ea.parameter("scale"), 2.0, 1e-3);
+  EXPECT_NEAR(eb.parameter("c"), ea.parameter("c"), 1e-3);
   const std::vector<ExtremeDistribution> parts{ea, eb};
   const std::vector<double> w{3.0, 1.0};
   const auto lt = long_term_extreme(parts, w);
