@@ -1,4 +1,5 @@
 add_executable(wavebuoy main.cpp cli_common.cpp cmd_simulate.cpp cmd_bench.cpp cmd_calibrate.cpp plot.cpp cmd_sweep.cpp cmd_optimize.cpp cmd_study.cpp cmd_matrix.cpp cmd_hydro.cpp cmd_report.cpp
+  cmd_contour.cpp cmd_extremes.cpp cmd_loads.cpp stats_input.cpp
   mpi_transport.cpp)
 target_link_libraries(wavebuoy PRIVATE wavebuoy::core CLI11::CLI11 fmt::fmt)
 target_compile_options(wavebuoy PRIVATE ${WAVEBUOY_WARNINGS})

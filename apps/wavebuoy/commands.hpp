@@ -18,5 +18,8 @@ void add_study_command(CLI::App& app);       // cmd_study.cpp
 void add_matrix_commands(CLI::App& app);     // cmd_matrix.cpp: matrix, aep
 void add_hydro_command(CLI::App& app);       // cmd_hydro.cpp
 void add_report_command(CLI::App& app);      // cmd_report.cpp
+void add_contour_command(CLI::App& app);     // cmd_contour.cpp
+void add_extremes_command(CLI::App& app);    // cmd_extremes.cpp
+void add_loads_command(CLI::App& app);       // cmd_loads.cpp
 
 }  // namespace wavebuoy::cli

@@ -462,7 +462,10 @@ std::vector<SeaState> sample_contour(const Contour& contour, std::size_t n) {
   std::vector<double> cum{0.0};
   for (std::size_t i = 0; i < m; ++i) {
     const std::size_t j = (i + 1) % m;
-    cum.push_back(cum.back() + std::hypot((h[j] - h[i]) / sh, (t[j] - t[i]) / st));
+    // the part clipped to Hm0 = 0 (PCA) is no sea state to run: it has no length here
+    const bool clipped = !(h[i] > 0.0) || !(h[j] > 0.0);
+    cum.push_back(cum.back() +
+                  (clipped ? 0.0 : std::hypot((h[j] - h[i]) / sh, (t[j] - t[i]) / st)));
   }
   const double total = cum.back();
   std::vector<SeaState> out;

@@ -180,15 +180,22 @@ TEST(Contour, OneYearLiesInsideTheRecordsCloud) {
 
 TEST(Contour, SamplesEvenlyAlongTheContour) {
   Contour c;  // a unit square, closed
-  c.hm0_m = {0, 0, 1, 1, 0};
+  c.hm0_m = {1, 1, 2, 2, 1};
   c.te_s = {0, 1, 1, 0, 0};
   const auto s = sample_contour(c, 8);
   ASSERT_EQ(s.size(), 8u);
-  const double h[] = {0, 0, 0, 0.5, 1, 1, 1, 0.5};
+  const double h[] = {1, 1, 1, 1.5, 2, 2, 2, 1.5};
   const double t[] = {0, 0.5, 1, 1, 1, 0.5, 0, 0};
   for (std::size_t i = 0; i < 8; ++i) {
     EXPECT_NEAR(s[i].hm0_m, h[i], 1e-12) << i;
     EXPECT_NEAR(s[i].te_s, t[i], 1e-12) << i;
+  }
+  // the segments with an end at Hm0 = 0 are left out: here all but the side Hm0 = 1
+  c.hm0_m = {0, 0, 1, 1, 0};
+  const auto clipped = sample_contour(c, 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(clipped[k].hm0_m, 1.0);
+    EXPECT_NEAR(clipped[k].te_s, 1.0 - 0.25 * static_cast<double>(k), 1e-12);
   }
   // on a real contour: the samples lie on it and keep its order
   const Record& r = record46022();

@@ -61,8 +61,10 @@ struct SeaState {
   double hm0_m = 0.0, te_s = 0.0;
 };
 // n sea states evenly spaced along the closed contour by arc length, each axis scaled by the
-// contour's span in it (so that metres and seconds weigh alike): the first at the contour's
-// first point (angle 0), then every L / n. n = 0 or a contour of fewer than 2 points: ConfigError.
+// contour's span in it (so that metres and seconds weigh alike), the segments with an end at
+// Hm0 = 0 (the PCA's clipped part) left out: the first at the contour's first point (angle 0;
+// the first unclipped one), then every L / n. n = 0 or a contour of fewer than 2 points:
+// ConfigError.
 std::vector<SeaState> sample_contour(const Contour& contour, std::size_t n);
 
 }  // namespace wavebuoy::stats

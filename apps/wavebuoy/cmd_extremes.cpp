@@ -1,0 +1,133 @@
+// `wavebuoy extremes --series FILE --column NAME`: the short-term extreme distribution of a
+// response series (docs/guide/loads.md, docs/model.md §19.2), MHKiT's five methods.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "stats_input.hpp"
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/stats/extremes.hpp"
+
+namespace wavebuoy::cli {
+
+namespace {
+
+struct ExtremesOptions {
+  std::string series, column, time_column = "t", method;
+  double block = 0.0, duration = std::numeric_limits<double>::quiet_NaN();
+  double threshold = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> at;
+  double quantile = 0.5;
+  bool json = false;
+};
+
+std::string convention(stats::ExtremeMethod m) {
+  switch (m) {
+    case stats::ExtremeMethod::peaks_weibull:
+    case stats::ExtremeMethod::peaks_weibull_tail_fit:
+      return "peaks: scipy.stats.exponweib(a=1, c, loc=0, scale), F(x) = 1 - exp(-(x/scale)^c); "
+             "short-term cdf F^n_short_term";
+    case stats::ExtremeMethod::peaks_over_threshold:
+      return "peaks above threshold: scipy.stats.genpareto(c, loc=0, scale) of the excesses, "
+             "F(x) = 1 - (n_over_threshold/n_peaks)(1 + c (x - threshold)/scale)^(-1/c); "
+             "short-term cdf F^n_short_term (0 below the threshold)";
+    case stats::ExtremeMethod::block_maxima_gev:
+      return "block maximum: scipy.stats.genextreme(c, loc, scale), c = -xi, F(x) = exp(-(1 - c "
+             "(x - loc)/scale)^(1/c)); short-term cdf F^blocks_short_term";
+    case stats::ExtremeMethod::block_maxima_gumbel:
+      return "block maximum: scipy.stats.gumbel_r(loc, scale), F(x) = exp(-exp(-(x - "
+             "loc)/scale)); short-term cdf F^blocks_short_term";
+  }
+  return "";
+}
+
+void run_extremes(const ExtremesOptions& o) {
+  if (o.series.empty()) throw ConfigError(SourceLocation{"--series"}, "", "a series is required");
+  if (o.column.empty()) throw ConfigError(SourceLocation{"--column"}, "", "a column is required");
+  if (!std::isfinite(o.duration) || !(o.duration > 0.0)) {
+    throw ConfigError(SourceLocation{"--duration"}, "",
+                      "the short-term period in seconds is required (e.g. 10800 for 3 hours)");
+  }
+  if (!(o.quantile > 0.0 && o.quantile < 1.0)) {
+    throw ConfigError(SourceLocation{fmt::format("--quantile {}", o.quantile)}, "",
+                      "the quantile must lie in (0, 1)");
+  }
+  const stats::ExtremeMethod method = stats::parse_extreme_method(o.method);
+  const Series s = read_series(o.series, o.column, o.time_column, "--series");
+  const stats::ExtremeDistribution d =
+      stats::short_term_extreme(s.t, s.x, method, o.duration, o.block, o.threshold);
+  const double mpm = d.most_probable_maximum();
+  const double qv = d.ppf(o.quantile);
+  if (o.json) {
+    nlohmann::json j;
+    j["command"] = "extremes";
+    j["series"] = o.series;
+    j["column"] = o.column;
+    j["time_column"] = o.time_column;
+    j["samples"] = s.x.size();
+    j["method"] = std::string(stats::method_name(method));
+    j["duration_s"] = o.duration;
+    nlohmann::json p = nlohmann::json::object();
+    for (const auto& [k, v] : d.parameters) p[k] = v;
+    j["parameters"] = p;
+    j["parameter_convention"] = convention(method);
+    j["most_probable_maximum"] = mpm;
+    j["quantile"] = {{"q", o.quantile}, {"value", qv}};
+    nlohmann::json at = nlohmann::json::array();
+    for (const double x : o.at) at.push_back({{"x", x}, {"cdf", d.cdf(x)}});
+    j["cdf_at"] = at;
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::string text = fmt::format(
+      "wavebuoy extremes: {} column {} ({} samples, {:g} s), method {}\n  the largest value in "
+      "{:g} s:\n",
+      o.series, o.column, s.x.size(), s.t.back() - s.t.front(), stats::method_name(method),
+      o.duration);
+  for (const auto& [k, v] : d.parameters) text += fmt::format("  {:<18} {:.8g}\n", k, v);
+  text += fmt::format("  convention: {}\n", convention(method));
+  text +=
+      fmt::format("  most probable maximum {:.6g}\n  quantile {:g}: {:.6g}\n", mpm, o.quantile, qv);
+  for (const double x : o.at) text += fmt::format("  cdf({:g}) = {:.8g}\n", x, d.cdf(x));
+  std::cout << text;
+}
+
+}  // namespace
+
+void add_extremes_command(CLI::App& app) {
+  auto o = std::make_shared<ExtremesOptions>();
+  auto* sub = app.add_subcommand(
+      "extremes",
+      "The short-term extreme distribution of a response series (MHKiT's methods): most probable "
+      "maximum, a quantile, the cdf at given values");
+  sub->add_option("--series", o->series,
+                  "A CSV time series with a header (simulate --timeseries writes one; .gz "
+                  "accepted)")
+      ->required();
+  sub->add_option("--column", o->column, "The response column (e.g. tension)")->required();
+  sub->add_option("--time-column", o->time_column, "The time column [s]")->capture_default_str();
+  sub->add_option("--method", o->method,
+                  "peaks_weibull, peaks_weibull_tail_fit, peaks_over_threshold, block_maxima_gev "
+                  "or block_maxima_gumbel")
+      ->required();
+  sub->add_option("--duration", o->duration, "The short-term period [s] (a sea state: 10800)")
+      ->required();
+  sub->add_option("--block", o->block,
+                  "Block length of the block-maxima methods [s] (default: --duration, as MHKiT)");
+  sub->add_option("--threshold", o->threshold,
+                  "peaks_over_threshold: the threshold (default: mean + 1.4 std of the peaks)");
+  sub->add_option("--at", o->at, "Values at which to give the cdf")->delimiter(',');
+  sub->add_option("--quantile", o->quantile, "The quantile to report")->capture_default_str();
+  sub->add_flag("--json", o->json, "Print the result as JSON on stdout");
+  sub->callback([o] { run_extremes(*o); });
+}
+
+}  // namespace wavebuoy::cli
