@@ -11,7 +11,7 @@ set(WAVEBUOY_PYTHON_BUILD_DIR "${PROJECT_BINARY_DIR}/python")
 set(WAVEBUOY_PYTHON_PACKAGE_DIR "${WAVEBUOY_PYTHON_BUILD_DIR}/wavebuoy")
 
 # NO_EXTRAS: no LTO (its serial-compilation warning) and no stripping.
-pybind11_add_module(wavebuoy_python MODULE NO_EXTRAS src/module.cpp)
+pybind11_add_module(wavebuoy_python MODULE NO_EXTRAS src/module.cpp src/stats.cpp)
 target_link_libraries(wavebuoy_python PRIVATE wavebuoy::core fmt::fmt)
 target_compile_options(wavebuoy_python PRIVATE ${WAVEBUOY_WARNINGS})
 set_target_properties(wavebuoy_python PROPERTIES

@@ -716,6 +716,8 @@ void raise_with(PyObject* type, const char* what,
 
 }  // namespace
 
+void define_stats(py::module_& m);  // stats.cpp
+
 void define_module(py::module_& m) {
   m.doc() =
       "wavebuoy's C++ core (the library the wavebuoy command-line program is built on). Use the "
@@ -894,6 +896,7 @@ void define_module(py::module_& m) {
         return names;
       },
       "Names of the drivetrain modes by code (the time series' mode_code).");
+  define_stats(m);
 }
 
 }  // namespace wavebuoy::python

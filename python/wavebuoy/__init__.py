@@ -46,6 +46,15 @@ __version__ = _core.__version__
 
 __all__ = [
     "report",
+    "automatic_threshold",
+    "damage_equivalent_load",
+    "environmental_contour",
+    "global_peaks",
+    "long_term_extreme",
+    "miner_damage",
+    "rainflow",
+    "sample_contour",
+    "short_term_extreme",
     "ConfigError",
     "Measurement",
     "NumericalError",
@@ -536,6 +545,75 @@ def report(out, *results, title=None):
         else:
             raise TypeError("cannot report a {}".format(type(r).__name__))
     return _core.write_report(os.fspath(out), items, "" if title is None else str(title))
+
+
+# ---- loads statistics (docs/guide/loads.md, docs/model.md §19): NumPy arrays in and out ----
+
+
+def environmental_contour(hm0, te, method="pca", return_period=100.0, sea_state_duration=3600.0,
+                          points=1000, bin_size=250):
+    """The environmental contour of an (Hm0, Te) record, as ``wavebuoy contour``: MHKiT's PCA
+    contour (``method="pca"``) or its Rosenblatt I-FORM one (``"iform"``). Returns a dict with
+    ``hm0_m`` and ``te_s`` (arrays of ``points``, closed), ``method`` and ``parameters``."""
+    return _core.environmental_contour(np.asarray(hm0, dtype=float), np.asarray(te, dtype=float),
+                                       method, float(return_period), float(sea_state_duration),
+                                       int(points), int(bin_size))
+
+
+def sample_contour(contour, n):
+    """``n`` sea states evenly along a contour (by arc length, axes scaled by their spans, the
+    part clipped to Hm0 = 0 left out): arrays ``(hm0_m, te_s)``."""
+    return _core.sample_contour(np.asarray(contour["hm0_m"], dtype=float),
+                                np.asarray(contour["te_s"], dtype=float), int(n))
+
+
+def global_peaks(t, x):
+    """MHKiT's global peaks (maxima between zero up-crossings): arrays ``(t_peaks, peaks)``."""
+    return _core.global_peaks(np.asarray(t, dtype=float), np.asarray(x, dtype=float))
+
+
+def short_term_extreme(t, x, method, t_short_term, block=0.0, threshold=None):
+    """The distribution of the largest value of ``x`` in ``t_short_term`` seconds (MHKiT's
+    methods: peaks_weibull, peaks_weibull_tail_fit, peaks_over_threshold, block_maxima_gev,
+    block_maxima_gumbel). Returns an ExtremeDistribution: ``cdf``, ``pdf``, ``ppf`` (scalars or
+    arrays), ``most_probable_maximum()``, ``parameters`` (scipy's conventions)."""
+    return _core.short_term_extreme(np.asarray(t, dtype=float), np.asarray(x, dtype=float),
+                                    method, float(t_short_term), float(block),
+                                    None if threshold is None else float(threshold))
+
+
+def long_term_extreme(distributions, weights):
+    """MHKiT's full-sea-state long-term extreme: the mixture of short-term distributions with
+    the (normalised) weights; ``cdf`` and ``ppf``."""
+    return _core.long_term_extreme(list(distributions), np.asarray(weights, dtype=float))
+
+
+def automatic_threshold(peaks, sampling_rate, initial_threshold_range=(0.990, 0.995, 0.001),
+                        max_refinement=5):
+    """MHKiT's automatic_hs_threshold (Neary et al. 2020): ``(threshold, threshold_unit)``."""
+    return _core.automatic_threshold(np.asarray(peaks, dtype=float), float(sampling_rate),
+                                     tuple(float(v) for v in initial_threshold_range),
+                                     int(max_refinement))
+
+
+def rainflow(x, residue="repeat", load_classes=0):
+    """Rainflow cycles of ``x`` (ASTM E1049 four-point; the residue ``"repeat"``-ed as fatpack and
+    MHKiT, or counted as ``"half"`` cycles as ASTM): a dict of arrays ``range``, ``mean``,
+    ``count``."""
+    return _core.rainflow(np.asarray(x, dtype=float), residue, int(load_classes))
+
+
+def damage_equivalent_load(x, m, bins=100, data_length=600.0, equivalent_frequency=1.0):
+    """MHKiT's damage_equivalent_load: (sum N_i S_i^m / (f_eq T))^(1/m) of the binned rainflow
+    ranges (256 load classes, the residue repeated)."""
+    return _core.damage_equivalent_load(np.asarray(x, dtype=float), float(m), int(bins),
+                                        float(data_length), float(equivalent_frequency))
+
+
+def miner_damage(cycles, m, k):
+    """Miner's sum of rainflow ``cycles`` (rainflow()'s dict) on N(S) = k S^-m."""
+    return _core.miner_damage(np.asarray(cycles["range"], dtype=float),
+                              np.asarray(cycles["count"], dtype=float), float(m), float(k))
 
 
 from . import plot  # noqa: E402,F401  (wavebuoy.plot; it uses the names above)
