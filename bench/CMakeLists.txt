@@ -3,6 +3,12 @@ target_link_libraries(bench_simulate PRIVATE wavebuoy::core benchmark::benchmark
 target_compile_options(bench_simulate PRIVATE ${WAVEBUOY_WARNINGS})
 target_compile_definitions(bench_simulate PRIVATE WAVEBUOY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
+# The loads statistics (docs/performance.md "Loads statistics").
+add_executable(bench_stats bench_stats.cpp)
+target_link_libraries(bench_stats PRIVATE wavebuoy::core benchmark::benchmark)
+target_compile_options(bench_stats PRIVATE ${WAVEBUOY_WARNINGS})
+target_compile_definitions(bench_stats PRIVATE WAVEBUOY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
 add_executable(convergence convergence.cpp)
 target_link_libraries(convergence PRIVATE wavebuoy::core fmt::fmt)
 target_compile_options(convergence PRIVATE ${WAVEBUOY_WARNINGS})
