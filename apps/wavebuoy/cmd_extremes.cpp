@@ -26,6 +26,7 @@ struct ExtremesOptions {
   double threshold = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> at;
   double quantile = 0.5;
+  std::string center = "none";
   bool json = false;
 };
 
@@ -61,11 +62,22 @@ void run_extremes(const ExtremesOptions& o) {
                       "the quantile must lie in (0, 1)");
   }
   const stats::ExtremeMethod method = stats::parse_extreme_method(o.method);
-  const Series s = read_series(o.series, o.column, o.time_column, "--series");
+  if (o.center != "none" && o.center != "mean") {
+    throw ConfigError(SourceLocation{"--center " + o.center}, "", "expected none or mean");
+  }
+  Series s = read_series(o.series, o.column, o.time_column, "--series");
+  // --center mean: the statistics of x - mean(x) (MHKiT's peaks methods want a zero-centred
+  // response: a chain tension is not), reported back in the series' own values
+  double offset = 0.0;
+  if (o.center == "mean") {
+    for (const double v : s.x) offset += v;
+    offset /= static_cast<double>(s.x.size());
+    for (double& v : s.x) v -= offset;
+  }
   const stats::ExtremeDistribution d =
-      stats::short_term_extreme(s.t, s.x, method, o.duration, o.block, o.threshold);
-  const double mpm = d.most_probable_maximum();
-  const double qv = d.ppf(o.quantile);
+      stats::short_term_extreme(s.t, s.x, method, o.duration, o.block, o.threshold - offset);
+  const double mpm = d.most_probable_maximum() + offset;
+  const double qv = d.ppf(o.quantile) + offset;
   if (o.json) {
     nlohmann::json j;
     j["command"] = "extremes";
@@ -79,10 +91,12 @@ void run_extremes(const ExtremesOptions& o) {
     for (const auto& [k, v] : d.parameters) p[k] = v;
     j["parameters"] = p;
     j["parameter_convention"] = convention(method);
+    j["center"] = o.center;
+    j["offset"] = offset;  // the parameters are those of the series less this
     j["most_probable_maximum"] = mpm;
     j["quantile"] = {{"q", o.quantile}, {"value", qv}};
     nlohmann::json at = nlohmann::json::array();
-    for (const double x : o.at) at.push_back({{"x", x}, {"cdf", d.cdf(x)}});
+    for (const double x : o.at) at.push_back({{"x", x}, {"cdf", d.cdf(x - offset)}});
     j["cdf_at"] = at;
     std::cout << j.dump(2) << '\n';
     return;
@@ -94,9 +108,15 @@ void run_extremes(const ExtremesOptions& o) {
       o.duration);
   for (const auto& [k, v] : d.parameters) text += fmt::format("  {:<18} {:.8g}\n", k, v);
   text += fmt::format("  convention: {}\n", convention(method));
+  if (o.center == "mean") {
+    text +=
+        fmt::format("  (the parameters are those of the series less its mean {:.8g})\n", offset);
+  }
   text +=
       fmt::format("  most probable maximum {:.6g}\n  quantile {:g}: {:.6g}\n", mpm, o.quantile, qv);
-  for (const double x : o.at) text += fmt::format("  cdf({:g}) = {:.8g}\n", x, d.cdf(x));
+  for (const double x : o.at) {
+    text += fmt::format("  cdf({:g}) = {:.8g}\n", x, d.cdf(x - offset));
+  }
   std::cout << text;
 }
 
@@ -126,6 +146,10 @@ void add_extremes_command(CLI::App& app) {
                   "peaks_over_threshold: the threshold (default: mean + 1.4 std of the peaks)");
   sub->add_option("--at", o->at, "Values at which to give the cdf")->delimiter(',');
   sub->add_option("--quantile", o->quantile, "The quantile to report")->capture_default_str();
+  sub->add_option("--center", o->center,
+                  "none (as MHKiT: the series is a zero-centred response) or mean (the statistics "
+                  "of the series less its mean, reported in its own values: a chain tension)")
+      ->capture_default_str();
   sub->add_flag("--json", o->json, "Print the result as JSON on stdout");
   sub->callback([o] { run_extremes(*o); });
 }

@@ -684,7 +684,8 @@ ExtremeDistribution short_term_extreme(std::span<const double> t, std::span<cons
       if (peaks.size() < 2) {
         bad_input(name.c_str(),
                   fmt::format("the series has {} global peak(s) (maxima between zero "
-                              "up-crossings): at least 2 needed; is it centred on zero?",
+                              "up-crossings): at least 2 needed; is it centred on zero? (the CLI's "
+                              "--center mean)",
                               peaks.size()));
       }
       const auto npeaks = static_cast<double>(peaks.size());

@@ -26,3 +26,6 @@ wavebuoy_cli_test(test_cli_report)
 
 # Issue #23: the optimizer's crashes and hangs, bounded time, locks across commands, SIGPIPE.
 wavebuoy_cli_test(test_cli_round2)
+
+# wavebuoy contour, extremes --series, loads --series (docs/guide/loads.md).
+wavebuoy_cli_test(test_cli_loads nlohmann_json::nlohmann_json)
