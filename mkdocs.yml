@@ -32,6 +32,7 @@ nav:
       - "A site's annual energy (NDBC 41009)": tutorials/site-aep.md
       - "BEM import and the OES sphere": tutorials/bem-oes-sphere.md
       - "WEC-Sim's Controls suite on the sphere": tutorials/controls.md
+      - "Loads statistics on MHKiT's test data": tutorials/loads.md
   - "User's guide":
       - "simulate": guide/simulate.md
       - "config and the configuration": guide/config.md
@@ -44,6 +45,7 @@ nav:
       - "hydro": guide/hydro.md
       - "Control": guide/control.md
       - "report": guide/report.md
+      - "contour, extremes, loads": guide/loads.md
       - "Python": guide/python.md
       - "Installing the Python package": guide/python-install.md
       - "The C++ library": guide/library.md

@@ -118,7 +118,8 @@ def md_table(header: list[str], rows: list[list], align: str | None = None) -> s
 # --- help texts -----------------------------------------------------------------------------
 
 HELP_COMMANDS = ["simulate", "config", "bench", "calibrate", "validate", "sweep", "optimize",
-                 "pareto", "matrix", "aep", "hydro", "report", "study controls"]
+                 "pareto", "matrix", "aep", "hydro", "report", "contour", "extremes", "loads",
+                 "study controls"]
 
 
 @block("help-main")
@@ -1397,6 +1398,59 @@ def substitute(text: str, where: str, compute, keep_slow: bool) -> str:
         pos = end + len(end_tag)
     out.append(text[pos:])
     return "".join(out)
+
+
+# --- loads statistics (docs/guide/loads.md, docs/tutorials/loads.md) -----------------------
+
+LOADS = "tests/data/loads/"
+
+
+@block("loads-contour-46022")
+def _loads_contour():
+    out = R.file("samples.csv")
+    args = ["contour", "--input", LOADS + "ndbc46022_hm0_te_hourly.csv.gz", "--samples", "8",
+            "--out", str(out)]
+    return cmd_fence(f"wavebuoy contour --input {LOADS}ndbc46022_hm0_te_hourly.csv.gz "
+                     "--samples 8 --out samples.csv", R.out(*args))
+
+
+@block("loads-contour-iform")
+def _loads_contour_iform():
+    args = ["contour", "--method", "iform", "--input",
+            LOADS + "ndbc46022_hm0_te_hourly.csv.gz"]
+    return cmd_fence("wavebuoy " + " ".join(args), R.out(*args))
+
+
+@block("loads-extremes-qoi")
+def _loads_extremes():
+    args = ["extremes", "--series", LOADS + "example_qoi.csv", "--time-column", "t_s",
+            "--column", "qoi", "--method", "block_maxima_gev", "--duration", "600", "--at",
+            "1.2,1.4", "--quantile", "0.9"]
+    return cmd_fence("wavebuoy " + " ".join(args), R.out(*args))
+
+
+@block("loads-methods-qoi")
+def _loads_methods():
+    rows = []
+    for m in ("peaks_weibull", "peaks_weibull_tail_fit", "peaks_over_threshold",
+              "block_maxima_gev", "block_maxima_gumbel"):
+        j = R.json("extremes", "--series", LOADS + "example_qoi.csv", "--time-column", "t_s",
+                   "--column", "qoi", "--method", m, "--duration", "1800", "--quantile", "0.9",
+                   "--at", "1.5", "--json")
+        p = j["parameters"]
+        shown = ", ".join(f"{k} {p[k]:.4g}" for k in ("c", "loc", "scale", "threshold")
+                          if k in p and not (k == "loc" and m.startswith("peaks")))
+        rows.append([f"`{m}`", shown, f"{j['most_probable_maximum']:.4f}",
+                     f"{j['quantile']['value']:.4f}", f"{j['cdf_at'][0]['cdf']:.6f}"])
+    return md_table(["--method", "fitted (scipy convention)", "most probable max [m]",
+                     "90 % quantile [m]", "cdf(1.5 m)"], rows)
+
+
+@block("loads-del-qoi")
+def _loads_del():
+    args = ["loads", "--series", LOADS + "example_qoi.csv", "--column", "qoi", "--m", "4",
+            "--bins", "100", "--data-length", "10800"]
+    return cmd_fence("wavebuoy " + " ".join(args), R.out(*args))
 
 
 def main() -> int:
