@@ -362,7 +362,8 @@ Contour iform_contour(std::span<const double> hm0, std::span<const double> te,
     const double sig = std_cond(0) + std_cond(1) * h + std_cond(2) * h * h;
     if (!(sig > 0.0)) {
       detail::fit_failed(kWhat, fmt::format("the I-FORM standard deviation of ln Te is {} at Hm0 "
-                                            "= {} m",
+                                            "= {} m: its quadratic fit extrapolates below 0 (a "
+                                            "longer record, or the PCA contour)",
                                             sig, h));
     }
     out.hm0_m.push_back(h);

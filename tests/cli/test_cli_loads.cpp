@@ -44,6 +44,25 @@ TEST(CliLoads, ContourOf46022JsonSamplesAndPlot) {
   EXPECT_TRUE(contains(t.out, "iform contour, 50-year return period")) << t.out;
 }
 
+TEST(CliLoads, ContourOfAnNdbcStdmetFile) {
+  const fs::path d = scratch("contour_ndbc");
+  const CliRun r = wavebuoy_cli("contour --ndbc '" + std::string(WAVEBUOY_SOURCE_DIR) +
+                                    "/tests/data/ndbc/41009h2021.txt' --return-period 50 --json",
+                                d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["used"], 1986);  // the rows with WVHT and APD (tests/data/ndbc/README.md)
+  EXPECT_EQ(j["dropped"]["non_finite"], 11993 - 1986);
+  EXPECT_EQ(j["hm0_m"].size(), 1000u);
+  // the quarter's record is too short for I-FORM's quadratic spread of ln Te: exit 3, said why
+  const CliRun f =
+      wavebuoy_cli("contour --method iform --return-period 50 --ndbc '" +
+                       std::string(WAVEBUOY_SOURCE_DIR) + "/tests/data/ndbc/41009h2021.txt'",
+                   d);
+  EXPECT_EQ(f.code, 3);
+  EXPECT_TRUE(contains(f.err, "extrapolates below 0")) << f.err;
+}
+
 TEST(CliLoads, ContourBadInputIsExit2) {
   const fs::path d = scratch("contour_bad");
   { std::ofstream(d / "x.csv") << "a,b\n1,2\n"; }
@@ -96,6 +115,30 @@ TEST(CliLoads, ExtremesOfTheQoiRecord) {
                                   d);
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(contains(bad.err, "unknown method 'gev'")) << bad.err;
+}
+
+// The time series `wavebuoy simulate --timeseries` writes (text columns mode and load besides
+// the numbers) is a series input as it is.
+TEST(CliLoads, SimulateTimeSeriesIsASeries) {
+  const fs::path d = scratch("loads_simulate");
+  ASSERT_EQ(wavebuoy_cli("simulate --duration 600 --timeseries ts.csv", d).code, 0);
+  const CliRun e = wavebuoy_cli(
+      "extremes --series ts.csv --column tension --method peaks_weibull --duration 10800 "
+      "--center mean --json",
+      d);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const nlohmann::json j = nlohmann::json::parse(e.out);
+  EXPECT_GT(j["offset"].get<double>(), 0.0);  // the mean tension
+  EXPECT_GT(j["most_probable_maximum"].get<double>(), j["offset"].get<double>());
+  // without --center the tension (always positive) has no zero up-crossing: exit 2, said why
+  const CliRun n = wavebuoy_cli(
+      "extremes --series ts.csv --column tension --method peaks_weibull --duration 10800", d);
+  EXPECT_EQ(n.code, 2);
+  EXPECT_TRUE(contains(n.err, "--center mean")) << n.err;
+  const CliRun l =
+      wavebuoy_cli("loads --series ts.csv --column tension --m 3 --data-length 600 --json", d);
+  ASSERT_EQ(l.code, 0) << l.err;
+  EXPECT_GT(nlohmann::json::parse(l.out)["del"].get<double>(), 0.0);
 }
 
 TEST(CliLoads, LoadsOfASeries) {
