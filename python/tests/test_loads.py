@@ -145,3 +145,48 @@ def test_pca_contour_matches_a_numpy_scipy_reimplementation():
     np.testing.assert_allclose(c["te_s"], te, rtol=1e-5)
     np.testing.assert_allclose(c["parameters"]["invgauss_scale"], sc, rtol=1e-10)
     np.testing.assert_allclose(c["parameters"]["shift"], shift, rtol=1e-12)
+
+
+def test_iform_contour_matches_a_numpy_scipy_reimplementation():
+    stats = pytest.importorskip("scipy.stats")
+    import gzip
+    with gzip.open(os.path.join(DATA, "ndbc46022_hm0_te_hourly.csv.gz"), "rt") as f:
+        d = np.genfromtxt(f, delimiter=",", skip_header=1, usecols=(1, 2))
+    d = d[d[:, 0] < 20]
+    o = d[:, 0].argsort(kind="stable")
+    s1, s2 = d[o, 0], d[o, 1]
+    # MHKiT's _copula_parameters (min_bin_count 40, first bin to 1 m, then 0.25 m)
+    top = 1.0
+    ind = [int((s1 <= top).sum())]
+    while ind[0] == 0 or ind[0] < 40:
+        top += 0.25
+        ind = [int((s1 <= top).sum())]
+    i = 0
+    while True:
+        i += 1
+        ind.append(int((s1 <= top + 0.25 * i).sum()))
+        if ind[i] - ind[i - 1] < 40:
+            break
+    _, cw, _, sw = stats.exponweib.fit(s1, floc=0, fa=1)
+    num = len(ind)
+    cond = [stats.norm.fit(np.log(s2[:ind[0]])), stats.norm.fit(np.log(s2[:ind[1]]))]
+    hss = [s1[:ind[0] - 1].mean(), s1[:ind[1] - 1].mean()]
+    for k in range(2, num):
+        cond.append(stats.norm.fit(np.log(s2[ind[k - 2]:ind[k]])))
+        hss.append(s1[ind[k - 2]:ind[k]].mean())
+    cond.append(stats.norm.fit(np.log(s2[ind[num - 2]:])))
+    hss.append(s1[ind[num - 2]:].mean())
+    cond, hss = np.array(cond), np.array(hss)
+    mc = np.linalg.lstsq(np.column_stack([hss ** k for k in range(4)]), cond[:, 0], rcond=None)[0]
+    sc = np.linalg.lstsq(np.column_stack([hss ** k for k in range(3)]), cond[:, 1], rcond=None)[0]
+    p = 1 / (100 / (3600 / (3600 * 24 * 365)))
+    r = stats.norm.ppf(1 - p)
+    th = np.linspace(0, 2 * np.pi, 1000)
+    h = stats.exponweib.ppf(stats.norm.cdf(r * np.cos(th)), 1, cw, loc=0, scale=sw)
+    lam = mc[0] + mc[1] * h + mc[2] * h ** 2 + mc[3] * h ** 3
+    sig = sc[0] + sc[1] * h + sc[2] * h ** 2
+    te = stats.lognorm.ppf(stats.norm.cdf(r * np.sin(th)), s=sig, loc=0, scale=np.exp(lam))
+    c = wavebuoy.environmental_contour(d[:, 0], d[:, 1], method="iform")
+    assert c["parameters"]["weibull_c"] == pytest.approx(cw, rel=1e-12)
+    np.testing.assert_allclose(c["hm0_m"], h, rtol=1e-10)
+    np.testing.assert_allclose(c["te_s"], te, rtol=1e-10)
