@@ -48,6 +48,7 @@ add_library(wavebuoy_model
   run/batch_cummins_kernel_avx2.cpp
   run/batch_cummins_kernel_avx512.cpp
   io/io.cpp
+  io/mesh.cpp
   bem/database.cpp
   bem/read_h5.cpp
   bem/read_nc.cpp

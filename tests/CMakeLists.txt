@@ -51,6 +51,9 @@ wavebuoy_test(test_bem unit unit/test_bem.cpp)
 # The test writes small bad .h5 files with the HDF5 C API.
 target_include_directories(test_bem SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(test_bem PRIVATE ${HDF5_C_LIBRARIES} netCDF::netcdf)
+wavebuoy_test(test_bem_hulls unit unit/test_bem_hulls.cpp)
+target_link_libraries(test_bem_hulls PRIVATE netCDF::netcdf)
+wavebuoy_test(test_mesh unit unit/test_mesh.cpp)
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)

@@ -24,6 +24,7 @@ namespace {
 
 struct HydroOptions {
   std::string source;
+  std::size_t body = 0;  // hydro.bem_body: 0 = not given
   double radius = 0.5;
   std::optional<double> density, gravity;
   std::size_t max_order = RadiationFitOptions{}.max_order;
@@ -40,6 +41,12 @@ std::string text_summary(const HeaveDatabase& db, const RadiationFit& fit,
                          const RadiationFitOptions& fo) {
   std::string s;
   s += fmt::format("wavebuoy hydro: {} ({})\n", db.source, db.format);
+  if (!db.producer.empty())
+    s += fmt::format(
+        "  written by {}; excitation convention '{}' (held as WAMIT's e^{{+i omega t}})\n",
+        db.producer, db.convention);
+  s += fmt::format("  body {} of {}{}\n", db.body, db.bodies,
+                   db.body_name.empty() ? std::string() : " ('" + db.body_name + "')");
   s += fmt::format("  rho {:g} kg/m^3, g {:g} m/s^2, depth {}\n", db.rho, db.g,
                    db.depth > 0.0 ? fmt::format("{:g} m", db.depth) : std::string("infinite"));
   s += fmt::format("  omega {:.6g} ... {:.6g} rad/s, {} frequencies\n", db.omega.front(),
@@ -51,7 +58,10 @@ std::string text_summary(const HeaveDatabase& db, const RadiationFit& fit,
   s += fmt::format("  K(t) {} samples, 0 ... {:.6g} s, dt {:.6g} s ({}), K(0) {:.6g} N/m\n",
                    db.irf_t.size(), db.irf_t.back(), db.irf_t[1] - db.irf_t[0],
                    db.irf_computed ? "computed from B" : "from the file", db.irf_k[0]);
-  s += fmt::format("  C33 {:.6g} N/m, volume {}\n", db.stiffness,
+  s += fmt::format("  C33 {}, volume {}\n",
+                   std::isfinite(db.stiffness) ? fmt::format("{:.6g} N/m", db.stiffness)
+                                               : std::string("not in the file (the hull's rho g "
+                                                             "A_wp is used)"),
                    std::isfinite(db.volume) ? fmt::format("{:.6g} m^3", db.volume)
                                             : std::string("not in the file"));
   std::string h;
@@ -88,6 +98,11 @@ nlohmann::json json_summary(const HeaveDatabase& db, const RadiationFit& fit,
   nlohmann::json j;
   j["source"] = db.source;
   j["format"] = db.format;
+  j["producer"] = db.producer;
+  j["convention"] = db.convention;
+  j["body"] = db.body;
+  j["bodies"] = db.bodies;
+  j["body_name"] = db.body_name;
   j["rho"] = db.rho;
   j["g"] = db.g;
   j["depth_m"] = db.depth > 0.0 ? nlohmann::json(db.depth) : nlohmann::json("infinite");
@@ -150,7 +165,7 @@ void run_hydro(const HydroOptions& o) {
   if (o.source == "hulme") {
     db = hulme_hemisphere(o.radius, o.density.value_or(1000.0), o.gravity.value_or(9.81));
   } else {
-    db = read_bem_file(o.source);
+    db = read_bem_file(o.source, o.body);
     if (o.density || o.gravity)
       db = db.rescaled(o.density.value_or(db.rho), o.gravity.value_or(db.g));
   }
@@ -210,6 +225,10 @@ void add_hydro_command(CLI::App& app) {
       ".out file (or Hulme's hemisphere: 'hulme'), fit the radiation kernel K(t) by a modal state "
       "space and print both");
   sub->add_option("source", o->source, "FILE.h5 | FILE.nc | FILE.out | hulme")->required();
+  sub->add_option("--body", o->body,
+                  "Which body of a multi-body file (1-based, as hydro.bem_body; default: body 1, "
+                  "with a note)")
+      ->check(CLI::Range(1, 1000000));
   sub->add_option("--radius", o->radius, "Hemisphere radius R [m] for 'hulme'")
       ->capture_default_str();
   sub->add_option("--density", o->density,

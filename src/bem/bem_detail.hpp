@@ -31,8 +31,14 @@ std::vector<double> kernel_from_damping(const std::vector<double>& omega,
 std::vector<double> default_irf_grid(const std::vector<double>& omega,
                                      const std::vector<double>& damping);
 
-HeaveDatabase read_h5(const std::string& path);
-HeaveDatabase read_nc(const std::string& path);
-HeaveDatabase read_wamit(const std::string& path);
+// docs/model.md §14.8, "Body choice": `asked` (0 = not given) of the `count` bodies of db's file
+// (names: one per body, or empty): the 1-based body to read; records db.body, db.bodies and the
+// note. Refuses a body beyond the file's (ConfigError, key hydro.bem_body, naming the file).
+std::size_t choose_body(HeaveDatabase& db, std::size_t asked, std::size_t count,
+                        const std::vector<std::string>& names);
+
+HeaveDatabase read_h5(const std::string& path, std::size_t body);
+HeaveDatabase read_nc(const std::string& path, std::size_t body);
+HeaveDatabase read_wamit(const std::string& path, std::size_t body);
 
 }  // namespace wavebuoy::bem_detail

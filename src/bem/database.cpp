@@ -17,6 +17,35 @@ void fail(const std::string& file, const std::string& message) {
   throw ConfigError(SourceLocation{file, 0, 0}, "", message);
 }
 
+std::size_t choose_body(HeaveDatabase& db, std::size_t asked, std::size_t count,
+                        const std::vector<std::string>& names) {
+  auto label = [&](std::size_t b) {
+    return b - 1 < names.size() && !names[b - 1].empty()
+               ? std::to_string(b) + " '" + names[b - 1] + "'"
+               : std::to_string(b);
+  };
+  std::string list;
+  for (std::size_t b = 1; b <= count; ++b) list += (b > 1 ? ", " : "") + label(b);
+  if (count == 0) fail(db.source, "no body in the file");
+  if (asked > count)
+    throw ConfigError(SourceLocation{db.source, 0, 0}, "hydro.bem_body",
+                      "hydro.bem_body = " + std::to_string(asked) + ", but the file holds " +
+                          std::to_string(count) + (count == 1 ? " body" : " bodies") + " (" + list +
+                          "): give hydro.bem_body (wavebuoy hydro --body) from 1 to " +
+                          std::to_string(count));
+  const std::size_t b = asked == 0 ? 1 : asked;
+  db.body = b;
+  db.bodies = count;
+  db.body_name = b - 1 < names.size() ? names[b - 1] : std::string();
+  if (count > 1) {
+    db.note += (db.note.empty() ? "" : "; ") + std::string("multi-body file (") +
+               std::to_string(count) + " bodies: " + list + "): body " + label(b) + " taken" +
+               (asked == 0 ? " (the default; choose another with hydro.bem_body = N)"
+                           : " (hydro.bem_body = " + std::to_string(asked) + ")");
+  }
+  return b;
+}
+
 std::vector<double> kernel_from_damping(const std::vector<double>& omega,
                                         const std::vector<double>& damping,
                                         const std::vector<double>& t) {
@@ -325,7 +354,7 @@ void check_database(HeaveDatabase& db) {
       db.warnings.push_back(std::move(x));
 }
 
-HeaveDatabase read_bem_file(const std::string& path) {
+HeaveDatabase read_bem_file(const std::string& path, std::size_t body) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) bem_detail::fail(path, "cannot open: no such file");
@@ -333,9 +362,9 @@ HeaveDatabase read_bem_file(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".h5" || ext == ".hdf5") return bem_detail::read_h5(path);
-  if (ext == ".nc") return bem_detail::read_nc(path);
-  if (ext == ".out") return bem_detail::read_wamit(path);
+  if (ext == ".h5" || ext == ".hdf5") return bem_detail::read_h5(path, body);
+  if (ext == ".nc") return bem_detail::read_nc(path, body);
+  if (ext == ".out") return bem_detail::read_wamit(path, body);
   bem_detail::fail(path, "unknown BEM database format '" + ext +
                              "' (expected .h5 (WEC-Sim BEMIO), .nc (Capytaine) or .out (WAMIT))");
 }

@@ -86,8 +86,11 @@ class H5File {
     return a.data[0];
   }
 
-  // A [rows][cols][n] array with rows, cols >= 3: its (2, 2) entries (heave).
-  [[nodiscard]] std::vector<double> heave3(const std::string& name, std::size_t n) const {
+  // A [rows][cols][n] array with rows, cols >= 3: its heave entries, (2, 2) of a single body;
+  // of body k of a multi-body file (BEMIO: body k's 6 rows against every body's 6 columns),
+  // (2, 6 (k - 1) + 2), or its transpose.
+  [[nodiscard]] std::vector<double> heave3(const std::string& name, std::size_t n,
+                                           std::size_t body = 1) const {
     const Array a = read(name);
     if (a.dims.size() != 3)
       fail(path_,
@@ -96,9 +99,21 @@ class H5File {
       fail(path_, "dataset " + name + ": expected (>=3, >=3, " + std::to_string(n) + "), found (" +
                       std::to_string(a.dims[0]) + ", " + std::to_string(a.dims[1]) + ", " +
                       std::to_string(a.dims[2]) + ")");
-    const std::size_t c = a.dims[1], m = a.dims[2];
-    return {a.data.begin() + static_cast<std::ptrdiff_t>((2 * c + 2) * m),
-            a.data.begin() + static_cast<std::ptrdiff_t>((2 * c + 3) * m)};
+    const std::size_t c = a.dims[1], m = a.dims[2], off = 6 * (body - 1);
+    std::size_t row = 2, col = 2;
+    if (body > 1) {
+      if (c >= off + 3) {
+        col = off + 2;
+      } else if (a.dims[0] >= off + 3) {
+        row = off + 2;
+      } else {
+        fail(path_, "dataset " + name + ": (" + std::to_string(a.dims[0]) + ", " +
+                        std::to_string(c) + ", " + std::to_string(m) +
+                        ") holds no column of body " + std::to_string(body));
+      }
+    }
+    return {a.data.begin() + static_cast<std::ptrdiff_t>((row * c + col) * m),
+            a.data.begin() + static_cast<std::ptrdiff_t>((row * c + col + 1) * m)};
   }
 
   // Excitation [dof][heading][omega] -> [heading][omega] of dof 3, times `scale`.
@@ -132,7 +147,7 @@ class H5File {
 
 }  // namespace
 
-HeaveDatabase read_h5(const std::string& path) {
+HeaveDatabase read_h5(const std::string& path, std::size_t body) {
   const H5File f(path);
   HeaveDatabase db;
   db.source = path;
@@ -153,9 +168,16 @@ HeaveDatabase read_h5(const std::string& path) {
   db.omega = f.read("simulation_parameters/w").data;
   const std::size_t nw = db.omega.size();
   if (nw == 0) fail(path, "dataset simulation_parameters/w: empty");
-  const std::string hc = "body1/hydro_coeffs/";
-  db.added_mass = f.heave3(hc + "added_mass/all", nw);
-  db.damping = f.heave3(hc + "radiation_damping/all", nw);
+  // docs/model.md §14.8: groups body1, body2, ...; one is read.
+  std::size_t count = 0;
+  while (f.has("body" + std::to_string(count + 1))) ++count;
+  db.producer = "bemio";
+  db.convention = "wamit";
+  const std::size_t b = choose_body(db, body, count, {});
+  const std::string bg = "body" + std::to_string(b) + "/";
+  const std::string hc = bg + "hydro_coeffs/";
+  db.added_mass = f.heave3(hc + "added_mass/all", nw, b);
+  db.damping = f.heave3(hc + "radiation_damping/all", nw, b);
   for (std::size_t i = 0; i < nw; ++i) {
     db.added_mass[i] *= db.rho;
     db.damping[i] *= db.rho * db.omega[i];
@@ -164,13 +186,21 @@ HeaveDatabase read_h5(const std::string& path) {
     const Array a = f.read(hc + "added_mass/inf_freq");
     if (a.dims.size() != 2 || a.dims[0] < 3 || a.dims[1] < 3)
       fail(path, "dataset " + hc + "added_mass/inf_freq: expected a (6, 6) matrix");
-    db.added_mass_inf = a.data[2 * a.dims[1] + 2] * db.rho;
+    // Body b's rows against every body's columns (or the transpose).
+    const std::size_t off = 6 * (b - 1);
+    const std::size_t at = b == 1                 ? 2 * a.dims[1] + 2
+                           : a.dims[1] >= off + 3 ? 2 * a.dims[1] + off + 2
+                           : a.dims[0] >= off + 3 ? (off + 2) * a.dims[1] + 2
+                                                  : a.data.size();
+    if (at >= a.data.size())
+      fail(path, "dataset " + hc + "added_mass/inf_freq: no entry of body " + std::to_string(b));
+    db.added_mass_inf = a.data[at] * db.rho;
     if (!std::isfinite(db.added_mass_inf))
       fail(path, "dataset " + hc + "added_mass/inf_freq: the heave entry is not finite");
   }
   if (f.has(hc + "radiation_damping/impulse_response_fun/K")) {
     db.irf_t = f.read(hc + "radiation_damping/impulse_response_fun/t").data;
-    db.irf_k = f.heave3(hc + "radiation_damping/impulse_response_fun/K", db.irf_t.size());
+    db.irf_k = f.heave3(hc + "radiation_damping/impulse_response_fun/K", db.irf_t.size(), b);
     for (double& k : db.irf_k) k *= db.rho;
     // Older BEMIO versions store K on -t_end ... t_end: the causal half t >= 0 is kept.
     std::size_t first = 0;
@@ -190,13 +220,10 @@ HeaveDatabase read_h5(const std::string& path) {
     if (!std::isfinite(db.stiffness))
       fail(path, "dataset " + hc + "linear_restoring_stiffness: the heave entry is not finite");
   }
-  if (f.has("body1/properties/disp_vol")) {
-    db.volume = f.scalar("body1/properties/disp_vol");
-    if (!std::isfinite(db.volume)) fail(path, "dataset body1/properties/disp_vol: not finite");
+  if (f.has(bg + "properties/disp_vol")) {
+    db.volume = f.scalar(bg + "properties/disp_vol");
+    if (!std::isfinite(db.volume)) fail(path, "dataset " + bg + "properties/disp_vol: not finite");
   }
-  if (f.has("body2"))
-    db.note += (db.note.empty() ? "" : "; ") +
-               std::string("multi-body file: body1 used (its coefficients, volume and C33)");
   if (f.has("simulation_parameters/wave_dir")) {
     db.headings = f.read("simulation_parameters/wave_dir").data;
     for (double& h : db.headings) h *= std::numbers::pi / 180.0;

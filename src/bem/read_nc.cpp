@@ -5,7 +5,9 @@
 #include <netcdf.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -221,25 +223,62 @@ class NcFile {
     if (v.size() != 1) fail(path_, "variable " + name + ": expected a scalar");
     return v[0];
   }
-  // A char coordinate (label, strlen): its labels.
+  // A label coordinate: its labels. Capytaine writes them as a (label, strlen) character array
+  // in NetCDF-3 (2.x) and as a variable-length string array in NetCDF-4 (1.x), and a scalar name
+  // (body_name) as a 1-D character array or a string scalar.
   [[nodiscard]] std::vector<std::string> labels(const std::string& name) const {
     const auto d = dims(name);
     const int v = var(name);
     nc_type type = 0;
     nc_inq_vartype(id_, v, &type);
-    if (type != NC_CHAR || d.size() != 2)
-      fail(path_, "variable " + name + ": expected a (label, string) character array");
-    std::vector<char> buf(checked_size(name, 1));
-    if (nc_get_var_text(id_, v, buf.data()) != NC_NOERR)
-      fail(path_, "variable " + name + ": unreadable");
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < d[0].second; ++i) {
-      std::string s(buf.data() + i * d[1].second, d[1].second);
+    auto trim = [](std::string s) {
       s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
       while (!s.empty() && s.back() == ' ') s.pop_back();
-      out.push_back(s);
+      return s;
+    };
+    if (type == NC_STRING && d.size() <= 1) {
+      const std::size_t n = d.empty() ? 1 : checked_size(name, 1);
+      std::vector<char*> buf(n, nullptr);
+      if (nc_get_var_string(id_, v, buf.data()) != NC_NOERR)
+        fail(path_, "variable " + name + ": unreadable");
+      for (char* p : buf) out.push_back(trim(p ? std::string(p) : std::string()));
+      nc_free_string(n, buf.data());
+      return out;
     }
+    if (type != NC_CHAR || d.empty() || d.size() > 2)
+      fail(path_, "variable " + name +
+                      ": expected labels (a (label, string) character array or a string array)");
+    std::vector<char> buf(checked_size(name, 1));
+    if (!buf.empty() && nc_get_var_text(id_, v, buf.data()) != NC_NOERR)
+      fail(path_, "variable " + name + ": unreadable");
+    if (d.size() == 1) return {trim(std::string(buf.data(), buf.size()))};
+    for (std::size_t i = 0; i < d[0].second; ++i)
+      out.push_back(trim(std::string(buf.data() + i * d[1].second, d[1].second)));
     return out;
+  }
+  // A global text attribute, or "" when the file has none.
+  [[nodiscard]] std::string text_attribute(const std::string& name) const {
+    nc_type type = 0;
+    std::size_t len = 0;
+    if (nc_inq_att(id_, NC_GLOBAL, name.c_str(), &type, &len) != NC_NOERR) return {};
+    if (type == NC_CHAR) {
+      if (len > (std::size_t{1} << 16)) fail(path_, "attribute " + name + ": too long");
+      std::string s(len, '\0');
+      if (len > 0 && nc_get_att_text(id_, NC_GLOBAL, name.c_str(), s.data()) != NC_NOERR)
+        fail(path_, "attribute " + name + ": unreadable");
+      s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+      return s;
+    }
+    if (type == NC_STRING && len == 1) {
+      char* p = nullptr;
+      if (nc_get_att_string(id_, NC_GLOBAL, name.c_str(), &p) != NC_NOERR)
+        fail(path_, "attribute " + name + ": unreadable");
+      std::string s = p ? p : "";
+      nc_free_string(1, &p);
+      return s;
+    }
+    fail(path_, "attribute " + name + ": expected text");
   }
   [[nodiscard]] const std::string& path() const { return path_; }
 
@@ -250,53 +289,109 @@ class NcFile {
   std::uintmax_t file_size_ = 0;
 };
 
-// The heave dof: "Heave", or in a multi-body file the first body's "BODY__Heave". `body` is
-// set by the first call (empty for "Heave") and required by the second, so that the
-// coefficients, C33 and the excitation are all the same body's.
-std::size_t heave_index(const NcFile& f, const std::string& coord, std::string& body, bool first) {
-  const std::vector<std::string> l = f.labels(coord);
-  const std::string suffix = "__Heave";
-  for (std::size_t i = 0; i < l.size(); ++i) {
-    std::string name;
-    if (l[i] == "Heave") {
-      name.clear();
-    } else if (l[i].size() > suffix.size() && l[i].ends_with(suffix)) {
-      name = l[i].substr(0, l[i].size() - suffix.size());
-    } else {
-      continue;
-    }
-    if (first) {
-      body = name;
-      return i;
-    }
-    if (name == body) return i;
-  }
-  fail(f.path(), "variable " + coord + ": no 'Heave' dof" +
-                     (first || body.empty() ? std::string() : " of body '" + body + "'"));
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
 }
 
-void expect_dims(const NcFile& f, const std::string& name,
-                 const std::vector<std::string>& expected) {
+// docs/model.md §14.8: the bodies of a file, from its dof labels: "Heave" (any case: WecOptTool
+// names it "HEAVE") for one body, "BODY__Heave" for each body of a multi-body file, in the order
+// of the labels.
+std::vector<std::string> heave_bodies(const std::vector<std::string>& l) {
+  std::vector<std::string> bodies;
+  bool single = false;
+  for (const std::string& x : l) {
+    const std::string s = lower(x);
+    if (s == "heave") {
+      single = true;
+    } else if (s.size() > 7 && s.ends_with("__heave")) {
+      bodies.push_back(x.substr(0, x.size() - 7));
+    }
+  }
+  if (single && bodies.empty()) bodies.emplace_back();
+  return bodies;
+}
+
+// The index of body `body`'s heave among the labels of `coord`.
+std::size_t heave_index(const NcFile& f, const std::string& coord, const std::string& body) {
+  const std::vector<std::string> l = f.labels(coord);
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    const std::string s = lower(l[i]);
+    if (body.empty() ? s == "heave"
+                     : l[i].size() == body.size() + 7 && s.ends_with("__heave") &&
+                           l[i].compare(0, body.size(), body) == 0)
+      return i;
+  }
+  fail(f.path(), "variable " + coord + ": no 'Heave' dof" +
+                     (body.empty() ? std::string() : " of body '" + body + "'"));
+}
+
+// The flat index of the value at `at` (dimension name -> index) in a variable whose dimensions
+// are those of `at`, in any order (Capytaine's order changed between versions); a dimension
+// named in `aliases` (old name -> new) is taken under its new name, and any further dimension
+// must have length 1.
+std::size_t flat_index(const NcFile& f, const std::string& name,
+                       const std::vector<std::pair<std::string, std::size_t>>& at,
+                       std::vector<std::pair<std::string, std::size_t>>* extents = nullptr) {
   const auto d = f.dims(name);
-  std::string want, got;
-  for (const auto& e : expected) want += (want.empty() ? "" : ", ") + e;
-  for (const auto& e : d) got += (got.empty() ? "" : ", ") + e.first;
-  if (d.size() != expected.size())
-    fail(f.path(), "variable " + name + ": expected " + std::to_string(expected.size()) +
-                       " dimensions (" + want + "), found (" + got + ")");
-  for (std::size_t i = 0; i < d.size(); ++i)
-    if (d[i].first != expected[i])
-      fail(f.path(),
-           "variable " + name + ": expected dimensions (" + want + "), found (" + got + ")");
+  std::size_t index = 0;
+  std::vector<bool> found(at.size(), false);
+  for (const auto& [dim_raw, len] : d) {
+    const std::string dim = dim_raw == "angle" ? std::string("wave_direction") : dim_raw;
+    std::size_t i = 0;
+    if (const auto it =
+            std::find_if(at.begin(), at.end(), [&](const auto& p) { return p.first == dim; });
+        it != at.end()) {
+      const auto k = static_cast<std::size_t>(it - at.begin());
+      found[k] = true;
+      i = it->second;
+      if (i >= len)
+        fail(f.path(), "variable " + name + ": dimension " + dim + " has " + std::to_string(len) +
+                           " entries, entry " + std::to_string(i) + " wanted");
+    } else if (len != 1) {
+      fail(f.path(), "variable " + name + ": unexpected dimension " + dim + " of length " +
+                         std::to_string(len));
+    }
+    index = index * len + i;
+  }
+  for (std::size_t k = 0; k < at.size(); ++k)
+    if (!found[k]) fail(f.path(), "variable " + name + ": no dimension " + at[k].first);
+  if (extents) {
+    extents->clear();
+    for (const auto& [dim_raw, len] : d)
+      extents->emplace_back(dim_raw == "angle" ? std::string("wave_direction") : dim_raw, len);
+  }
+  return index;
+}
+
+// The stride of dimension `dim` in variable `name` (its dimensions as flat_index found them).
+std::size_t stride(const std::vector<std::pair<std::string, std::size_t>>& extents,
+                   const std::string& dim) {
+  std::size_t s = 1;
+  for (std::size_t i = extents.size(); i-- > 0;) {
+    if (extents[i].first == dim) return s;
+    s *= extents[i].second;
+  }
+  return 0;
+}
+
+std::size_t extent(const std::vector<std::pair<std::string, std::size_t>>& extents,
+                   const std::string& dim) {
+  for (const auto& e : extents)
+    if (e.first == dim) return e.second;
+  return 1;
 }
 
 }  // namespace
 
-HeaveDatabase read_nc(const std::string& path) {
+HeaveDatabase read_nc(const std::string& path, std::size_t body) {
   const NcFile f(path);
   HeaveDatabase db;
   db.source = path;
   db.format = "capytaine-nc";
+  const std::string version = f.text_attribute("capytaine_version");
+  db.producer = version.empty() ? std::string("capytaine") : "capytaine " + version;
   db.rho = f.has("rho") ? f.scalar("rho") : 1000.0;
   db.g = f.has("g") ? f.scalar("g") : 9.81;
   if (!(std::isfinite(db.rho) && db.rho > 0.0) || !(std::isfinite(db.g) && db.g > 0.0))
@@ -308,54 +403,124 @@ HeaveDatabase read_nc(const std::string& path) {
   }
   db.omega = f.doubles("omega");
   const std::size_t nw = db.omega.size();
-  std::string body;
-  const std::size_t ir = heave_index(f, "radiating_dof", body, true);
-  const std::size_t ii = heave_index(f, "influenced_dof", body, false);
-  if (!body.empty())
-    db.note += (db.note.empty() ? "" : "; ") + std::string("multi-body file: body '") + body +
-               "' used (its coefficients, C33 and excitation)";
+  // docs/model.md §14.8: the bodies, from the radiating dofs' labels.
+  const std::vector<std::string> rlabels = f.labels("radiating_dof");
+  std::vector<std::string> bodies = heave_bodies(rlabels);
+  if (bodies.empty()) {
+    std::string list;
+    for (const auto& l : rlabels) list += (list.empty() ? "'" : ", '") + l + "'";
+    fail(path, "variable radiating_dof: no 'Heave' dof (labels: " + list + ")");
+  }
+  const bool single = bodies.size() == 1 && bodies[0].empty();
+  std::vector<std::string> names = bodies;
+  if (single && f.has("body_name")) {
+    const std::vector<std::string> n = f.labels("body_name");
+    if (n.size() == 1) names[0] = n[0];
+  }
+  const std::size_t b = choose_body(db, body, bodies.size(), names);
+  const std::string prefix = single ? std::string() : bodies[b - 1];
+  const std::size_t ir = heave_index(f, "radiating_dof", prefix);
+  const std::size_t ii = heave_index(f, "influenced_dof", prefix);
+  std::vector<std::pair<std::string, std::size_t>> ext;
   for (const char* name : {"added_mass", "radiation_damping"}) {
-    expect_dims(f, name, {"omega", "radiating_dof", "influenced_dof"});
-    const auto d = f.dims(name);
+    const std::size_t base =
+        flat_index(f, name, {{"omega", 0}, {"radiating_dof", ir}, {"influenced_dof", ii}}, &ext);
+    if (extent(ext, "omega") != nw)
+      fail(path, std::string("variable ") + name + ": not one value per frequency");
+    const std::size_t so = stride(ext, "omega");
     const std::vector<double> v = f.doubles(name);
     std::vector<double>& out = std::string(name) == "added_mass" ? db.added_mass : db.damping;
     out.resize(nw);
-    for (std::size_t k = 0; k < nw; ++k) out[k] = v[(k * d[1].second + ir) * d[2].second + ii];
+    for (std::size_t k = 0; k < nw; ++k) out[k] = v[base + k * so];
   }
   if (f.has("hydrostatic_stiffness")) {
-    expect_dims(f, "hydrostatic_stiffness", {"influenced_dof", "radiating_dof"});
-    const auto d = f.dims("hydrostatic_stiffness");
-    db.stiffness = f.doubles("hydrostatic_stiffness")[ii * d[1].second + ir];
+    const std::size_t at =
+        flat_index(f, "hydrostatic_stiffness", {{"influenced_dof", ii}, {"radiating_dof", ir}});
+    db.stiffness = f.doubles("hydrostatic_stiffness")[at];
     if (!std::isfinite(db.stiffness))
       fail(path, "variable hydrostatic_stiffness: the heave entry is not finite");
+  } else {
+    db.note += (db.note.empty() ? "" : "; ") +
+               std::string("no hydrostatics in the file: C33 comes from the hull");
   }
-  if (f.has("disp_vol")) {
+  if (f.has("disp_vol") && f.dims("disp_vol").empty()) {
     db.volume = f.scalar("disp_vol");
     if (!std::isfinite(db.volume)) fail(path, "variable disp_vol: not finite");
   }
-  if (f.has("wave_direction")) db.headings = f.doubles("wave_direction");  // radians
+  // docs/model.md §14.2, §14.8: the excitation convention. Capytaine's phasors are e^{-i omega t}:
+  // a Capytaine 2.x file (no incoming_waves_convention attribute) holds the complex conjugates of
+  // WAMIT's forces, conjugated here (the OES sphere's 2.3.1 file against its WAMIT run). Capytaine
+  // 1.x wrote the attribute: "nemoh" (its default) forces are WAMIT's phasors as they stand (the
+  // WaveBot's 1.4 file against its WAMIT run: tests/unit/test_bem_hulls.cpp), kept; its "wamit"
+  // potential is minus the conjugate of the "nemoh" one, so its forces are the conjugates of
+  // those: conjugated, like 2.x's.
+  const std::string conv = lower(f.text_attribute("incoming_waves_convention"));
+  bool conjugate = true;
+  if (conv.empty()) {
+    db.convention = "capytaine";
+  } else if (conv == "nemoh") {
+    db.convention = "nemoh";
+    conjugate = false;
+  } else if (conv == "wamit") {
+    db.convention = "wamit";
+  } else {
+    fail(path, "attribute incoming_waves_convention = '" + conv +
+                   "': expected 'nemoh' or 'wamit' (Capytaine 1.x)");
+  }
+  for (const char* hname : {"wave_direction", "angle"})
+    if (db.headings.empty() && f.has(hname)) db.headings = f.doubles(hname);  // radians
+  std::size_t ire = 0, iim = 1;
+  if (f.has("complex")) {
+    const std::vector<std::string> c = f.labels("complex");
+    if (c.size() != 2 || !((c[0] == "re" && c[1] == "im") || (c[0] == "im" && c[1] == "re")))
+      fail(path, "variable complex: expected the labels 're', 'im'");
+    if (c[0] == "im") std::swap(ire, iim);
+  }
   auto forces = [&](const char* name) {
     std::vector<std::vector<std::complex<double>>> x;
     if (!f.has(name)) return x;
-    expect_dims(f, name, {"complex", "omega", "wave_direction", "influenced_dof"});
-    const auto d = f.dims(name);
-    const std::size_t nh = d[2].second, nd = d[3].second;
-    if (d[0].second != 2) fail(path, std::string("variable ") + name + ": complex dimension != 2");
+    bool has_direction = false;
+    for (const auto& d : f.dims(name))
+      if (d.first == "wave_direction" || d.first == "angle") has_direction = true;
+    std::vector<std::pair<std::string, std::size_t>> at = {
+        {"complex", 0}, {"omega", 0}, {"influenced_dof", ii}};
+    if (has_direction) at.emplace_back("wave_direction", 0);
+    const std::size_t base = flat_index(f, name, at, &ext);
+    if (extent(ext, "complex") != 2)
+      fail(path, std::string("variable ") + name + ": complex dimension != 2");
+    if (extent(ext, "omega") != nw)
+      fail(path, std::string("variable ") + name + ": not one value per frequency");
+    const std::size_t nh = extent(ext, "wave_direction");
+    const std::size_t sc = stride(ext, "complex"), sw = stride(ext, "omega"),
+                      sh = has_direction ? stride(ext, "wave_direction") : 0;
     const std::vector<double> v = f.doubles(name);
     x.assign(nh, std::vector<std::complex<double>>(nw));
-    const std::size_t half = nw * nh * nd;
     for (std::size_t h = 0; h < nh; ++h)
       for (std::size_t k = 0; k < nw; ++k) {
-        const std::size_t i = (k * nh + h) * nd + ii;
-        // e^{-i omega t} -> e^{+i omega t}: the complex conjugate.
-        x[h][k] = std::complex<double>(v[i], -v[half + i]);
+        const std::size_t i = base + k * sw + h * sh;
+        const std::complex<double> z(v[i + ire * sc], v[i + iim * sc]);
+        x[h][k] = conjugate ? std::conj(z) : z;
       }
     return x;
   };
   db.excitation = forces("excitation_force");
   db.froude_krylov = forces("Froude_Krylov_force");
   db.diffraction = forces("diffraction_force");
+  if (db.excitation.empty() && !db.froude_krylov.empty() &&
+      db.froude_krylov.size() == db.diffraction.size()) {
+    // Capytaine 1.x writes no excitation_force: the sum of its two parts.
+    db.excitation = db.froude_krylov;
+    for (std::size_t h = 0; h < db.excitation.size(); ++h)
+      for (std::size_t k = 0; k < nw; ++k) db.excitation[h][k] += db.diffraction[h][k];
+    db.note += (db.note.empty() ? "" : "; ") +
+               std::string(
+                   "excitation = Froude_Krylov_force + diffraction_force (the file has no "
+                   "excitation_force)");
+  }
   if (db.headings.empty() && !db.excitation.empty()) db.headings.assign(db.excitation.size(), 0.0);
+  if (!db.excitation.empty() && db.headings.size() != db.excitation.size())
+    fail(path, "variable wave_direction: " + std::to_string(db.headings.size()) +
+                   " directions, but the forces have " + std::to_string(db.excitation.size()));
   finish(db);
   return db;
 }

@@ -5,6 +5,7 @@
 // the report does not name rho: rho = 1000 kg/m^3 is taken. "Wave period = zero" is the
 // infinite-frequency limit (A_inf), "Wave period = infinite" the zero-frequency one (A(0), not
 // kept). Excitation (mode, modulus, phase in degrees) is e^{+i omega t}.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -34,23 +35,39 @@ double number_after(const std::string& file, int line_no, const std::string& lin
 
 }  // namespace
 
-HeaveDatabase read_wamit(const std::string& path) {
-  return parse_wamit_out(read_text_input(path), path);
+HeaveDatabase read_wamit(const std::string& path, std::size_t body) {
+  return parse_wamit_out(read_text_input(path), path, body);
 }
 
 }  // namespace bem_detail
 
+using bem_detail::choose_body;
 using bem_detail::contains;
 using bem_detail::fail;
 using bem_detail::finish;
 using bem_detail::number_after;
 
-HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) {
-  std::istringstream in(text);
+HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path, std::size_t body) {
   HeaveDatabase db;
   db.source = path;
   db.format = "wamit-out";
+  db.producer = "wamit";
+  db.convention = "wamit";
   db.rho = 1000.0;
+  // docs/model.md §14.8: a run of N bodies prints N blocks of hydrostatics (each with its
+  // "Volumes (VOLX,VOLY,VOLZ):" line) and the modes 1 ... 6N; body k's heave is mode 6 (k - 1) + 3.
+  std::size_t listed_bodies = 0;
+  {
+    const std::string key = "Volumes (VOLX,VOLY,VOLZ):";
+    std::size_t at = 0;
+    while ((at = text.find(key, at)) != std::string::npos) {
+      ++listed_bodies;
+      at += key.size();
+    }
+  }
+  const std::size_t chosen = choose_body(db, body, std::max<std::size_t>(listed_bodies, 1), {});
+  const int heave = static_cast<int>(6 * (chosen - 1) + 3);
+  std::istringstream in(text);
   double len = 1.0;
   bool have_gravity = false, have_length = false;
   double c33 = std::numeric_limits<double>::quiet_NaN(), vol = c33, a_inf = c33;
@@ -73,8 +90,7 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
   // must hold. -1 is the infinite period, 0 the zero period.
   enum class Header { before, listing, after } header = Header::before;
   std::size_t listed_periods = 0;
-  // Multi-body runs print the hydrostatics of every body: those of the first are kept, the body
-  // whose modes 1-6 (heave: 3) are read.
+  // Multi-body runs print the hydrostatics of every body: those of the chosen body are kept.
   std::size_t bodies = 0, stiffness_bodies = 0;
   std::string line;
   int no = 0;
@@ -122,12 +138,12 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
       std::istringstream s(line.substr(line.find(':') + 1));
       double vx = 0, vy = 0, vz = 0;
       if (!(s >> vx >> vy >> vz)) fail(where, "expected three volumes");
-      if (bodies++ == 0) vol = vz;
+      if (++bodies == chosen) vol = vz;
       continue;
     }
     if (contains(line, "C(3,3),C(3,4),C(3,5):")) {
       const double c = number_after(path, no, line, "C(3,3),C(3,4),C(3,5):");
-      if (stiffness_bodies++ == 0) c33 = c;
+      if (++stiffness_bodies == chosen) c33 = c;
       continue;
     }
     if (contains(line, "Wave period = infinite")) {
@@ -174,9 +190,12 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
       table = Table::froude_krylov;
       continue;
     }
+    // Every other table ends the one before: Haskind forces, RAOs (their mode-3 rows would
+    // otherwise be taken for the excitation's, as in waveBotBuoy.out), pressures, drift forces.
     if (contains(line, "EXCITING FORCES") || contains(line, "MOTIONS") ||
-        contains(line, "HYDRODYNAMIC PRESSURE") || contains(line, "DRIFT")) {
-      table = Table::other;  // Haskind, RAOs, ...: not used
+        contains(line, "RESPONSE AMPLITUDE") || contains(line, "HYDRODYNAMIC PRESSURE") ||
+        contains(line, "DRIFT") || contains(line, "VELOCITY") || contains(line, "ELEVATION")) {
+      table = Table::other;  // not used
       continue;
     }
     if (contains(line, "Wave Heading (deg) :")) {
@@ -195,7 +214,7 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
       int i = 0, j = 0;
       double av = 0.0, bv = 0.0;
       if (!(s >> i >> j >> av)) continue;  // headers, blank lines
-      if (i != 3 || j != 3) continue;
+      if (i != heave || j != heave) continue;
       if (table == Table::added_damping && !(s >> bv)) fail(where, "expected I J A(I,J) B(I,J)");
       if (block == Block::zero_period) a_inf = av;
       if (block == Block::period) {
@@ -206,7 +225,7 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
       int i = 0;
       double mod = 0.0, pha = 0.0;
       if (!(s >> i >> mod >> pha)) continue;
-      if (i != 3) continue;
+      if (i != heave) continue;
       if (!(std::isfinite(mod) && mod >= 0.0 && std::isfinite(pha) && std::abs(pha) <= 360.0))
         fail(where, "expected a modulus >= 0 and a phase in degrees");
       auto& m = table == Table::diffraction ? diff.back() : fk.back();
@@ -218,9 +237,6 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
     fail(path, "the header lists " + std::to_string(listed_periods) +
                    " wave periods, but the report holds " + std::to_string(w.size()) +
                    " 'Wave period (sec) =' blocks: a truncated file");
-  if (bodies > 1)
-    db.note += (db.note.empty() ? "" : "; ") + std::to_string(bodies) +
-               " bodies in the run: body 1 used (its modes 1-6, volume and C33)";
   if (!have_gravity || !have_length)
     fail(path, "no 'Gravity: ... Length scale: ...' line in the header");
   if (!(std::isfinite(db.g) && db.g > 0.0 && std::isfinite(len) && len > 0.0))
@@ -230,7 +246,8 @@ HeaveDatabase parse_wamit_out(const std::string& text, const std::string& path) 
   for (std::size_t k = 0; k < w.size(); ++k) {
     if (!std::isfinite(a[k]) || !std::isfinite(b[k]))
       fail(path, "period block " + std::to_string(k + 1) + " (omega = " + std::to_string(w[k]) +
-                     " rad/s): no heave (3 3) added mass and damping");
+                     " rad/s): no heave (" + std::to_string(heave) + " " + std::to_string(heave) +
+                     ") added mass and damping");
     db.omega.push_back(w[k]);
     db.added_mass.push_back(a[k] * rho * l3);
     db.damping.push_back(b[k] * rho * w[k] * l3);

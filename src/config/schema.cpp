@@ -174,6 +174,10 @@ const std::vector<Field>& fields() {
         "hydro.radiation = bem and the linear excitation; relative to the configuration file",
         [](Config& c) -> std::string& { return c.hydro.bem_file; },
         [](const Config& c) -> const std::string& { return c.hydro.bem_file; }));
+    v.push_back(WB_INT(hydro, bem_body, R::non_negative, 1e6,
+                       "Which body of a multi-body hydro.bem_file (1-based, numbered as WEC-Sim "
+                       "numbers them); 0 = not given: body 1, with a note saying so "
+                       "(docs/model.md §14.8)"));
     v.push_back(bool_field(
         "hydro", "accept_poor_fit",
         "Use a radiation fit (docs/model.md §14.5) that misses its criteria (max|K_fit - K| / "

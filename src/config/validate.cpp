@@ -393,6 +393,12 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
     fail(where, {"hydro.bem_file", "hydro.radiation"},
          "hydro.radiation = \"bem\" needs hydro.bem_file (a BEM database: .h5, .nc or .out)");
   }
+  if (c.hydro.bem_body != 0.0 && !has_bem_file) {
+    fail(where, {"hydro.bem_body", "hydro.bem_file"},
+         fmt::format("hydro.bem_body = {:g} picks a body of a BEM database, but hydro.bem_file is "
+                     "not given",
+                     c.hydro.bem_body));
+  }
   if (c.hydro.radiation == Radiation::hulme && has_bem_file) {
     fail(where, {"hydro.bem_file", "hydro.radiation"},
          fmt::format("hydro.bem_file = {} is given but hydro.radiation = \"hulme\": choose "

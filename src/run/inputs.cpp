@@ -176,8 +176,8 @@ std::shared_ptr<const CumminsHydro> cummins_hydro(const Config& c) {
   const std::string file = use_file ? file_key(c.hydro.bem_file) : std::string();
   const bool cacheable = !use_file || !file.empty();
   const std::string key =
-      fmt::format("{}|{}|{}|{}|{}|{}", static_cast<int>(c.hydro.radiation), use_file, file,
-                  c.buoy.radius, c.water.density, c.water.gravity);
+      fmt::format("{}|{}|{}|{}|{}|{}|{}", static_cast<int>(c.hydro.radiation), use_file, file,
+                  c.hydro.bem_body, c.buoy.radius, c.water.density, c.water.gravity);
   if (cacheable) {
     const std::lock_guard<std::mutex> lock(mu);
     if (const auto it = cache.find(key); it != cache.end()) return it->second;
@@ -185,7 +185,8 @@ std::shared_ptr<const CumminsHydro> cummins_hydro(const Config& c) {
   auto h = std::make_shared<CumminsHydro>();
   const double R = c.buoy.radius;
   if (use_file) {
-    h->db = read_bem_file(c.hydro.bem_file).rescaled(c.water.density, c.water.gravity);
+    h->db = read_bem_file(c.hydro.bem_file, static_cast<std::size_t>(c.hydro.bem_body))
+                .rescaled(c.water.density, c.water.gravity);
     h->has_db = true;
   } else if (c.hydro.radiation == Radiation::hulme) {
     h->db = hulme_hemisphere(R, c.water.density, c.water.gravity);

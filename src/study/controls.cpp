@@ -136,7 +136,8 @@ std::vector<std::string> controls_base_settings(const std::string& bem_file) {
 
 ConjugateGains conjugate_gains(const Config& config, double omega) {
   const HeaveDatabase db =
-      read_bem_file(config.hydro.bem_file).rescaled(config.water.density, config.water.gravity);
+      read_bem_file(config.hydro.bem_file, static_cast<std::size_t>(config.hydro.bem_body))
+          .rescaled(config.water.density, config.water.gravity);
   ConjugateGains g;
   g.omega = omega;
   g.added_mass = interpolate(db.omega, db.added_mass, omega);

@@ -472,7 +472,10 @@ TEST(BemChecks, MultiBodyWamitReportUsesTheFirstBodysVolumeAndStiffness) {
   const HeaveDatabase db = parse_wamit_out(text, "two.out");
   EXPECT_NEAR(db.volume, 261.724, 1e-9);
   EXPECT_NEAR(db.stiffness, 78.531 * 1000 * 9.81, 1e-6);
-  EXPECT_NE(db.note.find("2 bodies in the run: body 1 used"), std::string::npos) << db.note;
+  EXPECT_NE(db.note.find("multi-body file (2 bodies: 1, 2): body 1 taken (the default; choose "
+                         "another with hydro.bem_body = N"),
+            std::string::npos)
+      << db.note;
 }
 
 TEST(BemChecks, NetcdfRhoGAndDamagedHeaderAreRefusedBeforeAllocating) {

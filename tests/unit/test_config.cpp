@@ -159,6 +159,7 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "hydro.froude_krylov",
                                              "hydro.radiation",
                                              "hydro.bem_file",
+                                             "hydro.bem_body",
                                              "hydro.accept_poor_fit",
                                              "hydro.excitation",
                                              "hydro.hydrostatics",

@@ -34,6 +34,15 @@ struct HeaveDatabase {
   std::vector<double> headings;                                 // wave headings [rad]
   // [heading][omega], [N/m]; empty when the source has none.
   std::vector<std::vector<std::complex<double>>> excitation, froude_krylov, diffraction;
+  // docs/model.md §14.8: the body read from the file (1-based, as WEC-Sim numbers them), how many
+  // bodies the file holds and the body's name where the file gives one.
+  std::size_t body = 1, bodies = 1;
+  std::string body_name;
+  // The file's producer where it says (e.g. "capytaine 1.4"), and its excitation convention as
+  // read ("wamit" for WAMIT and BEMIO; for Capytaine its incoming_waves_convention, "nemoh" or
+  // "wamit", or "capytaine" for a 2.x file without the attribute). Every database holds X in
+  // WAMIT's e^{+i omega t} convention whatever the file's (docs/model.md §14.8).
+  std::string producer, convention;
   std::string note;  // how A_inf / K(t) were obtained when not read (e.g. Hulme's tail), or empty
   // Physical oddities that were accepted (docs/model.md §14.2, "Checks on reading"): e.g. small
   // negative B(omega) at irregular frequencies. Printed by `hydro` and in every --json using it.
@@ -76,10 +85,13 @@ struct BemLimits {
 void check_database(HeaveDatabase& db);
 
 // Reads a BEM database; the format follows from the extension (.h5, .nc, .out). Errors are
-// ConfigError naming the file and the dataset.
-HeaveDatabase read_bem_file(const std::string& path);
+// ConfigError naming the file and the dataset. `body` (1-based, hydro.bem_body) picks one body of
+// a multi-body file; 0 = not given: body 1, with a note in db.note naming the body taken and the
+// key that picks another. A body beyond the file's is refused (ConfigError, key hydro.bem_body).
+HeaveDatabase read_bem_file(const std::string& path, std::size_t body = 0);
 // The WAMIT .out report from its text; `origin` names it in errors (file:line).
-HeaveDatabase parse_wamit_out(const std::string& text, const std::string& origin);
+HeaveDatabase parse_wamit_out(const std::string& text, const std::string& origin,
+                              std::size_t body = 0);
 // Hulme (1982): the floating hemisphere of radius R, deep water, from the built-in table.
 HeaveDatabase hulme_hemisphere(double radius, double rho, double g);
 

@@ -72,6 +72,9 @@ struct HydroConfig {
   // docs/model.md §14.
   Radiation radiation = Radiation::none;
   std::string bem_file;  // BEM database (.h5, .nc, .out)
+  // Which body of a multi-body hydro.bem_file (1-based, WEC-Sim's numbering; a whole number);
+  // 0 = not given: body 1, with a note naming it (docs/model.md §14.8).
+  double bem_body = 0.0;
   // docs/model.md §14.5: use a radiation fit that misses its criteria (else refused).
   bool accept_poor_fit = false;
   ExcitationModel excitation = ExcitationModel::froude_krylov;
