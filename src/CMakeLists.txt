@@ -10,6 +10,7 @@ add_library(wavebuoy_model
   model/drivetrain.cpp
   model/waves.cpp
   model/hydro.cpp
+  model/hull.cpp
   model/sea_kernel.cpp
   model/sea_kernel_baseline.cpp
   model/sea_kernel_avx2.cpp

@@ -14,6 +14,7 @@ endfunction()
 
 wavebuoy_test(test_config unit unit/test_config.cpp)
 wavebuoy_test(test_hydro unit unit/test_hydro.cpp)
+wavebuoy_test(test_hull unit unit/test_hull.cpp)
 wavebuoy_test(test_drivetrain unit unit/test_drivetrain.cpp)
 wavebuoy_test(test_integrators unit unit/test_integrators.cpp)
 wavebuoy_test(test_simulate unit unit/test_simulate.cpp)
