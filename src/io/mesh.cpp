@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/model/hull.hpp"
 
 namespace wavebuoy::mesh {
 namespace {
@@ -42,6 +43,67 @@ void for_triangles(const PanelMesh& m, const std::array<std::size_t, 4>& p, F&& 
 }
 
 }  // namespace
+
+Meridian wetted_meridian(const hull::Hull& h, double s, std::size_t panels) {
+  if (!(s > h.keel() && s < h.top()))
+    bad(fmt::format(
+        "the still water at {:g} m in body coordinates does not cut the hull (keel {:g} "
+        "m, top {:g} m): the hull is {}",
+        s, h.keel(), h.top(), s <= h.keel() ? "out of the water" : "submerged"));
+  const auto& segs = h.segments();
+  // The curved walls' sampling: half revolve()'s circumferential spacing (a chord's deficit goes
+  // as the square of its angle: the meridian's then adds a quarter of the circumference's).
+  double length = 0.0;
+  for (const hull::Segment& g : segs) {
+    if (g.zeta0 >= s) break;
+    length += std::min(g.zeta1, s) - g.zeta0;
+  }
+  length += h.max_radius();
+  const double spacing = std::sqrt(2.0 * std::numbers::pi * h.max_radius() * length /
+                                   static_cast<double>(std::max<std::size_t>(panels, 1)));
+  auto samples = [&](const hull::Segment& g, double t1) -> std::size_t {
+    if (g.outer2.c2 == 0.0 && g.inner2.c2 == 0.0) return 1;  // a frustum: straight
+    return std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil(2.0 * t1 / spacing)));
+  };
+  auto radius = [](const hull::Quadratic& q, double t) { return std::sqrt(std::max(0.0, q(t))); };
+  Meridian m;
+  const double tiny = 1e-12 * (std::abs(s) + h.height());
+  auto add = [&](double r, double z) {
+    if (std::abs(z) <= tiny) z = 0.0;  // the waterline exactly on the still water
+    // A segment's end and the next one's start, equal but for rounding: one point.
+    if (m.empty() || std::abs(m.back().r - r) > tiny || std::abs(m.back().z - z) > tiny)
+      m.push_back({r, z});
+  };
+  std::size_t top = 0;
+  while (top + 1 < segs.size() && segs[top + 1].zeta0 < s) ++top;
+  // Down the outer wall.
+  for (std::size_t j = top + 1; j-- > 0;) {
+    const hull::Segment& g = segs[j];
+    const double t1 = std::min(g.zeta1, s) - g.zeta0;
+    const std::size_t n = samples(g, t1);
+    for (std::size_t k = n + 1; k-- > 0;) {
+      const double t = t1 * static_cast<double>(k) / static_cast<double>(n);
+      add(radius(g.outer2, t), g.zeta0 + t - s);
+    }
+  }
+  // The bottom, then up the inner wall while the hole is open.
+  const hull::Segment& keel = segs.front();
+  add(radius(keel.inner2, 0.0), keel.zeta0 - s);
+  if (radius(keel.inner2, 0.0) > 0.0) {
+    for (std::size_t j = 0; j <= top; ++j) {
+      const hull::Segment& g = segs[j];
+      const double t1 = std::min(g.zeta1, s) - g.zeta0;
+      const std::size_t n = samples(g, t1);
+      for (std::size_t k = 0; k <= n; ++k) {
+        const double t = t1 * static_cast<double>(k) / static_cast<double>(n);
+        const double r = radius(g.inner2, t);
+        add(r, g.zeta0 + t - s);
+        if (r == 0.0) return m;  // the hole closes: the surface ends on the axis
+      }
+    }
+  }
+  return m;
+}
 
 PanelMesh revolve(const Meridian& meridian_in, std::size_t panels) {
   Meridian m;

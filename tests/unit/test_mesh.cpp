@@ -10,6 +10,7 @@
 
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/io/mesh.hpp"
+#include "wavebuoy/model/hull.hpp"
 
 namespace wavebuoy {
 namespace {
@@ -165,6 +166,53 @@ TEST(Mesh, RefusesBadInput) {
   EXPECT_THROW((void)mesh::revolve({{0.0, 0.0}, {0.0, -1.0}}, 500), ConfigError);
   EXPECT_THROW((void)mesh::revolve({{-1.0, 0.0}, {0.0, -1.0}}, 500), ConfigError);
   EXPECT_THROW((void)mesh::revolve(cylinder(), 3), ConfigError);
+}
+
+// The hulls' wetted surfaces (hull.hpp): the mesh's volume, waterplane and centre of buoyancy
+// against the hull's own at the draft, within the discretisation error, converging with N.
+void expect_like_the_hull(const hull::Hull& h, double s, const char* name) {
+  const double v = h.submerged_volume(s), awp = h.waterplane_area(s);
+  const double zb = h.buoyancy_centre(s) - s;  // in mesh coordinates
+  double previous = 1.0;
+  for (std::size_t N : {500u, 2000u, 8000u}) {
+    const mesh::PanelMesh m = mesh::revolve(mesh::wetted_meridian(h, s, N), N);
+    const mesh::MeshCheck c = mesh::check_mesh(m);
+    expect_closed_but_lid(c);
+    const double ev = std::abs(c.volume / v - 1.0), ea = std::abs(c.waterplane / awp - 1.0);
+    std::printf(
+        "[mesh] %s N %zu: %zu panels; volume %.6g (hull %.6g, %.2e), waterplane %.6g "
+        "(hull %.6g, %.2e), zB %.5g (hull %.5g)\n",
+        name, N, c.panels, c.volume, v, ev, c.waterplane, awp, ea, c.z_buoyancy, zb);
+    // The inscribed polygon's deficit 1 - sin(2 pi/n)/(2 pi/n) ~ (2 pi/n)^2 / 6, n = n_theta;
+    // a curved wall's chords add theirs (the sphere's: about as much again).
+    const double bound = 4.0 * std::pow(2 * kPi / static_cast<double>(m.circumferential), 2) / 6;
+    EXPECT_LT(ev, bound) << name << " N " << N;
+    EXPECT_LT(ea, bound) << name << " N " << N;
+    EXPECT_NEAR(c.z_buoyancy, zb, 2 * bound * std::abs(zb) + 1e-12) << name;
+    EXPECT_NEAR(c.z_max, 0.0, 1e-15);
+    EXPECT_NEAR(c.z_min, h.keel() - s, 1e-12);
+    EXPECT_LT(ev, previous) << name;
+    previous = ev;
+  }
+}
+
+TEST(Mesh, HullsWettedSurfacesMatchTheirHydrostatics) {
+  // The WEC-Sim cylinder (R 0.35, height 1.26 about its centre, draft 0.63: s = 0).
+  expect_like_the_hull(hull::Hull::cylinder(0.35, 1.26), 0.0, "cylinder");
+  // The paper's sphere at 0.87 R draft (s = -0.13 R), its closed form and its zone.
+  expect_like_the_hull(hull::Hull::sphere(0.5), -0.065, "sphere");
+  expect_like_the_hull(hull::Hull::sphere(0.5, false), -0.065, "sphere (profile path)");
+  // RM3's float as a profile (annulus and cone), z = 0 at the still water.
+  const hull::Hull rm3 =
+      hull::Hull::profile({{{-3.0, 5.0, 3.0}, {-2.0, 10.0, 3.0}, {2.0, 10.0, 3.0}}});
+  expect_like_the_hull(rm3, 0.0, "rm3 float");
+  // The WaveBot: cylinder r 0.88 down to -0.16, frustum to r 0.35 at -0.53.
+  const hull::Hull wavebot =
+      hull::Hull::profile({{{-0.53, 0.35, 0.0}, {-0.16, 0.88, 0.0}, {0.01, 0.88, 0.0}}});
+  expect_like_the_hull(wavebot, 0.0, "wavebot");
+  // Out of the water, or under it: refused.
+  EXPECT_THROW((void)mesh::wetted_meridian(wavebot, -1.0, 500), ConfigError);
+  EXPECT_THROW((void)mesh::wetted_meridian(wavebot, 0.5, 500), ConfigError);
 }
 
 }  // namespace

@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+namespace wavebuoy::hull {
+class Hull;
+}
+
 namespace wavebuoy::mesh {
 
 // A point (r, z) of a meridian: radius r >= 0 [m], height z [m] (z up, z = 0 the still water).
@@ -16,11 +20,18 @@ struct MeridianPoint {
   double r = 0.0, z = 0.0;
 };
 
-// The wetted surface's meridian, walked with the body on the left-hand side of the direction of
-// travel in the (r, z) half-plane: down the outer wall from the waterline, along the bottom
-// inwards, and (an annulus) up the inner wall to the waterline. Consecutive equal points are
-// dropped; a point with r = 0 closes the surface at the axis.
+// The wetted surface's meridian in the (r, z) half-plane: down the outer wall from the waterline,
+// along the bottom inwards, and (an annulus) up the inner wall to the waterline (the body on the
+// right of the direction of travel). Consecutive equal points are dropped; a point with r = 0
+// closes the surface at the axis.
 using Meridian = std::vector<MeridianPoint>;
+
+// The meridian of `hull`'s wetted surface with the still water at height s in body coordinates
+// (the reference point at z = -s), in mesh coordinates (z = zeta - s: 0 at the still water). The
+// walls are the hull's own: a frustum is one straight piece, a spherical zone is sampled at about
+// the spacing `panels` gives revolve(). An annulus's inner wall is wetted when its hole is open at
+// the keel. Throws ConfigError when the hull is not cut by the water at s (airborne or submerged).
+Meridian wetted_meridian(const hull::Hull& hull, double s, std::size_t panels);
 
 // Quadrilateral panels on shared nodes; a triangle repeats its last node (panel[3] == panel[2]),
 // as WAMIT's low-order GDF writes one. Vertices in the order whose right-hand normal points out of
