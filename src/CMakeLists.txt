@@ -31,6 +31,7 @@ add_library(wavebuoy_model
   config/layers.cpp
   config/validate.cpp
   config/write.cpp
+  config/hull_config.cpp
   control/chain_policy.cpp
   run/inputs.cpp
   run/simulate.cpp

@@ -3,6 +3,7 @@
 // Private to the library.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <map>
 #include <string>
@@ -43,6 +44,15 @@ struct Field {
   void (*choice_set)(Config&, std::size_t) = nullptr;
   std::string& (*text_ref)(Config&) = nullptr;
   const std::string& (*text_get)(const Config&) = nullptr;
+  std::vector<std::array<double, 3>>& (*points_ref)(Config&) = nullptr;
+  const std::vector<std::array<double, 3>>& (*points_get)(const Config&) = nullptr;
+  // A real key that also takes the word "equilibrium" (buoy.mass), held in this flag.
+  bool& (*word_ref)(Config&) = nullptr;
+  bool (*word_get)(const Config&) = nullptr;
+  // docs/model.md §18: written only when buoy.shape is not the sphere (or not the default).
+  bool hull_only = false;
+  // Not written for buoy.shape = profile, which refuses it (buoy.radius).
+  bool not_for_profile = false;
   // Written (config_to_toml, config_to_json) only when generator.model = circuit or the value is
   // not the default: the circuit generator's keys (docs/model.md §15), so that the configuration
   // of a paper run (and a sweep's fingerprint) reads as before they existed.

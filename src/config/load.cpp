@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -28,18 +29,24 @@ namespace {
 // A value from any source (TOML node, JSON, override text), before it is checked against the key.
 
 struct Value {
-  enum class Type { number, boolean, string, other };
+  enum class Type { number, boolean, string, points, other };
   Type type = Type::other;
   double number = 0.0;
   bool flag = false;
   std::string text;
-  std::string description;  // for messages: `string "two"`, `integer 3`, `array`
+  std::vector<std::array<double, 3>> points;  // Type::points: an array of number triples
+  std::string description;                    // for messages: `string "two"`, `integer 3`, `array`
 };
 
 // Checks `value` against the key and assigns it; nothing is modified when it throws.
 void apply_value(Config& config, const Field& f, const Value& value, const SourceLocation& where) {
   switch (f.kind) {
     case Kind::real: {
+      if (f.word_ref != nullptr && value.type == Value::Type::string &&
+          value.text == "equilibrium") {
+        f.word_ref(config) = true;
+        return;
+      }
       if (value.type != Value::Type::number && f.range == Range::optional &&
           value.description == "null") {  // JSON's NaN: unset
         f.real_ref(config) = std::numeric_limits<double>::quiet_NaN();
@@ -52,6 +59,7 @@ void apply_value(Config& config, const Field& f, const Value& value, const Sourc
       const std::string err = range_error(f, value.number);
       if (!err.empty()) throw ConfigError(where, f.key, err);
       f.real_ref(config) = value.number;
+      if (f.word_ref != nullptr) f.word_ref(config) = false;
       return;
     }
     case Kind::integer: {
@@ -102,7 +110,38 @@ void apply_value(Config& config, const Field& f, const Value& value, const Sourc
       f.text_ref(config) = value.text;
       return;
     }
+    case Kind::points: {
+      if (value.type != Value::Type::points) {
+        const bool array = value.description == "array";
+        throw ConfigError(
+            where, f.key,
+            fmt::format("{} must be an array of [z, r_outer, r_inner] number "
+                        "triples (got {})",
+                        f.key, array ? "an array whose " + value.text : value.description));
+      }
+      f.points_ref(config) = value.points;
+      return;
+    }
   }
+}
+
+// An array of arrays of 3 numbers as points; otherwise the description says what is wrong.
+template <class Array, class Number>
+void read_points(Value& v, const Array& rows, Number&& number) {
+  std::vector<std::array<double, 3>> out;
+  std::size_t i = 0;
+  for (const auto& row : rows) {
+    ++i;
+    std::array<double, 3> p{};
+    if (!number(row, p)) {
+      v.text = fmt::format("element {} is not an array of 3 numbers", i);
+      return;
+    }
+    out.push_back(p);
+  }
+  v.type = Value::Type::points;
+  v.points = std::move(out);
+  v.description = "array";
 }
 
 // ---- TOML ----
@@ -152,6 +191,21 @@ Value from_toml(const toml::node& node) {
       break;
     case toml::node_type::array:
       v.description = "array";
+      read_points(v, *node.as_array(), [](const toml::node& row, std::array<double, 3>& p) {
+        const toml::array* a = row.as_array();
+        if (a == nullptr || a->size() != 3) return false;
+        for (std::size_t j = 0; j < 3; ++j) {
+          const toml::node& x = *a->get(j);
+          if (x.is_integer()) {
+            p[j] = static_cast<double>(x.as_integer()->get());
+          } else if (x.is_floating_point()) {
+            p[j] = x.as_floating_point()->get();
+          } else {
+            return false;
+          }
+        }
+        return true;
+      });
       break;
     case toml::node_type::date:
       v.description = "date " + stream_text(node.as_date()->get());
@@ -238,6 +292,14 @@ Value from_json(const nlohmann::json& j) {
     v.description = "object";
   } else if (j.is_array()) {
     v.description = "array";
+    read_points(v, j, [](const nlohmann::json& row, std::array<double, 3>& p) {
+      if (!row.is_array() || row.size() != 3) return false;
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (!row[k].is_number()) return false;
+        p[k] = row[k].get<double>();
+      }
+      return true;
+    });
   } else if (j.is_null()) {
     v.description = "null";
   } else {

@@ -1,6 +1,7 @@
 // The configuration schema: the table of every key with its accessors, the public schema
 // (config_schema, find_key), per-key ranges and numeric/text access by dotted key.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -69,6 +70,15 @@ Field text_field(const char* section, const char* name, const char* doc,
   Field f = make_field(section, name, Kind::text, "path", doc);
   f.text_ref = ref;
   f.text_get = get;
+  return f;
+}
+
+Field points_field(const char* section, const char* name, const char* doc,
+                   std::vector<std::array<double, 3>>& (*ref)(Config&),
+                   const std::vector<std::array<double, 3>>& (*get)(const Config&)) {
+  Field f = make_field(section, name, Kind::points, "m", doc);
+  f.points_ref = ref;
+  f.points_get = get;
   return f;
 }
 
@@ -146,8 +156,49 @@ const std::vector<Field>& fields() {
         "relative to the configuration file",
         [](Config& c) -> std::string& { return c.wave.record_file; },
         [](const Config& c) -> const std::string& { return c.wave.record_file; }));
-    v.push_back(WB_REAL(buoy, radius, "m", R::positive, "Radius R of the spherical buoy"));
-    v.push_back(WB_REAL(buoy, mass, "kg", R::positive, "Buoy mass m"));
+    v.push_back(WB_REAL(buoy, radius, "m", R::positive,
+                        "Radius R of the spherical buoy (buoy.shape = sphere) or of the cylinder"));
+    v.back().not_for_profile = true;
+    {
+      Field mass = WB_REAL(buoy, mass, "kg", R::positive,
+                           "Buoy mass m, or \"equilibrium\" = rho V at the design draft "
+                           "buoy.draft (as WEC-Sim's mass = 'equilibrium'; docs/model.md §18)");
+      mass.word_ref = [](Config& c) -> bool& { return c.buoy.mass_equilibrium; };
+      mass.word_get = [](const Config& c) { return c.buoy.mass_equilibrium; };
+      v.push_back(std::move(mass));
+    }
+    {
+      // docs/model.md §18 (written only when buoy.shape is not the sphere, or not the default).
+      const std::size_t first = v.size();
+      v.push_back(WB_CHOICE(buoy, shape, hull::Shape,
+                            "Hull (docs/model.md §18): sphere = the paper's (closed forms, "
+                            "buoy.radius); cylinder = flat-bottomed vertical cylinder "
+                            "(buoy.radius, buoy.height); profile = piecewise-linear axisymmetric "
+                            "profile (buoy.profile or buoy.profile_file)",
+                            {"sphere", "cylinder", "profile"}));
+      v.push_back(WB_REAL(buoy, height, "m", R::non_negative,
+                          "Height H of the cylinder (buoy.shape = cylinder; the reference point "
+                          "is its centre); 0 = not given"));
+      v.push_back(points_field(
+          "buoy", "profile",
+          "Profile points [z, r_outer, r_inner] from the keel up (buoy.shape = profile): walls "
+          "linear between points, a repeated z is a step, r_inner > 0 an annulus; z = 0 is the "
+          "reference point",
+          [](Config& c) -> std::vector<std::array<double, 3>>& { return c.buoy.profile; },
+          [](const Config& c) -> const std::vector<std::array<double, 3>>& {
+            return c.buoy.profile;
+          }));
+      v.push_back(text_field(
+          "buoy", "profile_file",
+          "Profile as a CSV file with the header z,r_outer,r_inner (buoy.shape = profile, in "
+          "place of buoy.profile); relative to the configuration file",
+          [](Config& c) -> std::string& { return c.buoy.profile_file; },
+          [](const Config& c) -> const std::string& { return c.buoy.profile_file; }));
+      v.push_back(WB_REAL(buoy, draft, "m", R::non_negative,
+                          "Design draft (depth of the keel below still water) of buoy.mass = "
+                          "\"equilibrium\"; 0 = not given"));
+      for (std::size_t i = first; i < v.size(); ++i) v[i].hull_only = true;
+    }
     v.push_back(WB_REAL(water, density, "kg/m^3", R::positive, "Water density rho"));
     v.push_back(WB_REAL(water, viscosity, "kg/(m s)", R::positive,
                         "Dynamic viscosity mu of the water (Reynolds number only)"));
@@ -162,6 +213,16 @@ const std::vector<Field>& fields() {
         "hydro", "froude_krylov", "Include the Froude-Krylov dynamic pressure force",
         [](Config& c) -> bool& { return c.hydro.froude_krylov; },
         [](const Config& c) -> bool { return c.hydro.froude_krylov; }));
+    {
+      Field fk = WB_CHOICE(
+          hydro, fk_pressure, hull::FkPressure,
+          "Incident pressure of the Froude-Krylov force (docs/model.md §18.3): axis = on the "
+          "buoy's axis, the long-wave approximation (the paper's); ring = the ring average of "
+          "linear theory over each horizontal circle (the J0(k r) factor)",
+          {"axis", "ring"});
+      fk.hull_only = true;
+      v.push_back(std::move(fk));
+    }
     v.push_back(WB_CHOICE(
         hydro, radiation, Radiation,
         "Radiation (docs/model.md §14): none = neglected (the paper's); hulme = Hulme's floating "
@@ -470,6 +531,7 @@ SourceLocation plain_location(std::string origin) {
 std::string value_text(const Config& config, const Field& f) {
   switch (f.kind) {
     case Kind::real:
+      if (f.word_get != nullptr && f.word_get(config)) return quote("equilibrium");
       return toml_real(f.real_get(config));
     case Kind::integer:
       return integer_text(f.real_get(config));
@@ -479,6 +541,14 @@ std::string value_text(const Config& config, const Field& f) {
       return quote(f.choices.at(f.choice_get(config)));
     case Kind::text:
       return quote(f.text_get(config));
+    case Kind::points: {
+      std::string out = "[";
+      for (const auto& p : f.points_get(config)) {
+        if (out.size() > 1) out += ", ";
+        out += "[" + toml_real(p[0]) + ", " + toml_real(p[1]) + ", " + toml_real(p[2]) + "]";
+      }
+      return out + "]";
+    }
   }
   return {};
 }
@@ -506,6 +576,8 @@ std::string_view kind_name(KeySpec::Kind kind) {
       return "choice";
     case Kind::text:
       return "text";
+    case Kind::points:
+      return "points";
   }
   return "unknown";
 }
@@ -597,6 +669,7 @@ void set_number(Config& config, std::string_view dotted_key, double value) {
   const std::string err = range_error(*f, value);
   if (!err.empty()) throw ConfigError(loc, f->key, err);
   f->real_ref(config) = value;
+  if (f->word_ref != nullptr) f->word_ref(config) = false;  // a number in place of the word
 }
 
 std::string get_text(const Config& config, std::string_view dotted_key) {

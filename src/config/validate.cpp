@@ -32,6 +32,65 @@ SourceLocation locate(const WhereMap& where, std::initializer_list<std::string_v
   throw ConfigError(locate(where, keys), std::string(*keys.begin()), message);
 }
 
+// docs/model.md §18: the hull's keys. Each shape takes its own keys and refuses the others', naming
+// the key; the profile is checked point by point (hull::validate). Returns the hull.
+std::shared_ptr<const hull::Hull> validate_hull(const Config& c, const WhereMap& where) {
+  const BuoyConfig& b = c.buoy;
+  const std::string shape = hull::shape_name(b.shape);
+  const auto refuse = [&](const char* key, const std::string& applies) {
+    throw ConfigError(
+        locate(where, {key, "buoy.shape"}), key,
+        fmt::format("{} applies to {}, not to buoy.shape = \"{}\"", key, applies, shape));
+  };
+  if (b.shape != hull::Shape::cylinder && b.height != 0.0) {
+    refuse("buoy.height", "buoy.shape = \"cylinder\"");
+  }
+  if (b.shape != hull::Shape::profile) {
+    if (!b.profile.empty()) refuse("buoy.profile", "buoy.shape = \"profile\"");
+    if (!b.profile_file.empty()) refuse("buoy.profile_file", "buoy.shape = \"profile\"");
+  }
+  if (b.shape == hull::Shape::cylinder && !(b.height > 0.0)) {
+    fail(where, {"buoy.height", "buoy.shape"},
+         "buoy.shape = \"cylinder\" needs buoy.height > 0 (the cylinder's height)");
+  }
+  if (b.shape == hull::Shape::profile) {
+    static const BuoyConfig defaults;
+    if (where.count("buoy.radius") != 0 || b.radius != defaults.radius) {
+      refuse("buoy.radius", "buoy.shape = \"sphere\" and \"cylinder\" (a profile gives its radii)");
+    }
+    if (b.profile.empty() == b.profile_file.empty()) {
+      fail(where, {b.profile.empty() ? "buoy.shape" : "buoy.profile_file", "buoy.profile"},
+           b.profile.empty() ? "buoy.shape = \"profile\" needs buoy.profile (inline points) or "
+                               "buoy.profile_file (a CSV file)"
+                             : "give buoy.profile or buoy.profile_file, not both");
+    }
+  }
+  if (b.draft != 0.0 && !b.mass_equilibrium) {
+    fail(where, {"buoy.draft", "buoy.mass"},
+         "buoy.draft is the design draft of buoy.mass = \"equilibrium\" (a mass given as a "
+         "number needs none)");
+  }
+  std::shared_ptr<const hull::Hull> h;
+  if (b.shape == hull::Shape::profile && b.profile_file.empty()) {
+    hull::Profile p;
+    for (const auto& row : b.profile) p.points.push_back({row[0], row[1], row[2]});
+    try {
+      h = std::make_shared<const hull::Hull>(hull::Hull::profile(p));
+    } catch (const std::invalid_argument& e) {
+      fail(where, {"buoy.profile"}, fmt::format("buoy.profile: {}", e.what()));
+    }
+  } else {
+    h = buoy_hull(c);  // the CSV's errors carry its file:line:column
+  }
+  if (b.mass_equilibrium && !(b.draft > 0.0 && b.draft < h->height())) {
+    fail(where, {"buoy.draft", "buoy.mass"},
+         fmt::format("buoy.mass = \"equilibrium\" needs buoy.draft, the keel's depth below the "
+                     "still water, in (0, {}) m (the hull's height; got {})",
+                     format_real(h->height()), format_real(b.draft)));
+  }
+  return h;
+}
+
 // docs/model.md §15: the circuit generator's keys. Paper: none of them given. Circuit: either
 // directly (generator.ke > 0, with the winding and load keys) or by a rated point (rated_power,
 // rated_rpm, rated_efficiency, and corner_rpm or winding_inductance), never both.
@@ -248,18 +307,24 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
     }
   }
 
-  // 1. The buoy floats: weight + spool tension below the buoyancy of the submerged sphere.
+  // 1. The buoy floats: weight + spool tension below the buoyancy of the submerged sphere (or
+  // hull, docs/model.md §18).
+  const auto body = validate_hull(c, where);
+  const bool sphere = c.buoy.shape == hull::Shape::sphere;
   const double g = c.water.gravity;
   // (Without a chain, docs/model.md §14, there is no spool tension.)
   const double weight =
-      c.buoy.mass * g + (c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0);
+      buoy_mass(c) * g + (c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0);
   const double R = c.buoy.radius;
-  const double buoyancy = c.water.density * g * (4.0 / 3.0) * std::numbers::pi * R * R * R;
+  const double buoyancy = sphere ? c.water.density * g * (4.0 / 3.0) * std::numbers::pi * R * R * R
+                                 : c.water.density * g * body->total_volume();
   if (!(weight < buoyancy)) {
-    fail(where, {"buoy.mass", "pto.spool_tension", "buoy.radius", "water.density", "water.gravity"},
+    fail(where,
+         {"buoy.mass", "pto.spool_tension", sphere ? "buoy.radius" : "buoy.shape", "water.density",
+          "water.gravity"},
          fmt::format("buoy too heavy to float: weight + spool tension = {:.1f} N exceeds the "
-                     "buoyancy of the fully submerged sphere ({:.1f} N)",
-                     weight, buoyancy));
+                     "buoyancy of the fully submerged {} ({:.1f} N)",
+                     weight, sphere ? "sphere" : "hull", buoyancy));
   }
 
   // 2. Time step: at most a tenth of the wave period, and not longer than the run.
@@ -281,7 +346,15 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
   const double excursion = c.wave.type == WaveType::regular ? c.wave.amplitude
                            : spectral                       ? c.wave.hs
                                                             : 0.0;
-  const double min_depth = 2.0 * (c.buoy.radius + excursion);
+  const double min_depth =
+      sphere ? 2.0 * (c.buoy.radius + excursion) : body->height() + 2.0 * excursion;
+  if (c.wave.depth != 0.0 && !(c.wave.depth > min_depth) && !sphere) {
+    fail(where, {"wave.depth", "buoy.shape", spectral ? "wave.hs" : "wave.amplitude"},
+         fmt::format("wave.depth = {} m must be 0 (deep water) or greater than the hull's "
+                     "height + 2*{} = {} m",
+                     format_real(c.wave.depth), spectral ? "wave.hs" : "wave.amplitude",
+                     format_real(min_depth)));
+  }
   if (c.wave.depth != 0.0 && !(c.wave.depth > min_depth)) {
     fail(where, {"wave.depth", "buoy.radius", spectral ? "wave.hs" : "wave.amplitude"},
          fmt::format("wave.depth = {} m must be 0 (deep water) or greater than "
@@ -443,7 +516,8 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
                      format_real(c.pto.chain_damping)));
   }
   validate_control(c, where);
-  if (!std::isnan(c.sim.initial_z) && std::abs(c.sim.initial_z) > 100.0 * c.buoy.radius) {
+  if (!std::isnan(c.sim.initial_z) &&
+      std::abs(c.sim.initial_z) > 100.0 * (sphere ? c.buoy.radius : body->max_radius())) {
     fail(where, {"sim.initial_z"},
          fmt::format("sim.initial_z = {} m is more than 100 radii from the still water",
                      format_real(c.sim.initial_z)));

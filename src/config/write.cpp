@@ -17,6 +17,7 @@ namespace {
 nlohmann::json value_json(const Config& config, const Field& f) {
   switch (f.kind) {
     case Kind::real: {
+      if (f.word_get != nullptr && f.word_get(config)) return "equilibrium";
       const double v = f.real_get(config);
       if (std::isnan(v)) return nullptr;  // Range::optional, unset (docs/model.md §14)
       return v;
@@ -33,6 +34,11 @@ nlohmann::json value_json(const Config& config, const Field& f) {
       return f.choices.at(f.choice_get(config));
     case Kind::text:
       return f.text_get(config);
+    case Kind::points: {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const auto& p : f.points_get(config)) rows.push_back({p[0], p[1], p[2]});
+      return rows;
+    }
   }
   return {};
 }
@@ -50,6 +56,8 @@ std::string constraint_text(const Field& f) {
       return " (one of: " + join(f.choices, ", ") + ")";
     case Kind::text:
       return " (a file path; empty = none)";
+    case Kind::points:
+      return " (an array of [z, r_outer, r_inner]; empty = none)";
   }
   return {};
 }
@@ -69,6 +77,8 @@ std::string toml_type(const Field& f) {
       return "string (choice)";
     case Kind::text:
       return "string (path)";
+    case Kind::points:
+      return "array of [z, r\\_outer, r\\_inner]";
   }
   return {};
 }
@@ -100,6 +110,8 @@ std::string md_allowed(const Field& f) {
     }
     case Kind::text:
       return "a file path; empty = none";
+    case Kind::points:
+      return "at least 2 points, z non-decreasing, 0 <= r\\_inner <= r\\_outer; empty = none";
   }
   return {};
 }
@@ -109,7 +121,10 @@ std::string md_allowed(const Field& f) {
 namespace config_detail {
 
 bool written(const Config& config, const Field& f) {
-  if (f.chain_only) {
+  if (f.not_for_profile && config.buoy.shape == hull::Shape::profile) return false;
+  if (f.hull_only) {
+    if (config.buoy.shape != hull::Shape::sphere) return true;
+  } else if (f.chain_only) {
     if (config.pto.chain_stiffness > 0.0) return true;
   } else if (f.control_only) {
     const LoadPolicy p = config.control.policy;
@@ -183,6 +198,10 @@ std::string config_reference_markdown() {
       doc +=
           " (written by `wavebuoy config` only when generator.model = circuit or the value is "
           "not the default)";
+    } else if (f.hull_only) {
+      doc +=
+          " (written by `wavebuoy config` only when buoy.shape is not the sphere or the value "
+          "is not the default)";
     } else if (f.chain_only) {
       doc +=
           " (written by `wavebuoy config` only when pto.chain\\_stiffness > 0 or the value is "

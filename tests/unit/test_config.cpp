@@ -151,12 +151,18 @@ TEST(ConfigSchema, HasEveryKeyInOrder) {
                                              "wave.record_file",
                                              "buoy.radius",
                                              "buoy.mass",
+                                             "buoy.shape",
+                                             "buoy.height",
+                                             "buoy.profile",
+                                             "buoy.profile_file",
+                                             "buoy.draft",
                                              "water.density",
                                              "water.viscosity",
                                              "water.gravity",
                                              "hydro.drag_coefficient",
                                              "hydro.drag_model",
                                              "hydro.froude_krylov",
+                                             "hydro.fk_pressure",
                                              "hydro.radiation",
                                              "hydro.bem_file",
                                              "hydro.accept_poor_fit",
@@ -854,8 +860,9 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
   }
   // The circuit generator's 10 keys (docs/model.md §15) are written only for generator.model =
   // circuit (or when set), the compliant chain's 2 (§16) only for pto.chain_stiffness > 0, the
-  // control policies' 13 (§17) only for one of §17's policies.
-  EXPECT_EQ(keys, config_schema().size() - 25);
+  // control policies' 13 (§17) only for one of §17's policies, the hull's 6 (§18) only for a
+  // shape that is not the sphere.
+  EXPECT_EQ(keys, config_schema().size() - 31);
   EXPECT_FALSE(j["generator"].contains("model"));
   {
     Config circuit;
@@ -863,16 +870,21 @@ TEST(ConfigJson, OutputStructureAndRoundTrip) {
     std::size_t all = 0;
     const nlohmann::json jc = config_to_json(circuit);
     for (const auto& [section, values] : jc.items()) all += values.size();
-    EXPECT_EQ(all, config_schema().size() - 15);
+    EXPECT_EQ(all, config_schema().size() - 21);
     circuit.pto.chain_stiffness = 1e5;
     all = 0;
     const nlohmann::json jk = config_to_json(circuit);
     for (const auto& [section, values] : jk.items()) all += values.size();
-    EXPECT_EQ(all, config_schema().size() - 13);
+    EXPECT_EQ(all, config_schema().size() - 19);
     circuit.control.policy = LoadPolicy::latch;
     all = 0;
     const nlohmann::json jl = config_to_json(circuit);
     for (const auto& [section, values] : jl.items()) all += values.size();
+    EXPECT_EQ(all, config_schema().size() - 6);
+    circuit.buoy.shape = hull::Shape::cylinder;
+    all = 0;
+    const nlohmann::json jh = config_to_json(circuit);
+    for (const auto& [section, values] : jh.items()) all += values.size();
     EXPECT_EQ(all, config_schema().size());
   }
   EXPECT_TRUE(j["pto"]["inertia"].is_number_float());
@@ -1253,6 +1265,110 @@ TEST(ConfigReference, MarkdownHasEveryKeyWithTypeAndDefault) {
   // Markup in a description is escaped (C_gen, n*GR/r).
   EXPECT_TRUE(contains(md, "C\\_gen")) << md;
   EXPECT_TRUE(contains(md, "n\\*GR/r"));
+}
+
+}  // namespace
+}  // namespace wavebuoy
+
+// docs/model.md §18: the hull's keys.
+namespace wavebuoy {
+namespace {
+
+TEST(ConfigHull, ShapesTakeTheirKeysAndRefuseTheOthers) {
+  {
+    ConfigBuilder b;
+    b.load_string("[buoy]\nshape = \"cylinder\"\nradius = 0.35\nheight = 1.0\n", "case.toml");
+    const Config c = b.build();
+    EXPECT_EQ(c.buoy.shape, hull::Shape::cylinder);
+    const auto h = buoy_hull(c);
+    EXPECT_NEAR(h->total_volume(), std::numbers::pi * 0.35 * 0.35, 1e-12);
+    const std::string toml = config_to_toml(c, false);
+    EXPECT_TRUE(contains(toml, "shape = \"cylinder\"\nheight = 1.0\n")) << toml;
+    ConfigBuilder back;
+    back.load_string(toml, "back.toml");
+    expect_same(back.build(), c);
+  }
+  EXPECT_TRUE(contains(build_error("[buoy]\nheight = 1.0\n").what(),
+                       "case.toml:2:10: buoy.height applies to buoy.shape = \"cylinder\", not to "
+                       "buoy.shape = \"sphere\""));
+  EXPECT_TRUE(
+      contains(build_error("[buoy]\nshape = \"cylinder\"\n").what(), "needs buoy.height > 0"));
+  EXPECT_TRUE(contains(build_error("[buoy]\nprofile = [[0, 1, 0], [1, 1, 0]]\n").what(),
+                       "buoy.profile applies to buoy.shape = \"profile\""));
+  EXPECT_TRUE(contains(build_error("[buoy]\nshape = \"profile\"\nradius = 0.4\n"
+                                   "profile = [[0, 1, 0], [1, 1, 0]]\n")
+                           .what(),
+                       "case.toml:3:10: buoy.radius applies to"));
+  EXPECT_TRUE(contains(build_error("[buoy]\nshape = \"profile\"\n").what(), "needs buoy.profile"));
+  EXPECT_TRUE(contains(build_error("[buoy]\nshape = \"profile\"\n"
+                                   "profile = [[-1, 0.5, 0], [-2, 1, 0]]\n")
+                           .what(),
+                       "case.toml:3:11: buoy.profile: profile point 2: z = -2 is below the "
+                       "previous point's z = -1"));
+  EXPECT_TRUE(contains(load_error("[buoy]\nprofile = [[0, 1], [1, 1, 0]]\n").what(),
+                       "case.toml:2:11: buoy.profile must be an array of [z, r_outer, r_inner] "
+                       "number triples (got an array whose element 1 is not an array of 3 "
+                       "numbers)"));
+  EXPECT_TRUE(contains(load_error("[hydro]\nfk_pressure = \"disc\"\n").what(),
+                       "hydro.fk_pressure must be one of axis, ring"));
+}
+
+TEST(ConfigHull, EquilibriumMassAtTheDraft) {
+  ConfigBuilder b;
+  b.load_string(
+      "[buoy]\nshape = \"profile\"\nmass = \"equilibrium\"\ndraft = 0.5\n"
+      "profile = [[-1.0, 0.4, 0.0], [-0.5, 0.6, 0.1], [1.0, 0.6, 0.1]]\n",
+      "case.toml");
+  const Config c = b.build();
+  EXPECT_TRUE(c.buoy.mass_equilibrium);
+  const auto h = buoy_hull(c);
+  EXPECT_NEAR(buoy_mass(c), c.water.density * h->submerged_volume(-0.5), 1e-9);
+  const std::string toml = config_to_toml(c, false);
+  EXPECT_TRUE(contains(toml, "mass = \"equilibrium\"\n")) << toml;
+  EXPECT_TRUE(contains(toml, "profile = [[-1.0, 0.4, 0.0], [-0.5, 0.6, 0.1], [1.0, 0.6, 0.1]]\n"))
+      << toml;
+  const nlohmann::json j = config_to_json(c);
+  EXPECT_EQ(j["buoy"]["mass"], "equilibrium");
+  ConfigBuilder back;
+  back.load_json(j, "dict");
+  expect_same(back.build(), c);
+  // A number in place of the word.
+  Config n = c;
+  set_number(n, "buoy.mass", 150.0);
+  EXPECT_FALSE(n.buoy.mass_equilibrium);
+  EXPECT_EQ(buoy_mass(n), 150.0);
+  EXPECT_TRUE(contains(build_error("[buoy]\nmass = \"equilibrium\"\n").what(),
+                       "needs buoy.draft, the keel's depth"));
+  EXPECT_TRUE(contains(build_error("[buoy]\ndraft = 0.3\n").what(),
+                       "buoy.draft is the design draft of buoy.mass = \"equilibrium\""));
+}
+
+TEST(ConfigHull, ProfileCsvErrorsCarryTheirLocation) {
+  const hull::Profile p =
+      parse_profile_csv("z,r_outer,r_inner\n-0.5,0.3,0\n\n0.5,0.3,0\n", "hull.csv");
+  ASSERT_EQ(p.points.size(), 2u);
+  EXPECT_EQ(p.points[1].z, 0.5);
+  auto error = [](const std::string& text) {
+    try {
+      (void)parse_profile_csv(text, "hull.csv");
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "buoy.profile_file");
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << text;
+    return std::string();
+  };
+  EXPECT_EQ(error(""), "hull.csv:1:1: empty file: expected a header 'z,r_outer,r_inner'");
+  EXPECT_EQ(error("z,r_outer\n"),
+            "hull.csv:1:1: the header must name the columns 'z', 'r_outer' and 'r_inner' "
+            "(missing 'r_inner')");
+  EXPECT_EQ(error("z,r_outer,r_inner\n0,1,x\n"),
+            "hull.csv:2:5: column 'r_inner': 'x' is not a number");
+  EXPECT_EQ(error("z,r_outer,r_inner\n0,1,0\n1,1\n"),
+            "hull.csv:3:1: expected 3 cells as in the header, got 2");
+  EXPECT_EQ(error("z,r_outer,r_inner\n0,1,0\n\n-1,1,0\n"),
+            "hull.csv:4:1: profile point 2: z = -1 is below the previous point's z = 0 (the "
+            "points go from the keel up)");
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 // (key, type, unit, meaning, range), TOML loading with source locations, overrides and validation.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "wavebuoy/errors.hpp"
 #include "wavebuoy/model/cummins.hpp"
 #include "wavebuoy/model/drivetrain.hpp"
+#include "wavebuoy/model/hull.hpp"
 #include "wavebuoy/sea/spectra.hpp"
 
 namespace wavebuoy {
@@ -55,8 +58,18 @@ struct WaveConfig {
 };
 
 struct BuoyConfig {
-  double radius = 0.5;  // R [m]
+  double radius = 0.5;  // R [m] (sphere, cylinder)
   double mass = 200.0;  // m [kg]
+  // docs/model.md §18: the hull (written by `wavebuoy config` only when buoy.shape is not the
+  // sphere or the value is not the default).
+  hull::Shape shape = hull::Shape::sphere;
+  double height = 0.0;                         // cylinder height H [m]; 0 = not given
+  std::vector<std::array<double, 3>> profile;  // inline [z, r_outer, r_inner] points, keel up
+  std::string profile_file;                    // CSV z,r_outer,r_inner (buoy.shape = profile)
+  double draft = 0.0;  // design draft (keel depth) for buoy.mass = "equilibrium" [m]; 0 = none
+  // buoy.mass = "equilibrium": the mass is rho V at buoy.draft (buoy_mass), like WEC-Sim's
+  // mass = 'equilibrium'; `mass` then holds nothing.
+  bool mass_equilibrium = false;
 };
 
 struct WaterConfig {
@@ -69,6 +82,9 @@ struct HydroConfig {
   double drag_coefficient = 0.45;  // C_d [-]
   DragModel drag_model = DragModel::absolute;
   bool froude_krylov = true;  // include the Froude-Krylov residual force
+  // docs/model.md §18.3: the incident pressure on the axis (the paper's long-wave
+  // approximation) or the ring average of linear theory (the J0(k r) factor).
+  hull::FkPressure fk_pressure = hull::FkPressure::axis;
   // docs/model.md §14.
   Radiation radiation = Radiation::none;
   std::string bem_file;  // BEM database (.h5, .nc, .out)
@@ -173,7 +189,8 @@ struct KeySpec {
   // integer: a whole number (wave.seed, wave.components, ...), held in Config as a double (exact
   // up to 2^53), written without a decimal point (TOML integer, JSON integer, Python int); a
   // float with a whole value (3.0) is accepted on input. text: a file path.
-  enum class Kind { real, integer, boolean, choice, text };
+  // points: an array of [z, r_outer, r_inner] triples (buoy.profile).
+  enum class Kind { real, integer, boolean, choice, text, points };
   std::string key;  // dotted, e.g. "pto.gear_ratio"
   Kind kind = Kind::real;
   std::string unit;                  // "m", "kg m^2", "-" ...
@@ -253,6 +270,20 @@ nlohmann::json config_to_json(const Config& config);
 // --markdown`): one section per table, each key with its type, default, unit, allowed values and
 // meaning, in the order `wavebuoy config` prints them.
 std::string config_reference_markdown();
+
+// docs/model.md §18: the hull's profile points: buoy.profile, else the CSV buoy.profile_file
+// (header z,r_outer,r_inner; ConfigError at file:line:column), for buoy.shape = profile; a
+// cylinder's two points for buoy.shape = cylinder; empty for the sphere.
+hull::Profile buoy_profile(const Config& config);
+// CSV text of a profile (header naming z, r_outer and r_inner; one point a row, from the keel up;
+// blank lines skipped), checked as hull::validate does; errors are ConfigError at
+// origin:line:column of the offending cell, key buoy.profile_file.
+hull::Profile parse_profile_csv(std::string_view text, const std::string& origin);
+// The hull of a configuration: Hull::sphere(buoy.radius) (the closed forms) for the sphere,
+// else the cylinder or the profile. Throws ConfigError for a bad profile.
+std::shared_ptr<const hull::Hull> buoy_hull(const Config& config);
+// The buoy's mass: buoy.mass, or rho V at buoy.draft for buoy.mass = "equilibrium".
+double buoy_mass(const Config& config);
 
 // docs/model.md §15: the circuit generator of a (validated) configuration with
 // generator.model = circuit, from its direct keys or its rated point.
