@@ -34,6 +34,7 @@ add_library(wavebuoy_model
   config/hull_config.cpp
   control/chain_policy.cpp
   run/inputs.cpp
+  run/hull_report.cpp
   run/simulate.cpp
   run/simulate_cummins.cpp
   run/simulate_chain.cpp

@@ -17,6 +17,7 @@ void add_pareto_command(CLI::App& app);      // cmd_optimize.cpp
 void add_study_command(CLI::App& app);       // cmd_study.cpp
 void add_matrix_commands(CLI::App& app);     // cmd_matrix.cpp: matrix, aep
 void add_hydro_command(CLI::App& app);       // cmd_hydro.cpp
+void add_hull_command(CLI::App& app);        // cmd_hull.cpp
 void add_report_command(CLI::App& app);      // cmd_report.cpp
 
 }  // namespace wavebuoy::cli

@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_study_command(app);
   wavebuoy::cli::add_matrix_commands(app);
   wavebuoy::cli::add_hydro_command(app);
+  wavebuoy::cli::add_hull_command(app);
   wavebuoy::cli::add_report_command(app);
   try {
     try {

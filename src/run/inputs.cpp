@@ -209,63 +209,95 @@ std::shared_ptr<const CumminsHydro> cummins_hydro(const Config& c) {
                                 c.hydro.bem_file, what));
 }
 
-// docs/model.md §14.2, "The body check": the database must describe the buoy, the sphere of
-// radius R floating between its design draft (z_eq) and the hemisphere (§14.4). Every quantity
-// the file has is compared with the buoy's (the database is at the configuration's rho, g).
-void check_body(const Config& c, const HeaveDatabase& db) {
-  const double R = c.buoy.radius, rho = c.water.density, g = c.water.gravity;
+// docs/model.md §14.2, "The body check", §14.8: the database must describe the buoy: its hull at
+// the run's draft (hull_draft). Every quantity the file has is compared with the hull's (the
+// database is at the configuration's rho, g).
+}  // namespace
+
+void check_bem_body(const Config& c, const HeaveDatabase& db) {
+  const double rho = c.water.density, g = c.water.gravity;
   const double pi = std::numbers::pi;
-  const double hemisphere = 2.0 / 3.0 * pi * R * R * R;
-  if (std::isfinite(db.volume) &&
-      std::abs(db.volume - hemisphere) > BodyCheck::volume * hemisphere) {
-    body_error(c, fmt::format("the BEM body displaces {:.6g} m^3, but the buoy's hemisphere "
-                              "(2/3) pi R^3 at buoy.radius = {:g} m is {:.6g} m^3 (more than "
-                              "{:g} % apart)",
-                              db.volume, R, hemisphere, 100.0 * BodyCheck::volume));
-  }
-  const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
-  double z_eq = 0.0;
+  const std::shared_ptr<const hull::Hull> hull = buoy_hull(c);
+  const bool sphere = hull->shape() == hull::Shape::sphere;
+  const double R = c.buoy.radius;
+  HullDraft d;
   try {
-    z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, T0);
+    d = hull_draft(c, *hull);
   } catch (const std::exception&) {
-    z_eq = 0.0;  // a buoy that cannot float is refused by the configuration's own checks
+    return;  // a buoy that cannot float is refused by the configuration's own checks
   }
-  if (!std::isfinite(z_eq) || std::abs(z_eq) >= R) z_eq = 0.0;
-  const double c_hi = rho * g * pi * R * R, c_lo = rho * g * pi * (R * R - z_eq * z_eq);
-  if (std::isfinite(db.stiffness) && (db.stiffness < (1.0 - BodyCheck::stiffness) * c_lo ||
-                                      db.stiffness > (1.0 + BodyCheck::stiffness) * c_hi)) {
-    body_error(c, fmt::format("C33 = {:.6g} N/m, but the buoy's waterplane gives rho g pi R^2 = "
-                              "{:.6g} N/m at buoy.radius = {:g} m (hemisphere) and rho g pi (R^2 - "
-                              "z_eq^2) = {:.6g} N/m at its design draft (z_eq = {:.4g} m); "
-                              "accepted: {:g} % below the second to {:g} % above the first",
-                              db.stiffness, c_hi, R, c_lo, z_eq, 100.0 * BodyCheck::stiffness,
+  const std::string shape =
+      sphere ? fmt::format("the sphere of buoy.radius = {:g} m", R)
+             : fmt::format("the buoy.shape = \"{}\" hull", hull::shape_name(hull->shape()));
+  const double v_hull = hull->submerged_volume(d.water_level);
+  if (std::isfinite(db.volume) && std::abs(db.volume - v_hull) > BodyCheck::volume * v_hull) {
+    body_error(c, fmt::format("the BEM body displaces {:.6g} m^3, but {} displaces {:.6g} m^3 at "
+                              "its draft {:.4g} m ({}){} (more than {:g} % apart): a BEM run of "
+                              "another draft or body? (`wavebuoy hull` writes the mesh at this "
+                              "draft)",
+                              db.volume, shape, v_hull, d.draft, d.origin,
+                              sphere ? fmt::format("; the hemisphere (2/3) pi R^3 is {:.6g} m^3",
+                                                   2.0 / 3.0 * pi * R * R * R)
+                                     : std::string(),
+                              100.0 * BodyCheck::volume));
+  }
+  const double awp = hull->waterplane_area(d.water_level);
+  const double c_hull = rho * g * awp;
+  if (std::isfinite(db.stiffness) &&
+      std::abs(db.stiffness - c_hull) > BodyCheck::stiffness * c_hull) {
+    body_error(c, fmt::format("C33 = {:.6g} N/m, but {} gives rho g A_wp = {:.6g} N/m at its draft "
+                              "{:.4g} m ({}){}; accepted: {:g} % either side",
+                              db.stiffness, shape, c_hull, d.draft, d.origin,
+                              sphere ? fmt::format(" (rho g pi R^2 = {:.6g} N/m at the hemisphere)",
+                                                   rho * g * pi * R * R)
+                                     : std::string(),
                               100.0 * BodyCheck::stiffness));
   }
-  const double a_hat = db.added_mass_inf / (rho * hemisphere);
-  if (!(a_hat >= BodyCheck::added_mass_inf_lo && a_hat <= BodyCheck::added_mass_inf_hi)) {
-    body_error(c, fmt::format("A_inf = {:.6g} kg is {:.4g} rho (2/3) pi R^3 at buoy.radius = {:g} "
-                              "m (rho V = {:.6g} kg; the hemisphere's is 0.5, accepted {:g} to "
-                              "{:g})",
-                              db.added_mass_inf, a_hat, R, rho * hemisphere,
-                              BodyCheck::added_mass_inf_lo, BodyCheck::added_mass_inf_hi));
+  if (sphere) {
+    const double hemisphere = 2.0 / 3.0 * pi * R * R * R;
+    const double a_hat = db.added_mass_inf / (rho * hemisphere);
+    if (!(a_hat >= BodyCheck::added_mass_inf_lo && a_hat <= BodyCheck::added_mass_inf_hi)) {
+      body_error(c, fmt::format("A_inf = {:.6g} kg is {:.4g} rho (2/3) pi R^3 at buoy.radius = "
+                                "{:g} m (rho V = {:.6g} kg; the hemisphere's is 0.5, accepted {:g} "
+                                "to {:g})",
+                                db.added_mass_inf, a_hat, R, rho * hemisphere,
+                                BodyCheck::added_mass_inf_lo, BodyCheck::added_mass_inf_hi));
+    }
+  } else {
+    const double r = hull->max_radius(), disk = rho * 4.0 / 3.0 * r * r * r;
+    const double a_hat = db.added_mass_inf / disk;
+    if (!(a_hat >= BodyCheck::added_mass_inf_disk_lo &&
+          a_hat <= BodyCheck::added_mass_inf_disk_hi)) {
+      body_error(c,
+                 fmt::format("A_inf = {:.6g} kg is {:.4g} times rho (4/3) r^3 = {:.6g} kg, the "
+                             "floating disk of {}'s largest radius r = {:g} m (accepted {:g} to "
+                             "{:g})",
+                             db.added_mass_inf, a_hat, disk, shape, r,
+                             BodyCheck::added_mass_inf_disk_lo, BodyCheck::added_mass_inf_disk_hi));
+    }
   }
+  const double a_max = sphere ? pi * R * R : hull->projected_area(hull->top());
+  const double x_max = rho * g * a_max;
   for (const auto& row : db.excitation) {
     for (std::size_t i = 0; i < row.size(); ++i) {
       const double x = std::abs(row[i]);
-      if (x > (1.0 + BodyCheck::excitation) * c_hi) {
+      if (x > (1.0 + BodyCheck::excitation) * x_max) {
         body_error(c, fmt::format("|X(omega = {:.4g} rad/s)| = {:.6g} N/m, but the buoy's "
-                                  "hydrostatic force per metre of wave, rho g pi R^2 = {:.6g} N/m "
-                                  "at buoy.radius = {:g} m, bounds it (accepted: {:g} % above)",
-                                  db.omega[i], x, c_hi, R, 100.0 * BodyCheck::excitation));
+                                  "hydrostatic force per metre of wave, rho g A_max = {:.6g} N/m "
+                                  "({}{}), bounds it (accepted: {:g} % above)",
+                                  db.omega[i], x, x_max, sphere ? "rho g pi R^2 of " : "", shape,
+                                  100.0 * BodyCheck::excitation));
       }
     }
   }
 }
 
+namespace {
+
 // The database and fit a configuration uses, checked for the buoy and for the fit's criteria.
 std::shared_ptr<const CumminsHydro> checked_hydro(const Config& c) {
   std::shared_ptr<const CumminsHydro> h = cummins_hydro(c);
-  if (!c.hydro.bem_file.empty() && h->has_db) check_body(c, h->db);
+  if (!c.hydro.bem_file.empty() && h->has_db) check_bem_body(c, h->db);
   if (h->has_fit && !h->fit.met && !c.hydro.accept_poor_fit) {
     const RadiationFitOptions fo;
     throw ConfigError(
@@ -284,6 +316,26 @@ std::shared_ptr<const CumminsHydro> checked_hydro(const Config& c) {
 }
 
 }  // namespace
+
+HullDraft hull_draft(const Config& c, const hull::Hull& h) {
+  const double rho = c.water.density, g = c.water.gravity;
+  const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
+  HullDraft d;
+  const double m = buoy_mass(c);
+  d.z_equilibrium = h.equilibrium_height(rho, g, m, T0);
+  if (c.buoy.draft > 0.0) {
+    d.draft = c.buoy.draft;
+    d.water_level = h.keel() + d.draft;
+    d.origin = fmt::format("buoy.draft = {:g} m", c.buoy.draft);
+  } else {
+    d.water_level = -d.z_equilibrium;
+    d.draft = h.draft(d.z_equilibrium);
+    d.origin =
+        fmt::format("the static equilibrium of buoy.mass = {:g} kg{}", m,
+                    T0 > 0.0 ? fmt::format(" with pto.spool_tension = {:g} N", T0) : std::string());
+  }
+  return d;
+}
 
 void check_hydro_inputs(const Config& c) {
   if (c.hydro.radiation != Radiation::none || !c.hydro.bem_file.empty()) checked_hydro(c);

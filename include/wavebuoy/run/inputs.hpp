@@ -11,9 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wavebuoy/bem/database.hpp"
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/model/bench_system.hpp"
 #include "wavebuoy/model/buoy_system.hpp"
+#include "wavebuoy/model/hull.hpp"
 #include "wavebuoy/sea/spectra.hpp"
 
 namespace wavebuoy {
@@ -39,14 +41,33 @@ CumminsParams cummins_params(const Config& config, const Sea& sea);
 // hydrostatics' (p.stiffness), else the sphere's waterplane rho g pi (R^2 - z_eq^2) at the static
 // equilibrium.
 double hydrostatic_stiffness(const Config& config, const CumminsParams& p);
-// docs/model.md §14.2, "The body check": the tolerances by which a BEM database must describe
-// the buoy (the sphere of radius R between its design draft and the hemisphere).
+// docs/model.md §14.2, "The body check", and §14.8: the tolerances by which a BEM database must
+// describe the buoy: its hull at the draft of the run (hull_draft).
 struct BodyCheck {
-  static constexpr double volume = 0.03;     // |V - (2/3) pi R^3| <= 3 % of it
-  static constexpr double stiffness = 0.05;  // C33 within 5 % of the waterplane's range
-  static constexpr double added_mass_inf_lo = 0.25, added_mass_inf_hi = 1.0;  // A_inf / rho V
-  static constexpr double excitation = 0.25;  // |X| <= 1.25 rho g pi R^2
+  static constexpr double volume = 0.03;     // |V_file - V_hull(draft)| <= 3 % of V_hull
+  static constexpr double stiffness = 0.05;  // |C33 - rho g A_wp(draft)| <= 5 % of it
+  // The sphere: A_inf / (rho (2/3) pi R^3) (the hemisphere's is 0.5).
+  static constexpr double added_mass_inf_lo = 0.25, added_mass_inf_hi = 1.0;
+  // Any other hull: A_inf / (rho (4/3) r_max^3), the floating disk of its largest radius's
+  // infinite-frequency added mass (the WEC-Sim cylinder's 1.46, the WaveBot's 0.90, RM3's float
+  // 0.92, the hemisphere's 0.79).
+  static constexpr double added_mass_inf_disk_lo = 0.25, added_mass_inf_disk_hi = 4.0;
+  static constexpr double excitation = 0.25;  // |X| <= 1.25 rho g A_max (pi R^2 for the sphere)
 };
+// docs/model.md §14.8: the draft at which a configuration's hull meets the water, for the body
+// check and `wavebuoy hull`: buoy.draft when given, else the static equilibrium of buoy.mass (or
+// rho V at buoy.draft) with the spool tension T0.
+struct HullDraft {
+  double water_level = 0.0;    // still water in body coordinates (the reference point at -this)
+  double draft = 0.0;          // keel depth [m]
+  double z_equilibrium = 0.0;  // the reference point's height at the static equilibrium [m]
+  std::string origin;          // how it was found, naming the keys
+};
+HullDraft hull_draft(const Config& config, const hull::Hull& hull);
+// docs/model.md §14.2, §14.8: the body check of a database (at the configuration's rho, g)
+// against the configuration's hull at hull_draft: volume, C33, A_inf, |X| within BodyCheck.
+// Throws ConfigError (key hydro.bem_file) naming the numbers and keys.
+void check_bem_body(const Config& config, const HeaveDatabase& db);
 // docs/model.md §14: reads, checks (BodyCheck; the fit's criteria unless hydro.accept_poor_fit)
 // and fits the configuration's database or Hulme's table, as cummins_params does; a ConfigError
 // names hydro.bem_file. Nothing to do without radiation or a database. Studies call it for every
