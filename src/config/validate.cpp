@@ -65,6 +65,13 @@ std::shared_ptr<const hull::Hull> validate_hull(const Config& c, const WhereMap&
                              : "give buoy.profile or buoy.profile_file, not both");
     }
   }
+  if (b.shape != hull::Shape::sphere && c.hydro.radiation == Radiation::hulme) {
+    fail(where, {"hydro.radiation", "buoy.shape"},
+         fmt::format("hydro.radiation = \"hulme\" is Hulme's floating hemisphere: buoy.shape = "
+                     "\"{}\" needs a BEM database of its own (hydro.radiation = \"bem\", "
+                     "hydro.bem_file)",
+                     shape));
+  }
   if (b.draft != 0.0 && !b.mass_equilibrium) {
     fail(where, {"buoy.draft", "buoy.mass"},
          "buoy.draft is the design draft of buoy.mass = \"equilibrium\" (a mass given as a "

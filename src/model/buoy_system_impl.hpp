@@ -19,6 +19,7 @@ namespace wavebuoy {
 // docs/model.md §3: every force term, for any sea.
 template <std::size_t NX>
 Forces BasicBuoySystem<NX>::forces(double t, double z, double v) const {
+  if (p_.hull) return hull_forces(t, z, v);
   wave_at(t);
   const Sea& sea = p_.sea;
   const double eta = wave_eta_;
@@ -69,6 +70,48 @@ Forces BasicBuoySystem<NX>::forces(double t, double z, double v) const {
     if (ext_.c.hydrostatics == Hydrostatics::linear) {
       f.buoyancy += weight_ - ext_.c.stiffness * (z - z_eq_) -
                     rho_g_ * hydro::submerged_volume(R, std::clamp(-z, -R, R));
+    }
+  }
+  f.net = f.buoyancy + f.excitation + f.drag - weight_;
+  return f;
+}
+
+// docs/model.md §18: the same terms on an axisymmetric hull, with s = eta - z the water level in
+// body coordinates (no clamping: the hull's functions take any s).
+template <std::size_t NX>
+Forces BasicBuoySystem<NX>::hull_forces(double t, double z, double v) const {
+  wave_at(t);
+  const Sea& sea = p_.sea;
+  const hull::Hull& h = *p_.hull;
+  const double eta = wave_eta_;
+  Forces f;
+  f.eta = eta;
+  bool still_water = false;
+  if constexpr (cummins) still_water = ext_.c.excitation == ExcitationModel::linear;
+  const double s = still_water ? -z : eta - z;
+  f.buoyancy = rho_g_ * h.submerged_volume(s);
+  if (p_.froude_krylov && !still_water && s > h.keel()) {
+    const double* eta_i = scratch(wave_eta_row_);
+    for (std::size_t i = 0; i < hull_fk_.size(); ++i) {
+      f.excitation += hull_fk_[i].force(p_.rho, p_.g, z, eta_i[i], eta);
+    }
+  }
+  double water_w = 0.0;
+  if (p_.drag_relative) {
+    // Vertical particle velocity at the reference point (clamped to the surface), as §3.
+    const double zc = std::min(z, eta);
+    const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
+    for (const auto& c : sea.components) {
+      const double ph = c.omega * t + c.phase;
+      const double rate = c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
+      water_w += rate * std::exp(c.k * (zc - eta));
+    }
+  }
+  f.drag = hydro::drag(p_.rho, p_.Cd, h.projected_area(s), v - water_w);
+  if constexpr (cummins) {
+    if (ext_.c.excitation != ExcitationModel::froude_krylov) f.excitation += linear_excitation(t);
+    if (ext_.c.hydrostatics == Hydrostatics::linear) {
+      f.buoyancy += weight_ - ext_.c.stiffness * (z - z_eq_) - rho_g_ * h.submerged_volume(-z);
     }
   }
   f.net = f.buoyancy + f.excitation + f.drag - weight_;
@@ -157,12 +200,23 @@ BasicBuoySystem<NX>::BasicBuoySystem(BuoyParams params, const CumminsParams& opt
   }
   k0_ = p_.sea.components.empty() ? 0.0 : p_.sea.components[0].k;
   rest_tolerance_ = 1e-9 * (p_.m * p_.g + p_.T0);
-  z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
+  if (p_.hull) {
+    // docs/model.md §18: the hull's equilibrium and its Froude-Krylov tables (one per component,
+    // constant for the run).
+    z_eq_ = p_.hull->equilibrium_height(p_.rho, p_.g, p_.m, p_.T0);
+    hull_fk_.reserve(p_.sea.components.size());
+    for (const WaveComponent& c : p_.sea.components) {
+      hull_fk_.emplace_back(p_.hull, c.k, p_.sea.depth, p_.fk_pressure);
+    }
+  } else {
+    z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
+  }
   // Runaway: |z| beyond 100 radii plus ten times the largest wave height plus the depth (never
   // below the former absolute 1 km).
   double height = 0.0;
   for (const WaveComponent& c : p_.sea.components) height += 2.0 * std::abs(c.amplitude);
-  z_bound_ = std::max(1e3, 100.0 * p_.R + 10.0 * height + p_.sea.depth);
+  const double size = p_.hull ? std::max(p_.hull->max_radius(), p_.hull->height()) : p_.R;
+  z_bound_ = std::max(1e3, 100.0 * size + 10.0 * height + p_.sea.depth);
 }
 
 // docs/model.md §5: start at static equilibrium, at rest; the drivetrain holds the buoy (stuck).

@@ -352,10 +352,12 @@ bool fixed_step_threshold(const Config& c) {
 }
 
 // BuoyParams::has_fast_path() of the configuration's sea, without loading it: a regular wave is
-// one component at wave.depth.
+// one component at wave.depth; the sphere with the axis pressure (a hull, docs/model.md §18, takes
+// the scalar path).
 bool fast_path(const Config& c) {
   return c.wave.type == WaveType::regular && c.wave.depth <= 0.0 &&
-         c.hydro.drag_model != DragModel::relative;
+         c.hydro.drag_model != DragModel::relative && c.buoy.shape == hull::Shape::sphere &&
+         c.hydro.fk_pressure == hull::FkPressure::axis;
 }
 
 }  // namespace

@@ -70,7 +70,7 @@ BuoyParams buoy_params(const Config& c, const Sea& sea) {
   p.rho = c.water.density;
   p.g = c.water.gravity;
   p.R = c.buoy.radius;
-  p.m = c.buoy.mass;
+  p.m = buoy_mass(c);  // buoy.mass, or rho V at buoy.draft (docs/model.md §18)
   // docs/model.md §14: without a chain there is no spool tension.
   p.T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
   p.Cd = c.hydro.drag_coefficient;
@@ -79,6 +79,12 @@ BuoyParams buoy_params(const Config& c, const Sea& sea) {
   p.drive = drivetrain_params(c);
   p.relay = relay_params(c);
   p.sea = sea;  // docs/model.md §2: regular, synthesised or measured sea
+  // docs/model.md §18: a hull other than the sphere, or the sphere with the ring-averaged pressure
+  // (its zone through the general path); the sphere with the axis pressure keeps §3's closed forms.
+  if (c.buoy.shape != hull::Shape::sphere || c.hydro.fk_pressure != hull::FkPressure::axis) {
+    p.hull = buoy_hull(c);
+    p.fk_pressure = c.hydro.fk_pressure;
+  }
   return p;
 }
 
@@ -307,12 +313,24 @@ nlohmann::json radiation_fit_json(const Config& c) {
   return j;
 }
 
-double hydrostatic_stiffness(const Config& c, const CumminsParams& p) {
-  if (p.hydrostatics == Hydrostatics::linear) return p.stiffness;
+namespace {
+// The buoy's own waterplane stiffness rho g A_wp at its static equilibrium: the sphere's
+// rho g pi (R^2 - z_eq^2), or the hull's (docs/model.md §18.2).
+double waterplane_stiffness(const Config& c) {
   const double R = c.buoy.radius, rho = c.water.density, g = c.water.gravity;
   const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
-  const double z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, T0);
+  if (c.buoy.shape != hull::Shape::sphere) {
+    const auto h = buoy_hull(c);
+    return h->heave_stiffness(rho, g, -h->equilibrium_height(rho, g, buoy_mass(c), T0));
+  }
+  const double z_eq = hydro::equilibrium_height(rho, g, R, buoy_mass(c), T0);
   return rho * g * std::numbers::pi * (R * R - z_eq * z_eq);
+}
+}  // namespace
+
+double hydrostatic_stiffness(const Config& c, const CumminsParams& p) {
+  if (p.hydrostatics == Hydrostatics::linear) return p.stiffness;
+  return waterplane_stiffness(c);
 }
 
 CumminsParams cummins_params(const Config& c, const Sea& sea) {
@@ -320,15 +338,12 @@ CumminsParams cummins_params(const Config& c, const Sea& sea) {
   std::shared_ptr<const CumminsHydro> h;
   if (c.hydro.radiation != Radiation::none || !c.hydro.bem_file.empty()) h = checked_hydro(c);
   if (h && h->has_fit) p.radiation = h->fit.model;
-  const double R = c.buoy.radius, rho = c.water.density, g = c.water.gravity;
-  const double T0 = c.pto.type == PtoKind::chain ? c.pto.spool_tension : 0.0;
   p.hydrostatics = c.hydro.hydrostatics;
   if (p.hydrostatics == Hydrostatics::linear) {
     if (h && !c.hydro.bem_file.empty() && std::isfinite(h->db.stiffness)) {
       p.stiffness = h->db.stiffness;
-    } else {  // the sphere's waterplane at the static equilibrium
-      const double z_eq = hydro::equilibrium_height(rho, g, R, c.buoy.mass, T0);
-      p.stiffness = rho * g * std::numbers::pi * (R * R - z_eq * z_eq);
+    } else {  // the buoy's waterplane at the static equilibrium
+      p.stiffness = waterplane_stiffness(c);
     }
   }
   p.excitation = c.hydro.excitation;

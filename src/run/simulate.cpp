@@ -60,7 +60,10 @@ PhysicalBounds regular_wave_bounds(const Config& c) {
   b.energy_flux_w_per_m = rho * g * H * H / 8.0 * cg;  // deep: rho g^2 H^2 T / (32 pi)
   b.wavelength_m = 2.0 * hydro::pi / k;
   b.capture_width_bound_w = b.energy_flux_w_per_m * b.wavelength_m / (2.0 * hydro::pi);
-  b.budal_bound_w = hydro::pi * rho * g * H * hydro::sphere_volume(c.buoy.radius) / (4.0 * T);
+  // The body's volume (docs/model.md §18 for a hull other than the sphere).
+  const double volume = c.buoy.shape == hull::Shape::sphere ? hydro::sphere_volume(c.buoy.radius)
+                                                            : buoy_hull(c)->total_volume();
+  b.budal_bound_w = hydro::pi * rho * g * H * volume / (4.0 * T);
   return b;
 }
 

@@ -249,6 +249,22 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   // docs/model.md §14.5: the radiation fit the run used (order, R^2, errors, met).
   if (s.cummins && config.hydro.radiation != Radiation::none)
     j["radiation_fit"] = radiation_fit_json(config);
+  // docs/model.md §18: the hull (not for the paper's sphere, whose output is as before).
+  if (config.buoy.shape != hull::Shape::sphere ||
+      config.hydro.fk_pressure != hull::FkPressure::axis) {
+    const auto h = buoy_hull(config);
+    const double s_eq = -s.z_equilibrium_m;
+    j["hull"] = {{"shape", hull::shape_name(config.buoy.shape)},
+                 {"fk_pressure", hull::fk_pressure_name(config.hydro.fk_pressure)},
+                 {"volume_m3", h->total_volume()},
+                 {"height_m", h->height()},
+                 {"max_radius_m", h->max_radius()},
+                 {"mass_kg", buoy_mass(config)},
+                 {"displaced_volume_m3", h->submerged_volume(s_eq)},
+                 {"waterplane_m2", h->waterplane_area(s_eq)},
+                 {"equilibrium_draft_m", h->draft(s.z_equilibrium_m)},
+                 {"buoyancy_centre_m", h->buoyancy_centre(s_eq) + s.z_equilibrium_m}};
+  }
   return j;
 }
 
@@ -260,10 +276,19 @@ std::string summary_to_text(const Summary& s, const Config& c) {
   fmt::format_to(out, "wavebuoy {} | {} | window {:g}-{:g} s", version_string, scheme,
                  s.window_start_s, s.window_end_s);
   if (c.sim.scheme == Scheme::rk4) fmt::format_to(out, " | dt {:g} s", c.sim.dt);
+  // docs/model.md §18: the hull's own dimensions (the sphere's line is as before).
+  std::string body = fmt::format("buoy R = {:g} m", c.buoy.radius);
+  if (c.buoy.shape == hull::Shape::cylinder) {
+    body = fmt::format("buoy cylinder R = {:g} m, H = {:g} m", c.buoy.radius, c.buoy.height);
+  } else if (c.buoy.shape == hull::Shape::profile) {
+    const auto h = buoy_hull(c);
+    body = fmt::format("buoy profile ({} points, max r = {:g} m, height {:g} m)",
+                       h->points().points.size(), h->max_radius(), h->height());
+  }
   fmt::format_to(out,
-                 "\nwave A = {:g} m, F = {:g} Hz | buoy R = {:g} m, m = {:g} kg | "
+                 "\nwave A = {:g} m, F = {:g} Hz | {}, m = {:g} kg | "
                  "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM\n\n",
-                 c.wave.amplitude, c.wave.frequency, c.buoy.radius, c.buoy.mass, c.pto.inertia,
+                 c.wave.amplitude, c.wave.frequency, body, buoy_mass(c), c.pto.inertia,
                  c.pto.gear_ratio, c.control.threshold_rpm);
   detail::append_run_figures(o, s);
   fmt::format_to(out, "  time coupled / stuck       {:9.1f} % / {:.1f} %\n",
@@ -275,6 +300,15 @@ std::string summary_to_text(const Summary& s, const Config& c) {
   if (s.chain) detail::append_chain_line(o, s);
   fmt::format_to(out, "  static equilibrium         {:10.4f} m above still water\n",
                  s.z_equilibrium_m);
+  if (c.buoy.shape != hull::Shape::sphere) {  // docs/model.md §18
+    const auto h = buoy_hull(c);
+    const double s_eq = -s.z_equilibrium_m;
+    fmt::format_to(out,
+                   "  hull (docs/model.md §18)   {:10.4f} m draft | volume {:.6g} m^3, displaced "
+                   "{:.6g} m^3, waterplane {:.6g} m^2 | FK pressure: {}\n",
+                   h->draft(s.z_equilibrium_m), h->total_volume(), h->submerged_volume(s_eq),
+                   h->waterplane_area(s_eq), hull::fk_pressure_name(c.hydro.fk_pressure));
+  }
   fmt::format_to(out,
                  "\n  bounds (docs/model.md §9): energy flux {:.2f} kW/m, capture-width limit "
                  "{:.2f} kW, Budal {:.2f} kW\n",

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -14,6 +15,7 @@
 
 #include "wavebuoy/model/cummins.hpp"
 #include "wavebuoy/model/drivetrain.hpp"
+#include "wavebuoy/model/hull.hpp"
 #include "wavebuoy/model/hydro.hpp"
 #include "wavebuoy/model/types.hpp"
 #include "wavebuoy/model/waves.hpp"
@@ -75,12 +77,16 @@ struct BuoyParams {
   Drivetrain drive;
   LoadRelay relay;
   Sea sea;
+  // docs/model.md §18: an axisymmetric hull in place of the sphere of radius R (null: the sphere's
+  // closed forms of §3, the paper's path, untouched), and the Froude-Krylov pressure it takes.
+  std::shared_ptr<const hull::Hull> hull;
+  hull::FkPressure fk_pressure = hull::FkPressure::axis;
 
   // (buoy_params() in run/inputs.hpp derives them from a configuration.)
   // The case of the lean net-force path (and of the SIMD batch): one deep-water component, drag
   // on the buoy's velocity.
   [[nodiscard]] bool has_fast_path() const {
-    return sea.components.size() == 1 && sea.depth <= 0.0 && !drag_relative;
+    return sea.components.size() == 1 && sea.depth <= 0.0 && !drag_relative && !hull;
   }
 };
 
@@ -364,6 +370,9 @@ class BasicBuoySystem : public DiscreteState {
   }
   mutable std::array<double, inline_rows> scratch_inline_{};
   mutable std::vector<double> scratch_heap_;
+  // docs/model.md §18: the hull's Froude-Krylov force per wave component (empty for the sphere).
+  std::vector<hull::FkComponent> hull_fk_;
+  [[nodiscard]] Forces hull_forces(double t, double z, double v) const;
   // The runaway bound on |z| (check): relative to the body and the wave, set by the constructor
   // (last, so that no member of the hot path moves).
   double z_bound_ = 1e3;
