@@ -3,6 +3,7 @@
 //   build/bench/bench_simulate --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -230,5 +231,57 @@ void BM_Regular1200_RK4(benchmark::State& state) {
 BENCHMARK(BM_Regular1200_RK4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// docs/model.md §18, docs/performance.md "Hulls": Table 1's wave for 400 s on the sphere (the
+// closed forms and the fast path), a cylinder of the same radius (R 0.5, H 1 m) and a 20-segment
+// profile (the sphere as a polygon of 21 points), in both schemes (targets: the cylinder <= 1.2x
+// and the profile <= 2x the sphere).
+std::string polygon_sphere(int segments) {
+  std::string out = "buoy.profile=[";
+  for (int i = 0; i <= segments; ++i) {
+    const double a = -0.5 * 3.141592653589793 + 3.141592653589793 * i / segments;
+    const double r = i == 0 || i == segments ? 0.0 : 0.5 * std::cos(a);
+    out +=
+        (i ? ", [" : "[") + std::to_string(0.5 * std::sin(a)) + ", " + std::to_string(r) + ", 0.0]";
+  }
+  return out + "]";
+}
+wavebuoy::Config hull400(wavebuoy::Scheme scheme, int shape) {
+  wavebuoy::ConfigBuilder b;
+  b.apply_override("sim.duration=400");
+  b.apply_override(scheme == wavebuoy::Scheme::rk4 ? "sim.scheme=rk4" : "sim.scheme=adaptive");
+  if (shape == 1) {
+    b.apply_override("buoy.shape=cylinder");
+    b.apply_override("buoy.height=1.0");
+  } else if (shape == 2) {
+    b.apply_override("buoy.shape=profile");
+    b.apply_override(polygon_sphere(20));
+  }
+  return b.build();
+}
+void BM_Hull400_Sphere_RK4(benchmark::State& state) {
+  run(state, hull400(wavebuoy::Scheme::rk4, 0));
+}
+void BM_Hull400_Cylinder_RK4(benchmark::State& state) {
+  run(state, hull400(wavebuoy::Scheme::rk4, 1));
+}
+void BM_Hull400_Profile20_RK4(benchmark::State& state) {
+  run(state, hull400(wavebuoy::Scheme::rk4, 2));
+}
+void BM_Hull400_Sphere_Adaptive(benchmark::State& state) {
+  run(state, hull400(wavebuoy::Scheme::adaptive, 0));
+}
+void BM_Hull400_Cylinder_Adaptive(benchmark::State& state) {
+  run(state, hull400(wavebuoy::Scheme::adaptive, 1));
+}
+void BM_Hull400_Profile20_Adaptive(benchmark::State& state) {
+  run(state, hull400(wavebuoy::Scheme::adaptive, 2));
+}
+BENCHMARK(BM_Hull400_Sphere_RK4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hull400_Cylinder_RK4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hull400_Profile20_RK4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hull400_Sphere_Adaptive)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hull400_Cylinder_Adaptive)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hull400_Profile20_Adaptive)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

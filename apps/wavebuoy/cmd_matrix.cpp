@@ -284,7 +284,7 @@ void run_aep_command(const AepCommandOptions& o) {
   fmt::print("  mean electrical power    {:10.2f} W\n", r.mean_power_w);
   fmt::print("  mean energy flux J       {:10.1f} W/m\n", r.mean_flux_w_per_m);
   fmt::print("  capture width ratio      {:10.4f}     (mean P / (mean J x {} m))\n",
-             r.capture_width_ratio, 2.0 * design.buoy.radius);
+             r.capture_width_ratio, buoy_width(design));
   fmt::print("  outside the matrix       {:10.2f} %   of the sea states (counted as 0 W)\n",
              100.0 * r.outside_share);
   if (sched) {

@@ -132,6 +132,11 @@ std::shared_ptr<const hull::Hull> buoy_hull(const Config& c) {
   return nullptr;
 }
 
+double buoy_width(const Config& c) {
+  if (c.buoy.shape == hull::Shape::sphere) return 2.0 * c.buoy.radius;
+  return 2.0 * buoy_hull(c)->max_radius();
+}
+
 double buoy_mass(const Config& c) {
   if (!c.buoy.mass_equilibrium) return c.buoy.mass;
   const auto h = buoy_hull(c);

@@ -48,8 +48,7 @@ Result simulate_chain_control_params(const Config& config, BuoyParams params,
 template <class System>
 void finish_summary(const Config& config, const System& sys, const typename System::State& x,
                     double peak_speed, Summary& s) {
-  s.peak_reynolds =
-      config.water.density * peak_speed * 2.0 * config.buoy.radius / config.water.viscosity;
+  s.peak_reynolds = config.water.density * peak_speed * buoy_width(config) / config.water.viscosity;
   s.z_equilibrium_m = sys.equilibrium_z();
   s.bounds = regular_wave_bounds(config);
   s.absorbed_to_budal =

@@ -42,7 +42,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 void fill_derived(PowerMatrix& m, const Config& design) {
-  m.width = 2.0 * design.buoy.radius;
+  m.width = buoy_width(design);
   m.flux.assign(m.power.size(), 0.0);
   m.capture.assign(m.power.size(), 0.0);
   for (std::size_t i = 0; i < m.hs.size(); ++i) {
@@ -330,7 +330,7 @@ AepResult finish_aep(const ScatterTable& site, const Config& design, std::vector
   const double covered = 1.0 - r.outside_share;
   r.capture_width_ratio =
       r.mean_flux_w_per_m > 0.0 && covered > 0.0
-          ? r.mean_power_w / covered / (r.mean_flux_w_per_m * 2.0 * design.buoy.radius)
+          ? r.mean_power_w / covered / (r.mean_flux_w_per_m * buoy_width(design))
           : 0.0;
   r.bin_power = std::move(power);
   return r;

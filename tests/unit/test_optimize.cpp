@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/study/engine.hpp"
 #include "wavebuoy/study/optimize.hpp"
 #include "wavebuoy/study/sweep.hpp"
@@ -359,6 +360,43 @@ TEST(Optimize, RequestStopInterruptsEveryRoute) {
   o.max_evaluations = 10;
   calls = 100;
   EXPECT_NO_THROW((void)optimize(p, o));
+}
+
+}  // namespace
+}  // namespace wavebuoy
+
+// docs/model.md §18: the shape keys are design parameters like any other (buoy.radius and
+// buoy.height of a cylinder): every grid point is the run of its own configuration.
+namespace wavebuoy {
+namespace {
+
+TEST(Optimize, ACylinderHullsRadiusAndHeight) {
+  ConfigBuilder b;
+  for (const char* o :
+       {"sim.scheme=rk4", "sim.duration=10", "buoy.shape=cylinder", "buoy.height=0.8"}) {
+    b.apply_override(o);
+  }
+  const Config base = b.build();
+  std::vector<DesignParameter> ps = {parse_parameter("buoy.radius=0.4:0.6:0.1"),
+                                     parse_parameter("buoy.height=0.6:1.0:0.2")};
+  const SimulationProblem p(base, ps);
+  OptimizeOptions o;
+  o.method = "grid";
+  o.threads = 2;
+  const OptimizeResult r = optimize(p, o);
+  EXPECT_EQ(r.evaluations, 9u);
+  double best = -1.0, lowest = 1e300;
+  for (const auto& e : r.history) {
+    best = std::max(best, e.objective);
+    lowest = std::min(lowest, e.objective);
+  }
+  EXPECT_EQ(r.best.objective, best);
+  EXPECT_LT(lowest, best);  // the shape matters
+  // The best design run on its own gives the same power.
+  Config c = base;
+  set_number(c, "buoy.radius", r.best.x[0]);
+  set_number(c, "buoy.height", r.best.x[1]);
+  EXPECT_DOUBLE_EQ(simulate(c).summary.mean_electrical_power_w, best);
 }
 
 }  // namespace

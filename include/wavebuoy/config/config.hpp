@@ -284,6 +284,9 @@ hull::Profile parse_profile_csv(std::string_view text, const std::string& origin
 std::shared_ptr<const hull::Hull> buoy_hull(const Config& config);
 // The buoy's mass: buoy.mass, or rho V at buoy.draft for buoy.mass = "equilibrium".
 double buoy_mass(const Config& config);
+// The buoy's width (capture width ratio, Reynolds number): 2 buoy.radius for the sphere, twice the
+// largest outer radius of a hull.
+double buoy_width(const Config& config);
 
 // docs/model.md §15: the circuit generator of a (validated) configuration with
 // generator.model = circuit, from its direct keys or its rated point.
