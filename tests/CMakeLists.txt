@@ -58,6 +58,8 @@ target_link_libraries(test_bem PRIVATE ${HDF5_C_LIBRARIES} netCDF::netcdf)
 wavebuoy_test(test_bem_hulls unit unit/test_bem_hulls.cpp)
 target_link_libraries(test_bem_hulls PRIVATE netCDF::netcdf)
 wavebuoy_test(test_mesh unit unit/test_mesh.cpp)
+wavebuoy_test(test_hull_bem validation validation/test_hull_bem.cpp)
+target_link_libraries(test_hull_bem PRIVATE netCDF::netcdf)
 
 if(WAVEBUOY_BUILD_APPS)
   add_subdirectory(cli)
