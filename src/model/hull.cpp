@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -24,32 +25,43 @@ std::string num(double v) {
   return os.str();
 }
 
-// psi_m(y) = int_0^1 e^{y s} s^{m-1}/(m-1)! ds for m = 1, 2, 3, given e^y (the caller has it
-// from products of precomputed exponentials). |y| < 1: psi_3 by its Taylor series
-// sum_n y^n / (n! 2 (n+3)) (19 terms: truncation below 4e-18 relative), then the backward
-// recurrence psi_{m-1} = e^y/(m-1)! - y psi_m, which is stable there; otherwise the forward
-// closed forms psi_1 = (e^y - 1)/y, psi_m = (e^y/(m-1)! - psi_{m-1})/y (no cancellation beyond
-// one digit for |y| >= 1).
+// psi_m(y) = int_0^1 e^{y s} s^{m-1}/(m-1)! ds for m = 1, 2, 3. |y| < 1/4: each by its Taylor
+// series sum_n y^n / (n! (m-1)! (n+m)) (14 terms, truncation below 2e-19 relative), by Estrin's
+// scheme (short dependency chains) and with no exponential; otherwise from e^y (which the caller
+// has from products of precomputed exponentials, or NaN: computed here) by the closed forms
+// psi_1 = (e^y - 1)/y, psi_m = (e^y/(m-1)! - psi_{m-1})/y (at most two digits lost, at |y| = 1/4).
 struct Psi {
   double p1, p2, p3;
 };
-Psi psi(double y, double ey) {
-  if (std::abs(y) < 1.0) {
-    static constexpr std::array<double, 19> c = [] {
-      std::array<double, 19> out{};
-      double fact = 1.0;
-      for (int n = 0; n < 19; ++n) {
-        if (n > 0) fact *= n;
-        out[static_cast<std::size_t>(n)] = 1.0 / (fact * 2.0 * (n + 3));
-      }
-      return out;
-    }();
-    double p3 = c[18];
-    for (int n = 17; n >= 0; --n) p3 = p3 * y + c[static_cast<std::size_t>(n)];
-    const double p2 = 0.5 * ey - y * p3;
-    const double p1 = ey - y * p2;
-    return {p1, p2, p3};
+constexpr double kPsiSeries = 0.25;
+template <int m>
+constexpr std::array<double, 14> psi_coefficients() {
+  std::array<double, 14> out{};
+  double fact = 1.0;  // n!
+  double fm = 1.0;    // (m-1)!
+  for (int i = 2; i < m; ++i) fm *= i;
+  for (int n = 0; n < 14; ++n) {
+    if (n > 0) fact *= n;
+    out[static_cast<std::size_t>(n)] = 1.0 / (fact * fm * (n + m));
   }
+  return out;
+}
+template <int m>
+double psi_series(double y, double y2, double y4, double y8) {
+  static constexpr std::array<double, 14> c = psi_coefficients<m>();
+  const double a0 = (c[0] + c[1] * y) + y2 * (c[2] + c[3] * y);
+  const double a1 = (c[4] + c[5] * y) + y2 * (c[6] + c[7] * y);
+  const double a2 = (c[8] + c[9] * y) + y2 * (c[10] + c[11] * y);
+  const double a3 = c[12] + c[13] * y;
+  return (a0 + y4 * a1) + y8 * (a2 + y4 * a3);
+}
+Psi psi(double y, double ey) {
+  if (std::abs(y) < kPsiSeries) {
+    const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
+    return {psi_series<1>(y, y2, y4, y8), psi_series<2>(y, y2, y4, y8),
+            psi_series<3>(y, y2, y4, y8)};
+  }
+  if (std::isnan(ey)) ey = std::exp(y);
   const double inv = 1.0 / y;
   const double p1 = (ey - 1.0) * inv;
   const double p2 = (ey - p1) * inv;
@@ -62,8 +74,16 @@ Psi psi(double y, double ey) {
 // A(tau - sigma) = A(tau) - A'(tau) sigma + c sigma^2.
 double top_weighted(const Segment& seg, double tau, double k, int sign, double e_top) {
   const double y = -sign * k * tau;
-  const Psi p = psi(y, e_top);
   const double at = seg.area(tau);
+  if (seg.b == 0.0 && seg.c == 0.0) {  // a vertical wall (a cylinder): psi_1 only
+    if (std::abs(y) < kPsiSeries) {
+      const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
+      return tau * at * psi_series<1>(y, y2, y4, y8);
+    }
+    if (std::isnan(e_top)) e_top = std::exp(y);
+    return tau * at * (e_top - 1.0) / y;
+  }
+  const Psi p = psi(y, e_top);
   const double dat = seg.b + 2.0 * seg.c * tau;
   return tau * (at * p.p1 - dat * tau * p.p2 + 2.0 * seg.c * tau * tau * p.p3);
 }
@@ -497,9 +517,10 @@ double FkComponent::axis(double z, double eta) const {
   const Hull& h = *hull_;
   const double s = eta - z;
   if (s <= h.keel()) return 0.0;
-  const double es = std::exp(-k_ * s);  // the one exp of the call
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   double jp, jm = 0.0;
   if (s >= h.top()) {
+    const double es = std::exp(-k_ * s);
     const std::size_t n = h.segments().size();
     jp = es * prefix_p_[n];
     if (q_ > 0.0) jm = prefix_m_[n] / es;
@@ -507,8 +528,13 @@ double FkComponent::axis(double z, double eta) const {
     const std::size_t j = h.segment_at(s);
     const Segment& seg = h.segments()[j];
     const double tau = s - seg.zeta0;
-    const double e_tau = ep_[j] * es;  // e^{-k tau}
-    jp = es * prefix_p_[j] + top_weighted(seg, tau, k_, +1, e_tau);
+    // The one exp of the call, e^{-k s}: not needed on the first segment in deep water with
+    // k tau < 1/4 (the series of psi need no exponential).
+    const bool need = j > 0 || q_ > 0.0 || k_ * tau >= kPsiSeries;
+    const double es = need ? std::exp(-k_ * s) : nan;
+    const double e_tau = need ? ep_[j] * es : nan;  // e^{-k tau}
+    jp = top_weighted(seg, tau, k_, +1, e_tau);
+    if (j > 0) jp += es * prefix_p_[j];
     if (q_ > 0.0) jm = prefix_m_[j] / es + top_weighted(seg, tau, k_, -1, 1.0 / e_tau);
   }
   return -k_ * (jp - q_ * jm) / (1.0 + q_);
