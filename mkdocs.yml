@@ -32,6 +32,7 @@ nav:
       - "A site's annual energy (NDBC 41009)": tutorials/site-aep.md
       - "BEM import and the OES sphere": tutorials/bem-oes-sphere.md
       - "WEC-Sim's Controls suite on the sphere": tutorials/controls.md
+      - "Hulls on the paper's problem": tutorials/hulls.md
   - "User's guide":
       - "simulate": guide/simulate.md
       - "config and the configuration": guide/config.md
@@ -42,6 +43,7 @@ nav:
       - "matrix and aep": guide/matrix.md
       - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
+      - "Hulls": guide/hulls.md
       - "Control": guide/control.md
       - "report": guide/report.md
       - "Python": guide/python.md

@@ -234,6 +234,18 @@ def _control_mpc_run():
     return cmd_fence("wavebuoy simulate --config examples/sphere_mpc.toml", text)
 
 
+@block("hull-cylinder-run")
+def _hull_cylinder_run():
+    return cmd_fence("wavebuoy simulate --config examples/cylinder.toml",
+                     R.out("simulate", "--config", "examples/cylinder.toml"))
+
+
+@block("hull-cone-run")
+def _hull_cone_run():
+    return cmd_fence("wavebuoy simulate --config examples/cone_float.toml",
+                     R.out("simulate", "--config", "examples/cone_float.toml"))
+
+
 def _example_file(path: Path):
     return lambda: fence(path.read_text(), "toml")
 

@@ -156,13 +156,12 @@ const std::vector<Field>& fields() {
         "relative to the configuration file",
         [](Config& c) -> std::string& { return c.wave.record_file; },
         [](const Config& c) -> const std::string& { return c.wave.record_file; }));
-    v.push_back(WB_REAL(buoy, radius, "m", R::positive,
-                        "Radius R of the spherical buoy (buoy.shape = sphere) or of the cylinder"));
+    // The sphere's texts, as before docs/model.md §18 (`wavebuoy config` prints them for every
+    // configuration; buoy.shape and buoy.draft say what they mean for a hull).
+    v.push_back(WB_REAL(buoy, radius, "m", R::positive, "Radius R of the spherical buoy"));
     v.back().not_for_profile = true;
     {
-      Field mass = WB_REAL(buoy, mass, "kg", R::positive,
-                           "Buoy mass m, or \"equilibrium\" = rho V at the design draft "
-                           "buoy.draft (as WEC-Sim's mass = 'equilibrium'; docs/model.md §18)");
+      Field mass = WB_REAL(buoy, mass, "kg", R::positive, "Buoy mass m");
       mass.word_ref = [](Config& c) -> bool& { return c.buoy.mass_equilibrium; };
       mass.word_get = [](const Config& c) { return c.buoy.mass_equilibrium; };
       v.push_back(std::move(mass));
@@ -174,7 +173,9 @@ const std::vector<Field>& fields() {
                             "Hull (docs/model.md §18): sphere = the paper's (closed forms, "
                             "buoy.radius); cylinder = flat-bottomed vertical cylinder "
                             "(buoy.radius, buoy.height); profile = piecewise-linear axisymmetric "
-                            "profile (buoy.profile or buoy.profile_file)",
+                            "profile (buoy.profile or buoy.profile_file; no buoy.radius). "
+                            "buoy.mass may be \"equilibrium\" for any shape: rho V at "
+                            "buoy.draft",
                             {"sphere", "cylinder", "profile"}));
       v.push_back(WB_REAL(buoy, height, "m", R::non_negative,
                           "Height H of the cylinder (buoy.shape = cylinder; the reference point "
