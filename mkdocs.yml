@@ -43,6 +43,7 @@ nav:
       - "matrix and aep": guide/matrix.md
       - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
+      - "hull: meshes and BEM of any hull": guide/hull-command.md
       - "Hulls": guide/hulls.md
       - "Control": guide/control.md
       - "report": guide/report.md

@@ -118,7 +118,7 @@ def md_table(header: list[str], rows: list[list], align: str | None = None) -> s
 # --- help texts -----------------------------------------------------------------------------
 
 HELP_COMMANDS = ["simulate", "config", "bench", "calibrate", "validate", "sweep", "optimize",
-                 "pareto", "matrix", "aep", "hydro", "report", "study controls"]
+                 "pareto", "matrix", "aep", "hydro", "hull", "report", "study controls"]
 
 
 @block("help-main")
