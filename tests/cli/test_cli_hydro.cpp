@@ -187,4 +187,59 @@ TEST(CliHydro, UnphysicalDatabasesAreInputErrorsNamingTheFile) {
   EXPECT_EQ(r.code, 2) << r.err;
 }
 
+// ---- issue #25: multi-body files and `wavebuoy hull` (docs/model.md §14.8, §18.6) ----
+
+TEST(CliHydro, MultiBodyFileNamesTheBodyTakenAndRefusesOneBeyond) {
+  const fs::path d = scratch("hydro_rm3");
+  CliRun r = wavebuoy_cli("hydro '" + kData + "rm3.out'", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "body 1 of 2")) << r.out;
+  EXPECT_TRUE(contains(r.out, "body 1 taken (the default; choose another with hydro.bem_body"))
+      << r.out;
+  r = wavebuoy_cli("hydro '" + kData + "rm3.out' --body 3", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "hydro.bem_body = 3, but the file holds 2 bodies")) << r.err;
+  r = wavebuoy_cli("hydro '" + kData + "wecopttool_wavebot_bem.nc'", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "written by capytaine 1.4; excitation convention 'nemoh'")) << r.out;
+}
+
+TEST(CliHull, PrintsTheHullAndWritesItsMeshes) {
+  const fs::path d = scratch("hull_meshes");
+  CliRun r = wavebuoy_cli("hull --stl m.stl --gdf m.gdf --nemoh m.dat --panels 800", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "equilibrium: draft 0.434728 m")) << r.out;
+  EXPECT_TRUE(contains(r.out, "open only at the waterline: yes")) << r.out;
+  for (const char* f : {"m.stl", "m.gdf", "m.dat"}) EXPECT_TRUE(fs::exists(d / f)) << f;
+  EXPECT_NE(slurp((d / "m.gdf").string()).find("ULEN GRAV"), std::string::npos);
+  r = wavebuoy_cli("hull --json -", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["volume_m3"].get<double>(), 0.210826, 1e-6);
+  EXPECT_EQ(j["shape"], "sphere");
+  // A bad draft writes nothing.
+  r = wavebuoy_cli("hull --draft 2 --stl bad.stl --gdf bad.gdf", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--draft = 2 m")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "bad.stl"));
+  EXPECT_FALSE(fs::exists(d / "bad.gdf"));
+  // A cylinder with its WAMIT file: the natural period with A_inf and the body check.
+  r = wavebuoy_cli(
+      "hull --set buoy.shape='\"cylinder\"' --set buoy.radius=0.35 --set buoy.height=1.26 "
+      "--set buoy.mass='\"equilibrium\"' --set buoy.draft=0.63 --set pto.type='\"none\"' "
+      "--set water.density=1000 --set hydro.radiation='\"bem\"' " +
+          bem(kData + "cyl.out"),
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "with A_inf = 83.5652 kg")) << r.out;
+  EXPECT_TRUE(contains(r.out, "BEM body check: passed")) << r.out;
+  // Hulme's table is the hemisphere's: refused for a cylinder.
+  r = wavebuoy_cli(
+      "simulate --set buoy.shape='\"cylinder\"' --set buoy.height=1 "
+      "--set hydro.radiation='\"hulme\"'",
+      d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "Hulme's table of the floating hemisphere")) << r.err;
+}
+
 }  // namespace
