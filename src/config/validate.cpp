@@ -479,14 +479,6 @@ void validate(const Config& c, const std::map<std::string, SourceLocation, std::
                      "not given",
                      c.hydro.bem_body));
   }
-  if (c.hydro.radiation == Radiation::hulme && c.buoy.shape != hull::Shape::sphere) {
-    fail(where, {"hydro.radiation", "buoy.shape"},
-         fmt::format("hydro.radiation = \"hulme\" is Hulme's table of the floating hemisphere, not "
-                     "of buoy.shape = \"{}\": give the hull's own BEM run (hydro.radiation = "
-                     "\"bem\", hydro.bem_file; `wavebuoy hull --gdf/--stl/--nemoh` writes its mesh "
-                     "for Capytaine or NEMOH)",
-                     hull::shape_name(c.buoy.shape)));
-  }
   if (c.hydro.radiation == Radiation::hulme && has_bem_file) {
     fail(where, {"hydro.bem_file", "hydro.radiation"},
          fmt::format("hydro.bem_file = {} is given but hydro.radiation = \"hulme\": choose "

@@ -239,7 +239,7 @@ TEST(CliHull, PrintsTheHullAndWritesItsMeshes) {
       "--set hydro.radiation='\"hulme\"'",
       d);
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "Hulme's table of the floating hemisphere")) << r.err;
+  EXPECT_TRUE(contains(r.err, "Hulme's floating hemisphere")) << r.err;
 }
 
 }  // namespace
