@@ -138,6 +138,15 @@ TEST(Cli, ConfigPrintsACommentedFileThatRunsAsIs) {
                              spec.key != "control.hysteresis_rpm" && spec.key != "control.policy";
     // control.dt's name is sim.dt's too: this check by name cannot tell them apart.
     if (spec.key == "control.dt") continue;
+    // docs/model.md §18: the hull's keys, written only for a shape that is not the sphere (checked
+    // below); buoy.draft's name is not wave.depth's, so they can be told apart.
+    const bool hull_key = spec.key == "buoy.shape" || spec.key == "buoy.height" ||
+                          spec.key == "buoy.profile" || spec.key == "buoy.profile_file" ||
+                          spec.key == "buoy.draft" || spec.key == "hydro.fk_pressure";
+    if (hull_key) {
+      EXPECT_FALSE(contains(r.out, "\n" + field + " = ")) << spec.key;
+      continue;
+    }
     const bool special = circuit_key || chain_key || control_key;
     EXPECT_EQ(contains(r.out, "\n" + field + " = "), !special) << spec.key;
     EXPECT_EQ(contains(rc.out, "\n" + field + " = "), !chain_key && !control_key) << spec.key;
@@ -887,3 +896,45 @@ TEST(CliSweep, LockedOutputAndStaleTemporaries) {
   EXPECT_EQ(file_count(d), 2u);
   EXPECT_TRUE(fs::exists(d / "s.csv.json"));
 }
+
+// ---------------------------------------------------------------------------------------------
+// docs/model.md §18: hulls from the command line.
+
+namespace wavebuoy {
+namespace {
+
+void put_hull_file(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+TEST(Cli, HullKeysRunAndRefuseWhatDoesNotApply) {
+  const fs::path d = scratch("hull");
+  const CliRun r = wavebuoy_cli(
+      "simulate --json --duration 10 --set buoy.shape=cylinder --set buoy.height=1.0", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("hull"));
+  EXPECT_EQ(j["hull"]["shape"], "cylinder");
+  EXPECT_NEAR(j["hull"]["waterplane_m2"].get<double>(), 0.785398, 1e-6);
+  // The sphere's JSON has no hull object (its output is as before).
+  const CliRun s = wavebuoy_cli("simulate --json --duration 10", d);
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_FALSE(nlohmann::json::parse(s.out).contains("hull"));
+  const CliRun bad = wavebuoy_cli("simulate --set buoy.height=1.0", d);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "buoy.height applies to buoy.shape = \"cylinder\"")) << bad.err;
+  // A profile from a CSV file, relative to the configuration file; a bad row names its line.
+  put_hull_file(d / "hull.csv", "z,r_outer,r_inner\n-0.5,0.0,0\n-0.1,0.5,0\n0.5,0.5,0\n");
+  put_hull_file(d / "case.toml",
+                "[buoy]\nshape = \"profile\"\nprofile_file = \"hull.csv\"\nmass = 200.0\n");
+  const CliRun p = wavebuoy_cli("simulate --duration 10 --config case.toml", d);
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_TRUE(contains(p.out, "hull (docs/model.md §18)")) << p.out;
+  put_hull_file(d / "hull.csv", "z,r_outer,r_inner\n-0.5,0.0,0\n-0.6,0.5,0\n");
+  const CliRun q = wavebuoy_cli("simulate --duration 10 --config case.toml", d);
+  EXPECT_EQ(q.code, 2);
+  EXPECT_TRUE(contains(q.err, "hull.csv:3:1: profile point 2: z = -0.6 is below")) << q.err;
+}
+
+}  // namespace
+}  // namespace wavebuoy

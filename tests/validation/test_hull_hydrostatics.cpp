@@ -40,7 +40,9 @@ void check(const char* what, const hull::Hull& h, const Printed& ref) {
   std::printf("\n");
   EXPECT_NEAR(v / ref.volume, 1.0, 0.005) << what;
   EXPECT_NEAR(a / ref.waterplane, 1.0, 0.005) << what;
-  if (std::isfinite(ref.zb)) EXPECT_NEAR(zb / ref.zb, 1.0, 0.005) << what;
+  if (std::isfinite(ref.zb)) {
+    EXPECT_NEAR(zb / ref.zb, 1.0, 0.005) << what;
+  }
 }
 
 TEST(HullHydrostatics, WecSimCylinder) {
