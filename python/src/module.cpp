@@ -31,9 +31,11 @@
 #include "wavebuoy/config/config.hpp"
 #include "wavebuoy/config/layers.hpp"
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/io/files.hpp"
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/report/report.hpp"
 #include "wavebuoy/run/bench.hpp"
+#include "wavebuoy/run/hull_report.hpp"
 #include "wavebuoy/run/simulate.hpp"
 #include "wavebuoy/study/calibrate.hpp"
 #include "wavebuoy/study/controls.hpp"
@@ -323,6 +325,41 @@ py::tuple simulate_py(const Config& config, bool timeseries, const py::object& c
     if (timeseries) series = with_mode_text(std::move(result.series));
   }
   return run_result(summary, std::move(series), timeseries);
+}
+
+// As `wavebuoy hull`: the hull's report (the --json dict) and, for each format given a path, its
+// wetted-surface mesh written there (all made before any is written).
+py::object hull_py(const Config& config, const std::optional<double>& draft, std::size_t panels,
+                   const std::optional<std::string>& stl, const std::optional<std::string>& gdf,
+                   const std::optional<std::string>& nemoh, bool stl_ascii) {
+  nlohmann::json j;
+  {
+    py::gil_scoped_release release;
+    const HullReport r = hull_report(config, draft);
+    j = hull_report_json(r);
+    if (stl || gdf || nemoh) {
+      const mesh::PanelMesh m = hull_mesh(config, r, panels);
+      const mesh::MeshCheck k = mesh::check_mesh(m);
+      const std::string title = "wavebuoy hull: buoy.shape = " + r.shape;
+      std::string s_stl, s_gdf, s_nemoh;
+      if (stl) s_stl = stl_ascii ? mesh::to_stl_ascii(m, title) : mesh::to_stl_binary(m, title);
+      if (gdf) s_gdf = mesh::to_gdf(m, title, r.g);
+      if (nemoh) s_nemoh = mesh::to_nemoh(m);
+      if (stl) write_file_atomic(*stl, s_stl);
+      if (gdf) write_file_atomic(*gdf, s_gdf);
+      if (nemoh) write_file_atomic(*nemoh, s_nemoh);
+      j["mesh"] = {{"panels", k.panels},
+                   {"triangles", k.triangles},
+                   {"circumferential", m.circumferential},
+                   {"volume_m3", k.volume},
+                   {"waterplane_m2", k.waterplane},
+                   {"z_buoyancy_m", k.z_buoyancy},
+                   {"boundary_edges_off_waterline", k.boundary_edges_off_waterline},
+                   {"nonmanifold_edges", k.nonmanifold_edges},
+                   {"misoriented_edges", k.misoriented_edges}};
+    }
+  }
+  return to_python(j);
 }
 
 // As `wavebuoy bench`: build, check sim.dt against the platform period where sim.dt (or else
@@ -819,6 +856,11 @@ void define_module(py::module_& m) {
         py::arg("controller") = py::none(),
         "Run one case (GIL released). Returns (summary dict as `simulate --json`, time-series "
         "dict of arrays or None).");
+  m.def("hull", &hull_py, py::arg("config"), py::arg("draft") = py::none(),
+        py::arg("panels") = 2000, py::arg("stl") = py::none(), py::arg("gdf") = py::none(),
+        py::arg("nemoh") = py::none(), py::arg("stl_ascii") = false,
+        "The hull at its draft as `wavebuoy hull --json` (dict), and its wetted-surface meshes "
+        "(STL, WAMIT GDF, Nemoh) written to the paths given (key 'mesh' then describes them).");
   m.def("bench", &bench_py, py::arg("builder"), py::arg("timeseries") = true,
         py::arg("tension_input") = py::none(),
         "Run the prototype bench as `wavebuoy bench` (GIL released). Returns (summary dict as "

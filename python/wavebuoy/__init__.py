@@ -55,6 +55,7 @@ __all__ = [
     "bench",
     "calibrate",
     "configure",
+    "hull",
     "matrix",
     "optimize",
     "pareto",
@@ -231,6 +232,23 @@ def simulate(config=None, overrides=None, *, timeseries=True, controller=None, *
     cfg = _build(config, overrides, kwargs)
     summary, series = _core.simulate(cfg, timeseries, controller)
     return Result(summary, _timeseries(series), "simulate")
+
+
+def hull(config=None, overrides=None, *, draft=None, panels=2000, stl=None, gdf=None, nemoh=None,
+         stl_ascii=False, **kwargs):
+    """The configured hull at its draft, as ``wavebuoy hull --json`` (a dict: volume, waterplane,
+    centre of buoyancy, equilibrium, C33, natural periods; with ``hydro.bem_file`` its A_inf and
+    the body check), docs/model.md §18.6.
+
+    ``draft``: the keel's depth [m] (default: the equilibrium of the mass with T0, or
+    ``buoy.draft``). ``stl``, ``gdf``, ``nemoh``: paths to write the wetted surface to, with about
+    ``panels`` panels (binary STL unless ``stl_ascii``); the dict's ``mesh`` then gives the mesh's
+    panel count, volume and waterplane. Configuration arguments as :func:`simulate`.
+
+    >>> wavebuoy.hull()["equilibrium"]["draft_m"]      # the paper's buoy: 0.4347 m = 0.87 R
+    """
+    cfg = _build(config, overrides, kwargs)
+    return _core.hull(cfg, draft, panels, stl, gdf, nemoh, stl_ascii)
 
 
 def bench(config=None, overrides=None, *, timeseries=True, tension_input=None, **kwargs):
