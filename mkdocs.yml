@@ -32,6 +32,7 @@ nav:
       - "A site's annual energy (NDBC 41009)": tutorials/site-aep.md
       - "BEM import and the OES sphere": tutorials/bem-oes-sphere.md
       - "WEC-Sim's Controls suite on the sphere": tutorials/controls.md
+      - "Hulls on the paper's problem": tutorials/hulls.md
       - "Loads statistics on MHKiT's test data": tutorials/loads.md
   - "User's guide":
       - "simulate": guide/simulate.md
@@ -43,6 +44,8 @@ nav:
       - "matrix and aep": guide/matrix.md
       - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
+      - "hull: meshes and BEM of any hull": guide/hull-command.md
+      - "Hulls": guide/hulls.md
       - "Control": guide/control.md
       - "report": guide/report.md
       - "contour, extremes, loads": guide/loads.md

@@ -118,8 +118,8 @@ def md_table(header: list[str], rows: list[list], align: str | None = None) -> s
 # --- help texts -----------------------------------------------------------------------------
 
 HELP_COMMANDS = ["simulate", "config", "bench", "calibrate", "validate", "sweep", "optimize",
-                 "pareto", "matrix", "aep", "hydro", "report", "contour", "extremes", "loads",
-                 "study controls"]
+                 "pareto", "matrix", "aep", "hydro", "hull", "report", "contour", "extremes",
+                 "loads", "study controls"]
 
 
 @block("help-main")
@@ -233,6 +233,18 @@ def _control_mpc_run():
     text = re.sub(r"[0-9.]+ ms mean, [0-9.]+ ms max", "… ms mean, … ms max",
                   R.out("simulate", "--config", "examples/sphere_mpc.toml"))
     return cmd_fence("wavebuoy simulate --config examples/sphere_mpc.toml", text)
+
+
+@block("hull-cylinder-run")
+def _hull_cylinder_run():
+    return cmd_fence("wavebuoy simulate --config examples/cylinder.toml",
+                     R.out("simulate", "--config", "examples/cylinder.toml"))
+
+
+@block("hull-cone-run")
+def _hull_cone_run():
+    return cmd_fence("wavebuoy simulate --config examples/cone_float.toml",
+                     R.out("simulate", "--config", "examples/cone_float.toml"))
 
 
 def _example_file(path: Path):

@@ -12,6 +12,7 @@ add_library(wavebuoy_model
   model/drivetrain.cpp
   model/waves.cpp
   model/hydro.cpp
+  model/hull.cpp
   model/sea_kernel.cpp
   model/sea_kernel_baseline.cpp
   model/sea_kernel_avx2.cpp
@@ -32,8 +33,10 @@ add_library(wavebuoy_model
   config/layers.cpp
   config/validate.cpp
   config/write.cpp
+  config/hull_config.cpp
   control/chain_policy.cpp
   run/inputs.cpp
+  run/hull_report.cpp
   run/simulate.cpp
   run/simulate_cummins.cpp
   run/simulate_chain.cpp
@@ -51,6 +54,7 @@ add_library(wavebuoy_model
   run/batch_cummins_kernel_avx512.cpp
   io/io.cpp
   io/csv_columns.cpp
+  io/mesh.cpp
   bem/database.cpp
   bem/read_h5.cpp
   bem/read_nc.cpp
