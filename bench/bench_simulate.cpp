@@ -11,6 +11,7 @@
 #include "wavebuoy/model/buoy_system.hpp"
 #include "wavebuoy/run/batch.hpp"
 #include "wavebuoy/run/inputs.hpp"
+#include "wavebuoy/run/responses.hpp"
 #include "wavebuoy/run/simulate.hpp"
 
 namespace {
@@ -114,6 +115,27 @@ void BM_SphereMpc400s(benchmark::State& state) {
                                 "control.max_force=2e6", "control.max_force_rate=1.5e6",
                                 "control.max_position=4", "control.max_velocity=3"}));
 }
+// docs/performance.md "Survival" (issue #26's target <= 0.5 s on one core): a 3-hour sea state
+// (JONSWAP Hs 1.5 m, Tp 7 s, 200 components) on the paper's drivetrain (Table 1) with its RK4 at
+// dt = 0.02, the summary only; and the same run recording the five responses the survival and
+// site-loads studies take (run_responses: the time series, then T, RPM, Q, |z - z_eq|, |z'|).
+wavebuoy::Config three_hours() {
+  return with(table1(wavebuoy::Scheme::rk4), {"wave.type=jonswap", "wave.hs=1.5", "wave.tp=7",
+                                              "wave.components=200", "sim.duration=10800"});
+}
+void BM_ThreeHourJonswap200_RK4(benchmark::State& state) {
+  run(state, three_hours());
+}
+void BM_ThreeHourJonswap200_RK4_Responses(benchmark::State& state) {
+  const wavebuoy::Config c = three_hours();
+  for (auto _ : state) {
+    const wavebuoy::ResponseSeries r = wavebuoy::run_responses(c);
+    benchmark::DoNotOptimize(r.t.back());
+  }
+}
+BENCHMARK(BM_ThreeHourJonswap200_RK4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ThreeHourJonswap200_RK4_Responses)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_SphereLatch400s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SphereMpc400s)->Unit(benchmark::kMillisecond);
 

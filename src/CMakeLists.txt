@@ -38,6 +38,7 @@ add_library(wavebuoy_model
   run/simulate_control.cpp
   run/simulate_chain_control.cpp
   run/summary.cpp
+  run/responses.cpp
   run/bench.cpp
   run/batch.cpp
   run/batch_kernel_baseline.cpp

@@ -236,7 +236,8 @@ WindowObserver<System, State, Hook> run_observed(
     opt.output_dt = config.sim.output_dt > 0.0 ? config.sim.output_dt : config.sim.dt;
     const double samples = std::floor(duration / opt.output_dt) + 2.0;
     const double bytes = samples * static_cast<double>(result.series.sample_bytes());
-    if (!(bytes <= TimeSeries::memory_budget_bytes)) {
+    // (A sink keeps what it keeps: its own budget.)
+    if (result.series.sink == nullptr && !(bytes <= TimeSeries::memory_budget_bytes)) {
       const char* key = config.sim.output_dt > 0.0 ? "sim.output_dt" : "sim.dt";
       throw ConfigError(SourceLocation{key}, key,
                         fmt::format("{} = {:g} s over {:g} s gives {:.4g} samples: the time "

@@ -16,6 +16,7 @@
 namespace wavebuoy {
 
 void TimeSeries::reserve(std::size_t n) {
+  if (sink != nullptr) return;
   for (auto* v : {&t, &eta, &z, &zdot, &omega, &rpm, &tension, &power, &load}) v->reserve(n);
   mode.reserve(n);
   if (cummins) {
@@ -29,6 +30,10 @@ void TimeSeries::reserve(std::size_t n) {
 }
 
 void TimeSeries::push(const Sample& s) {
+  if (sink != nullptr) {
+    sink->push(s);
+    return;
+  }
   t.push_back(s.t);
   eta.push_back(s.eta);
   z.push_back(s.z);
@@ -117,9 +122,10 @@ Result detail::simulate_params(const Config& config, BuoyParams params, const Ru
   // docs/model.md §6 over the window [ws, we]; the adaptive step is at most a twentieth of a wave.
   const detail::RunWindow w = detail::run_window(config);
   Result result;
-  const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
-                                                         0.05 / config.wave.frequency,
-                                                         options.record_timeseries, result, sx::v);
+  result.series.sink = options.sink;
+  const auto obs = detail::run_observed<detail::BuoyIdx>(
+      sys, x, config, w.duration, w.start, w.end, 0.05 / config.wave.frequency,
+      options.record_timeseries || options.sink != nullptr, result, sx::v);
   detail::finish_summary(config, sys, x, obs.peak_speed(), result.summary);
   return result;
 }

@@ -47,9 +47,10 @@ Result detail::simulate_chain_params(const Config& config, BuoyParams params,
   auto x = sys.initial_state();
   const RunWindow w = run_window(config);
   Result result;
-  const auto obs =
-      run_observed<BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
-                            0.05 / config.wave.frequency, options.record_timeseries, result, sx::v);
+  result.series.sink = options.sink;
+  const auto obs = run_observed<BuoyIdx>(
+      sys, x, config, w.duration, w.start, w.end, 0.05 / config.wave.frequency,
+      options.record_timeseries || options.sink != nullptr, result, sx::v);
   const auto& a = obs.start();
   const auto& b = obs.end();
   const double da = a[scx::stretch], db = b[scx::stretch];

@@ -77,10 +77,11 @@ Result simulate_actuated(const Config& config, BuoyParams params, const CumminsP
   sys.set_peak_window(w.start, w.end);
   auto x = sys.initial_state();
   Result result;
+  result.series.sink = options.sink;
   result.series.cummins = NX > 0;
-  const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
-                                                         0.05 / config.wave.frequency,
-                                                         options.record_timeseries, result, sx::v);
+  const auto obs = detail::run_observed<detail::BuoyIdx>(
+      sys, x, config, w.duration, w.start, w.end, 0.05 / config.wave.frequency,
+      options.record_timeseries || options.sink != nullptr, result, sx::v);
   Summary& s = result.summary;
   if constexpr (NX > 0) {
     detail::fill_cummins_summary(s, sys, cp, obs.start(), obs.end(), w.start, w.end);

@@ -121,9 +121,11 @@ Result run_linear(const Config& config, System& sys, const CumminsParams& cp,
   auto x = sys.initial_state();
   const RunWindow w = run_window(config);
   Result result;
+  result.series.sink = options.sink;
   result.series.cummins = true;
   const auto obs = run_observed<BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
-                                         0.05 / config.wave.frequency, options.record_timeseries,
+                                         0.05 / config.wave.frequency,
+                                         options.record_timeseries || options.sink != nullptr,
                                          result, sx::v, ControlPeaks<System>(&sys, tick_dt));
   Summary& s = result.summary;
   fill_cummins_summary(s, sys, cp, obs.start(), obs.end(), w.start, w.end, spring_law);

@@ -30,10 +30,11 @@ Result simulate_cummins(const Config& config, BuoyParams params, const CumminsPa
   auto x = sys.initial_state();
   const detail::RunWindow w = detail::run_window(config);
   Result result;
+  result.series.sink = options.sink;
   result.series.cummins = true;
-  const auto obs = detail::run_observed<detail::BuoyIdx>(sys, x, config, w.duration, w.start, w.end,
-                                                         0.05 / config.wave.frequency,
-                                                         options.record_timeseries, result, sx::v);
+  const auto obs = detail::run_observed<detail::BuoyIdx>(
+      sys, x, config, w.duration, w.start, w.end, 0.05 / config.wave.frequency,
+      options.record_timeseries || options.sink != nullptr, result, sx::v);
   Summary& s = result.summary;
   detail::fill_cummins_summary(s, sys, cp, obs.start(), obs.end(), w.start, w.end);
   detail::finish_summary(config, sys, x, obs.peak_speed(), s);

@@ -313,23 +313,22 @@ DiscreteSpectrum swden_spectrum(const SwdenData& data, std::size_t row) {
   return s;
 }
 
-ScatterTable scatter_table(const StdmetData& data, std::vector<double> hs, std::vector<double> te,
-                           const ScatterOptions& opt) {
+SiteSeaStates site_sea_states(const StdmetData& data, const ScatterOptions& opt) {
   // Te from the stdmet period by the ratios of the assumed spectral shape (spectra.hpp).
   const double factor = opt.period == PeriodSource::apd
                             ? te_over_tp(opt.gamma) / tz_over_tp(opt.gamma)
                             : te_over_tp(opt.gamma);
-  std::vector<std::pair<double, double>> states;
-  ScatterTable t;
+  SiteSeaStates out;
   for (const auto& r : data.records) {
     const double p = opt.period == PeriodSource::apd ? r.apd : r.dpd;
     if (!std::isfinite(r.wvht) || !std::isfinite(p)) {
-      t.skipped += 1.0;
+      out.skipped += 1.0;
       continue;
     }
-    states.emplace_back(r.wvht, p * factor);
+    out.hm0.push_back(r.wvht);
+    out.te.push_back(p * factor);
   }
-  if (states.empty()) {
+  if (out.hm0.empty()) {
     // The other period, when the record has it with WVHT: name the option that uses it.
     const bool apd = opt.period == PeriodSource::apd;
     std::size_t other = 0;
@@ -346,6 +345,16 @@ ScatterTable scatter_table(const StdmetData& data, std::vector<double> hs, std::
                                              other, apd ? "DPD" : "APD", apd ? "dpd" : "apd",
                                              apd ? "dpd" : "apd")));
   }
+  return out;
+}
+
+ScatterTable scatter_table(const StdmetData& data, std::vector<double> hs, std::vector<double> te,
+                           const ScatterOptions& opt) {
+  const SiteSeaStates seas = site_sea_states(data, opt);
+  std::vector<std::pair<double, double>> states;
+  for (std::size_t k = 0; k < seas.hm0.size(); ++k) states.emplace_back(seas.hm0[k], seas.te[k]);
+  ScatterTable t;
+  t.skipped = seas.skipped;
   if (hs.empty() || te.empty()) {
     double hmax = 0.0, tmin = 1e300, tmax = 0.0;
     for (const auto& [h, e] : states) {

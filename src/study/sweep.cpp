@@ -169,6 +169,9 @@ std::vector<double> sweep_values(const Summary& summary) {
 SweepTable::SweepTable(const Grid& grid, std::size_t n)
     : keys(grid.keys()), columns(sweep_summary_columns()), rows(n), cells(n * width(), 0.0) {}
 
+SweepTable::SweepTable(const Grid& grid, std::size_t n, std::vector<std::string> cols)
+    : keys(grid.keys()), columns(std::move(cols)), rows(n), cells(n * width(), 0.0) {}
+
 std::span<const double> SweepTable::row(std::size_t i) const {
   return {cells.data() + i * width(), width()};
 }
@@ -353,14 +356,17 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
   SweepTransport* net = opt.transport;
   const bool root = !net || net->rank() == 0;
   const int ranks = net ? net->size() : 1;
-  const SimulationProblem problem(base, grid.keys());
+  const CaseEvaluator* custom = opt.evaluator;
+  // The run summaries' problem (a custom evaluator's cases are the caller's: no keys to set).
+  const SimulationProblem problem(base, custom ? std::vector<std::string>{} : grid.keys());
   const std::size_t total = grid.size();
-  validate_cases(problem, grid);
+  if (!custom) validate_cases(problem, grid);
 
   SweepReport report;
   report.cases = total;
   report.root = root;
-  SweepTable table(grid, root ? total : 0);
+  SweepTable table = custom ? SweepTable(grid, root ? total : 0, custom->columns)
+                            : SweepTable(grid, root ? total : 0);
   std::vector<bool> have(root ? total : 0, false);
   std::optional<SweepFiles> files;
   std::vector<std::size_t> todo;
@@ -368,7 +374,7 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
     bool ok = true;
     try {
       if (!opt.out.empty()) {
-        files.emplace(opt.out, grid, base);
+        files.emplace(opt.out, grid, base, custom);
         SweepFiles::Resumed r = files->open(opt.resume, table);
         report.already_complete = r.complete;
         report.manifest = std::move(r.manifest);
@@ -439,11 +445,13 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
 
   // The pool: this rank's cases through the evaluation engine, four at a time.
   std::vector<Evaluation> results;
+  std::vector<std::vector<double>> custom_rows(custom ? mine.size() : 0);
   EngineHooks hooks;
   hooks.tick = std::chrono::milliseconds(net ? 2 : 200);
   hooks.on_chunk = [&](std::size_t first, std::size_t count) {
     for (std::size_t j = first; j < first + count; ++j) {
-      const std::vector<double> values = sweep_values(results[j].figures.summary);
+      const std::vector<double> values =
+          custom ? std::move(custom_rows[j]) : sweep_values(results[j].figures.summary);
       if (root) {
         if (!take_row(mine[j], values)) return false;
       } else {
@@ -458,9 +466,25 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
   };
   bool completed = true;
   try {
-    completed = evaluate_parallel(
-        problem, mine.size(), [&](std::size_t j) { return grid.point(mine[j]); }, report.threads,
-        results, hooks);
+    if (custom) {
+      // One case per chunk: a custom case is one long study run (no SIMD batch).
+      completed = run_chunks(
+          mine.size(), 1, report.threads,
+          [&](std::size_t first, std::size_t count) {
+            for (std::size_t j = first; j < first + count; ++j) {
+              std::vector<double> v = custom->evaluate(grid.point(mine[j]));
+              if (v.size() != custom->columns.size()) {
+                throw std::logic_error("a case evaluator returned the wrong number of values");
+              }
+              custom_rows[j] = std::move(v);
+            }
+          },
+          hooks);
+    } else {
+      completed = evaluate_parallel(
+          problem, mine.size(), [&](std::size_t j) { return grid.point(mine[j]); }, report.threads,
+          results, hooks);
+    }
     // The root waits for the other ranks' rows.
     while (completed && root && net && (ranks_done < ranks || computed < todo.size())) {
       completed = poll_ranks();
@@ -503,9 +527,10 @@ SweepReport run_sweep(const Config& base, const Grid& grid, const SweepOptions& 
 
   // Output: the CSV and the manifest.
   report.wall_s = elapsed();
-  report.manifest = sweep_manifest(grid, base, report.table,
-                                   files ? files->fingerprint() : sweep_fingerprint(grid, base),
-                                   opt.out, computed, report.threads, ranks, report.wall_s);
+  report.manifest =
+      sweep_manifest(grid, base, report.table,
+                     files ? files->fingerprint() : sweep_fingerprint(grid, base, custom), opt.out,
+                     computed, report.threads, ranks, report.wall_s);
   if (files) files->finish(report.table, report.manifest);
   return report;
 }

@@ -88,8 +88,18 @@ void read_rows(const std::string& text, std::size_t start, int first_line, bool 
 
 }  // namespace
 
-std::string sweep_fingerprint(const Grid& grid, const Config& base) {
-  std::string what = sweep_csv_header(SweepTable(grid, 0)) + config_to_json(base).dump();
+namespace {
+
+SweepTable empty_table(const Grid& grid, const CaseEvaluator* evaluator) {
+  return evaluator ? SweepTable(grid, 0, evaluator->columns) : SweepTable(grid, 0);
+}
+
+}  // namespace
+
+std::string sweep_fingerprint(const Grid& grid, const Config& base,
+                              const CaseEvaluator* evaluator) {
+  std::string what = sweep_csv_header(empty_table(grid, evaluator)) + config_to_json(base).dump();
+  if (evaluator) what += "\n" + evaluator->identity;
   for (const auto& a : grid.axes) {
     what += '\n';
     what += a.key;
@@ -101,13 +111,14 @@ std::string sweep_fingerprint(const Grid& grid, const Config& base) {
   return fnv1a(what);
 }
 
-SweepFiles::SweepFiles(std::string out, const Grid& grid, const Config& base)
+SweepFiles::SweepFiles(std::string out, const Grid& grid, const Config& base,
+                       const CaseEvaluator* evaluator)
     : out_(std::move(out)),
       journal_(out_ + ".partial"),
       manifest_path_(out_ + ".json"),
       grid_(grid) {
-  header_ = sweep_csv_header(SweepTable(grid, 0));
-  print_ = sweep_fingerprint(grid, base);
+  header_ = sweep_csv_header(empty_table(grid, evaluator));
+  print_ = sweep_fingerprint(grid, base, evaluator);
   magic_ = "# wavebuoy sweep journal " + print_ + "\n";
 }
 

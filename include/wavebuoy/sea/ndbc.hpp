@@ -79,6 +79,15 @@ struct ScatterOptions {
   double gamma = 1.0;  // spectral shape assumed for the period conversion (1 = PM)
 };
 
+// The record's sea states (Hm0, Te), in file order, Te from its APD or DPD by the ratios of the
+// assumed spectral shape: the states the scatter table bins (and an environmental contour is fitted
+// to). ConfigError as scatter_table for a record without any.
+struct SiteSeaStates {
+  std::vector<double> hm0, te;  // [m], [s]
+  double skipped = 0.0;         // rows without a valid WVHT or period
+};
+SiteSeaStates site_sea_states(const StdmetData& data, const ScatterOptions& options = {});
+
 // The table on the given bins. Empty hs/te: IEC default bins (0.5 m, 1 s) covering the record.
 // A record without any valid sea state (WVHT and the period) is a ConfigError naming its file.
 ScatterTable scatter_table(const StdmetData& data, std::vector<double> hs, std::vector<double> te,

@@ -59,6 +59,8 @@ struct SweepTable {
 
   SweepTable() = default;
   SweepTable(const Grid& grid, std::size_t rows);
+  // With other columns than the run summary's (a CaseEvaluator's).
+  SweepTable(const Grid& grid, std::size_t rows, std::vector<std::string> columns);
   [[nodiscard]] std::size_t width() const { return keys.size() + columns.size(); }
   [[nodiscard]] std::span<const double> row(std::size_t i) const;
   [[nodiscard]] std::span<double> row(std::size_t i);
@@ -108,7 +110,22 @@ class SweepTransport {
 // What a failure on another rank was (to rethrow it as the same type on the root).
 enum class SweepFailure : int { config = 1, numerical = 2, io = 3, other = 4, interrupted = 5 };
 
+// A study whose cases are not run summaries (survival.hpp: the short-term extremes of a run's
+// responses): the grid's axes are then the caller's (they need not be configuration keys, and the
+// caller validates the cases), each row is `columns`, computed by `evaluate` from the case's grid
+// point on a worker thread (deterministic, thread-safe). `identity` is what else the rows depend
+// on (the cases' sea states, the statistics' options): it enters the files' fingerprint, so a
+// journal of another study is refused.
+struct CaseEvaluator {
+  std::vector<std::string> columns;
+  std::function<std::vector<double>(const std::vector<double>& point)> evaluate;
+  std::string identity;
+};
+
 struct SweepOptions {
+  // nullptr: each case is the base configuration with the grid's keys set, its row the run
+  // summary's columns.
+  const CaseEvaluator* evaluator = nullptr;
   unsigned threads = 0;  // 0 = all cores
   // CSV path; its journal is out + ".partial", its manifest out + ".json". Empty: no files (the
   // results are only returned).

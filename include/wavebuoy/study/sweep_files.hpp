@@ -19,12 +19,15 @@
 namespace wavebuoy {
 
 // What ties files to a sweep: a hash of its columns, base configuration and grid values.
-std::string sweep_fingerprint(const Grid& grid, const Config& base);
+// With a CaseEvaluator: its columns and identity too.
+std::string sweep_fingerprint(const Grid& grid, const Config& base,
+                              const CaseEvaluator* evaluator = nullptr);
 
 class SweepFiles {
  public:
   // `out` is the CSV; the journal is out + ".partial", the manifest out + ".json".
-  SweepFiles(std::string out, const Grid& grid, const Config& base);
+  SweepFiles(std::string out, const Grid& grid, const Config& base,
+             const CaseEvaluator* evaluator = nullptr);
   ~SweepFiles();
   SweepFiles(const SweepFiles&) = delete;
   SweepFiles& operator=(const SweepFiles&) = delete;
