@@ -151,6 +151,7 @@ Parsed parse(const ExtremeDistribution& d) {
     case ExtremeMethod::peaks_weibull:
     case ExtremeMethod::peaks_weibull_tail_fit:
       p.c = d.parameter("c");
+      p.loc = d.parameter("loc");
       p.scale = d.parameter("scale");
       p.n = d.parameter("n_short_term");
       break;
@@ -192,15 +193,17 @@ BaseValue base_at(const Parsed& p, double x) {
   switch (p.method) {
     case ExtremeMethod::peaks_weibull:
     case ExtremeMethod::peaks_weibull_tail_fit: {
-      if (x <= 0.0) {
+      // (loc: 0 as fitted; a caller may move the distribution, e.g. back by a series' mean.)
+      const double y = x - p.loc;
+      if (y <= 0.0) {
         b.log_f_cdf = -HUGE_VAL;
         b.pdf = 0.0;
         break;
       }
       const boost::math::weibull_distribution<double> w(p.c, p.scale);
       b.log_f_cdf =
-          log_from(boost::math::cdf(w, x), boost::math::cdf(boost::math::complement(w, x)));
-      b.pdf = boost::math::pdf(w, x);
+          log_from(boost::math::cdf(w, y), boost::math::cdf(boost::math::complement(w, y)));
+      b.pdf = boost::math::pdf(w, y);
       break;
     }
     case ExtremeMethod::peaks_over_threshold: {
@@ -251,7 +254,7 @@ double base_quantile(const Parsed& p, double log_q) {
     case ExtremeMethod::peaks_weibull:
     case ExtremeMethod::peaks_weibull_tail_fit: {
       const boost::math::weibull_distribution<double> w(p.c, p.scale);
-      return boost::math::quantile(boost::math::complement(w, sf));
+      return p.loc + boost::math::quantile(boost::math::complement(w, sf));
     }
     case ExtremeMethod::peaks_over_threshold:
       if (sf >= p.fraction) return p.threshold;  // the atom of the cdf at the threshold

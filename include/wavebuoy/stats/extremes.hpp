@@ -41,6 +41,8 @@ ExtremeMethod parse_extreme_method(std::string_view name);
 //   block_maxima_*:       [c,] loc, scale (of one block's maximum), n_blocks, blocks_short_term
 // with n_short_term the expected number of peaks in the period (the cdf is F_peaks^n_short_term)
 // and blocks_short_term the period over the block length (cdf F_block^blocks_short_term).
+// The peaks' Weibull is fitted with loc = 0; a distribution whose loc is set otherwise is that of
+// the peaks moved by loc (how a caller shifts the distribution of a fluctuation back by its mean).
 struct ExtremeDistribution {
   ExtremeMethod method = ExtremeMethod::peaks_weibull;
   std::vector<std::pair<std::string, double>> parameters;
