@@ -91,6 +91,7 @@ add_library(wavebuoy_design
   study/matrix.cpp
   study/site.cpp
   study/calibrate.cpp
+  study/survival.cpp
   stats/detail.cpp
   stats/fatigue.cpp
   stats/extremes.cpp
