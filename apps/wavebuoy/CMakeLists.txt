@@ -1,4 +1,4 @@
-add_executable(wavebuoy main.cpp cli_common.cpp cmd_simulate.cpp cmd_bench.cpp cmd_calibrate.cpp plot.cpp cmd_sweep.cpp cmd_optimize.cpp cmd_study.cpp cmd_matrix.cpp cmd_hydro.cpp cmd_report.cpp
+add_executable(wavebuoy main.cpp cli_common.cpp cmd_simulate.cpp cmd_bench.cpp cmd_calibrate.cpp plot.cpp cmd_sweep.cpp cmd_optimize.cpp cmd_study.cpp cmd_matrix.cpp cmd_hydro.cpp cmd_report.cpp cmd_survival.cpp
   mpi_transport.cpp)
 target_link_libraries(wavebuoy PRIVATE wavebuoy::core CLI11::CLI11 fmt::fmt)
 target_compile_options(wavebuoy PRIVATE ${WAVEBUOY_WARNINGS})

@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -131,6 +133,30 @@ Config ConfigOptions::build() const {
 
 ConfigBuilder ConfigOptions::builder(std::vector<ConfigSetting> extra_shortcuts) const {
   return layered_builder(layers(std::move(extra_shortcuts)));
+}
+
+ProgressBar::ProgressBar(std::string unit)
+    : tty_(::isatty(2) != 0), unit_(std::move(unit)), start_(std::chrono::steady_clock::now()) {}
+
+bool ProgressBar::operator()(std::size_t done, std::size_t total, std::size_t computed) {
+  if (!tty_) return true;
+  const auto now = std::chrono::steady_clock::now();
+  if (done != total && now - last_ < std::chrono::milliseconds(100)) return true;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double rate = elapsed > 0.0 ? static_cast<double>(computed) / elapsed : 0.0;
+  const double eta = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
+  constexpr int width = 30;
+  const int filled = static_cast<int>(width * static_cast<double>(done) /
+                                      static_cast<double>(std::max<std::size_t>(1, total)));
+  std::fprintf(stderr, "\r[%s%s] %5.1f %% %zu/%zu %s, %.*f %s/s, ETA %.0f s ",
+               std::string(static_cast<std::size_t>(filled), '#').c_str(),
+               std::string(static_cast<std::size_t>(width - filled), '.').c_str(),
+               100.0 * static_cast<double>(done) / static_cast<double>(total), done, total,
+               unit_.c_str(), rate < 10.0 ? 2 : 0, rate, unit_.c_str(), eta);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+  return true;
 }
 
 }  // namespace wavebuoy::cli

@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,5 +57,18 @@ void check_output(const std::string& flag, const std::string& path,
 // (e.g. "--dt 0.01"); nothing when the flag was not given.
 void add_shortcut(std::vector<ConfigSetting>& settings, const std::optional<std::string>& value,
                   const char* key, const char* flag);
+
+// A progress bar with rate and ETA on a terminal (sweep, survival, loads); nothing when stderr is
+// not a TTY. Its call has the shape of SweepOptions::progress.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string unit = "cases");
+  bool operator()(std::size_t done, std::size_t total, std::size_t computed);
+
+ private:
+  bool tty_;
+  std::string unit_;
+  std::chrono::steady_clock::time_point start_, last_{};
+};
 
 }  // namespace wavebuoy::cli

@@ -119,36 +119,6 @@ void plot_sweep_table(const SweepCommandOptions& o, const Grid& grid, const Conf
   plot_sweep(table, p, o.plot);
 }
 
-// A progress bar with rate and ETA on a terminal; nothing when stderr is not a TTY.
-class ProgressBar {
- public:
-  ProgressBar() : tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
-  bool operator()(std::size_t done, std::size_t total, std::size_t computed) {
-    if (!tty_) return true;
-    const auto now = std::chrono::steady_clock::now();
-    if (done != total && now - last_ < std::chrono::milliseconds(100)) return true;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0.0 ? static_cast<double>(computed) / elapsed : 0.0;
-    const double eta = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
-    constexpr int width = 30;
-    const int filled = static_cast<int>(width * static_cast<double>(done) /
-                                        static_cast<double>(std::max<std::size_t>(1, total)));
-    std::fprintf(stderr, "\r[%s%s] %5.1f %% %zu/%zu cases, %.0f cases/s, ETA %.0f s ",
-                 std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - filled), '.').c_str(),
-                 100.0 * static_cast<double>(done) / static_cast<double>(total), done, total, rate,
-                 eta);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-    return true;
-  }
-
- private:
-  bool tty_;
-  std::chrono::steady_clock::time_point start_, last_{};
-};
-
 void run_sweep_command(const SweepCommandOptions& o) {
   Grid grid;
   for (const auto& spec : o.vary) grid.axes.push_back(parse_axis(spec, "--vary"));

@@ -18,5 +18,6 @@ void add_study_command(CLI::App& app);       // cmd_study.cpp
 void add_matrix_commands(CLI::App& app);     // cmd_matrix.cpp: matrix, aep
 void add_hydro_command(CLI::App& app);       // cmd_hydro.cpp
 void add_report_command(CLI::App& app);      // cmd_report.cpp
+void add_survival_commands(CLI::App& app);   // cmd_survival.cpp: survival, site-loads
 
 }  // namespace wavebuoy::cli

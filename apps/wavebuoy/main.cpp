@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_matrix_commands(app);
   wavebuoy::cli::add_hydro_command(app);
   wavebuoy::cli::add_report_command(app);
+  wavebuoy::cli::add_survival_commands(app);
   try {
     try {
       // The environment's choices first: a bad WAVEBUOY_SIMD is refused before any command

@@ -41,6 +41,7 @@
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
 #include "wavebuoy/study/site.hpp"
+#include "wavebuoy/study/survival.hpp"
 #include "wavebuoy/study/sweep.hpp"
 #include "wavebuoy/version.hpp"
 
@@ -676,6 +677,83 @@ py::dict matrix_py(const Config& design, const std::string& hs, const std::strin
   return d;
 }
 
+// ---- survival and site loads (docs/model.md §19.5, §19.6) ----
+
+py::object survival_py(const Config& design, const std::optional<std::string>& ndbc,
+                       const std::optional<std::vector<double>>& contour_hm0,
+                       const std::optional<std::vector<double>>& contour_te,
+                       const std::string& period, const std::string& method, double return_period,
+                       double sea_state_duration, int points, int seeds, double duration,
+                       const std::string& extreme_method, double quantile, double block,
+                       unsigned threads, const std::optional<std::string>& runs_out, bool resume) {
+  SurvivalOptions o;
+  o.method = parse_survival_method(method);
+  o.return_period_years = return_period;
+  o.sea_state_duration_s = sea_state_duration;
+  o.points = points;
+  o.seeds = seeds;
+  o.duration = duration;
+  o.extreme.method = extreme_method;
+  o.extreme.quantile = quantile;
+  o.extreme.block_s = block;
+  o.threads = threads;
+  o.resume = resume;
+  check_survival_options(o);
+  if (ndbc.has_value() == contour_hm0.has_value()) {
+    throw ConfigError(SourceLocation{"survival"}, "", "give ndbc= or contour=(hm0, te)");
+  }
+  std::optional<ScratchDir> scratch;
+  if (runs_out) {
+    o.runs_out = *runs_out;
+  } else {
+    scratch.emplace();
+    o.runs_out = (scratch->path / "survival.runs.csv").string();
+  }
+  const nlohmann::json j = run_interruptible([&] {
+    if (contour_hm0) {
+      return survival_json(run_survival_on_contour(design, *contour_hm0, *contour_te, o));
+    }
+    const PeriodSource ps = parse_period_source(period);
+    const SiteSeaStates rec = read_site_sea_states(*ndbc, design, ps, "ndbc");
+    const ScatterTable site = read_site(*ndbc, design, ps, "ndbc");
+    return survival_json(run_survival(design, rec, site, o));
+  });
+  return to_python(j);
+}
+
+py::object site_loads_py(const Config& design, const std::string& ndbc, const std::string& period,
+                         double m, double life_years, int bins, double sn_k, double sn_k_torque,
+                         const std::optional<std::pair<double, double>>& sn_reference,
+                         const std::optional<std::pair<double, double>>& sn_reference_torque,
+                         int seeds, double duration, unsigned threads,
+                         const std::optional<std::string>& runs_out, bool resume) {
+  SiteLoadsOptions o;
+  o.m = m;
+  o.life_years = life_years;
+  o.bins = bins;
+  o.sn_tension.k = sn_k;
+  o.sn_torque.k = sn_k_torque;
+  if (sn_reference) std::tie(o.sn_tension.s, o.sn_tension.n) = *sn_reference;
+  if (sn_reference_torque) std::tie(o.sn_torque.s, o.sn_torque.n) = *sn_reference_torque;
+  o.seeds = seeds;
+  o.duration = duration;
+  o.threads = threads;
+  o.resume = resume;
+  check_site_loads_options(o);
+  std::optional<ScratchDir> scratch;
+  if (runs_out) {
+    o.runs_out = *runs_out;
+  } else {
+    scratch.emplace();
+    o.runs_out = (scratch->path / "loads.runs.csv").string();
+  }
+  const nlohmann::json j = run_interruptible([&] {
+    const ScatterTable site = read_site(ndbc, design, parse_period_source(period), "ndbc");
+    return site_loads_json(run_site_loads(design, site, o));
+  });
+  return to_python(j);
+}
+
 // ---- schema ----
 
 py::list schema_py() {
@@ -862,6 +940,17 @@ void define_module(py::module_& m) {
   m.def("pareto", &pareto_py, py::arg("config"), py::arg("params"), py::arg("objectives"),
         py::arg("constraints"), py::arg("options"), py::arg("out") = py::none(),
         "Pareto front of two outputs (NSGA-II) as `wavebuoy pareto --json` (GIL released).");
+  m.def("survival", &survival_py, py::arg("config"), py::arg("ndbc"), py::arg("contour_hm0"),
+        py::arg("contour_te"), py::arg("period"), py::arg("method"), py::arg("return_period"),
+        py::arg("sea_state_duration"), py::arg("points"), py::arg("seeds"), py::arg("duration"),
+        py::arg("extreme_method"), py::arg("quantile"), py::arg("block"), py::arg("threads"),
+        py::arg("runs_out"), py::arg("resume"),
+        "Long-term extremes (run_survival, GIL released): survival_json as a dict");
+  m.def("site_loads", &site_loads_py, py::arg("config"), py::arg("ndbc"), py::arg("period"),
+        py::arg("m"), py::arg("life_years"), py::arg("bins"), py::arg("sn_k"),
+        py::arg("sn_k_torque"), py::arg("sn_reference"), py::arg("sn_reference_torque"),
+        py::arg("seeds"), py::arg("duration"), py::arg("threads"), py::arg("runs_out"),
+        py::arg("resume"), "Site fatigue (run_site_loads, GIL released): site_loads_json");
   m.def("matrix", &matrix_py, py::arg("config"), py::arg("hs"), py::arg("te"), py::arg("seeds"),
         py::arg("duration"), py::arg("threads") = 0, py::arg("runs_out") = py::none(),
         py::arg("resume") = false,

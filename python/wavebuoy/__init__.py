@@ -62,6 +62,8 @@ __all__ = [
     "schema",
     "study_controls",
     "simulate",
+    "site_loads",
+    "survival",
     "sweep",
     "unit_of",
     "validate",
@@ -485,6 +487,80 @@ def matrix(config=None, overrides=None, *, hs="0.25:3.75:0.5", te="3.5:12.5:1", 
                        float(duration), _whole("threads", threads, 0, _U32),
                        None if runs_out is None else os.fspath(runs_out), bool(resume))
     return PowerMatrix(raw)
+
+
+_SURVIVAL_BASE = ("sim.scheme=rk4", "sim.duration=10800.0")
+_SITE_LOADS_BASE = ("sim.scheme=rk4", "sim.duration=1200.0")
+_RESPONSES = ("tension_n", "rpm", "torque_nm", "excursion_m", "speed_m_s")
+
+
+def _arrays(d, keys):
+    """The lists of `d` named by `keys` as NumPy arrays (in place)."""
+    for k in keys:
+        if k in d and isinstance(d[k], list):
+            d[k] = np.asarray(d[k], dtype=float)
+    return d
+
+
+def survival(config=None, overrides=None, *, ndbc=None, contour=None, period="apd",
+             method="contour", return_period=50.0, sea_state_duration=3600.0, points=20,
+             seeds=10, duration=None, extreme_method="peaks_weibull_tail_fit", quantile=0.0,
+             block=600.0, threads=0, runs_out=None, resume=False, **kwargs):
+    """Long-term extremes of the chain drive at a site, as ``wavebuoy survival``
+    (docs/guide/survival.md); returns its JSON as a dict.
+
+    The site: ``ndbc`` (an NDBC stdmet file) or ``contour=(hm0, te)`` (arrays). ``method``:
+    ``"contour"`` or ``"full-sea-state"``. ``duration``: seconds per run (default: the
+    configuration's ``sim.duration``; the configuration starts from RK4 over 3 hours). The dict
+    has ``design`` (per response: value, point, hm0_m, te_s), ``points`` (per sea state) and, as
+    NumPy arrays, ``contour_hm0_m``, ``contour_te_s`` and per response ``points_<response>`` (the
+    sea states' design values) with ``points_hm0_m``, ``points_te_s``. GIL released.
+    """
+    cfg = _builder(config, overrides, kwargs, _SURVIVAL_BASE).build()
+    if duration is None:
+        duration = cfg.to_dict()["sim"]["duration"]
+    hm0 = te = None
+    if contour is not None:
+        hm0, te = (np.asarray(a, dtype=float).tolist() for a in contour)
+    raw = _core.survival(cfg, None if ndbc is None else os.fspath(ndbc), hm0, te, str(period),
+                         str(method), float(return_period), float(sea_state_duration),
+                         _whole("points", points, -_I32, _I32),
+                         _whole("seeds", seeds, -_I32, _I32), float(duration),
+                         str(extreme_method), float(quantile), float(block),
+                         _whole("threads", threads, 0, _U32),
+                         None if runs_out is None else os.fspath(runs_out), bool(resume))
+    raw["contour_hm0_m"] = np.asarray(raw["contour"]["hm0_m"], dtype=float)
+    raw["contour_te_s"] = np.asarray(raw["contour"]["te_s"], dtype=float)
+    raw["points_hm0_m"] = np.asarray([p["hm0_m"] for p in raw["points"]], dtype=float)
+    raw["points_te_s"] = np.asarray([p["te_s"] for p in raw["points"]], dtype=float)
+    for r in _RESPONSES:
+        raw["points_" + r] = np.asarray([p["responses"][r]["value"] for p in raw["points"]],
+                                        dtype=float)
+    return raw
+
+
+def site_loads(config=None, overrides=None, *, ndbc, period="apd", m=4.0, life_years=20.0,
+               bins=100, sn_k=0.0, sn_reference=None, sn_k_torque=0.0, sn_reference_torque=None,
+               seeds=1, duration=None, threads=0, runs_out=None, resume=False, **kwargs):
+    """Site fatigue of the chain drive, as ``wavebuoy site-loads`` (docs/guide/survival.md):
+    the lifetime 1 Hz DEL of the chain tension and shaft torque and their Miner damage; returns
+    its JSON as a dict, the per-bin lists (hm0_m, te_s, frequency, del_tension_n, del_torque_nm)
+    as NumPy arrays. ``sn_reference``: a point (S, N) of the S-N curve. GIL released.
+    """
+    cfg = _builder(config, overrides, kwargs, _SITE_LOADS_BASE).build()
+    if duration is None:
+        duration = cfg.to_dict()["sim"]["duration"]
+
+    def point(p):
+        return None if p is None else (float(p[0]), float(p[1]))
+
+    raw = _core.site_loads(cfg, os.fspath(ndbc), str(period), float(m), float(life_years),
+                           _whole("bins", bins, -_I32, _I32), float(sn_k), float(sn_k_torque),
+                           point(sn_reference), point(sn_reference_torque),
+                           _whole("seeds", seeds, -_I32, _I32), float(duration),
+                           _whole("threads", threads, 0, _U32),
+                           None if runs_out is None else os.fspath(runs_out), bool(resume))
+    return _arrays(raw, ("hm0_m", "te_s", "frequency", "del_tension_n", "del_torque_nm"))
 
 
 def schema():

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -824,6 +825,154 @@ Report aep_report(const Document& doc) {
   return r;
 }
 
+// ---- survival and site loads (docs/model.md §19.5, §19.6) -------------------------------------
+
+const char* const kResponseKeys[] = {"tension_n", "rpm", "torque_nm", "excursion_m", "speed_m_s"};
+const char* const kResponseTitles[] = {"chain tension [N]", "shaft speed [RPM]",
+                                       "shaft torque [N m]", "buoy excursion |z - z_eq| [m]",
+                                       "buoy speed |z'| [m/s]"};
+
+Report survival_report(const Document& doc) {
+  const json& j = doc.json;
+  Report r;
+  r.kind = "survival";
+  r.title = fmt::format("wavebuoy survival: long-term extremes ({} method)",
+                        j.value("method", std::string()));
+  r.config = j.value("config", json());
+  r.subtitle = fmt::format(
+      "{} years, sea states of {} s | {} seeds x {} s per sea state | {} ({})",
+      cell_of(j.value("return_period_years", json())),
+      cell_of(j.value("sea_state_duration_s", json())), cell_of(j.value("seeds", json())),
+      cell_of(j.value("duration_s", json())), j.value("extreme_method", std::string()),
+      j.value("quantile", 0.0) > 0.0 ? fmt::format("quantile {}", j.value("quantile", 0.0))
+                                     : std::string("most probable maximum"));
+  const json& points = j.at("points");
+  const json& design = j.at("design");
+  {
+    Section s;
+    s.title = "Design values";
+    s.paragraphs.push_back(
+        "Each response's design value and the sea state that gives it (docs/model.md §19.5): "
+        "the contour method takes the largest short-term extreme over the sea states sampled "
+        "along the environmental contour, the full-sea-state method the level exceeded once in "
+        "the return period by the mixture of every occupied bin's short-term distribution.");
+    Table t;
+    t.caption = "Design values";
+    t.columns = {"response", "design value", "Hm0 [m]", "Te [s]"};
+    for (std::size_t k = 0; k < 5; ++k) {
+      const json& d = design.value(kResponseKeys[k], json::object());
+      t.rows.push_back({kResponseTitles[k], cell_of(d.value("value", json())),
+                        cell_of(d.value("hm0_m", json())), cell_of(d.value("te_s", json()))});
+    }
+    s.tables.push_back(std::move(t));
+    r.sections.push_back(std::move(s));
+  }
+  std::vector<double> hm0, te;
+  std::array<std::vector<double>, 5> value;
+  for (const json& p : points) {
+    hm0.push_back(p.value("hm0_m", 0.0));
+    te.push_back(p.value("te_s", 0.0));
+    for (std::size_t k = 0; k < 5; ++k) {
+      value[k].push_back(p.at("responses").at(kResponseKeys[k]).value("value", 0.0));
+    }
+  }
+  Section s;
+  s.title = "Sea states";
+  s.paragraphs.push_back(
+      "The sea states run, coloured by their short-term extreme chain tension (mean over the "
+      "seeds), on the site's contour; then each response per sea state.");
+  Plot c;
+  c.title = "Contour and sea states";
+  const json& contour = j.value("contour", json::object());
+  const auto ch = numbers(contour.value("hm0_m", json()));
+  const auto ct = numbers(contour.value("te_s", json()));
+  if (!ch.empty()) c.data.push_back(trace(ct, ch, "contour"));
+  json pts = trace(te, hm0, "sea states", "markers");
+  pts["marker"] = {{"color", rounded(value[0])},
+                   {"colorscale", "Viridis"},
+                   {"size", 11},
+                   {"colorbar", {{"title", {{"text", "tension [N]"}}}}}};
+  c.data.push_back(pts);
+  c.layout = {{"xaxis", axis("energy period Te [s]")},
+              {"yaxis", axis("significant wave height Hm0 [m]")},
+              {"height", 480}};
+  s.plots.push_back(std::move(c));
+  std::vector<double> index(hm0.size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i);
+  for (std::size_t k = 0; k < 5; ++k) {
+    Plot p;
+    p.title = kResponseTitles[k];
+    p.data.push_back(trace(index, value[k], kResponseTitles[k], "lines+markers"));
+    p.layout = {{"xaxis", axis("sea state")}, {"yaxis", axis(kResponseTitles[k])}, {"height", 320}};
+    s.plots.push_back(std::move(p));
+  }
+  Table t;
+  t.caption = "Short-term extremes per sea state (mean over the seeds)";
+  t.columns = {"Hm0 [m]", "Te [s]"};
+  for (const char* title : kResponseTitles) t.columns.emplace_back(title);
+  for (std::size_t i = 0; i < hm0.size() && i < kMaxTableRows; ++i) {
+    std::vector<std::string> row = {format_value(hm0[i]), format_value(te[i])};
+    for (std::size_t k = 0; k < 5; ++k) row.push_back(format_value(value[k][i]));
+    t.rows.push_back(std::move(row));
+  }
+  s.tables.push_back(std::move(t));
+  r.sections.push_back(std::move(s));
+  return r;
+}
+
+Report site_loads_report(const Document& doc) {
+  const json& j = doc.json;
+  Report r;
+  r.kind = "site-loads";
+  r.title = "wavebuoy site-loads: lifetime fatigue of the chain drive";
+  r.config = j.value("config", json());
+  r.subtitle =
+      fmt::format("m = {} | {} years | {} seed(s) x {} s per sea state",
+                  cell_of(j.value("m", json())), cell_of(j.value("life_years", json())),
+                  cell_of(j.value("seeds", json())), cell_of(j.value("duration_s", json())));
+  Section s;
+  s.title = "Lifetime DEL and Miner damage";
+  s.paragraphs.push_back(
+      "1 Hz damage-equivalent loads of the chain tension and the shaft torque per occupied sea "
+      "state, the lifetime DEL (Σ f DEL^m)^(1/m) and Miner's damage f_eq T_life DEL^m / K "
+      "(docs/model.md §19.6).");
+  s.tables.push_back(metric_table(j,
+                                  {"lifetime_del_tension_n", "lifetime_del_torque_nm",
+                                   "miner_damage_tension", "miner_damage_torque"},
+                                  {"bins", "runs", "f_eq_hz"}, "Site"));
+  const auto hm0 = numbers(j.value("hm0_m", json()));
+  const auto te = numbers(j.value("te_s", json()));
+  const auto f = numbers(j.value("frequency", json()));
+  const auto dt = numbers(j.value("del_tension_n", json()));
+  for (const auto& [values, title] : {std::pair{dt, std::string("DEL of the chain tension [N]")},
+                                      std::pair{numbers(j.value("del_torque_nm", json())),
+                                                std::string("DEL of the shaft torque [N m]")}}) {
+    Plot p;
+    p.title = title;
+    json pts = trace(te, hm0, title, "markers");
+    pts["marker"] = {{"color", rounded(values)},
+                     {"colorscale", "Viridis"},
+                     {"size", 12},
+                     {"colorbar", {{"title", {{"text", title}}}}}};
+    p.data.push_back(pts);
+    p.layout = {{"xaxis", axis("energy period Te [s]")},
+                {"yaxis", axis("significant wave height Hm0 [m]")},
+                {"height", 420}};
+    s.plots.push_back(std::move(p));
+  }
+  Table t;
+  t.caption = "Per sea state";
+  t.columns = {"Hm0 [m]", "Te [s]", "frequency [-]", "DEL tension [N]"};
+  for (std::size_t i = 0; i < hm0.size() && i < kMaxTableRows && i < dt.size() && i < f.size();
+       ++i) {
+    t.rows.push_back(
+        {format_value(hm0[i]), format_value(te[i]), format_value(f[i]), format_value(dt[i])});
+  }
+  s.tables.push_back(std::move(t));
+  r.sections.push_back(std::move(s));
+  return r;
+}
+
 // ---- pareto and optimize -----------------------------------------------------------------------
 
 Report pareto_report(const Document& doc) {
@@ -1230,6 +1379,8 @@ Report build_report(const std::vector<Document>& docs) {
   const Document* optimize = nullptr;
   const Document* study = nullptr;
   const Document* controls = nullptr;
+  const Document* survival = nullptr;
+  const Document* site_loads = nullptr;
   std::vector<const Document*> tables;
   for (const Document& d : docs) {
     if (d.is_json) {
@@ -1237,6 +1388,11 @@ Report build_report(const std::vector<Document>& docs) {
       if (!j.is_object()) throw report_error(d.name, "a JSON document that is not an object");
       if (j.value("study", std::string()) == "controls" && j.contains("cases")) {
         controls = &d;
+      } else if (j.contains("design") && j.contains("points") &&
+                 j.contains("return_period_years")) {
+        survival = &d;
+      } else if (j.contains("lifetime_del_tension_n")) {
+        site_loads = &d;
       } else if (j.contains("curves") && j.contains("paper_joint")) {
         study = &d;
       } else if (j.contains("grid") && j.contains("columns")) {
@@ -1255,7 +1411,8 @@ Report build_report(const std::vector<Document>& docs) {
         throw report_error(d.name,
                            "a JSON document that is not the output of a wavebuoy "
                            "command that reports (simulate --json, a sweep's manifest, "
-                           "matrix/aep/pareto/optimize --json, a study's study.json)");
+                           "matrix/aep/pareto/optimize/survival/site-loads --json, a study's "
+                           "study.json)");
       }
     } else if (is_timeseries(d)) {
       series = &d;
@@ -1269,6 +1426,10 @@ Report build_report(const std::vector<Document>& docs) {
   Report r;
   if (controls != nullptr) {
     r = study_controls_report(*controls, docs);
+  } else if (survival != nullptr) {
+    r = survival_report(*survival);
+  } else if (site_loads != nullptr) {
+    r = site_loads_report(*site_loads);
   } else if (study != nullptr) {
     r = study_paper_report(*study, docs);
   } else if (manifest != nullptr) {

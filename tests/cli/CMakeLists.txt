@@ -26,3 +26,9 @@ wavebuoy_cli_test(test_cli_report)
 
 # Issue #23: the optimizer's crashes and hangs, bounded time, locks across commands, SIGPIPE.
 wavebuoy_cli_test(test_cli_round2)
+
+# wavebuoy survival and site-loads (issue #26): threads, ranks, resume, bad input.
+wavebuoy_cli_test(test_cli_survival nlohmann_json::nlohmann_json)
+if(WAVEBUOY_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_cli_survival PRIVATE WAVEBUOY_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()

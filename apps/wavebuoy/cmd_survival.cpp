@@ -1,0 +1,360 @@
+// `wavebuoy survival` (the long-term extremes of the chain drive's loads at a site: contour or
+// full-sea-state method, docs/model.md §19.5) and `wavebuoy site-loads` (the lifetime DEL and Miner
+// damage of the chain tension and the shaft torque over the site's scatter table, §19.6). Thin:
+// the library runs everything (study/survival.hpp).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "mpi_transport.hpp"
+#include "plot.hpp"
+#include "wavebuoy/errors.hpp"
+#include "wavebuoy/io/csv_columns.hpp"
+#include "wavebuoy/io/files.hpp"
+#include "wavebuoy/report/report.hpp"
+#include "wavebuoy/study/site.hpp"
+#include "wavebuoy/study/survival.hpp"
+
+namespace wavebuoy::cli {
+
+namespace {
+
+struct SurvivalCommandOptions {
+  ConfigOptions config;
+  std::string ndbc, contour, period = "apd";
+  std::string method = "contour";
+  SurvivalOptions run;
+  std::string out = "survival";
+  bool json = false;
+  std::string plot, report;
+};
+
+std::string response_label(std::size_t k) {
+  static const char* labels[] = {"chain tension [N]", "shaft speed [RPM]", "shaft torque [N m]",
+                                 "buoy excursion |z - z_eq| [m]", "buoy speed |z'| [m/s]"};
+  return labels[k];
+}
+
+// A contour CSV: columns hm0_m and te_s (as `wavebuoy contour` names them), or Hm0 and Te.
+std::pair<std::vector<double>, std::vector<double>> read_contour_csv(const std::string& path) {
+  const std::string text = read_text_input_gz(path, "--contour");
+  CsvNumericColumns c;
+  try {
+    c = read_csv_numeric_columns(text, path, {"hm0_m", "te_s"});
+  } catch (const ConfigError&) {
+    c = read_csv_numeric_columns(text, path, {"hm0", "te"});
+  }
+  for (std::size_t k = 0; k < c.lines.size(); ++k) {
+    for (const auto& col : c.columns) {
+      if (!std::isfinite(col[k]) || col[k] < 0.0) {
+        throw ConfigError(SourceLocation{path, c.lines[k], 1}, "",
+                          "a contour point needs a finite Hm0 >= 0 and Te >= 0");
+      }
+    }
+  }
+  return {c.columns[0], c.columns[1]};
+}
+
+// The output folder's files: checked before anything runs (the folder itself when it does not
+// exist yet: it is created by make_out once the inputs were read and checked).
+struct OutFiles {
+  std::string folder, runs, result;
+  OutFiles(const std::string& out, const char* name)
+      : folder(out),
+        runs((std::filesystem::path(out) / "runs.csv").string()),
+        result((std::filesystem::path(out) / name).string()) {
+    check_output("--out", folder, OutputKind::folder);
+    if (std::filesystem::is_directory(folder)) check_files();
+  }
+  void check_files() const {
+    for (const std::string& p : {runs, runs + ".partial", runs + ".json"}) {
+      check_output("--out", p, OutputKind::journaled);
+    }
+    check_output("--out", result);
+  }
+  // Creates the folder (and, if this study fails before it wrote anything there, removes it
+  // again: remove_if_unused).
+  void make() {
+    created = !std::filesystem::exists(folder);
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    if (ec)
+      throw IoError(fmt::format("--out: cannot create the folder '{}': {}", folder, ec.message()));
+    check_files();
+  }
+  void remove_if_unused() const noexcept {
+    std::error_code ec;
+    if (created && std::filesystem::is_empty(folder, ec)) std::filesystem::remove(folder, ec);
+  }
+  bool created = false;
+};
+
+void plot_survival(const SurvivalResult& r, const std::string& path) {
+  // Top: the contour (or the scatter bins) with the sea states coloured by the design tension's
+  // response; bottom: each response per sea state, relative to its design value.
+  std::string data;
+  for (std::size_t i = 0; i < r.contour_hm0.size(); ++i) {
+    data += fmt::format("{} {}\n", r.contour_te[i], r.contour_hm0[i]);
+  }
+  data += "\n\n";
+  for (std::size_t p = 0; p < r.points.size(); ++p) {
+    const SurvivalPoint& pt = r.points[p];
+    data += fmt::format("{} {} {} {}", p, pt.te, pt.hm0, pt.value[0]);
+    for (std::size_t k = 0; k < kResponses; ++k)
+      data += fmt::format(" {}", pt.value[k] / r.design[k]);
+    data += '\n';
+  }
+  const std::string script = fmt::format(
+      "set multiplot layout 2,1 title {}\n"
+      "set xlabel 'energy period T_e [s]'\nset ylabel 'H_{{m0}} [m]'\n"
+      "set palette rgbformulae 22,13,-31\nset cblabel 'design chain tension [N]'\n"
+      "plot DATA index 0 using 1:2 with lines lc rgb 'gray' title 'contour', "
+      "DATA index 1 using 2:3:4 with points pt 7 ps 1.5 palette title 'sea states run'\n"
+      "set xlabel 'sea state'\nset ylabel 'response / design value [-]'\nunset colorbox\n"
+      "set key outside right\n"
+      "plot for [k=1:5] DATA index 1 using 1:(column(4 + k)) with linespoints "
+      "title word('tension rpm torque excursion speed', k)\n"
+      "unset multiplot\n",
+      gnuplot_quote(
+          fmt::format("wavebuoy survival ({}): {} years, {} s sea states, {} seeds x {} s",
+                      survival_method_name(r.method), r.options.return_period_years,
+                      r.options.sea_state_duration_s, r.options.seeds, r.options.duration)));
+  run_gnuplot(data, script, path);
+}
+
+void run_survival_command(const SurvivalCommandOptions& o_in) {
+  SurvivalCommandOptions o = o_in;
+  o.run.method = parse_survival_method(o.method);
+  if (o.ndbc.empty() == o.contour.empty()) {
+    throw ConfigError(SourceLocation{"survival"}, "",
+                      "give the site as --ndbc FILE or --contour FILE.csv");
+  }
+  if (!o.contour.empty() && o.run.method != SurvivalMethod::contour) {
+    throw ConfigError(SourceLocation{"--contour"}, "",
+                      "the full-sea-state method needs the site's record: --ndbc FILE");
+  }
+  check_survival_options(o.run);
+  OutFiles out(o.out, "survival.json");
+  const std::string& runs = out.runs;
+  const std::string& result = out.result;
+  check_output("--plot", o.plot, OutputKind::plot);
+  check_output("--report", o.report);
+  const Config design = o.config.build();
+  check_matrix_sea(design, o.config.builder().location_of("wave.type"));
+  o.run.duration = design.sim.duration;
+  o.run.runs_out = runs;
+  o.run.transport = mpi_transport();
+  auto bar = std::make_shared<ProgressBar>("runs");
+  o.run.progress = [bar](std::size_t d, std::size_t t, std::size_t c) { return (*bar)(d, t, c); };
+  SurvivalResult r;
+  try {
+    if (!o.contour.empty()) {
+      const auto [hm0, te] = read_contour_csv(o.contour);
+      out.make();
+      r = run_survival_on_contour(design, hm0, te, o.run);
+    } else {
+      const PeriodSource period = parse_period_source(o.period);
+      const SiteSeaStates record = read_site_sea_states(o.ndbc, design, period);
+      const ScatterTable site = read_site(o.ndbc, design, period, "--ndbc");
+      out.make();
+      r = run_survival(design, record, site, o.run);
+    }
+  } catch (...) {
+    out.remove_if_unused();
+    throw;
+  }
+  if (!r.root) return;
+  nlohmann::json j = survival_json(r);
+  j["site"] = o.contour.empty() ? nlohmann::json{{"ndbc", o.ndbc}, {"period_source", o.period}}
+                                : nlohmann::json{{"contour", o.contour}};
+  j["config"] = config_to_json(design);
+  write_file_atomic(result, j.dump(2) + "\n");
+  if (!o.plot.empty()) plot_survival(r, o.plot);
+  if (!o.report.empty()) {
+    (void)report::write_report(o.report, {report::Document{result, true, j, {}}});
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  fmt::print(
+      "wavebuoy survival ({}) | {} | {} years, sea states of {} s | {} seeds x {} s | {}{}\n\n",
+      survival_method_name(r.method), o.contour.empty() ? o.ndbc : o.contour,
+      o.run.return_period_years, o.run.sea_state_duration_s, o.run.seeds, o.run.duration,
+      o.run.extreme.method,
+      o.run.extreme.quantile > 0.0 ? fmt::format(", quantile {}", o.run.extreme.quantile)
+                                   : std::string(", most probable maximum"));
+  fmt::print("{:<32} {:>12} {:>9} {:>9}\n", "design value", "", "Hm0 [m]", "Te [s]");
+  for (std::size_t k = 0; k < kResponses; ++k) {
+    const SurvivalPoint& p = r.points[r.design_point[k]];
+    fmt::print("{:<32} {:>12.5g} {:>9.3f} {:>9.3f}\n", response_label(k), r.design[k], p.hm0, p.te);
+  }
+  fmt::print("\n{} runs ({} computed now) in {:.1f} s on {} threads; {} and {}\n", r.runs,
+             r.computed, r.wall_s, r.threads, result, runs);
+}
+
+struct SiteLoadsCommandOptions {
+  ConfigOptions config;
+  std::string ndbc, period = "apd";
+  SiteLoadsOptions run;
+  std::string sn_reference, sn_reference_torque;
+  std::string out = "site-loads";
+  bool json = false;
+  std::string report;
+};
+
+SnCurve parse_sn(double k, const std::string& reference, const char* flag) {
+  SnCurve c;
+  c.k = k;
+  if (reference.empty()) return c;
+  const auto parts = split_spec(reference, ',');
+  if (parts.size() != 2) throw ConfigError(SourceLocation{flag}, "", "expected S,N");
+  c.s = parse_spec_number(parts[0], SourceLocation{flag}, "", "S,N");
+  c.n = parse_spec_number(parts[1], SourceLocation{flag}, "", "S,N");
+  if (k > 0.0) throw ConfigError(SourceLocation{flag}, "", "give K or a reference point, not both");
+  return c;
+}
+
+void run_site_loads_command(const SiteLoadsCommandOptions& o_in) {
+  SiteLoadsCommandOptions o = o_in;
+  o.run.sn_tension = parse_sn(o.run.sn_tension.k, o.sn_reference, "--sn-reference");
+  o.run.sn_torque = parse_sn(o.run.sn_torque.k, o.sn_reference_torque, "--sn-reference-torque");
+  check_site_loads_options(o.run);
+  OutFiles out(o.out, "loads.json");
+  const std::string& runs = out.runs;
+  const std::string& result = out.result;
+  check_output("--report", o.report);
+  const Config design = o.config.build();
+  check_matrix_sea(design, o.config.builder().location_of("wave.type"));
+  o.run.duration = design.sim.duration;
+  o.run.runs_out = runs;
+  o.run.transport = mpi_transport();
+  auto bar = std::make_shared<ProgressBar>("runs");
+  o.run.progress = [bar](std::size_t d, std::size_t t, std::size_t c) { return (*bar)(d, t, c); };
+  const ScatterTable site = read_site(o.ndbc, design, parse_period_source(o.period), "--ndbc");
+  out.make();
+  SiteLoadsResult r;
+  try {
+    r = run_site_loads(design, site, o.run);
+  } catch (...) {
+    out.remove_if_unused();
+    throw;
+  }
+  if (!r.root) return;
+  nlohmann::json j = site_loads_json(r);
+  j["site"] = {{"ndbc", o.ndbc}, {"period_source", o.period}};
+  j["config"] = config_to_json(design);
+  write_file_atomic(result, j.dump(2) + "\n");
+  if (!o.report.empty()) {
+    (void)report::write_report(o.report, {report::Document{result, true, j, {}}});
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  fmt::print(
+      "wavebuoy site loads | {} | {} occupied sea states, {} seed(s) x {} s | m = {}, "
+      "{} years\n\n",
+      o.ndbc, r.hm0.size(), o.run.seeds, o.run.duration, o.run.m, o.run.life_years);
+  fmt::print("lifetime 1 Hz DEL: chain tension {:.5g} N, shaft torque {:.5g} N m\n",
+             r.lifetime_del_tension, r.lifetime_del_torque);
+  if (r.sn_k_tension > 0.0) fmt::print("Miner damage, chain: {:.4g}\n", r.damage_tension);
+  if (r.sn_k_torque > 0.0) fmt::print("Miner damage, shaft: {:.4g}\n", r.damage_torque);
+  fmt::print("\n{} runs ({} computed now) in {:.1f} s on {} threads; {} and {}\n", r.runs,
+             r.computed, r.wall_s, r.threads, result, runs);
+}
+
+}  // namespace
+
+void add_survival_commands(CLI::App& app) {
+  auto o = std::make_shared<SurvivalCommandOptions>();
+  auto* sub = app.add_subcommand(
+      "survival",
+      "Long-term extremes of the chain drive at a site (docs/model.md 19.5): the design chain "
+      "tension, shaft speed and torque, buoy excursion and speed, by the environmental contour "
+      "or the full-sea-state method; all cores, MPI ranks, resumable");
+  // Defaults of a survival study: the paper's RK4 (dt 0.02 s), 3-hour runs.
+  o->config.base_overrides = {"sim.scheme=rk4", "sim.duration=10800.0"};
+  o->config.add_to(*sub);
+  sub->add_option("--ndbc", o->ndbc, "The site's NDBC standard meteorological file");
+  sub->add_option("--contour", o->contour,
+                  "A contour CSV (columns hm0_m, te_s, or Hm0, Te; gzip accepted) instead of the "
+                  "site's");
+  sub->add_option("--period", o->period, "Te from APD (zero-crossing) or DPD (peak) period")
+      ->check(CLI::IsMember({"apd", "dpd"}))
+      ->capture_default_str();
+  sub->add_option("--method", o->method, "contour or full-sea-state")
+      ->check(CLI::IsMember({"contour", "full-sea-state"}))
+      ->capture_default_str();
+  sub->add_option("--return-period", o->run.return_period_years, "Return period [years]")
+      ->capture_default_str();
+  sub->add_option("--sea-state-duration", o->run.sea_state_duration_s,
+                  "Duration of one sea state [s] (the contour's and the short-term period)")
+      ->capture_default_str();
+  sub->add_option("--points", o->run.points, "Contour: sea states sampled along it")
+      ->capture_default_str();
+  sub->add_option("--seeds", o->run.seeds, "Random-phase seeds per sea state")
+      ->capture_default_str();
+  sub->add_option("--extreme-method", o->run.extreme.method,
+                  "Short-term extreme: peaks_weibull, peaks_weibull_tail_fit, "
+                  "peaks_over_threshold, block_maxima_gev, block_maxima_gumbel")
+      ->capture_default_str();
+  sub->add_option("--block", o->run.extreme.block_s, "Block maxima: the block [s]")
+      ->capture_default_str();
+  sub->add_option("--quantile", o->run.extreme.quantile,
+                  "Design value: this quantile of the short-term extreme (0: most probable "
+                  "maximum)")
+      ->capture_default_str();
+  sub->add_option("-o,--out", o->out,
+                  "Output folder: survival.json, runs.csv (with its journal and manifest)")
+      ->capture_default_str();
+  sub->add_option("-j,--threads", o->run.threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  sub->add_flag("--resume", o->run.resume, "Continue an interrupted study from its journal");
+  sub->add_flag("--json", o->json, "Print the result as JSON on stdout");
+  sub->add_option("--plot", o->plot, "Contour and responses per sea state (.png or .svg)");
+  sub->add_option("--report", o->report, "Write an HTML report");
+  sub->callback([o] { run_survival_command(*o); });
+
+  auto l = std::make_shared<SiteLoadsCommandOptions>();
+  auto* loads = app.add_subcommand(
+      "site-loads",
+      "Site fatigue of the chain drive (docs/model.md 19.6): 1 Hz DEL of the chain tension and "
+      "shaft torque per occupied sea state of the NDBC scatter table, the lifetime DEL and "
+      "Miner's damage; all cores, MPI ranks, resumable");
+  l->config.base_overrides = {"sim.scheme=rk4", "sim.duration=1200.0"};
+  l->config.add_to(*loads);
+  loads->add_option("--ndbc", l->ndbc, "The site's NDBC standard meteorological file")->required();
+  loads->add_option("--period", l->period, "Te from APD or DPD")
+      ->check(CLI::IsMember({"apd", "dpd"}))
+      ->capture_default_str();
+  loads->add_option("--m", l->run.m, "S-N (Woehler) slope")->capture_default_str();
+  loads->add_option("--life-years", l->run.life_years, "Design life [years]")
+      ->capture_default_str();
+  loads->add_option("--bins", l->run.bins, "Rainflow range bins of the DEL")->capture_default_str();
+  loads->add_option("--sn-k", l->run.sn_tension.k, "Chain S-N curve N = K S^-m: K [N^m]");
+  loads->add_option("--sn-reference", l->sn_reference,
+                    "Chain S-N curve through the point S,N (S [N], N cycles)");
+  loads->add_option("--sn-k-torque", l->run.sn_torque.k, "Shaft S-N curve: K [(N m)^m]");
+  loads->add_option("--sn-reference-torque", l->sn_reference_torque,
+                    "Shaft S-N curve through the point S,N (S [N m])");
+  loads->add_option("--seeds", l->run.seeds, "Seeds per sea state")->capture_default_str();
+  loads->add_option("-o,--out", l->out, "Output folder: loads.json, runs.csv")
+      ->capture_default_str();
+  loads->add_option("-j,--threads", l->run.threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  loads->add_flag("--resume", l->run.resume, "Continue an interrupted study from its journal");
+  loads->add_flag("--json", l->json, "Print the result as JSON on stdout");
+  loads->add_option("--report", l->report, "Write an HTML report");
+  loads->callback([l] { run_site_loads_command(*l); });
+}
+
+}  // namespace wavebuoy::cli

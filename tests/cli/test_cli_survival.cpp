@@ -1,0 +1,115 @@
+// `wavebuoy survival` and `wavebuoy site-loads` as a user runs them: the JSON, the files, the same
+// bytes for 1 and 2 threads and for 2 MPI ranks, resume, and bad input (clear errors, exit codes,
+// no output written).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "cli_harness.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace wavebuoy_test;  // NOLINT(google-build-using-namespace): the test harness
+
+const std::string site = std::string(WAVEBUOY_SOURCE_DIR) + "/tests/data/ndbc/41009h2021.txt";
+const std::string small = "survival --ndbc '" + site +
+                          "' --points 4 --seeds 2 --duration 300 --extreme-method "
+                          "peaks_weibull ";
+
+TEST(CliSurvival, DesignValuesAndTheirSeaStatesSameForAnyThreadCount) {
+  const fs::path d = scratch("survival");
+  const CliRun one = wavebuoy_cli(small + "-j 1 --out one --json --report one.html", d);
+  ASSERT_EQ(one.code, 0) << one.err;
+  const auto j = nlohmann::json::parse(one.out);
+  EXPECT_EQ(j["method"], "contour");
+  ASSERT_TRUE(j["contour"]["hm0_m"].is_array());
+  for (const char* r : {"tension_n", "rpm", "torque_nm", "excursion_m", "speed_m_s"}) {
+    const double design = j["design"][r]["value"].get<double>();
+    for (const auto& p : j["points"]) {
+      EXPECT_GE(design, p["responses"][r]["value"].get<double>()) << r;
+    }
+  }
+  EXPECT_TRUE(fs::exists(d / "one" / "survival.json"));
+  EXPECT_TRUE(fs::exists(d / "one" / "runs.csv"));
+  EXPECT_TRUE(contains(slurp(d / "one.html"), "survival"));
+  const CliRun two = wavebuoy_cli(small + "-j 2 --out two", d);
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_EQ(slurp(d / "one" / "runs.csv"), slurp(d / "two" / "runs.csv"));
+  EXPECT_EQ(slurp(d / "one" / "survival.json"), slurp(d / "two" / "survival.json"));
+  // Resumed when complete: nothing computed, the same result.
+  const CliRun again = wavebuoy_cli(small + "-j 2 --out two --resume", d);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(contains(again.out, "(0 computed now)")) << again.out;
+  EXPECT_EQ(slurp(d / "one" / "survival.json"), slurp(d / "two" / "survival.json"));
+#ifdef WAVEBUOY_TEST_MPIRUN
+  const std::string cmd = std::string("cd '") + d.string() + "' && " + WAVEBUOY_TEST_MPIRUN +
+                          " --allow-run-as-root --oversubscribe -np 2 '" + WAVEBUOY_CLI + "' " +
+                          small + "-j 1 --out mpi > mpi.out 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(d / "mpi.out");
+  EXPECT_EQ(slurp(d / "one" / "runs.csv"), slurp(d / "mpi" / "runs.csv"));
+  EXPECT_EQ(slurp(d / "one" / "survival.json"), slurp(d / "mpi" / "survival.json"));
+#endif
+}
+
+TEST(CliSurvival, FullSeaStateAndSiteLoads) {
+  const fs::path d = scratch("survival_full");
+  const CliRun full = wavebuoy_cli("survival --ndbc '" + site +
+                                       "' --method full-sea-state --seeds 1 --duration 120 "
+                                       "--extreme-method peaks_weibull --out full --json",
+                                   d);
+  ASSERT_EQ(full.code, 0) << full.err;
+  const auto j = nlohmann::json::parse(full.out);
+  EXPECT_EQ(j["method"], "full-sea-state");
+  EXPECT_GT(j["design"]["tension_n"]["value"].get<double>(), 100.0);
+  const CliRun loads = wavebuoy_cli("site-loads --ndbc '" + site +
+                                        "' --m 4 --duration 120 --sn-reference 1000,1e7 --out "
+                                        "loads --json --report loads.html",
+                                    d);
+  ASSERT_EQ(loads.code, 0) << loads.err;
+  const auto l = nlohmann::json::parse(loads.out);
+  EXPECT_GT(l["lifetime_del_tension_n"].get<double>(), 0.0);
+  EXPECT_GT(l["miner_damage_tension"].get<double>(), 0.0);
+  EXPECT_TRUE(l["miner_damage_torque"].is_null());
+  EXPECT_TRUE(contains(slurp(d / "loads.html"), "site-loads"));
+}
+
+TEST(CliSurvival, BadInputIsAClearErrorAndWritesNothing) {
+  const fs::path d = scratch("survival_bad");
+  struct Case {
+    std::string args, message;
+    int code;
+  };
+  const Case cases[] = {
+      {"survival --points 4 --out o", "--ndbc FILE or --contour", 2},
+      {"survival --ndbc '" + site + "' --points 0 --out o", "--points must be >= 1", 2},
+      {"survival --ndbc '" + site + "' --extreme-method weibull --out o", "weibull", 2},
+      {"survival --ndbc '" + site + "' --quantile 1.5 --out o", "quantile", 2},
+      {"survival --ndbc '" + site + "' --return-period -1 --out o", "--return-period", 2},
+      {"survival --ndbc missing.txt --out o", "missing.txt", 2},
+      {"survival --contour missing.csv --out o", "missing.csv", 2},
+      {"survival --ndbc '" + site + "' --set pto.type=linear --set pto.damping=100 --out o",
+       "pto.type", 2},
+      {"survival --ndbc '" + site + "' --plot p.gif --out o", ".gif", 2},
+      {"site-loads --ndbc '" + site + "' --m 0 --out o", "--m must be > 0", 2},
+      {"site-loads --ndbc '" + site + "' --sn-reference 100 --out o", "S,N", 2},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = wavebuoy_cli(c.args, d);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, c.message)) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(d / "o")) << c.args;
+  }
+  // A contour CSV without the columns.
+  {
+    std::ofstream f(d / "bad.csv");
+    f << "a,b\n1,2\n";
+  }
+  const CliRun r = wavebuoy_cli("survival --contour bad.csv --out o", d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "bad.csv")) << r.err;
+  EXPECT_FALSE(fs::exists(d / "o"));
+}
+
+}  // namespace
