@@ -12,6 +12,7 @@
 #include "plot.hpp"
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/report/report.hpp"
+#include "wavebuoy/stats/contour.hpp"
 #include "wavebuoy/study/optimize.hpp"
 #include "wavebuoy/study/site.hpp"
 
@@ -32,6 +33,10 @@ struct OptimizeCommandOptions {
   std::string period = "apd";
   int aep_seeds = 1;
   double aep_duration = 1200.0;
+  // Design for survival (docs/guide/survival.md): the studies behind the design-load outputs.
+  int survival_points = 8, survival_seeds = 2;
+  double survival_duration = 1800.0, return_period = 50.0;
+  double fatigue_duration = 600.0, fatigue_m = 4.0;
   std::string report;
 };
 
@@ -47,11 +52,32 @@ void run_site_optimize(const OptimizeCommandOptions& o) {
   const ScatterTable site = read_site(o.ndbc, base, period, "--ndbc");
   std::vector<DesignParameter> params;
   for (const auto& p : o.params) params.push_back(parse_parameter(p, "--param"));
+  // docs/model.md §19.7: constraints may name the design loads, each a study per design.
+  std::vector<std::string> outputs = site_outputs();
+  outputs.insert(outputs.end(), design_load_outputs().begin(), design_load_outputs().end());
   std::vector<Constraint> constraints;
-  for (const auto& c : o.constraints) {
-    constraints.push_back(parse_constraint(c, site_outputs(), "--constraint"));
-  }
   SiteOptimizeOptions so;
+  so.loads.extremes.points = o.survival_points;
+  so.loads.extremes.seeds = o.survival_seeds;
+  so.loads.extremes.duration = o.survival_duration;
+  so.loads.extremes.return_period_years = o.return_period;
+  so.loads.loads.duration = o.fatigue_duration;
+  so.loads.loads.m = o.fatigue_m;
+  for (const auto& c : o.constraints) {
+    constraints.push_back(parse_constraint(c, outputs, "--constraint"));
+    enable_design_loads(so.loads, constraints.back().output);
+  }
+  if (so.loads.survival) {
+    check_survival_options(so.loads.extremes);
+    const SiteSeaStates rec = read_site_sea_states(o.ndbc, base, period);
+    stats::ContourOptions co;
+    co.return_period_years = so.loads.extremes.return_period_years;
+    co.sea_state_s = so.loads.extremes.sea_state_duration_s;
+    const stats::Contour contour = stats::environmental_contour(rec.hm0, rec.te, co);
+    so.loads.contour_hm0 = contour.hm0_m;
+    so.loads.contour_te = contour.te_s;
+  }
+  if (so.loads.fatigue) check_site_loads_options(so.loads.loads);
   so.run = o.run;
   so.aep.seeds = o.aep_seeds;
   so.aep.duration = o.aep_duration;
@@ -244,6 +270,25 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--aep-duration", o->aep_duration,
                   "--objective aep: seconds simulated per sea state")
+      ->capture_default_str();
+  sub->add_option("--survival-points", o->survival_points,
+                  "--constraint tension_50yr_n / torque_50yr_nm: contour points per design")
+      ->capture_default_str();
+  sub->add_option("--survival-seeds", o->survival_seeds,
+                  "--constraint tension_50yr_n / torque_50yr_nm: seeds per contour point")
+      ->capture_default_str();
+  sub->add_option("--survival-duration", o->survival_duration,
+                  "--constraint tension_50yr_n / torque_50yr_nm: seconds per run")
+      ->capture_default_str();
+  sub->add_option("--return-period", o->return_period,
+                  "--constraint tension_50yr_n / torque_50yr_nm: the contour's return period "
+                  "[years]")
+      ->capture_default_str();
+  sub->add_option("--fatigue-duration", o->fatigue_duration,
+                  "--constraint del_tension_n / del_torque_nm: seconds per sea state")
+      ->capture_default_str();
+  sub->add_option("--fatigue-m", o->fatigue_m,
+                  "--constraint del_tension_n / del_torque_nm: the S-N slope of the DEL")
       ->capture_default_str();
   sub->add_flag("--json", o->json,
                 "Print one JSON object: best, objective, summary, evaluations, wall_s, stages");

@@ -33,12 +33,25 @@ ScatterTable read_site(const std::string& ndbc_path, const Config& design, Perio
   return scatter_table(read_stdmet(ndbc_path, label), {}, {}, site_scatter_options(design, period));
 }
 
-DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) {
+const std::vector<std::string>& design_load_outputs() {
+  static const std::vector<std::string> names = {"tension_50yr_n", "torque_50yr_nm",
+                                                 "del_tension_n", "del_torque_nm"};
+  return names;
+}
+
+void enable_design_loads(DesignLoadsOptions& loads, const std::string& output) {
+  const auto& n = design_load_outputs();
+  if (output == n[0] || output == n[1]) loads.survival = true;
+  if (output == n[2] || output == n[3]) loads.fatigue = true;
+}
+
+DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep,
+                               const DesignLoadsOptions& loads) {
   auto table = std::make_shared<const ScatterTable>(site);
   // The site's sea states are the same for every design: each is synthesised once for the
   // whole search (unless the caller brings its own cache).
   auto seas = std::make_shared<SeaCache>();
-  return [table, aep, seas](const Config& design) {
+  return [table, aep, seas, loads](const Config& design) {
     AepOptions o = aep;
     if (o.seas == nullptr) o.seas = seas.get();
     const AepResult r = annual_energy(design, *table, o);
@@ -49,6 +62,26 @@ DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) 
         {names[0], r.aep_kwh}, {names[1], r.mean_power_w}, {names[2], r.capture_width_ratio}};
     // The summary outputs at the site (peaks: the worst run), so that constraints on them work.
     f.extra.insert(f.extra.end(), r.outputs.begin(), r.outputs.end());
+    // docs/model.md §19.7: the design loads, each a study of this design (no files; threads as
+    // the annual energy's).
+    const auto& dl = design_load_outputs();
+    if (loads.survival) {
+      SurvivalOptions so = loads.extremes;
+      so.threads = aep.threads;
+      so.runs_out.clear();
+      const SurvivalResult s =
+          run_survival_on_contour(design, loads.contour_hm0, loads.contour_te, so);
+      f.extra.emplace_back(dl[0], s.design[static_cast<std::size_t>(Response::tension)]);
+      f.extra.emplace_back(dl[1], s.design[static_cast<std::size_t>(Response::torque)]);
+    }
+    if (loads.fatigue) {
+      SiteLoadsOptions lo = loads.loads;
+      lo.threads = aep.threads;
+      lo.runs_out.clear();
+      const SiteLoadsResult l = run_site_loads(design, *table, lo);
+      f.extra.emplace_back(dl[2], l.lifetime_del_tension);
+      f.extra.emplace_back(dl[3], l.lifetime_del_torque);
+    }
     return f;
   };
 }
@@ -62,7 +95,7 @@ SiteOptimizeResult optimize_site(const Config& base, const ScatterTable& site,
   check_aep_options(base, site, options.aep);
   SimulationProblem problem(base, parameters,
                             parse_objective("max:annual_energy_kwh", site_outputs()), constraints,
-                            site_evaluator(site, options.aep));
+                            site_evaluator(site, options.aep, options.loads));
   // First the regular-wave optimum (cheap), then the site optimum, started from it.
   SimulationProblem regular(base, parameters, parse_objective("mean_power"), {});
   OptimizeOptions ro = options.run;

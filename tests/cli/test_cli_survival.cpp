@@ -112,4 +112,30 @@ TEST(CliSurvival, BadInputIsAClearErrorAndWritesNothing) {
   EXPECT_FALSE(fs::exists(d / "o"));
 }
 
+// Design for survival: the 50-year chain tension and the lifetime DEL as constraints of the site
+// optimum (tiny budget: 3 evaluations).
+TEST(CliSurvival, OptimizeWithTheDesignLoadsAsConstraints) {
+  const fs::path d = scratch("survival_optimize");
+  const CliRun r = wavebuoy_cli(
+      "optimize --objective aep --ndbc '" + site +
+          "' --param control.threshold_rpm=0:200 --scheme rk4 --max-evals 3 --aep-duration 30 "
+          "--survival-points 4 --survival-seeds 1 --survival-duration 300 --fatigue-duration 60 "
+          "--constraint 'tension_50yr_n<=1e9' --constraint 'del_tension_n<=1e9' --json",
+      d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["constraints"].size(), 2u);
+  for (const auto& c : j["constraints"]) {
+    EXPECT_TRUE(c["satisfied"].get<bool>());
+    EXPECT_GT(c["value"].get<double>(), 0.0);
+  }
+  const CliRun bad =
+      wavebuoy_cli("optimize --objective aep --ndbc '" + site +
+                       "' --param control.threshold_rpm=0:200 --constraint 'tension_50yr_n<=1000' "
+                       "--survival-points 0",
+                   d);
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "--points")) << bad.err;
+}
+
 }  // namespace

@@ -17,6 +17,7 @@
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
 #include "wavebuoy/study/problem.hpp"
+#include "wavebuoy/study/survival.hpp"
 
 namespace wavebuoy {
 
@@ -36,8 +37,39 @@ const char* period_source_name(PeriodSource period);
 ScatterTable read_site(const std::string& ndbc_path, const Config& design, PeriodSource period,
                        const std::string& label = "");
 
-// An evaluator of designs at the site: annual_energy(design, site, aep) as the site_outputs().
-DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep);
+// Design for survival (docs/model.md §19.7): the design loads a site evaluation may add to
+// site_outputs(), each from a study of its own per design: "tension_50yr_n" and
+// "torque_50yr_nm" (the contour method's design chain tension and shaft torque, §19.5, at the
+// options' return period, 50 years by default), "del_tension_n" and "del_torque_nm" (the
+// lifetime 1 Hz DEL, §19.6).
+const std::vector<std::string>& design_load_outputs();
+struct DesignLoadsOptions {
+  bool survival = false;  // add tension_50yr_n, torque_50yr_nm
+  bool fatigue = false;   // add del_tension_n, del_torque_nm
+  // The site's contour (computed once for the whole search).
+  std::vector<double> contour_hm0, contour_te;
+  // Cheaper than `wavebuoy survival`'s defaults, for a search (docs/guide/survival.md states
+  // what they cost in accuracy): 8 points, 2 seeds of 30 minutes.
+  SurvivalOptions extremes = [] {
+    SurvivalOptions o;
+    o.points = 8;
+    o.seeds = 2;
+    o.duration = 1800.0;
+    return o;
+  }();
+  SiteLoadsOptions loads = [] {
+    SiteLoadsOptions o;
+    o.duration = 600.0;
+    return o;
+  }();
+};
+// Whether a constraint or objective names one of design_load_outputs(): which studies to add.
+void enable_design_loads(DesignLoadsOptions& loads, const std::string& output);
+
+// An evaluator of designs at the site: annual_energy(design, site, aep) as the site_outputs(),
+// plus the design loads `loads` asks for.
+DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep,
+                               const DesignLoadsOptions& loads = {});
 
 struct SiteOptimizeOptions {
   // The site search (method, stages, budget, seed, threads). Its `initial` is replaced by the
@@ -49,6 +81,8 @@ struct SiteOptimizeOptions {
   // Per design at the site: seeds per occupied sea state, seconds per run, threads (0 = all
   // cores; deterministic for any count).
   AepOptions aep;
+  // The design loads the constraints may name (design_load_outputs()).
+  DesignLoadsOptions loads;
 };
 
 struct SiteOptimizeResult {
