@@ -32,6 +32,7 @@ nav:
       - "A site's annual energy (NDBC 41009)": tutorials/site-aep.md
       - "BEM import and the OES sphere": tutorials/bem-oes-sphere.md
       - "WEC-Sim's Controls suite on the sphere": tutorials/controls.md
+      - "Survival and fatigue at a site (NDBC 41009)": tutorials/survival.md
   - "User's guide":
       - "simulate": guide/simulate.md
       - "config and the configuration": guide/config.md
@@ -40,6 +41,7 @@ nav:
       - "optimize and pareto": guide/optimize.md
       - "study paper, study controls": guide/study.md
       - "matrix and aep": guide/matrix.md
+      - "survival and site-loads": guide/survival.md
       - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
       - "Control": guide/control.md
