@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_matrix_commands(app);
   wavebuoy::cli::add_hydro_command(app);
   wavebuoy::cli::add_report_command(app);
+  wavebuoy::cli::add_contour_command(app);
+  wavebuoy::cli::add_extremes_command(app);
+  wavebuoy::cli::add_loads_command(app);
   wavebuoy::cli::add_survival_commands(app);
   try {
     try {
