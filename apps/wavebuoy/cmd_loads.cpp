@@ -3,6 +3,7 @@
 // S-N constant, Miner's damage. The site mode (`--ndbc`) is added beside it in its own option
 // group (docs/guide/survival.md) and dispatched by add_loads_command's callback.
 #include "cmd_loads.hpp"
+#include "cmd_survival.hpp"
 
 #include <fmt/format.h>
 
@@ -120,7 +121,15 @@ void add_loads_command(CLI::App& app) {
   auto* series = sub->add_option_group("series", "One load series (a CSV column)");
   add_loads_series_options(*series, *o);
   sub->add_flag("--json", *json, "Print the result as JSON on stdout");
-  sub->callback([o, json] { run_loads(*o, *json); });
+  // The site mode (--ndbc, cmd_survival.cpp).
+  auto site = add_loads_site_options(*sub);
+  sub->callback([o, json, site] {
+    if (loads_site_given(*site)) {
+      run_loads_site(*site, *o, *json);
+    } else {
+      run_loads(*o, *json);
+    }
+  });
 }
 
 }  // namespace wavebuoy::cli

@@ -1,7 +1,7 @@
 // `wavebuoy survival` (the long-term extremes of the chain drive's loads at a site: contour or
-// full-sea-state method, docs/model.md §19.5) and `wavebuoy site-loads` (the lifetime DEL and Miner
-// damage of the chain tension and the shaft torque over the site's scatter table, §19.6). Thin:
-// the library runs everything (study/survival.hpp).
+// full-sea-state method, docs/model.md §19.5) and the site mode of `wavebuoy loads --ndbc` (the
+// lifetime DEL and Miner damage of the chain tension and the shaft torque over the site's scatter
+// table, §19.6). Thin: the library runs everything (study/survival.hpp).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "cmd_loads.hpp"
+#include "cmd_survival.hpp"
 #include "commands.hpp"
 #include "mpi_transport.hpp"
 #include "plot.hpp"
@@ -201,16 +203,6 @@ void run_survival_command(const SurvivalCommandOptions& o_in) {
              r.computed, r.wall_s, r.threads, result, runs);
 }
 
-struct SiteLoadsCommandOptions {
-  ConfigOptions config;
-  std::string ndbc, period = "apd";
-  SiteLoadsOptions run;
-  std::string sn_reference, sn_reference_torque;
-  std::string out = "site-loads";
-  bool json = false;
-  std::string report;
-};
-
 SnCurve parse_sn(double k, const std::string& reference, const char* flag) {
   SnCurve c;
   c.k = k;
@@ -223,8 +215,24 @@ SnCurve parse_sn(double k, const std::string& reference, const char* flag) {
   return c;
 }
 
-void run_site_loads_command(const SiteLoadsCommandOptions& o_in) {
-  SiteLoadsCommandOptions o = o_in;
+}  // namespace
+
+bool loads_site_given(const LoadsSiteOptions& o) {
+  return !o.ndbc.empty();
+}
+
+void run_loads_site(const LoadsSiteOptions& given, const LoadsSeriesOptions& series, bool json) {
+  if (!series.series.empty() || !series.column.empty()) {
+    throw ConfigError(SourceLocation{"--ndbc"}, "", "give --series or --ndbc, not both");
+  }
+  if (!std::isfinite(series.m)) {
+    throw ConfigError(SourceLocation{"--m"}, "", "the S-N slope m is required with --ndbc");
+  }
+  LoadsSiteOptions o = given;
+  o.json = json;
+  o.run.m = series.m;
+  o.run.bins = static_cast<int>(std::min<std::size_t>(series.bins, 1u << 30));
+  o.run.sn_tension.k = std::isfinite(series.sn_k) ? series.sn_k : 0.0;
   o.run.sn_tension = parse_sn(o.run.sn_tension.k, o.sn_reference, "--sn-reference");
   o.run.sn_torque = parse_sn(o.run.sn_torque.k, o.sn_reference_torque, "--sn-reference-torque");
   check_site_loads_options(o.run);
@@ -272,7 +280,32 @@ void run_site_loads_command(const SiteLoadsCommandOptions& o_in) {
              r.computed, r.wall_s, r.threads, result, runs);
 }
 
-}  // namespace
+std::shared_ptr<LoadsSiteOptions> add_loads_site_options(CLI::App& loads) {
+  auto l = std::make_shared<LoadsSiteOptions>();
+  l->config.base_overrides = {"sim.scheme=rk4", "sim.duration=1200.0"};
+  l->config.add_to(loads);
+  auto* g = loads.add_option_group(
+      "site",
+      "Site fatigue (docs/guide/survival.md): runs of the design over the NDBC scatter "
+      "table; --m, --bins and --sn-k (the chain's S-N K) as for a series");
+  g->add_option("--ndbc", l->ndbc, "The site's NDBC standard meteorological file");
+  g->add_option("--period", l->period, "Te from APD or DPD")
+      ->check(CLI::IsMember({"apd", "dpd"}))
+      ->capture_default_str();
+  g->add_option("--life-years", l->run.life_years, "Design life [years]")->capture_default_str();
+  g->add_option("--sn-reference", l->sn_reference,
+                "Chain S-N curve through the point S,N (S [N], N cycles)");
+  g->add_option("--sn-k-torque", l->run.sn_torque.k, "Shaft S-N curve: K [(N m)^m]");
+  g->add_option("--sn-reference-torque", l->sn_reference_torque,
+                "Shaft S-N curve through the point S,N (S [N m])");
+  g->add_option("--seeds", l->run.seeds, "Seeds per sea state")->capture_default_str();
+  g->add_option("-o,--out", l->out, "Output folder: loads.json, runs.csv")->capture_default_str();
+  g->add_option("-j,--threads", l->run.threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  g->add_flag("--resume", l->run.resume, "Continue an interrupted study from its journal");
+  g->add_option("--report", l->report, "Write an HTML report");
+  return l;
+}
 
 void add_survival_commands(CLI::App& app) {
   auto o = std::make_shared<SurvivalCommandOptions>();
@@ -323,38 +356,6 @@ void add_survival_commands(CLI::App& app) {
   sub->add_option("--plot", o->plot, "Contour and responses per sea state (.png or .svg)");
   sub->add_option("--report", o->report, "Write an HTML report");
   sub->callback([o] { run_survival_command(*o); });
-
-  auto l = std::make_shared<SiteLoadsCommandOptions>();
-  auto* loads = app.add_subcommand(
-      "site-loads",
-      "Site fatigue of the chain drive (docs/model.md 19.6): 1 Hz DEL of the chain tension and "
-      "shaft torque per occupied sea state of the NDBC scatter table, the lifetime DEL and "
-      "Miner's damage; all cores, MPI ranks, resumable");
-  l->config.base_overrides = {"sim.scheme=rk4", "sim.duration=1200.0"};
-  l->config.add_to(*loads);
-  loads->add_option("--ndbc", l->ndbc, "The site's NDBC standard meteorological file")->required();
-  loads->add_option("--period", l->period, "Te from APD or DPD")
-      ->check(CLI::IsMember({"apd", "dpd"}))
-      ->capture_default_str();
-  loads->add_option("--m", l->run.m, "S-N (Woehler) slope")->capture_default_str();
-  loads->add_option("--life-years", l->run.life_years, "Design life [years]")
-      ->capture_default_str();
-  loads->add_option("--bins", l->run.bins, "Rainflow range bins of the DEL")->capture_default_str();
-  loads->add_option("--sn-k", l->run.sn_tension.k, "Chain S-N curve N = K S^-m: K [N^m]");
-  loads->add_option("--sn-reference", l->sn_reference,
-                    "Chain S-N curve through the point S,N (S [N], N cycles)");
-  loads->add_option("--sn-k-torque", l->run.sn_torque.k, "Shaft S-N curve: K [(N m)^m]");
-  loads->add_option("--sn-reference-torque", l->sn_reference_torque,
-                    "Shaft S-N curve through the point S,N (S [N m])");
-  loads->add_option("--seeds", l->run.seeds, "Seeds per sea state")->capture_default_str();
-  loads->add_option("-o,--out", l->out, "Output folder: loads.json, runs.csv")
-      ->capture_default_str();
-  loads->add_option("-j,--threads", l->run.threads, "Worker threads (0 = all cores)")
-      ->capture_default_str();
-  loads->add_flag("--resume", l->run.resume, "Continue an interrupted study from its journal");
-  loads->add_flag("--json", l->json, "Print the result as JSON on stdout");
-  loads->add_option("--report", l->report, "Write an HTML report");
-  loads->callback([l] { run_site_loads_command(*l); });
 }
 
 }  // namespace wavebuoy::cli

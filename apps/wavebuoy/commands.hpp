@@ -21,6 +21,6 @@ void add_report_command(CLI::App& app);      // cmd_report.cpp
 void add_contour_command(CLI::App& app);     // cmd_contour.cpp
 void add_extremes_command(CLI::App& app);    // cmd_extremes.cpp
 void add_loads_command(CLI::App& app);       // cmd_loads.cpp
-void add_survival_commands(CLI::App& app);   // cmd_survival.cpp: survival, site-loads
+void add_survival_commands(CLI::App& app);   // cmd_survival.cpp: survival (and loads --ndbc)
 
 }  // namespace wavebuoy::cli

@@ -63,7 +63,7 @@ TEST(CliSurvival, FullSeaStateAndSiteLoads) {
   const auto j = nlohmann::json::parse(full.out);
   EXPECT_EQ(j["method"], "full-sea-state");
   EXPECT_GT(j["design"]["tension_n"]["value"].get<double>(), 100.0);
-  const CliRun loads = wavebuoy_cli("site-loads --ndbc '" + site +
+  const CliRun loads = wavebuoy_cli("loads --ndbc '" + site +
                                         "' --m 4 --duration 120 --sn-reference 1000,1e7 --out "
                                         "loads --json --report loads.html",
                                     d);
@@ -92,8 +92,10 @@ TEST(CliSurvival, BadInputIsAClearErrorAndWritesNothing) {
       {"survival --ndbc '" + site + "' --set pto.type=linear --set pto.damping=100 --out o",
        "pto.type", 2},
       {"survival --ndbc '" + site + "' --plot p.gif --out o", ".gif", 2},
-      {"site-loads --ndbc '" + site + "' --m 0 --out o", "--m must be > 0", 2},
-      {"site-loads --ndbc '" + site + "' --sn-reference 100 --out o", "S,N", 2},
+      {"loads --ndbc '" + site + "' --m 0 --out o", "--m must be > 0", 2},
+      {"loads --ndbc '" + site + "' --m 4 --sn-reference 100 --out o", "S,N", 2},
+      {"loads --ndbc '" + site + "' --out o", "--m", 2},
+      {"loads --ndbc '" + site + "' --m 4 --series x.csv --column t --out o", "not both", 2},
   };
   for (const Case& c : cases) {
     const CliRun r = wavebuoy_cli(c.args, d);
