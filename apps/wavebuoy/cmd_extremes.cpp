@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "cmd_survival.hpp"
 #include "commands.hpp"
 #include "stats_input.hpp"
 #include "wavebuoy/errors.hpp"
@@ -130,16 +131,15 @@ void add_extremes_command(CLI::App& app) {
       "maximum, a quantile, the cdf at given values");
   sub->add_option("--series", o->series,
                   "A CSV time series with a header (simulate --timeseries writes one; .gz "
-                  "accepted)")
-      ->required();
-  sub->add_option("--column", o->column, "The response column (e.g. tension)")->required();
+                  "accepted)");
+  sub->add_option("--column", o->column, "The response column (e.g. tension)");
   sub->add_option("--time-column", o->time_column, "The time column [s]")->capture_default_str();
   sub->add_option("--method", o->method,
                   "peaks_weibull, peaks_weibull_tail_fit, peaks_over_threshold, block_maxima_gev "
-                  "or block_maxima_gumbel")
-      ->required();
-  sub->add_option("--duration", o->duration, "The short-term period [s] (a sea state: 10800)")
-      ->required();
+                  "or block_maxima_gumbel (runs mode: default peaks_weibull_tail_fit)");
+  sub->add_option("--duration", o->duration,
+                  "The short-term period [s] (a sea state: 10800); runs mode: also each run's "
+                  "length");
   sub->add_option("--block", o->block,
                   "Block length of the block-maxima methods [s] (default: --duration, as MHKiT)");
   sub->add_option("--threshold", o->threshold,
@@ -151,7 +151,21 @@ void add_extremes_command(CLI::App& app) {
                   "of the series less its mean, reported in its own values: a chain tension)")
       ->capture_default_str();
   sub->add_flag("--json", o->json, "Print the result as JSON on stdout");
-  sub->callback([o] { run_extremes(*o); });
+  // The runs mode (--config / --seeds, cmd_survival.cpp).
+  auto runs = add_extremes_runs_options(*sub);
+  sub->callback([o, runs] {
+    if (extremes_runs_given(*runs)) {
+      if (!o->series.empty()) {
+        throw ConfigError(SourceLocation{"--series"}, "",
+                          "give --series or --config/--seeds, not both");
+      }
+      run_extremes_runs(*runs, o->method, o->duration, o->block, o->quantile, o->json);
+    } else {
+      if (o->method.empty())
+        throw ConfigError(SourceLocation{"--method"}, "", "a method is required");
+      run_extremes(*o);
+    }
+  });
 }
 
 }  // namespace wavebuoy::cli

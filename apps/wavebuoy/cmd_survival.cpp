@@ -307,6 +307,57 @@ std::shared_ptr<LoadsSiteOptions> add_loads_site_options(CLI::App& loads) {
   return l;
 }
 
+std::shared_ptr<ExtremesRunsOptions> add_extremes_runs_options(CLI::App& extremes) {
+  auto r = std::make_shared<ExtremesRunsOptions>();
+  // The paper's RK4 unless the file says otherwise; the sea must be irregular (no sim shortcuts:
+  // --duration is the command's own).
+  r->config.base_overrides = {"sim.scheme=rk4"};
+  r->config.add_to(extremes, false);
+  auto* g = extremes.add_option_group(
+      "runs",
+      "From runs (docs/guide/survival.md): the five responses of --seeds runs of the "
+      "configuration's irregular sea, each --duration seconds (default 10800)");
+  g->add_option("--seeds", r->seeds, "Random-phase seeds (wave.seed, +1, ...)");
+  g->add_option("-j,--threads", r->threads, "Worker threads (0 = all cores)")
+      ->capture_default_str();
+  return r;
+}
+
+bool extremes_runs_given(const ExtremesRunsOptions& o) {
+  return o.seeds != 0 || !o.config.config_file.empty() || !o.config.overrides.empty();
+}
+
+void run_extremes_runs(const ExtremesRunsOptions& o, const std::string& method, double duration,
+                       double block, double quantile, bool json) {
+  RunExtremesOptions ro;
+  ro.seeds = o.seeds == 0 ? 10 : o.seeds;
+  ro.duration = std::isfinite(duration) ? duration : 10800.0;
+  ro.extreme.method = method.empty() ? "peaks_weibull_tail_fit" : method;
+  ro.extreme.short_term_s = ro.duration;
+  if (block > 0.0) ro.extreme.block_s = block;
+  // The series mode's default quantile (0.5) is a report; here the design value is the most
+  // probable maximum unless another quantile is asked.
+  ro.extreme.quantile = quantile == 0.5 ? 0.0 : quantile;
+  ro.threads = o.threads;
+  const Config c = o.config.build();
+  const RunExtremes r = extremes_from_runs(c, ro);
+  nlohmann::json j = run_extremes_json(r, ro);
+  j["config"] = config_to_json(c);
+  if (json) {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  fmt::print("wavebuoy extremes from runs | {} seeds x {} s | {} ({})\n\n", ro.seeds, ro.duration,
+             ro.extreme.method,
+             ro.extreme.quantile > 0.0 ? fmt::format("quantile {}", ro.extreme.quantile)
+                                       : std::string("most probable maximum"));
+  fmt::print("{:<32} {:>12} {:>12} {:>12}\n", "response", "value", "spread", "largest seen");
+  for (std::size_t k = 0; k < kResponses; ++k) {
+    fmt::print("{:<32} {:>12.5g} {:>12.4g} {:>12.5g}\n", response_label(k), r.value[k], r.spread[k],
+               r.maximum[k]);
+  }
+}
+
 void add_survival_commands(CLI::App& app) {
   auto o = std::make_shared<SurvivalCommandOptions>();
   auto* sub = app.add_subcommand(

@@ -29,4 +29,17 @@ std::shared_ptr<LoadsSiteOptions> add_loads_site_options(CLI::App& loads);
 // The site study, with the series mode's --m, --bins and --sn-k (the chain's K).
 void run_loads_site(const LoadsSiteOptions& site, const LoadsSeriesOptions& series, bool json);
 
+// The runs mode of `wavebuoy extremes` (`--config FILE --seeds N --duration S`): N seeds of the
+// configuration's irregular sea, each S seconds, the five responses' short-term extremes over S
+// (extremes_from_runs, docs/model.md §19.4).
+struct ExtremesRunsOptions {
+  ConfigOptions config;
+  int seeds = 0;  // 0: not given
+  unsigned threads = 0;
+};
+std::shared_ptr<ExtremesRunsOptions> add_extremes_runs_options(CLI::App& extremes);
+[[nodiscard]] bool extremes_runs_given(const ExtremesRunsOptions& o);
+void run_extremes_runs(const ExtremesRunsOptions& o, const std::string& method, double duration,
+                       double block, double quantile, bool json);
+
 }  // namespace wavebuoy::cli

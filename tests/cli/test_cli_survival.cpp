@@ -140,4 +140,24 @@ TEST(CliSurvival, OptimizeWithTheDesignLoadsAsConstraints) {
   EXPECT_TRUE(contains(bad.err, "--points")) << bad.err;
 }
 
+// `extremes` from runs: the five responses over seeds; the series mode unchanged; bad input.
+TEST(CliSurvival, ExtremesFromRuns) {
+  const fs::path d = scratch("extremes_runs");
+  const std::string sea = "--set wave.type=jonswap --set wave.hs=1 --set wave.tp=6 ";
+  const CliRun r = wavebuoy_cli("extremes " + sea + "--seeds 2 --duration 600 --json", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "peaks_weibull_tail_fit");
+  for (const char* k : {"tension_n", "rpm", "torque_nm", "excursion_m", "speed_m_s"}) {
+    ASSERT_EQ(j["responses"][k]["seeds"].size(), 2u) << k;
+    EXPECT_GT(j["responses"][k]["value"].get<double>(), 0.0) << k;
+  }
+  const CliRun regular = wavebuoy_cli("extremes --seeds 2 --duration 600", d);
+  EXPECT_EQ(regular.code, 2);
+  EXPECT_TRUE(contains(regular.err, "irregular sea")) << regular.err;
+  const CliRun both = wavebuoy_cli("extremes " + sea + "--seeds 2 --series x.csv", d);
+  EXPECT_EQ(both.code, 2);
+  EXPECT_TRUE(contains(both.err, "not both")) << both.err;
+}
+
 }  // namespace
