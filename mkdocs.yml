@@ -41,7 +41,7 @@ nav:
       - "optimize and pareto": guide/optimize.md
       - "study paper, study controls": guide/study.md
       - "matrix and aep": guide/matrix.md
-      - "survival and site-loads": guide/survival.md
+      - "survival, loads --ndbc, extremes from runs": guide/survival.md
       - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
       - "Control": guide/control.md
