@@ -2,8 +2,10 @@
 // (NSGA-II front of two outputs).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,93 @@ namespace wavebuoy::cli {
 
 namespace {
 
+// The site studies behind the site outputs (annual_energy_kwh, ...; matrix.hpp's annual_energy)
+// and the design loads (tension_50yr_n, ...; docs/guide/survival.md), as optimize and pareto
+// take them.
+struct SiteStudyOptions {
+  std::string ndbc;
+  std::string period = "apd";
+  int aep_seeds = 1;
+  double aep_duration = 1200.0;
+  int survival_points = 8, survival_seeds = 2;
+  double survival_duration = 1800.0, return_period = 50.0;
+  double fatigue_duration = 600.0, fatigue_m = 4.0;
+
+  void add_to(CLI::App& sub, const std::string& site_label) {
+    sub.add_option("--ndbc", ndbc,
+                   site_label +
+                       ": the site's NDBC standard meteorological file (its sea states as "
+                       "JONSWAP/PM seas, wave.gamma)");
+    sub.add_option("--period", period, site_label + ": Te from APD or DPD")
+        ->check(CLI::IsMember({"apd", "dpd"}))
+        ->capture_default_str();
+    sub.add_option("--aep-seeds", aep_seeds, site_label + ": seeds per sea state")
+        ->capture_default_str();
+    sub.add_option("--aep-duration", aep_duration, site_label + ": seconds simulated per sea state")
+        ->capture_default_str();
+    sub.add_option("--survival-points", survival_points,
+                   "tension_50yr_n / torque_50yr_nm: contour points per design")
+        ->capture_default_str();
+    sub.add_option("--survival-seeds", survival_seeds,
+                   "tension_50yr_n / torque_50yr_nm: seeds per contour point")
+        ->capture_default_str();
+    sub.add_option("--survival-duration", survival_duration,
+                   "tension_50yr_n / torque_50yr_nm: seconds per run")
+        ->capture_default_str();
+    sub.add_option("--return-period", return_period,
+                   "tension_50yr_n / torque_50yr_nm: the contour's return period [years]")
+        ->capture_default_str();
+    sub.add_option("--fatigue-duration", fatigue_duration,
+                   "del_tension_n / del_torque_nm: seconds per sea state")
+        ->capture_default_str();
+    sub.add_option("--fatigue-m", fatigue_m,
+                   "del_tension_n / del_torque_nm: the S-N slope of the DEL")
+        ->capture_default_str();
+  }
+};
+
+// A site's problem ready to evaluate: its scatter table, the annual-energy runs and the design
+// loads that `outputs` (the objectives' and constraints' outputs) name.
+struct SiteStudy {
+  ScatterTable table;
+  AepOptions aep;
+  DesignLoadsOptions loads;
+};
+
+SiteStudy prepare_site_study(const SiteStudyOptions& s, const Config& base,
+                             const std::vector<std::string>& outputs, const std::string& label) {
+  if (s.ndbc.empty()) {
+    throw ConfigError(SourceLocation{label}, "",
+                      "the site outputs (" +
+                          fmt::format("{}", fmt::join(site_problem_outputs(), ", ")) +
+                          ") need --ndbc FILE");
+  }
+  const PeriodSource period = parse_period_source(s.period);
+  SiteStudy st{read_site(s.ndbc, base, period, "--ndbc"), {}, {}};
+  st.loads.extremes.points = s.survival_points;
+  st.loads.extremes.seeds = s.survival_seeds;
+  st.loads.extremes.duration = s.survival_duration;
+  st.loads.extremes.return_period_years = s.return_period;
+  st.loads.loads.duration = s.fatigue_duration;
+  st.loads.loads.m = s.fatigue_m;
+  for (const auto& out : outputs) enable_design_loads(st.loads, out);
+  prepare_design_loads(st.loads, s.ndbc, base, period);
+  st.aep.seeds = s.aep_seeds;
+  st.aep.duration = s.aep_duration;
+  st.aep.duration_label = fmt::format("--aep-duration {}", s.aep_duration);
+  st.aep.seeds_label = fmt::format("--aep-seeds {}", s.aep_seeds);
+  check_aep_options(base, st.table, st.aep);
+  return st;
+}
+
+// The "site" block of a site problem's JSON.
+nlohmann::json site_json(const SiteStudyOptions& s) {
+  return {{"ndbc", s.ndbc},
+          {"period_source", s.period},
+          {"seeds", s.aep_seeds},
+          {"duration_s", s.aep_duration}};
+}
+
 struct OptimizeCommandOptions {
   ConfigOptions config;
   std::vector<std::string> params;
@@ -28,15 +117,8 @@ struct OptimizeCommandOptions {
   OptimizeOptions run;
   bool json = false;
   std::string history;
-  // --objective aep: the annual energy at an NDBC site (matrix.hpp's annual_energy).
-  std::string ndbc;
-  std::string period = "apd";
-  int aep_seeds = 1;
-  double aep_duration = 1200.0;
-  // Design for survival (docs/guide/survival.md): the studies behind the design-load outputs.
-  int survival_points = 8, survival_seeds = 2;
-  double survival_duration = 1800.0, return_period = 50.0;
-  double fatigue_duration = 600.0, fatigue_m = 4.0;
+  // --objective aep (or any site output): the site and its studies.
+  SiteStudyOptions site;
   std::string report;
 };
 
@@ -44,58 +126,74 @@ struct OptimizeCommandOptions {
 // (the same parameters optimized for the configured regular wave, then taken to the site):
 // site.hpp's optimize_site.
 void run_site_optimize(const OptimizeCommandOptions& o) {
-  if (o.ndbc.empty()) {
+  if (o.site.ndbc.empty()) {
     throw ConfigError(SourceLocation{"--objective aep"}, "", "the annual energy needs --ndbc FILE");
   }
   const Config base = o.config.build();
-  const PeriodSource period = parse_period_source(o.period);
-  const ScatterTable site = read_site(o.ndbc, base, period, "--ndbc");
+  const PeriodSource period = parse_period_source(o.site.period);
   std::vector<DesignParameter> params;
   for (const auto& p : o.params) params.push_back(parse_parameter(p, "--param"));
   // docs/model.md §19.7: constraints may name the design loads, each a study per design.
-  std::vector<std::string> outputs = site_outputs();
-  outputs.insert(outputs.end(), design_load_outputs().begin(), design_load_outputs().end());
   std::vector<Constraint> constraints;
-  SiteOptimizeOptions so;
-  so.loads.extremes.points = o.survival_points;
-  so.loads.extremes.seeds = o.survival_seeds;
-  so.loads.extremes.duration = o.survival_duration;
-  so.loads.extremes.return_period_years = o.return_period;
-  so.loads.loads.duration = o.fatigue_duration;
-  so.loads.loads.m = o.fatigue_m;
+  std::vector<std::string> named;
   for (const auto& c : o.constraints) {
-    constraints.push_back(parse_constraint(c, outputs, "--constraint"));
-    enable_design_loads(so.loads, constraints.back().output);
+    constraints.push_back(parse_constraint(c, site_problem_outputs(), "--constraint"));
+    named.push_back(constraints.back().output);
   }
-  if (so.loads.survival) {
-    check_survival_options(so.loads.extremes);
-    const SiteSeaStates rec = read_site_sea_states(o.ndbc, base, period);
-    stats::ContourOptions co;
-    co.return_period_years = so.loads.extremes.return_period_years;
-    co.sea_state_s = so.loads.extremes.sea_state_duration_s;
-    const stats::Contour contour = stats::environmental_contour(rec.hm0, rec.te, co);
-    so.loads.contour_hm0 = contour.hm0_m;
-    so.loads.contour_te = contour.te_s;
-  }
-  if (so.loads.fatigue) check_site_loads_options(so.loads.loads);
+  SiteStudy st = prepare_site_study(o.site, base, named, "--objective aep");
+  SiteOptimizeOptions so;
+  so.loads = std::move(st.loads);
   so.run = o.run;
-  so.aep.seeds = o.aep_seeds;
-  so.aep.duration = o.aep_duration;
-  so.aep.duration_label = fmt::format("--aep-duration {}", o.aep_duration);
-  so.aep.seeds_label = fmt::format("--aep-seeds {}", o.aep_seeds);
+  so.aep = st.aep;
+  const ScatterTable& site = st.table;
   const SiteOptimizeResult r = optimize_site(base, site, params, constraints, so);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r.result, r.problem));
   if (!o.report.empty()) {
     report::write_report(
-        o.report, {report::Document{"optimize", true, site_optimize_json(r, o.ndbc, period), {}},
-                   report::Document{o.history.empty() ? "history" : o.history, false, nullptr,
-                                    csv_rows(history_to_csv(r.result, r.problem))}});
+        o.report,
+        {report::Document{"optimize", true, site_optimize_json(r, o.site.ndbc, period), {}},
+         report::Document{o.history.empty() ? "history" : o.history, false, nullptr,
+                          csv_rows(history_to_csv(r.result, r.problem))}});
   }
   if (o.json) {
-    std::cout << site_optimize_json(r, o.ndbc, period).dump(2) << '\n';
+    std::cout << site_optimize_json(r, o.site.ndbc, period).dump(2) << '\n';
     return;
   }
   std::cout << site_optimize_to_text(r);
+}
+
+// `optimize --objective OUTPUT` with a site output (annual_energy_kwh, tension_50yr_n, ...): the
+// search over the site problem itself (no regular-wave warm start); a bare design load is
+// minimised.
+void run_site_objective_optimize(const OptimizeCommandOptions& o) {
+  const Config base = o.config.build();
+  std::vector<DesignParameter> params;
+  for (const auto& p : o.params) params.push_back(parse_parameter(p, "--param"));
+  const Objective objective = parse_site_objective(o.objective, "--objective");
+  std::vector<Constraint> constraints;
+  std::vector<std::string> named{objective.output};
+  for (const auto& c : o.constraints) {
+    constraints.push_back(parse_constraint(c, site_problem_outputs(), "--constraint"));
+    named.push_back(constraints.back().output);
+  }
+  const SiteStudy st = prepare_site_study(o.site, base, named, "--objective " + o.objective);
+  const SimulationProblem problem(base, params, objective, constraints,
+                                  site_evaluator(st.table, st.aep, st.loads));
+  const OptimizeResult r = optimize(problem, o.run);
+  nlohmann::json doc = optimize_to_json(r, problem);
+  doc["site"] = site_json(o.site);
+  if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
+  if (!o.report.empty()) {
+    report::write_report(
+        o.report, {report::Document{"optimize", true, doc, {}},
+                   report::Document{o.history.empty() ? "history" : o.history, false, nullptr,
+                                    csv_rows(history_to_csv(r, problem))}});
+  }
+  if (o.json) {
+    std::cout << doc.dump(2) << '\n';
+  } else {
+    std::cout << optimize_to_text(r, problem);
+  }
 }
 
 struct ParetoCommandOptions {
@@ -108,6 +206,8 @@ struct ParetoCommandOptions {
   std::string plot;
   bool json = false;
   std::string report;
+  // Objectives or constraints naming a site output (annual_energy_kwh, tension_50yr_n, ...).
+  SiteStudyOptions site;
 };
 
 void run_optimize_command(const OptimizeCommandOptions& o) {
@@ -115,6 +215,10 @@ void run_optimize_command(const OptimizeCommandOptions& o) {
   check_output("--report", o.report);
   if (o.objective == "aep") {
     run_site_optimize(o);
+    return;
+  }
+  if (names_site_output(o.objective)) {
+    run_site_objective_optimize(o);
     return;
   }
   const SimulationProblem problem = make_design_problem(
@@ -179,23 +283,57 @@ void run_pareto_command(const ParetoCommandOptions& o) {
   check_output("--plot", o.plot, OutputKind::plot);
   check_output("--report", o.report);
   ParetoOptions run = o.run;
-  for (const auto& spec : o.objectives) {
-    run.objectives.push_back(parse_objective(spec, {}, "--objective"));
+  // A site front (docs/guide/survival.md): an objective or a constraint names a site output.
+  bool at_site = !o.site.ndbc.empty();
+  for (const auto& spec : o.objectives) at_site = at_site || names_site_output(spec);
+  for (const auto& c : o.constraints) {
+    const std::size_t op = std::min(c.find("<="), c.find(">="));
+    at_site = at_site || names_site_output(c.substr(0, op));
+  }
+  if (at_site) {
+    for (const auto& spec : o.objectives) {
+      run.objectives.push_back(parse_site_objective(spec, "--objective"));
+    }
+  } else {
+    for (const auto& spec : o.objectives) {
+      run.objectives.push_back(parse_objective(spec, {}, "--objective"));
+    }
   }
   // The problem's own objective is the front's first one (the front uses both).
-  const SimulationProblem problem = make_design_problem(
-      o.config.build(), o.params, run.objectives.empty() ? Objective{} : run.objectives[0],
-      o.constraints, {}, {}, kSpecLabels);
+  const Objective first = run.objectives.empty() ? Objective{} : run.objectives[0];
+  std::optional<SimulationProblem> site_problem;
+  if (at_site) {
+    const Config base = o.config.build();
+    std::vector<DesignParameter> params;
+    for (const auto& p : o.params) params.push_back(parse_parameter(p, "--param"));
+    std::vector<Constraint> constraints;
+    std::vector<std::string> named;
+    for (const auto& ob : run.objectives) named.push_back(ob.output);
+    for (const auto& c : o.constraints) {
+      constraints.push_back(parse_constraint(c, site_problem_outputs(), "--constraint"));
+      named.push_back(constraints.back().output);
+    }
+    const SiteStudy st = prepare_site_study(o.site, base, named, "pareto");
+    site_problem.emplace(base, params, first, constraints,
+                         site_evaluator(st.table, st.aep, st.loads));
+  }
+  const SimulationProblem problem = at_site
+                                        ? *site_problem
+                                        : make_design_problem(o.config.build(), o.params, first,
+                                                              o.constraints, {}, {}, kSpecLabels);
   const ParetoResult r = pareto_front(problem, run);
   if (!o.out.empty()) write_file_atomic(o.out, pareto_to_csv(r, problem));
   if (!o.plot.empty()) plot_pareto(r, problem, run, o.plot);
   if (!o.report.empty()) {
     nlohmann::json doc = pareto_to_json(r, problem);
+    if (at_site) doc["site"] = site_json(o.site);
     doc["config"] = config_to_json(problem.base());
     report::write_report(o.report, {report::Document{"pareto", true, doc, {}}});
   }
   if (o.json) {
-    std::cout << pareto_to_json(r, problem).dump(2) << '\n';
+    nlohmann::json doc = pareto_to_json(r, problem);
+    if (at_site) doc["site"] = site_json(o.site);
+    std::cout << doc.dump(2) << '\n';
     return;
   }
   fmt::print("wavebuoy pareto | NSGA-II | {} evaluations in {:.2f} s on {} threads\n",
@@ -235,7 +373,8 @@ void add_optimize_command(CLI::App& app) {
   sub->add_option(
          "--objective", o->objective,
          "Output to maximise (mean_power, or max:KEY / min:KEY for any summary key; aep: the "
-         "annual energy at the --ndbc site)")
+         "annual energy at the --ndbc site; a site output, e.g. tension_50yr_n (a bare design "
+         "load is minimised) or annual_energy_kwh)")
       ->capture_default_str();
   sub->add_option("--constraint", o->constraints,
                   "OUTPUT<=VALUE or OUTPUT>=VALUE, e.g. peak_tension<=3000 (repeatable)");
@@ -260,36 +399,7 @@ void add_optimize_command(CLI::App& app) {
   sub->add_option("-j,--threads", o->run.threads, "Worker threads of the grid (0 = all cores)")
       ->capture_default_str();
   sub->add_option("--history", o->history, "Write every evaluated design to this CSV");
-  sub->add_option("--ndbc", o->ndbc,
-                  "--objective aep: the site's NDBC standard meteorological file (its sea states "
-                  "as JONSWAP/PM seas, wave.gamma)");
-  sub->add_option("--period", o->period, "--objective aep: Te from APD or DPD")
-      ->check(CLI::IsMember({"apd", "dpd"}))
-      ->capture_default_str();
-  sub->add_option("--aep-seeds", o->aep_seeds, "--objective aep: seeds per sea state")
-      ->capture_default_str();
-  sub->add_option("--aep-duration", o->aep_duration,
-                  "--objective aep: seconds simulated per sea state")
-      ->capture_default_str();
-  sub->add_option("--survival-points", o->survival_points,
-                  "--constraint tension_50yr_n / torque_50yr_nm: contour points per design")
-      ->capture_default_str();
-  sub->add_option("--survival-seeds", o->survival_seeds,
-                  "--constraint tension_50yr_n / torque_50yr_nm: seeds per contour point")
-      ->capture_default_str();
-  sub->add_option("--survival-duration", o->survival_duration,
-                  "--constraint tension_50yr_n / torque_50yr_nm: seconds per run")
-      ->capture_default_str();
-  sub->add_option("--return-period", o->return_period,
-                  "--constraint tension_50yr_n / torque_50yr_nm: the contour's return period "
-                  "[years]")
-      ->capture_default_str();
-  sub->add_option("--fatigue-duration", o->fatigue_duration,
-                  "--constraint del_tension_n / del_torque_nm: seconds per sea state")
-      ->capture_default_str();
-  sub->add_option("--fatigue-m", o->fatigue_m,
-                  "--constraint del_tension_n / del_torque_nm: the S-N slope of the DEL")
-      ->capture_default_str();
+  o->site.add_to(*sub, "--objective aep or a site output");
   sub->add_flag("--json", o->json,
                 "Print one JSON object: best, objective, summary, evaluations, wall_s, stages");
   sub->add_option("--report", o->report,
@@ -303,8 +413,12 @@ void add_pareto_command(CLI::App& app) {
       "pareto", "Pareto front of two outputs (default: mean power vs peak chain tension), NSGA-II");
   o->config.add_to(*sub);
   add_param_option(*sub, o->params);
-  sub->add_option("--objective", o->objectives,
-                  "Two objectives, max:KEY or min:KEY (default max:mean_power min:peak_tension)")
+  sub->add_option(
+         "--objective", o->objectives,
+         "Two objectives, max:KEY or min:KEY (default max:mean_power min:peak_tension); with "
+         "--ndbc "
+         "also a site output (annual_energy_kwh, tension_50yr_n, del_tension_n, ...; a bare "
+         "design load is minimised)")
       ->expected(2);
   sub->add_option("--constraint", o->constraints,
                   "OUTPUT<=VALUE or OUTPUT>=VALUE: infeasible designs are left off the front");
@@ -320,6 +434,7 @@ void add_pareto_command(CLI::App& app) {
   sub->add_flag("--json", o->json, "Print one JSON object");
   sub->add_option("--report", o->report,
                   "Write an HTML report (the interactive front with each design, configuration)");
+  o->site.add_to(*sub, "a site output");
   sub->callback([o] { run_pareto_command(*o); });
 }
 

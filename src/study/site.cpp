@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/stats/contour.hpp"
 
 namespace wavebuoy {
 
@@ -43,6 +44,57 @@ void enable_design_loads(DesignLoadsOptions& loads, const std::string& output) {
   const auto& n = design_load_outputs();
   if (output == n[0] || output == n[1]) loads.survival = true;
   if (output == n[2] || output == n[3]) loads.fatigue = true;
+}
+
+const std::vector<std::string>& site_problem_outputs() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = site_outputs();
+    n.insert(n.end(), design_load_outputs().begin(), design_load_outputs().end());
+    return n;
+  }();
+  return names;
+}
+
+namespace {
+std::string_view objective_name(std::string_view spec) {
+  while (!spec.empty() && spec.front() == ' ') spec.remove_prefix(1);
+  while (!spec.empty() && spec.back() == ' ') spec.remove_suffix(1);
+  if (spec.substr(0, 4) == "max:" || spec.substr(0, 4) == "min:") spec.remove_prefix(4);
+  return spec;
+}
+}  // namespace
+
+bool names_site_output(std::string_view spec) {
+  const std::string_view name = objective_name(spec);
+  for (const auto& n : site_problem_outputs()) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+Objective parse_site_objective(std::string_view spec, std::string_view label) {
+  Objective o = parse_objective(spec, site_problem_outputs(), label);
+  if (spec.find(':') == std::string_view::npos) {  // no max: / min:
+    for (const auto& n : design_load_outputs()) {
+      if (n == o.output) o.maximize = false;
+    }
+  }
+  return o;
+}
+
+void prepare_design_loads(DesignLoadsOptions& loads, const std::string& ndbc_path,
+                          const Config& base, PeriodSource period) {
+  if (loads.survival) {
+    check_survival_options(loads.extremes);
+    const SiteSeaStates rec = read_site_sea_states(ndbc_path, base, period);
+    stats::ContourOptions co;
+    co.return_period_years = loads.extremes.return_period_years;
+    co.sea_state_s = loads.extremes.sea_state_duration_s;
+    const stats::Contour contour = stats::environmental_contour(rec.hm0, rec.te, co);
+    loads.contour_hm0 = contour.hm0_m;
+    loads.contour_te = contour.te_s;
+  }
+  if (loads.fatigue) check_site_loads_options(loads.loads);
 }
 
 DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep,

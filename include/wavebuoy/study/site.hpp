@@ -66,6 +66,23 @@ struct DesignLoadsOptions {
 // Whether a constraint or objective names one of design_load_outputs(): which studies to add.
 void enable_design_loads(DesignLoadsOptions& loads, const std::string& output);
 
+// What the objectives and constraints of a site problem may name: site_outputs(), then
+// design_load_outputs() (and, as always, the summary outputs).
+const std::vector<std::string>& site_problem_outputs();
+// Whether an objective spec ("min:tension_50yr_n", "annual_energy_kwh", ...) names one of
+// site_problem_outputs().
+bool names_site_output(std::string_view spec);
+// parse_objective over site_problem_outputs(), except that a design load named without max: or
+// min: is minimised (a load is what a designer keeps down). Throws ConfigError listing the valid
+// outputs for an unknown name.
+Objective parse_site_objective(std::string_view spec, std::string_view label = "objective");
+// Readies `loads` for a search at the site of `ndbc_path`: checks the options of the studies
+// enabled, and for loads.survival computes the site's contour once (read_site_sea_states,
+// environmental_contour at loads.extremes' return period and sea-state duration). Throws
+// ConfigError / IoError.
+void prepare_design_loads(DesignLoadsOptions& loads, const std::string& ndbc_path,
+                          const Config& base, PeriodSource period);
+
 // An evaluator of designs at the site: annual_energy(design, site, aep) as the site_outputs(),
 // plus the design loads `loads` asks for.
 DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep,
