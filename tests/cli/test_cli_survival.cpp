@@ -140,6 +140,84 @@ TEST(CliSurvival, OptimizeWithTheDesignLoadsAsConstraints) {
   EXPECT_TRUE(contains(bad.err, "--points")) << bad.err;
 }
 
+// Design for survival: the design loads as objectives of optimize (a bare load minimised, max:
+// honoured), with an annual-energy constraint; bad names refused with the valid outputs listed.
+TEST(CliSurvival, OptimizeWithADesignLoadAsTheObjective) {
+  const fs::path d = scratch("survival_objective");
+  const std::string base = "optimize --ndbc '" + site +
+                           "' --param control.threshold_rpm=0:200 --scheme rk4 --max-evals 3 "
+                           "--aep-duration 30 --survival-points 4 --survival-seeds 1 "
+                           "--survival-duration 600 --fatigue-duration 60 --json ";
+  struct Sense {
+    std::string objective;
+    bool maximize;
+  };
+  for (const Sense& c : {Sense{"tension_50yr_n", false}, Sense{"max:tension_50yr_n", true},
+                         Sense{"del_torque_nm", false}, Sense{"annual_energy_kwh", true}}) {
+    const CliRun r = wavebuoy_cli(
+        base + "--objective " + c.objective + " --constraint 'annual_energy_kwh>=1'", d);
+    ASSERT_EQ(r.code, 0) << c.objective << "\n" << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["objective"]["maximize"].get<bool>(), c.maximize) << c.objective;
+    EXPECT_GT(j["objective"]["value"].get<double>(), 0.0) << c.objective;
+    EXPECT_EQ(j["site"]["seeds"].get<int>(), 1);
+    ASSERT_EQ(j["constraints"].size(), 1u);
+    EXPECT_EQ(j["constraints"][0]["output"], "annual_energy_kwh");
+    EXPECT_TRUE(j["feasible"].get<bool>()) << c.objective;
+  }
+  const CliRun bad =
+      wavebuoy_cli(base + "--objective tension_50yr_n --constraint 'tension_51yr<=1'", d);
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "unknown output 'tension_51yr'")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "tension_50yr_n, torque_50yr_nm, del_tension_n, del_torque_nm"))
+      << bad.err;
+  const CliRun no_site =
+      wavebuoy_cli("optimize --param control.threshold_rpm=0:200 --objective tension_50yr_n", d);
+  EXPECT_EQ(no_site.code, 2) << no_site.err;
+  EXPECT_TRUE(contains(no_site.err, "need --ndbc FILE")) << no_site.err;
+}
+
+// The design-for-survival trade-off: a Pareto front of the annual energy against the 50-year
+// chain tension (tiny NSGA-II), the same front for 1 and 2 threads; bad names refused.
+TEST(CliSurvival, ParetoOfTheAnnualEnergyAgainstThe50YearTension) {
+  const fs::path d = scratch("survival_pareto");
+  const std::string cmd = "pareto --ndbc '" + site +
+                          "' --objective annual_energy_kwh --objective tension_50yr_n "
+                          "--param control.threshold_rpm=0:200 --scheme rk4 --population 8 "
+                          "--generations 2 --aep-duration 30 --survival-points 4 "
+                          "--survival-seeds 1 --survival-duration 600 --json ";
+  const CliRun one = wavebuoy_cli(cmd + "-j 1 --out f1.csv", d);
+  const CliRun two = wavebuoy_cli(cmd + "-j 2 --out f2.csv", d);
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_EQ(slurp(d / "f1.csv"), slurp(d / "f2.csv"));
+  auto a = nlohmann::json::parse(one.out);
+  auto b = nlohmann::json::parse(two.out);
+  EXPECT_EQ(a["front"], b["front"]);
+  EXPECT_TRUE(a["objectives"][0]["maximize"].get<bool>());
+  EXPECT_EQ(a["objectives"][0]["output"], "annual_energy_kwh");
+  EXPECT_FALSE(a["objectives"][1]["maximize"].get<bool>());
+  EXPECT_EQ(a["objectives"][1]["output"], "tension_50yr_n");
+  const auto& front = a["front"];
+  ASSERT_GE(front.size(), 2u);
+  // Non-dominated and sorted by the annual energy: the tension rises with it.
+  for (std::size_t i = 1; i < front.size(); ++i) {
+    EXPECT_GT(front[i]["annual_energy_kwh"].get<double>(),
+              front[i - 1]["annual_energy_kwh"].get<double>());
+    EXPECT_GT(front[i]["tension_50yr_n"].get<double>(),
+              front[i - 1]["tension_50yr_n"].get<double>());
+  }
+  const CliRun bad =
+      wavebuoy_cli("pareto --ndbc '" + site +
+                       "' --objective annual_energy_kwh --objective min:tension_50yr --param "
+                       "control.threshold_rpm=0:200 --out o.csv",
+                   d);
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "unknown output 'tension_50yr'")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "annual_energy_kwh")) << bad.err;
+  EXPECT_FALSE(fs::exists(d / "o.csv"));
+}
+
 // `extremes` from runs: the five responses over seeds; the series mode unchanged; bad input.
 TEST(CliSurvival, ExtremesFromRuns) {
   const fs::path d = scratch("extremes_runs");
