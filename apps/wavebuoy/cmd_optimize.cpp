@@ -22,91 +22,37 @@ namespace wavebuoy::cli {
 
 namespace {
 
-// The site studies behind the site outputs (annual_energy_kwh, ...; matrix.hpp's annual_energy)
-// and the design loads (tension_50yr_n, ...; docs/guide/survival.md), as optimize and pareto
-// take them.
-struct SiteStudyOptions {
-  std::string ndbc;
-  std::string period = "apd";
-  int aep_seeds = 1;
-  double aep_duration = 1200.0;
-  int survival_points = 8, survival_seeds = 2;
-  double survival_duration = 1800.0, return_period = 50.0;
-  double fatigue_duration = 600.0, fatigue_m = 4.0;
-
-  void add_to(CLI::App& sub, const std::string& site_label) {
-    sub.add_option("--ndbc", ndbc,
-                   site_label +
-                       ": the site's NDBC standard meteorological file (its sea states as "
-                       "JONSWAP/PM seas, wave.gamma)");
-    sub.add_option("--period", period, site_label + ": Te from APD or DPD")
-        ->check(CLI::IsMember({"apd", "dpd"}))
-        ->capture_default_str();
-    sub.add_option("--aep-seeds", aep_seeds, site_label + ": seeds per sea state")
-        ->capture_default_str();
-    sub.add_option("--aep-duration", aep_duration, site_label + ": seconds simulated per sea state")
-        ->capture_default_str();
-    sub.add_option("--survival-points", survival_points,
-                   "tension_50yr_n / torque_50yr_nm: contour points per design")
-        ->capture_default_str();
-    sub.add_option("--survival-seeds", survival_seeds,
-                   "tension_50yr_n / torque_50yr_nm: seeds per contour point")
-        ->capture_default_str();
-    sub.add_option("--survival-duration", survival_duration,
-                   "tension_50yr_n / torque_50yr_nm: seconds per run")
-        ->capture_default_str();
-    sub.add_option("--return-period", return_period,
-                   "tension_50yr_n / torque_50yr_nm: the contour's return period [years]")
-        ->capture_default_str();
-    sub.add_option("--fatigue-duration", fatigue_duration,
-                   "del_tension_n / del_torque_nm: seconds per sea state")
-        ->capture_default_str();
-    sub.add_option("--fatigue-m", fatigue_m,
-                   "del_tension_n / del_torque_nm: the S-N slope of the DEL")
-        ->capture_default_str();
-  }
-};
-
-// A site's problem ready to evaluate: its scatter table, the annual-energy runs and the design
-// loads that `outputs` (the objectives' and constraints' outputs) name.
-struct SiteStudy {
-  ScatterTable table;
-  AepOptions aep;
-  DesignLoadsOptions loads;
-};
-
-SiteStudy prepare_site_study(const SiteStudyOptions& s, const Config& base,
-                             const std::vector<std::string>& outputs, const std::string& label) {
-  if (s.ndbc.empty()) {
-    throw ConfigError(SourceLocation{label}, "",
-                      "the site outputs (" +
-                          fmt::format("{}", fmt::join(site_problem_outputs(), ", ")) +
-                          ") need --ndbc FILE");
-  }
-  const PeriodSource period = parse_period_source(s.period);
-  SiteStudy st{read_site(s.ndbc, base, period, "--ndbc"), {}, {}};
-  st.loads.extremes.points = s.survival_points;
-  st.loads.extremes.seeds = s.survival_seeds;
-  st.loads.extremes.duration = s.survival_duration;
-  st.loads.extremes.return_period_years = s.return_period;
-  st.loads.loads.duration = s.fatigue_duration;
-  st.loads.loads.m = s.fatigue_m;
-  for (const auto& out : outputs) enable_design_loads(st.loads, out);
-  prepare_design_loads(st.loads, s.ndbc, base, period);
-  st.aep.seeds = s.aep_seeds;
-  st.aep.duration = s.aep_duration;
-  st.aep.duration_label = fmt::format("--aep-duration {}", s.aep_duration);
-  st.aep.seeds_label = fmt::format("--aep-seeds {}", s.aep_seeds);
-  check_aep_options(base, st.table, st.aep);
-  return st;
-}
-
-// The "site" block of a site problem's JSON.
-nlohmann::json site_json(const SiteStudyOptions& s) {
-  return {{"ndbc", s.ndbc},
-          {"period_source", s.period},
-          {"seeds", s.aep_seeds},
-          {"duration_s", s.aep_duration}};
+// The options of the site studies (site.hpp's SiteStudyOptions), as optimize and pareto take them.
+void add_site_study_options(CLI::App& sub, SiteStudyOptions& s, const std::string& site_label) {
+  sub.add_option("--ndbc", s.ndbc,
+                 site_label +
+                     ": the site's NDBC standard meteorological file (its sea states as "
+                     "JONSWAP/PM seas, wave.gamma)");
+  sub.add_option("--period", s.period, site_label + ": Te from APD or DPD")
+      ->check(CLI::IsMember({"apd", "dpd"}))
+      ->capture_default_str();
+  sub.add_option("--aep-seeds", s.aep_seeds, site_label + ": seeds per sea state")
+      ->capture_default_str();
+  sub.add_option("--aep-duration", s.aep_duration, site_label + ": seconds simulated per sea state")
+      ->capture_default_str();
+  sub.add_option("--survival-points", s.survival_points,
+                 "tension_50yr_n / torque_50yr_nm: contour points per design")
+      ->capture_default_str();
+  sub.add_option("--survival-seeds", s.survival_seeds,
+                 "tension_50yr_n / torque_50yr_nm: seeds per contour point")
+      ->capture_default_str();
+  sub.add_option("--survival-duration", s.survival_duration,
+                 "tension_50yr_n / torque_50yr_nm: seconds per run")
+      ->capture_default_str();
+  sub.add_option("--return-period", s.return_period,
+                 "tension_50yr_n / torque_50yr_nm: the contour's return period [years]")
+      ->capture_default_str();
+  sub.add_option("--fatigue-duration", s.fatigue_duration,
+                 "del_tension_n / del_torque_nm: seconds per sea state")
+      ->capture_default_str();
+  sub.add_option("--fatigue-m", s.fatigue_m,
+                 "del_tension_n / del_torque_nm: the S-N slope of the DEL")
+      ->capture_default_str();
 }
 
 struct OptimizeCommandOptions {
@@ -176,12 +122,12 @@ void run_site_objective_optimize(const OptimizeCommandOptions& o) {
     constraints.push_back(parse_constraint(c, site_problem_outputs(), "--constraint"));
     named.push_back(constraints.back().output);
   }
-  const SiteStudy st = prepare_site_study(o.site, base, named, "--objective " + o.objective);
-  const SimulationProblem problem(base, params, objective, constraints,
-                                  site_evaluator(st.table, st.aep, st.loads));
+  const SimulationProblem problem =
+      site_problem(base, params, objective, constraints,
+                   prepare_site_study(o.site, base, named, "--objective " + o.objective));
   const OptimizeResult r = optimize(problem, o.run);
   nlohmann::json doc = optimize_to_json(r, problem);
-  doc["site"] = site_json(o.site);
+  doc["site"] = site_study_json(o.site);
   if (!o.history.empty()) write_file_atomic(o.history, history_to_csv(r, problem));
   if (!o.report.empty()) {
     report::write_report(
@@ -301,7 +247,7 @@ void run_pareto_command(const ParetoCommandOptions& o) {
   }
   // The problem's own objective is the front's first one (the front uses both).
   const Objective first = run.objectives.empty() ? Objective{} : run.objectives[0];
-  std::optional<SimulationProblem> site_problem;
+  std::optional<SimulationProblem> site_front;
   if (at_site) {
     const Config base = o.config.build();
     std::vector<DesignParameter> params;
@@ -313,12 +259,11 @@ void run_pareto_command(const ParetoCommandOptions& o) {
       constraints.push_back(parse_constraint(c, site_problem_outputs(), "--constraint"));
       named.push_back(constraints.back().output);
     }
-    const SiteStudy st = prepare_site_study(o.site, base, named, "pareto");
-    site_problem.emplace(base, params, first, constraints,
-                         site_evaluator(st.table, st.aep, st.loads));
+    site_front.emplace(site_problem(base, params, first, constraints,
+                                    prepare_site_study(o.site, base, named, "pareto")));
   }
   const SimulationProblem problem = at_site
-                                        ? *site_problem
+                                        ? *site_front
                                         : make_design_problem(o.config.build(), o.params, first,
                                                               o.constraints, {}, {}, kSpecLabels);
   const ParetoResult r = pareto_front(problem, run);
@@ -326,13 +271,13 @@ void run_pareto_command(const ParetoCommandOptions& o) {
   if (!o.plot.empty()) plot_pareto(r, problem, run, o.plot);
   if (!o.report.empty()) {
     nlohmann::json doc = pareto_to_json(r, problem);
-    if (at_site) doc["site"] = site_json(o.site);
+    if (at_site) doc["site"] = site_study_json(o.site);
     doc["config"] = config_to_json(problem.base());
     report::write_report(o.report, {report::Document{"pareto", true, doc, {}}});
   }
   if (o.json) {
     nlohmann::json doc = pareto_to_json(r, problem);
-    if (at_site) doc["site"] = site_json(o.site);
+    if (at_site) doc["site"] = site_study_json(o.site);
     std::cout << doc.dump(2) << '\n';
     return;
   }
@@ -399,7 +344,7 @@ void add_optimize_command(CLI::App& app) {
   sub->add_option("-j,--threads", o->run.threads, "Worker threads of the grid (0 = all cores)")
       ->capture_default_str();
   sub->add_option("--history", o->history, "Write every evaluated design to this CSV");
-  o->site.add_to(*sub, "--objective aep or a site output");
+  add_site_study_options(*sub, o->site, "--objective aep or a site output");
   sub->add_flag("--json", o->json,
                 "Print one JSON object: best, objective, summary, evaluations, wall_s, stages");
   sub->add_option("--report", o->report,
@@ -434,7 +379,7 @@ void add_pareto_command(CLI::App& app) {
   sub->add_flag("--json", o->json, "Print one JSON object");
   sub->add_option("--report", o->report,
                   "Write an HTML report (the interactive front with each design, configuration)");
-  o->site.add_to(*sub, "a site output");
+  add_site_study_options(*sub, o->site, "a site output");
   sub->callback([o] { run_pareto_command(*o); });
 }
 

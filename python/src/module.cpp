@@ -583,29 +583,60 @@ py::object optimize_py(const Config& base, const std::vector<std::string>& param
 // optimize_site, the site's record read with the GIL released too.
 py::object optimize_site_py(const Config& base, const std::vector<std::string>& params,
                             const std::vector<std::string>& constraints,
-                            const OptimizeOptions& options, const std::optional<std::string>& ndbc,
-                            const std::string& period, int aep_seeds, double aep_duration,
+                            const OptimizeOptions& options, SiteStudyOptions site,
                             const std::optional<std::string>& history) {
-  if (!ndbc) {
+  if (site.ndbc.empty()) {
     throw ConfigError(SourceLocation{"objective='aep'"}, "",
                       "the annual energy needs the site's NDBC record (ndbc=PATH)");
   }
-  const PeriodSource source = parse_period_source(period);
+  site.python_names = true;
+  const PeriodSource source = parse_period_source(site.period);
   std::vector<DesignParameter> ps;
   for (const auto& p : params) ps.push_back(parse_parameter(p));
   std::vector<Constraint> cs;
-  for (const auto& c : constraints) cs.push_back(parse_constraint(c, site_outputs()));
-  SiteOptimizeOptions so;
-  so.run = options;
-  so.aep.seeds = aep_seeds;
-  so.aep.duration = aep_duration;
-  so.aep.duration_label = fmt::format("aep_duration={}", aep_duration);
-  so.aep.seeds_label = fmt::format("aep_seeds={}", aep_seeds);
+  std::vector<std::string> named;
+  for (const auto& c : constraints) {
+    cs.push_back(parse_constraint(c, site_problem_outputs()));
+    named.push_back(cs.back().output);
+  }
   const nlohmann::json j = run_interruptible([&] {
-    const ScatterTable site = read_site(*ndbc, base, source);
-    const SiteOptimizeResult r = optimize_site(base, site, ps, cs, so);
+    SiteStudy st = prepare_site_study(site, base, named, "objective='aep'");
+    SiteOptimizeOptions so;
+    so.run = options;
+    so.aep = st.aep;
+    so.loads = std::move(st.loads);
+    const SiteOptimizeResult r = optimize_site(base, st.table, ps, cs, so);
     if (history) write_file_atomic(*history, history_to_csv(r.result, r.problem));
-    return site_optimize_json(r, *ndbc, source);
+    return site_optimize_json(r, site.ndbc, source);
+  });
+  return to_python(j);
+}
+
+// As `wavebuoy optimize --objective OUTPUT --ndbc FILE --json` for a site output (a design load,
+// minimised when bare; annual_energy_kwh, ...): the search over the site problem.
+py::object optimize_site_output_py(const Config& base, const std::vector<std::string>& params,
+                                   const std::string& objective,
+                                   const std::vector<std::string>& constraints,
+                                   const OptimizeOptions& options, SiteStudyOptions site,
+                                   const std::optional<std::string>& history) {
+  site.python_names = true;
+  std::vector<DesignParameter> ps;
+  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  const Objective ob = parse_site_objective(objective);
+  std::vector<Constraint> cs;
+  std::vector<std::string> named{ob.output};
+  for (const auto& c : constraints) {
+    cs.push_back(parse_constraint(c, site_problem_outputs()));
+    named.push_back(cs.back().output);
+  }
+  const nlohmann::json j = run_interruptible([&] {
+    const SimulationProblem problem =
+        site_problem(base, ps, ob, cs, prepare_site_study(site, base, named, "objective"));
+    const OptimizeResult r = optimize(problem, options);
+    if (history) write_file_atomic(*history, history_to_csv(r, problem));
+    nlohmann::json doc = optimize_to_json(r, problem);
+    doc["site"] = site_study_json(site);
+    return doc;
   });
   return to_python(j);
 }
@@ -614,7 +645,32 @@ py::object optimize_site_py(const Config& base, const std::vector<std::string>& 
 py::object pareto_py(const Config& base, const std::vector<std::string>& params,
                      const std::vector<std::string>& objectives,
                      const std::vector<std::string>& constraints, ParetoOptions options,
-                     const std::optional<std::string>& out) {
+                     const std::optional<std::string>& out, std::optional<SiteStudyOptions> site) {
+  if (site) {
+    // A front at the site (docs/guide/survival.md): the objectives may name the site outputs.
+    site->python_names = true;
+    for (const auto& spec : objectives) options.objectives.push_back(parse_site_objective(spec));
+    std::vector<DesignParameter> ps;
+    for (const auto& p : params) ps.push_back(parse_parameter(p));
+    std::vector<Constraint> cs;
+    std::vector<std::string> named;
+    for (const auto& o : options.objectives) named.push_back(o.output);
+    for (const auto& c : constraints) {
+      cs.push_back(parse_constraint(c, site_problem_outputs()));
+      named.push_back(cs.back().output);
+    }
+    const nlohmann::json j = run_interruptible([&] {
+      const SimulationProblem problem =
+          site_problem(base, ps, options.objectives.empty() ? Objective{} : options.objectives[0],
+                       cs, prepare_site_study(*site, base, named, "pareto"));
+      const ParetoResult r = pareto_front(problem, options);
+      if (out) write_file_atomic(*out, pareto_to_csv(r, problem));
+      nlohmann::json doc = pareto_to_json(r, problem);
+      doc["site"] = site_study_json(*site);
+      return doc;
+    });
+    return to_python(j);
+  }
   for (const auto& spec : objectives) options.objectives.push_back(parse_objective(spec));
   const SimulationProblem problem = make_design_problem(
       base, params, options.objectives.empty() ? Objective{} : options.objectives[0], constraints);
@@ -934,13 +990,32 @@ void define_module(py::module_& m) {
   m.def("optimize", &optimize_py, py::arg("config"), py::arg("params"), py::arg("objective"),
         py::arg("constraints"), py::arg("options"), py::arg("history") = py::none(),
         "Design optimization (grid or NLopt) as `wavebuoy optimize --json` (GIL released).");
+  py::class_<SiteStudyOptions>(m, "SiteStudyOptions",
+                               "The site and its studies of a site problem (site.hpp).")
+      .def(py::init<>())
+      .def_readwrite("ndbc", &SiteStudyOptions::ndbc)
+      .def_readwrite("period", &SiteStudyOptions::period)
+      .def_readwrite("aep_seeds", &SiteStudyOptions::aep_seeds)
+      .def_readwrite("aep_duration", &SiteStudyOptions::aep_duration)
+      .def_readwrite("survival_points", &SiteStudyOptions::survival_points)
+      .def_readwrite("survival_seeds", &SiteStudyOptions::survival_seeds)
+      .def_readwrite("survival_duration", &SiteStudyOptions::survival_duration)
+      .def_readwrite("return_period", &SiteStudyOptions::return_period)
+      .def_readwrite("fatigue_duration", &SiteStudyOptions::fatigue_duration)
+      .def_readwrite("fatigue_m", &SiteStudyOptions::fatigue_m);
   m.def("optimize_site", &optimize_site_py, py::arg("config"), py::arg("params"),
-        py::arg("constraints"), py::arg("options"), py::arg("ndbc"), py::arg("period") = "apd",
-        py::arg("aep_seeds") = 1, py::arg("aep_duration") = 1200.0, py::arg("history") = py::none(),
+        py::arg("constraints"), py::arg("options"), py::arg("site"),
+        py::arg("history") = py::none(),
         "Design for a site (optimize_site) as `wavebuoy optimize --objective aep --json` (GIL "
+        "released).");
+  m.def("optimize_site_output", &optimize_site_output_py, py::arg("config"), py::arg("params"),
+        py::arg("objective"), py::arg("constraints"), py::arg("options"), py::arg("site"),
+        py::arg("history") = py::none(),
+        "`wavebuoy optimize --objective OUTPUT --ndbc FILE --json` for a site output (GIL "
         "released).");
   m.def("pareto", &pareto_py, py::arg("config"), py::arg("params"), py::arg("objectives"),
         py::arg("constraints"), py::arg("options"), py::arg("out") = py::none(),
+        py::arg("site") = py::none(),
         "Pareto front of two outputs (NSGA-II) as `wavebuoy pareto --json` (GIL released).");
   m.def("survival", &survival_py, py::arg("config"), py::arg("ndbc"), py::arg("contour_hm0"),
         py::arg("contour_te"), py::arg("period"), py::arg("method"), py::arg("return_period"),

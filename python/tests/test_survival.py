@@ -54,3 +54,43 @@ def test_bad_input_is_a_config_error():
         wavebuoy.survival(points=3)  # no site
     with pytest.raises(wavebuoy.ConfigError):
         wavebuoy.site_loads(ndbc=SITE, m=-1.0)
+
+
+# Design for survival: the design loads as objectives of optimize and pareto (fast settings).
+SITE_FAST = dict(ndbc=SITE, aep_duration=30, survival_points=4, survival_seeds=1,
+                 survival_duration=600, sim__scheme="rk4")
+
+
+def test_optimize_minimises_a_bare_design_load_under_an_energy_constraint():
+    r = wavebuoy.optimize("control.threshold_rpm=0:200", objective="tension_50yr_n",
+                          constraints=["annual_energy_kwh>=1"], max_evaluations=3, **SITE_FAST)
+    assert r["objective"]["output"] == "tension_50yr_n"
+    assert r["objective"]["maximize"] is False
+    assert r["objective"]["value"] > 0
+    assert r["constraints"][0]["output"] == "annual_energy_kwh"
+    assert r["site"]["duration_s"] == 30.0
+    m = wavebuoy.optimize("control.threshold_rpm=0:200", objective="max:tension_50yr_n",
+                          max_evaluations=3, **SITE_FAST)
+    assert m["objective"]["maximize"] is True
+
+
+def test_pareto_of_the_annual_energy_against_the_50_year_tension():
+    kw = dict(objectives=["annual_energy_kwh", "tension_50yr_n"], population=8, generations=1,
+              **SITE_FAST)
+    one = wavebuoy.pareto("control.threshold_rpm=0:200", threads=1, **kw)
+    two = wavebuoy.pareto("control.threshold_rpm=0:200", threads=2, **kw)
+    assert one["front"] == two["front"]
+    assert [o["maximize"] for o in one["objectives"]] == [True, False]
+    front = one["front"]
+    assert len(front) >= 1
+    for a, b in zip(front, front[1:]):
+        assert b["annual_energy_kwh"] > a["annual_energy_kwh"]
+        assert b["tension_50yr_n"] > a["tension_50yr_n"]
+
+
+def test_site_objectives_bad_names_and_no_site():
+    with pytest.raises(Exception, match="tension_50yr_n, torque_50yr_nm"):
+        wavebuoy.pareto("control.threshold_rpm=0:200", ndbc=SITE,
+                        objectives=["annual_energy_kwh", "min:tension_5yr"])
+    with pytest.raises(Exception, match="ndbc=PATH"):
+        wavebuoy.optimize("control.threshold_rpm=0:200", objective="tension_50yr_n")

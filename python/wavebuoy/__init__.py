@@ -369,7 +369,9 @@ def _list(value):
 def optimize(params, config=None, overrides=None, *, objective="mean_power", constraints=(),
              method="nlopt", global_method="direct-l", local_method="auto", max_evaluations=500,
              global_share=0.8, seed=1, threads=0, history=None, ndbc=None, period=None,
-             aep_seeds=None, aep_duration=None, **kwargs):
+             aep_seeds=None, aep_duration=None, survival_points=None, survival_seeds=None,
+             survival_duration=None, return_period=None, fatigue_duration=None, fatigue_m=None,
+             **kwargs):
     """Find the best design, as ``wavebuoy optimize --json``; returns that dict.
 
     ``params``: design variables ``"KEY=LO:HI"`` or ``"KEY=LO:HI:STEP"`` (the grid method needs
@@ -388,7 +390,15 @@ def optimize(params, config=None, overrides=None, *, objective="mean_power", con
     (best, mean_electrical_power_w, annual_energy_kwh), ``gain_over_regular_wave_optimum_pct``
     and ``convergence`` (the best annual energy after 80 % of the evaluations and the gain of the
     last 20 %: evaluations, at_evaluation, best_at_kwh, last_20pct_gain_kwh, last_20pct_gain_pct).
-    Constraints may also name annual_energy_kwh, aep_mean_power_w, aep_capture_width_ratio.
+    Constraints may also name annual_energy_kwh, aep_mean_power_w, aep_capture_width_ratio and
+    the design loads tension_50yr_n, torque_50yr_nm, del_tension_n, del_torque_nm (each a study
+    per design: ``survival_points`` (8), ``survival_seeds`` (2), ``survival_duration`` (1800 s),
+    ``return_period`` (50 years); ``fatigue_duration`` (600 s), ``fatigue_m`` (4)).
+
+    ``objective`` naming one of those site outputs (e.g. ``"tension_50yr_n"``, minimised when
+    bare, or ``"max:annual_energy_kwh"``), with ``ndbc``: as ``wavebuoy optimize --objective
+    OUTPUT --ndbc FILE --json``, the search over the site problem itself (no regular-wave start);
+    the dict adds ``site``.
     """
     cfg = _build(config, overrides, kwargs)
     options = _core.OptimizeOptions()
@@ -400,28 +410,71 @@ def optimize(params, config=None, overrides=None, *, objective="mean_power", con
     options.seed = _whole("seed", seed, 0, _U64)
     options.threads = _whole("threads", threads, 0, _U32)
     history = None if history is None else os.fspath(history)
-    site = {"ndbc": ndbc, "period": period, "aep_seeds": aep_seeds, "aep_duration": aep_duration}
+    site = {"ndbc": ndbc, "period": period, "aep_seeds": aep_seeds, "aep_duration": aep_duration,
+            "survival_points": survival_points, "survival_seeds": survival_seeds,
+            "survival_duration": survival_duration, "return_period": return_period,
+            "fatigue_duration": fatigue_duration, "fatigue_m": fatigue_m}
     if objective == "aep":
-        return _core.optimize_site(
-            cfg, _list(params), _list(constraints), options,
-            None if ndbc is None else os.fspath(ndbc),
-            "apd" if period is None else period,
-            1 if aep_seeds is None else _whole("aep_seeds", aep_seeds, -_I32, _I32),
-            1200.0 if aep_duration is None else float(aep_duration), history)
+        return _core.optimize_site(cfg, _list(params), _list(constraints), options,
+                                   _site_study(site), history)
+    if _names_site_output(objective):
+        return _core.optimize_site_output(cfg, _list(params), objective, _list(constraints),
+                                          options, _site_study(site), history)
     given = [name for name, value in site.items() if value is not None]
     if given:
-        raise ValueError("only objective='aep' takes {}".format(", ".join(given)))
+        raise ValueError("only objective='aep' or a site output takes {}".format(", ".join(given)))
     return _core.optimize(cfg, _list(params), objective, _list(constraints), options, history)
 
 
+# The outputs of a site problem (site.hpp's site_problem_outputs).
+_SITE_OUTPUTS = ("annual_energy_kwh", "aep_mean_power_w", "aep_capture_width_ratio",
+                 "tension_50yr_n", "torque_50yr_nm", "del_tension_n", "del_torque_nm")
+
+
+def _names_site_output(spec):
+    name = str(spec).strip()
+    if name[:4] in ("max:", "min:"):
+        name = name[4:]
+    return name in _SITE_OUTPUTS
+
+
+def _site_study(site):
+    """The _core.SiteStudyOptions of optimize's / pareto's site keywords (None: the default)."""
+    o = _core.SiteStudyOptions()
+    if site.get("ndbc") is not None:
+        o.ndbc = os.fspath(site["ndbc"])
+    if site.get("period") is not None:
+        o.period = site["period"]
+    for name in ("aep_seeds", "survival_points", "survival_seeds"):
+        if site.get(name) is not None:
+            setattr(o, name, _whole(name, site[name], -_I32, _I32))
+    for name in ("aep_duration", "survival_duration", "return_period", "fatigue_duration",
+                 "fatigue_m"):
+        if site.get(name) is not None:
+            setattr(o, name, float(site[name]))
+    return o
+
+
 def pareto(params, config=None, overrides=None, *, objectives=None, constraints=(), population=48,
-           generations=40, seed=1, threads=0, out=None, **kwargs):
+           generations=40, seed=1, threads=0, out=None, ndbc=None, period=None, aep_seeds=None,
+           aep_duration=None, survival_points=None, survival_seeds=None, survival_duration=None,
+           return_period=None, fatigue_duration=None, fatigue_m=None, **kwargs):
     """Pareto front of two outputs (NSGA-II), as ``wavebuoy pareto --json``; returns that dict.
 
     ``params`` as :func:`optimize`; ``objectives``: two specs, default
     ``["max:mean_power", "min:peak_tension"]``; ``constraints`` keep infeasible designs off the
     front; ``out``: also write the front to this CSV. The front is the same for any ``threads``.
+
+    With ``ndbc`` (the site's NDBC stdmet file), the objectives and constraints may name the site
+    outputs of :func:`optimize` (e.g. ``["annual_energy_kwh", "tension_50yr_n"]``; a bare design
+    load is minimised), with the same site keywords; the dict adds ``site``.
     """
+    site = {"ndbc": ndbc, "period": period, "aep_seeds": aep_seeds, "aep_duration": aep_duration,
+            "survival_points": survival_points, "survival_seeds": survival_seeds,
+            "survival_duration": survival_duration, "return_period": return_period,
+            "fatigue_duration": fatigue_duration, "fatigue_m": fatigue_m}
+    at_site = any(v is not None for v in site.values()) or any(
+        _names_site_output(o) for o in _list(objectives))
     cfg = _build(config, overrides, kwargs)
     options = _core.ParetoOptions()
     options.population = _whole("population", population, 0, _U64)
@@ -429,7 +482,8 @@ def pareto(params, config=None, overrides=None, *, objectives=None, constraints=
     options.seed = _whole("seed", seed, 0, _U64)
     options.threads = _whole("threads", threads, 0, _U32)
     return _core.pareto(cfg, _list(params), _list(objectives), _list(constraints), options,
-                        None if out is None else os.fspath(out))
+                        None if out is None else os.fspath(out),
+                        _site_study(site) if at_site else None)
 
 
 # The defaults of a matrix run, as the CLI's `wavebuoy matrix` (apps/wavebuoy/cmd_matrix.cpp).

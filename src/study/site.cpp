@@ -2,6 +2,7 @@
 #include "wavebuoy/study/site.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <limits>
 #include <memory>
@@ -95,6 +96,48 @@ void prepare_design_loads(DesignLoadsOptions& loads, const std::string& ndbc_pat
     loads.contour_te = contour.te_s;
   }
   if (loads.fatigue) check_site_loads_options(loads.loads);
+}
+
+SiteStudy prepare_site_study(const SiteStudyOptions& s, const Config& base,
+                             const std::vector<std::string>& outputs, const std::string& label) {
+  if (s.ndbc.empty()) {
+    throw ConfigError(
+        SourceLocation{label}, "",
+        fmt::format("the site outputs ({}) need {}", fmt::join(site_problem_outputs(), ", "),
+                    s.python_names ? "ndbc=PATH" : "--ndbc FILE"));
+  }
+  const PeriodSource period = parse_period_source(s.period);
+  SiteStudy st{read_site(s.ndbc, base, period, s.python_names ? "ndbc" : "--ndbc"), {}, {}};
+  st.loads.extremes.points = s.survival_points;
+  st.loads.extremes.seeds = s.survival_seeds;
+  st.loads.extremes.duration = s.survival_duration;
+  st.loads.extremes.return_period_years = s.return_period;
+  st.loads.loads.duration = s.fatigue_duration;
+  st.loads.loads.m = s.fatigue_m;
+  for (const auto& out : outputs) enable_design_loads(st.loads, out);
+  prepare_design_loads(st.loads, s.ndbc, base, period);
+  st.aep.seeds = s.aep_seeds;
+  st.aep.duration = s.aep_duration;
+  st.aep.duration_label = s.python_names ? fmt::format("aep_duration={}", s.aep_duration)
+                                         : fmt::format("--aep-duration {}", s.aep_duration);
+  st.aep.seeds_label = s.python_names ? fmt::format("aep_seeds={}", s.aep_seeds)
+                                      : fmt::format("--aep-seeds {}", s.aep_seeds);
+  check_aep_options(base, st.table, st.aep);
+  return st;
+}
+
+SimulationProblem site_problem(const Config& base, const std::vector<DesignParameter>& parameters,
+                               const Objective& objective,
+                               const std::vector<Constraint>& constraints, const SiteStudy& study) {
+  return SimulationProblem(base, parameters, objective, constraints,
+                           site_evaluator(study.table, study.aep, study.loads));
+}
+
+nlohmann::json site_study_json(const SiteStudyOptions& s) {
+  return {{"ndbc", s.ndbc},
+          {"period_source", s.period},
+          {"seeds", s.aep_seeds},
+          {"duration_s", s.aep_duration}};
 }
 
 DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep,

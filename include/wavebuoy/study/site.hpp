@@ -88,6 +88,34 @@ void prepare_design_loads(DesignLoadsOptions& loads, const std::string& ndbc_pat
 DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep,
                                const DesignLoadsOptions& loads = {});
 
+// A site problem as `optimize --objective OUTPUT` and `pareto` give it (docs/guide/survival.md):
+// the site, its annual-energy runs and the design-load studies' settings.
+struct SiteStudyOptions {
+  std::string ndbc;  // the site's NDBC stdmet file
+  std::string period = "apd";
+  int aep_seeds = 1;
+  double aep_duration = 1200.0;
+  int survival_points = 8, survival_seeds = 2;
+  double survival_duration = 1800.0, return_period = 50.0;
+  double fatigue_duration = 600.0, fatigue_m = 4.0;
+  bool python_names = false;  // errors name aep_duration=... rather than --aep-duration ...
+};
+struct SiteStudy {
+  ScatterTable table;
+  AepOptions aep;
+  DesignLoadsOptions loads;  // the studies `outputs` name, ready (prepare_design_loads)
+};
+// Reads the site and readies the studies that `outputs` (the objectives' and constraints'
+// outputs) name. Throws ConfigError (at `label`; no ndbc, bad options) or IoError.
+SiteStudy prepare_site_study(const SiteStudyOptions& options, const Config& base,
+                             const std::vector<std::string>& outputs, const std::string& label);
+// The problem of `parameters` at the study's site: site_evaluator(table, aep, loads).
+SimulationProblem site_problem(const Config& base, const std::vector<DesignParameter>& parameters,
+                               const Objective& objective,
+                               const std::vector<Constraint>& constraints, const SiteStudy& study);
+// The "site" block of a site problem's JSON: {ndbc, period_source, seeds, duration_s}.
+nlohmann::json site_study_json(const SiteStudyOptions& options);
+
 struct SiteOptimizeOptions {
   // The site search (method, stages, budget, seed, threads). Its `initial` is replaced by the
   // regular-wave optimum.
