@@ -39,28 +39,32 @@ def main():
     ap.add_argument("--wavebuoy", default=os.path.join(ROOT, "build/apps/wavebuoy/wavebuoy"))
     ap.add_argument("--workdir", default=".")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs/figures/survival_pareto_41009.png"))
+    ap.add_argument("--from-json", help="redraw a previous run's survival_pareto_41009.json")
     a = ap.parse_args()
-    csv = os.path.join(a.workdir, "survival_pareto_41009.csv")
-    cmd = [a.wavebuoy] + ARGS + ["--out", os.path.abspath(csv), "--json"]
-    t0 = time.monotonic()
-    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    wall = time.monotonic() - t0
-    if p.returncode != 0:
-        sys.stderr.write(p.stderr)
-        return p.returncode
-    doc = json.loads(p.stdout)
-    with open(os.path.join(a.workdir, "survival_pareto_41009.json"), "w") as f:
-        f.write(p.stdout)
+    wall = float("nan")
+    if a.from_json:
+        with open(a.from_json) as f:
+            doc = json.load(f)
+    else:
+        csv = os.path.join(a.workdir, "survival_pareto_41009.csv")
+        cmd = [a.wavebuoy] + ARGS + ["--out", os.path.abspath(csv), "--json"]
+        t0 = time.monotonic()
+        p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+        wall = time.monotonic() - t0
+        if p.returncode != 0:
+            sys.stderr.write(p.stderr)
+            return p.returncode
+        doc = json.loads(p.stdout)
+        with open(os.path.join(a.workdir, "survival_pareto_41009.json"), "w") as f:
+            f.write(p.stdout)
     front = doc["front"]
     aep = [d["annual_energy_kwh"] for d in front]
     ten = [d["tension_50yr_n"] for d in front]
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
-    ax.plot(ten, aep, "o-", lw=1.5)
-    for d, x, y in zip(front, ten, aep):
-        g = d["design"]
-        ax.annotate("I {:.2f}, GR {:.2f}, L {:.0f}".format(
-            g["pto.inertia"], g["pto.gear_ratio"], g["control.threshold_rpm"]),
-                    (x, y), textcoords="offset points", xytext=(5, -10), fontsize=7)
+    ax.plot(ten, aep, "-", lw=1.0, color="0.6", zorder=1)
+    sc = ax.scatter(ten, aep, c=[d["design"]["pto.gear_ratio"] for d in front], cmap="viridis",
+                    s=40, zorder=2)
+    fig.colorbar(sc, ax=ax, label="gear ratio GR")
     ax.set_xlabel("50-year chain tension [N] (8 contour points x 2 seeds x 30 min)")
     ax.set_ylabel("annual energy at 41009 [kWh]")
     ax.grid(True, alpha=0.4)
