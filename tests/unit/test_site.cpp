@@ -207,4 +207,42 @@ TEST(Site, ConstraintsOnSummaryOutputsWorkWithTheAnnualEnergy) {
   EXPECT_FALSE(optimize_site(design(), site, parameters(), tight, o).result.feasible);
 }
 
+// Design for survival: the sense of a site objective, and a site study readying only the studies
+// its outputs name.
+TEST(Site, SiteObjectivesSenseAndTheStudiesTheyName) {
+  EXPECT_FALSE(parse_site_objective("tension_50yr_n").maximize);
+  EXPECT_FALSE(parse_site_objective(" del_torque_nm ").maximize);
+  EXPECT_TRUE(parse_site_objective("max:tension_50yr_n").maximize);
+  EXPECT_TRUE(parse_site_objective("annual_energy_kwh").maximize);
+  EXPECT_FALSE(parse_site_objective("min:annual_energy_kwh").maximize);
+  EXPECT_TRUE(parse_site_objective("mean_power").maximize);
+  EXPECT_TRUE(names_site_output("min:torque_50yr_nm"));
+  EXPECT_FALSE(names_site_output("peak_tension"));
+  try {
+    parse_site_objective("tension_5yr_n");
+    FAIL() << "an unknown output was accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("tension_50yr_n, torque_50yr_nm, del_tension_n, del_torque_nm"),
+              std::string::npos)
+        << what;
+  }
+  SiteStudyOptions so;
+  so.ndbc = site_file;
+  so.aep_duration = 30.0;
+  const SiteStudy energy = prepare_site_study(so, Config{}, {"annual_energy_kwh"}, "test");
+  EXPECT_FALSE(energy.loads.survival);
+  EXPECT_FALSE(energy.loads.fatigue);
+  EXPECT_TRUE(energy.loads.contour_hm0.empty());
+  const SiteStudy tension = prepare_site_study(so, Config{}, {"tension_50yr_n"}, "test");
+  EXPECT_TRUE(tension.loads.survival);
+  EXPECT_FALSE(tension.loads.fatigue);
+  EXPECT_GT(tension.loads.contour_hm0.size(), 100u);
+  EXPECT_EQ(tension.loads.contour_hm0.size(), tension.loads.contour_te.size());
+  SiteStudyOptions none;
+  EXPECT_THROW(prepare_site_study(none, Config{}, {"tension_50yr_n"}, "test"), ConfigError);
+  so.survival_points = 0;
+  EXPECT_THROW(prepare_site_study(so, Config{}, {"tension_50yr_n"}, "test"), ConfigError);
+}
+
 }  // namespace
