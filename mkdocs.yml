@@ -34,6 +34,7 @@ nav:
       - "WEC-Sim's Controls suite on the sphere": tutorials/controls.md
       - "Hulls on the paper's problem": tutorials/hulls.md
       - "Loads statistics on MHKiT's test data": tutorials/loads.md
+      - "Survival and fatigue at a site (NDBC 41009)": tutorials/survival.md
   - "User's guide":
       - "simulate": guide/simulate.md
       - "config and the configuration": guide/config.md
@@ -42,6 +43,7 @@ nav:
       - "optimize and pareto": guide/optimize.md
       - "study paper, study controls": guide/study.md
       - "matrix and aep": guide/matrix.md
+      - "survival, loads --ndbc, extremes from runs": guide/survival.md
       - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
       - "hull: meshes and BEM of any hull": guide/hull-command.md

@@ -43,6 +43,7 @@ add_library(wavebuoy_model
   run/simulate_control.cpp
   run/simulate_chain_control.cpp
   run/summary.cpp
+  run/responses.cpp
   run/bench.cpp
   run/batch.cpp
   run/batch_kernel_baseline.cpp
@@ -94,6 +95,7 @@ add_library(wavebuoy_design
   study/matrix.cpp
   study/site.cpp
   study/calibrate.cpp
+  study/survival.cpp
   stats/detail.cpp
   stats/fatigue.cpp
   stats/extremes.cpp

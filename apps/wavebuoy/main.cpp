@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   wavebuoy::cli::add_contour_command(app);
   wavebuoy::cli::add_extremes_command(app);
   wavebuoy::cli::add_loads_command(app);
+  wavebuoy::cli::add_survival_commands(app);
   try {
     try {
       // The environment's choices first: a bad WAVEBUOY_SIMD is refused before any command

@@ -43,6 +43,7 @@
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/optimize.hpp"
 #include "wavebuoy/study/site.hpp"
+#include "wavebuoy/study/survival.hpp"
 #include "wavebuoy/study/sweep.hpp"
 #include "wavebuoy/version.hpp"
 
@@ -619,29 +620,60 @@ py::object optimize_py(const Config& base, const std::vector<std::string>& param
 // optimize_site, the site's record read with the GIL released too.
 py::object optimize_site_py(const Config& base, const std::vector<std::string>& params,
                             const std::vector<std::string>& constraints,
-                            const OptimizeOptions& options, const std::optional<std::string>& ndbc,
-                            const std::string& period, int aep_seeds, double aep_duration,
+                            const OptimizeOptions& options, SiteStudyOptions site,
                             const std::optional<std::string>& history) {
-  if (!ndbc) {
+  if (site.ndbc.empty()) {
     throw ConfigError(SourceLocation{"objective='aep'"}, "",
                       "the annual energy needs the site's NDBC record (ndbc=PATH)");
   }
-  const PeriodSource source = parse_period_source(period);
+  site.python_names = true;
+  const PeriodSource source = parse_period_source(site.period);
   std::vector<DesignParameter> ps;
   for (const auto& p : params) ps.push_back(parse_parameter(p));
   std::vector<Constraint> cs;
-  for (const auto& c : constraints) cs.push_back(parse_constraint(c, site_outputs()));
-  SiteOptimizeOptions so;
-  so.run = options;
-  so.aep.seeds = aep_seeds;
-  so.aep.duration = aep_duration;
-  so.aep.duration_label = fmt::format("aep_duration={}", aep_duration);
-  so.aep.seeds_label = fmt::format("aep_seeds={}", aep_seeds);
+  std::vector<std::string> named;
+  for (const auto& c : constraints) {
+    cs.push_back(parse_constraint(c, site_problem_outputs()));
+    named.push_back(cs.back().output);
+  }
   const nlohmann::json j = run_interruptible([&] {
-    const ScatterTable site = read_site(*ndbc, base, source);
-    const SiteOptimizeResult r = optimize_site(base, site, ps, cs, so);
+    SiteStudy st = prepare_site_study(site, base, named, "objective='aep'");
+    SiteOptimizeOptions so;
+    so.run = options;
+    so.aep = st.aep;
+    so.loads = std::move(st.loads);
+    const SiteOptimizeResult r = optimize_site(base, st.table, ps, cs, so);
     if (history) write_file_atomic(*history, history_to_csv(r.result, r.problem));
-    return site_optimize_json(r, *ndbc, source);
+    return site_optimize_json(r, site.ndbc, source);
+  });
+  return to_python(j);
+}
+
+// As `wavebuoy optimize --objective OUTPUT --ndbc FILE --json` for a site output (a design load,
+// minimised when bare; annual_energy_kwh, ...): the search over the site problem.
+py::object optimize_site_output_py(const Config& base, const std::vector<std::string>& params,
+                                   const std::string& objective,
+                                   const std::vector<std::string>& constraints,
+                                   const OptimizeOptions& options, SiteStudyOptions site,
+                                   const std::optional<std::string>& history) {
+  site.python_names = true;
+  std::vector<DesignParameter> ps;
+  for (const auto& p : params) ps.push_back(parse_parameter(p));
+  const Objective ob = parse_site_objective(objective);
+  std::vector<Constraint> cs;
+  std::vector<std::string> named{ob.output};
+  for (const auto& c : constraints) {
+    cs.push_back(parse_constraint(c, site_problem_outputs()));
+    named.push_back(cs.back().output);
+  }
+  const nlohmann::json j = run_interruptible([&] {
+    const SimulationProblem problem =
+        site_problem(base, ps, ob, cs, prepare_site_study(site, base, named, "objective"));
+    const OptimizeResult r = optimize(problem, options);
+    if (history) write_file_atomic(*history, history_to_csv(r, problem));
+    nlohmann::json doc = optimize_to_json(r, problem);
+    doc["site"] = site_study_json(site);
+    return doc;
   });
   return to_python(j);
 }
@@ -650,7 +682,32 @@ py::object optimize_site_py(const Config& base, const std::vector<std::string>& 
 py::object pareto_py(const Config& base, const std::vector<std::string>& params,
                      const std::vector<std::string>& objectives,
                      const std::vector<std::string>& constraints, ParetoOptions options,
-                     const std::optional<std::string>& out) {
+                     const std::optional<std::string>& out, std::optional<SiteStudyOptions> site) {
+  if (site) {
+    // A front at the site (docs/guide/survival.md): the objectives may name the site outputs.
+    site->python_names = true;
+    for (const auto& spec : objectives) options.objectives.push_back(parse_site_objective(spec));
+    std::vector<DesignParameter> ps;
+    for (const auto& p : params) ps.push_back(parse_parameter(p));
+    std::vector<Constraint> cs;
+    std::vector<std::string> named;
+    for (const auto& o : options.objectives) named.push_back(o.output);
+    for (const auto& c : constraints) {
+      cs.push_back(parse_constraint(c, site_problem_outputs()));
+      named.push_back(cs.back().output);
+    }
+    const nlohmann::json j = run_interruptible([&] {
+      const SimulationProblem problem =
+          site_problem(base, ps, options.objectives.empty() ? Objective{} : options.objectives[0],
+                       cs, prepare_site_study(*site, base, named, "pareto"));
+      const ParetoResult r = pareto_front(problem, options);
+      if (out) write_file_atomic(*out, pareto_to_csv(r, problem));
+      nlohmann::json doc = pareto_to_json(r, problem);
+      doc["site"] = site_study_json(*site);
+      return doc;
+    });
+    return to_python(j);
+  }
   for (const auto& spec : objectives) options.objectives.push_back(parse_objective(spec));
   const SimulationProblem problem = make_design_problem(
       base, params, options.objectives.empty() ? Objective{} : options.objectives[0], constraints);
@@ -711,6 +768,83 @@ py::dict matrix_py(const Config& design, const std::string& hs, const std::strin
   d["wall_s"] = r.wall_s;
   d["threads"] = r.threads;
   return d;
+}
+
+// ---- survival and site loads (docs/model.md §19.5, §19.6) ----
+
+py::object survival_py(const Config& design, const std::optional<std::string>& ndbc,
+                       const std::optional<std::vector<double>>& contour_hm0,
+                       const std::optional<std::vector<double>>& contour_te,
+                       const std::string& period, const std::string& method, double return_period,
+                       double sea_state_duration, int points, int seeds, double duration,
+                       const std::string& extreme_method, double quantile, double block,
+                       unsigned threads, const std::optional<std::string>& runs_out, bool resume) {
+  SurvivalOptions o;
+  o.method = parse_survival_method(method);
+  o.return_period_years = return_period;
+  o.sea_state_duration_s = sea_state_duration;
+  o.points = points;
+  o.seeds = seeds;
+  o.duration = duration;
+  o.extreme.method = extreme_method;
+  o.extreme.quantile = quantile;
+  o.extreme.block_s = block;
+  o.threads = threads;
+  o.resume = resume;
+  check_survival_options(o);
+  if (ndbc.has_value() == contour_hm0.has_value()) {
+    throw ConfigError(SourceLocation{"survival"}, "", "give ndbc= or contour=(hm0, te)");
+  }
+  std::optional<ScratchDir> scratch;
+  if (runs_out) {
+    o.runs_out = *runs_out;
+  } else {
+    scratch.emplace();
+    o.runs_out = (scratch->path / "survival.runs.csv").string();
+  }
+  const nlohmann::json j = run_interruptible([&] {
+    if (contour_hm0) {
+      return survival_json(run_survival_on_contour(design, *contour_hm0, *contour_te, o));
+    }
+    const PeriodSource ps = parse_period_source(period);
+    const SiteSeaStates rec = read_site_sea_states(*ndbc, design, ps, "ndbc");
+    const ScatterTable site = read_site(*ndbc, design, ps, "ndbc");
+    return survival_json(run_survival(design, rec, site, o));
+  });
+  return to_python(j);
+}
+
+py::object site_loads_py(const Config& design, const std::string& ndbc, const std::string& period,
+                         double m, double life_years, int bins, double sn_k, double sn_k_torque,
+                         const std::optional<std::pair<double, double>>& sn_reference,
+                         const std::optional<std::pair<double, double>>& sn_reference_torque,
+                         int seeds, double duration, unsigned threads,
+                         const std::optional<std::string>& runs_out, bool resume) {
+  SiteLoadsOptions o;
+  o.m = m;
+  o.life_years = life_years;
+  o.bins = bins;
+  o.sn_tension.k = sn_k;
+  o.sn_torque.k = sn_k_torque;
+  if (sn_reference) std::tie(o.sn_tension.s, o.sn_tension.n) = *sn_reference;
+  if (sn_reference_torque) std::tie(o.sn_torque.s, o.sn_torque.n) = *sn_reference_torque;
+  o.seeds = seeds;
+  o.duration = duration;
+  o.threads = threads;
+  o.resume = resume;
+  check_site_loads_options(o);
+  std::optional<ScratchDir> scratch;
+  if (runs_out) {
+    o.runs_out = *runs_out;
+  } else {
+    scratch.emplace();
+    o.runs_out = (scratch->path / "loads.runs.csv").string();
+  }
+  const nlohmann::json j = run_interruptible([&] {
+    const ScatterTable site = read_site(ndbc, design, parse_period_source(period), "ndbc");
+    return site_loads_json(run_site_loads(design, site, o));
+  });
+  return to_python(j);
 }
 
 // ---- schema ----
@@ -898,14 +1032,44 @@ void define_module(py::module_& m) {
   m.def("optimize", &optimize_py, py::arg("config"), py::arg("params"), py::arg("objective"),
         py::arg("constraints"), py::arg("options"), py::arg("history") = py::none(),
         "Design optimization (grid or NLopt) as `wavebuoy optimize --json` (GIL released).");
+  py::class_<SiteStudyOptions>(m, "SiteStudyOptions",
+                               "The site and its studies of a site problem (site.hpp).")
+      .def(py::init<>())
+      .def_readwrite("ndbc", &SiteStudyOptions::ndbc)
+      .def_readwrite("period", &SiteStudyOptions::period)
+      .def_readwrite("aep_seeds", &SiteStudyOptions::aep_seeds)
+      .def_readwrite("aep_duration", &SiteStudyOptions::aep_duration)
+      .def_readwrite("survival_points", &SiteStudyOptions::survival_points)
+      .def_readwrite("survival_seeds", &SiteStudyOptions::survival_seeds)
+      .def_readwrite("survival_duration", &SiteStudyOptions::survival_duration)
+      .def_readwrite("return_period", &SiteStudyOptions::return_period)
+      .def_readwrite("fatigue_duration", &SiteStudyOptions::fatigue_duration)
+      .def_readwrite("fatigue_m", &SiteStudyOptions::fatigue_m);
   m.def("optimize_site", &optimize_site_py, py::arg("config"), py::arg("params"),
-        py::arg("constraints"), py::arg("options"), py::arg("ndbc"), py::arg("period") = "apd",
-        py::arg("aep_seeds") = 1, py::arg("aep_duration") = 1200.0, py::arg("history") = py::none(),
+        py::arg("constraints"), py::arg("options"), py::arg("site"),
+        py::arg("history") = py::none(),
         "Design for a site (optimize_site) as `wavebuoy optimize --objective aep --json` (GIL "
+        "released).");
+  m.def("optimize_site_output", &optimize_site_output_py, py::arg("config"), py::arg("params"),
+        py::arg("objective"), py::arg("constraints"), py::arg("options"), py::arg("site"),
+        py::arg("history") = py::none(),
+        "`wavebuoy optimize --objective OUTPUT --ndbc FILE --json` for a site output (GIL "
         "released).");
   m.def("pareto", &pareto_py, py::arg("config"), py::arg("params"), py::arg("objectives"),
         py::arg("constraints"), py::arg("options"), py::arg("out") = py::none(),
+        py::arg("site") = py::none(),
         "Pareto front of two outputs (NSGA-II) as `wavebuoy pareto --json` (GIL released).");
+  m.def("survival", &survival_py, py::arg("config"), py::arg("ndbc"), py::arg("contour_hm0"),
+        py::arg("contour_te"), py::arg("period"), py::arg("method"), py::arg("return_period"),
+        py::arg("sea_state_duration"), py::arg("points"), py::arg("seeds"), py::arg("duration"),
+        py::arg("extreme_method"), py::arg("quantile"), py::arg("block"), py::arg("threads"),
+        py::arg("runs_out"), py::arg("resume"),
+        "Long-term extremes (run_survival, GIL released): survival_json as a dict");
+  m.def("site_loads", &site_loads_py, py::arg("config"), py::arg("ndbc"), py::arg("period"),
+        py::arg("m"), py::arg("life_years"), py::arg("bins"), py::arg("sn_k"),
+        py::arg("sn_k_torque"), py::arg("sn_reference"), py::arg("sn_reference_torque"),
+        py::arg("seeds"), py::arg("duration"), py::arg("threads"), py::arg("runs_out"),
+        py::arg("resume"), "Site fatigue (run_site_loads, GIL released): site_loads_json");
   m.def("matrix", &matrix_py, py::arg("config"), py::arg("hs"), py::arg("te"), py::arg("seeds"),
         py::arg("duration"), py::arg("threads") = 0, py::arg("runs_out") = py::none(),
         py::arg("resume") = false,

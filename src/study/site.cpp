@@ -2,12 +2,14 @@
 #include "wavebuoy/study/site.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <limits>
 #include <memory>
 #include <utility>
 
 #include "wavebuoy/errors.hpp"
+#include "wavebuoy/stats/contour.hpp"
 
 namespace wavebuoy {
 
@@ -33,12 +35,118 @@ ScatterTable read_site(const std::string& ndbc_path, const Config& design, Perio
   return scatter_table(read_stdmet(ndbc_path, label), {}, {}, site_scatter_options(design, period));
 }
 
-DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) {
+const std::vector<std::string>& design_load_outputs() {
+  static const std::vector<std::string> names = {"tension_50yr_n", "torque_50yr_nm",
+                                                 "del_tension_n", "del_torque_nm"};
+  return names;
+}
+
+void enable_design_loads(DesignLoadsOptions& loads, const std::string& output) {
+  const auto& n = design_load_outputs();
+  if (output == n[0] || output == n[1]) loads.survival = true;
+  if (output == n[2] || output == n[3]) loads.fatigue = true;
+}
+
+const std::vector<std::string>& site_problem_outputs() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = site_outputs();
+    n.insert(n.end(), design_load_outputs().begin(), design_load_outputs().end());
+    return n;
+  }();
+  return names;
+}
+
+namespace {
+std::string_view objective_name(std::string_view spec) {
+  while (!spec.empty() && spec.front() == ' ') spec.remove_prefix(1);
+  while (!spec.empty() && spec.back() == ' ') spec.remove_suffix(1);
+  if (spec.substr(0, 4) == "max:" || spec.substr(0, 4) == "min:") spec.remove_prefix(4);
+  return spec;
+}
+}  // namespace
+
+bool names_site_output(std::string_view spec) {
+  const std::string_view name = objective_name(spec);
+  for (const auto& n : site_problem_outputs()) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+Objective parse_site_objective(std::string_view spec, std::string_view label) {
+  Objective o = parse_objective(spec, site_problem_outputs(), label);
+  if (spec.find(':') == std::string_view::npos) {  // no max: / min:
+    for (const auto& n : design_load_outputs()) {
+      if (n == o.output) o.maximize = false;
+    }
+  }
+  return o;
+}
+
+void prepare_design_loads(DesignLoadsOptions& loads, const std::string& ndbc_path,
+                          const Config& base, PeriodSource period) {
+  if (loads.survival) {
+    check_survival_options(loads.extremes);
+    const SiteSeaStates rec = read_site_sea_states(ndbc_path, base, period);
+    stats::ContourOptions co;
+    co.return_period_years = loads.extremes.return_period_years;
+    co.sea_state_s = loads.extremes.sea_state_duration_s;
+    const stats::Contour contour = stats::environmental_contour(rec.hm0, rec.te, co);
+    loads.contour_hm0 = contour.hm0_m;
+    loads.contour_te = contour.te_s;
+  }
+  if (loads.fatigue) check_site_loads_options(loads.loads);
+}
+
+SiteStudy prepare_site_study(const SiteStudyOptions& s, const Config& base,
+                             const std::vector<std::string>& outputs, const std::string& label) {
+  if (s.ndbc.empty()) {
+    throw ConfigError(
+        SourceLocation{label}, "",
+        fmt::format("the site outputs ({}) need {}", fmt::join(site_problem_outputs(), ", "),
+                    s.python_names ? "ndbc=PATH" : "--ndbc FILE"));
+  }
+  const PeriodSource period = parse_period_source(s.period);
+  SiteStudy st{read_site(s.ndbc, base, period, s.python_names ? "ndbc" : "--ndbc"), {}, {}};
+  st.loads.extremes.points = s.survival_points;
+  st.loads.extremes.seeds = s.survival_seeds;
+  st.loads.extremes.duration = s.survival_duration;
+  st.loads.extremes.return_period_years = s.return_period;
+  st.loads.loads.duration = s.fatigue_duration;
+  st.loads.loads.m = s.fatigue_m;
+  for (const auto& out : outputs) enable_design_loads(st.loads, out);
+  prepare_design_loads(st.loads, s.ndbc, base, period);
+  st.aep.seeds = s.aep_seeds;
+  st.aep.duration = s.aep_duration;
+  st.aep.duration_label = s.python_names ? fmt::format("aep_duration={}", s.aep_duration)
+                                         : fmt::format("--aep-duration {}", s.aep_duration);
+  st.aep.seeds_label = s.python_names ? fmt::format("aep_seeds={}", s.aep_seeds)
+                                      : fmt::format("--aep-seeds {}", s.aep_seeds);
+  check_aep_options(base, st.table, st.aep);
+  return st;
+}
+
+SimulationProblem site_problem(const Config& base, const std::vector<DesignParameter>& parameters,
+                               const Objective& objective,
+                               const std::vector<Constraint>& constraints, const SiteStudy& study) {
+  return SimulationProblem(base, parameters, objective, constraints,
+                           site_evaluator(study.table, study.aep, study.loads));
+}
+
+nlohmann::json site_study_json(const SiteStudyOptions& s) {
+  return {{"ndbc", s.ndbc},
+          {"period_source", s.period},
+          {"seeds", s.aep_seeds},
+          {"duration_s", s.aep_duration}};
+}
+
+DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep,
+                               const DesignLoadsOptions& loads) {
   auto table = std::make_shared<const ScatterTable>(site);
   // The site's sea states are the same for every design: each is synthesised once for the
   // whole search (unless the caller brings its own cache).
   auto seas = std::make_shared<SeaCache>();
-  return [table, aep, seas](const Config& design) {
+  return [table, aep, seas, loads](const Config& design) {
     AepOptions o = aep;
     if (o.seas == nullptr) o.seas = seas.get();
     const AepResult r = annual_energy(design, *table, o);
@@ -49,6 +157,26 @@ DesignEvaluator site_evaluator(const ScatterTable& site, const AepOptions& aep) 
         {names[0], r.aep_kwh}, {names[1], r.mean_power_w}, {names[2], r.capture_width_ratio}};
     // The summary outputs at the site (peaks: the worst run), so that constraints on them work.
     f.extra.insert(f.extra.end(), r.outputs.begin(), r.outputs.end());
+    // docs/model.md §19.7: the design loads, each a study of this design (no files; threads as
+    // the annual energy's).
+    const auto& dl = design_load_outputs();
+    if (loads.survival) {
+      SurvivalOptions so = loads.extremes;
+      so.threads = aep.threads;
+      so.runs_out.clear();
+      const SurvivalResult s =
+          run_survival_on_contour(design, loads.contour_hm0, loads.contour_te, so);
+      f.extra.emplace_back(dl[0], s.design[static_cast<std::size_t>(Response::tension)]);
+      f.extra.emplace_back(dl[1], s.design[static_cast<std::size_t>(Response::torque)]);
+    }
+    if (loads.fatigue) {
+      SiteLoadsOptions lo = loads.loads;
+      lo.threads = aep.threads;
+      lo.runs_out.clear();
+      const SiteLoadsResult l = run_site_loads(design, *table, lo);
+      f.extra.emplace_back(dl[2], l.lifetime_del_tension);
+      f.extra.emplace_back(dl[3], l.lifetime_del_torque);
+    }
     return f;
   };
 }
@@ -62,7 +190,7 @@ SiteOptimizeResult optimize_site(const Config& base, const ScatterTable& site,
   check_aep_options(base, site, options.aep);
   SimulationProblem problem(base, parameters,
                             parse_objective("max:annual_energy_kwh", site_outputs()), constraints,
-                            site_evaluator(site, options.aep));
+                            site_evaluator(site, options.aep, options.loads));
   // First the regular-wave optimum (cheap), then the site optimum, started from it.
   SimulationProblem regular(base, parameters, parse_objective("mean_power"), {});
   OptimizeOptions ro = options.run;

@@ -29,3 +29,9 @@ wavebuoy_cli_test(test_cli_round2)
 
 # wavebuoy contour, extremes --series, loads --series (docs/guide/loads.md).
 wavebuoy_cli_test(test_cli_loads nlohmann_json::nlohmann_json)
+
+# wavebuoy survival and site-loads (issue #26): threads, ranks, resume, bad input.
+wavebuoy_cli_test(test_cli_survival nlohmann_json::nlohmann_json)
+if(WAVEBUOY_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_cli_survival PRIVATE WAVEBUOY_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()
