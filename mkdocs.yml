@@ -43,14 +43,14 @@ nav:
       - "optimize and pareto": guide/optimize.md
       - "study paper, study controls": guide/study.md
       - "matrix and aep": guide/matrix.md
-      - "survival, loads --ndbc, extremes from runs": guide/survival.md
-      - "Controlling the chain drive": guide/control-chain.md
       - "hydro": guide/hydro.md
-      - "hull: meshes and BEM of any hull": guide/hull-command.md
       - "Hulls": guide/hulls.md
+      - "hull: meshes and BEM of any hull": guide/hull-command.md
       - "Control": guide/control.md
-      - "report": guide/report.md
+      - "Controlling the chain drive": guide/control-chain.md
       - "contour, extremes, loads": guide/loads.md
+      - "survival, loads --ndbc, extremes from runs": guide/survival.md
+      - "report": guide/report.md
       - "Python": guide/python.md
       - "Installing the Python package": guide/python-install.md
       - "The C++ library": guide/library.md
