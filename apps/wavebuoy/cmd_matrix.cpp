@@ -21,6 +21,7 @@
 #include "wavebuoy/io/io.hpp"
 #include "wavebuoy/report/report.hpp"
 #include "wavebuoy/run/inputs.hpp"
+#include "wavebuoy/run/summary.hpp"
 #include "wavebuoy/sea/ndbc.hpp"
 #include "wavebuoy/study/matrix.hpp"
 #include "wavebuoy/study/sweep.hpp"
@@ -58,6 +59,10 @@ std::string sea_name(const Config& c) {
 }
 
 std::string design_name(const Config& c) {
+  if (c.buoy.shape != hull::Shape::sphere) {  // docs/model.md §18: the hull and its own mass
+    return fmt::format("{}, m = {:g} kg, I = {} kg m^2, GR = {}, L = {} RPM", buoy_body_text(c),
+                       buoy_mass(c), c.pto.inertia, c.pto.gear_ratio, c.control.threshold_rpm);
+  }
   return fmt::format("R = {} m, m = {} kg, I = {} kg m^2, GR = {}, L = {} RPM", c.buoy.radius,
                      c.buoy.mass, c.pto.inertia, c.pto.gear_ratio, c.control.threshold_rpm);
 }

@@ -118,6 +118,39 @@ Forces BasicBuoySystem<NX>::hull_forces(double t, double z, double v) const {
   return f;
 }
 
+// docs/model.md §18: hull_forces()'s terms and their order, for one deep-water component, the axis
+// pressure and drag on the buoy's velocity; the segment of the water level is the last call's
+// unless the level has left it (no search).
+template <std::size_t NX>
+double BasicBuoySystem<NX>::hull_net_force(double t, double z, double v) const {
+  wave_at(t);
+  const double eta = wave_eta_;
+  const hull::Hull& h = *p_.hull;
+  const double s = eta - z;
+  double volume, excitation = 0.0, area;
+  if (s > h.keel() && s < h.top()) [[likely]] {
+    const std::size_t j = h.segment_near(s, hull_segment_);
+    hull_segment_ = j;
+    volume = h.submerged_volume_in(s, j);
+    if (p_.froude_krylov) {
+      excitation = p_.rho * p_.g * scratch(wave_eta_row_)[0] * hull_fk_[0].axis_deep_in(s, j);
+    }
+    area = h.projected_area_in(s, j);
+  } else {  // airborne or fully submerged
+    volume = h.submerged_volume(s);
+    if (p_.froude_krylov && s > h.keel()) {
+      excitation = hull_fk_[0].force(p_.rho, p_.g, z, scratch(wave_eta_row_)[0], eta);
+    }
+    area = h.projected_area(s);
+  }
+  return rho_g_ * volume + excitation + hydro::drag(p_.rho, p_.Cd, area, v) - weight_;
+}
+
+template <std::size_t NX>
+double BasicBuoySystem<NX>::other_net_force(double t, double z, double v) const {
+  return hull_fast_ ? hull_net_force(t, z, v) : forces(t, z, v).net;
+}
+
 template <std::size_t NX>
 BasicBuoySystem<NX>::BasicBuoySystem(BuoyParams params, const CumminsParams& options)
     : DiscreteState(Mode::stuck), p_(std::move(params)) {
@@ -208,6 +241,15 @@ BasicBuoySystem<NX>::BasicBuoySystem(BuoyParams params, const CumminsParams& opt
     for (const WaveComponent& c : p_.sea.components) {
       hull_fk_.emplace_back(p_.hull, c.k, p_.sea.depth, p_.fk_pressure);
     }
+    // The inline path where the sphere's would be taken (the same conditions, and the Cummins
+    // options that keep fast_path_), for the axis pressure in deep water.
+    bool lean = p_.hull_fast_path && p_.sea.components.size() == 1 && p_.sea.depth <= 0.0 &&
+                !p_.drag_relative && hull_fk_[0].axis_deep();
+    if constexpr (cummins) {
+      lean = lean && options.hydrostatics == Hydrostatics::nonlinear &&
+             options.excitation == ExcitationModel::froude_krylov;
+    }
+    hull_fast_ = lean;
   } else {
     z_eq_ = hydro::equilibrium_height(p_.rho, p_.g, p_.R, p_.m, p_.T0);
   }

@@ -25,69 +25,6 @@ std::string num(double v) {
   return os.str();
 }
 
-// psi_m(y) = int_0^1 e^{y s} s^{m-1}/(m-1)! ds for m = 1, 2, 3. |y| < 1/4: each by its Taylor
-// series sum_n y^n / (n! (m-1)! (n+m)) (14 terms, truncation below 2e-19 relative), by Estrin's
-// scheme (short dependency chains) and with no exponential; otherwise from e^y (which the caller
-// has from products of precomputed exponentials, or NaN: computed here) by the closed forms
-// psi_1 = (e^y - 1)/y, psi_m = (e^y/(m-1)! - psi_{m-1})/y (at most two digits lost, at |y| = 1/4).
-struct Psi {
-  double p1, p2, p3;
-};
-constexpr double kPsiSeries = 0.25;
-template <int m>
-constexpr std::array<double, 14> psi_coefficients() {
-  std::array<double, 14> out{};
-  double fact = 1.0;  // n!
-  double fm = 1.0;    // (m-1)!
-  for (int i = 2; i < m; ++i) fm *= i;
-  for (int n = 0; n < 14; ++n) {
-    if (n > 0) fact *= n;
-    out[static_cast<std::size_t>(n)] = 1.0 / (fact * fm * (n + m));
-  }
-  return out;
-}
-template <int m>
-double psi_series(double y, double y2, double y4, double y8) {
-  static constexpr std::array<double, 14> c = psi_coefficients<m>();
-  const double a0 = (c[0] + c[1] * y) + y2 * (c[2] + c[3] * y);
-  const double a1 = (c[4] + c[5] * y) + y2 * (c[6] + c[7] * y);
-  const double a2 = (c[8] + c[9] * y) + y2 * (c[10] + c[11] * y);
-  const double a3 = c[12] + c[13] * y;
-  return (a0 + y4 * a1) + y8 * (a2 + y4 * a3);
-}
-Psi psi(double y, double ey) {
-  if (std::abs(y) < kPsiSeries) {
-    const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
-    return {psi_series<1>(y, y2, y4, y8), psi_series<2>(y, y2, y4, y8),
-            psi_series<3>(y, y2, y4, y8)};
-  }
-  if (std::isnan(ey)) ey = std::exp(y);
-  const double inv = 1.0 / y;
-  const double p1 = (ey - 1.0) * inv;
-  const double p2 = (ey - p1) * inv;
-  const double p3 = (0.5 * ey - p2) * inv;
-  return {p1, p2, p3};
-}
-
-// int_0^tau A(tau - sigma) e^{-k sigma} dsigma for A(t) = a + b t + c t^2 (sign = +1), or with
-// e^{+k sigma} (sign = -1), given e^{-sign k tau}: expanded about the top of the range,
-// A(tau - sigma) = A(tau) - A'(tau) sigma + c sigma^2.
-double top_weighted(const Segment& seg, double tau, double k, int sign, double e_top) {
-  const double y = -sign * k * tau;
-  const double at = seg.area(tau);
-  if (seg.b == 0.0 && seg.c == 0.0) {  // a vertical wall (a cylinder): psi_1 only
-    if (std::abs(y) < kPsiSeries) {
-      const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
-      return tau * at * psi_series<1>(y, y2, y4, y8);
-    }
-    if (std::isnan(e_top)) e_top = std::exp(y);
-    return tau * at * (e_top - 1.0) / y;
-  }
-  const Psi p = psi(y, e_top);
-  const double dat = seg.b + 2.0 * seg.c * tau;
-  return tau * (at * p.p1 - dat * tau * p.p2 + 2.0 * seg.c * tau * tau * p.p3);
-}
-
 // The 8-point Gauss-Legendre rule on [-1, 1] (positive half; symmetric).
 constexpr std::array<double, 4> kGlNodes = {0.1834346424956498, 0.5255324099163290,
                                             0.7966664774136267, 0.9602898564975363};
@@ -178,10 +115,6 @@ std::string shape_name(Shape shape) {
 
 std::string fk_pressure_name(FkPressure p) {
   return p == FkPressure::ring ? "ring" : "axis";
-}
-
-double Segment::volume(double tau) const {
-  return tau * (a + tau * (0.5 * b + tau * (c / 3.0)));
 }
 
 double Segment::moment(double tau) const {
@@ -303,6 +236,7 @@ void Hull::finish() {
   std::erase_if(faces_, [](const Face& f) {
     return f.outer_from == f.outer_to && f.inner_from == f.inner_to;
   });
+  for (Segment& s : segments_) s.c3 = s.c / 3.0;
   keel_ = segments_.front().zeta0;
   top_ = segments_.back().zeta1;
   const std::size_t n = segments_.size();
@@ -454,10 +388,11 @@ FkComponent::FkComponent(std::shared_ptr<const Hull> hull, double k, double dept
       ep_[j] = std::exp(k_ * s.zeta0);
       // int_{zeta0}^{zeta1} A e^{k zeta} = e^{k zeta1} int_0^h A(h - sigma) e^{-k sigma}.
       const double e_h = std::exp(-k_ * h);
-      prefix_p_[j + 1] = prefix_p_[j] + std::exp(k_ * s.zeta1) * top_weighted(s, h, k_, +1, e_h);
+      prefix_p_[j + 1] =
+          prefix_p_[j] + std::exp(k_ * s.zeta1) * detail::top_weighted(s, h, k_, +1, e_h);
       if (q_ > 0.0) {
         prefix_m_[j + 1] =
-            prefix_m_[j] + std::exp(-k_ * s.zeta1) * top_weighted(s, h, k_, -1, 1.0 / e_h);
+            prefix_m_[j] + std::exp(-k_ * s.zeta1) * detail::top_weighted(s, h, k_, -1, 1.0 / e_h);
       }
     }
   } else {
@@ -530,12 +465,12 @@ double FkComponent::axis(double z, double eta) const {
     const double tau = s - seg.zeta0;
     // The one exp of the call, e^{-k s}: not needed on the first segment in deep water with
     // k tau < 1/4 (the series of psi need no exponential).
-    const bool need = j > 0 || q_ > 0.0 || k_ * tau >= kPsiSeries;
+    const bool need = j > 0 || q_ > 0.0 || k_ * tau >= detail::kPsiSeries;
     const double es = need ? std::exp(-k_ * s) : nan;
     const double e_tau = need ? ep_[j] * es : nan;  // e^{-k tau}
-    jp = top_weighted(seg, tau, k_, +1, e_tau);
+    jp = detail::top_weighted(seg, tau, k_, +1, e_tau);
     if (j > 0) jp += es * prefix_p_[j];
-    if (q_ > 0.0) jm = prefix_m_[j] / es + top_weighted(seg, tau, k_, -1, 1.0 / e_tau);
+    if (q_ > 0.0) jm = prefix_m_[j] / es + detail::top_weighted(seg, tau, k_, -1, 1.0 / e_tau);
   }
   return -k_ * (jp - q_ * jm) / (1.0 + q_);
 }

@@ -347,9 +347,21 @@ std::string describe_case(const json& config, bool with_sea = true) {
   } else {
     drive = fmt::format("linear PTO, damping {} N s/m", cell_of(pto.value("damping", json())));
   }
+  // docs/model.md §18: a hull other than the sphere by its shape and dimensions (the sphere's text
+  // as before).
+  const std::string shape = buoy.value("shape", std::string("sphere"));
+  std::string hull = fmt::format("R = {} m", cell_of(buoy.value("radius", json())));
+  if (shape == "cylinder") {
+    hull = fmt::format("cylinder R = {} m, H = {} m", cell_of(buoy.value("radius", json())),
+                       cell_of(buoy.value("height", json())));
+  } else if (shape == "profile") {
+    const json& points = buoy.value("profile", json());
+    hull = points.is_array() && !points.empty()
+               ? fmt::format("profile of {} points", points.size())
+               : fmt::format("profile {}", cell_of(buoy.value("profile_file", json())));
+  }
   const std::string body =
-      fmt::format("buoy R = {} m, m = {} kg | {}", cell_of(buoy.value("radius", json())),
-                  cell_of(buoy.value("mass", json())), drive);
+      fmt::format("buoy {}, m = {} kg | {}", hull, cell_of(buoy.value("mass", json())), drive);
   return with_sea ? sea + " | " + body : body;
 }
 

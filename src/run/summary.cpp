@@ -268,6 +268,21 @@ nlohmann::json summary_to_json(const Summary& s, const Config& config) {
   return j;
 }
 
+std::string buoy_body_text(const Config& c) {
+  switch (c.buoy.shape) {
+    case hull::Shape::sphere:
+      break;
+    case hull::Shape::cylinder:
+      return fmt::format("cylinder R = {:g} m, H = {:g} m", c.buoy.radius, c.buoy.height);
+    case hull::Shape::profile: {
+      const auto h = buoy_hull(c);
+      return fmt::format("profile ({} points, max r = {:g} m, height {:g} m)",
+                         h->points().points.size(), h->max_radius(), h->height());
+    }
+  }
+  return fmt::format("R = {:g} m", c.buoy.radius);
+}
+
 std::string summary_to_text(const Summary& s, const Config& c) {
   fmt::memory_buffer o;
   auto out = std::back_inserter(o);
@@ -277,14 +292,7 @@ std::string summary_to_text(const Summary& s, const Config& c) {
                  s.window_start_s, s.window_end_s);
   if (c.sim.scheme == Scheme::rk4) fmt::format_to(out, " | dt {:g} s", c.sim.dt);
   // docs/model.md §18: the hull's own dimensions (the sphere's line is as before).
-  std::string body = fmt::format("buoy R = {:g} m", c.buoy.radius);
-  if (c.buoy.shape == hull::Shape::cylinder) {
-    body = fmt::format("buoy cylinder R = {:g} m, H = {:g} m", c.buoy.radius, c.buoy.height);
-  } else if (c.buoy.shape == hull::Shape::profile) {
-    const auto h = buoy_hull(c);
-    body = fmt::format("buoy profile ({} points, max r = {:g} m, height {:g} m)",
-                       h->points().points.size(), h->max_radius(), h->height());
-  }
+  const std::string body = "buoy " + buoy_body_text(c);
   fmt::format_to(out,
                  "\nwave A = {:g} m, F = {:g} Hz | {}, m = {:g} kg | "
                  "I = {:g} kg m^2, GR = {:g}, L = {:g} RPM\n\n",

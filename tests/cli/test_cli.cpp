@@ -934,6 +934,14 @@ TEST(Cli, HullKeysRunAndRefuseWhatDoesNotApply) {
   const CliRun q = wavebuoy_cli("simulate --duration 10 --config case.toml", d);
   EXPECT_EQ(q.code, 2);
   EXPECT_TRUE(contains(q.err, "hull.csv:3:1: profile point 2: z = -0.6 is below")) << q.err;
+  // The matrix's header names the hull (the sphere's is "R = 0.5 m, ...", as before).
+  const CliRun m = wavebuoy_cli(
+      "matrix --hs 0.75 --te 5.5 --seeds 1 --duration 20 --set wave.components=10 "
+      "--set buoy.shape=cylinder --set buoy.height=1.0 -o m.csv",
+      d);
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_TRUE(contains(m.out, "cylinder R = 0.5 m, H = 1 m, m = 200 kg, I = ")) << m.out;
+  EXPECT_FALSE(contains(m.out, "R = 0.5 m, m = 200 kg")) << m.out;
 }
 
 }  // namespace

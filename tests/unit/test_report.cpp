@@ -146,6 +146,21 @@ TEST(Report, KindsFromTheirDocuments) {
   // Each bin has its own sea: the subtitle names the buoy, not the configuration's first sea.
   EXPECT_EQ(m.subtitle.find("wave A ="), std::string::npos) << m.subtitle;
   EXPECT_NE(m.subtitle.find("buoy R = 0.5 m"), std::string::npos) << m.subtitle;
+  // docs/model.md §18: a hull is named by its shape and dimensions.
+  ConfigBuilder cyl;
+  cyl.apply_override("buoy.shape=cylinder");
+  cyl.apply_override("buoy.height=1.2");
+  nlohmann::json hull_matrix = matrix;
+  hull_matrix["config"] = config_to_json(cyl.build());
+  const std::string hs = report::build_report({Document{"c.json", true, hull_matrix, {}}}).subtitle;
+  EXPECT_NE(hs.find("buoy cylinder R = 0.5 m, H = 1.2 m, m = 200 kg"), std::string::npos) << hs;
+  ConfigBuilder prof;
+  prof.apply_override("buoy.shape=profile");
+  prof.apply_override("buoy.profile=[[-0.5, 0.2, 0.0], [0.0, 0.5, 0.0], [0.5, 0.5, 0.0]]");
+  hull_matrix["config"] = config_to_json(prof.build());
+  const std::string ps = report::build_report({Document{"p.json", true, hull_matrix, {}}}).subtitle;
+  EXPECT_NE(ps.find("buoy profile of 3 points"), std::string::npos) << ps;
+  EXPECT_EQ(ps.find("buoy R = "), std::string::npos) << ps;
   const auto figures = nlohmann::json::parse(figures_json(report::to_html(m)));
   ASSERT_EQ(figures.size(), 2U);
   EXPECT_EQ(figures[0]["data"][0]["type"], "heatmap");

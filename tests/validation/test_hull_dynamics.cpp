@@ -13,6 +13,7 @@
 
 #include "simulate_detail.hpp"
 #include "wavebuoy/config/config.hpp"
+#include "wavebuoy/model/buoy_system.hpp"
 #include "wavebuoy/model/hull.hpp"
 #include "wavebuoy/run/inputs.hpp"
 #include "wavebuoy/run/simulate.hpp"
@@ -48,6 +49,53 @@ TEST(HullDynamics, SphereThroughTheGeneralPathIsTheClosedForm) {
     EXPECT_NEAR(general / closed, 1.0, 1e-9) << (o.empty() ? "Table 1" : o.front());
   }
   EXPECT_NEAR(power(build({})), 582.11, 0.005);  // Table 1, unchanged
+}
+
+// docs/model.md §18.5: the hull's inline path (one deep-water component, the axis pressure, drag
+// on the buoy's velocity) against the general forces() (BuoyParams::hull_fast_path = false), on
+// a cylinder, a cone-bottomed float with a step and an annular top, and the sphere as a zone,
+// both schemes: the same mean power to 1e-12 relative.
+TEST(HullDynamics, InlinePathEqualsTheGeneralPath) {
+  const std::vector<std::vector<std::string>> hulls = {
+      {"buoy.shape=cylinder", "buoy.height=1.0"},
+      {"buoy.shape=profile",
+       "buoy.profile=[[-0.6, 0.1, 0.0], [-0.3, 0.5, 0.0], [0.0, 0.5, 0.0], "
+       "[0.0, 0.6, 0.1], [0.4, 0.6, 0.1]]"}};
+  for (const auto& shape : hulls) {
+    for (const char* scheme : {"sim.scheme=rk4", "sim.scheme=adaptive"}) {
+      std::vector<std::string> o = shape;
+      o.push_back(scheme);
+      const Config c = build(o);
+      BuoyParams fast = buoy_params(c);
+      BuoyParams general = fast;
+      general.hull_fast_path = false;
+      ASSERT_TRUE(BuoySystem(fast).hull_fast_path()) << shape.front();
+      ASSERT_FALSE(BuoySystem(general).hull_fast_path());
+      const Result a = detail::simulate_params(c, fast, {});
+      const Result b = detail::simulate_params(c, general, {});
+      const double pa = a.summary.mean_electrical_power_w, pb = b.summary.mean_electrical_power_w;
+      std::printf("%s, %s: inline %.15g W, general %.15g W (rel %.2e)\n", shape.front().c_str(),
+                  scheme, pa, pb, std::abs(pa / pb - 1.0));
+      EXPECT_GT(pb, 1.0);
+      EXPECT_NEAR(pa / pb, 1.0, 1e-12) << shape.front() << ", " << scheme;
+      EXPECT_NEAR(a.summary.energy.absorbed_j / b.summary.energy.absorbed_j, 1.0, 1e-12);
+    }
+  }
+  // The sphere as one spherical zone takes the inline path too; the closed-form sphere, finite
+  // depth, relative drag, the ring average and several components do not.
+  BuoyParams p = buoy_params(build({}));
+  EXPECT_FALSE(BuoySystem(p).hull_fast_path());
+  p.hull = std::make_shared<const hull::Hull>(hull::Hull::sphere(0.5, false));
+  EXPECT_TRUE(BuoySystem(p).hull_fast_path());
+  for (const char* o : {"wave.depth=8", "hydro.drag_model=relative", "hydro.fk_pressure=ring"}) {
+    EXPECT_FALSE(BuoySystem(buoy_params(build({"buoy.shape=cylinder", "buoy.height=1.0", o})))
+                     .hull_fast_path())
+        << o;
+  }
+  EXPECT_FALSE(
+      BuoySystem(buoy_params(build({"buoy.shape=cylinder", "buoy.height=1.0", "wave.type=jonswap",
+                                    "wave.hs=1.5", "wave.tp=6", "wave.components=40"})))
+          .hull_fast_path());
 }
 
 TEST(HullDynamics, BothSchemesConvergeOnACylinder) {

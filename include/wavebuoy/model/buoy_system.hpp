@@ -81,6 +81,9 @@ struct BuoyParams {
   // closed forms of §3, the paper's path, untouched), and the Froude-Krylov pressure it takes.
   std::shared_ptr<const hull::Hull> hull;
   hull::FkPressure fk_pressure = hull::FkPressure::axis;
+  // docs/model.md §18: false sends a hull's run through the general forces() even in the case of
+  // its inline fast path (the tests compare the two; the results are the same to rounding).
+  bool hull_fast_path = true;
 
   // (buoy_params() in run/inputs.hpp derives them from a configuration.)
   // The case of the lean net-force path (and of the SIMD batch): one deep-water component, drag
@@ -123,6 +126,9 @@ class BasicBuoySystem : public DiscreteState {
   explicit BasicBuoySystem(BuoyParams params, const CumminsParams& options = {});
 
   [[nodiscard]] const BuoyParams& params() const { return p_; }
+  // docs/model.md §18: whether a hull's forces take the inline path (one deep-water component,
+  // the axis pressure, drag on the buoy's velocity) rather than the general forces().
+  [[nodiscard]] bool hull_fast_path() const { return hull_fast_; }
   [[nodiscard]] double equilibrium_z() const { return z_eq_; }
 
   // docs/model.md §5: at static equilibrium, at rest, stuck.
@@ -373,6 +379,10 @@ class BasicBuoySystem : public DiscreteState {
   // docs/model.md §18: the hull's Froude-Krylov force per wave component (empty for the sphere).
   std::vector<hull::FkComponent> hull_fk_;
   [[nodiscard]] Forces hull_forces(double t, double z, double v) const;
+  // docs/model.md §18: the hull's lean path, everything it calls inlined into it; and
+  // net_force's out-of-line rest: hull_net_force when hull_fast_, else forces().net.
+  [[nodiscard, gnu::flatten]] double hull_net_force(double t, double z, double v) const;
+  [[nodiscard]] double other_net_force(double t, double z, double v) const;
   // The runaway bound on |z| (check): relative to the body and the wave, set by the constructor
   // (last, so that no member of the hot path moves).
   double z_bound_ = 1e3;
@@ -390,6 +400,10 @@ class BasicBuoySystem : public DiscreteState {
   // Several components: the row stride of the scratch and the sea kernels (docs/model.md §2.2).
   std::size_t stride_ = 0;
   const sea_kernel::Kernels* kern_ = nullptr;
+  // docs/model.md §18: the hull's inline path (hull_net_force): one deep-water component, the
+  // axis pressure, drag on the buoy's velocity; and the segment of the last water level.
+  bool hull_fast_ = false;
+  mutable std::size_t hull_segment_ = 0;
 
   // docs/model.md §14, Cummins systems only (after every member of the paper's system, which
   // keeps its layout).
@@ -451,7 +465,9 @@ inline double BasicBuoySystem<NX>::net_force(double t, double z, double v) const
     }
     net -= drag_scale_ * hydro::projected_area(R, s) * std::abs(v) * v;
   } else {
-    net = forces(t, z, v).net;  // out of line: the general sea, finite depth, relative drag
+    // Out of line: a hull's lean path, or forces() (the general sea, finite depth, relative
+    // drag); the sphere's lines above keep their code and their inlining.
+    net = other_net_force(t, z, v);
   }
   cache_t_ = t;
   cache_z_ = z;

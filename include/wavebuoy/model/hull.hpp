@@ -9,7 +9,11 @@
 // cylinder, z = 0 of a profile). The water level in body coordinates is s = eta - z.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,10 +64,11 @@ struct Segment {
   double zeta0 = 0.0, zeta1 = 0.0;
   Quadratic outer2, inner2;  // r_outer^2, r_inner^2
   double a = 0.0, b = 0.0, c = 0.0;
+  double c3 = 0.0;  // c / 3 (set with the hull: no division per call)
   [[nodiscard]] double height() const { return zeta1 - zeta0; }
   [[nodiscard]] double area(double t) const { return a + t * (b + t * c); }
   // int_0^tau A(t) dt and int_0^tau t A(t) dt.
-  [[nodiscard]] double volume(double tau) const;
+  [[nodiscard]] double volume(double tau) const { return tau * (a + tau * (0.5 * b + tau * c3)); }
   [[nodiscard]] double moment(double tau) const;
 };
 
@@ -75,6 +80,74 @@ struct Face {
   double outer_from = 0.0, outer_to = 0.0;
   double inner_from = 0.0, inner_to = 0.0;
 };
+
+namespace detail {
+// The Froude-Krylov force's closed forms per segment (docs/model.md §18.3), inline for the
+// hull's fast path (BasicBuoySystem::net_force) and used by FkComponent.
+// psi_m(y) = int_0^1 e^{y s} s^{m-1}/(m-1)! ds for m = 1, 2, 3. |y| < 1/4: each by its Taylor
+// series sum_n y^n / (n! (m-1)! (n+m)) (14 terms, truncation below 2e-19 relative), by Estrin's
+// scheme (short dependency chains) and with no exponential; otherwise from e^y (which the caller
+// has from products of precomputed exponentials, or NaN: computed here) by the closed forms
+// psi_1 = (e^y - 1)/y, psi_m = (e^y/(m-1)! - psi_{m-1})/y (at most two digits lost, at |y| = 1/4).
+struct Psi {
+  double p1, p2, p3;
+};
+inline constexpr double kPsiSeries = 0.25;
+template <int m>
+constexpr std::array<double, 14> psi_coefficients() {
+  std::array<double, 14> out{};
+  double fact = 1.0;  // n!
+  double fm = 1.0;    // (m-1)!
+  for (int i = 2; i < m; ++i) fm *= i;
+  for (int n = 0; n < 14; ++n) {
+    if (n > 0) fact *= n;
+    out[static_cast<std::size_t>(n)] = 1.0 / (fact * fm * (n + m));
+  }
+  return out;
+}
+template <int m>
+inline double psi_series(double y, double y2, double y4, double y8) {
+  static constexpr std::array<double, 14> c = psi_coefficients<m>();
+  const double a0 = (c[0] + c[1] * y) + y2 * (c[2] + c[3] * y);
+  const double a1 = (c[4] + c[5] * y) + y2 * (c[6] + c[7] * y);
+  const double a2 = (c[8] + c[9] * y) + y2 * (c[10] + c[11] * y);
+  const double a3 = c[12] + c[13] * y;
+  return (a0 + y4 * a1) + y8 * (a2 + y4 * a3);
+}
+inline Psi psi(double y, double ey) {
+  if (std::abs(y) < kPsiSeries) {
+    const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
+    return {psi_series<1>(y, y2, y4, y8), psi_series<2>(y, y2, y4, y8),
+            psi_series<3>(y, y2, y4, y8)};
+  }
+  if (std::isnan(ey)) ey = std::exp(y);
+  const double inv = 1.0 / y;
+  const double p1 = (ey - 1.0) * inv;
+  const double p2 = (ey - p1) * inv;
+  const double p3 = (0.5 * ey - p2) * inv;
+  return {p1, p2, p3};
+}
+
+// int_0^tau A(tau - sigma) e^{-k sigma} dsigma for A(t) = a + b t + c t^2 (sign = +1), or with
+// e^{+k sigma} (sign = -1), given e^{-sign k tau}: expanded about the top of the range,
+// A(tau - sigma) = A(tau) - A'(tau) sigma + c sigma^2.
+inline double top_weighted(const Segment& seg, double tau, double k, int sign, double e_top) {
+  const double y = -sign * k * tau;
+  const double at = seg.area(tau);
+  if (seg.b == 0.0 && seg.c == 0.0) {  // a vertical wall (a cylinder): psi_1 only
+    if (std::abs(y) < kPsiSeries) {
+      const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
+      return tau * at * psi_series<1>(y, y2, y4, y8);
+    }
+    if (std::isnan(e_top)) e_top = std::exp(y);
+    return tau * at * (e_top - 1.0) / y;
+  }
+  const Psi p = psi(y, e_top);
+  const double dat = seg.b + 2.0 * seg.c * tau;
+  return tau * (at * p.p1 - dat * tau * p.p2 + 2.0 * seg.c * tau * tau * p.p3);
+}
+
+}  // namespace detail
 
 class Hull {
  public:
@@ -103,6 +176,30 @@ class Hull {
 
   // Index of the segment containing zeta (clamped to the first and the last).
   [[nodiscard]] std::size_t segment_at(double zeta) const;
+  // segment_at(s), tried first at hint (the last answer: the fast path's successive calls are in
+  // the same segment almost always), the binary search only when s has left it.
+  [[nodiscard]] std::size_t segment_near(double s, std::size_t hint) const {
+    const std::size_t n = zeta0_.size();
+    if (hint < n && zeta0_[hint] <= s && (hint + 1 == n || s < zeta0_[hint + 1])) return hint;
+    return segment_at(s);
+  }
+  // With the water at s inside the body (keel < s < top) and j = segment_at(s): the submerged
+  // volume and the drag's area, the same numbers as submerged_volume(s) and projected_area(s)
+  // (not for the closed-form sphere).
+  [[nodiscard]] double submerged_volume_in(double s, std::size_t j) const {
+    const Segment& seg = segments_[j];
+    return vol_below_[j] + seg.volume(s - seg.zeta0);
+  }
+  [[nodiscard]] double projected_area_in(double s, std::size_t j) const {
+    const Segment& seg = segments_[j];
+    const double tau = s - seg.zeta0;
+    double m = std::max({amax_below_[j], seg.area(0.0), seg.area(tau)});
+    if (seg.c < 0.0) {
+      const double tv = -seg.b / (2.0 * seg.c);
+      if (tv > 0.0 && tv < tau) m = std::max(m, seg.area(tv));
+    }
+    return m;
+  }
   // Cross-section A at zeta (0 outside the body; at a step, the value above it).
   [[nodiscard]] double cross_section(double zeta) const;
   // Submerged volume with the water at s (body coordinates): closed form, no quadrature.
@@ -164,6 +261,25 @@ class FkComponent {
   [[nodiscard]] double force(double rho, double g, double z, double eta_i, double eta) const;
 
   [[nodiscard]] double wavenumber() const { return k_; }
+  // True for the axis pressure in deep water on a hull other than the closed-form sphere: the
+  // case of axis_deep_in (the hull's fast path, BasicBuoySystem::net_force).
+  [[nodiscard]] bool axis_deep() const {
+    return pressure_ == FkPressure::axis && q_ == 0.0 && !hull_->is_sphere();
+  }
+  // F / (rho g eta_i) with the water at s inside the body (keel < s < top) and
+  // j = hull.segment_at(s), when axis_deep(): axis()'s number, inline.
+  [[nodiscard]] double axis_deep_in(double s, std::size_t j) const {
+    const Segment& seg = hull_->segments()[j];
+    const double tau = s - seg.zeta0;
+    // The one exp, e^{-k s}: not needed on the first segment with k tau < 1/4 (as axis()).
+    if (j == 0 && k_ * tau < detail::kPsiSeries) {
+      return -k_ * detail::top_weighted(seg, tau, k_, +1, std::numeric_limits<double>::quiet_NaN());
+    }
+    const double es = std::exp(-k_ * s);
+    double jp = detail::top_weighted(seg, tau, k_, +1, ep_[j] * es);
+    if (j > 0) jp += es * prefix_p_[j];
+    return -k_ * jp;
+  }
 
  private:
   [[nodiscard]] double axis(double z, double eta) const;  // F / (rho g eta_i)

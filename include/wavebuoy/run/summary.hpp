@@ -170,5 +170,9 @@ nlohmann::json run_summary_json(const Summary& summary, const Config& config);
 nlohmann::json summary_to_json(const Summary& summary, const Config& config);
 // A short readable report.
 std::string summary_to_text(const Summary& summary, const Config& config);
+// docs/model.md §18: the buoy's body in words for the text headers (summary, matrix, AEP):
+// "R = 0.5 m" for the sphere, "cylinder R = 0.5 m, H = 1 m", "profile (5 points, max r = 0.6 m,
+// height 1 m)".
+std::string buoy_body_text(const Config& config);
 
 }  // namespace wavebuoy
