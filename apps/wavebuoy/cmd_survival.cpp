@@ -132,6 +132,21 @@ void plot_survival(const SurvivalResult& r, const std::string& path) {
   run_gnuplot(data, script, path);
 }
 
+// The design of a study of many runs (survival, site loads) and what its runs take from the
+// command: the design's sea checked, its duration, the journal, the MPI transport and the
+// progress bar.
+template <class RunOptions>
+Config prepare_study_runs(const ConfigOptions& config, RunOptions& run, const std::string& runs) {
+  Config design = config.build();
+  check_matrix_sea(design, config.builder().location_of("wave.type"));
+  run.duration = design.sim.duration;
+  run.runs_out = runs;
+  run.transport = mpi_transport();
+  auto bar = std::make_shared<ProgressBar>("runs");
+  run.progress = [bar](std::size_t d, std::size_t t, std::size_t c) { return (*bar)(d, t, c); };
+  return design;
+}
+
 void run_survival_command(const SurvivalCommandOptions& o_in) {
   SurvivalCommandOptions o = o_in;
   o.run.method = parse_survival_method(o.method);
@@ -149,13 +164,7 @@ void run_survival_command(const SurvivalCommandOptions& o_in) {
   const std::string& result = out.result;
   check_output("--plot", o.plot, OutputKind::plot);
   check_output("--report", o.report);
-  const Config design = o.config.build();
-  check_matrix_sea(design, o.config.builder().location_of("wave.type"));
-  o.run.duration = design.sim.duration;
-  o.run.runs_out = runs;
-  o.run.transport = mpi_transport();
-  auto bar = std::make_shared<ProgressBar>("runs");
-  o.run.progress = [bar](std::size_t d, std::size_t t, std::size_t c) { return (*bar)(d, t, c); };
+  const Config design = prepare_study_runs(o.config, o.run, runs);
   SurvivalResult r;
   try {
     if (!o.contour.empty()) {
@@ -240,13 +249,7 @@ void run_loads_site(const LoadsSiteOptions& given, const LoadsSeriesOptions& ser
   const std::string& runs = out.runs;
   const std::string& result = out.result;
   check_output("--report", o.report);
-  const Config design = o.config.build();
-  check_matrix_sea(design, o.config.builder().location_of("wave.type"));
-  o.run.duration = design.sim.duration;
-  o.run.runs_out = runs;
-  o.run.transport = mpi_transport();
-  auto bar = std::make_shared<ProgressBar>("runs");
-  o.run.progress = [bar](std::size_t d, std::size_t t, std::size_t c) { return (*bar)(d, t, c); };
+  const Config design = prepare_study_runs(o.config, o.run, runs);
   const ScatterTable site = read_site(o.ndbc, design, parse_period_source(o.period), "--ndbc");
   out.make();
   SiteLoadsResult r;

@@ -16,6 +16,22 @@
 
 namespace wavebuoy {
 
+// docs/model.md §3 (relative drag): the vertical particle velocity at the centre or reference
+// point z, Wheeler-stretched and clamped to the surface eta, ramp rate included.
+template <std::size_t NX>
+double BasicBuoySystem<NX>::water_velocity(double t, double z, double eta) const {
+  const Sea& sea = p_.sea;
+  const double zc = std::min(z, eta);
+  const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
+  double w = 0.0;
+  for (const auto& c : sea.components) {
+    const double ph = c.omega * t + c.phase;
+    const double rate = c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
+    w += rate * std::exp(c.k * (zc - eta));
+  }
+  return w;
+}
+
 // docs/model.md §3: every force term, for any sea.
 template <std::size_t NX>
 Forces BasicBuoySystem<NX>::forces(double t, double z, double v) const {
@@ -51,17 +67,7 @@ Forces BasicBuoySystem<NX>::forces(double t, double z, double v) const {
               : hydro::froude_krylov_deep(p_.rho, p_.g, R, z, eta_i[i], eta, k);
     }
   }
-  double water_w = 0.0;
-  if (p_.drag_relative) {
-    // Vertical particle velocity at the centre (Wheeler-stretched, clamped to the surface).
-    const double zc = std::min(z, eta);
-    const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
-    for (const auto& c : sea.components) {
-      const double ph = c.omega * t + c.phase;
-      const double rate = c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
-      water_w += rate * std::exp(c.k * (zc - eta));
-    }
-  }
+  const double water_w = p_.drag_relative ? water_velocity(t, z, eta) : 0.0;
   f.drag = hydro::drag(p_.rho, p_.Cd, hydro::projected_area(R, s), v - water_w);
   if constexpr (cummins) {
     // docs/model.md §14: the linear (or scattering) excitation, and the linear restoring force
@@ -81,7 +87,6 @@ Forces BasicBuoySystem<NX>::forces(double t, double z, double v) const {
 template <std::size_t NX>
 Forces BasicBuoySystem<NX>::hull_forces(double t, double z, double v) const {
   wave_at(t);
-  const Sea& sea = p_.sea;
   const hull::Hull& h = *p_.hull;
   const double eta = wave_eta_;
   Forces f;
@@ -96,17 +101,7 @@ Forces BasicBuoySystem<NX>::hull_forces(double t, double z, double v) const {
       f.excitation += hull_fk_[i].force(p_.rho, p_.g, z, eta_i[i], eta);
     }
   }
-  double water_w = 0.0;
-  if (p_.drag_relative) {
-    // Vertical particle velocity at the reference point (clamped to the surface), as §3.
-    const double zc = std::min(z, eta);
-    const double ramp = sea.ramp.value(t), ramp_rate = sea.ramp.rate(t);
-    for (const auto& c : sea.components) {
-      const double ph = c.omega * t + c.phase;
-      const double rate = c.amplitude * (ramp * c.omega * std::cos(ph) + ramp_rate * std::sin(ph));
-      water_w += rate * std::exp(c.k * (zc - eta));
-    }
-  }
+  const double water_w = p_.drag_relative ? water_velocity(t, z, eta) : 0.0;
   f.drag = hydro::drag(p_.rho, p_.Cd, h.projected_area(s), v - water_w);
   if constexpr (cummins) {
     if (ext_.c.excitation != ExcitationModel::froude_krylov) f.excitation += linear_excitation(t);

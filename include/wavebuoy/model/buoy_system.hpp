@@ -379,6 +379,8 @@ class BasicBuoySystem : public DiscreteState {
   // docs/model.md §18: the hull's Froude-Krylov force per wave component (empty for the sphere).
   std::vector<hull::FkComponent> hull_fk_;
   [[nodiscard]] Forces hull_forces(double t, double z, double v) const;
+  // docs/model.md §3: the water's vertical velocity for the relative drag at z, surface eta.
+  [[nodiscard]] double water_velocity(double t, double z, double eta) const;
   // docs/model.md §18: the hull's lean path, everything it calls inlined into it; and
   // net_force's out-of-line rest: hull_net_force when hull_fast_, else forces().net.
   [[nodiscard, gnu::flatten]] double hull_net_force(double t, double z, double v) const;
