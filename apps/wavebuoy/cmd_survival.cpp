@@ -132,6 +132,17 @@ void plot_survival(const SurvivalResult& r, const std::string& path) {
   run_gnuplot(data, script, path);
 }
 
+// A study's --report page from its result JSON (written at `result`), and with --json the JSON
+// on standard output; returns whether the JSON was printed (the text summary is then not).
+bool report_study_result(const std::string& result, const nlohmann::json& j,
+                         const std::string& report_path, bool json) {
+  if (!report_path.empty()) {
+    (void)report::write_report(report_path, {report::Document{result, true, j, {}}});
+  }
+  if (json) std::cout << j.dump(2) << '\n';
+  return json;
+}
+
 // The design of a study of many runs (survival, site loads) and what its runs take from the
 // command: the design's sea checked, its duration, the journal, the MPI transport and the
 // progress bar.
@@ -189,13 +200,7 @@ void run_survival_command(const SurvivalCommandOptions& o_in) {
   j["config"] = config_to_json(design);
   write_file_atomic(result, j.dump(2) + "\n");
   if (!o.plot.empty()) plot_survival(r, o.plot);
-  if (!o.report.empty()) {
-    (void)report::write_report(o.report, {report::Document{result, true, j, {}}});
-  }
-  if (o.json) {
-    std::cout << j.dump(2) << '\n';
-    return;
-  }
+  if (report_study_result(result, j, o.report, o.json)) return;
   fmt::print(
       "wavebuoy survival ({}) | {} | {} years, sea states of {} s | {} seeds x {} s | {}{}\n\n",
       survival_method_name(r.method), o.contour.empty() ? o.ndbc : o.contour,
@@ -264,13 +269,7 @@ void run_loads_site(const LoadsSiteOptions& given, const LoadsSeriesOptions& ser
   j["site"] = {{"ndbc", o.ndbc}, {"period_source", o.period}};
   j["config"] = config_to_json(design);
   write_file_atomic(result, j.dump(2) + "\n");
-  if (!o.report.empty()) {
-    (void)report::write_report(o.report, {report::Document{result, true, j, {}}});
-  }
-  if (o.json) {
-    std::cout << j.dump(2) << '\n';
-    return;
-  }
+  if (report_study_result(result, j, o.report, o.json)) return;
   fmt::print(
       "wavebuoy site loads | {} | {} occupied sea states, {} seed(s) x {} s | m = {}, "
       "{} years\n\n",
